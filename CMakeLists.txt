@@ -1,0 +1,95 @@
+cmake_minimum_required(VERSION 3.20)
+# C is enabled because find_package(PCL) needs MPI::MPI_C (DESIGN §10).
+project(mscale VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# lld links in 0.2 s instead of ~4 s per executable (DESIGN §10). No -march=native: it
+# changes Eigen's alignment against Debian's prebuilt PCL and Ceres.
+add_link_options(-fuse-ld=lld)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+option(MSCALE_SANITIZE "Build core, io and their tests with ASan and UBSan only" OFF)
+option(MSCALE_BENCH "Build the benchmarks" ON)
+if(MSCALE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(TBB CONFIG REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
+
+enable_testing()
+set(MSCALE_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Real data for tests (../shared/data)")
+
+# --- library: one static library per module, dependencies point downward (DESIGN §1) ---
+function(mscale_module name)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/mscale/${name}/*.cpp)
+  add_library(mscale_${name} STATIC ${srcs})
+  target_include_directories(mscale_${name} PUBLIC ${CMAKE_SOURCE_DIR}/lib)
+  target_link_libraries(mscale_${name} PUBLIC ${ARGN})
+endfunction()
+
+mscale_module(core Eigen3::Eigen Threads::Threads)
+target_compile_definitions(mscale_core PUBLIC MSCALE_VERSION="${PROJECT_VERSION}")
+mscale_module(io mscale_core)
+# HDF5 stays private to io: no HDF5 type in a public header.
+target_include_directories(mscale_io PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(mscale_io PRIVATE ${HDF5_C_LIBRARIES})
+
+function(mscale_test module)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${module}/*.cpp)
+  add_executable(test_${module} ${srcs} ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
+  target_include_directories(test_${module} PRIVATE ${CMAKE_SOURCE_DIR}/tests ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES})
+  target_compile_definitions(test_${module} PRIVATE
+    MSCALE_DATA_DIR="${MSCALE_DATA_DIR}" MSCALE_BINARY="$<TARGET_FILE:mscale_cli>")
+  add_test(NAME ${module} COMMAND test_${module} --gtest_brief=1)
+  set_tests_properties(${module} PROPERTIES TIMEOUT 1800)
+endfunction()
+
+if(MSCALE_SANITIZE)
+  # The sanitizer build covers the parsers: core, io, the CLI (for exit codes) and io tests.
+  mscale_module(spatial mscale_core lz4)
+  add_executable(mscale_cli tools/main.cpp tools/options.cpp tools/cmd_info.cpp)
+  target_compile_definitions(mscale_cli PRIVATE MSCALE_IO_ONLY=1)
+  target_link_libraries(mscale_cli PRIVATE mscale_io mscale_spatial)
+  set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  mscale_test(io mscale_io mscale_spatial)
+  return()
+endif()
+
+mscale_module(spatial mscale_core lz4)
+mscale_module(engine mscale_io mscale_spatial TBB::tbb)
+mscale_module(fit mscale_engine mscale_spatial TBB::tbb)
+mscale_module(synth mscale_io)
+
+add_library(mscale INTERFACE)
+target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth)
+
+# --- the CLI: build/mscale ---
+file(GLOB tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
+add_executable(mscale_cli ${tool_srcs})
+target_link_libraries(mscale_cli PRIVATE mscale)
+set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# --- tests: one executable per module ---
+mscale_test(core mscale)
+mscale_test(io mscale)
+mscale_test(spatial mscale)
+mscale_test(engine mscale)
+mscale_test(fit mscale)
+mscale_test(synth mscale)
+
+# --- benchmarks ---
+if(MSCALE_BENCH)
+  add_subdirectory(bench)
+endif()

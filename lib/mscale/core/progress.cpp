@@ -1,0 +1,53 @@
+#include "mscale/core/progress.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "mscale/core/error.h"
+
+namespace mscale {
+
+namespace {
+std::atomic<bool> g_interrupt{false};
+}
+
+void requestInterrupt() { g_interrupt.store(true); }
+bool interruptRequested() { return g_interrupt.load(std::memory_order_relaxed); }
+void checkInterrupt() {
+  if (interruptRequested()) throw Interrupted();
+}
+
+Progress::Progress(std::string label, uint64_t total, std::string unit, bool quiet)
+    : label_(std::move(label)), unit_(std::move(unit)), total_(total),
+      enabled_(!quiet && isatty(STDERR_FILENO)), start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+Progress::~Progress() { finish(); }
+
+void Progress::add(uint64_t n) {
+  done_.fetch_add(n, std::memory_order_relaxed);
+  if (!enabled_) return;
+  auto now = std::chrono::steady_clock::now();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (now - last_ < std::chrono::milliseconds(200)) return;
+  last_ = now;
+  draw(false);
+}
+
+void Progress::finish() {
+  if (!enabled_ || finished_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  finished_ = true;
+  draw(true);
+}
+
+void Progress::draw(bool final) {
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const uint64_t d = done_.load();
+  const double pct = total_ ? 100.0 * double(d) / double(total_) : 0.0;
+  std::fprintf(stderr, "\r%s: %llu/%llu %s (%.0f%%), %.1f s%s", label_.c_str(), (unsigned long long)d,
+               (unsigned long long)total_, unit_.c_str(), pct, secs, final ? "\n" : "   ");
+  std::fflush(stderr);
+}
+
+}  // namespace mscale

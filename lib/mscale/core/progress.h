@@ -1,0 +1,37 @@
+// Progress: a terminal progress line for long runs, and the interrupt flag they poll.
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <string>
+
+namespace mscale {
+
+/// Shows "label: done/total unit (pct%), rate" on stderr when stderr is a terminal and the run
+/// is not quiet; otherwise prints nothing. Thread-safe; redraws at most 5 times per second.
+class Progress {
+ public:
+  Progress(std::string label, uint64_t total, std::string unit, bool quiet);
+  ~Progress();
+  void add(uint64_t n);
+  void finish();
+
+ private:
+  void draw(bool final);
+  std::string label_, unit_;
+  uint64_t total_;
+  std::atomic<uint64_t> done_{0};
+  bool enabled_;
+  bool finished_ = false;
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+/// Long operations call `checkInterrupt()` between units of work; it throws `Interrupted`
+/// after `requestInterrupt()` (the CLI calls it from its SIGINT/SIGTERM handler).
+void requestInterrupt();
+void checkInterrupt();
+bool interruptRequested();
+
+}  // namespace mscale

@@ -1,0 +1,303 @@
+#include "mscale/io/hdf5_store.h"
+
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <map>
+
+#include "mscale/core/error.h"
+
+namespace mscale::io {
+namespace {
+
+hid_t nativeType(H5Type t) {
+  switch (t) {
+    case H5Type::Float64: return H5T_NATIVE_DOUBLE;
+    case H5Type::Float32: return H5T_NATIVE_FLOAT;
+    case H5Type::UInt8: return H5T_NATIVE_UINT8;
+    case H5Type::Int64: return H5T_NATIVE_INT64;
+    case H5Type::UInt64: return H5T_NATIVE_UINT64;
+  }
+  return H5T_NATIVE_DOUBLE;
+}
+
+hid_t fileType(H5Type t) {
+  switch (t) {
+    case H5Type::Float64: return H5T_IEEE_F64LE;
+    case H5Type::Float32: return H5T_IEEE_F32LE;
+    case H5Type::UInt8: return H5T_STD_U8LE;
+    case H5Type::Int64: return H5T_STD_I64LE;
+    case H5Type::UInt64: return H5T_STD_U64LE;
+  }
+  return H5T_IEEE_F64LE;
+}
+
+/// HDF5 prints its own error stack by default; mscale reports errors itself.
+struct SilenceHdf5 {
+  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+};
+const SilenceHdf5 g_silence;
+
+void ensureGroups(hid_t file, const std::string& name) {
+  for (size_t p = name.find('/', 1); p != std::string::npos; p = name.find('/', p + 1)) {
+    const std::string g = name.substr(0, p);
+    if (H5Lexists(file, g.c_str(), H5P_DEFAULT) > 0) continue;
+    hid_t id = H5Gcreate2(file, g.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (id < 0) throw IoError("", "cannot create HDF5 group " + g);
+    H5Gclose(id);
+  }
+}
+
+void writeStringAttr(hid_t obj, const std::string& name, const std::string& value, const std::string& file) {
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, std::max<size_t>(1, value.size()));
+  H5Tset_strpad(type, H5T_STR_NULLTERM);
+  hid_t space = H5Screate(H5S_SCALAR);
+  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+  hid_t a = H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t r = a < 0 ? -1 : H5Awrite(a, type, value.empty() ? "" : value.c_str());
+  if (a >= 0) H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+  if (r < 0) throw IoError(file, "cannot write HDF5 attribute " + name);
+}
+
+template <class T>
+void writeScalarAttr(hid_t obj, const std::string& name, hid_t ftype, hid_t mtype, T v, const std::string& file) {
+  hid_t space = H5Screate(H5S_SCALAR);
+  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+  hid_t a = H5Acreate2(obj, name.c_str(), ftype, space, H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t r = a < 0 ? -1 : H5Awrite(a, mtype, &v);
+  if (a >= 0) H5Aclose(a);
+  H5Sclose(space);
+  if (r < 0) throw IoError(file, "cannot write HDF5 attribute " + name);
+}
+
+}  // namespace
+
+struct StoreWriter::Impl {
+  std::string path, temp;
+  hid_t file = -1;
+  struct Dataset {
+    hid_t id;
+    H5Type type;
+    std::vector<hsize_t> dims;
+  };
+  std::map<std::string, Dataset> datasets;
+  bool committed = false;
+
+  hid_t object(const std::string& name) {
+    if (name.empty() || name == "/") return file;
+    auto it = datasets.find(name);
+    if (it != datasets.end()) return it->second.id;
+    throw IoError(temp, "no such dataset " + name);
+  }
+  void closeAll() {
+    for (auto& d : datasets) H5Dclose(d.second.id);
+    datasets.clear();
+    if (file >= 0) H5Fclose(file);
+    file = -1;
+  }
+};
+
+StoreWriter::StoreWriter(const std::string& path, const StoreInfo& info) : impl_(new Impl) {
+  impl_->path = path;
+  impl_->temp = path + ".part";
+  impl_->file = H5Fcreate(impl_->temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (impl_->file < 0) throw IoError(path, std::string("cannot create HDF5 output (") + impl_->temp + "): " + std::strerror(errno));
+  writeStringAttr(impl_->file, "format", "mscale", path);
+  writeScalarAttr<int64_t>(impl_->file, "format_version", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, path);
+  writeStringAttr(impl_->file, "mscale_version", MSCALE_VERSION, path);
+  writeStringAttr(impl_->file, "command", info.command, path);
+  writeStringAttr(impl_->file, "config", info.config, path);
+  writeStringAttr(impl_->file, "input", info.input, path);
+  writeScalarAttr<uint64_t>(impl_->file, "point_count", H5T_STD_U64LE, H5T_NATIVE_UINT64, info.pointCount, path);
+  writeScalarAttr<int64_t>(impl_->file, "complete", H5T_STD_I64LE, H5T_NATIVE_INT64, 0, path);
+}
+
+StoreWriter::~StoreWriter() {
+  impl_->closeAll();
+  if (!impl_->committed) ::unlink(impl_->temp.c_str());
+}
+
+const std::string& StoreWriter::path() const { return impl_->path; }
+
+void StoreWriter::createDataset(const std::string& name, H5Type type, const std::vector<uint64_t>& dims,
+                                const std::string& description, const std::string& units) {
+  ensureGroups(impl_->file, name);
+  std::vector<hsize_t> d(dims.begin(), dims.end());
+  hid_t space = H5Screate_simple(int(d.size()), d.data(), nullptr);
+  hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+  // Chunks of about 64k rows keep a chunk near 1.5 MB for N x 3 doubles.
+  std::vector<hsize_t> chunk = d;
+  if (d[0] > 0) {
+    hsize_t rowBytes = 1;
+    for (size_t k = 1; k < d.size(); ++k) rowBytes *= d[k];
+    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(d[0], (1u << 18) / std::max<hsize_t>(1, rowBytes)));
+    H5Pset_chunk(plist, int(chunk.size()), chunk.data());
+    H5Pset_shuffle(plist);
+    H5Pset_deflate(plist, 1);
+  }
+  hid_t id = H5Dcreate2(impl_->file, name.c_str(), fileType(type), space, H5P_DEFAULT, plist, H5P_DEFAULT);
+  H5Pclose(plist);
+  H5Sclose(space);
+  if (id < 0) throw IoError(impl_->path, "cannot create dataset " + name);
+  impl_->datasets[name] = {id, type, d};
+  writeStringAttr(id, "description", description, impl_->path);
+  if (!units.empty()) writeStringAttr(id, "units", units, impl_->path);
+}
+
+void StoreWriter::writeRows(const std::string& name, uint64_t row0, uint64_t rows, const void* data) {
+  auto it = impl_->datasets.find(name);
+  if (it == impl_->datasets.end()) throw IoError(impl_->path, "no such dataset " + name);
+  if (rows == 0) return;
+  const auto& ds = it->second;
+  std::vector<hsize_t> start(ds.dims.size(), 0), count = ds.dims;
+  start[0] = row0;
+  count[0] = rows;
+  if (row0 + rows > ds.dims[0]) throw IoError(impl_->path, "rows beyond the end of " + name);
+  hid_t fspace = H5Dget_space(ds.id);
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  hid_t mspace = H5Screate_simple(int(count.size()), count.data(), nullptr);
+  const herr_t r = H5Dwrite(ds.id, nativeType(ds.type), mspace, fspace, H5P_DEFAULT, data);
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  if (r < 0) throw IoError(impl_->path, "cannot write rows of " + name + " (disk full?)");
+}
+
+void StoreWriter::setStringAttribute(const std::string& object, const std::string& name, const std::string& value) {
+  writeStringAttr(impl_->object(object), name, value, impl_->path);
+}
+void StoreWriter::setIntAttribute(const std::string& object, const std::string& name, int64_t value) {
+  writeScalarAttr<int64_t>(impl_->object(object), name, H5T_STD_I64LE, H5T_NATIVE_INT64, value, impl_->path);
+}
+void StoreWriter::setDoubleAttribute(const std::string& object, const std::string& name, double value) {
+  writeScalarAttr<double>(impl_->object(object), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value, impl_->path);
+}
+
+void StoreWriter::commit() {
+  setIntAttribute("/", "complete", 1);
+  for (auto& d : impl_->datasets) H5Dclose(d.second.id);
+  impl_->datasets.clear();
+  const herr_t r = H5Fclose(impl_->file);
+  impl_->file = -1;
+  if (r < 0) throw IoError(impl_->path, "closing the HDF5 output failed (disk full?)");
+  if (std::rename(impl_->temp.c_str(), impl_->path.c_str()) != 0)
+    throw IoError(impl_->path, std::string("cannot rename the finished output into place: ") + std::strerror(errno));
+  impl_->committed = true;
+}
+
+// ------------------------------------------------------------------------------- reader
+struct StoreReader::Impl {
+  std::string path;
+  hid_t file = -1;
+  hid_t open(const std::string& name) const {
+    hid_t d = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+    if (d < 0) throw InputError(path, "no dataset " + name);
+    return d;
+  }
+  template <class T>
+  std::vector<T> read(const std::string& name, uint64_t row0, uint64_t rows, hid_t mtype) const {
+    hid_t d = open(name);
+    hid_t fspace = H5Dget_space(d);
+    const int rank = H5Sget_simple_extent_ndims(fspace);
+    std::vector<hsize_t> dims(size_t(std::max(rank, 1)), 1);
+    if (rank > 0) H5Sget_simple_extent_dims(fspace, dims.data(), nullptr);
+    if (rows == UINT64_MAX) rows = dims[0] - std::min<hsize_t>(row0, dims[0]);
+    if (row0 + rows > dims[0]) {
+      H5Sclose(fspace);
+      H5Dclose(d);
+      throw InputError(path, "rows beyond the end of " + name);
+    }
+    std::vector<hsize_t> start(dims.size(), 0), count = dims;
+    start[0] = row0;
+    count[0] = rows;
+    size_t n = 1;
+    for (auto c : count) n *= size_t(c);
+    std::vector<T> out(n);
+    herr_t r = 0;
+    if (n) {
+      if (rank > 0) H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+      hid_t mspace = rank > 0 ? H5Screate_simple(rank, count.data(), nullptr) : H5Screate(H5S_SCALAR);
+      r = H5Dread(d, mtype, mspace, fspace, H5P_DEFAULT, out.data());
+      H5Sclose(mspace);
+    }
+    H5Sclose(fspace);
+    H5Dclose(d);
+    if (r < 0) throw InputError(path, "cannot read " + name);
+    return out;
+  }
+};
+
+StoreReader::StoreReader(const std::string& path) : impl_(new Impl) {
+  impl_->path = path;
+  if (::access(path.c_str(), R_OK) != 0) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
+  impl_->file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (impl_->file < 0) throw InputError(path, "not an HDF5 file");
+}
+
+StoreReader::~StoreReader() {
+  if (impl_->file >= 0) H5Fclose(impl_->file);
+}
+
+bool StoreReader::has(const std::string& name) const {
+  // H5Lexists needs every intermediate group to exist.
+  for (size_t p = name.find('/', 1); p != std::string::npos; p = name.find('/', p + 1))
+    if (H5Lexists(impl_->file, name.substr(0, p).c_str(), H5P_DEFAULT) <= 0) return false;
+  return H5Lexists(impl_->file, name.c_str(), H5P_DEFAULT) > 0;
+}
+
+std::vector<uint64_t> StoreReader::dims(const std::string& name) const {
+  hid_t d = impl_->open(name);
+  hid_t s = H5Dget_space(d);
+  const int rank = H5Sget_simple_extent_ndims(s);
+  std::vector<hsize_t> dims(size_t(std::max(rank, 0)));
+  if (rank > 0) H5Sget_simple_extent_dims(s, dims.data(), nullptr);
+  H5Sclose(s);
+  H5Dclose(d);
+  return {dims.begin(), dims.end()};
+}
+
+std::vector<double> StoreReader::readDouble(const std::string& n, uint64_t r0, uint64_t r) const {
+  return impl_->read<double>(n, r0, r, H5T_NATIVE_DOUBLE);
+}
+std::vector<float> StoreReader::readFloat(const std::string& n, uint64_t r0, uint64_t r) const {
+  return impl_->read<float>(n, r0, r, H5T_NATIVE_FLOAT);
+}
+std::vector<uint8_t> StoreReader::readUInt8(const std::string& n, uint64_t r0, uint64_t r) const {
+  return impl_->read<uint8_t>(n, r0, r, H5T_NATIVE_UINT8);
+}
+
+bool StoreReader::hasAttribute(const std::string& object, const std::string& name) const {
+  return H5Aexists_by_name(impl_->file, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
+std::string StoreReader::stringAttribute(const std::string& object, const std::string& name) const {
+  hid_t a = H5Aopen_by_name(impl_->file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) throw InputError(impl_->path, "no attribute " + object + ":" + name);
+  hid_t t = H5Aget_type(a);
+  const size_t n = H5Tget_size(t);
+  std::string s(n, '\0');
+  hid_t mt = H5Tcopy(H5T_C_S1);
+  H5Tset_size(mt, n);
+  H5Aread(a, mt, s.data());
+  H5Tclose(mt);
+  H5Tclose(t);
+  H5Aclose(a);
+  s.resize(std::strlen(s.c_str()));
+  return s;
+}
+
+int64_t StoreReader::intAttribute(const std::string& object, const std::string& name) const {
+  hid_t a = H5Aopen_by_name(impl_->file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) throw InputError(impl_->path, "no attribute " + object + ":" + name);
+  int64_t v = 0;
+  H5Aread(a, H5T_NATIVE_INT64, &v);
+  H5Aclose(a);
+  return v;
+}
+
+}  // namespace mscale::io

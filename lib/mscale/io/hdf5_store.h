@@ -1,0 +1,67 @@
+// The HDF5 store of DESIGN §4: one serial writer, datasets chunked along points, root
+// attributes, `complete` set last and the file renamed into place only when whole.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mscale::io {
+
+enum class H5Type { Float64, Float32, UInt8, Int64, UInt64 };
+
+/// Root attributes every mscale HDF5 file carries (DESIGN §4).
+struct StoreInfo {
+  std::string command;  // the command line
+  std::string config;   // effective TOML text
+  std::string input;    // input file name
+  uint64_t pointCount = 0;
+};
+
+/// Writes "<path>.part", then `commit()` sets `complete` = 1, closes and renames it to
+/// `path`. Destroyed without commit, it removes the partial file. Not thread-safe by design:
+/// the engine's single writer node owns it.
+class StoreWriter {
+ public:
+  StoreWriter(const std::string& path, const StoreInfo& info);
+  ~StoreWriter();
+  StoreWriter(const StoreWriter&) = delete;
+  StoreWriter& operator=(const StoreWriter&) = delete;
+
+  /// A dataset of shape dims (dims[0] = rows); chunked along rows, shuffle + gzip level 1.
+  void createDataset(const std::string& name, H5Type type, const std::vector<uint64_t>& dims,
+                     const std::string& description, const std::string& units = "");
+  /// Writes rows [row0, row0 + rows) from a dense row-major buffer of the dataset's type.
+  void writeRows(const std::string& name, uint64_t row0, uint64_t rows, const void* data);
+  void setStringAttribute(const std::string& object, const std::string& name, const std::string& value);
+  void setIntAttribute(const std::string& object, const std::string& name, int64_t value);
+  void setDoubleAttribute(const std::string& object, const std::string& name, double value);
+  void commit();
+  const std::string& path() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Reads a store (or any HDF5 file) for tools and tests.
+class StoreReader {
+ public:
+  explicit StoreReader(const std::string& path);
+  ~StoreReader();
+  bool has(const std::string& name) const;
+  std::vector<uint64_t> dims(const std::string& name) const;
+  /// Reads rows [row0, row0 + rows) converted to double (or all rows with rows = UINT64_MAX).
+  std::vector<double> readDouble(const std::string& name, uint64_t row0 = 0, uint64_t rows = UINT64_MAX) const;
+  std::vector<float> readFloat(const std::string& name, uint64_t row0 = 0, uint64_t rows = UINT64_MAX) const;
+  std::vector<uint8_t> readUInt8(const std::string& name, uint64_t row0 = 0, uint64_t rows = UINT64_MAX) const;
+  std::string stringAttribute(const std::string& object, const std::string& name) const;
+  int64_t intAttribute(const std::string& object, const std::string& name) const;
+  bool hasAttribute(const std::string& object, const std::string& name) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mscale::io

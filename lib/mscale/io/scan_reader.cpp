@@ -1,0 +1,111 @@
+#include "mscale/io/scan_reader.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mscale/core/error.h"
+#include "mscale/io/byte_source.h"
+#include "mscale/io/format_readers.h"
+
+namespace mscale::io {
+
+size_t ScanReader::read(PointSet& chunk, size_t maxPoints) {
+  chunk.clearPoints();
+  chunk.attributes.resize(header_.attributes.size());
+  for (size_t a = 0; a < header_.attributes.size(); ++a) {
+    chunk.attributes[a].name = header_.attributes[a].first;
+    chunk.attributes[a].type = header_.attributes[a].second;
+  }
+  const bool isMesh = header_.faceRecords > 0;
+  while (chunk.size() < maxPoints) {
+    const size_t before = chunk.size();
+    const size_t got = readRecords(chunk, maxPoints - before);
+    if (got == 0) break;
+    // Drop NaN points in place, refuse infinities; keep the order of the file.
+    size_t w = before;
+    for (size_t r = before; r < chunk.size(); ++r) {
+      const double* p = chunk.position(r);
+      const uint64_t record = recordIndex_ - (chunk.size() - r);
+      if (std::isinf(p[0]) || std::isinf(p[1]) || std::isinf(p[2]))
+        throw InputError(path_, "point " + std::to_string(record) + ": infinite coordinate");
+      if (std::isnan(p[0]) || std::isnan(p[1]) || std::isnan(p[2])) {
+        if (isMesh) throw InputError(path_, "vertex " + std::to_string(record) + ": NaN coordinate in a mesh");
+        ++nanDropped_;
+        continue;
+      }
+      if (w != r) {
+        std::copy_n(&chunk.positions[3 * r], 3, &chunk.positions[3 * w]);
+        if (chunk.hasNormals()) std::copy_n(&chunk.normals[3 * r], 3, &chunk.normals[3 * w]);
+        for (auto& a : chunk.attributes) a.values[w] = a.values[r];
+      }
+      ++w;
+    }
+    chunk.positions.resize(3 * w);
+    if (chunk.hasNormals()) chunk.normals.resize(3 * w);
+    for (auto& a : chunk.attributes) a.values.resize(w);
+  }
+  chunk.ids.resize(chunk.size());
+  for (size_t i = 0; i < chunk.size(); ++i) chunk.ids[i] = nextId_ + i;
+  nextId_ += chunk.size();
+  return chunk.size();
+}
+
+void validateFaces(const std::string& path, const std::vector<Triangle>& faces, uint64_t vertexCount) {
+  for (size_t f = 0; f < faces.size(); ++f)
+    for (uint32_t v : faces[f])
+      if (v >= vertexCount)
+        throw InputError(path, "face " + std::to_string(f) + ": vertex index " + std::to_string(v) +
+                                   " out of range (" + std::to_string(vertexCount) + " vertices)");
+}
+
+static std::string lowerExtension(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  const size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+std::unique_ptr<ScanReader> openScan(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext == "laz")
+    throw InputError(path, "LAZ (compressed LAS) is not supported; decompress it first, e.g. "
+                           "'laszip -i in.laz -o out.las' or 'pdal translate in.laz out.las'");
+  ByteSource probe(path);  // throws for a missing file
+  if (probe.fileSize() == 0) throw InputError(path, "empty file");
+  if (ext == "ply") return openPly(path);
+  if (ext == "pcd") return openPcd(path);
+  if (ext == "las") return openLas(path);
+  if (ext == "xyz" || ext == "pts" || ext == "txt" || ext == "asc") return openXyz(path);
+  if (ext == "obj") return openObj(path);
+  if (ext == "off") return openOff(path);
+  throw InputError(path, "unknown format '." + ext +
+                             "' (supported: .ply .pcd .las .xyz .pts .txt .asc .obj .off)");
+}
+
+PointSet readScan(const std::string& path, ScanHeader* header, uint64_t* nanDropped) {
+  auto reader = openScan(path);
+  PointSet all, chunk;
+  const size_t kChunk = 1 << 18;
+  bool first = true;
+  while (reader->read(chunk, kChunk) > 0 || first) {
+    if (first) {
+      all.attributes = chunk.attributes;
+      first = false;
+      if (chunk.size() == 0) break;
+    }
+    all.positions.insert(all.positions.end(), chunk.positions.begin(), chunk.positions.end());
+    all.normals.insert(all.normals.end(), chunk.normals.begin(), chunk.normals.end());
+    all.ids.insert(all.ids.end(), chunk.ids.begin(), chunk.ids.end());
+    for (size_t a = 0; a < all.attributes.size(); ++a)
+      all.attributes[a].values.insert(all.attributes[a].values.end(), chunk.attributes[a].values.begin(),
+                                      chunk.attributes[a].values.end());
+  }
+  all.faces = reader->readFaces();
+  if (header) *header = reader->header();
+  if (nanDropped) *nanDropped = reader->nanDropped();
+  return all;
+}
+
+}  // namespace mscale::io

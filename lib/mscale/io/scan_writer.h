@@ -1,0 +1,70 @@
+// Scan writers: streaming PLY (binary, with scalar fields for CloudCompare and MeshLab), and
+// PCD, LAS and XYZ writers used by `mscale synth` and by the round-trip tests.
+#pragma once
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mscale/core/point_set.h"
+
+namespace mscale::io {
+
+/// The columns a writer is given up front, before any point.
+struct ScanLayout {
+  uint64_t points = 0;
+  uint64_t faces = 0;
+  bool normals = false;
+  std::vector<std::pair<std::string, ScalarType>> attributes;
+  std::vector<std::string> comments;
+};
+
+/// A file written in chunks. Writers create `path` directly; callers that need atomicity
+/// write to a temporary name and rename (see AtomicFile).
+class ScanWriter {
+ public:
+  virtual ~ScanWriter() = default;
+  /// Appends the points of chunk; attributes must be in the layout's order.
+  virtual void write(const PointSet& chunk) = 0;
+  virtual void writeFaces(const std::vector<Triangle>& faces) { (void)faces; }
+  /// Flushes and checks that the announced number of points was written.
+  virtual void close() = 0;
+};
+
+enum class PlyEncoding { BinaryLittleEndian, BinaryBigEndian, Ascii };
+enum class PcdEncoding { Ascii, Binary, BinaryCompressed };
+
+std::unique_ptr<ScanWriter> createPlyWriter(const std::string& path, const ScanLayout& layout,
+                                            PlyEncoding encoding = PlyEncoding::BinaryLittleEndian,
+                                            ScalarType positionType = ScalarType::Float64);
+/// binary_compressed buffers the whole cloud (the format stores fields one after another).
+std::unique_ptr<ScanWriter> createPcdWriter(const std::string& path, const ScanLayout& layout,
+                                            PcdEncoding encoding = PcdEncoding::Binary);
+/// LAS 1.4 (1.2 for formats 0-3) with scale `scale` and the given offset; attributes named
+/// as the LAS reader names them are stored, others dropped.
+std::unique_ptr<ScanWriter> createLasWriter(const std::string& path, const ScanLayout& layout, int pointFormat,
+                                            const double offset[3], double scale);
+std::unique_ptr<ScanWriter> createXyzWriter(const std::string& path, const ScanLayout& layout);
+
+/// Chooses the writer from the extension (.ply binary, .pcd binary, .las format 0, .xyz).
+std::unique_ptr<ScanWriter> createScanWriter(const std::string& path, const ScanLayout& layout);
+
+/// Writes a whole PointSet (points, normals, attributes, faces) by extension.
+void writeScan(const std::string& path, const PointSet& points);
+
+/// A file written under "<path>.part" and renamed to `path` by commit(); removed if never
+/// committed. Nothing that looks complete is ever left by a failed run.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);
+  ~AtomicFile();
+  const std::string& tempPath() const { return temp_; }
+  const std::string& path() const { return path_; }
+  void commit();
+
+ private:
+  std::string path_, temp_;
+  bool committed_ = false;
+};
+
+}  // namespace mscale::io

@@ -1,0 +1,75 @@
+// mscale info FILE: what a scan holds (format, counts, bounds, attributes, spacing).
+#include <cstdio>
+
+#include "commands.h"
+#include "mscale/core/json_writer.h"
+#include "mscale/io/scan_reader.h"
+#include "mscale/spatial/spacing.h"
+#include "options.h"
+
+namespace mscale::cli {
+
+int cmdInfo(int argc, char** argv) {
+  Options o("info", "FILE [--json]",
+            "Streams FILE once and prints its format, point and face counts, bounds, attributes,\n"
+            "NaN points dropped and an average spacing estimate (sqrt of the area per point).");
+  o.positional("FILE", "a .ply .pcd .las .xyz .pts .obj or .off file").flag("json", "print one JSON object");
+  if (!o.parse(argc, argv)) return 0;
+  const std::string path = o.get("FILE");
+  auto reader = io::openScan(path);
+  PointSet chunk;
+  Bounds3 bounds;
+  spatial::SpacingSampler sampler;
+  uint64_t points = 0;
+  while (size_t n = reader->read(chunk, 1 << 18)) {
+    points += n;
+    bounds.extend(chunk.bounds());
+    sampler.add(chunk.positions.data(), n);
+  }
+  const uint64_t faces = reader->readFaces().size();
+  const auto& h = reader->header();
+  const double spacing = sampler.spacing();
+  if (o.on("json")) {
+    JsonWriter j;
+    j.beginObject().key("file").value(path).key("format").value(h.format).key("variant").value(h.variant);
+    j.key("points").value((unsigned long long)points).key("faces").value((unsigned long long)faces);
+    j.key("bounds").beginArray();
+    for (const auto* v : {&bounds.min, &bounds.max}) {
+      j.beginArray();
+      for (double c : *v) points ? j.value(c) : j.null();
+      j.endArray();
+    }
+    j.endArray();
+    j.key("attributes").beginArray();
+    for (const auto& a : h.attributes) j.value(a.first);
+    j.endArray();
+    j.key("has_normals").value(h.hasNormals).key("nan_dropped").value((unsigned long long)reader->nanDropped());
+    j.key("spacing").value(spacing);
+    j.key("viewpoint");
+    if (h.viewpoint) {
+      j.beginArray();
+      for (double c : *h.viewpoint) j.value(c);
+      j.endArray();
+    } else {
+      j.null();
+    }
+    if (h.height > 1) j.key("organized").beginArray().value(h.width).value(h.height).endArray();
+    j.endObject();
+    std::printf("%s\n", j.str().c_str());
+    return 0;
+  }
+  std::printf("file        %s\nformat      %s (%s)\npoints      %llu\nfaces       %llu\n", path.c_str(), h.format.c_str(),
+              h.variant.c_str(), (unsigned long long)points, (unsigned long long)faces);
+  if (points)
+    std::printf("bounds      [%.10g, %.10g, %.10g] .. [%.10g, %.10g, %.10g]\n", bounds.min[0], bounds.min[1],
+                bounds.min[2], bounds.max[0], bounds.max[1], bounds.max[2]);
+  std::printf("normals     %s\nattributes ", h.hasNormals ? "yes" : "no");
+  for (const auto& a : h.attributes) std::printf(" %s(%s)", a.first.c_str(), plyTypeName(a.second));
+  std::printf("%s\nnan dropped %llu\nspacing     %.6g\n", h.attributes.empty() ? " none" : "",
+              (unsigned long long)reader->nanDropped(), spacing);
+  if (h.viewpoint) std::printf("viewpoint   %g %g %g\n", (*h.viewpoint)[0], (*h.viewpoint)[1], (*h.viewpoint)[2]);
+  for (const auto& c : h.comments) std::printf("comment     %s\n", c.c_str());
+  return 0;
+}
+
+}  // namespace mscale::cli

@@ -1,0 +1,11 @@
+// The subcommands of the mscale CLI, one file each (tools/cmd_*.cpp).
+#pragma once
+
+namespace mscale::cli {
+
+int cmdInfo(int argc, char** argv);
+int cmdSynth(int argc, char** argv);
+int cmdNormals(int argc, char** argv);
+int cmdExport(int argc, char** argv);
+
+}  // namespace mscale::cli

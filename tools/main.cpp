@@ -1,0 +1,75 @@
+// mscale: the command-line entry point. Dispatches to a subcommand and maps typed errors to
+// exit codes: 0 success, 1 failure while running, 2 bad usage or bad input (DESIGN §5).
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <new>
+#include <string>
+
+#include "commands.h"
+#include "mscale/core/error.h"
+#include "mscale/core/progress.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)(int, char**);
+  const char* summary;
+};
+
+const Command kCommands[] = {
+    {"info", mscale::cli::cmdInfo, "format, counts, bounds, attributes, spacing estimate"},
+#ifndef MSCALE_IO_ONLY
+    {"synth", mscale::cli::cmdSynth, "deterministic synthetic scans with known ground truth"},
+    {"normals", mscale::cli::cmdNormals, "normal estimation and orientation through the streaming engine"},
+    {"export", mscale::cli::cmdExport, "per-point fields of an mscale HDF5 file as PLY properties"},
+#endif
+};
+
+void usage(FILE* out) {
+  std::fprintf(out, "usage: mscale COMMAND [options]   (mscale COMMAND --help for details)\n\ncommands:\n");
+  for (const auto& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+  std::fprintf(out, "\nexit codes: 0 success, 1 failure while running, 2 bad usage or bad input\n");
+}
+
+void onSignal(int) { mscale::requestInterrupt(); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    usage(stdout);
+    return 0;
+  }
+  if (cmd == "--version") {
+    std::printf("mscale %s\n", MSCALE_VERSION);
+    return 0;
+  }
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  for (const auto& c : kCommands) {
+    if (cmd != c.name) continue;
+    try {
+      return c.run(argc - 2, argv + 2);
+    } catch (const mscale::Error& e) {
+      std::fprintf(stderr, "mscale %s: error: %s\n", c.name, e.what());
+      return e.exitCode();
+    } catch (const std::bad_alloc&) {
+      std::fprintf(stderr, "mscale %s: error: out of memory (try a smaller --memory or --tile-points)\n", c.name);
+      return 1;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "mscale %s: error: %s\n", c.name, e.what());
+      return 1;
+    }
+  }
+  std::fprintf(stderr, "mscale: unknown command '%s'\n", cmd.c_str());
+  usage(stderr);
+  return 2;
+}

@@ -1,0 +1,47 @@
+// Options: a small declarative command-line parser for the subcommands. Each subcommand
+// declares its options once (name, value name, help, default); parse() refuses unknown
+// options and missing values with a UsageError (exit 2), and --help prints the usage.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+namespace mscale::cli {
+
+class Options {
+ public:
+  Options(std::string command, std::string synopsis, std::string description);
+  /// A flag that takes a value ("--threads N"); `dflt` empty means "not set".
+  Options& value(const std::string& name, const std::string& metavar, const std::string& help,
+                 const std::string& dflt = "");
+  /// A boolean switch ("--quiet").
+  Options& flag(const std::string& name, const std::string& help);
+  /// A positional argument, required unless `optional`.
+  Options& positional(const std::string& name, const std::string& help, bool optional = false);
+  /// The flags every streamed subcommand takes: --threads --memory --config --quiet --resume.
+  Options& engineFlags();
+
+  /// Parses argv (after the subcommand). Returns false if --help was printed.
+  bool parse(int argc, char** argv);
+
+  bool has(const std::string& name) const;
+  std::string get(const std::string& name) const;
+  double getDouble(const std::string& name) const;
+  long long getInt(const std::string& name) const;
+  bool on(const std::string& name) const { return has(name); }
+  std::string commandLine() const { return commandLine_; }
+  void printHelp() const;
+
+ private:
+  struct Spec {
+    std::string name, metavar, help, dflt;
+    bool isFlag;
+  };
+  std::string command_, synopsis_, description_, commandLine_;
+  std::vector<Spec> specs_;
+  std::vector<std::pair<std::string, std::string>> positionals_;
+  std::vector<bool> positionalOptional_;
+  std::map<std::string, std::string> values_;
+};
+
+}  // namespace mscale::cli
