@@ -1,0 +1,389 @@
+#include "mscale/engine/engine.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <set>
+#include <thread>
+
+#include "mscale/core/error.h"
+#include "mscale/core/progress.h"
+#include "mscale/engine/tile_grid.h"
+#include "mscale/engine/work_dir.h"
+#include "mscale/io/scan_reader.h"
+#include "mscale/spatial/spacing.h"
+
+namespace mscale::engine {
+
+unsigned threadCount(unsigned requested) {
+  if (requested) return requested;
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw ? hw : 1;
+}
+
+namespace {
+
+constexpr size_t kReadChunk = 1 << 16;
+
+/// A raw file opened for positional reads and writes.
+class RawFile {
+ public:
+  RawFile(const std::string& path, int flags) : path_(path) {
+    fd_ = ::open(path.c_str(), flags | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
+  }
+  ~RawFile() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  void pwriteAll(const void* p, size_t n, uint64_t off) {
+    const char* c = static_cast<const char*>(p);
+    while (n) {
+      const ssize_t w = ::pwrite(fd_, c, n, off_t(off));
+      if (w <= 0) throw IoError(path_, std::string("write failed: ") + std::strerror(errno));
+      c += w, n -= size_t(w), off += uint64_t(w);
+    }
+  }
+  void preadAll(void* p, size_t n, uint64_t off) const {
+    char* c = static_cast<char*>(p);
+    while (n) {
+      const ssize_t r = ::pread(fd_, c, n, off_t(off));
+      if (r <= 0) throw IoError(path_, "read failed (work file truncated?)");
+      c += r, n -= size_t(r), off += uint64_t(r);
+    }
+  }
+  void truncate(uint64_t size) {
+    if (::ftruncate(fd_, off_t(size)) != 0) throw IoError(path_, std::string("cannot size: ") + std::strerror(errno));
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+/// A spilled point: id, position and (optionally) normal, plus whether its tile owns it.
+struct SpillRecord {
+  uint64_t id;  // bit 63: halo point
+  double xyz[3];
+  float n[3];
+};
+constexpr uint64_t kHaloBit = 1ull << 63;
+
+struct Block {
+  uint64_t offset;
+  uint32_t count;
+};
+
+}  // namespace
+
+struct Job::Impl {
+  std::string input;
+  EngineOptions opt;
+  WorkDir work;
+  bool hasNormals = false;
+  std::unique_ptr<OccupancyCounter> occupancy;
+  size_t recordBytes = 0;
+  bool ran = false;
+  std::unique_ptr<tbb::global_control> threads;
+
+  Impl(std::string in, EngineOptions o)
+      : input(std::move(in)), opt(std::move(o)), work(opt.workDir) {
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threadCount(opt.threads));
+  }
+  size_t pointBytes() const { return hasNormals ? 36 : 24; }
+};
+
+Job::Job(std::string input, EngineOptions options) : impl_(new Impl(std::move(input), std::move(options))) {
+  if (impl_->opt.workDir.empty()) throw UsageError("engine: no work folder given");
+}
+
+Job::~Job() = default;
+
+const ScanSummary& Job::scan() {
+  // The work folder is opened (and, without --resume, emptied) by run(); the scan writes its
+  // copy of the points into a private file name first.
+  auto reader = io::openScan(impl_->input);
+  summary_.input = impl_->input;
+  summary_.header = reader->header();
+  impl_->hasNormals = summary_.header.hasNormals;
+  std::error_code ec;
+  std::filesystem::create_directories(impl_->work.path(), ec);
+  const std::string pointsPath = impl_->work.file("points.scan");
+  FILE* out = std::fopen(pointsPath.c_str(), "wb");
+  if (!out) throw IoError(pointsPath, std::string("cannot create: ") + std::strerror(errno));
+  std::unique_ptr<FILE, int (*)(FILE*)> guard(out, std::fclose);
+  PointSet chunk;
+  spatial::SpacingSampler sampler;
+  Progress progress("scan " + impl_->input, summary_.header.recordsKnown ? summary_.header.records : 0, "points",
+                    impl_->opt.quiet);
+  std::vector<unsigned char> buf;
+  while (size_t n = reader->read(chunk, kReadChunk)) {
+    checkInterrupt();
+    summary_.bounds.extend(chunk.bounds());
+    sampler.add(chunk.positions.data(), n);
+    buf.resize(n * impl_->pointBytes());
+    for (size_t i = 0; i < n; ++i) {
+      unsigned char* r = buf.data() + i * impl_->pointBytes();
+      std::memcpy(r, chunk.position(i), 24);
+      if (impl_->hasNormals) std::memcpy(r + 24, chunk.normal(i), 12);
+    }
+    if (std::fwrite(buf.data(), 1, buf.size(), out) != buf.size()) throw IoError(pointsPath, "write failed (disk full?)");
+    summary_.points += n;
+    progress.add(n);
+  }
+  progress.finish();
+  if (std::fflush(out) != 0) throw IoError(pointsPath, "write failed (disk full?)");
+  summary_.nanDropped = reader->nanDropped();
+  if (summary_.points == 0) throw InputError(impl_->input, "no points");
+  summary_.spacing = sampler.spacing();
+  if (!(summary_.spacing > 0)) summary_.spacing = summary_.bounds.diagonal() / std::max<double>(1, std::sqrt(double(summary_.points)));
+  if (!(summary_.spacing > 0)) summary_.spacing = 1;  // all points coincide
+  return summary_;
+}
+
+void Job::run(const TileStage& stage) {
+  Impl& m = *impl_;
+  const StageNeeds needs = stage.needs();
+  if (needs.kind == StageNeeds::Kind::WholeObject)
+    throw UsageError("stage '" + stage.name() + "' needs the whole object at once and cannot be streamed in tiles");
+  const double halo = needs.kind == StageNeeds::Kind::Pointwise ? 0.0 : needs.supportRadius;
+  if (!(halo >= 0) || !std::isfinite(halo)) throw UsageError("stage '" + stage.name() + "': invalid support radius");
+  m.recordBytes = stage.recordBytes();
+  const unsigned nThreads = threadCount(m.opt.threads);
+  const uint64_t tokens = nThreads + 1;
+
+  // Tile size: owned points per tile from the memory budget (about half of it for tiles in
+  // flight, the rest for spill buffers and the writer), unless given.
+  uint64_t tilePoints = m.opt.tilePoints;
+  if (!tilePoints) tilePoints = std::max<uint64_t>(4096, m.opt.memoryBytes / 2 / (tokens * kBytesPerTilePoint));
+
+  // Occupancy at fine resolution decides the tile edge (power-of-two multiple of a fine cell).
+  const std::string pointsScan = m.work.file("points.scan");
+  OccupancyCounter occ(summary_.bounds);
+  {
+    RawFile pf(pointsScan, O_RDONLY);
+    std::vector<unsigned char> buf;
+    for (uint64_t i = 0; i < summary_.points; i += kReadChunk) {
+      const size_t n = size_t(std::min<uint64_t>(kReadChunk, summary_.points - i));
+      buf.resize(n * m.pointBytes());
+      pf.preadAll(buf.data(), buf.size(), i * m.pointBytes());
+      for (size_t j = 0; j < n; ++j) {
+        double p[3];
+        std::memcpy(p, buf.data() + j * m.pointBytes(), 24);
+        occ.add(p);
+      }
+    }
+  }
+  const int minCells = int(std::ceil(halo / occ.cellSize()));
+  const int cells = occ.chooseTileCells(tilePoints, std::max(1, minCells));
+  const TileGrid grid = TileGrid::cover(summary_.bounds, occ.origin(), occ.cellSize() * cells);
+  stats_.tileEdge = grid.edge;
+
+  // The manifest: everything the records depend on. Tiling is included because the journal
+  // names tiles by index.
+  char manifest[1024];
+  std::snprintf(manifest, sizeof manifest,
+                "mscale-engine 1\ninput %s\nidentity %s\nstage %s\nsignature %s\nrecord %zu\ntile_points %llu\n"
+                "tile_edge %.17g\npoints %llu\n",
+                m.input.c_str(), fileIdentity(m.input).c_str(), stage.name().c_str(), stage.signature().c_str(),
+                m.recordBytes, (unsigned long long)tilePoints, grid.edge, (unsigned long long)summary_.points);
+  // The scan's copy of the points survives the restart of the folder.
+  const std::string keep = m.work.path() + ".points.tmp";
+  if (std::rename(pointsScan.c_str(), keep.c_str()) != 0) throw IoError(pointsScan, "cannot move the scanned points");
+  const std::set<uint64_t> done = m.work.open(manifest, m.opt.resume, m.opt.quiet);
+  if (std::rename(keep.c_str(), m.work.file("points.bin").c_str()) != 0)
+    throw IoError(keep, "cannot move the scanned points");
+
+  RawFile results(m.work.file("results.bin"), O_RDWR | O_CREAT);
+  if (done.empty()) results.truncate(0);
+  results.truncate(summary_.points * m.recordBytes);
+
+  // Pass 2: spill every point into its own tile and into the halos of tiles within reach.
+  const size_t nTiles = grid.count();
+  std::vector<std::vector<Block>> blocks(nTiles);
+  std::vector<uint64_t> tileCount(nTiles, 0), ownedCount(nTiles, 0);
+  {
+    RawFile spill(m.work.file("spill.bin"), O_RDWR | O_CREAT | O_TRUNC);
+    RawFile pf(m.work.file("points.bin"), O_RDONLY);
+    // Buffers of all tiles together use about a sixth of the budget.
+    const size_t perTile = std::max<size_t>(64, size_t(m.opt.memoryBytes / 6 / sizeof(SpillRecord) / std::max<size_t>(1, nTiles)));
+    std::vector<std::vector<SpillRecord>> buffers(nTiles);
+    uint64_t spillEnd = 0;
+    auto flush = [&](size_t t) {
+      auto& b = buffers[t];
+      if (b.empty()) return;
+      spill.pwriteAll(b.data(), b.size() * sizeof(SpillRecord), spillEnd);
+      blocks[t].push_back({spillEnd, uint32_t(b.size())});
+      spillEnd += b.size() * sizeof(SpillRecord);
+      b.clear();
+      b.shrink_to_fit();
+    };
+    std::vector<unsigned char> buf;
+    std::vector<size_t> haloTiles;
+    Progress progress("tile", summary_.points, "points", m.opt.quiet);
+    for (uint64_t i = 0; i < summary_.points; i += kReadChunk) {
+      checkInterrupt();
+      const size_t n = size_t(std::min<uint64_t>(kReadChunk, summary_.points - i));
+      buf.resize(n * m.pointBytes());
+      pf.preadAll(buf.data(), buf.size(), i * m.pointBytes());
+      for (size_t j = 0; j < n; ++j) {
+        SpillRecord r{};
+        r.id = i + j;
+        std::memcpy(r.xyz, buf.data() + j * m.pointBytes(), 24);
+        if (m.hasNormals) std::memcpy(r.n, buf.data() + j * m.pointBytes() + 24, 12);
+        const size_t own = grid.tileOf(r.xyz);
+        auto push = [&](size_t t, const SpillRecord& rec) {
+          if (buffers[t].capacity() == 0) buffers[t].reserve(perTile);
+          buffers[t].push_back(rec);
+          ++tileCount[t];
+          if (buffers[t].size() >= perTile) flush(t);
+        };
+        push(own, r);
+        ++ownedCount[own];
+        if (halo > 0) {
+          grid.haloTiles(r.xyz, halo, haloTiles);
+          SpillRecord h = r;
+          h.id |= kHaloBit;
+          for (size_t t : haloTiles) push(t, h);
+          stats_.haloPoints += haloTiles.size();
+        }
+      }
+      progress.add(n);
+    }
+    for (size_t t = 0; t < nTiles; ++t) flush(t);
+    progress.finish();
+  }
+
+  // Pass 3: tiles through a pipeline: serial load -> parallel compute -> serial write. At
+  // most `tokens` tiles are alive at once, which bounds memory by construction.
+  std::vector<size_t> todo;
+  for (size_t t = 0; t < nTiles; ++t) {
+    if (ownedCount[t] == 0) continue;
+    ++stats_.tiles;
+    stats_.maxTilePoints = std::max(stats_.maxTilePoints, tileCount[t]);
+    if (done.count(t)) ++stats_.tilesResumed;
+    else todo.push_back(t);
+  }
+  struct TileJob {
+    size_t tile;
+    PointSet points;
+    size_t owned = 0;
+    std::vector<unsigned char> records;
+  };
+  RawFile spill(m.work.file("spill.bin"), O_RDONLY);
+  Progress progress(stage.name(), summary_.points, "points", m.opt.quiet);
+  uint64_t resumedPoints = 0;
+  for (size_t t = 0; t < nTiles; ++t)
+    if (done.count(t)) resumedPoints += ownedCount[t];
+  progress.add(resumedPoints);
+  size_t next = 0;
+  WorkDir& work = m.work;
+  const size_t recBytes = m.recordBytes;
+  const bool withNormals = m.hasNormals;
+  tbb::parallel_pipeline(
+      tokens,
+      tbb::make_filter<void, TileJob*>(tbb::filter_mode::serial_in_order,
+                                       [&](tbb::flow_control& fc) -> TileJob* {
+                                         if (next >= todo.size() || interruptRequested()) {
+                                           fc.stop();
+                                           return nullptr;
+                                         }
+                                         auto* job = new TileJob;
+                                         job->tile = todo[next++];
+                                         std::vector<SpillRecord> recs(tileCount[job->tile]);
+                                         size_t at = 0;
+                                         for (const Block& b : blocks[job->tile]) {
+                                           spill.preadAll(&recs[at], b.count * sizeof(SpillRecord), b.offset);
+                                           at += b.count;
+                                         }
+                                         // Owned points first (stable: input order), then the halo.
+                                         std::stable_partition(recs.begin(), recs.end(), [](const SpillRecord& r) {
+                                           return !(r.id & kHaloBit);
+                                         });
+                                         PointSet& p = job->points;
+                                         p.positions.resize(3 * recs.size());
+                                         p.ids.resize(recs.size());
+                                         if (withNormals) p.normals.resize(3 * recs.size());
+                                         for (size_t i = 0; i < recs.size(); ++i) {
+                                           if (!(recs[i].id & kHaloBit)) job->owned = i + 1;
+                                           p.ids[i] = recs[i].id & ~kHaloBit;
+                                           std::memcpy(&p.positions[3 * i], recs[i].xyz, 24);
+                                           if (withNormals) std::memcpy(&p.normals[3 * i], recs[i].n, 12);
+                                         }
+                                         return job;
+                                       }) &
+          tbb::make_filter<TileJob*, TileJob*>(tbb::filter_mode::parallel,
+                                               [&](TileJob* job) -> TileJob* {
+                                                 spatial::KdTree tree(job->points.positions.data(), job->points.ids.data(),
+                                                                      job->points.size());
+                                                 const TileView view{job->points, job->owned, tree};
+                                                 job->records.resize(job->owned * recBytes);
+                                                 // Each point's record depends only on its neighbours, so the
+                                                 // split into ranges cannot change any bit.
+                                                 tbb::parallel_for(tbb::blocked_range<size_t>(0, job->owned, 256),
+                                                                   [&](const tbb::blocked_range<size_t>& r) {
+                                                                     stage.computeRange(view, r.begin(), r.end(),
+                                                                                        job->records.data() + r.begin() * recBytes);
+                                                                   });
+                                                 return job;
+                                               }) &
+          tbb::make_filter<TileJob*, void>(tbb::filter_mode::serial_in_order, [&](TileJob* job) {
+            std::unique_ptr<TileJob> own(job);
+            // Owned ids are increasing: write runs of consecutive ids with one pwrite each.
+            const auto& ids = job->points.ids;
+            for (size_t a = 0; a < job->owned;) {
+              size_t b = a + 1;
+              while (b < job->owned && ids[b] == ids[b - 1] + 1) ++b;
+              results.pwriteAll(job->records.data() + a * recBytes, (b - a) * recBytes, ids[a] * recBytes);
+              a = b;
+            }
+            work.markDone(job->tile);
+            progress.add(job->owned);
+          }));
+  progress.finish();
+  checkInterrupt();
+  ::unlink(m.work.file("spill.bin").c_str());
+  m.ran = true;
+}
+
+void Job::forEachChunk(size_t chunkPoints,
+                       const std::function<void(const PointSet&, const unsigned char*)>& fn) const {
+  const Impl& m = *impl_;
+  const bool scanned = std::filesystem::exists(m.work.file("points.bin"));
+  RawFile pf(scanned ? m.work.file("points.bin") : m.work.file("points.scan"), O_RDONLY);
+  std::unique_ptr<RawFile> results;
+  if (m.ran) results = std::make_unique<RawFile>(m.work.file("results.bin"), O_RDONLY);
+  PointSet chunk;
+  std::vector<unsigned char> buf, rec;
+  for (uint64_t i = 0; i < summary_.points; i += chunkPoints) {
+    checkInterrupt();
+    const size_t n = size_t(std::min<uint64_t>(chunkPoints, summary_.points - i));
+    buf.resize(n * m.pointBytes());
+    pf.preadAll(buf.data(), buf.size(), i * m.pointBytes());
+    chunk.positions.resize(3 * n);
+    chunk.ids.resize(n);
+    chunk.normals.resize(m.hasNormals ? 3 * n : 0);
+    for (size_t j = 0; j < n; ++j) {
+      std::memcpy(&chunk.positions[3 * j], buf.data() + j * m.pointBytes(), 24);
+      if (m.hasNormals) std::memcpy(&chunk.normals[3 * j], buf.data() + j * m.pointBytes() + 24, 12);
+      chunk.ids[j] = i + j;
+    }
+    if (results) {
+      rec.resize(n * m.recordBytes);
+      results->preadAll(rec.data(), rec.size(), i * m.recordBytes);
+    }
+    fn(chunk, results ? rec.data() : nullptr);
+  }
+}
+
+void Job::finish() { impl_->work.remove(); }
+
+}  // namespace mscale::engine

@@ -1,0 +1,63 @@
+// The streaming engine (DESIGN §3): scan, tile with halos, compute tiles in parallel with a
+// bounded number in flight, collect results by point id; resumable through a journal.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "mscale/engine/stage.h"
+
+namespace mscale::engine {
+
+struct EngineOptions {
+  unsigned threads = 0;                 // 0: all cores
+  uint64_t memoryBytes = 1ull << 30;    // --memory
+  uint64_t tilePoints = 0;              // owned points per tile; 0: derived from memoryBytes
+  bool quiet = false;
+  bool resume = false;
+  std::string workDir;                  // scratch folder, usually "<output>.work"
+};
+
+/// Bytes a tile costs per point while in flight (points, ids, kd-tree, spill buffers and
+/// records): the figure `--memory` is divided by.
+constexpr uint64_t kBytesPerTilePoint = 160;
+
+/// Statistics of a run, for reports and tests.
+struct RunStats {
+  uint64_t tiles = 0, tilesResumed = 0, haloPoints = 0, maxTilePoints = 0;
+  double tileEdge = 0;
+};
+
+/// One run of one stage over one input. Usage: scan(), run(stage), then forEachChunk() to
+/// stream points and their records in input order to the one serial writer, then finish().
+class Job {
+ public:
+  Job(std::string input, EngineOptions options);
+  ~Job();
+  /// Pass 1: streams the input once: count, bounds, spacing sample, occupancy; copies the
+  /// positions (and normals) into the work folder in input order.
+  const ScanSummary& scan();
+  /// Passes 2 and 3: bins points into tiles with halos of the stage's support and computes
+  /// every tile not already in the journal. Refuses whole-object stages.
+  void run(const TileStage& stage);
+  /// Streams points (positions, normals if the input had them, ids) in input order, with the
+  /// stage's records for those points (null when run() was not called).
+  void forEachChunk(size_t chunkPoints,
+                    const std::function<void(const PointSet& points, const unsigned char* records)>& fn) const;
+  /// Removes the work folder (call after the output has been committed).
+  void finish();
+  const RunStats& stats() const { return stats_; }
+  const ScanSummary& summary() const { return summary_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  ScanSummary summary_;
+  RunStats stats_;
+};
+
+/// Parses --threads: 0 or empty means all cores.
+unsigned threadCount(unsigned requested);
+
+}  // namespace mscale::engine

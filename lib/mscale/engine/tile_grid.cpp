@@ -1,0 +1,90 @@
+#include "mscale/engine/tile_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mscale::engine {
+
+namespace {
+constexpr int kFine = 1 << OccupancyCounter::kFineLevels;
+}
+
+OccupancyCounter::OccupancyCounter(const Bounds3& b) {
+  double extent = 0;
+  for (int k = 0; k < 3; ++k) extent = std::max(extent, b.max[k] - b.min[k]);
+  if (!(extent > 0)) extent = 1;
+  cell_ = extent * (1 + 1e-9) / kFine;
+  origin_ = b.min;
+}
+
+void OccupancyCounter::add(const double* p) {
+  uint32_t key = 0;
+  for (int k = 2; k >= 0; --k) {
+    int64_t c = int64_t(std::floor((p[k] - origin_[size_t(k)]) / cell_));
+    c = std::clamp<int64_t>(c, 0, kFine - 1);
+    key = key * kFine + uint32_t(c);
+  }
+  ++counts_[key];
+}
+
+int OccupancyCounter::chooseTileCells(uint64_t maxPoints, int minCells) const {
+  minCells = std::clamp(minCells, 1, kFine);
+  int best = 0;
+  for (int cells = kFine; cells >= 1; cells /= 2) {
+    if (cells < minCells) break;
+    std::unordered_map<uint32_t, uint64_t> tiles;
+    uint64_t fullest = 0;
+    for (const auto& [key, n] : counts_) {
+      const uint32_t x = key % kFine, y = (key / kFine) % kFine, z = key / (kFine * kFine);
+      const uint32_t t = ((z / uint32_t(cells)) * kFine + y / uint32_t(cells)) * kFine + x / uint32_t(cells);
+      fullest = std::max(fullest, tiles[t] += n);
+    }
+    best = cells;
+    if (fullest <= maxPoints) break;
+  }
+  return best ? best : minCells;
+}
+
+TileGrid TileGrid::cover(const Bounds3& b, const std::array<double, 3>& origin, double edge) {
+  TileGrid g;
+  g.origin = origin;
+  g.edge = edge;
+  for (int k = 0; k < 3; ++k)
+    g.dims[size_t(k)] = std::max<int64_t>(1, int64_t(std::floor((b.max[k] - origin[size_t(k)]) / edge)) + 1);
+  return g;
+}
+
+std::array<int64_t, 3> TileGrid::cellOf(const double* p) const {
+  std::array<int64_t, 3> c;
+  for (int k = 0; k < 3; ++k)
+    c[size_t(k)] = std::clamp<int64_t>(int64_t(std::floor((p[k] - origin[size_t(k)]) / edge)), 0, dims[size_t(k)] - 1);
+  return c;
+}
+
+void TileGrid::haloTiles(const double* p, double r, std::vector<size_t>& out) const {
+  out.clear();
+  const auto own = cellOf(p);
+  // Slack for the rounding of floor() at tile borders: extra halo points are harmless, the
+  // kernels filter neighbours by their exact distance.
+  const double rr = r * (1 + 1e-9) + edge * 1e-9;
+  std::array<int64_t, 3> lo, hi;
+  for (int k = 0; k < 3; ++k) {
+    lo[size_t(k)] = std::clamp<int64_t>(int64_t(std::floor((p[k] - rr - origin[size_t(k)]) / edge)), 0, dims[size_t(k)] - 1);
+    hi[size_t(k)] = std::clamp<int64_t>(int64_t(std::floor((p[k] + rr - origin[size_t(k)]) / edge)), 0, dims[size_t(k)] - 1);
+  }
+  for (int64_t z = lo[2]; z <= hi[2]; ++z)
+    for (int64_t y = lo[1]; y <= hi[1]; ++y)
+      for (int64_t x = lo[0]; x <= hi[0]; ++x) {
+        const std::array<int64_t, 3> c{x, y, z};
+        if (c == own) continue;
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) {
+          const double b0 = origin[size_t(k)] + double(c[size_t(k)]) * edge, b1 = b0 + edge;
+          const double d = p[k] < b0 ? b0 - p[k] : p[k] > b1 ? p[k] - b1 : 0.0;
+          d2 += d * d;
+        }
+        if (d2 <= rr * rr) out.push_back(indexOf(c));
+      }
+}
+
+}  // namespace mscale::engine

@@ -1,0 +1,46 @@
+// TileGrid: a regular grid of cubic tiles over the scan's bounds, sized from point counts.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "mscale/core/bounds.h"
+
+namespace mscale::engine {
+
+/// Counts points on a fine grid of 2^kFineLevels cells per axis over the bounding cube, so
+/// that a tile size can be chosen before any point is binned.
+class OccupancyCounter {
+ public:
+  static constexpr int kFineLevels = 8;
+  explicit OccupancyCounter(const Bounds3& bounds);
+  void add(const double* p);
+  /// The largest power-of-two tile edge (in fine cells, >= minCells) whose fullest tile owns
+  /// at most maxPoints points; the smallest edge >= minCells when none does.
+  int chooseTileCells(uint64_t maxPoints, int minCells) const;
+  double cellSize() const { return cell_; }
+  const std::array<double, 3>& origin() const { return origin_; }
+
+ private:
+  std::array<double, 3> origin_;
+  double cell_;
+  std::unordered_map<uint32_t, uint64_t> counts_;
+};
+
+struct TileGrid {
+  std::array<double, 3> origin{0, 0, 0};
+  double edge = 1;
+  std::array<int64_t, 3> dims{1, 1, 1};
+
+  /// A grid of tiles of edge `edge` covering `bounds`.
+  static TileGrid cover(const Bounds3& bounds, const std::array<double, 3>& origin, double edge);
+  size_t count() const { return size_t(dims[0] * dims[1] * dims[2]); }
+  std::array<int64_t, 3> cellOf(const double* p) const;
+  size_t indexOf(const std::array<int64_t, 3>& c) const { return size_t((c[2] * dims[1] + c[1]) * dims[0] + c[0]); }
+  size_t tileOf(const double* p) const { return indexOf(cellOf(p)); }
+  /// Tiles other than p's own whose box lies within distance r of p (their halo needs p).
+  void haloTiles(const double* p, double r, std::vector<size_t>& out) const;
+};
+
+}  // namespace mscale::engine

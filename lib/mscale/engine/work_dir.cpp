@@ -1,0 +1,73 @@
+#include "mscale/engine/work_dir.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "mscale/core/error.h"
+
+namespace mscale::engine {
+
+std::string fileIdentity(const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) return "missing";
+  return std::to_string(st.st_size) + ":" + std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec);
+}
+
+static std::string slurp(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::set<uint64_t> WorkDir::open(const std::string& manifest, bool resume, bool quiet) {
+  namespace fs = std::filesystem;
+  std::set<uint64_t> done;
+  std::error_code ec;
+  const bool exists = fs::exists(file("manifest"), ec);
+  if (resume && exists) {
+    if (slurp(file("manifest")) != manifest)
+      throw UsageError("--resume: " + path_ + " belongs to a different run (input, options or version changed); "
+                       "rerun without --resume to start afresh");
+    std::ifstream j(file("journal"));
+    std::string word;
+    uint64_t t;
+    while (j >> word >> t)
+      if (word == "tile") done.insert(t);
+    if (!quiet) std::fprintf(stderr, "resuming: %zu tiles already finished\n", done.size());
+  } else {
+    if (resume && !quiet) std::fprintf(stderr, "--resume: no earlier run in %s; starting afresh\n", path_.c_str());
+    fs::remove_all(path_, ec);
+    if (!fs::create_directories(path_, ec) && ec)
+      throw IoError(path_, "cannot create the work folder: " + ec.message());
+    std::ofstream m(file("manifest"));
+    m << manifest;
+    if (!m) throw IoError(file("manifest"), "cannot write");
+  }
+  journalFd_ = ::open(file("journal").c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (journalFd_ < 0) throw IoError(file("journal"), std::string("cannot open: ") + std::strerror(errno));
+  return done;
+}
+
+void WorkDir::markDone(uint64_t tile) {
+  const std::string line = "tile " + std::to_string(tile) + "\n";
+  if (::write(journalFd_, line.data(), line.size()) != ssize_t(line.size()))
+    throw IoError(file("journal"), std::string("write failed: ") + std::strerror(errno));
+}
+
+void WorkDir::remove() {
+  if (journalFd_ >= 0) ::close(journalFd_);
+  journalFd_ = -1;
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+}  // namespace mscale::engine

@@ -1,0 +1,127 @@
+#include "mscale/fit/normal_orientation.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <tuple>
+
+namespace mscale::fit {
+
+namespace {
+constexpr double kFixed = double(1 << 30);  // fixed-point scale of the n n^T sums
+
+struct UnionFind {
+  std::vector<uint32_t> parent;
+  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  uint32_t find(uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  bool unite(uint32_t a, uint32_t b) {
+    a = find(a), b = find(b);
+    if (a == b) return false;
+    parent[std::max(a, b)] = std::min(a, b);
+    return true;
+  }
+};
+}  // namespace
+
+CellOrienter::CellOrienter(const std::array<double, 3>& origin, double cellSize) : origin_(origin), cell_(cellSize) {}
+
+CellOrienter::Key CellOrienter::keyOf(const double* p) const {
+  return {int64_t(std::floor((p[0] - origin_[0]) / cell_)), int64_t(std::floor((p[1] - origin_[1]) / cell_)),
+          int64_t(std::floor((p[2] - origin_[2]) / cell_))};
+}
+
+void CellOrienter::add(const double* xyz, const float* normals, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    const float* v = normals + 3 * i;
+    if (v[0] == 0 && v[1] == 0 && v[2] == 0) continue;
+    auto& s = sums_[keyOf(xyz + 3 * i)];
+    int k = 0;
+    for (int a = 0; a < 3; ++a)
+      for (int b = a; b < 3; ++b) s[size_t(k++)] += int64_t(std::llround(double(v[a]) * double(v[b]) * kFixed));
+  }
+}
+
+void CellOrienter::solve() {
+  // Cells in lexicographic (z, y, x) order: indices that do not depend on hashing.
+  std::vector<Key> keys;
+  keys.reserve(sums_.size());
+  for (const auto& kv : sums_) keys.push_back(kv.first);
+  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]);
+  });
+  axis_.resize(keys.size());
+  for (uint32_t i = 0; i < keys.size(); ++i) {
+    index_[keys[i]] = i;
+    const auto& s = sums_[keys[i]];
+    Eigen::Matrix3d m;
+    m << double(s[0]), double(s[1]), double(s[2]), double(s[1]), double(s[3]), double(s[4]), double(s[2]), double(s[4]),
+        double(s[5]);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m);
+    const Eigen::Vector3d a = es.eigenvectors().col(2);
+    axis_[i] = {float(a[0]), float(a[1]), float(a[2])};
+  }
+  // Graph over the 13 "forward" neighbours of each cell; Kruskal on (weight, i, j).
+  struct Edge {
+    float w;
+    uint32_t i, j;
+  };
+  std::vector<Edge> edges;
+  for (uint32_t i = 0; i < keys.size(); ++i)
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Key nk{keys[i][0] + dx, keys[i][1] + dy, keys[i][2] + dz};
+          auto it = index_.find(nk);
+          if (it == index_.end() || it->second <= i) continue;
+          const auto& a = axis_[i];
+          const auto& b = axis_[it->second];
+          edges.push_back({1.0f - std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]), i, it->second});
+        }
+  std::sort(edges.begin(), edges.end(),
+            [](const Edge& a, const Edge& b) { return std::tie(a.w, a.i, a.j) < std::tie(b.w, b.i, b.j); });
+  UnionFind uf(keys.size());
+  std::vector<std::vector<uint32_t>> tree(keys.size());
+  for (const auto& e : edges)
+    if (uf.unite(e.i, e.j)) {
+      tree[e.i].push_back(e.j);
+      tree[e.j].push_back(e.i);
+    }
+  // Roots: per component, the cell with the largest z (then largest y, x): keys are sorted
+  // ascending, so walk from the end.
+  std::vector<char> seen(keys.size(), 0);
+  std::vector<uint32_t> stack;
+  components_ = 0;
+  for (size_t r = keys.size(); r-- > 0;) {
+    if (seen[r]) continue;
+    ++components_;
+    if (axis_[r][2] < 0) axis_[r] = {-axis_[r][0], -axis_[r][1], -axis_[r][2]};
+    seen[r] = 1;
+    stack.assign(1, uint32_t(r));
+    while (!stack.empty()) {
+      const uint32_t c = stack.back();
+      stack.pop_back();
+      for (uint32_t nb : tree[c]) {
+        if (seen[nb]) continue;
+        seen[nb] = 1;
+        auto& a = axis_[nb];
+        const auto& p = axis_[c];
+        if (a[0] * p[0] + a[1] * p[1] + a[2] * p[2] < 0) a = {-a[0], -a[1], -a[2]};
+        stack.push_back(nb);
+      }
+    }
+  }
+  sums_.clear();
+}
+
+float CellOrienter::sign(const double* p, const float* n) const {
+  auto it = index_.find(keyOf(p));
+  if (it == index_.end()) return 1.0f;
+  const auto& a = axis_[it->second];
+  return a[0] * n[0] + a[1] * n[1] + a[2] * n[2] < 0 ? -1.0f : 1.0f;
+}
+
+}  // namespace mscale::fit

@@ -1,0 +1,79 @@
+// Normal estimation (Hoppe et al. 1992): PCA over k nearest or radius neighbours, oriented
+// toward a viewpoint or by MST propagation; in core and streamed through the engine.
+#pragma once
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mscale/core/point_set.h"
+#include "mscale/engine/engine.h"
+#include "mscale/engine/stage.h"
+#include "mscale/fit/pca_normal.h"
+
+namespace mscale::fit {
+
+struct NormalParams {
+  unsigned k = 16;          // neighbours (k-NN mode)
+  double radius = 0;        // > 0: radius mode, absolute units
+  /// k-NN mode: neighbours are the k nearest within maxRadius (absolute; 0 = maxRadiusSpacings
+  /// times the spacing). This bound is the stage's support, so it sizes the engine's halos.
+  double maxRadius = 0;
+  double maxRadiusSpacings = 10;
+  /// Orientation: toward `viewpoint` when given; otherwise MST propagation over cells of
+  /// `cellSpacings` times the spacing (0 disables orientation).
+  std::optional<std::array<double, 3>> viewpoint;
+  double cellSpacings = 4;
+  bool recompute = false;  // recompute normals the input already has
+};
+
+/// One output record per point (16 bytes; padding zeroed so that files compare bitwise).
+struct NormalRecord {
+  float normal[3];
+  uint8_t status;
+  uint8_t pad[3];
+};
+static_assert(sizeof(NormalRecord) == 16, "NormalRecord is a 16-byte record");
+
+/// The engine stage: unoriented (or viewpoint-oriented) PCA normals per point.
+class NormalStage final : public engine::TileStage {
+ public:
+  explicit NormalStage(NormalParams p) : p_(std::move(p)) {}
+  std::string name() const override { return "normals"; }
+  void configure(const engine::ScanSummary& s) override;
+  engine::StageNeeds needs() const override;
+  size_t recordBytes() const override { return sizeof(NormalRecord); }
+  std::string signature() const override;
+  void computeRange(const engine::TileView& tile, size_t begin, size_t end, unsigned char* out) const override;
+  double support() const { return support_; }
+  const NormalParams& params() const { return p_; }
+
+ private:
+  NormalParams p_;
+  double support_ = 0;
+};
+
+/// In-core normals of a whole PointSet (tests, small inputs, library users): the same kernel
+/// and orientation as the streamed run, hence the same bits.
+struct NormalResult {
+  std::vector<float> normals;
+  std::vector<uint8_t> status;
+};
+NormalResult estimateNormals(const PointSet& points, const NormalParams& params, double spacing,
+                             const Bounds3& bounds);
+
+/// Counts per status, for reports.
+struct NormalReport {
+  uint64_t points = 0, stable = 0, unstable = 0, undefined = 0, kept = 0;
+  size_t orientationCells = 0, orientationComponents = 0;
+  std::string orientation;  // "viewpoint", "mst", "none" or "input"
+  engine::RunStats engine;
+  double spacing = 0, support = 0;
+};
+
+/// `mscale normals IN -o OUT`: streams IN through the engine and writes OUT (.h5 store or
+/// .ply with nx ny nz and normal_status) under a temporary name, renamed when complete.
+NormalReport runNormals(const std::string& input, const std::string& output, const NormalParams& params,
+                        const engine::EngineOptions& engine, const std::string& commandLine);
+
+}  // namespace mscale::fit

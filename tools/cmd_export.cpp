@@ -1,0 +1,100 @@
+// mscale export OUT.h5 -o OUT.ply --field NAME[,NAME...] [--scale l]: HDF5 fields as PLY
+// scalar properties that CloudCompare and MeshLab display.
+#include <cstdio>
+
+#include "commands.h"
+#include "mscale/core/error.h"
+#include "mscale/io/hdf5_store.h"
+#include "mscale/io/scan_writer.h"
+#include "options.h"
+
+namespace mscale::cli {
+
+namespace {
+/// A short field name to its dataset: "normal_status" -> /points/normal_status, "tau" ->
+/// /gls/tau, ...; a name starting with '/' is a dataset path.
+std::string datasetOf(const io::StoreReader& r, const std::string& field) {
+  if (!field.empty() && field[0] == '/') return field;
+  for (const char* group : {"/points/", "/gls/", "/pertinence/", "/multiscale/", "/curvature/", "/igss/"}) {
+    const std::string d = group + field;
+    if (r.has(d)) return d;
+  }
+  throw InputError("", "no field '" + field + "' in the file (give a dataset path such as /points/normal_status)");
+}
+}  // namespace
+
+int cmdExport(int argc, char** argv) {
+  Options o("export", "FILE.h5 -o OUT.ply --field NAME[,NAME...] [--scale l]",
+            "Writes the points of an mscale HDF5 file as a binary PLY with the chosen per-point fields as\n"
+            "float properties. Fields of shape N x L need --scale l (0 = coarsest); N x 3 fields become\n"
+            "three properties NAME_x, NAME_y, NAME_z (normals become nx ny nz).");
+  o.positional("FILE", "an mscale .h5 file")
+      .value("output", "OUT", "output .ply (-o)")
+      .value("field", "NAMES", "comma-separated fields (default: normal if present)")
+      .value("scale", "L", "scale index for N x L fields");
+  if (!o.parse(argc, argv)) return 0;
+  if (!o.has("output")) throw UsageError("mscale export: -o OUT.ply is required");
+  const std::string file = o.get("FILE");
+  io::StoreReader r(file);
+  if (!r.hasAttribute("/", "complete") || r.intAttribute("/", "complete") != 1)
+    throw InputError(file, "the file is not marked complete (an interrupted run?)");
+  const auto pos = r.readDouble("/points/position");
+  const uint64_t n = pos.size() / 3;
+  std::vector<std::string> fields;
+  {
+    std::string list = o.has("field") ? o.get("field") : (r.has("/points/normal") ? "normal" : "");
+    for (size_t a = 0; a < list.size();) {
+      size_t b = list.find(',', a);
+      if (b == std::string::npos) b = list.size();
+      if (b > a) fields.push_back(list.substr(a, b - a));
+      a = b + 1;
+    }
+  }
+  PointSet out;
+  out.positions = pos;
+  io::ScanLayout layout;
+  layout.points = n;
+  layout.comments = {"mscale export of " + file};
+  for (const auto& f : fields) {
+    const std::string d = datasetOf(r, f);
+    const auto dims = r.dims(d);
+    if (dims.empty() || dims[0] != n) throw InputError(file, d + " is not a per-point dataset");
+    const auto v = r.readDouble(d);
+    const std::string base = d.substr(d.find_last_of('/') + 1);
+    if (dims.size() == 2 && dims[1] == 3 && base == "normal") {
+      out.normals.assign(v.begin(), v.end());
+      layout.normals = true;
+      continue;
+    }
+    uint64_t cols = 1, pick = 0, inner = 1;
+    if (dims.size() >= 2) cols = dims[1];
+    if (dims.size() == 3) inner = dims[2];
+    const bool scaled = dims.size() == 3 || (dims.size() == 2 && dims[1] != 3);
+    if (scaled) {
+      if (!o.has("scale")) throw UsageError("mscale export: " + d + " has " + std::to_string(cols) + " scales; give --scale");
+      const long long l = o.getInt("scale");
+      if (l < 0 || uint64_t(l) >= cols) throw UsageError("mscale export: --scale must be in [0, " + std::to_string(cols - 1) + "]");
+      pick = uint64_t(l);
+    }
+    const uint64_t comps = scaled ? inner : cols;
+    const uint64_t stride = dims.size() == 1 ? 1 : (dims.size() == 2 ? cols : cols * inner);
+    for (uint64_t c = 0; c < comps; ++c) {
+      Attribute a;
+      a.name = base + (comps == 3 ? std::string("_") + "xyz"[c] : comps > 1 ? "_" + std::to_string(c) : "");
+      if (scaled) a.name += "_l" + std::to_string(pick);
+      a.type = ScalarType::Float32;
+      a.values.resize(n);
+      for (uint64_t i = 0; i < n; ++i) a.values[i] = v[i * stride + (scaled ? pick * inner : 0) + c];
+      layout.attributes.emplace_back(a.name, a.type);
+      out.attributes.push_back(std::move(a));
+    }
+  }
+  io::AtomicFile atomic(o.get("output"));
+  auto w = io::createPlyWriter(atomic.tempPath(), layout);
+  w->write(out);
+  w->close();
+  atomic.commit();
+  return 0;
+}
+
+}  // namespace mscale::cli

@@ -1,0 +1,67 @@
+// mscale normals IN -o OUT: PCA normals through the streaming engine (.h5 or .ply output).
+#include <cstdio>
+
+#include "commands.h"
+#include "engine_options.h"
+#include "mscale/core/error.h"
+#include "mscale/core/units.h"
+#include "mscale/fit/normals.h"
+#include "options.h"
+
+namespace mscale::cli {
+
+int cmdNormals(int argc, char** argv) {
+  Options o("normals", "IN -o OUT [options]",
+            "Estimates a unit normal per point by PCA of its k nearest neighbours (or of a radius),\n"
+            "streaming IN through the tiled engine, and writes OUT (.h5: /points/position, /points/normal,\n"
+            "/points/normal_status; .ply: x y z nx ny nz normal_status). Orientation: toward --viewpoint,\n"
+            "or the file's sensor origin (PCD VIEWPOINT), else consistent by MST propagation (Hoppe 1992).\n"
+            "Normals already in IN are kept unless --recompute.");
+  o.positional("IN", "input scan")
+      .value("output", "OUT", "output .h5 or .ply (-o)")
+      .value("k", "K", "neighbours per point", "16")
+      .value("radius", "R", "use all neighbours within R instead of k nearest")
+      .value("max-radius", "R", "k-NN: neighbours farther than R are not used (default 10 x spacing)")
+      .value("viewpoint", "X,Y,Z", "orient normals toward this point")
+      .value("orient-cell", "C", "MST orientation cell, in multiples of the spacing (0: no orientation)", "4")
+      .flag("recompute", "recompute normals the input already has")
+      .engineFlags();
+  if (!o.parse(argc, argv)) return 0;
+  if (!o.has("output")) throw UsageError("mscale normals: -o OUT is required");
+  fit::NormalParams p;
+  const long long k = o.getInt("k");
+  if (k < 3 || k > 1000) throw UsageError("mscale normals: --k must be between 3 and 1000");
+  p.k = unsigned(k);
+  if (o.has("radius")) {
+    p.radius = o.getDouble("radius");
+    if (!(p.radius > 0)) throw UsageError("mscale normals: --radius must be > 0");
+  }
+  if (o.has("max-radius")) {
+    if (o.has("radius")) throw UsageError("mscale normals: --radius and --max-radius exclude each other");
+    p.maxRadius = o.getDouble("max-radius");
+    if (!(p.maxRadius > 0)) throw UsageError("mscale normals: --max-radius must be > 0");
+  }
+  if (o.has("viewpoint")) {
+    const auto v = parseDoubleList(o.get("viewpoint"), "--viewpoint", 3);
+    p.viewpoint = std::array<double, 3>{v[0], v[1], v[2]};
+  }
+  p.cellSpacings = o.getDouble("orient-cell");
+  if (p.cellSpacings < 0) throw UsageError("mscale normals: --orient-cell must be >= 0");
+  p.recompute = o.on("recompute");
+  const std::string out = o.get("output");
+  const auto rep = fit::runNormals(o.get("IN"), out, p, engineOptions(o, out), o.commandLine());
+  if (!o.on("quiet")) {
+    std::fprintf(stderr,
+                 "normals: %llu points -> %s\n  spacing %.6g, support %.6g, orientation %s (%zu cells, %zu components)\n"
+                 "  status: %llu stable, %llu unstable, %llu undefined, %llu kept from input\n"
+                 "  tiles: %llu (%llu resumed), edge %.6g, largest %llu points, %llu halo copies\n",
+                 (unsigned long long)rep.points, out.c_str(), rep.spacing, rep.support, rep.orientation.c_str(),
+                 rep.orientationCells, rep.orientationComponents, (unsigned long long)rep.stable,
+                 (unsigned long long)rep.unstable, (unsigned long long)rep.undefined, (unsigned long long)rep.kept,
+                 (unsigned long long)rep.engine.tiles, (unsigned long long)rep.engine.tilesResumed, rep.engine.tileEdge,
+                 (unsigned long long)rep.engine.maxTilePoints, (unsigned long long)rep.engine.haloPoints);
+  }
+  return 0;
+}
+
+}  // namespace mscale::cli
