@@ -64,6 +64,7 @@ if(MSCALE_SANITIZE)
   target_link_libraries(mscale_cli PRIVATE mscale_io mscale_spatial)
   set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   mscale_test(io mscale_io mscale_spatial)
+  target_compile_definitions(test_io PRIVATE MSCALE_IO_ONLY=1)
   return()
 endif()
 

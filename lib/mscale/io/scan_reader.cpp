@@ -88,13 +88,10 @@ PointSet readScan(const std::string& path, ScanHeader* header, uint64_t* nanDrop
   auto reader = openScan(path);
   PointSet all, chunk;
   const size_t kChunk = 1 << 18;
-  bool first = true;
-  while (reader->read(chunk, kChunk) > 0 || first) {
-    if (first) {
-      all.attributes = chunk.attributes;
-      first = false;
-      if (chunk.size() == 0) break;
-    }
+  for (size_t n = reader->read(chunk, kChunk);; n = reader->read(chunk, kChunk)) {
+    if (all.attributes.empty())
+      for (const auto& a : chunk.attributes) all.attributes.push_back({a.name, a.type, {}});
+    if (n == 0) break;
     all.positions.insert(all.positions.end(), chunk.positions.begin(), chunk.positions.end());
     all.normals.insert(all.normals.end(), chunk.normals.begin(), chunk.normals.end());
     all.ids.insert(all.ids.end(), chunk.ids.begin(), chunk.ids.end());
