@@ -106,6 +106,41 @@ std::vector<std::array<double, 3>> dimpleCentres(const ShapeParams& p) {
   return c;
 }
 
+Sample radialSampleAt(const ShapeParams& p, const std::array<double, 3>& w) {
+  const std::string& shape = p.shape;
+  if (shape == "sphere") {
+    const double g[3] = {0, 0, 0};
+    return radial(p.radius, g, w);
+  }
+  if (shape == "bumpy-sphere") {
+    const double f = p.bumpFrequency, a = p.bumpAmplitude * p.radius;
+    const double sx = std::sin(f * w[0]), sy = std::sin(f * w[1]), sz = std::sin(f * w[2]);
+    const double r = p.radius + a * sx * sy * sz;
+    const double g[3] = {a * f * std::cos(f * w[0]) * sy * sz, a * f * sx * std::cos(f * w[1]) * sz,
+                         a * f * sx * sy * std::cos(f * w[2])};
+    return radial(r, g, w);
+  }
+  if (shape != "golfball") throw UsageError("synth: '" + shape + "' is not a radial shape");
+  static thread_local std::vector<std::array<double, 3>> centres;
+  if (centres.size() != p.dimples) centres = dimpleCentres(p);
+  const double R = p.radius, rd = p.dimpleRadius, cosLimit = std::cos(std::min(kPi, rd / R));
+  double r = R, g[3] = {0, 0, 0};
+  for (const auto& c : centres) {
+    const double t = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
+    if (t <= cosLimit) continue;
+    const double angle = std::acos(std::min(1.0, t));
+    const double u = R * angle / rd;  // geodesic distance over the dimple radius
+    if (u >= 1) continue;
+    r -= p.dimpleDepth * (1 - u * u) * (1 - u * u);
+    const double sinA = std::sin(angle);
+    if (sinA < 1e-12) continue;  // at the centre the gradient vanishes by symmetry
+    // d r / d w = -depth * b'(u) * du/dt * c, with b'(u) = -4u(1-u^2), du/dt = -(R/rd)/sin(angle)
+    const double coef = -p.dimpleDepth * (-4 * u * (1 - u * u)) * (-(R / rd) / sinA);
+    for (int k = 0; k < 3; ++k) g[k] += coef * c[size_t(k)];
+  }
+  return radial(r, g, w);
+}
+
 Sample sampleAt(const ShapeParams& p, uint64_t i) {
   Sample s{};
   const std::string& shape = p.shape;
@@ -126,42 +161,8 @@ Sample sampleAt(const ShapeParams& p, uint64_t i) {
     const double len = std::sqrt(1 + dzdx * dzdx);
     s.p[0] = x, s.p[1] = y, s.p[2] = z;
     s.n[0] = float(-dzdx / len), s.n[1] = 0, s.n[2] = float(1 / len);
-  } else if (shape == "sphere") {
-    const auto w = direction(p, i, p.points);
-    const double g[3] = {0, 0, 0};
-    s = radial(p.radius, g, w);
-  } else if (shape == "bumpy-sphere") {
-    const auto w = direction(p, i, p.points);
-    const double f = p.bumpFrequency, a = p.bumpAmplitude * p.radius;
-    const double sx = std::sin(f * w[0]), sy = std::sin(f * w[1]), sz = std::sin(f * w[2]);
-    const double r = p.radius + a * sx * sy * sz;
-    const double g[3] = {a * f * std::cos(f * w[0]) * sy * sz, a * f * sx * std::cos(f * w[1]) * sz,
-                         a * f * sx * sy * std::cos(f * w[2])};
-    s = radial(r, g, w);
-  } else if (shape == "golfball") {
-    const auto w = direction(p, i, p.points);
-    static thread_local std::vector<std::array<double, 3>> centres;
-    static thread_local ShapeParams cached;
-    if (centres.size() != p.dimples || cached.seed != p.seed) {
-      centres = dimpleCentres(p);
-      cached = p;
-    }
-    const double R = p.radius, rd = p.dimpleRadius, cosLimit = std::cos(std::min(kPi, rd / R));
-    double r = R, g[3] = {0, 0, 0};
-    for (const auto& c : centres) {
-      const double t = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
-      if (t <= cosLimit) continue;
-      const double angle = std::acos(std::min(1.0, t));
-      const double u = R * angle / rd;  // geodesic distance over the dimple radius
-      if (u >= 1) continue;
-      r -= p.dimpleDepth * (1 - u * u) * (1 - u * u);
-      const double sinA = std::sin(angle);
-      if (sinA < 1e-12) continue;  // at the centre the gradient vanishes by symmetry
-      // d r / d w = -depth * b'(u) * du/dt * c, with b'(u) = -4u(1-u^2), du/dt = -(R/rd)/sin(angle)
-      const double coef = -p.dimpleDepth * (-4 * u * (1 - u * u)) * (-(R / rd) / sinA);
-      for (int k = 0; k < 3; ++k) g[k] += coef * c[size_t(k)];
-    }
-    s = radial(r, g, w);
+  } else if (shape == "sphere" || shape == "bumpy-sphere" || shape == "golfball") {
+    s = radialSampleAt(p, direction(p, i, p.points));
   } else if (shape == "torus") {
     const double R = p.radius, r = p.minorRadius;
     double uu, uv;

@@ -43,6 +43,9 @@ struct Sample {
 /// points. Throws UsageError for unknown shapes or invalid parameters.
 Sample sampleAt(const ShapeParams& params, uint64_t i);
 void validate(const ShapeParams& params);
+/// The noiseless sample of a radial shape (sphere, golfball, bumpy-sphere) in unit direction
+/// w: position r(w) w and exact normal, proportional to w - grad_T r / r.
+Sample radialSampleAt(const ShapeParams& params, const std::array<double, 3>& w);
 
 /// The dimple centres of a golfball (unit directions), for tests and truth files.
 std::vector<std::array<double, 3>> dimpleCentres(const ShapeParams& params);

@@ -1,0 +1,181 @@
+// The engine: halos reach every neighbour; records are bitwise the same for any tile size
+// and thread count; a whole-object stage is refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "mscale/core/error.h"
+#include "mscale/engine/engine.h"
+#include "mscale/engine/tile_grid.h"
+#include "mscale/io/scan_writer.h"
+#include "support/test_support.h"
+
+using namespace mscale;
+
+TEST(TileGrid, HaloTilesAreExactlyTheTilesWithinReach) {
+  Bounds3 b;
+  const double lo[3] = {0, 0, 0}, hi[3] = {10, 7, 3};
+  b.extend(lo), b.extend(hi);
+  const engine::TileGrid g = engine::TileGrid::cover(b, b.min, 1.5);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<size_t> halo;
+  for (int t = 0; t < 2000; ++t) {
+    const double p[3] = {10 * u(rng), 7 * u(rng), 3 * u(rng)};
+    const double r = 0.1 + 2 * u(rng);
+    g.haloTiles(p, r, halo);
+    // Oracle: sample points of each tile box and see if any is within r (box distance).
+    for (int64_t z = 0; z < g.dims[2]; ++z)
+      for (int64_t y = 0; y < g.dims[1]; ++y)
+        for (int64_t x = 0; x < g.dims[0]; ++x) {
+          const size_t idx = g.indexOf({x, y, z});
+          if (idx == g.tileOf(p)) continue;
+          double d2 = 0;
+          const int64_t c[3] = {x, y, z};
+          for (int k = 0; k < 3; ++k) {
+            const double b0 = g.origin[size_t(k)] + double(c[k]) * g.edge, b1 = b0 + g.edge;
+            const double d = std::max({b0 - p[k], 0.0, p[k] - b1});
+            d2 += d * d;
+          }
+          const bool listed = std::find(halo.begin(), halo.end(), idx) != halo.end();
+          if (d2 < r * r * 0.999999) EXPECT_TRUE(listed) << "tile " << idx << " within reach not listed";
+          if (d2 > r * r * 1.000001) EXPECT_FALSE(listed) << "tile " << idx << " out of reach listed";
+        }
+  }
+}
+
+namespace {
+
+/// A test stage: for each point, the count of neighbours within R, the sum of their ids and
+/// a hash of their squared distances in (distance, id) order. Any missing halo point or any
+/// order change shows up in the record.
+class NeighbourhoodDigest final : public engine::TileStage {
+ public:
+  explicit NeighbourhoodDigest(double r) : r_(r) {}
+  std::string name() const override { return "digest"; }
+  engine::StageNeeds needs() const override { return {engine::StageNeeds::Kind::Neighbourhood, r_}; }
+  size_t recordBytes() const override { return 24; }
+  std::string signature() const override { return "r=" + std::to_string(r_); }
+  void computeRange(const engine::TileView& t, size_t b, size_t e, unsigned char* out) const override {
+    std::vector<spatial::Neighbor> nb;
+    for (size_t i = b; i < e; ++i) {
+      t.tree.radius(t.points.position(i), r_, nb);
+      uint64_t rec[3] = {nb.size(), 0, 1469598103934665603ull};
+      for (const auto& n : nb) {
+        rec[1] += t.points.ids[n.index];
+        uint64_t bits;
+        std::memcpy(&bits, &n.d2, 8);
+        rec[2] = (rec[2] ^ bits ^ t.points.ids[n.index]) * 1099511628211ull;
+      }
+      std::memcpy(out + (i - b) * 24, rec, 24);
+    }
+  }
+
+ private:
+  double r_;
+};
+
+class WholeObject final : public engine::TileStage {
+ public:
+  std::string name() const override { return "whole"; }
+  engine::StageNeeds needs() const override { return {engine::StageNeeds::Kind::WholeObject, 0}; }
+  size_t recordBytes() const override { return 1; }
+  std::string signature() const override { return ""; }
+  void computeRange(const engine::TileView&, size_t, size_t, unsigned char*) const override {}
+};
+
+std::vector<unsigned char> runDigest(const std::string& input, const std::string& work, uint64_t tilePoints,
+                                     unsigned threads, engine::RunStats* stats = nullptr) {
+  engine::EngineOptions o;
+  o.threads = threads;
+  o.tilePoints = tilePoints;
+  o.quiet = true;
+  o.workDir = work;
+  engine::Job job(input, o);
+  job.scan();
+  NeighbourhoodDigest stage(0.07);
+  job.run(stage);
+  std::vector<unsigned char> all;
+  uint64_t next = 0;
+  job.forEachChunk(1000, [&](const PointSet& p, const unsigned char* rec) {
+    EXPECT_EQ(p.ids[0], next);  // input order
+    next += p.size();
+    all.insert(all.end(), rec, rec + p.size() * 24);
+  });
+  if (stats) *stats = job.stats();
+  job.finish();
+  return all;
+}
+
+}  // namespace
+
+TEST(Engine, RecordsAreBitwiseIndependentOfTilesAndThreads) {
+  const auto dir = test::tempDir("engine");
+  // A noisy, unevenly dense cloud: a dense blob inside a sparse box, in shuffled order.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> g(0.5, 0.05);
+  PointSet p;
+  for (int i = 0; i < 30000; ++i) {
+    if (i % 3) p.positions.insert(p.positions.end(), {u(rng), u(rng), 0.3 * u(rng)});
+    else p.positions.insert(p.positions.end(), {g(rng), g(rng), 0.15});
+  }
+  io::writeScan(dir + "/c.ply", p);
+  engine::RunStats single, small;
+  const auto reference = runDigest(dir + "/c.ply", dir + "/w0", 1u << 30, 1, &single);
+  EXPECT_EQ(single.tiles, 1u);
+  for (uint64_t tp : {500u, 3000u, 12000u})
+    for (unsigned th : {1u, 2u}) {
+      const auto got = runDigest(dir + "/c.ply", dir + "/w", tp, th, &small);
+      EXPECT_GT(small.tiles, 1u);
+      EXPECT_GT(small.haloPoints, 0u);
+      ASSERT_EQ(got.size(), reference.size());
+      EXPECT_TRUE(got == reference) << "tile points " << tp << ", threads " << th;
+    }
+  EXPECT_FALSE(test::fileExists(dir + "/w")) << "finish() removes the work folder";
+}
+
+TEST(Engine, RefusesWholeObjectStages) {
+  const auto dir = test::tempDir("engine");
+  test::writeText(dir + "/a.xyz", "0 0 0\n1 1 1\n");
+  engine::EngineOptions o;
+  o.quiet = true;
+  o.workDir = dir + "/w";
+  engine::Job job(dir + "/a.xyz", o);
+  job.scan();
+  WholeObject stage;
+  try {
+    job.run(stage);
+    FAIL() << "a whole-object stage must be refused";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot be streamed"), std::string::npos);
+  }
+}
+
+TEST(Engine, TileSizeFollowsTheMemoryBudget) {
+  const auto dir = test::tempDir("engine");
+  PointSet p;
+  for (int y = 0; y < 300; ++y)
+    for (int x = 0; x < 300; ++x) p.positions.insert(p.positions.end(), {x * 0.01, y * 0.01, 0.0});
+  io::writeScan(dir + "/g.ply", p);
+  auto tiles = [&](uint64_t mem) {
+    engine::EngineOptions o;
+    o.quiet = true;
+    o.threads = 2;
+    o.memoryBytes = mem;
+    o.workDir = dir + "/w";
+    engine::Job job(dir + "/g.ply", o);
+    job.scan();
+    NeighbourhoodDigest stage(0.02);
+    job.run(stage);
+    const auto s = job.stats();
+    job.finish();
+    // Owned points per tile stay within budget / (tokens * bytes per point).
+    EXPECT_LE(s.maxTilePoints, std::max<uint64_t>(4096, mem / 2 / (3 * engine::kBytesPerTilePoint)) * 2);
+    return s.tiles;
+  };
+  EXPECT_EQ(tiles(1ull << 30), 1u);
+  EXPECT_GT(tiles(8ull << 20), 4u);
+}

@@ -1,0 +1,271 @@
+// Normals: accuracy against exact normals, consistent outward orientation across tiles,
+// bitwise equality of streamed and in-core runs, resume after SIGKILL, UTM precision.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+#include "mscale/fit/normals.h"
+#include "mscale/io/hdf5_store.h"
+#include "mscale/io/scan_reader.h"
+#include "mscale/io/scan_writer.h"
+#include "mscale/spatial/spacing.h"
+#include "mscale/synth/shapes.h"
+#include "support/test_support.h"
+
+using namespace mscale;
+
+namespace {
+
+std::string makeScan(const std::string& dir, const std::string& name, const synth::ShapeParams& p) {
+  const std::string path = dir + "/" + name;
+  synth::writeSynthetic(p, path, true);
+  return path;
+}
+
+synth::ShapeParams shape(const std::string& s, uint64_t n) {
+  synth::ShapeParams p;
+  p.shape = s;
+  p.points = n;
+  return p;
+}
+
+struct Normals {
+  std::vector<float> n;
+  std::vector<uint8_t> status;
+};
+
+Normals readNormals(const std::string& h5) {
+  io::StoreReader r(h5);
+  EXPECT_EQ(r.intAttribute("/", "complete"), 1);
+  return {r.readFloat("/points/normal"), r.readUInt8("/points/normal_status")};
+}
+
+/// Angle between two unit vectors by atan2(|a x b|, a . b): acos of a dot product of float
+/// vectors near 1 would turn their 1e-7 length error into 3e-4 rad.
+double angleRad(const float* a, const float* b) {
+  const double c[3] = {double(a[1]) * b[2] - double(a[2]) * b[1], double(a[2]) * b[0] - double(a[0]) * b[2],
+                       double(a[0]) * b[1] - double(a[1]) * b[0]};
+  const double d = double(a[0]) * b[0] + double(a[1]) * b[1] + double(a[2]) * b[2];
+  return std::atan2(std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), d);
+}
+/// Unoriented angle in degrees.
+double angleDeg(const float* a, const float* b) {
+  const double r = angleRad(a, b);
+  return std::min(r, M_PI - r) * 180 / M_PI;
+}
+
+}  // namespace
+
+TEST(Normals, SphereWithinOneDegreeAndAllOutwardAcrossTiles) {
+  const auto dir = test::tempDir("normals");
+  const std::string in = makeScan(dir, "s.ply", shape("sphere", 60000));
+  const auto r = test::runMscale("normals '" + in + "' -o '" + dir + "/o.h5' --recompute --tile-points 3000 --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const PointSet truth = io::readScan(in);
+  const Normals got = readNormals(dir + "/o.h5");
+  double worst = 0;
+  size_t inward = 0;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    worst = std::max(worst, angleDeg(&got.n[3 * i], truth.normal(i)));
+    const double* p = truth.position(i);
+    if (p[0] * got.n[3 * i] + p[1] * got.n[3 * i + 1] + p[2] * got.n[3 * i + 2] <= 0) ++inward;
+    EXPECT_EQ(got.status[i], 0);
+  }
+  EXPECT_LT(worst, 1.0);
+  EXPECT_EQ(inward, 0u);
+}
+
+TEST(Normals, TorusOutwardAndNoisySphereAccuracy) {
+  const auto dir = test::tempDir("normals");
+  synth::ShapeParams t = shape("torus", 80000);
+  const std::string in = makeScan(dir, "t.ply", t);
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/t.h5' --recompute --tile-points 5000 --quiet").exitCode, 0);
+  const PointSet truth = io::readScan(in);
+  const Normals got = readNormals(dir + "/t.h5");
+  size_t flipped = 0;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    double d = 0;
+    for (int k = 0; k < 3; ++k) d += double(got.n[3 * i + size_t(k)]) * truth.normal(i)[k];
+    if (d <= 0) ++flipped;
+  }
+  EXPECT_EQ(flipped, 0u);
+  // Noise of 0.2% of the radius: mean error stays small.
+  synth::ShapeParams s = shape("sphere", 50000);
+  s.noise = 0.002;
+  s.sampling = synth::Sampling::Jittered;
+  const std::string ns = makeScan(dir, "n.ply", s);
+  ASSERT_EQ(test::runMscale("normals '" + ns + "' -o '" + dir + "/n.h5' --recompute --k 24 --quiet").exitCode, 0);
+  const PointSet nt = io::readScan(ns);
+  const Normals ng = readNormals(dir + "/n.h5");
+  double sum = 0;
+  for (size_t i = 0; i < nt.size(); ++i) sum += angleDeg(&ng.n[3 * i], nt.normal(i));
+  EXPECT_LT(sum / double(nt.size()), 5.0);
+}
+
+TEST(Normals, StreamedRunsEqualTheInCoreRunBitwise) {
+  const auto dir = test::tempDir("normals");
+  synth::ShapeParams p = shape("bumpy-sphere", 40000);
+  p.sampling = synth::Sampling::Jittered;
+  p.noise = 0.001;
+  const std::string in = makeScan(dir, "b.ply", p);
+  // In core: the library call on the whole cloud.
+  PointSet pts = io::readScan(in);
+  spatial::SpacingSampler sampler;
+  sampler.add(pts.positions.data(), pts.size());
+  fit::NormalParams np;
+  const auto ref = fit::estimateNormals(pts, np, sampler.spacing(), pts.bounds());
+  for (const char* tiles : {"1500", "6000", "25000"})
+    for (const char* threads : {"1", "2"}) {
+      const std::string out = dir + "/o_" + tiles + "_" + threads + ".h5";
+      const auto r = test::runMscale("normals '" + in + "' -o '" + out + "' --recompute --quiet --tile-points " + tiles +
+                                     " --threads " + threads);
+      ASSERT_EQ(r.exitCode, 0) << r.err;
+      const Normals got = readNormals(out);
+      ASSERT_EQ(got.n.size(), ref.normals.size());
+      EXPECT_EQ(0, std::memcmp(got.n.data(), ref.normals.data(), 4 * got.n.size())) << tiles << " " << threads;
+      EXPECT_EQ(got.status, ref.status);
+    }
+}
+
+TEST(Normals, ResumeAfterSigkillEqualsAnUninterruptedRun) {
+  const auto dir = test::tempDir("normals");
+  const std::string in = makeScan(dir, "s.ply", shape("sphere", 400000));
+  const std::string args = " --recompute --quiet --tile-points 4000 --threads 1";
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/full.h5'" + args).exitCode, 0);
+  const std::string out = dir + "/part.h5";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(MSCALE_BINARY, MSCALE_BINARY, "normals", in.c_str(), "-o", out.c_str(), "--recompute", "--quiet",
+          "--tile-points", "4000", "--threads", "1", (char*)nullptr);
+    _exit(127);
+  }
+  // Kill it once a few tiles are journaled.
+  bool killed = false;
+  for (int t = 0; t < 20000 && !killed; ++t) {
+    std::ifstream j(out + ".work/journal");
+    size_t lines = 0;
+    for (std::string l; std::getline(j, l);) ++lines;
+    if (lines >= 5) {
+      kill(pid, SIGKILL);
+      killed = true;
+    }
+    int st;
+    if (!killed && waitpid(pid, &st, WNOHANG) == pid) break;
+    usleep(1000);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(killed) << "the run finished before it could be killed";
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_FALSE(test::fileExists(out)) << "a killed run must not leave a complete-looking output";
+  const auto r = test::runMscale("normals '" + in + "' -o '" + out + "'" + " --recompute --tile-points 4000 --threads 1 --resume");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("resumed"), std::string::npos) << r.err;
+  const Normals a = readNormals(dir + "/full.h5"), b = readNormals(out);
+  ASSERT_EQ(a.n.size(), b.n.size());
+  EXPECT_EQ(0, std::memcmp(a.n.data(), b.n.data(), 4 * a.n.size()));
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_FALSE(test::fileExists(out + ".work"));
+}
+
+TEST(Normals, UtmTranslationGivesTheSameNormals) {
+  const auto dir = test::tempDir("normals");
+  synth::ShapeParams p = shape("plane-waves", 40000);
+  p.sampling = synth::Sampling::Jittered;
+  // Coordinates on a 2^-24 grid stay exact when translated by (5e6, 5e6, 100) (the ulp of
+  // 5e6 is 2^-30), so the differences p - q the kernels work on are the same numbers: the
+  // normals must be the same bits, which only holds if no step uses global coordinates.
+  PointSet a, b;
+  for (uint64_t i = 0; i < p.points; ++i) {
+    const auto s = synth::sampleAt(p, i);
+    for (int k = 0; k < 3; ++k) {
+      const double q = std::ldexp(std::nearbyint(std::ldexp(s.p[k], 24)), -24);
+      a.positions.push_back(q);
+      b.positions.push_back(q + (k == 2 ? 100.0 : 5e6));
+    }
+  }
+  io::writeScan(dir + "/a.ply", a);
+  io::writeScan(dir + "/b.ply", b);
+  ASSERT_EQ(test::runMscale("normals '" + dir + "/a.ply' -o '" + dir + "/a.h5' --tile-points 7000 --quiet").exitCode, 0);
+  ASSERT_EQ(test::runMscale("normals '" + dir + "/b.ply' -o '" + dir + "/b.h5' --tile-points 7000 --quiet").exitCode, 0);
+  const Normals na = readNormals(dir + "/a.h5"), nb = readNormals(dir + "/b.h5");
+  ASSERT_EQ(na.n.size(), nb.n.size());
+  EXPECT_EQ(0, std::memcmp(na.n.data(), nb.n.data(), 4 * na.n.size()));
+  EXPECT_EQ(na.status, nb.status);
+  // Unquantized, the translation itself rounds coordinates by up to 4.7e-10 (1e-7 of the
+  // spacing); in double the normals then move by about 6e-9 rad (measured 2026-12-12), and
+  // the float normals agree to their rounding.
+  const std::string c = makeScan(dir, "c.ply", p);
+  p.offset = {5e6, 5e6, 100};
+  const std::string d = makeScan(dir, "d.ply", p);
+  ASSERT_EQ(test::runMscale("normals '" + c + "' -o '" + dir + "/c.h5' --recompute --quiet").exitCode, 0);
+  ASSERT_EQ(test::runMscale("normals '" + d + "' -o '" + dir + "/d.h5' --recompute --quiet").exitCode, 0);
+  const Normals nc = readNormals(dir + "/c.h5"), nd = readNormals(dir + "/d.h5");
+  double worst = 0, sum = 0;
+  for (size_t i = 0; i < nc.n.size() / 3; ++i) {
+    const double ang = angleRad(&nc.n[3 * i], &nd.n[3 * i]);  // orientation must agree too
+    worst = std::max(worst, ang);
+    sum += ang;
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(sum / double(nc.n.size() / 3), 1e-7);
+}
+
+TEST(Normals, ViewpointKeepAndStatus) {
+  const auto dir = test::tempDir("normals");
+  const std::string in = makeScan(dir, "p.ply", shape("plane-waves", 10000));
+  // Toward a viewpoint below the plane: every normal points down.
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/v.h5' --recompute --viewpoint 0.5,0.5,-10 --quiet").exitCode, 0);
+  const Normals v = readNormals(dir + "/v.h5");
+  for (size_t i = 0; i < v.n.size() / 3; ++i) ASSERT_LT(v.n[3 * i + 2], 0) << i;
+  // Without --recompute the input's exact normals are kept bit for bit.
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/k.h5' --quiet").exitCode, 0);
+  const Normals k = readNormals(dir + "/k.h5");
+  const PointSet truth = io::readScan(in);
+  EXPECT_EQ(k.n, truth.normals);
+  // Isolated points far from the rest: fewer than 3 neighbours within the support.
+  test::writeText(dir + "/iso.xyz", "0 0 0\n0.01 0 0\n0 0.01 0\n0.01 0.01 0.001\n0.005 0.005 0\n0.02 0 0\n0 0.02 0\n0.02 0.02 0\n100 100 100\n");
+  const auto r = test::runMscale("normals '" + dir + "/iso.xyz' -o '" + dir + "/i.ply' --k 6 --max-radius 0.1 --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const PointSet ip = io::readScan(dir + "/i.ply");
+  ASSERT_EQ(ip.size(), 9u);
+  const Attribute* st = ip.attribute("normal_status");
+  ASSERT_NE(st, nullptr);
+  EXPECT_EQ(st->values[8], 2.0);  // undefined
+  EXPECT_EQ(st->values[0], 0.0);  // 6 neighbours found
+  EXPECT_NEAR(std::fabs(ip.normals[2]), 1.0, 0.05);
+}
+
+TEST(Normals, RealScansRunWithoutNan) {
+  MSCALE_REQUIRE_DATA(las, "scans/lone-star.las");
+  const auto dir = test::tempDir("normals");
+  const auto r = test::runMscale("normals '" + las + "' -o '" + dir + "/l.h5' --threads 2");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const Normals n = readNormals(dir + "/l.h5");
+  ASSERT_EQ(n.status.size(), 518862u);
+  size_t undefined = 0;
+  for (size_t i = 0; i < n.status.size(); ++i) {
+    for (int k = 0; k < 3; ++k) ASSERT_TRUE(std::isfinite(n.n[3 * i + size_t(k)]));
+    if (n.status[i] == 2) ++undefined;
+  }
+  // Measured 2026-12-12: a terrestrial scan's far, sparse points lack neighbours within
+  // 10 x spacing; keep the count within a generous bound of what was measured.
+  EXPECT_LT(undefined, n.status.size() / 20);
+  MSCALE_REQUIRE_DATA(kinect, "scans/office1_kinect.pcd");
+  const auto k = test::runMscale("normals '" + kinect + "' -o '" + dir + "/k.h5' --threads 2");
+  ASSERT_EQ(k.exitCode, 0) << k.err;
+  EXPECT_NE(k.err.find("orientation viewpoint"), std::string::npos) << k.err;
+  const Normals kn = readNormals(dir + "/k.h5");
+  const PointSet kp = io::readScan(kinect);
+  size_t away = 0;
+  for (size_t i = 0; i < kp.size(); ++i) {
+    const double* p = kp.position(i);
+    if (p[0] * kn.n[3 * i] + p[1] * kn.n[3 * i + 1] + p[2] * kn.n[3 * i + 2] > 0) ++away;
+  }
+  EXPECT_EQ(away, 0u) << "Kinect normals face the sensor at the origin";
+}
