@@ -58,7 +58,7 @@ endfunction()
 
 if(MSCALE_SANITIZE)
   # The sanitizer build covers the parsers: core, io, the CLI (for exit codes) and io tests.
-  mscale_module(spatial mscale_core lz4)
+  mscale_module(spatial mscale_core)
   add_executable(mscale_cli tools/main.cpp tools/options.cpp tools/cmd_info.cpp)
   target_compile_definitions(mscale_cli PRIVATE MSCALE_IO_ONLY=1)
   target_link_libraries(mscale_cli PRIVATE mscale_io mscale_spatial)
@@ -68,7 +68,7 @@ if(MSCALE_SANITIZE)
   return()
 endif()
 
-mscale_module(spatial mscale_core lz4)
+mscale_module(spatial mscale_core)
 mscale_module(engine mscale_io mscale_spatial TBB::tbb)
 mscale_module(fit mscale_engine mscale_spatial TBB::tbb)
 mscale_module(synth mscale_io)

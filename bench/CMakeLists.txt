@@ -1,1 +1,13 @@
-# benchmarks: see harness.sh
+# Benchmarks: Google Benchmark micro-benchmarks, with the peer (PCL) in the same binary.
+# PCL is linked by component and found by path: find_package(PCL) would pull VTK and Qt.
+find_package(benchmark REQUIRED)
+find_package(OpenMP REQUIRED)
+find_path(PCL_INCLUDE pcl/features/normal_3d_omp.h PATH_SUFFIXES pcl-1.13 pcl-1.12 REQUIRED)
+
+add_executable(bench_io bench_io.cpp)
+target_link_libraries(bench_io PRIVATE mscale benchmark::benchmark)
+
+add_executable(bench_normals bench_normals.cpp)
+target_include_directories(bench_normals SYSTEM PRIVATE ${PCL_INCLUDE})
+target_link_libraries(bench_normals PRIVATE mscale benchmark::benchmark pcl_features pcl_search pcl_kdtree
+                      pcl_common flann_cpp lz4 OpenMP::OpenMP_CXX)

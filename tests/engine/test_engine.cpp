@@ -95,7 +95,7 @@ std::vector<unsigned char> runDigest(const std::string& input, const std::string
   o.workDir = work;
   engine::Job job(input, o);
   job.scan();
-  NeighbourhoodDigest stage(0.07);
+  NeighbourhoodDigest stage(0.04);
   job.run(stage);
   std::vector<unsigned char> all;
   uint64_t next = 0;

@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <numeric>
 #include <filesystem>
 #include <set>
 #include <thread>
@@ -304,10 +305,32 @@ void Job::run(const TileStage& stage) {
                                            spill.preadAll(&recs[at], b.count * sizeof(SpillRecord), b.offset);
                                            at += b.count;
                                          }
-                                         // Owned points first (stable: input order), then the halo.
-                                         std::stable_partition(recs.begin(), recs.end(), [](const SpillRecord& r) {
-                                           return !(r.id & kHaloBit);
-                                         });
+                                         // Owned points first, then the halo; each part in Morton order of
+                                         // its position in the tile box so that queries walk the tree
+                                         // coherently. Order never changes a record: neighbours are always
+                                         // sorted by (distance, id).
+                                         const double lo[3] = {grid.origin[0], grid.origin[1], grid.origin[2]};
+                                         auto morton = [&](const SpillRecord& r) {
+                                           uint64_t code = 0;
+                                           uint32_t c[3];
+                                           for (int k = 0; k < 3; ++k) {
+                                             const double f = std::floor((r.xyz[k] - lo[k]) / grid.edge);
+                                             const double u = (r.xyz[k] - lo[k]) / grid.edge - f;
+                                             c[k] = uint32_t(std::clamp(u, 0.0, 1.0) * 2097151.0);
+                                           }
+                                           for (int b = 20; b >= 0; --b)
+                                             for (int k = 0; k < 3; ++k) code = (code << 1) | ((c[k] >> b) & 1u);
+                                           return code;
+                                         };
+                                         std::vector<std::pair<uint64_t, uint32_t>> keys(recs.size());
+                                         for (size_t i = 0; i < recs.size(); ++i)
+                                           keys[i] = {(recs[i].id & kHaloBit) | (morton(recs[i]) >> 1), uint32_t(i)};
+                                         std::sort(keys.begin(), keys.end());
+                                         {
+                                           std::vector<SpillRecord> sorted(recs.size());
+                                           for (size_t i = 0; i < keys.size(); ++i) sorted[i] = recs[keys[i].second];
+                                           recs.swap(sorted);
+                                         }
                                          PointSet& p = job->points;
                                          p.positions.resize(3 * recs.size());
                                          p.ids.resize(recs.size());
@@ -337,12 +360,19 @@ void Job::run(const TileStage& stage) {
                                                }) &
           tbb::make_filter<TileJob*, void>(tbb::filter_mode::serial_in_order, [&](TileJob* job) {
             std::unique_ptr<TileJob> own(job);
-            // Owned ids are increasing: write runs of consecutive ids with one pwrite each.
+            // Records by id, then runs of consecutive ids with one pwrite each.
             const auto& ids = job->points.ids;
+            std::vector<uint32_t> byId(job->owned);
+            std::iota(byId.begin(), byId.end(), 0u);
+            std::sort(byId.begin(), byId.end(), [&](uint32_t a, uint32_t b) { return ids[a] < ids[b]; });
+            std::vector<unsigned char> run;
             for (size_t a = 0; a < job->owned;) {
               size_t b = a + 1;
-              while (b < job->owned && ids[b] == ids[b - 1] + 1) ++b;
-              results.pwriteAll(job->records.data() + a * recBytes, (b - a) * recBytes, ids[a] * recBytes);
+              while (b < job->owned && ids[byId[b]] == ids[byId[b - 1]] + 1) ++b;
+              run.resize((b - a) * recBytes);
+              for (size_t i = a; i < b; ++i)
+                std::memcpy(&run[(i - a) * recBytes], job->records.data() + size_t(byId[i]) * recBytes, recBytes);
+              results.pwriteAll(run.data(), run.size(), ids[byId[a]] * recBytes);
               a = b;
             }
             work.markDone(job->tile);

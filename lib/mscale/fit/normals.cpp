@@ -69,9 +69,12 @@ NormalResult estimateNormals(const PointSet& points, const NormalParams& params,
   NormalResult res;
   res.normals.resize(3 * points.size());
   res.status.resize(points.size());
+  // Queries in tree order for cache locality; each point's result is independent of order.
+  const auto& order = tree.treeOrder();
   tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
     std::vector<spatial::Neighbor> nb;
-    for (size_t i = r.begin(); i < r.end(); ++i) {
+    for (size_t j = r.begin(); j < r.end(); ++j) {
+      const size_t i = order[j];
       const NormalRecord rec = normalRecord(tree, points.positions.data(), i, p, stage.support(), nb);
       std::memcpy(&res.normals[3 * i], rec.normal, 12);
       res.status[i] = rec.status;

@@ -1,99 +1,127 @@
 #include "mscale/spatial/kd_tree.h"
 
-#include <flann/algorithms/dist.h>
-#include <flann/algorithms/kdtree_single_index.h>
-
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace mscale::spatial {
-namespace {
 
-/// Collects every point with squared distance <= r2; FLANN prunes with worstDist().
-class CollectWithin : public flann::ResultSet<double> {
- public:
-  CollectWithin(double r2, std::vector<Neighbor>& out) : r2_(r2), out_(out) {}
-  bool full() const override { return true; }
-  void addPoint(double dist, size_t index) override {
-    if (dist <= r2_) out_.push_back({dist, uint32_t(index)});
-  }
-  double worstDist() const override { return r2_; }
-
- private:
-  double r2_;
-  std::vector<Neighbor>& out_;
-};
-
-}  // namespace
-
-struct KdTree::Impl {
-  flann::Matrix<double> data;
-  std::unique_ptr<flann::KDTreeSingleIndex<flann::L2_Simple<double>>> index;
-};
-
-KdTree::KdTree(const double* xyz, const uint64_t* ids, size_t n) : impl_(new Impl), xyz_(xyz), ids_(ids), n_(n) {
+KdTree::KdTree(const double* xyz, const uint64_t* ids, size_t n) : n_(n), ids_(ids) {
   if (n == 0) return;
-  impl_->data = flann::Matrix<double>(const_cast<double*>(xyz), n, 3);
-  // reorder = false: the tree indexes the caller's array, no copy.
-  impl_->index.reset(new flann::KDTreeSingleIndex<flann::L2_Simple<double>>(impl_->data,
-                                                                            flann::KDTreeSingleIndexParams(12, false)));
-  impl_->index->buildIndex();
+  perm_.resize(n);
+  std::iota(perm_.begin(), perm_.end(), 0u);
+  xyz_.assign(xyz, xyz + 3 * n);  // caller order during the build
+  nodes_.reserve(4 * (n / kLeafSize + 1));
+  nodes_.resize(1);
+  build(0, 0, uint32_t(n));
+  std::vector<double> ordered(3 * n);
+  for (size_t i = 0; i < n; ++i) std::copy_n(&xyz[3 * size_t(perm_[i])], 3, &ordered[3 * i]);
+  xyz_.swap(ordered);
 }
 
-KdTree::~KdTree() = default;
-
-void KdTree::sortByDistanceThenId(std::vector<Neighbor>& v) const {
-  // Recompute distances here so that they do not depend on FLANN's arithmetic.
-  std::sort(v.begin(), v.end(), [this](const Neighbor& a, const Neighbor& b) {
-    if (a.d2 != b.d2) return a.d2 < b.d2;
-    return ids_ ? ids_[a.index] < ids_[b.index] : a.index < b.index;
-  });
-}
-
-static inline double dist2(const double* q, const double* p) {
-  const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
-  return dx * dx + dy * dy + dz * dz;
-}
-
-void KdTree::radiusSquared(const double q[3], double r2, std::vector<Neighbor>& out) const {
-  out.clear();
-  if (n_ == 0) return;
-  // A hair of slack for FLANN's own rounding; the exact test follows.
-  CollectWithin collect(r2 * (1 + 1e-9) + 1e-300, out);
-  impl_->index->findNeighbors(collect, q, flann::SearchParams(flann::FLANN_CHECKS_UNLIMITED, 0.0f, false));
-  size_t w = 0;
-  for (auto& nb : out) {
-    nb.d2 = dist2(q, xyz_ + 3 * size_t(nb.index));
-    if (nb.d2 <= r2) out[w++] = nb;
+void KdTree::build(uint32_t node, uint32_t begin, uint32_t end) {
+  if (end - begin <= kLeafSize) {
+    nodes_[node] = {0.0, begin, end - begin, 0};
+    return;
   }
-  out.resize(w);
-  sortByDistanceThenId(out);
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (uint32_t i = begin; i < end; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const double v = xyz_[3 * size_t(perm_[i]) + size_t(k)];
+      lo[k] = std::min(lo[k], v);
+      hi[k] = std::max(hi[k], v);
+    }
+  uint32_t axis = 0;
+  for (uint32_t k = 1; k < 3; ++k)
+    if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
+  if (!(hi[axis] > lo[axis])) {  // all points coincide: one leaf, however large
+    nodes_[node] = {0.0, begin, end - begin, 0};
+    return;
+  }
+  const uint32_t mid = begin + (end - begin) / 2;
+  std::nth_element(perm_.begin() + begin, perm_.begin() + mid, perm_.begin() + end, [&](uint32_t a, uint32_t b) {
+    return xyz_[3 * size_t(a) + axis] < xyz_[3 * size_t(b) + axis];
+  });
+  // Left child: coordinates <= split; right child: >= split.
+  const double split = xyz_[3 * size_t(perm_[mid]) + axis];
+  const uint32_t left = uint32_t(nodes_.size());
+  nodes_.resize(left + 2);
+  nodes_[node] = {split, left, 0, axis};
+  build(left, begin, mid);
+  build(left + 1, mid, end);
 }
 
-void KdTree::radius(const double q[3], double r, std::vector<Neighbor>& out) const { radiusSquared(q, r * r, out); }
+/// Depth-first, near child first. `cellDist` is the squared distance from q to the node's
+/// cell, kept incrementally through the per-axis offsets `off` (Arya and Mount); a far cell
+/// is entered when that distance is <= the bound, so that points tying with the current
+/// worst are still seen and ties are settled by id.
+template <class Visit>
+void KdTree::descend(uint32_t node, const double* q, double cellDist, double off[3], Visit& visit,
+                     const double& bound) const {
+  const Node& nd = nodes_[node];
+  if (nd.count) {
+    visit(nd.first, nd.first + nd.count);
+    return;
+  }
+  const double diff = q[nd.axis] - nd.split;
+  const uint32_t nearChild = diff < 0 ? nd.first : nd.first + 1;
+  const uint32_t farChild = diff < 0 ? nd.first + 1 : nd.first;
+  descend(nearChild, q, cellDist, off, visit, bound);
+  const double old = off[nd.axis];
+  const double farDist = cellDist - old * old + diff * diff;
+  if (farDist <= bound) {
+    off[nd.axis] = diff;
+    descend(farChild, q, farDist, off, visit, bound);
+    off[nd.axis] = old;
+  }
+}
 
 void KdTree::knn(const double q[3], size_t k, double rmax, std::vector<Neighbor>& out) const {
   out.clear();
   if (n_ == 0 || k == 0) return;
-  const size_t want = std::min(k + 1, n_);
-  thread_local std::vector<size_t> idx;
-  thread_local std::vector<double> dst;
-  idx.resize(want);
-  dst.resize(want);
-  flann::KNNSimpleResultSet<double> rs(want);
-  impl_->index->findNeighbors(rs, q, flann::SearchParams(flann::FLANN_CHECKS_UNLIMITED, 0.0f, false));
-  rs.copy(idx.data(), dst.data(), want, false);
-  const size_t got = std::min(want, rs.size());
-  for (size_t i = 0; i < got; ++i) out.push_back({dist2(q, xyz_ + 3 * idx[i]), uint32_t(idx[i])});
-  sortByDistanceThenId(out);
-  const double rmax2 = rmax * rmax;
-  if (out.size() > k) {
-    // All points closer than the (k+1)-th are in `out`. If the k-th and (k+1)-th distances
-    // tie, which of the tied points FLANN kept is arbitrary: settle it by an exact radius query.
-    if (!(out[k - 1].d2 < out[k].d2)) radiusSquared(q, std::min(out[k - 1].d2, rmax2), out);
-    if (out.size() > k) out.resize(k);
-  }
-  while (!out.empty() && out.back().d2 > rmax2) out.pop_back();
+  double bound = rmax * rmax;
+  auto visit = [&](uint32_t b, uint32_t e) {
+    for (uint32_t j = b; j < e; ++j) {
+      const double* p = &xyz_[3 * size_t(j)];
+      const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 > bound) continue;
+      const uint32_t idx = perm_[j];
+      if (out.size() == k) {
+        if (!before(d2, idx, out.back().d2, out.back().index)) continue;
+        out.pop_back();
+      }
+      // Insertion into the sorted list of at most k.
+      size_t at = out.size();
+      out.push_back({d2, idx});
+      while (at > 0 && before(d2, idx, out[at - 1].d2, out[at - 1].index)) {
+        out[at] = out[at - 1];
+        --at;
+      }
+      out[at] = {d2, idx};
+      if (out.size() == k) bound = out.back().d2;
+    }
+  };
+  double off[3] = {0, 0, 0};
+  descend(0, q, 0.0, off, visit, bound);
+}
+
+void KdTree::radius(const double q[3], double r, std::vector<Neighbor>& out) const {
+  out.clear();
+  if (n_ == 0) return;
+  const double bound = r * r;
+  auto visit = [&](uint32_t b, uint32_t e) {
+    for (uint32_t j = b; j < e; ++j) {
+      const double* p = &xyz_[3 * size_t(j)];
+      const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 <= bound) out.push_back({d2, perm_[j]});
+    }
+  };
+  double off[3] = {0, 0, 0};
+  descend(0, q, 0.0, off, visit, bound);
+  std::sort(out.begin(), out.end(),
+            [this](const Neighbor& a, const Neighbor& b) { return before(a.d2, a.index, b.d2, b.index); });
 }
 
 }  // namespace mscale::spatial

@@ -1,8 +1,7 @@
-// KdTree: exact k-nearest and radius neighbour search over 3-D double points (FLANN inside).
+// KdTree: exact k-nearest and radius neighbour search over 3-D double points.
 #pragma once
 #include <cstddef>
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 namespace mscale::spatial {
@@ -14,30 +13,51 @@ struct Neighbor {
 
 /// Exact searches whose results are a pure function of the point set: neighbours come
 /// sorted by (squared distance, id), where id is the caller's stable point id (the input
-/// index), so that ties never depend on the tree's layout, the tile or the thread.
-/// Queries are const and may run concurrently.
+/// index), and ties are decided by that order inside the search itself, so that results never
+/// depend on the tree's layout, the tile or the thread. Queries are const and may run
+/// concurrently.
+///
+/// A 3-D tree written for this job (FLANN's generic KDTreeSingleIndex with its virtual
+/// result sets was 1.6x slower than PCL on k-NN normals): median splits on the widest axis,
+/// leaves of at most kLeafSize points stored contiguously, and the incremental cell distance
+/// of Arya and Mount for pruning.
 class KdTree {
  public:
-  /// `xyz` (3 per point) and `ids` must outlive the tree; ids may be null (index = id).
+  /// `xyz` (3 per point) is copied in tree order; `ids` must outlive the tree and may be null
+  /// (then id = index).
   KdTree(const double* xyz, const uint64_t* ids, size_t n);
-  ~KdTree();
-  KdTree(const KdTree&) = delete;
-  KdTree& operator=(const KdTree&) = delete;
 
   size_t size() const { return n_; }
-  /// The k nearest points within distance rmax of q (all of them if fewer).
+  /// The k points with the smallest (distance, id) within distance rmax of q (inclusive).
   void knn(const double q[3], size_t k, double rmax, std::vector<Neighbor>& out) const;
-  /// All points within distance r of q (inclusive).
+  /// All points within distance r of q (inclusive), sorted by (distance, id).
   void radius(const double q[3], double r, std::vector<Neighbor>& out) const;
 
+  /// The points in tree order (leaf by leaf): querying in this order keeps caches warm.
+  const std::vector<uint32_t>& treeOrder() const { return perm_; }
+
+  static constexpr uint32_t kLeafSize = 12;
+
  private:
-  void sortByDistanceThenId(std::vector<Neighbor>& v) const;
-  void radiusSquared(const double q[3], double r2, std::vector<Neighbor>& out) const;
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-  const double* xyz_;
-  const uint64_t* ids_;
+  struct Node {
+    double split;
+    uint32_t first;  // inner: index of the left child (right = first + 1); leaf: first point
+    uint32_t count;  // 0 for inner nodes
+    uint32_t axis;
+  };
+  void build(uint32_t node, uint32_t begin, uint32_t end);
+  template <class Visit>
+  void descend(uint32_t node, const double* q, double cellDist, double off[3], Visit& visit, const double& bound) const;
+  bool before(double d2a, uint32_t a, double d2b, uint32_t b) const {
+    return d2a != d2b ? d2a < d2b : id(a) < id(b);
+  }
+  uint64_t id(uint32_t i) const { return ids_ ? ids_[i] : i; }
+
   size_t n_;
+  const uint64_t* ids_;
+  std::vector<uint32_t> perm_;  // tree order -> caller's index
+  std::vector<double> xyz_;     // positions in tree order
+  std::vector<Node> nodes_;
 };
 
 }  // namespace mscale::spatial
