@@ -51,7 +51,7 @@ function(mscale_test module)
   target_include_directories(test_${module} PRIVATE ${CMAKE_SOURCE_DIR}/tests ${HDF5_INCLUDE_DIRS})
   target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES})
   target_compile_definitions(test_${module} PRIVATE
-    MSCALE_DATA_DIR="${MSCALE_DATA_DIR}" MSCALE_BINARY="$<TARGET_FILE:mscale_cli>")
+    MSCALE_DATA_DIR="${MSCALE_DATA_DIR}" MSCALE_BINARY="$<TARGET_FILE:mscale_cli>" MSCALE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_test(NAME ${module} COMMAND test_${module} --gtest_brief=1)
   set_tests_properties(${module} PROPERTIES TIMEOUT 1800)
 endfunction()

@@ -3,6 +3,10 @@
 
 #include "commands.h"
 #include "engine_options.h"
+#include <cmath>
+#include <optional>
+
+#include "mscale/core/config.h"
 #include "mscale/core/error.h"
 #include "mscale/core/units.h"
 #include "mscale/fit/normals.h"
@@ -28,26 +32,40 @@ int cmdNormals(int argc, char** argv) {
       .engineFlags();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("mscale normals: -o OUT is required");
+  // Values: a flag the user gave, else the --config file's [normals] table, else the default.
+  Config cfg;
+  if (o.has("config"))
+    cfg = Config::load(o.get("config"), "normals", "k,radius,max_radius,max_radius_spacings,orient_cell,recompute");
+  auto number = [&](const char* flag, const char* key) -> std::optional<double> {
+    if (o.given(flag)) return o.getDouble(flag);
+    if (auto v = cfg.number(key)) return v;
+    if (o.has(flag)) return o.getDouble(flag);
+    return std::nullopt;
+  };
   fit::NormalParams p;
-  const long long k = o.getInt("k");
-  if (k < 3 || k > 1000) throw UsageError("mscale normals: --k must be between 3 and 1000");
+  const double k = *number("k", "k");
+  if (k < 3 || k > 1000 || k != std::floor(k)) throw UsageError("mscale normals: k must be an integer between 3 and 1000");
   p.k = unsigned(k);
-  if (o.has("radius")) {
-    p.radius = o.getDouble("radius");
-    if (!(p.radius > 0)) throw UsageError("mscale normals: --radius must be > 0");
+  if (auto r = number("radius", "radius"); r && *r != 0) {
+    if (!(*r > 0)) throw UsageError("mscale normals: --radius must be > 0");
+    p.radius = *r;
   }
-  if (o.has("max-radius")) {
-    if (o.has("radius")) throw UsageError("mscale normals: --radius and --max-radius exclude each other");
-    p.maxRadius = o.getDouble("max-radius");
-    if (!(p.maxRadius > 0)) throw UsageError("mscale normals: --max-radius must be > 0");
+  if (auto r = number("max-radius", "max_radius"); r && *r != 0) {
+    if (p.radius > 0) throw UsageError("mscale normals: --radius and --max-radius exclude each other");
+    if (!(*r > 0)) throw UsageError("mscale normals: --max-radius must be > 0");
+    p.maxRadius = *r;
+  }
+  if (auto s = cfg.number("max_radius_spacings")) {
+    if (!(*s > 0)) throw UsageError("mscale normals: max_radius_spacings must be > 0");
+    p.maxRadiusSpacings = *s;
   }
   if (o.has("viewpoint")) {
     const auto v = parseDoubleList(o.get("viewpoint"), "--viewpoint", 3);
     p.viewpoint = std::array<double, 3>{v[0], v[1], v[2]};
   }
-  p.cellSpacings = o.getDouble("orient-cell");
+  p.cellSpacings = *number("orient-cell", "orient_cell");
   if (p.cellSpacings < 0) throw UsageError("mscale normals: --orient-cell must be >= 0");
-  p.recompute = o.on("recompute");
+  p.recompute = o.on("recompute") || cfg.boolean("recompute").value_or(false);
   const std::string out = o.get("output");
   const auto rep = fit::runNormals(o.get("IN"), out, p, engineOptions(o, out), o.commandLine());
   if (!o.on("quiet")) {

@@ -80,12 +80,14 @@ bool Options::parse(int argc, char** argv) {
       if (spec->isFlag) {
         if (inlineVal) throw UsageError("mscale " + command_ + ": --" + name + " takes no value");
         values_[name] = "1";
+        given_[name] = true;
       } else {
         if (!inlineVal) {
           if (i + 1 >= argc) throw UsageError("mscale " + command_ + ": --" + name + " needs a value (" + spec->metavar + ")");
           val = argv[++i];
         }
         values_[name] = val;
+        given_[name] = true;
       }
       continue;
     }

@@ -25,6 +25,8 @@ class Options {
   bool parse(int argc, char** argv);
 
   bool has(const std::string& name) const;
+  /// True when the user gave the option (not just its default).
+  bool given(const std::string& name) const { return given_.count(name) > 0; }
   std::string get(const std::string& name) const;
   double getDouble(const std::string& name) const;
   long long getInt(const std::string& name) const;
@@ -42,6 +44,7 @@ class Options {
   std::vector<std::pair<std::string, std::string>> positionals_;
   std::vector<bool> positionalOptional_;
   std::map<std::string, std::string> values_;
+  std::map<std::string, bool> given_;
 };
 
 }  // namespace mscale::cli

@@ -269,3 +269,26 @@ TEST(Normals, RealScansRunWithoutNan) {
   }
   EXPECT_EQ(away, 0u) << "Kinect normals face the sensor at the origin";
 }
+
+TEST(Normals, ConfigFileFlagsOverrideAndEffectiveConfigIsStored) {
+  const auto dir = test::tempDir("normals");
+  const std::string in = makeScan(dir, "p.ply", shape("sphere", 5000));
+  test::writeText(dir + "/c.toml", "[normals]\nk = 8\norient_cell = 0\n");
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/a.h5' --recompute --quiet --config '" + dir + "/c.toml'").exitCode, 0);
+  io::StoreReader a(dir + "/a.h5");
+  EXPECT_NE(a.stringAttribute("/", "config").find("k = 8\n"), std::string::npos);
+  EXPECT_NE(a.stringAttribute("/", "command").find("--config"), std::string::npos);
+  EXPECT_EQ(a.stringAttribute("/", "format"), "mscale");
+  EXPECT_EQ(a.intAttribute("/", "point_count"), 5000);
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/b.h5' --recompute --quiet --k 12 --config '" + dir + "/c.toml'").exitCode, 0);
+  EXPECT_NE(io::StoreReader(dir + "/b.h5").stringAttribute("/", "config").find("k = 12\n"), std::string::npos);
+  // The shipped defaults file is valid and gives the same result as no file.
+  const std::string shipped = std::string(MSCALE_SOURCE_DIR) + "/configs/normals.toml";
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/d.h5' --recompute --quiet --config '" + shipped + "'").exitCode, 0);
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/e.h5' --recompute --quiet").exitCode, 0);
+  EXPECT_EQ(readNormals(dir + "/d.h5").n, readNormals(dir + "/e.h5").n);
+  test::writeText(dir + "/bad.toml", "[normals]\nkk = 3\n");
+  const auto r = test::runMscale("normals '" + in + "' -o '" + dir + "/x.h5' --config '" + dir + "/bad.toml'");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("unknown key 'kk'"), std::string::npos) << r.err;
+}

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# ./run bench: runs the benchmarks side by side with the peer (PCL) and writes a table and a
+# CSV of figures under OUTDIR. Usage: harness.sh BUILD_DIR OUTDIR [--quick]
+# The 20M-point streaming run needs about 2 GB of disk in OUTDIR and a few minutes.
+set -euo pipefail
+BUILD=$1
+OUT=$2
+QUICK=${3:-}
+mkdir -p "$OUT"
+export MSCALE_BENCH_DIR="$OUT/inputs"
+mkdir -p "$MSCALE_BENCH_DIR"
+CSV="$OUT/figures.csv"
+echo "figure,value,unit,command" > "$CSV"
+
+echo "== Google Benchmark: readers"
+"$BUILD/bench/bench_io" --benchmark_out="$OUT/bench_io.json" --benchmark_out_format=json | tee "$OUT/bench_io.txt"
+echo "== Google Benchmark: normals, mscale against PCL NormalEstimationOMP (1M points, k = 16)"
+"$BUILD/bench/bench_normals" --benchmark_out="$OUT/bench_normals.json" --benchmark_out_format=json | tee "$OUT/bench_normals.txt"
+python3 - "$OUT" "$CSV" <<'PY'
+import json, sys
+out, csv = sys.argv[1], sys.argv[2]
+rows = []
+for name in ("bench_io", "bench_normals"):
+    for b in json.load(open(f"{out}/{name}.json"))["benchmarks"]:
+        if "bytes_per_second" in b:
+            rows.append((b["name"], b["bytes_per_second"] / 1e6, "MB/s"))
+        rows.append((b["name"], b["points_per_s"], "points/s"))
+with open(csv, "a") as f:
+    for n, v, u in rows:
+        f.write(f"{n},{v:.6g},{u},{name}\n")
+PY
+
+N=20000000
+[ "$QUICK" = "--quick" ] && N=2000000
+echo "== streaming $N points through normals with --memory 1G (peak RSS) against one in-core tile"
+SCAN="$MSCALE_BENCH_DIR/plane_${N}.ply"
+[ -f "$SCAN" ] || "$BUILD/mscale" synth plane-waves -n "$N" --sampling jittered --noise 0.0001 -o "$SCAN" --quiet
+run() {  # label, extra args
+  local label=$1; shift
+  /usr/bin/time -f "%e %M" -o "$OUT/time_$label.txt" "$BUILD/mscale" normals "$SCAN" -o "$OUT/normals_$label.h5" \
+    --recompute --threads 2 "$@" 2> "$OUT/log_$label.txt" || { cat "$OUT/log_$label.txt"; exit 1; }
+  read -r secs kb < "$OUT/time_$label.txt"
+  echo "$label: ${secs} s wall, peak RSS $((kb / 1024)) MB, $(python3 -c "print(f'{$N/$secs/1e3:.0f}')")k points/s"
+  echo "normals_${N}_${label}_wall,$secs,s,mscale normals --threads 2 $*" >> "$CSV"
+  echo "normals_${N}_${label}_peak_rss,$((kb / 1024)),MB,mscale normals --threads 2 $*" >> "$CSV"
+}
+run streamed_1G --memory 1G
+run incore --memory 64G
+rm -f "$OUT"/normals_*.h5
+echo "== figures: $CSV"
+column -s, -t "$CSV"
