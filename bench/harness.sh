@@ -23,11 +23,11 @@ rows = []
 for name in ("bench_io", "bench_normals"):
     for b in json.load(open(f"{out}/{name}.json"))["benchmarks"]:
         if "bytes_per_second" in b:
-            rows.append((b["name"], b["bytes_per_second"] / 1e6, "MB/s"))
-        rows.append((b["name"], b["points_per_s"], "points/s"))
+            rows.append((b["name"], b["bytes_per_second"] / 1e6, "MB/s", name))
+        rows.append((b["name"], b["points_per_s"], "points/s", name))
 with open(csv, "a") as f:
-    for n, v, u in rows:
-        f.write(f"{n},{v:.6g},{u},{name}\n")
+    for n, v, u, src in rows:
+        f.write(f"{n},{v:.6g},{u},{src}\n")
 PY
 
 N=20000000
