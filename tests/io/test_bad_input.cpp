@@ -110,6 +110,16 @@ TEST_P(BadInput, InfoRefusesWithExitCode2AndAClearMessage) {
   EXPECT_NE(r.err.find(path), std::string::npos) << "message does not name the file: " << r.err;
   EXPECT_NE(r.err.find(bc.message), std::string::npos) << "expected '" << bc.message << "' in: " << r.err;
   EXPECT_EQ(r.err.find("Sanitizer"), std::string::npos) << r.err;
+#ifndef MSCALE_IO_ONLY
+  // Through the engine too: same refusal, and nothing left behind that looks like output.
+  const std::string out = dir + "/out.h5";
+  const auto n = test::runMscale("normals '" + path + "' -o '" + out + "' --quiet");
+  EXPECT_EQ(n.exitCode, 2) << n.err;
+  EXPECT_NE(n.err.find(bc.message), std::string::npos) << n.err;
+  EXPECT_FALSE(test::fileExists(out));
+  EXPECT_FALSE(test::fileExists(out + ".part"));
+  EXPECT_FALSE(test::fileExists(out + ".work")) << "a run that computed nothing leaves no work folder";
+#endif
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(corpus()),

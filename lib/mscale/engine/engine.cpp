@@ -93,6 +93,8 @@ struct Job::Impl {
   std::unique_ptr<OccupancyCounter> occupancy;
   size_t recordBytes = 0;
   bool ran = false;
+  bool keepWork = false;  // once tiles are computed, the folder is what --resume needs
+  bool finished = false;
   std::unique_ptr<tbb::global_control> threads;
 
   Impl(std::string in, EngineOptions o)
@@ -106,7 +108,11 @@ Job::Job(std::string input, EngineOptions options) : impl_(new Impl(std::move(in
   if (impl_->opt.workDir.empty()) throw UsageError("engine: no work folder given");
 }
 
-Job::~Job() = default;
+Job::~Job() {
+  // A run that failed before computing anything leaves nothing to resume: clean up. One that
+  // failed later keeps its journal for --resume (a SIGKILL skips this, harmlessly).
+  if (!impl_->finished && !impl_->keepWork) impl_->work.remove();
+}
 
 const ScanSummary& Job::scan() {
   // The work folder is opened (and, without --resume, emptied) by run(); the scan writes its
@@ -280,6 +286,7 @@ void Job::run(const TileStage& stage) {
     std::vector<unsigned char> records;
   };
   RawFile spill(m.work.file("spill.bin"), O_RDONLY);
+  m.keepWork = true;
   Progress progress(stage.name(), summary_.points, "points", m.opt.quiet);
   uint64_t resumedPoints = 0;
   for (size_t t = 0; t < nTiles; ++t)
@@ -414,6 +421,9 @@ void Job::forEachChunk(size_t chunkPoints,
   }
 }
 
-void Job::finish() { impl_->work.remove(); }
+void Job::finish() {
+  impl_->work.remove();
+  impl_->finished = true;
+}
 
 }  // namespace mscale::engine

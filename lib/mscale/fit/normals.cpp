@@ -160,6 +160,7 @@ NormalReport runNormals(const std::string& input, const std::string& output, con
   if (params.radius < 0 || (params.radius == 0 && params.k < 3))
     throw UsageError("normals: need k >= 3 or a positive --radius");
   if (params.radius > 0 && params.maxRadius > 0) throw UsageError("normals: --radius and --max-radius exclude each other");
+  io::checkWritable(output);
   engine::Job job(input, eopt);
   const engine::ScanSummary& s = job.scan();
   NormalStage stage(params);

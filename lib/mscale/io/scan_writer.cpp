@@ -404,6 +404,13 @@ void writeScan(const std::string& path, const PointSet& points) {
   w->close();
 }
 
+void checkWritable(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw IoError(path, "cannot write the output: folder '" + dir + "': " + std::strerror(errno));
+}
+
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), temp_(path_ + ".part") {}
 
 AtomicFile::~AtomicFile() {

@@ -52,6 +52,10 @@ std::unique_ptr<ScanWriter> createScanWriter(const std::string& path, const Scan
 /// Writes a whole PointSet (points, normals, attributes, faces) by extension.
 void writeScan(const std::string& path, const PointSet& points);
 
+/// Throws IoError (exit 1) naming `path` when its folder does not exist or is not writable:
+/// checked before a long run starts, not after it.
+void checkWritable(const std::string& path);
+
 /// A file written under "<path>.part" and renamed to `path` by commit(); removed if never
 /// committed. Nothing that looks complete is ever left by a failed run.
 class AtomicFile {
