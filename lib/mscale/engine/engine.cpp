@@ -148,6 +148,9 @@ const ScanSummary& Job::scan() {
   }
   progress.finish();
   if (std::fflush(out) != 0) throw IoError(pointsPath, "write failed (disk full?)");
+  // The rest of the file (faces, other elements) is read too: a broken tail must fail the
+  // run, not slip through into an output that looks complete.
+  summary_.faces = reader->readFaces().size();
   summary_.nanDropped = reader->nanDropped();
   if (summary_.points == 0) throw InputError(impl_->input, "no points");
   summary_.spacing = sampler.spacing();
