@@ -8,6 +8,7 @@
 #include <tbb/parallel_pipeline.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -114,7 +115,12 @@ Job::~Job() {
   if (!impl_->finished && !impl_->keepWork) impl_->work.remove();
 }
 
+static double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 const ScanSummary& Job::scan() {
+  const auto t0 = std::chrono::steady_clock::now();
   // The work folder is opened (and, without --resume, emptied) by run(); the scan writes its
   // copy of the points into a private file name first.
   auto reader = io::openScan(impl_->input);
@@ -156,11 +162,13 @@ const ScanSummary& Job::scan() {
   summary_.spacing = sampler.spacing();
   if (!(summary_.spacing > 0)) summary_.spacing = summary_.bounds.diagonal() / std::max<double>(1, std::sqrt(double(summary_.points)));
   if (!(summary_.spacing > 0)) summary_.spacing = 1;  // all points coincide
+  stats_.scanSeconds = secondsSince(t0);
   return summary_;
 }
 
 void Job::run(const TileStage& stage) {
   Impl& m = *impl_;
+  const auto t0 = std::chrono::steady_clock::now();
   const StageNeeds needs = stage.needs();
   if (needs.kind == StageNeeds::Kind::WholeObject)
     throw UsageError("stage '" + stage.name() + "' needs the whole object at once and cannot be streamed in tiles");
@@ -290,6 +298,8 @@ void Job::run(const TileStage& stage) {
   };
   RawFile spill(m.work.file("spill.bin"), O_RDONLY);
   m.keepWork = true;
+  stats_.tileSeconds = secondsSince(t0);
+  const auto t1 = std::chrono::steady_clock::now();
   Progress progress(stage.name(), summary_.points, "points", m.opt.quiet);
   uint64_t resumedPoints = 0;
   for (size_t t = 0; t < nTiles; ++t)
@@ -390,6 +400,7 @@ void Job::run(const TileStage& stage) {
           }));
   progress.finish();
   checkInterrupt();
+  stats_.computeSeconds = secondsSince(t1);
   ::unlink(m.work.file("spill.bin").c_str());
   m.ran = true;
 }

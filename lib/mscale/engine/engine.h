@@ -27,6 +27,7 @@ constexpr uint64_t kBytesPerTilePoint = 160;
 struct RunStats {
   uint64_t tiles = 0, tilesResumed = 0, haloPoints = 0, maxTilePoints = 0;
   double tileEdge = 0;
+  double scanSeconds = 0, tileSeconds = 0, computeSeconds = 0;  // wall time of the passes
 };
 
 /// One run of one stage over one input. Usage: scan(), run(stage), then forEachChunk() to

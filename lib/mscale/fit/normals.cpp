@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 
@@ -177,6 +178,7 @@ NormalReport runNormals(const std::string& input, const std::string& output, con
                 p.k, p.radius, p.maxRadius, p.maxRadiusSpacings, p.cellSpacings, p.recompute ? "true" : "false");
   NormalsOutput out(output, s.points, input, commandLine, config);
   const bool keep = s.header.hasNormals && !p.recompute;
+  auto writeStart = std::chrono::steady_clock::now();
   const size_t chunk = 1 << 16;
   std::vector<float> normals;
   std::vector<uint8_t> status;
@@ -201,6 +203,7 @@ NormalReport runNormals(const std::string& input, const std::string& output, con
       }
     };
     std::unique_ptr<CellOrienter> orient;
+    const auto t0 = std::chrono::steady_clock::now();
     if (wantsMst(p)) {
       rep.orientation = "mst";
       orient = std::make_unique<CellOrienter>(s.bounds.min, p.cellSpacings * s.spacing);
@@ -214,6 +217,9 @@ NormalReport runNormals(const std::string& input, const std::string& output, con
     } else {
       rep.orientation = p.viewpoint ? "viewpoint" : "none";
     }
+    const auto t1 = std::chrono::steady_clock::now();
+    rep.orientSeconds = std::chrono::duration<double>(t1 - t0).count();
+    writeStart = t1;
     job.forEachChunk(chunk, [&](const PointSet& pts, const unsigned char* rec) {
       unpack(pts, rec);
       for (size_t i = 0; i < pts.size(); ++i) {
@@ -230,6 +236,7 @@ NormalReport runNormals(const std::string& input, const std::string& output, con
   }
   out.commit();
   job.finish();
+  rep.writeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - writeStart).count();
   return rep;
 }
 

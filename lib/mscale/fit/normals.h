@@ -69,6 +69,7 @@ struct NormalReport {
   std::string orientation;  // "viewpoint", "mst", "none" or "input"
   engine::RunStats engine;
   double spacing = 0, support = 0;
+  double orientSeconds = 0, writeSeconds = 0;
 };
 
 /// `mscale normals IN -o OUT`: streams IN through the engine and writes OUT (.h5 store or

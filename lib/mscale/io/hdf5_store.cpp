@@ -1,12 +1,18 @@
 #include "mscale/io/hdf5_store.h"
 
 #include <hdf5.h>
+#include <tbb/task_group.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <atomic>
 #include <cstring>
+#include <deque>
 #include <map>
+#include <memory>
+#include <thread>
 
 #include "mscale/core/error.h"
 
@@ -76,6 +82,39 @@ void writeScalarAttr(hid_t obj, const std::string& name, hid_t ftype, hid_t mtyp
   if (r < 0) throw IoError(file, "cannot write HDF5 attribute " + name);
 }
 
+size_t typeSize(H5Type t) {
+  switch (t) {
+    case H5Type::Float64: case H5Type::Int64: case H5Type::UInt64: return 8;
+    case H5Type::Float32: return 4;
+    case H5Type::UInt8: return 1;
+  }
+  return 8;
+}
+
+/// One compressed chunk on its way to the file: filled by a worker task, written by the
+/// writer thread in chunk order (so that the file's layout, hence its bytes, is the same
+/// whatever the thread timing).
+struct CompressedChunk {
+  hid_t dataset;
+  hsize_t offset[3] = {0, 0, 0};
+  std::vector<unsigned char> bytes;
+  std::atomic<bool> ready{false};
+  bool failed = false;
+};
+
+/// The HDF5 filter pipeline of every chunked dataset, done by hand: byte shuffle, then
+/// deflate level 1 (zlib stream), exactly what H5Pset_shuffle + H5Pset_deflate(1) store.
+void shuffleDeflate(const unsigned char* in, size_t bytes, size_t elemSize, CompressedChunk& out) {
+  std::vector<unsigned char> shuffled(bytes);
+  const size_t n = bytes / elemSize;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t b = 0; b < elemSize; ++b) shuffled[b * n + i] = in[i * elemSize + b];
+  uLongf len = compressBound(uLong(bytes));
+  out.bytes.resize(len);
+  out.failed = compress2(out.bytes.data(), &len, shuffled.data(), uLong(bytes), 1) != Z_OK;
+  out.bytes.resize(len);
+}
+
 }  // namespace
 
 struct StoreWriter::Impl {
@@ -85,9 +124,17 @@ struct StoreWriter::Impl {
     hid_t id;
     H5Type type;
     std::vector<hsize_t> dims;
+    hsize_t chunkRows = 0;
+    size_t rowBytes = 0;
+    hsize_t nextRow = 0;                 // rows must arrive in order
+    std::vector<unsigned char> pending;  // the chunk being filled
   };
   std::map<std::string, Dataset> datasets;
   bool committed = false;
+  // Compression runs in worker tasks; at most kInFlight chunks wait, which bounds memory.
+  static constexpr size_t kInFlight = 8;
+  tbb::task_group tasks;
+  std::deque<std::unique_ptr<CompressedChunk>> queue;
 
   hid_t object(const std::string& name) {
     if (name.empty() || name == "/") return file;
@@ -95,7 +142,42 @@ struct StoreWriter::Impl {
     if (it != datasets.end()) return it->second.id;
     throw IoError(temp, "no such dataset " + name);
   }
+
+  void submit(Dataset& d, hsize_t chunkIndex) {
+    auto c = std::make_unique<CompressedChunk>();
+    c->dataset = d.id;
+    c->offset[0] = chunkIndex * d.chunkRows;
+    CompressedChunk* raw = c.get();
+    auto data = std::make_shared<std::vector<unsigned char>>(std::move(d.pending));
+    d.pending.clear();
+    const size_t elem = typeSize(d.type);
+    queue.push_back(std::move(c));
+    tasks.run([raw, data, elem] {
+      shuffleDeflate(data->data(), data->size(), elem, *raw);
+      raw->ready.store(true, std::memory_order_release);
+    });
+    drain(kInFlight);
+  }
+
+  /// Writes finished chunks from the front of the queue until at most `keep` remain.
+  void drain(size_t keep) {
+    while (!queue.empty()) {
+      CompressedChunk& c = *queue.front();
+      if (!c.ready.load(std::memory_order_acquire)) {
+        if (queue.size() <= keep) return;
+        // Waiting takes part in the work: with one thread, that is where chunks compress.
+        tasks.wait();
+      }
+      if (c.failed) throw IoError(path, "compression failed");
+      if (H5Dwrite_chunk(c.dataset, H5P_DEFAULT, 0, c.offset, c.bytes.size(), c.bytes.data()) < 0)
+        throw IoError(path, "cannot write to the HDF5 output (disk full?)");
+      queue.pop_front();
+    }
+  }
+
   void closeAll() {
+    tasks.wait();
+    queue.clear();
     for (auto& d : datasets) H5Dclose(d.second.id);
     datasets.clear();
     if (file >= 0) H5Fclose(file);
@@ -127,25 +209,30 @@ const std::string& StoreWriter::path() const { return impl_->path; }
 
 void StoreWriter::createDataset(const std::string& name, H5Type type, const std::vector<uint64_t>& dims,
                                 const std::string& description, const std::string& units) {
+  if (dims.empty() || dims.size() > 3) throw IoError(impl_->path, name + ": datasets have 1 to 3 dimensions");
   ensureGroups(impl_->file, name);
   std::vector<hsize_t> d(dims.begin(), dims.end());
   hid_t space = H5Screate_simple(int(d.size()), d.data(), nullptr);
   hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
-  // Chunks of about 64k rows keep a chunk near 1.5 MB for N x 3 doubles.
-  std::vector<hsize_t> chunk = d;
+  Impl::Dataset ds{-1, type, d, 0, 0, 0, {}};
+  size_t rowElems = 1;
+  for (size_t k = 1; k < d.size(); ++k) rowElems *= size_t(d[k]);
+  ds.rowBytes = rowElems * typeSize(type);
   if (d[0] > 0) {
-    hsize_t rowBytes = 1;
-    for (size_t k = 1; k < d.size(); ++k) rowBytes *= d[k];
-    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(d[0], (1u << 18) / std::max<hsize_t>(1, rowBytes)));
+    // Chunks of about 1 MiB along rows, whole along the other dimensions.
+    std::vector<hsize_t> chunk = d;
+    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(d[0], (1u << 20) / std::max<size_t>(1, ds.rowBytes)));
+    ds.chunkRows = chunk[0];
     H5Pset_chunk(plist, int(chunk.size()), chunk.data());
     H5Pset_shuffle(plist);
     H5Pset_deflate(plist, 1);
   }
-  hid_t id = H5Dcreate2(impl_->file, name.c_str(), fileType(type), space, H5P_DEFAULT, plist, H5P_DEFAULT);
+  ds.id = H5Dcreate2(impl_->file, name.c_str(), fileType(type), space, H5P_DEFAULT, plist, H5P_DEFAULT);
   H5Pclose(plist);
   H5Sclose(space);
-  if (id < 0) throw IoError(impl_->path, "cannot create dataset " + name);
-  impl_->datasets[name] = {id, type, d};
+  if (ds.id < 0) throw IoError(impl_->path, "cannot create dataset " + name);
+  const hid_t id = ds.id;
+  impl_->datasets[name] = std::move(ds);
   writeStringAttr(id, "description", description, impl_->path);
   if (!units.empty()) writeStringAttr(id, "units", units, impl_->path);
 }
@@ -154,18 +241,23 @@ void StoreWriter::writeRows(const std::string& name, uint64_t row0, uint64_t row
   auto it = impl_->datasets.find(name);
   if (it == impl_->datasets.end()) throw IoError(impl_->path, "no such dataset " + name);
   if (rows == 0) return;
-  const auto& ds = it->second;
-  std::vector<hsize_t> start(ds.dims.size(), 0), count = ds.dims;
-  start[0] = row0;
-  count[0] = rows;
+  auto& ds = it->second;
+  if (row0 != ds.nextRow)
+    throw IoError(impl_->path, name + ": rows must be written in order (got row " + std::to_string(row0) +
+                                   ", expected " + std::to_string(ds.nextRow) + ")");
   if (row0 + rows > ds.dims[0]) throw IoError(impl_->path, "rows beyond the end of " + name);
-  hid_t fspace = H5Dget_space(ds.id);
-  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
-  hid_t mspace = H5Screate_simple(int(count.size()), count.data(), nullptr);
-  const herr_t r = H5Dwrite(ds.id, nativeType(ds.type), mspace, fspace, H5P_DEFAULT, data);
-  H5Sclose(mspace);
-  H5Sclose(fspace);
-  if (r < 0) throw IoError(impl_->path, "cannot write rows of " + name + " (disk full?)");
+  const unsigned char* src = static_cast<const unsigned char*>(data);
+  const size_t chunkBytes = size_t(ds.chunkRows) * ds.rowBytes;
+  size_t left = size_t(rows) * ds.rowBytes;
+  while (left) {
+    if (ds.pending.empty()) ds.pending.reserve(chunkBytes);
+    const size_t take = std::min(left, chunkBytes - ds.pending.size());
+    ds.pending.insert(ds.pending.end(), src, src + take);
+    src += take;
+    left -= take;
+    ds.nextRow += take / ds.rowBytes;
+    if (ds.pending.size() == chunkBytes) impl_->submit(ds, (ds.nextRow - 1) / ds.chunkRows);
+  }
 }
 
 void StoreWriter::setStringAttribute(const std::string& object, const std::string& name, const std::string& value) {
@@ -179,6 +271,18 @@ void StoreWriter::setDoubleAttribute(const std::string& object, const std::strin
 }
 
 void StoreWriter::commit() {
+  for (auto& [name, ds] : impl_->datasets) {
+    if (ds.nextRow != ds.dims[0])
+      throw IoError(impl_->path, name + ": " + std::to_string(ds.nextRow) + " of " + std::to_string(ds.dims[0]) +
+                                     " rows written");
+    if (!ds.pending.empty()) {  // the edge chunk is stored whole, padded with zeros
+      const hsize_t index = (ds.nextRow - 1) / ds.chunkRows;
+      ds.pending.resize(size_t(ds.chunkRows) * ds.rowBytes, 0);
+      impl_->submit(ds, index);
+    }
+  }
+  impl_->tasks.wait();
+  impl_->drain(0);
   setIntAttribute("/", "complete", 1);
   for (auto& d : impl_->datasets) H5Dclose(d.second.id);
   impl_->datasets.clear();
