@@ -34,7 +34,14 @@ N=20000000
 [ "$QUICK" = "--quick" ] && N=2000000
 echo "== streaming $N points through normals with --memory 1G (peak RSS) against one in-core tile"
 SCAN="$MSCALE_BENCH_DIR/plane_${N}.ply"
-[ -f "$SCAN" ] || "$BUILD/mscale" synth plane-waves -n "$N" --sampling jittered --noise 0.0001 -o "$SCAN" --quiet
+if [ ! -f "$SCAN" ]; then
+  /usr/bin/time -f "%e %M" -o "$OUT/time_synth.txt" "$BUILD/mscale" synth plane-waves -n "$N" --sampling jittered \
+    --noise 0.0001 -o "$SCAN" --quiet
+  read -r secs kb < "$OUT/time_synth.txt"
+  echo "synth $N points: ${secs} s, peak RSS $((kb / 1024)) MB"
+  echo "synth_${N}_wall,$secs,s,mscale synth plane-waves -n $N" >> "$CSV"
+  echo "synth_${N}_peak_rss,$((kb / 1024)),MB,mscale synth plane-waves -n $N" >> "$CSV"
+fi
 run() {  # label, extra args
   local label=$1; shift
   /usr/bin/time -f "%e %M" -o "$OUT/time_$label.txt" "$BUILD/mscale" normals "$SCAN" -o "$OUT/normals_$label.h5" \

@@ -13,13 +13,13 @@ namespace mscale::cli {
 namespace {
 /// A short field name to its dataset: "normal_status" -> /points/normal_status, "tau" ->
 /// /gls/tau, ...; a name starting with '/' is a dataset path.
-std::string datasetOf(const io::StoreReader& r, const std::string& field) {
+std::string datasetOf(const io::StoreReader& r, const std::string& file, const std::string& field) {
   if (!field.empty() && field[0] == '/') return field;
   for (const char* group : {"/points/", "/gls/", "/pertinence/", "/multiscale/", "/curvature/", "/igss/"}) {
     const std::string d = group + field;
     if (r.has(d)) return d;
   }
-  throw InputError("", "no field '" + field + "' in the file (give a dataset path such as /points/normal_status)");
+  throw InputError(file, "no field '" + field + "' in the file (give a dataset path such as /points/normal_status)");
 }
 }  // namespace
 
@@ -56,7 +56,7 @@ int cmdExport(int argc, char** argv) {
   layout.points = n;
   layout.comments = {"mscale export of " + file};
   for (const auto& f : fields) {
-    const std::string d = datasetOf(r, f);
+    const std::string d = datasetOf(r, file, f);
     const auto dims = r.dims(d);
     if (dims.empty() || dims[0] != n) throw InputError(file, d + " is not a per-point dataset");
     const auto v = r.readDouble(d);

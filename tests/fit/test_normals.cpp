@@ -292,3 +292,25 @@ TEST(Normals, ConfigFileFlagsOverrideAndEffectiveConfigIsStored) {
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("unknown key 'kk'"), std::string::npos) << r.err;
 }
+
+TEST(Normals, ExportToPlyAndInfoJson) {
+  const auto dir = test::tempDir("normals");
+  const std::string in = makeScan(dir, "s.ply", shape("torus", 3000));
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/n.h5' --recompute --quiet").exitCode, 0);
+  auto r = test::runMscale("export '" + dir + "/n.h5' -o '" + dir + "/e.ply' --field normal,normal_status");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const PointSet e = io::readScan(dir + "/e.ply");
+  const Normals n = readNormals(dir + "/n.h5");
+  EXPECT_EQ(e.normals, n.n);
+  ASSERT_NE(e.attribute("normal_status"), nullptr);
+  EXPECT_EQ(e.positions, io::readScan(in).positions);
+  r = test::runMscale("export '" + dir + "/n.h5' -o '" + dir + "/x.ply' --field bogus");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find(dir + "/n.h5"), std::string::npos) << r.err;
+  EXPECT_FALSE(test::fileExists(dir + "/x.ply"));
+  r = test::runMscale("info --json '" + dir + "/e.ply'");
+  ASSERT_EQ(r.exitCode, 0);
+  for (const char* key : {"\"format\": \"ply\"", "\"points\": 3000", "\"faces\": 0", "\"bounds\": [[", "\"attributes\": [\"normal_status\"]",
+                          "\"has_normals\": true", "\"nan_dropped\": 0", "\"spacing\": "})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
+}

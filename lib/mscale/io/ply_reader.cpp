@@ -97,7 +97,9 @@ class PlyReader final : public ScanReader {
       if (w.empty()) continue;
       const std::string where = "header line " + std::to_string(lineNo) + ": ";
       if (w[0] == "comment" || w[0] == "obj_info") {
-        header_.comments.push_back(line);
+        const size_t at = line.find(w[0]) + w[0].size();
+        const std::string text = at < line.size() ? line.substr(line.find_first_not_of(" \t", at) == std::string::npos ? line.size() : line.find_first_not_of(" \t", at)) : "";
+        header_.comments.push_back(w[0] == "obj_info" ? "obj_info " + text : text);
       } else if (w[0] == "format") {
         if (w.size() < 2) fail(where + "format line without a format");
         if (w[1] == "ascii") format_ = PlyFormat::Ascii;
