@@ -35,10 +35,18 @@ CellOrienter::Key CellOrienter::keyOf(const double* p) const {
 }
 
 void CellOrienter::add(const double* xyz, const float* normals, size_t n) {
+  // Scans are spatially coherent in file order: most points fall in the previous point's cell.
+  Key last{INT64_MIN, 0, 0};
+  std::array<int64_t, 6>* cell = nullptr;
   for (size_t i = 0; i < n; ++i) {
     const float* v = normals + 3 * i;
     if (v[0] == 0 && v[1] == 0 && v[2] == 0) continue;
-    auto& s = sums_[keyOf(xyz + 3 * i)];
+    const Key key = keyOf(xyz + 3 * i);
+    if (!cell || key != last) {
+      cell = &sums_[key];
+      last = key;
+    }
+    auto& s = *cell;
     int k = 0;
     for (int a = 0; a < 3; ++a)
       for (int b = a; b < 3; ++b) s[size_t(k++)] += int64_t(std::llround(double(v[a]) * double(v[b]) * kFixed));
@@ -118,9 +126,14 @@ void CellOrienter::solve() {
 }
 
 float CellOrienter::sign(const double* p, const float* n) const {
-  auto it = index_.find(keyOf(p));
-  if (it == index_.end()) return 1.0f;
-  const auto& a = axis_[it->second];
+  const Key key = keyOf(p);
+  if (key != lastKey_) {
+    auto it = index_.find(key);
+    lastKey_ = key;
+    lastIndex_ = it == index_.end() ? UINT32_MAX : it->second;
+  }
+  if (lastIndex_ == UINT32_MAX) return 1.0f;
+  const auto& a = axis_[lastIndex_];
   return a[0] * n[0] + a[1] * n[1] + a[2] * n[2] < 0 ? -1.0f : 1.0f;
 }
 

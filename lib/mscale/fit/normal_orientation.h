@@ -4,6 +4,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstdint>
 #include <unordered_map>
 #include <vector>
 
@@ -27,7 +28,8 @@ class CellOrienter {
   void add(const double* xyz, const float* normals, size_t n);
   /// Builds the MST over cells and propagates orientation.
   void solve();
-  /// +1 or -1: the factor that orients normal n of a point at p.
+  /// +1 or -1: the factor that orients normal n of a point at p. Not thread-safe (it keeps
+  /// the last cell looked up): call it from one thread, as the writer does.
   float sign(const double* p, const float* n) const;
   size_t cells() const { return axis_.size(); }
   size_t components() const { return components_; }
@@ -46,6 +48,8 @@ class CellOrienter {
   std::unordered_map<Key, uint32_t, KeyHash> index_;
   std::vector<std::array<float, 3>> axis_;
   size_t components_ = 0;
+  mutable Key lastKey_{INT64_MIN, 0, 0};
+  mutable uint32_t lastIndex_ = UINT32_MAX;
 };
 
 }  // namespace mscale::fit
