@@ -1,0 +1,76 @@
+// GLS descriptors of oriented algebraic-sphere fits at many scales in one pass: tau, eta,
+// kappa, their analytic scale derivatives and the geometric variation nu (Mellado et al.
+// 2012; seed 002 §3 and Eq. 4; REFERENCE.md §a, §b; DESIGN §7 "scale sweep").
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "mscale/fit/algebraic_sphere.h"
+#include "mscale/fit/pca_normal.h"
+#include "mscale/spatial/kd_tree.h"
+
+namespace mscale::fit {
+
+/// One fit at (q, t). Units: tau in length, kappa in 1/length, nu dimensionless.
+struct GlsSample {
+  double tau = 0, kappa = 0;
+  Vec3 eta{0, 0, 0};
+  double dtau = 0, dkappa = 0;  // d/dt
+  Vec3 deta{0, 0, 0};
+  double nu = 0;                // (dtau/dt)^2 + (t |deta/dt|)^2 + (t^2 dkappa/dt)^2
+  AlgebraicSphere sphere;       // Pratt-normalised, in the frame centred at q
+  uint32_t neighbours = 0;      // points with non-zero weight
+  FitStatus status = FitStatus::Undefined;
+};
+
+/// Weighted sums of the oriented sphere fit: W, P = sum w p, N = sum w n, Spn = sum w p.n,
+/// Spp = sum w |p|^2, with p local to the evaluation point.
+struct FitSums {
+  double w = 0;
+  Vec3 p{0, 0, 0}, n{0, 0, 0};
+  double pn = 0, pp = 0;
+};
+
+/// Fits from sums (REFERENCE §a, closed form of Ponca's OrientedSphereFit and MeshLab's APSS):
+///   num = Spn - P.N/W, den = Spp - P.P/W, uq = num / (2 den), ul = (N - 2 uq P)/W,
+///   uc = -(ul.P + uq Spp)/W,
+/// then Pratt-normalised descriptors tau = uc/rho, eta = ul/|ul|, kappa = 2 uq/rho and, from
+/// the derivative sums dS (the same sums with dw/dt in place of w), their t-derivatives
+/// (REFERENCE §b). A plane is fitted (uq = 0) when den <= 1e-12 max(Spp, P.P/W): the
+/// neighbourhood has no spread to measure curvature from.
+/// Status: Undefined with fewer than 3 weighted neighbours or a vanishing gradient,
+/// Unstable with fewer than 6 (Ponca's thresholds), else Stable.
+GlsSample glsFromSums(const FitSums& s, const FitSums& ds, double t, uint32_t neighbours);
+
+/// The plain per-scale fit: sums over neighbours with w = phi(d/t), phi(x) = (x^2 - 1)^2 for
+/// x < 1 (seed 002 Eq. 2), dw/dt = 4 d^2 (t^2 - d^2) / t^5. The reference the sweep is tested
+/// against; also used where only one scale is needed.
+GlsSample glsFit(const double* xyz, const float* normals, const double q[3], const std::vector<spatial::Neighbor>& nb,
+                 double t);
+
+/// All scales at once (DESIGN §7). Inside the support, phi(d/t) = 1 - 2 d^2/t^2 + d^4/t^4 is a
+/// polynomial in 1/t^2, so every sum is A0 - 2 A2/t^2 + A4/t^4 and its t-derivative
+/// 4 A2/t^3 - 4 A4/t^5, with Ak(t) = sum over d < t of d^k m for each moment m. Neighbours are
+/// binned by the finest scale that still contains them and the bins summed from fine to
+/// coarse: one pass over the neighbours of the largest scale serves all L scales.
+/// Determinism: inside a bin every term is scaled by powers of 1/t_b to at most 1, rounded to
+/// 50 fractional bits and summed in 128-bit integers, so sums do not depend on neighbour order
+/// (hence not on tiles or threads) and cannot overflow; bins are then combined in a fixed
+/// order in double.
+class ScaleSweep {
+ public:
+  /// `scales` strictly decreasing (index 0 = coarsest, as /scales/t).
+  explicit ScaleSweep(std::vector<double> scales);
+  const std::vector<double>& scales() const { return t_; }
+  /// Neighbours of q within scales[0], in any order. out gets one sample per scale.
+  void compute(const double* xyz, const float* normals, const double q[3], const std::vector<spatial::Neighbor>& nb,
+               std::vector<GlsSample>& out) const;
+
+ private:
+  std::vector<double> t_, t2_;
+};
+
+/// L scales spread logarithmically from tmax down to tmin (seed 002 §6: 2x to 30x spacing).
+std::vector<double> logScales(double tmin, double tmax, size_t count);
+
+}  // namespace mscale::fit
