@@ -72,9 +72,10 @@ mscale_module(spatial mscale_core)
 mscale_module(engine mscale_io mscale_spatial TBB::tbb)
 mscale_module(fit mscale_engine mscale_spatial TBB::tbb)
 mscale_module(synth mscale_io)
+mscale_module(multiscale mscale_fit mscale_engine TBB::tbb)
 
 add_library(mscale INTERFACE)
-target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth)
+target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth mscale_multiscale)
 
 # --- the CLI: build/mscale ---
 file(GLOB tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
@@ -89,6 +90,7 @@ mscale_test(spatial mscale)
 mscale_test(engine mscale)
 mscale_test(fit mscale)
 mscale_test(synth mscale)
+mscale_test(multiscale mscale)
 
 # --- benchmarks ---
 if(MSCALE_BENCH)

@@ -7,5 +7,6 @@ int cmdInfo(int argc, char** argv);
 int cmdSynth(int argc, char** argv);
 int cmdNormals(int argc, char** argv);
 int cmdExport(int argc, char** argv);
+int cmdAnalyze(int argc, char** argv);
 
 }  // namespace mscale::cli

@@ -24,6 +24,7 @@ const Command kCommands[] = {
 #ifndef MSCALE_IO_ONLY
     {"synth", mscale::cli::cmdSynth, "deterministic synthetic scans with known ground truth"},
     {"normals", mscale::cli::cmdNormals, "normal estimation and orientation through the streaming engine"},
+    {"analyze", mscale::cli::cmdAnalyze, "GLS multi-scale analysis and decomposition (seed 002 §3-§4.2)"},
     {"export", mscale::cli::cmdExport, "per-point fields of an mscale HDF5 file as PLY properties"},
 #endif
 };

@@ -98,8 +98,42 @@ namespace {
 /// Moments per neighbour: 1, p (3), n (3), p.n, |p|^2, each times d^0, d^2, d^4 (27 values).
 constexpr int kMoments = 9;
 constexpr int kTerms = 27;
-constexpr double kFixed = 1125899906842624.0;  // 2^50
+/// Fractional bits of the fixed-point sums: terms are at most 1 in magnitude, so with n terms
+/// a sum stays below 2^62 when 2^F * n < 2^62.
+int fractionalBits(size_t n) {
+  int bits = 0;
+  while ((size_t(1) << bits) <= n) ++bits;
+  return std::min(52, 62 - bits);
+}
 }  // namespace
+
+GlsSample sphereFitAt(const double* xyz, const float* normals, const double q[3],
+                      const std::vector<spatial::Neighbor>& nb, double t) {
+  const double fixed = std::ldexp(1.0, fractionalBits(nb.size()));
+  const double inv = 1.0 / t, t2 = t * t;
+  int64_t acc[kMoments] = {0};
+  uint32_t count = 0;
+  for (const auto& n : nb) {
+    const double* p = xyz + 3 * size_t(n.index);
+    const Vec3 d{p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+    const double d2 = dot(d, d);
+    if (!(d2 < t2)) continue;
+    const double x2 = d2 / t2, w = (x2 - 1) * (x2 - 1);
+    const float* nn = normals + 3 * size_t(n.index);
+    const Vec3 pn{d[0] * inv, d[1] * inv, d[2] * inv};
+    const double m[kMoments] = {1.0,   pn[0], pn[1], pn[2], double(nn[0]), double(nn[1]),
+                                double(nn[2]), pn[0] * nn[0] + pn[1] * nn[1] + pn[2] * nn[2], x2};
+    for (int j = 0; j < kMoments; ++j) acc[j] += std::llrint(w * m[j] * fixed);
+    ++count;
+  }
+  FitSums s, ds;
+  const double f = 1.0 / fixed;
+  s.w = double(acc[0]) * f;
+  for (int k = 0; k < 3; ++k) s.p[size_t(k)] = double(acc[1 + k]) * f * t, s.n[size_t(k)] = double(acc[4 + k]) * f;
+  s.pn = double(acc[7]) * f * t;
+  s.pp = double(acc[8]) * f * t2;
+  return glsFromSums(s, ds, t, count);
+}
 
 void ScaleSweep::compute(const double* xyz, const float* normals, const double q[3],
                          const std::vector<spatial::Neighbor>& nb, std::vector<GlsSample>& out) const {
@@ -107,10 +141,11 @@ void ScaleSweep::compute(const double* xyz, const float* normals, const double q
   out.assign(L, GlsSample{});
   // bins[b]: neighbours with t_{b+1} <= d < t_b (the finest scale containing them is b),
   // accumulated in fixed point with every term scaled by powers of 1/t_b to be <= 1.
-  thread_local std::vector<__int128> bins;
+  thread_local std::vector<int64_t> bins;
   thread_local std::vector<uint32_t> counts;
   bins.assign(L * kTerms, 0);
   counts.assign(L, 0);
+  const double fixed = std::ldexp(1.0, fractionalBits(nb.size()));
   for (const auto& n : nb) {
     const double* p = xyz + 3 * size_t(n.index);
     const Vec3 d{p[0] - q[0], p[1] - q[1], p[2] - q[2]};
@@ -130,23 +165,23 @@ void ScaleSweep::compute(const double* xyz, const float* normals, const double q
     const Vec3 nv{nn[0], nn[1], nn[2]};
     const double r2 = d2 * inv * inv;  // (d / t_b)^2 <= 1
     const double m[kMoments] = {1.0, pn[0], pn[1], pn[2], nv[0], nv[1], nv[2], dot(pn, nv), r2};
-    __int128* bin = &bins[b * kTerms];
+    int64_t* bin = &bins[b * kTerms];
     const double pw[3] = {1.0, r2, r2 * r2};
     for (int k = 0; k < 3; ++k)
-      for (int j = 0; j < kMoments; ++j) bin[k * kMoments + j] += std::llrint(m[j] * pw[k] * kFixed);  // |term| <= 2^50
+      for (int j = 0; j < kMoments; ++j) bin[k * kMoments + j] += std::llrint(m[j] * pw[k] * fixed);
     ++counts[b];
   }
   // Fine to coarse: A_k(t_l) = sum over bins b >= l, each bin rescaled back by t_b^(k + deg m).
   double A[kTerms] = {0};
   uint32_t count = 0;
   for (size_t l = L; l-- > 0;) {
-    const __int128* bin = &bins[l * kTerms];
+    const int64_t* bin = &bins[l * kTerms];
     const double tb = t_[l];
     // Degrees in length of the moments: 1 -> 0, p -> 1, n -> 0, p.n -> 1, |p|^2 -> 2.
     static const int deg[kMoments] = {0, 1, 1, 1, 0, 0, 0, 1, 2};
     for (int k = 0; k < 3; ++k)
       for (int j = 0; j < kMoments; ++j)
-        A[k * kMoments + j] += double(bin[k * kMoments + j]) / kFixed * std::pow(tb, 2 * k + deg[j]);
+        A[k * kMoments + j] += double(bin[k * kMoments + j]) / fixed * std::pow(tb, 2 * k + deg[j]);
     count += counts[l];
     const double t = tb, it2 = 1.0 / (t * t);
     FitSums s, ds;

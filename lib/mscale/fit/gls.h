@@ -48,15 +48,21 @@ GlsSample glsFromSums(const FitSums& s, const FitSums& ds, double t, uint32_t ne
 GlsSample glsFit(const double* xyz, const float* normals, const double q[3], const std::vector<spatial::Neighbor>& nb,
                  double t);
 
+/// The fit of glsFit without derivatives (dtau, deta, dkappa, nu stay 0), with the sums in
+/// fixed point as in ScaleSweep so that the result does not depend on neighbour order: the
+/// fit the decomposition's projections iterate on.
+GlsSample sphereFitAt(const double* xyz, const float* normals, const double q[3],
+                      const std::vector<spatial::Neighbor>& nb, double t);
+
 /// All scales at once (DESIGN §7). Inside the support, phi(d/t) = 1 - 2 d^2/t^2 + d^4/t^4 is a
 /// polynomial in 1/t^2, so every sum is A0 - 2 A2/t^2 + A4/t^4 and its t-derivative
 /// 4 A2/t^3 - 4 A4/t^5, with Ak(t) = sum over d < t of d^k m for each moment m. Neighbours are
 /// binned by the finest scale that still contains them and the bins summed from fine to
 /// coarse: one pass over the neighbours of the largest scale serves all L scales.
 /// Determinism: inside a bin every term is scaled by powers of 1/t_b to at most 1, rounded to
-/// 50 fractional bits and summed in 128-bit integers, so sums do not depend on neighbour order
-/// (hence not on tiles or threads) and cannot overflow; bins are then combined in a fixed
-/// order in double.
+/// F = min(52, 62 - bits(n)) fractional bits for n neighbours (50 for up to 4095) and summed in
+/// 64-bit integers, which cannot overflow; so sums do not depend on neighbour order (hence not
+/// on tiles or threads). Bins are then combined in a fixed order in double.
 class ScaleSweep {
  public:
   /// `scales` strictly decreasing (index 0 = coarsest, as /scales/t).

@@ -107,6 +107,12 @@ void KdTree::knn(const double q[3], size_t k, double rmax, std::vector<Neighbor>
 }
 
 void KdTree::radius(const double q[3], double r, std::vector<Neighbor>& out) const {
+  radiusUnsorted(q, r, out);
+  std::sort(out.begin(), out.end(),
+            [this](const Neighbor& a, const Neighbor& b) { return before(a.d2, a.index, b.d2, b.index); });
+}
+
+void KdTree::radiusUnsorted(const double q[3], double r, std::vector<Neighbor>& out) const {
   out.clear();
   if (n_ == 0) return;
   const double bound = r * r;
@@ -120,8 +126,6 @@ void KdTree::radius(const double q[3], double r, std::vector<Neighbor>& out) con
   };
   double off[3] = {0, 0, 0};
   descend(0, q, 0.0, off, visit, bound);
-  std::sort(out.begin(), out.end(),
-            [this](const Neighbor& a, const Neighbor& b) { return before(a.d2, a.index, b.d2, b.index); });
 }
 
 }  // namespace mscale::spatial

@@ -32,6 +32,8 @@ class KdTree {
   void knn(const double q[3], size_t k, double rmax, std::vector<Neighbor>& out) const;
   /// All points within distance r of q (inclusive), sorted by (distance, id).
   void radius(const double q[3], double r, std::vector<Neighbor>& out) const;
+  /// The same set in traversal order: for callers whose sums do not depend on order.
+  void radiusUnsorted(const double q[3], double r, std::vector<Neighbor>& out) const;
 
   /// The points in tree order (leaf by leaf): querying in this order keeps caches warm.
   const std::vector<uint32_t>& treeOrder() const { return perm_; }

@@ -1,0 +1,211 @@
+#include "mscale/multiscale/analyze.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include "mscale/core/error.h"
+#include "mscale/io/hdf5_store.h"
+#include "mscale/io/scan_writer.h"
+
+namespace mscale::multiscale {
+
+void AnalyzeStage::configure(const engine::ScanSummary& s) {
+  const double tmin = p_.scaleMin.resolve(s.spacing), tmax = p_.scaleMax.resolve(s.spacing);
+  if (!(tmin > 0) || !(tmax > tmin)) throw UsageError("analyze: need 0 < --scale-min < --scale-max");
+  if (p_.scales < 2 || p_.scales > 200) throw UsageError("analyze: --scales must be between 2 and 200");
+  t_ = fit::logScales(tmin, tmax, p_.scales);
+  // The projections may drift from their start point; fits near the drifted point must still
+  // see all their neighbours: a halo of twice the coarsest scale, checked per query.
+  support_ = 2 * t_[0];
+}
+
+engine::StageNeeds AnalyzeStage::needs() const { return {engine::StageNeeds::Kind::Neighbourhood, support_}; }
+
+std::string AnalyzeStage::signature() const {
+  char b[256];
+  std::snprintf(b, sizeof b, "L=%zu tmin=%.17g tmax=%.17g hV=%.17g HV=%.17g tol=%.17g iter=%u", t_.size(), t_.back(),
+                t_.front(), p_.pertinence.hV, p_.pertinence.HV, p_.projection.tolerance, p_.projection.maxIterations);
+  return b;
+}
+
+void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size_t end, unsigned char* out) const {
+  const size_t L = t_.size();
+  const fit::ScaleSweep sweep(t_);
+  const double* xyz = tile.points.positions.data();
+  const float* nrm = tile.points.normals.data();
+  std::vector<spatial::Neighbor> nb;
+  std::vector<fit::GlsSample> gls;
+  std::vector<double> nu(L), beta(L);
+  ProjectionParams proj = p_.projection;
+  proj.reach = support_;
+  const size_t rec = recordBytes();
+  for (size_t i = begin; i < end; ++i) {
+    unsigned char* r = out + (i - begin) * rec;
+    std::memset(r, 0, rec);
+    const double* q = xyz + 3 * i;
+    tile.tree.radiusUnsorted(q, t_[0], nb);
+    sweep.compute(xyz, nrm, q, nb, gls);
+    for (size_t l = 0; l < L; ++l) nu[l] = gls[l].status == fit::FitStatus::Undefined ? NAN : gls[l].nu;
+    pertinence(nu.data(), L, p_.pertinence, beta.data());
+    // Decomposition (seed 002 §3): P^L = P, P^l = projection of P^{l+1} onto S(t_l).
+    double x[3] = {q[0], q[1], q[2]};
+    std::vector<uint8_t> flags(L, 0);
+    std::vector<float> disp(3 * L, 0.0f);
+    for (size_t l = L; l-- > 0;) {
+      double y[3];
+      flags[l] = projectOntoSurface(tile.tree, xyz, nrm, x, t_[l], proj, y);
+      if (flags[l] & (kLeftSupport | kNoFit)) continue;  // P^l = P^{l+1}: D^l = 0
+      for (int k = 0; k < 3; ++k) {
+        disp[3 * l + size_t(k)] = float(x[k] - y[k]);
+        x[k] = y[k];
+      }
+    }
+    // Store D^l as float and P^0 so that P^0 + sum D^l reproduces the float-rounded path:
+    // accumulate from the input downwards with the stored floats.
+    double base[3] = {q[0], q[1], q[2]};
+    for (size_t l = 0; l < L; ++l)
+      for (int k = 0; k < 3; ++k) base[k] -= double(disp[3 * l + size_t(k)]);
+    std::memcpy(r, base, 24);
+    unsigned char* s = r + 24;
+    for (size_t l = 0; l < L; ++l, s += kPerScaleBytes) {
+      const fit::GlsSample& g = gls[l];
+      const float v[10] = {float(g.tau), float(g.kappa), float(g.eta[0]), float(g.eta[1]), float(g.eta[2]),
+                           float(g.nu), float(beta[l]), disp[3 * l], disp[3 * l + 1], disp[3 * l + 2]};
+      std::memcpy(s, v, 40);
+      s[40] = uint8_t(uint8_t(g.status) | flags[l]);
+    }
+  }
+}
+
+namespace {
+
+class AnalyzeOutput {
+ public:
+  AnalyzeOutput(const std::string& path, uint64_t n, const std::vector<double>& t, const std::string& input,
+                const std::string& command, const std::string& config)
+      : store_(path, io::StoreInfo{command, config, input, n}), n_(n), L_(t.size()) {
+    const uint64_t L = L_;
+    store_.createDataset("/points/position", io::H5Type::Float64, {n, 3}, "input positions", "input units");
+    store_.createDataset("/points/normal", io::H5Type::Float32, {n, 3}, "unit normals, given or estimated");
+    store_.createDataset("/scales/t", io::H5Type::Float64, {L},
+                         "scales t_l, index 0 = coarsest, strictly decreasing (seed 002 §3)", "input units");
+    store_.writeRows("/scales/t", 0, L, t.data());
+    store_.createDataset("/multiscale/base", io::H5Type::Float64, {n, 3}, "P^0, the coarsest level", "input units");
+    store_.createDataset("/multiscale/displacement", io::H5Type::Float32, {n, L, 3},
+                         "D^l = P^{l+1} - P^l with P^L the input; P(a) = P^0 + sum a_l D^l (seed 002 Eq. 3)",
+                         "input units");
+    store_.createDataset("/gls/tau", io::H5Type::Float32, {n, L}, "GLS offset tau at (p_i, t_l)", "input units");
+    store_.createDataset("/gls/kappa", io::H5Type::Float32, {n, L}, "GLS curvature kappa at (p_i, t_l)", "1/input units");
+    store_.createDataset("/gls/eta", io::H5Type::Float32, {n, L, 3}, "GLS unit normal eta at (p_i, t_l)");
+    store_.createDataset("/gls/variation", io::H5Type::Float32, {n, L}, "geometric variation nu (seed 002 Eq. 4)");
+    store_.createDataset("/gls/status", io::H5Type::UInt8, {n, L},
+                         "bits 0-1: fit status (0 stable, 1 unstable, 2 undefined); 4: projection not converged; "
+                         "8: projection left the support; 16: no fit during the projection");
+    store_.createDataset("/pertinence/beta", io::H5Type::Float32, {n, L}, "pertinence beta(p_i, t_l) (seed 002 §4.2)");
+  }
+
+  void write(const PointSet& pts, const unsigned char* rec, size_t recBytes, AnalyzeReport& rep) {
+    const size_t n = pts.size(), L = L_;
+    base_.resize(3 * n);
+    disp_.resize(n * L * 3);
+    eta_.resize(n * L * 3);
+    tau_.resize(n * L), kappa_.resize(n * L), nu_.resize(n * L), beta_.resize(n * L);
+    status_.resize(n * L);
+    for (size_t i = 0; i < n; ++i) {
+      const unsigned char* r = rec + i * recBytes;
+      std::memcpy(&base_[3 * i], r, 24);
+      const unsigned char* s = r + 24;
+      for (size_t l = 0; l < L; ++l, s += AnalyzeStage::kPerScaleBytes) {
+        float v[10];
+        std::memcpy(v, s, 40);
+        const size_t at = i * L + l;
+        tau_[at] = v[0], kappa_[at] = v[1];
+        for (int k = 0; k < 3; ++k) eta_[3 * at + size_t(k)] = v[2 + k], disp_[3 * at + size_t(k)] = v[7 + k];
+        nu_[at] = v[5], beta_[at] = v[6];
+        status_[at] = s[40];
+        const uint8_t fitStatus = s[40] & 3;
+        ++rep.statusCounts[fitStatus];
+        if (s[40] & kNotConverged) ++rep.statusCounts[3];
+        if (s[40] & (kLeftSupport | kNoFit)) ++rep.statusCounts[4];
+        if (fitStatus != 2)
+          for (int k = 0; k < 10; ++k)
+            if (!std::isfinite(v[k])) {
+              ++rep.nonFinite;
+              break;
+            }
+      }
+    }
+    store_.writeRows("/points/position", row_, n, pts.positions.data());
+    store_.writeRows("/points/normal", row_, n, pts.normals.data());
+    store_.writeRows("/multiscale/base", row_, n, base_.data());
+    store_.writeRows("/multiscale/displacement", row_, n, disp_.data());
+    store_.writeRows("/gls/tau", row_, n, tau_.data());
+    store_.writeRows("/gls/kappa", row_, n, kappa_.data());
+    store_.writeRows("/gls/eta", row_, n, eta_.data());
+    store_.writeRows("/gls/variation", row_, n, nu_.data());
+    store_.writeRows("/gls/status", row_, n, status_.data());
+    store_.writeRows("/pertinence/beta", row_, n, beta_.data());
+    row_ += n;
+  }
+
+  void commit() { store_.commit(); }
+
+ private:
+  io::StoreWriter store_;
+  uint64_t n_, L_;
+  uint64_t row_ = 0;
+  std::vector<double> base_;
+  std::vector<float> disp_, eta_, tau_, kappa_, nu_, beta_;
+  std::vector<uint8_t> status_;
+};
+
+}  // namespace
+
+AnalyzeReport runAnalyze(const std::string& input, const std::string& output, const AnalyzeParams& params,
+                         const engine::EngineOptions& eopt, const std::string& commandLine) {
+  io::checkWritable(output);
+  AnalyzeReport rep;
+  std::string source = input;
+  {
+    // Inputs without normals get them from the normals stage first (kept for --resume).
+    auto reader = io::openScan(input);
+    if (!reader->header().hasNormals) {
+      const std::string withNormals = output + ".normals.ply";
+      if (!(eopt.resume && std::filesystem::exists(withNormals))) {
+        engine::EngineOptions n = eopt;
+        n.workDir = withNormals + ".work";
+        fit::NormalParams np = params.normals;
+        np.recompute = true;
+        fit::runNormals(input, withNormals, np, n, commandLine + " [normals pass]");
+      }
+      source = withNormals;
+      rep.normalsEstimated = true;
+    }
+  }
+  engine::Job job(source, eopt);
+  const engine::ScanSummary& s = job.scan();
+  AnalyzeStage stage(params);
+  stage.configure(s);
+  rep.points = s.points;
+  rep.spacing = s.spacing;
+  rep.scales = stage.scales();
+  char config[768];
+  std::snprintf(config, sizeof config,
+                "[analyze]\nscales = %zu\nscale_min = %.17g\nscale_max = %.17g\nh_v = %.17g\nH_v = %.17g\n"
+                "projection_tolerance = %.17g\nprojection_max_iterations = %u\nspacing = %.17g\n",
+                stage.scales().size(), stage.scales().back(), stage.scales().front(), params.pertinence.hV,
+                params.pertinence.HV, params.projection.tolerance, params.projection.maxIterations, s.spacing);
+  job.run(stage);
+  rep.engine = job.stats();
+  AnalyzeOutput out(output, s.points, stage.scales(), input, commandLine, config);
+  const size_t recBytes = stage.recordBytes();
+  job.forEachChunk(1 << 14, [&](const PointSet& pts, const unsigned char* rec) { out.write(pts, rec, recBytes, rep); });
+  out.commit();
+  job.finish();
+  if (rep.normalsEstimated) std::filesystem::remove(output + ".normals.ply");
+  return rep;
+}
+
+}  // namespace mscale::multiscale

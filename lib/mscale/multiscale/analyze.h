@@ -1,0 +1,72 @@
+// `mscale analyze`: GLS profiles, pertinence and the multi-scale decomposition of a point
+// cloud, streamed through the engine (seed 002 §3, §4.1, §4.2; DESIGN §4, §7).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "mscale/engine/engine.h"
+#include "mscale/engine/stage.h"
+#include "mscale/fit/gls.h"
+#include "mscale/fit/normals.h"
+#include "mscale/multiscale/pertinence.h"
+#include "mscale/multiscale/projection.h"
+
+namespace mscale::multiscale {
+
+/// A scale bound: absolute units, or a multiple of the average spacing.
+struct ScaleBound {
+  double value = 0;
+  bool spacings = true;
+  double resolve(double spacing) const { return spacings ? value * spacing : value; }
+};
+
+struct AnalyzeParams {
+  size_t scales = 30;                 // seed 002 §6: 10 to 30 levels
+  ScaleBound scaleMin{2, true};       // seed 002 §6: 2x the spacing
+  ScaleBound scaleMax{30, true};      // ... to 30x
+  PertinenceParams pertinence;
+  ProjectionParams projection;
+  fit::NormalParams normals;          // for inputs without normals
+};
+
+/// Per point and scale status bits in /gls/status: bits 0-1 the GLS fit status (0 stable,
+/// 1 unstable, 2 undefined); 4 projection did not converge within the iteration cap; 8 the
+/// projection left the support the engine provides (level kept equal to the finer one);
+/// 16 no fit possible during the projection (same).
+class AnalyzeStage final : public engine::TileStage {
+ public:
+  explicit AnalyzeStage(AnalyzeParams p) : p_(std::move(p)) {}
+  std::string name() const override { return "analyze"; }
+  void configure(const engine::ScanSummary& s) override;
+  engine::StageNeeds needs() const override;
+  size_t recordBytes() const override { return 24 + kPerScaleBytes * t_.size(); }
+  std::string signature() const override;
+  void computeRange(const engine::TileView& tile, size_t begin, size_t end, unsigned char* out) const override;
+
+  const std::vector<double>& scales() const { return t_; }
+  double support() const { return support_; }
+
+  /// Record layout: base position (3 double), then per scale l: tau, kappa, eta (3), nu,
+  /// beta, displacement D^l (3) as float, and the status byte.
+  static constexpr size_t kPerScaleBytes = 10 * 4 + 1;
+
+ private:
+  AnalyzeParams p_;
+  std::vector<double> t_;
+  double support_ = 0;
+};
+
+struct AnalyzeReport {
+  uint64_t points = 0;
+  double spacing = 0;
+  std::vector<double> scales;
+  uint64_t statusCounts[5] = {0, 0, 0, 0, 0};  // stable, unstable, undefined, not converged, left support/no fit
+  uint64_t nonFinite = 0;
+  bool normalsEstimated = false;
+  engine::RunStats engine;
+};
+
+AnalyzeReport runAnalyze(const std::string& input, const std::string& output, const AnalyzeParams& params,
+                         const engine::EngineOptions& engine, const std::string& commandLine);
+
+}  // namespace mscale::multiscale

@@ -1,0 +1,23 @@
+// Point-wise pertinence of scales from a geometric-variation profile (seed 002 §4.2, Eq. 5,
+// with the typo fixed as in REFERENCE.md: the first factor is min(H_V, v(T_j)) - v(t_i)).
+#pragma once
+#include <cstddef>
+
+namespace mscale::multiscale {
+
+struct PertinenceParams {
+  double hV = 0.2;  // seed 002 §4.2
+  double HV = 2.0;
+};
+
+/// beta(p, t_i) for one point. `nu` and `beta` hold L values in the store's order: index 0 is
+/// the coarsest (largest) scale. With scales taken in increasing order t_1 < ... < t_L:
+///   H(t_i, T_j) = (min(H_V, v(T_j)) - v(t_i)) * phi(v(t_i)/h_V) * prod_{t_i < t_k < T_j} (1 - phi(v(t_k)/h_V))
+///   beta(p, t_i) = sum over maxima T_j > t_i of H(t_i, T_j) if t_i is a minimum of v, else 0,
+/// phi(x) = (min(1, x^2) - 1)^2 (Eq. 2). Extrema of the discrete profile: t_i is a minimum
+/// when v_i < v at the next smaller scale and v_i <= v at the next larger one (a missing
+/// neighbour at either end counts as satisfied); maxima likewise with the inequalities
+/// reversed. Non-finite values of v make no extremum.
+void pertinence(const double* nu, size_t L, const PertinenceParams& p, double* beta);
+
+}  // namespace mscale::multiscale

@@ -1,0 +1,86 @@
+// mscale analyze IN -o OUT.h5: GLS profiles, pertinence and the multi-scale decomposition.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+
+#include "commands.h"
+#include "engine_options.h"
+#include "mscale/core/config.h"
+#include "mscale/core/error.h"
+#include "mscale/multiscale/analyze.h"
+#include "options.h"
+
+namespace mscale::cli {
+
+namespace {
+/// "2x" = 2 times the spacing; "0.01" = absolute units.
+multiscale::ScaleBound parseBound(const std::string& text, const char* what) {
+  multiscale::ScaleBound b;
+  std::string v = text;
+  b.spacings = !v.empty() && (v.back() == 'x' || v.back() == 'X');
+  if (b.spacings) v.pop_back();
+  char* end = nullptr;
+  b.value = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(b.value > 0) || !std::isfinite(b.value))
+    throw UsageError(std::string("mscale analyze: ") + what + " '" + text +
+                     "' must be a positive length or a multiple of the spacing such as 2x");
+  return b;
+}
+}  // namespace
+
+int cmdAnalyze(int argc, char** argv) {
+  Options o("analyze", "IN -o OUT.h5 [options]",
+            "Multi-scale analysis of a point cloud (seed 002 §3-§4.2): APSS/GLS fits at L scales spread\n"
+            "logarithmically between --scale-min and --scale-max (one pass per point, DESIGN §7), the\n"
+            "geometric variation nu, the pertinence beta, and the decomposition into displacement levels\n"
+            "by iterated projection. Inputs without normals get them from the normals stage first.\n"
+            "Writes /points/*, /scales/t, /multiscale/{base,displacement}, /gls/{tau,eta,kappa,variation,\n"
+            "status} and /pertinence/beta.");
+  o.positional("IN", "input scan")
+      .value("output", "OUT.h5", "output HDF5 store (-o)")
+      .value("scales", "L", "number of scales", "30")
+      .value("scale-min", "X", "smallest scale: a length, or a multiple of the spacing (2x)", "2x")
+      .value("scale-max", "Y", "largest scale: a length, or a multiple of the spacing (30x)", "30x")
+      .engineFlags();
+  if (!o.parse(argc, argv)) return 0;
+  if (!o.has("output")) throw UsageError("mscale analyze: -o OUT.h5 is required");
+  const std::string out = o.get("output");
+  if (out.size() < 3 || out.substr(out.size() - 3) != ".h5") throw UsageError("mscale analyze: the output must be a .h5 file");
+  Config cfg;
+  if (o.has("config"))
+    cfg = Config::load(o.get("config"), "analyze",
+                       "scales,scale_min,scale_max,h_v,H_v,projection_tolerance,projection_max_iterations,k_max");
+  multiscale::AnalyzeParams p;
+  const double L = o.given("scales") ? o.getDouble("scales") : cfg.number("scales").value_or(o.getDouble("scales"));
+  if (L < 2 || L > 200 || L != std::floor(L)) throw UsageError("mscale analyze: --scales must be an integer in [2, 200]");
+  p.scales = size_t(L);
+  p.scaleMin = parseBound(o.given("scale-min") ? o.get("scale-min") : cfg.text("scale_min").value_or(o.get("scale-min")), "--scale-min");
+  p.scaleMax = parseBound(o.given("scale-max") ? o.get("scale-max") : cfg.text("scale_max").value_or(o.get("scale-max")), "--scale-max");
+  p.pertinence.hV = cfg.number("h_v").value_or(p.pertinence.hV);
+  p.pertinence.HV = cfg.number("H_v").value_or(p.pertinence.HV);
+  p.projection.tolerance = cfg.number("projection_tolerance").value_or(p.projection.tolerance);
+  p.projection.maxIterations = unsigned(cfg.number("projection_max_iterations").value_or(p.projection.maxIterations));
+  if (!(p.pertinence.hV > 0) || !(p.pertinence.HV > p.pertinence.hV)) throw UsageError("mscale analyze: need 0 < h_v < H_v");
+  if (!(p.projection.tolerance > 0) || p.projection.maxIterations < 1)
+    throw UsageError("mscale analyze: projection_tolerance must be > 0 and projection_max_iterations >= 1");
+  const auto rep = multiscale::runAnalyze(o.get("IN"), out, p, engineOptions(o, out), o.commandLine());
+  if (!o.on("quiet")) {
+    const uint64_t total = rep.points * rep.scales.size();
+    std::fprintf(stderr,
+                 "analyze: %llu points x %zu scales -> %s\n  spacing %.6g, scales %.6g .. %.6g%s\n"
+                 "  fits: %llu stable, %llu unstable, %llu undefined of %llu; projections: %llu not converged, "
+                 "%llu kept (left support or no fit); %llu non-finite\n"
+                 "  time: scan %.2f s, tiling %.2f s, compute %.2f s (%llu tiles)\n",
+                 (unsigned long long)rep.points, rep.scales.size(), out.c_str(), rep.spacing, rep.scales.back(),
+                 rep.scales.front(), rep.normalsEstimated ? " (normals estimated first)" : "",
+                 (unsigned long long)rep.statusCounts[0], (unsigned long long)rep.statusCounts[1],
+                 (unsigned long long)rep.statusCounts[2], (unsigned long long)total,
+                 (unsigned long long)rep.statusCounts[3], (unsigned long long)rep.statusCounts[4],
+                 (unsigned long long)rep.nonFinite, rep.engine.scanSeconds, rep.engine.tileSeconds,
+                 rep.engine.computeSeconds, (unsigned long long)rep.engine.tiles);
+  }
+  return 0;
+}
+
+}  // namespace mscale::cli
