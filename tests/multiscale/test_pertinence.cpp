@@ -1,1 +1,62 @@
+// Pertinence (seed 002 Eq. 5, typo fixed): against a literal transcription of the formula.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "mscale/multiscale/pertinence.h"
+
+using namespace mscale::multiscale;
+
+namespace {
+double phi(double x) { return std::pow(std::min(1.0, x * x) - 1.0, 2); }
+
+/// Eq. 5 and the beta sum written out for increasing scales, extrema as documented.
+std::vector<double> literal(const std::vector<double>& v, double hV, double HV) {
+  const size_t L = v.size();
+  auto isMin = [&](size_t i) { return (i == 0 || v[i] < v[i - 1]) && (i + 1 == L || v[i] <= v[i + 1]); };
+  auto isMax = [&](size_t j) { return (j == 0 || v[j] > v[j - 1]) && (j + 1 == L || v[j] >= v[j + 1]); };
+  std::vector<double> beta(L, 0);
+  for (size_t i = 0; i < L; ++i) {
+    if (!isMin(i)) continue;
+    for (size_t j = i + 1; j < L; ++j) {
+      if (!isMax(j)) continue;
+      double prod = 1;
+      for (size_t k = i + 1; k < j; ++k) prod *= 1 - phi(v[k] / hV);
+      beta[i] += (std::min(HV, v[j]) - v[i]) * phi(v[i] / hV) * prod;
+    }
+  }
+  return beta;
+}
+}  // namespace
+
+TEST(Pertinence, MatchesTheFormulaOnProfiles) {
+  const std::vector<std::vector<double>> profiles = {
+      {0.01, 0.5, 3.0, 0.05, 0.02, 0.9, 0.1, 0.4},        // two minima, clamped maximum
+      {0.3, 0.2, 0.1, 0.05, 0.01},                         // decreasing: minimum at the largest scale only
+      {0.001, 0.002, 0.01, 0.3, 1.5, 0.02, 0.8, 0.01, 2.5},
+      {0.05, 0.05, 0.05, 0.05}};                           // flat: plateau
+  for (const auto& inc : profiles) {
+    const size_t L = inc.size();
+    std::vector<double> store(L), beta(L);
+    for (size_t i = 0; i < L; ++i) store[L - 1 - i] = inc[i];  // the store's order: coarsest first
+    pertinence(store.data(), L, PertinenceParams{}, beta.data());
+    const auto expect = literal(inc, 0.2, 2.0);
+    for (size_t i = 0; i < L; ++i) EXPECT_NEAR(beta[L - 1 - i], expect[i], 1e-15) << "scale " << i;
+  }
+}
+
+TEST(Pertinence, HandComputedCase) {
+  // Increasing scales: v = (0.1, 1.0, 0.05, 3.0). Minima at 0 and 2, maxima at 1 and 3.
+  // beta_0 = (1.0 - 0.1) phi(0.5) + (2 - 0.1) phi(0.5) (1 - phi(5)) (1 - phi(0.25))
+  // beta_2 = (2 - 0.05) phi(0.25)
+  const double p05 = std::pow(0.25 - 1, 2), p025 = std::pow(0.0625 - 1, 2);
+  const double store[4] = {3.0, 0.05, 1.0, 0.1};
+  double beta[4];
+  pertinence(store, 4, PertinenceParams{}, beta);
+  EXPECT_NEAR(beta[3], 0.9 * p05 + 1.9 * p05 * 1.0 * (1 - p025), 1e-15);
+  EXPECT_NEAR(beta[1], 1.95 * p025, 1e-15);
+  EXPECT_EQ(beta[2], 0.0);
+  EXPECT_EQ(beta[0], 0.0);
+}

@@ -105,6 +105,9 @@ int fractionalBits(size_t n) {
   while ((size_t(1) << bits) <= n) ++bits;
   return std::min(52, 62 - bits);
 }
+/// Round to nearest (halves away from zero). Inline, unlike std::llrint's libm call; exact
+/// for |x| < 2^52, which the fixed-point scale guarantees.
+inline int64_t toFixed(double x) { return int64_t(x < 0 ? x - 0.5 : x + 0.5); }
 }  // namespace
 
 GlsSample sphereFitAt(const double* xyz, const float* normals, const double q[3],
@@ -123,7 +126,7 @@ GlsSample sphereFitAt(const double* xyz, const float* normals, const double q[3]
     const Vec3 pn{d[0] * inv, d[1] * inv, d[2] * inv};
     const double m[kMoments] = {1.0,   pn[0], pn[1], pn[2], double(nn[0]), double(nn[1]),
                                 double(nn[2]), pn[0] * nn[0] + pn[1] * nn[1] + pn[2] * nn[2], x2};
-    for (int j = 0; j < kMoments; ++j) acc[j] += std::llrint(w * m[j] * fixed);
+    for (int j = 0; j < kMoments; ++j) acc[j] += toFixed(w * m[j] * fixed);
     ++count;
   }
   FitSums s, ds;
@@ -168,7 +171,7 @@ void ScaleSweep::compute(const double* xyz, const float* normals, const double q
     int64_t* bin = &bins[b * kTerms];
     const double pw[3] = {1.0, r2, r2 * r2};
     for (int k = 0; k < 3; ++k)
-      for (int j = 0; j < kMoments; ++j) bin[k * kMoments + j] += std::llrint(m[j] * pw[k] * fixed);
+      for (int j = 0; j < kMoments; ++j) bin[k * kMoments + j] += toFixed(m[j] * pw[k] * fixed);
     ++counts[b];
   }
   // Fine to coarse: A_k(t_l) = sum over bins b >= l, each bin rescaled back by t_b^(k + deg m).

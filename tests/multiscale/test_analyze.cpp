@@ -1,0 +1,166 @@
+// mscale analyze end to end: sphere levels, plane-waves decomposition, reconstruction, and
+// bitwise independence of tiles and threads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "mscale/io/hdf5_store.h"
+#include "mscale/synth/shapes.h"
+#include "support/test_support.h"
+
+using namespace mscale;
+
+namespace {
+
+std::string makeScan(const std::string& dir, const std::string& name, const synth::ShapeParams& p) {
+  synth::writeSynthetic(p, dir + "/" + name, true);
+  return dir + "/" + name;
+}
+
+struct Analysis {
+  std::vector<double> pos, base, t;
+  std::vector<float> disp, kappa, tau, nu, beta;
+  std::vector<uint8_t> status;
+  size_t n = 0, L = 0;
+  /// P^l = P^0 + sum_{m < l} D^m (seed 002 Eq. 3 with a_m = 1 below l, 0 above).
+  std::array<double, 3> level(size_t i, size_t l) const {
+    std::array<double, 3> p{base[3 * i], base[3 * i + 1], base[3 * i + 2]};
+    for (size_t m = 0; m < l; ++m)
+      for (int k = 0; k < 3; ++k) p[size_t(k)] += disp[(i * L + m) * 3 + size_t(k)];
+    return p;
+  }
+};
+
+Analysis load(const std::string& h5) {
+  io::StoreReader r(h5);
+  EXPECT_EQ(r.intAttribute("/", "complete"), 1);
+  Analysis a;
+  a.pos = r.readDouble("/points/position");
+  a.base = r.readDouble("/multiscale/base");
+  a.t = r.readDouble("/scales/t");
+  a.disp = r.readFloat("/multiscale/displacement");
+  a.kappa = r.readFloat("/gls/kappa");
+  a.tau = r.readFloat("/gls/tau");
+  a.nu = r.readFloat("/gls/variation");
+  a.beta = r.readFloat("/pertinence/beta");
+  a.status = r.readUInt8("/gls/status");
+  a.n = a.pos.size() / 3;
+  a.L = a.t.size();
+  return a;
+}
+
+}  // namespace
+
+TEST(Analyze, SphereLevelsStayOnTheSphereAndReconstructTheInput) {
+  const auto dir = test::tempDir("analyze");
+  synth::ShapeParams p;
+  p.shape = "sphere";
+  p.points = 6000;
+  const std::string in = makeScan(dir, "s.ply", p);
+  const auto r = test::runMscale("analyze '" + in + "' -o '" + dir + "/a.h5' --scales 6 --scale-max 8x --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const Analysis a = load(dir + "/a.h5");
+  ASSERT_EQ(a.L, 6u);
+  for (size_t l = 1; l < a.L; ++l) EXPECT_LT(a.t[l], a.t[l - 1]);
+  double worstLevel = 0, worstRec = 0, worstKappa = 0;
+  for (size_t i = 0; i < a.n; ++i) {
+    for (size_t l = 0; l <= a.L; ++l) {
+      const auto q = a.level(i, l);
+      worstLevel = std::max(worstLevel, std::fabs(std::hypot(q[0], q[1], q[2]) - 1.0));
+    }
+    const auto back = a.level(i, a.L);  // all gains 1
+    for (int k = 0; k < 3; ++k) worstRec = std::max(worstRec, std::fabs(back[size_t(k)] - a.pos[3 * i + size_t(k)]));
+    for (size_t l = 0; l < a.L; ++l) {
+      ASSERT_EQ(a.status[i * a.L + l] & 3, 0) << i << " " << l;
+      worstKappa = std::max(worstKappa, std::fabs(a.kappa[i * a.L + l] - 1.0));
+      EXPECT_LT(a.nu[i * a.L + l], 1e-6);
+    }
+  }
+  EXPECT_LT(worstLevel, 1e-5);
+  EXPECT_LT(worstRec, 1e-12);
+  EXPECT_LT(worstKappa, 1e-4);
+}
+
+TEST(Analyze, PlaneWavesFineWaveLeavesCoarseLevels) {
+  const auto dir = test::tempDir("analyze");
+  synth::ShapeParams p;
+  p.shape = "plane-waves";
+  p.points = 14400;  // 120 x 120, step 1/120
+  p.wavelengths = {0.06, 0.4};
+  p.amplitudes = {0.004, 0.02};
+  const std::string in = makeScan(dir, "w.ply", p);
+  const auto r = test::runMscale("analyze '" + in + "' -o '" + dir + "/w.h5' --scales 10 --scale-min 2x --scale-max 20x --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const Analysis a = load(dir + "/w.h5");
+  // Least-squares amplitudes of both waves on the interior (a border of 0.2 avoids the
+  // patch's edges): z = c + sum_j (s_j sin + c_j cos)(2 pi x / lambda_j).
+  auto amplitudes = [&](size_t l) {
+    double M[5][5] = {{0}}, b[5] = {0};
+    for (size_t i = 0; i < a.n; ++i) {
+      const auto q = a.level(i, l);
+      if (q[0] < 0.2 || q[0] > 0.8 || q[1] < 0.2 || q[1] > 0.8) continue;
+      const double f[5] = {1, std::sin(2 * M_PI * q[0] / 0.06), std::cos(2 * M_PI * q[0] / 0.06),
+                           std::sin(2 * M_PI * q[0] / 0.4), std::cos(2 * M_PI * q[0] / 0.4)};
+      for (int u = 0; u < 5; ++u) {
+        b[u] += f[u] * q[2];
+        for (int v = 0; v < 5; ++v) M[u][v] += f[u] * f[v];
+      }
+    }
+    for (int c = 0; c < 5; ++c)  // Gauss-Jordan, the system is well conditioned
+      for (int r2 = 0; r2 < 5; ++r2) {
+        if (r2 == c) continue;
+        const double f = M[r2][c] / M[c][c];
+        for (int v = 0; v < 5; ++v) M[r2][v] -= f * M[c][v];
+        b[r2] -= f * b[c];
+      }
+    double x[5];
+    for (int u = 0; u < 5; ++u) x[u] = b[u] / M[u][u];
+    return std::array<double, 2>{std::hypot(x[1], x[2]), std::hypot(x[3], x[4])};
+  };
+  const auto input = amplitudes(a.L);
+  EXPECT_NEAR(input[0], 0.004, 2e-4);
+  EXPECT_NEAR(input[1], 0.02, 1e-3);
+  size_t coarser = 0;
+  for (size_t l = 0; l < a.L; ++l) {
+    const auto amp = amplitudes(l);
+    // Measured 2026-12-12 (lambda1 = 0.06, lambda2 = 0.4): the fine wave keeps 20% of its
+    // amplitude at t = 1.03 lambda1, 7.5% at 1.33 lambda1, 1.8% at 1.7 lambda1; the coarse one
+    // keeps 92% at t = 0.43 lambda2. The relation tested: the fine wave is gone (< 10%) from
+    // the levels with t >= 1.3 lambda1, and the coarse wave survives (> 80%) up to
+    // t = 0.45 lambda2.
+    if (a.t[l] >= 1.3 * 0.06) {
+      ++coarser;
+      EXPECT_LT(amp[0], 0.1 * input[0]) << "level " << l;
+    }
+    if (a.t[l] <= 0.45 * 0.4) EXPECT_GT(amp[1], 0.8 * input[1]) << "level " << l;
+    if (a.t[l] <= 0.5 * 0.06) EXPECT_GT(amp[0], 0.85 * input[0]) << "fine levels keep the fine wave, level " << l;
+  }
+  EXPECT_GE(coarser, 2u);
+}
+
+TEST(Analyze, TilesAndThreadsDoNotChangeABit) {
+  const auto dir = test::tempDir("analyze");
+  synth::ShapeParams p;
+  p.shape = "bumpy-sphere";
+  p.points = 5000;
+  p.sampling = synth::Sampling::Jittered;
+  p.noise = 0.002;
+  const std::string in = makeScan(dir, "b.ply", p);
+  const std::string args = " --scales 5 --scale-max 6x --quiet";
+  ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + dir + "/ref.h5'" + args + " --threads 1").exitCode, 0);
+  const Analysis ref = load(dir + "/ref.h5");
+  for (const char* tiles : {"300", "1200", "4000"})
+    for (const char* threads : {"1", "2"}) {
+      const std::string out = dir + "/t" + tiles + "_" + threads + ".h5";
+      const auto r = test::runMscale("analyze '" + in + "' -o '" + out + "'" + args + " --tile-points " + tiles + " --threads " + threads);
+      ASSERT_EQ(r.exitCode, 0) << r.err;
+      const Analysis a = load(out);
+      EXPECT_EQ(a.base, ref.base) << tiles << " " << threads;
+      EXPECT_EQ(0, std::memcmp(a.disp.data(), ref.disp.data(), 4 * a.disp.size())) << tiles << " " << threads;
+      EXPECT_EQ(0, std::memcmp(a.kappa.data(), ref.kappa.data(), 4 * a.kappa.size()));
+      EXPECT_EQ(0, std::memcmp(a.nu.data(), ref.nu.data(), 4 * a.nu.size()));
+      EXPECT_EQ(0, std::memcmp(a.beta.data(), ref.beta.data(), 4 * a.beta.size()));
+      EXPECT_EQ(a.status, ref.status);
+    }
+}
