@@ -27,7 +27,9 @@ int cmdExport(int argc, char** argv) {
   Options o("export", "FILE.h5 -o OUT.ply --field NAME[,NAME...] [--scale l]",
             "Writes the points of an mscale HDF5 file as a binary PLY with the chosen per-point fields as\n"
             "float properties. Fields of shape N x L need --scale l (0 = coarsest); N x 3 fields become\n"
-            "three properties NAME_x, NAME_y, NAME_z (normals become nx ny nz).");
+            "three properties NAME_x, NAME_y, NAME_z (normals become nx ny nz). --field level --scale l\n"
+            "writes the points of decomposition level l (P^l, seed 002 Eq. 3) of an analyze output.\n"
+            "Short names: normal, normal_status, tau, kappa, eta, variation, status, beta, displacement.");
   o.positional("FILE", "an mscale .h5 file")
       .value("output", "OUT", "output .ply (-o)")
       .value("field", "NAMES", "comma-separated fields (default: normal if present)")
@@ -56,6 +58,26 @@ int cmdExport(int argc, char** argv) {
   layout.points = n;
   layout.comments = {"mscale export of " + file};
   for (const auto& f : fields) {
+    if (f == "level") {
+      // P^l = P^0 + sum_{m < l} D^m (seed 002 Eq. 3): the points of level l replace x y z;
+      // l = L is the input.
+      if (!r.has("/multiscale/base")) throw InputError(file, "no /multiscale/base: not an analyze output");
+      const auto dims = r.dims("/multiscale/displacement");
+      const uint64_t L = dims.size() == 3 ? dims[1] : 0;
+      if (!o.has("scale")) throw UsageError("mscale export: --field level needs --scale l (0 = coarsest, L = input)");
+      const long long l = o.getInt("scale");
+      if (l < 0 || uint64_t(l) > L) throw UsageError("mscale export: --scale must be in [0, " + std::to_string(L) + "]");
+      const auto base = r.readDouble("/multiscale/base");
+      const auto disp = r.readFloat("/multiscale/displacement");
+      for (uint64_t i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) {
+          double v = base[3 * i + uint64_t(k)];
+          for (uint64_t m = 0; m < uint64_t(l); ++m) v += double(disp[(i * L + m) * 3 + uint64_t(k)]);
+          out.positions[3 * i + uint64_t(k)] = v;
+        }
+      layout.comments.push_back("level " + std::to_string(l) + " of " + std::to_string(L));
+      continue;
+    }
     const std::string d = datasetOf(r, file, f);
     const auto dims = r.dims(d);
     if (dims.empty() || dims[0] != n) throw InputError(file, d + " is not a per-point dataset");

@@ -164,3 +164,46 @@ TEST(Analyze, TilesAndThreadsDoNotChangeABit) {
       EXPECT_EQ(a.status, ref.status);
     }
 }
+
+TEST(Analyze, ExportLevelsAndFieldsConfigAndErrors) {
+  const auto dir = test::tempDir("analyze");
+  synth::ShapeParams p;
+  p.shape = "sphere";
+  p.points = 3000;
+  const std::string in = makeScan(dir, "s.ply", p);
+  // The shipped configuration, with a flag overriding the number of scales.
+  const std::string cfg = std::string(MSCALE_SOURCE_DIR) + "/configs/analyze.toml";
+  auto r = test::runMscale("analyze '" + in + "' -o '" + dir + "/a.h5' --config '" + cfg + "' --scales 4 --scale-max 6x --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const Analysis a = load(dir + "/a.h5");
+  EXPECT_EQ(a.L, 4u);
+  EXPECT_NE(io::StoreReader(dir + "/a.h5").stringAttribute("/", "config").find("h_v = 0.2"), std::string::npos);
+  r = test::runMscale("export '" + dir + "/a.h5' -o '" + dir + "/l0.ply' --field level,kappa,beta --scale 0");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  r = test::runMscale("info --json '" + dir + "/l0.ply'");
+  EXPECT_NE(r.out.find("\"attributes\": [\"kappa_l0\", \"beta_l0\"]"), std::string::npos) << r.out;
+  r = test::runMscale("export '" + dir + "/a.h5' -o '" + dir + "/x.ply' --field kappa");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("give --scale"), std::string::npos) << r.err;
+  r = test::runMscale("analyze '" + in + "' -o '" + dir + "/b.h5' --scale-min 10x --scale-max 5x");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_FALSE(test::fileExists(dir + "/b.h5"));
+  r = test::runMscale("analyze '" + in + "' -o '" + dir + "/b.ply'");
+  EXPECT_EQ(r.exitCode, 2);
+}
+
+TEST(Analyze, InputsWithoutNormalsGetThemFirst) {
+  const auto dir = test::tempDir("analyze");
+  test::writeText(dir + "/g.xyz", [] {
+    std::string s;
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < 40; ++x) s += std::to_string(x * 0.025) + " " + std::to_string(y * 0.025) + " 0.5\n";
+    return s;
+  }());
+  const auto r = test::runMscale("analyze '" + dir + "/g.xyz' -o '" + dir + "/g.h5' --scales 3 --scale-max 5x");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("normals estimated first"), std::string::npos) << r.err;
+  const Analysis a = load(dir + "/g.h5");
+  for (float k : a.kappa) EXPECT_NEAR(k, 0.0f, 1e-4f);
+  EXPECT_FALSE(test::fileExists(dir + "/g.h5.normals.ply"));
+}
