@@ -11,3 +11,8 @@ add_executable(bench_normals bench_normals.cpp)
 target_include_directories(bench_normals SYSTEM PRIVATE ${PCL_INCLUDE})
 target_link_libraries(bench_normals PRIVATE mscale benchmark::benchmark pcl_features pcl_search pcl_kdtree
                       pcl_common flann_cpp lz4 OpenMP::OpenMP_CXX)
+
+add_executable(bench_gls bench_gls.cpp)
+target_include_directories(bench_gls SYSTEM PRIVATE ${PCL_INCLUDE})
+target_link_libraries(bench_gls PRIVATE mscale benchmark::benchmark pcl_surface pcl_search pcl_kdtree pcl_common
+                      flann_cpp lz4 OpenMP::OpenMP_CXX)

@@ -16,11 +16,13 @@ echo "== Google Benchmark: readers"
 "$BUILD/bench/bench_io" --benchmark_out="$OUT/bench_io.json" --benchmark_out_format=json | tee "$OUT/bench_io.txt"
 echo "== Google Benchmark: normals, mscale against PCL NormalEstimationOMP (1M points, k = 16)"
 "$BUILD/bench/bench_normals" --benchmark_out="$OUT/bench_normals.json" --benchmark_out_format=json | tee "$OUT/bench_normals.txt"
+echo "== Google Benchmark: GLS sweep against separate fits; APSS projection against PCL MovingLeastSquares"
+"$BUILD/bench/bench_gls" --benchmark_out="$OUT/bench_gls.json" --benchmark_out_format=json | tee "$OUT/bench_gls.txt"
 python3 - "$OUT" "$CSV" <<'PY'
 import json, sys
 out, csv = sys.argv[1], sys.argv[2]
 rows = []
-for name in ("bench_io", "bench_normals"):
+for name in ("bench_io", "bench_normals", "bench_gls"):
     for b in json.load(open(f"{out}/{name}.json"))["benchmarks"]:
         if "bytes_per_second" in b:
             rows.append((b["name"], b["bytes_per_second"] / 1e6, "MB/s", name))

@@ -173,7 +173,7 @@ TEST(Engine, TileSizeFollowsTheMemoryBudget) {
     const auto s = job.stats();
     job.finish();
     // Owned points per tile stay within budget / (tokens * bytes per point).
-    EXPECT_LE(s.maxTilePoints, std::max<uint64_t>(4096, mem / 2 / (3 * engine::kBytesPerTilePoint)) * 2);
+    EXPECT_LE(s.maxTilePoints, std::max<uint64_t>(4096, mem / 2 / (3 * (engine::kBytesPerTilePoint + 24))) * 2);
     return s.tiles;
   };
   EXPECT_EQ(tiles(1ull << 30), 1u);

@@ -181,7 +181,8 @@ void Job::run(const TileStage& stage) {
   // Tile size: owned points per tile from the memory budget (about half of it for tiles in
   // flight, the rest for spill buffers and the writer), unless given.
   uint64_t tilePoints = m.opt.tilePoints;
-  if (!tilePoints) tilePoints = std::max<uint64_t>(4096, m.opt.memoryBytes / 2 / (tokens * kBytesPerTilePoint));
+  if (!tilePoints)
+    tilePoints = std::max<uint64_t>(4096, m.opt.memoryBytes / 2 / (tokens * (kBytesPerTilePoint + m.recordBytes)));
 
   // Occupancy at fine resolution decides the tile edge (power-of-two multiple of a fine cell).
   const std::string pointsScan = m.work.file("points.scan");

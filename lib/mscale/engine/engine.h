@@ -19,8 +19,8 @@ struct EngineOptions {
   std::string workDir;                  // scratch folder, usually "<output>.work"
 };
 
-/// Bytes a tile costs per point while in flight (points, ids, kd-tree, spill buffers and
-/// records): the figure `--memory` is divided by.
+/// Bytes a tile costs per point while in flight (points, ids, kd-tree, spill buffers), to
+/// which the stage's record size is added: the figure `--memory` is divided by.
 constexpr uint64_t kBytesPerTilePoint = 160;
 
 /// Statistics of a run, for reports and tests.

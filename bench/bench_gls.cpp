@@ -1,0 +1,123 @@
+// GLS and APSS: the one-pass scale sweep against L separate fits (30 scales), and a one-scale
+// APSS projection against PCL MovingLeastSquares (polynomial order 2, same radius, same points).
+#include <benchmark/benchmark.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/surface/mls.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include "bench_common.h"
+#include "mscale/fit/gls.h"
+#include "mscale/multiscale/projection.h"
+#include "mscale/spatial/kd_tree.h"
+#include "mscale/spatial/spacing.h"
+
+using namespace mscale;
+
+namespace {
+constexpr uint64_t kPoints = 1000000;
+constexpr size_t kQueries = 20000;
+
+struct Cloud {
+  std::vector<double> xyz;
+  std::vector<float> n;
+  double spacing = 0;
+  std::unique_ptr<spatial::KdTree> tree;
+};
+
+const Cloud& cloud() {
+  static const Cloud c = [] {
+    Cloud c;
+    const auto p = bench::benchShape(kPoints);
+    c.xyz.resize(3 * kPoints);
+    c.n.resize(3 * kPoints);
+    for (uint64_t i = 0; i < kPoints; ++i) {
+      const auto s = synth::sampleAt(p, i);
+      for (int k = 0; k < 3; ++k) c.xyz[3 * i + size_t(k)] = s.p[k], c.n[3 * i + size_t(k)] = s.n[k];
+    }
+    c.spacing = spatial::spacingOfPoints(c.xyz.data(), kPoints);
+    c.tree = std::make_unique<spatial::KdTree>(c.xyz.data(), nullptr, kPoints);
+    return c;
+  }();
+  return c;
+}
+
+std::vector<double> scales() { return fit::logScales(2 * cloud().spacing, 30 * cloud().spacing, 30); }
+
+void BM_GlsSweep30Scales(benchmark::State& state) {
+  const Cloud& c = cloud();
+  const fit::ScaleSweep sweep(scales());
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  std::vector<spatial::Neighbor> nb;
+  std::vector<fit::GlsSample> out;
+  for (auto _ : state)
+    for (size_t i = 0; i < kQueries; ++i) {
+      c.tree->radiusUnsorted(&c.xyz[3 * i], sweep.scales()[0], nb);
+      sweep.compute(c.xyz.data(), c.n.data(), &c.xyz[3 * i], nb, out);
+      benchmark::DoNotOptimize(out.data());
+    }
+  state.counters["points_per_s"] = benchmark::Counter(double(kQueries), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_GlsSeparateFits30Scales(benchmark::State& state) {
+  const Cloud& c = cloud();
+  const auto t = scales();
+  std::vector<spatial::Neighbor> nb;
+  for (auto _ : state)
+    for (size_t i = 0; i < kQueries; ++i)
+      for (double tl : t) {  // one query and one fit (with derivatives) per scale
+        c.tree->radiusUnsorted(&c.xyz[3 * i], tl, nb);
+        auto g = fit::glsFit(c.xyz.data(), c.n.data(), &c.xyz[3 * i], nb, tl);
+        benchmark::DoNotOptimize(g.nu);
+      }
+  state.counters["points_per_s"] = benchmark::Counter(double(kQueries), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+double projectionRadius() { return 6 * cloud().spacing; }
+
+void BM_MscaleApssProjection(benchmark::State& state) {
+  const Cloud& c = cloud();
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
+  multiscale::ProjectionParams p;
+  std::vector<double> out(3 * kQueries);
+  for (auto _ : state)
+    tbb::parallel_for(size_t(0), kQueries, [&](size_t i) {
+      multiscale::projectOntoSurface(*c.tree, c.xyz.data(), c.n.data(), &c.xyz[3 * i], projectionRadius(), p, &out[3 * i]);
+    });
+  state.counters["points_per_s"] = benchmark::Counter(double(kQueries), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_PclMovingLeastSquares(benchmark::State& state) {
+  const Cloud& c = cloud();
+  pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
+  pc->resize(kPoints);
+  for (size_t i = 0; i < kPoints; ++i)
+    (*pc)[i] = pcl::PointXYZ(float(c.xyz[3 * i]), float(c.xyz[3 * i + 1]), float(c.xyz[3 * i + 2]));
+  pcl::IndicesPtr idx(new pcl::Indices(kQueries));
+  for (size_t i = 0; i < kQueries; ++i) (*idx)[i] = int(i);
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(pc);  // built once, outside the timing, as mscale's tree is
+  for (auto _ : state) {
+    pcl::MovingLeastSquares<pcl::PointXYZ, pcl::PointXYZ> mls;
+    mls.setInputCloud(pc);
+    mls.setIndices(idx);
+    mls.setSearchMethod(tree);
+    mls.setPolynomialOrder(2);
+    mls.setSearchRadius(projectionRadius());
+    mls.setNumberOfThreads(unsigned(state.range(0)));
+    pcl::PointCloud<pcl::PointXYZ> out;
+    mls.process(out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["points_per_s"] = benchmark::Counter(double(kQueries), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+}  // namespace
+
+BENCHMARK(BM_GlsSweep30Scales)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_GlsSeparateFits30Scales)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_MscaleApssProjection)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_PclMovingLeastSquares)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK_MAIN();
