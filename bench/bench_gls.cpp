@@ -19,6 +19,7 @@ using namespace mscale;
 namespace {
 constexpr uint64_t kPoints = 1000000;
 constexpr size_t kQueries = 20000;
+constexpr size_t kStride = kPoints / kQueries;  // queries spread over the whole cloud
 
 struct Cloud {
   std::vector<double> xyz;
@@ -38,6 +39,20 @@ const Cloud& cloud() {
       for (int k = 0; k < 3; ++k) c.xyz[3 * i + size_t(k)] = s.p[k], c.n[3 * i + size_t(k)] = s.n[k];
     }
     c.spacing = spatial::spacingOfPoints(c.xyz.data(), kPoints);
+    // Points in tree (leaf) order, as the engine's Morton-sorted tiles are: neighbours are
+    // close in memory. The synthetic order is random, which would measure cache misses.
+    {
+      spatial::KdTree t(c.xyz.data(), nullptr, kPoints);
+      std::vector<double> xyz(3 * kPoints);
+      std::vector<float> n(3 * kPoints);
+      for (size_t j = 0; j < kPoints; ++j)
+        for (int k = 0; k < 3; ++k) {
+          xyz[3 * j + size_t(k)] = c.xyz[3 * size_t(t.treeOrder()[j]) + size_t(k)];
+          n[3 * j + size_t(k)] = c.n[3 * size_t(t.treeOrder()[j]) + size_t(k)];
+        }
+      c.xyz.swap(xyz);
+      c.n.swap(n);
+    }
     c.tree = std::make_unique<spatial::KdTree>(c.xyz.data(), nullptr, kPoints);
     return c;
   }();
@@ -54,8 +69,8 @@ void BM_GlsSweep30Scales(benchmark::State& state) {
   std::vector<fit::GlsSample> out;
   for (auto _ : state)
     for (size_t i = 0; i < kQueries; ++i) {
-      c.tree->radiusUnsorted(&c.xyz[3 * i], sweep.scales()[0], nb);
-      sweep.compute(c.xyz.data(), c.n.data(), &c.xyz[3 * i], nb, out);
+      c.tree->radiusUnsorted(&c.xyz[3 * i * kStride], sweep.scales()[0], nb);
+      sweep.compute(c.xyz.data(), c.n.data(), &c.xyz[3 * i * kStride], nb, out);
       benchmark::DoNotOptimize(out.data());
     }
   state.counters["points_per_s"] = benchmark::Counter(double(kQueries), benchmark::Counter::kIsIterationInvariantRate);
@@ -68,8 +83,8 @@ void BM_GlsSeparateFits30Scales(benchmark::State& state) {
   for (auto _ : state)
     for (size_t i = 0; i < kQueries; ++i)
       for (double tl : t) {  // one query and one fit (with derivatives) per scale
-        c.tree->radiusUnsorted(&c.xyz[3 * i], tl, nb);
-        auto g = fit::glsFit(c.xyz.data(), c.n.data(), &c.xyz[3 * i], nb, tl);
+        c.tree->radiusUnsorted(&c.xyz[3 * i * kStride], tl, nb);
+        auto g = fit::glsFit(c.xyz.data(), c.n.data(), &c.xyz[3 * i * kStride], nb, tl);
         benchmark::DoNotOptimize(g.nu);
       }
   state.counters["points_per_s"] = benchmark::Counter(double(kQueries), benchmark::Counter::kIsIterationInvariantRate);
@@ -84,7 +99,7 @@ void BM_MscaleApssProjection(benchmark::State& state) {
   std::vector<double> out(3 * kQueries);
   for (auto _ : state)
     tbb::parallel_for(size_t(0), kQueries, [&](size_t i) {
-      multiscale::projectOntoSurface(*c.tree, c.xyz.data(), c.n.data(), &c.xyz[3 * i], projectionRadius(), p, &out[3 * i]);
+      multiscale::projectOntoSurface(*c.tree, c.xyz.data(), c.n.data(), &c.xyz[3 * i * kStride], projectionRadius(), p, &out[3 * i]);
     });
   state.counters["points_per_s"] = benchmark::Counter(double(kQueries), benchmark::Counter::kIsIterationInvariantRate);
 }
@@ -96,7 +111,7 @@ void BM_PclMovingLeastSquares(benchmark::State& state) {
   for (size_t i = 0; i < kPoints; ++i)
     (*pc)[i] = pcl::PointXYZ(float(c.xyz[3 * i]), float(c.xyz[3 * i + 1]), float(c.xyz[3 * i + 2]));
   pcl::IndicesPtr idx(new pcl::Indices(kQueries));
-  for (size_t i = 0; i < kQueries; ++i) (*idx)[i] = int(i);
+  for (size_t i = 0; i < kQueries; ++i) (*idx)[i] = int(i * kStride);
   pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
   tree->setInputCloud(pc);  // built once, outside the timing, as mscale's tree is
   for (auto _ : state) {
