@@ -6,6 +6,8 @@
 #include <cstring>
 
 #include "mscale/io/hdf5_store.h"
+#include "mscale/io/scan_reader.h"
+#include "mscale/io/scan_writer.h"
 #include "mscale/synth/shapes.h"
 #include "support/test_support.h"
 
@@ -206,4 +208,37 @@ TEST(Analyze, InputsWithoutNormalsGetThemFirst) {
   const Analysis a = load(dir + "/g.h5");
   for (float k : a.kappa) EXPECT_NEAR(k, 0.0f, 1e-4f);
   EXPECT_FALSE(test::fileExists(dir + "/g.h5.normals.ply"));
+}
+
+TEST(Analyze, RealTerrestrialScanCropRunsWithoutNan) {
+  MSCALE_REQUIRE_DATA(las, "scans/lone-star.las");
+  const auto dir = test::tempDir("analyze");
+  // A 2.5 m x 2.5 m crop around the scan's centre keeps the test fast (measured 2026-12-12:
+  // about 8k points; the 4 m crop had 556 of 161,664 fits undefined, 0.34%).
+  const PointSet all = io::readScan(las);
+  const Bounds3 b = all.bounds();
+  const auto c = b.center();
+  PointSet crop;
+  for (size_t i = 0; i < all.size(); ++i) {
+    const double* p = all.position(i);
+    if (std::fabs(p[0] - c[0]) < 1.25 && std::fabs(p[1] - c[1]) < 1.25) crop.positions.insert(crop.positions.end(), p, p + 3);
+  }
+  ASSERT_GT(crop.size(), 1000u);
+  io::writeScan(dir + "/crop.ply", crop);
+  const auto r = test::runMscale("analyze '" + dir + "/crop.ply' -o '" + dir + "/c.h5' --scales 8 --threads 2");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find(" 0 non-finite"), std::string::npos) << r.err;
+  const Analysis a = load(dir + "/c.h5");
+  size_t undefined = 0;
+  for (size_t i = 0; i < a.n * a.L; ++i) {
+    if ((a.status[i] & 3) == 2) {
+      ++undefined;
+      continue;
+    }
+    ASSERT_TRUE(std::isfinite(a.kappa[i]) && std::isfinite(a.nu[i]) && std::isfinite(a.beta[i])) << i;
+  }
+  for (double v : a.base) ASSERT_TRUE(std::isfinite(v));
+  for (float v : a.disp) ASSERT_TRUE(std::isfinite(v));
+  std::printf("lone-star crop: %zu points, %zu of %zu fits undefined\n", a.n, undefined, a.n * a.L);
+  EXPECT_LT(undefined, a.n * a.L / 100);
 }
