@@ -214,7 +214,7 @@ TEST(Analyze, RealTerrestrialScanCropRunsWithoutNan) {
   MSCALE_REQUIRE_DATA(las, "scans/lone-star.las");
   const auto dir = test::tempDir("analyze");
   // A 2.5 m x 2.5 m crop around the scan's centre keeps the test fast (measured 2026-12-12:
-  // about 8k points; the 4 m crop had 556 of 161,664 fits undefined, 0.34%).
+  // 10,305 points, 238 of 82,440 fits undefined; the 4 m crop: 556 of 161,664, 0.34%).
   const PointSet all = io::readScan(las);
   const Bounds3 b = all.bounds();
   const auto c = b.center();
