@@ -42,6 +42,7 @@ int cmdAnalyze(int argc, char** argv) {
       .value("scales", "L", "number of scales", "30")
       .value("scale-min", "X", "smallest scale: a length, or a multiple of the spacing (2x)", "2x")
       .value("scale-max", "Y", "largest scale: a length, or a multiple of the spacing (30x)", "30x")
+      .flag("exact", "project on all points at every scale (no subsampling at coarse scales)")
       .engineFlags();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("mscale analyze: -o OUT.h5 is required");
@@ -50,7 +51,8 @@ int cmdAnalyze(int argc, char** argv) {
   Config cfg;
   if (o.has("config"))
     cfg = Config::load(o.get("config"), "analyze",
-                       "scales,scale_min,scale_max,h_v,H_v,projection_tolerance,projection_max_iterations,k_max");
+                       "scales,scale_min,scale_max,h_v,H_v,projection_tolerance,projection_max_iterations,"
+                       "projection_min_neighbours,k_max");
   multiscale::AnalyzeParams p;
   const double L = o.given("scales") ? o.getDouble("scales") : cfg.number("scales").value_or(o.getDouble("scales"));
   if (L < 2 || L > 200 || L != std::floor(L)) throw UsageError("mscale analyze: --scales must be an integer in [2, 200]");
@@ -61,6 +63,9 @@ int cmdAnalyze(int argc, char** argv) {
   p.pertinence.HV = cfg.number("H_v").value_or(p.pertinence.HV);
   p.projection.tolerance = cfg.number("projection_tolerance").value_or(p.projection.tolerance);
   p.projection.maxIterations = unsigned(cfg.number("projection_max_iterations").value_or(p.projection.maxIterations));
+  p.projectionMinNeighbours = cfg.number("projection_min_neighbours").value_or(p.projectionMinNeighbours);
+  if (o.on("exact")) p.projectionMinNeighbours = 0;
+  if (p.projectionMinNeighbours < 0) throw UsageError("mscale analyze: projection_min_neighbours must be >= 0");
   if (!(p.pertinence.hV > 0) || !(p.pertinence.HV > p.pertinence.hV)) throw UsageError("mscale analyze: need 0 < h_v < H_v");
   if (!(p.projection.tolerance > 0) || p.projection.maxIterations < 1)
     throw UsageError("mscale analyze: projection_tolerance must be > 0 and projection_max_iterations >= 1");

@@ -242,3 +242,56 @@ TEST(Analyze, RealTerrestrialScanCropRunsWithoutNan) {
   std::printf("lone-star crop: %zu points, %zu of %zu fits undefined\n", a.n, undefined, a.n * a.L);
   EXPECT_LT(undefined, a.n * a.L / 100);
 }
+
+TEST(Analyze, SubsampledProjectionsAgainstTheExactProcedure) {
+  // The coarse-scale speed-up (projection_min_neighbours) changes results; this is its error.
+  const auto dir = test::tempDir("analyze");
+  synth::ShapeParams p;
+  p.shape = "plane-waves";
+  p.points = 14400;
+  p.wavelengths = {0.06, 0.4};
+  p.amplitudes = {0.004, 0.02};
+  p.sampling = synth::Sampling::Jittered;
+  const std::string in = makeScan(dir, "w.ply", p);
+  const std::string args = " --scales 8 --scale-min 2x --scale-max 30x --quiet";
+  ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + dir + "/sub.h5'" + args).exitCode, 0);
+  ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + dir + "/exact.h5' --exact" + args).exitCode, 0);
+  const Analysis s = load(dir + "/sub.h5"), e = load(dir + "/exact.h5");
+  double worst = 0, mean = 0;
+  size_t count = 0, interiorWorstLevel = 0;
+  double interiorWorst = 0;
+  for (size_t i = 0; i < s.n; ++i) {
+    const bool interior = e.pos[3 * i] > 0.25 && e.pos[3 * i] < 0.75 && e.pos[3 * i + 1] > 0.25 && e.pos[3 * i + 1] < 0.75;
+    for (size_t l = 0; l < s.L; ++l) {
+      const auto a = s.level(i, l), b = e.level(i, l);
+      const double d = std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) / s.t[l];
+      worst = std::max(worst, d);
+      mean += d;
+      ++count;
+      if (interior && d > interiorWorst) interiorWorst = d, interiorWorstLevel = l;
+    }
+  }
+  mean /= double(count);
+  std::printf("subsampled vs exact: mean %.3g t, worst %.3g t, interior worst %.3g t (level %zu)\n", mean, worst,
+              interiorWorst, interiorWorstLevel);
+  // Measured 2026-12-12 (8 scales, 2x-30x, 14,400 jittered points): mean 7.0e-4 t, worst
+  // 1.75e-2 t (at the patch border), interior worst 8.0e-3 t.
+  EXPECT_LT(mean, 5e-3);
+  EXPECT_LT(interiorWorst, 2e-2);
+}
+
+TEST(Analyze, SubsampledRunsAreBitwiseIndependentOfTiles) {
+  const auto dir = test::tempDir("analyze");
+  synth::ShapeParams p;
+  p.shape = "bumpy-sphere";
+  p.points = 6000;
+  p.sampling = synth::Sampling::Jittered;
+  const std::string in = makeScan(dir, "b.ply", p);
+  const std::string args = " --scales 4 --scale-max 30x --quiet";  // coarse scales use subsamples
+  ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + dir + "/ref.h5'" + args + " --threads 1").exitCode, 0);
+  ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + dir + "/t.h5'" + args + " --tile-points 700 --threads 2").exitCode, 0);
+  const Analysis a = load(dir + "/ref.h5"), b = load(dir + "/t.h5");
+  EXPECT_EQ(a.base, b.base);
+  EXPECT_EQ(0, std::memcmp(a.disp.data(), b.disp.data(), 4 * a.disp.size()));
+  EXPECT_EQ(a.status, b.status);
+}

@@ -368,7 +368,9 @@ void Job::run(const TileStage& stage) {
                                                [&](TileJob* job) -> TileJob* {
                                                  spatial::KdTree tree(job->points.positions.data(), job->points.ids.data(),
                                                                       job->points.size());
-                                                 const TileView view{job->points, job->owned, tree};
+                                                 TileView view{job->points, job->owned, tree};
+                                                 const auto context = stage.prepareTile(view);
+                                                 view.context = context.get();
                                                  job->records.resize(job->owned * recBytes);
                                                  // Each point's record depends only on its neighbours, so the
                                                  // split into ranges cannot change any bit.

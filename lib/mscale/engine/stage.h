@@ -1,6 +1,7 @@
 // TileStage: what a neighbourhood algorithm hands to the streaming engine (DESIGN §3).
 #pragma once
 #include <cstddef>
+#include <memory>
 #include <string>
 
 #include "mscale/core/point_set.h"
@@ -35,6 +36,7 @@ struct TileView {
   const PointSet& points;
   size_t owned;
   const spatial::KdTree& tree;
+  const void* context = nullptr;  // what the stage's prepareTile built for this tile
 };
 
 /// A neighbourhood stage computes one fixed-size record per owned point. It must be a pure
@@ -50,6 +52,12 @@ class TileStage {
   virtual size_t recordBytes() const = 0;
   /// The parameters that change results, for the resume journal's consistency check.
   virtual std::string signature() const = 0;
+  /// Per-tile data shared by all ranges of the tile (e.g. extra indices), built once before
+  /// computeRange runs on the tile; handed back through TileView::context.
+  virtual std::shared_ptr<const void> prepareTile(const TileView& tile) const {
+    (void)tile;
+    return nullptr;
+  }
   /// Records of owned points [begin, end) into out (out[0] is point `begin`'s record).
   /// Called concurrently on disjoint ranges.
   virtual void computeRange(const TileView& tile, size_t begin, size_t end, unsigned char* out) const = 0;

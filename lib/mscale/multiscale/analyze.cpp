@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <filesystem>
 
 #include "mscale/core/error.h"
@@ -19,14 +20,63 @@ void AnalyzeStage::configure(const engine::ScanSummary& s) {
   // The projections may drift from their start point; fits near the drifted point must still
   // see all their neighbours: a halo of twice the coarsest scale, checked per query.
   support_ = 2 * t_[0];
+  level_.assign(t_.size(), 0);
+  if (p_.projectionMinNeighbours > 0)
+    for (size_t l = 0; l < t_.size(); ++l) {
+      const double expected = M_PI * t_[l] * t_[l] / (s.spacing * s.spacing);
+      while (level_[l] < 4 && expected / std::pow(4.0, level_[l] + 1) >= p_.projectionMinNeighbours) ++level_[l];
+    }
+}
+
+namespace {
+/// Whether point `id` belongs to subsample level j: a hash of the id, so membership does not
+/// depend on tiles.
+bool inSubsample(uint64_t id, int j) {
+  uint64_t x = id + 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  x ^= x >> 31;
+  return (x & ((uint64_t(1) << (2 * j)) - 1)) == 0;
+}
+
+/// The subsampled copies of a tile's points (levels 1..4), each with its own tree.
+struct Subsamples {
+  struct Level {
+    std::vector<double> xyz;
+    std::vector<float> normals;
+    std::vector<uint64_t> ids;
+    std::unique_ptr<spatial::KdTree> tree;
+  };
+  Level levels[5];
+};
+}  // namespace
+
+std::shared_ptr<const void> AnalyzeStage::prepareTile(const engine::TileView& tile) const {
+  int deepest = 0;
+  for (int j : level_) deepest = std::max(deepest, j);
+  if (deepest == 0) return nullptr;
+  auto sub = std::make_shared<Subsamples>();
+  const PointSet& pts = tile.points;
+  for (int j = 1; j <= deepest; ++j) {
+    auto& L = sub->levels[j];
+    for (size_t i = 0; i < pts.size(); ++i) {
+      if (!inSubsample(pts.ids[i], j)) continue;
+      L.xyz.insert(L.xyz.end(), pts.positions.begin() + long(3 * i), pts.positions.begin() + long(3 * i + 3));
+      L.normals.insert(L.normals.end(), pts.normals.begin() + long(3 * i), pts.normals.begin() + long(3 * i + 3));
+      L.ids.push_back(pts.ids[i]);
+    }
+    L.tree = std::make_unique<spatial::KdTree>(L.xyz.data(), L.ids.data(), L.ids.size());
+  }
+  return sub;
 }
 
 engine::StageNeeds AnalyzeStage::needs() const { return {engine::StageNeeds::Kind::Neighbourhood, support_}; }
 
 std::string AnalyzeStage::signature() const {
   char b[256];
-  std::snprintf(b, sizeof b, "L=%zu tmin=%.17g tmax=%.17g hV=%.17g HV=%.17g tol=%.17g iter=%u", t_.size(), t_.back(),
-                t_.front(), p_.pertinence.hV, p_.pertinence.HV, p_.projection.tolerance, p_.projection.maxIterations);
+  std::snprintf(b, sizeof b, "L=%zu tmin=%.17g tmax=%.17g hV=%.17g HV=%.17g tol=%.17g iter=%u sub=%.17g", t_.size(),
+                t_.back(), t_.front(), p_.pertinence.hV, p_.pertinence.HV, p_.projection.tolerance,
+                p_.projection.maxIterations, p_.projectionMinNeighbours);
   return b;
 }
 
@@ -53,9 +103,15 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size
     double x[3] = {q[0], q[1], q[2]};
     std::vector<uint8_t> flags(L, 0);
     std::vector<float> disp(3 * L, 0.0f);
+    const auto* sub = static_cast<const Subsamples*>(tile.context);
     for (size_t l = L; l-- > 0;) {
       double y[3];
-      flags[l] = projectOntoSurface(tile.tree, xyz, nrm, x, t_[l], proj, y);
+      if (level_[l] > 0 && sub) {
+        const auto& s = sub->levels[level_[l]];
+        flags[l] = projectOntoSurface(*s.tree, s.xyz.data(), s.normals.data(), x, t_[l], proj, y);
+      } else {
+        flags[l] = projectOntoSurface(tile.tree, xyz, nrm, x, t_[l], proj, y);
+      }
       if (flags[l] & (kLeftSupport | kNoFit)) continue;  // P^l = P^{l+1}: D^l = 0
       for (int k = 0; k < 3; ++k) {
         disp[3 * l + size_t(k)] = float(x[k] - y[k]);
@@ -194,9 +250,11 @@ AnalyzeReport runAnalyze(const std::string& input, const std::string& output, co
   char config[768];
   std::snprintf(config, sizeof config,
                 "[analyze]\nscales = %zu\nscale_min = %.17g\nscale_max = %.17g\nh_v = %.17g\nH_v = %.17g\n"
-                "projection_tolerance = %.17g\nprojection_max_iterations = %u\nspacing = %.17g\n",
+                "projection_tolerance = %.17g\nprojection_max_iterations = %u\nprojection_min_neighbours = %.17g\n"
+                "spacing = %.17g\n",
                 stage.scales().size(), stage.scales().back(), stage.scales().front(), params.pertinence.hV,
-                params.pertinence.HV, params.projection.tolerance, params.projection.maxIterations, s.spacing);
+                params.pertinence.HV, params.projection.tolerance, params.projection.maxIterations,
+                params.projectionMinNeighbours, s.spacing);
   job.run(stage);
   rep.engine = job.stats();
   AnalyzeOutput out(output, s.points, stage.scales(), input, commandLine, config);

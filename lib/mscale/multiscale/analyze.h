@@ -26,6 +26,10 @@ struct AnalyzeParams {
   ScaleBound scaleMax{30, true};      // ... to 30x
   PertinenceParams pertinence;
   ProjectionParams projection;
+  /// Decomposition speed-up: the projection at scale t fits on a deterministic subsample of
+  /// the points (kept when a hash of the id is 0 modulo 4^j), with the largest j <= 4 that
+  /// still leaves about this many neighbours within t (pi t^2 / spacing^2 / 4^j). 0 = exact.
+  double projectionMinNeighbours = 256;
   fit::NormalParams normals;          // for inputs without normals
 };
 
@@ -41,9 +45,12 @@ class AnalyzeStage final : public engine::TileStage {
   engine::StageNeeds needs() const override;
   size_t recordBytes() const override { return 24 + kPerScaleBytes * t_.size(); }
   std::string signature() const override;
+  std::shared_ptr<const void> prepareTile(const engine::TileView& tile) const override;
   void computeRange(const engine::TileView& tile, size_t begin, size_t end, unsigned char* out) const override;
 
   const std::vector<double>& scales() const { return t_; }
+  /// Subsampling level j used by the projections at scale index l (0 = all points).
+  const std::vector<int>& projectionLevels() const { return level_; }
   double support() const { return support_; }
 
   /// Record layout: base position (3 double), then per scale l: tau, kappa, eta (3), nu,
@@ -53,6 +60,7 @@ class AnalyzeStage final : public engine::TileStage {
  private:
   AnalyzeParams p_;
   std::vector<double> t_;
+  std::vector<int> level_;
   double support_ = 0;
 };
 
