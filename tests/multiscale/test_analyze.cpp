@@ -295,3 +295,47 @@ TEST(Analyze, SubsampledRunsAreBitwiseIndependentOfTiles) {
   EXPECT_EQ(0, std::memcmp(a.disp.data(), b.disp.data(), 4 * a.disp.size()));
   EXPECT_EQ(a.status, b.status);
 }
+
+TEST(Analyze, PlaneWavesVariationTransitionsSitAtTheWavelengths) {
+  const auto dir = test::tempDir("analyze");
+  synth::ShapeParams p;
+  p.shape = "plane-waves";
+  p.points = 14400;
+  p.wavelengths = {0.06, 0.4};
+  p.amplitudes = {0.004, 0.02};
+  const std::string in = makeScan(dir, "w.ply", p);
+  const auto r = test::runMscale("analyze '" + in + "' -o '" + dir + "/w.h5' --scales 20 --scale-min 2x --scale-max 0.3 --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const Analysis a = load(dir + "/w.h5");
+  // Median nu over the interior, per scale (increasing t).
+  std::vector<double> med(a.L), t(a.L);
+  for (size_t l = 0; l < a.L; ++l) {
+    std::vector<double> v;
+    for (size_t i = 0; i < a.n; ++i) {
+      const double x = a.pos[3 * i], y = a.pos[3 * i + 1];
+      if (x > 0.3 && x < 0.7 && y > 0.3 && y < 0.7) v.push_back(a.nu[i * a.L + l]);
+    }
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    med[a.L - 1 - l] = v[v.size() / 2];
+    t[a.L - 1 - l] = a.t[l];
+  }
+  // Measured 2026-12-12 (median nu over the interior): it rises to a peak of 0.435 at
+  // t = 0.82 lambda1 (0.404 at 0.95 lambda1), falls to 0.0084 at 2.0 lambda1 once the fine wave is
+  // smoothed away, and rises again from t = 0.3 lambda2 (0.018) to 0.20 at 0.75 lambda2 as the
+  // coarse wave starts to be smoothed. The relation tested: the fine transition peaks within
+  // [0.7, 1.1] lambda1; nu drops more than 10x after it; the coarse transition starts below
+  // lambda2 and is rising at 0.75 lambda2.
+  size_t peak = 0, trough = 0;
+  for (size_t i = 0; i < a.L; ++i) {
+    if (t[i] >= 0.3 * 0.06 && t[i] <= 1.5 * 0.06 && med[i] > med[peak]) peak = i;
+  }
+  EXPECT_GE(t[peak], 0.7 * 0.06);
+  EXPECT_LE(t[peak], 1.1 * 0.06);
+  double lowAfter = INFINITY;
+  for (size_t i = peak; i < a.L; ++i)
+    if (t[i] >= 1.2 * 0.06 && t[i] <= 2.5 * 0.06 && med[i] < lowAfter) lowAfter = med[i], trough = i;
+  EXPECT_LT(lowAfter, 0.1 * med[peak]);
+  EXPECT_GT(med[a.L - 1], 10 * lowAfter) << "the coarse wave's transition is under way at 0.75 lambda2";
+  EXPECT_GT(med[a.L - 1], med[a.L - 3]) << "and rising";
+  EXPECT_GT(trough, peak);
+}
