@@ -283,13 +283,13 @@ void Job::run(const TileStage& stage) {
 
   // Pass 3: tiles through a pipeline: serial load -> parallel compute -> serial write. At
   // most `tokens` tiles are alive at once, which bounds memory by construction.
-  std::vector<size_t> todo;
+  std::vector<size_t> pending;
   for (size_t t = 0; t < nTiles; ++t) {
     if (ownedCount[t] == 0) continue;
     ++stats_.tiles;
     stats_.maxTilePoints = std::max(stats_.maxTilePoints, tileCount[t]);
     if (done.count(t)) ++stats_.tilesResumed;
-    else todo.push_back(t);
+    else pending.push_back(t);
   }
   struct TileJob {
     size_t tile;
@@ -314,12 +314,12 @@ void Job::run(const TileStage& stage) {
       tokens,
       tbb::make_filter<void, TileJob*>(tbb::filter_mode::serial_in_order,
                                        [&](tbb::flow_control& fc) -> TileJob* {
-                                         if (next >= todo.size() || interruptRequested()) {
+                                         if (next >= pending.size() || interruptRequested()) {
                                            fc.stop();
                                            return nullptr;
                                          }
                                          auto* job = new TileJob;
-                                         job->tile = todo[next++];
+                                         job->tile = pending[next++];
                                          std::vector<SpillRecord> recs(tileCount[job->tile]);
                                          size_t at = 0;
                                          for (const Block& b : blocks[job->tile]) {
