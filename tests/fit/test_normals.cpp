@@ -287,6 +287,10 @@ TEST(Normals, ConfigFileFlagsOverrideAndEffectiveConfigIsStored) {
   ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/d.h5' --recompute --quiet --config '" + shipped + "'").exitCode, 0);
   ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/e.h5' --recompute --quiet").exitCode, 0);
   EXPECT_EQ(readNormals(dir + "/d.h5").n, readNormals(dir + "/e.h5").n);
+  // The stored effective configuration is itself a valid --config.
+  test::writeText(dir + "/eff.toml", io::StoreReader(dir + "/a.h5").stringAttribute("/", "config"));
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/f.h5' --recompute --quiet --config '" + dir + "/eff.toml'").exitCode, 0);
+  EXPECT_EQ(readNormals(dir + "/f.h5").n, readNormals(dir + "/a.h5").n);
   test::writeText(dir + "/bad.toml", "[normals]\nkk = 3\n");
   const auto r = test::runMscale("normals '" + in + "' -o '" + dir + "/x.h5' --config '" + dir + "/bad.toml'");
   EXPECT_EQ(r.exitCode, 2);

@@ -180,6 +180,11 @@ TEST(Analyze, ExportLevelsAndFieldsConfigAndErrors) {
   const Analysis a = load(dir + "/a.h5");
   EXPECT_EQ(a.L, 4u);
   EXPECT_NE(io::StoreReader(dir + "/a.h5").stringAttribute("/", "config").find("h_v = 0.2"), std::string::npos);
+  // The stored effective configuration is itself a valid --config, giving the same scales.
+  test::writeText(dir + "/effective.toml", io::StoreReader(dir + "/a.h5").stringAttribute("/", "config"));
+  r = test::runMscale("analyze '" + in + "' -o '" + dir + "/again.h5' --config '" + dir + "/effective.toml' --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(load(dir + "/again.h5").t, a.t);
   r = test::runMscale("export '" + dir + "/a.h5' -o '" + dir + "/l0.ply' --field level,kappa,beta --scale 0");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   r = test::runMscale("info --json '" + dir + "/l0.ply'");

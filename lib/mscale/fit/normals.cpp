@@ -174,7 +174,7 @@ NormalReport runNormals(const std::string& input, const std::string& output, con
   char config[512];
   std::snprintf(config, sizeof config,
                 "[normals]\nk = %u\nradius = %.17g\nmax_radius = %.17g\nmax_radius_spacings = %.17g\n"
-                "cell_spacings = %.17g\nrecompute = %s\n",
+                "orient_cell = %.17g\nrecompute = %s\n",
                 p.k, p.radius, p.maxRadius, p.maxRadiusSpacings, p.cellSpacings, p.recompute ? "true" : "false");
   NormalsOutput out(output, s.points, input, commandLine, config);
   const bool keep = s.header.hasNormals && !p.recompute;

@@ -249,9 +249,9 @@ AnalyzeReport runAnalyze(const std::string& input, const std::string& output, co
   rep.scales = stage.scales();
   char config[768];
   std::snprintf(config, sizeof config,
-                "[analyze]\nscales = %zu\nscale_min = %.17g\nscale_max = %.17g\nh_v = %.17g\nH_v = %.17g\n"
+                "[analyze]\nscales = %zu\nscale_min = \"%.17g\"\nscale_max = \"%.17g\"\nh_v = %.17g\nH_v = %.17g\n"
                 "projection_tolerance = %.17g\nprojection_max_iterations = %u\nprojection_min_neighbours = %.17g\n"
-                "spacing = %.17g\n",
+                "# spacing (estimated) = %.17g\n",
                 stage.scales().size(), stage.scales().back(), stage.scales().front(), params.pertinence.hV,
                 params.pertinence.HV, params.projection.tolerance, params.projection.maxIterations,
                 params.projectionMinNeighbours, s.spacing);
