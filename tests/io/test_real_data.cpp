@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "mscale/io/scan_reader.h"
+#include "mscale/spatial/kd_tree.h"
 #include "mscale/spatial/spacing.h"
 #include "support/test_support.h"
 
@@ -96,4 +97,36 @@ TEST(RealData, KinectViewpointAndUtmPrecision) {
   // estimate of `mscale info` (a 1-in-4 sample, rescaled) gave 1.753 m: within 7%.
   const double s = spatial::spacingOfPoints(p.positions.data(), p.size());
   EXPECT_NEAR(s, 1.8747, 0.01);
+}
+
+TEST(RealData, BunnyConfRegistersTheRangeScans) {
+  MSCALE_REQUIRE_DATA(conf, "scans/bunny-range/bun.conf");
+  io::ScanHeader h;
+  const PointSet all = io::readScan(conf, &h);
+  EXPECT_EQ(h.format, "conf");
+  ASSERT_EQ(all.size(), 362272u);
+  // bun000 has the identity pose; bun045 overlaps it. Measured 2026-12-12: the median distance
+  // from bun045's points to the nearest bun000 point is 0.33 mm registered (below the 0.67 mm
+  // spacing), 29 mm raw.
+  const size_t n0 = 40256, n45 = 40097;
+  spatial::KdTree tree(all.positions.data(), nullptr, n0);
+  const PointSet raw45 = io::readScan(test::dataFile("scans/bunny-range/bun045.ply"));
+  std::vector<double> reg, unreg;
+  std::vector<spatial::Neighbor> nb;
+  for (size_t i = 0; i < n45; i += 20) {
+    tree.knn(all.position(n0 + i), 1, INFINITY, nb);
+    reg.push_back(std::sqrt(nb[0].d2));
+    tree.knn(raw45.position(i), 1, INFINITY, nb);
+    unreg.push_back(std::sqrt(nb[0].d2));
+  }
+  std::nth_element(reg.begin(), reg.begin() + long(reg.size() / 2), reg.end());
+  std::nth_element(unreg.begin(), unreg.begin() + long(unreg.size() / 2), unreg.end());
+  const double medReg = reg[reg.size() / 2], medUnreg = unreg[unreg.size() / 2];
+  std::printf("bun045 -> bun000 median nearest distance: registered %.6g, raw %.6g\n", medReg, medUnreg);
+  EXPECT_LT(medReg, 0.0005);
+  EXPECT_GT(medUnreg, 20 * medReg);
+  // The registered scans span the reconstructed bunny's box (bun_zipper.ply) within 1 cm.
+  const Bounds3 b = all.bounds();
+  EXPECT_NEAR(b.min[1], 0.0329874, 0.01);
+  EXPECT_NEAR(b.max[1], 0.187321, 0.01);
 }

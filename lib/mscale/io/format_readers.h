@@ -13,5 +13,6 @@ std::unique_ptr<ScanReader> openLas(const std::string& path);
 std::unique_ptr<ScanReader> openXyz(const std::string& path);
 std::unique_ptr<ScanReader> openObj(const std::string& path);
 std::unique_ptr<ScanReader> openOff(const std::string& path);
+std::unique_ptr<ScanReader> openConf(const std::string& path);
 
 }  // namespace mscale::io

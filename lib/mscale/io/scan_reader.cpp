@@ -80,8 +80,9 @@ std::unique_ptr<ScanReader> openScan(const std::string& path) {
   if (ext == "xyz" || ext == "pts" || ext == "txt" || ext == "asc") return openXyz(path);
   if (ext == "obj") return openObj(path);
   if (ext == "off") return openOff(path);
+  if (ext == "conf") return openConf(path);
   throw InputError(path, "unknown format '." + ext +
-                             "' (supported: .ply .pcd .las .xyz .pts .txt .asc .obj .off)");
+                             "' (supported: .ply .pcd .las .xyz .pts .txt .asc .obj .off, and scanalyze .conf)");
 }
 
 PointSet readScan(const std::string& path, ScanHeader* header, uint64_t* nanDropped) {
