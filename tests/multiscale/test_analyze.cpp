@@ -52,6 +52,18 @@ Analysis load(const std::string& h5) {
   return a;
 }
 
+/// The two-wave height field the decomposition tests use: lambda1 = 0.06, lambda2 = 0.4 on a
+/// 120 x 120 lattice of the unit square.
+synth::ShapeParams twoWaves(synth::Sampling sampling = synth::Sampling::Uniform) {
+  synth::ShapeParams p;
+  p.shape = "plane-waves";
+  p.points = 14400;
+  p.wavelengths = {0.06, 0.4};
+  p.amplitudes = {0.004, 0.02};
+  p.sampling = sampling;
+  return p;
+}
+
 }  // namespace
 
 TEST(Analyze, SphereLevelsStayOnTheSphereAndReconstructTheInput) {
@@ -86,11 +98,7 @@ TEST(Analyze, SphereLevelsStayOnTheSphereAndReconstructTheInput) {
 
 TEST(Analyze, PlaneWavesFineWaveLeavesCoarseLevels) {
   const auto dir = test::tempDir("analyze");
-  synth::ShapeParams p;
-  p.shape = "plane-waves";
-  p.points = 14400;  // 120 x 120, step 1/120
-  p.wavelengths = {0.06, 0.4};
-  p.amplitudes = {0.004, 0.02};
+  const synth::ShapeParams p = twoWaves();
   const std::string in = makeScan(dir, "w.ply", p);
   const auto r = test::runMscale("analyze '" + in + "' -o '" + dir + "/w.h5' --scales 10 --scale-min 2x --scale-max 20x --quiet");
   ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -251,12 +259,7 @@ TEST(Analyze, RealTerrestrialScanCropRunsWithoutNan) {
 TEST(Analyze, SubsampledProjectionsAgainstTheExactProcedure) {
   // The coarse-scale speed-up (projection_min_neighbours) changes results; this is its error.
   const auto dir = test::tempDir("analyze");
-  synth::ShapeParams p;
-  p.shape = "plane-waves";
-  p.points = 14400;
-  p.wavelengths = {0.06, 0.4};
-  p.amplitudes = {0.004, 0.02};
-  p.sampling = synth::Sampling::Jittered;
+  const synth::ShapeParams p = twoWaves(synth::Sampling::Jittered);
   const std::string in = makeScan(dir, "w.ply", p);
   const std::string args = " --scales 8 --scale-min 2x --scale-max 30x --quiet";
   ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + dir + "/sub.h5'" + args).exitCode, 0);
@@ -303,11 +306,7 @@ TEST(Analyze, SubsampledRunsAreBitwiseIndependentOfTiles) {
 
 TEST(Analyze, PlaneWavesVariationTransitionsSitAtTheWavelengths) {
   const auto dir = test::tempDir("analyze");
-  synth::ShapeParams p;
-  p.shape = "plane-waves";
-  p.points = 14400;
-  p.wavelengths = {0.06, 0.4};
-  p.amplitudes = {0.004, 0.02};
+  const synth::ShapeParams p = twoWaves();
   const std::string in = makeScan(dir, "w.ply", p);
   const auto r = test::runMscale("analyze '" + in + "' -o '" + dir + "/w.h5' --scales 20 --scale-min 2x --scale-max 0.3 --quiet");
   ASSERT_EQ(r.exitCode, 0) << r.err;

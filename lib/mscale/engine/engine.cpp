@@ -91,7 +91,6 @@ struct Job::Impl {
   EngineOptions opt;
   WorkDir work;
   bool hasNormals = false;
-  std::unique_ptr<OccupancyCounter> occupancy;
   size_t recordBytes = 0;
   bool ran = false;
   bool keepWork = false;  // once tiles are computed, the folder is what --resume needs

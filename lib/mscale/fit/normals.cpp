@@ -99,8 +99,7 @@ namespace {
 class NormalsOutput {
  public:
   NormalsOutput(const std::string& path, uint64_t n, const std::string& input, const std::string& command,
-                const std::string& config)
-      : path_(path) {
+                const std::string& config) {
     const bool h5 = path.size() > 3 && (path.substr(path.size() - 3) == ".h5" || path.substr(path.size() - 5) == ".hdf5");
     if (h5) {
       io::StoreInfo info{command, config, input, n};
@@ -147,7 +146,6 @@ class NormalsOutput {
   }
 
  private:
-  std::string path_;
   std::unique_ptr<io::StoreWriter> store_;
   std::unique_ptr<io::AtomicFile> atomic_;
   std::unique_ptr<io::ScanWriter> ply_;

@@ -1,5 +1,6 @@
 #include "mscale/multiscale/analyze.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -88,6 +89,8 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size
   std::vector<spatial::Neighbor> nb;
   std::vector<fit::GlsSample> gls;
   std::vector<double> nu(L), beta(L);
+  std::vector<uint8_t> flags(L);
+  std::vector<float> disp(3 * L);
   ProjectionParams proj = p_.projection;
   proj.reach = support_;
   const size_t rec = recordBytes();
@@ -101,8 +104,8 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size
     pertinence(nu.data(), L, p_.pertinence, beta.data());
     // Decomposition (seed 002 §3): P^L = P, P^l = projection of P^{l+1} onto S(t_l).
     double x[3] = {q[0], q[1], q[2]};
-    std::vector<uint8_t> flags(L, 0);
-    std::vector<float> disp(3 * L, 0.0f);
+    std::fill(flags.begin(), flags.end(), uint8_t(0));
+    std::fill(disp.begin(), disp.end(), 0.0f);
     const auto* sub = static_cast<const Subsamples*>(tile.context);
     for (size_t l = L; l-- > 0;) {
       double y[3];
