@@ -12,7 +12,8 @@ endif()
 # lld links in 0.2 s instead of ~4 s per executable (DESIGN §10). No -march=native: it
 # changes Eigen's alignment against Debian's prebuilt PCL and Ceres.
 add_link_options(-fuse-ld=lld)
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# No FMA contraction anywhere: the AVX2 and baseline builds of a kernel must round alike.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
 
 option(MSCALE_SANITIZE "Build core, io and their tests with ASan and UBSan only" OFF)
 option(MSCALE_BENCH "Build the benchmarks" ON)
@@ -71,6 +72,9 @@ endif()
 mscale_module(spatial mscale_core)
 mscale_module(engine mscale_io mscale_spatial TBB::tbb)
 mscale_module(fit mscale_engine mscale_spatial TBB::tbb)
+# Lets the fixed-point kernels vectorise (the masked weights are computed speculatively); it
+# changes no rounding.
+target_compile_options(mscale_fit PRIVATE -fno-trapping-math)
 mscale_module(synth mscale_io)
 mscale_module(multiscale mscale_fit mscale_engine TBB::tbb)
 

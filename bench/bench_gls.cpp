@@ -24,6 +24,7 @@ constexpr size_t kStride = kPoints / kQueries;  // queries spread over the whole
 struct Cloud {
   std::vector<double> xyz;
   std::vector<float> n;
+  std::vector<double> unitN;  // fit::unitNormals(n), what the projection reads
   double spacing = 0;
   std::unique_ptr<spatial::KdTree> tree;
 };
@@ -54,6 +55,7 @@ const Cloud& cloud() {
       c.n.swap(n);
     }
     c.tree = std::make_unique<spatial::KdTree>(c.xyz.data(), nullptr, kPoints);
+    c.unitN = fit::unitNormals(c.n.data(), kPoints);
     return c;
   }();
   return c;
@@ -99,7 +101,7 @@ void BM_MscaleApssProjection(benchmark::State& state) {
   std::vector<double> out(3 * kQueries);
   for (auto _ : state)
     tbb::parallel_for(size_t(0), kQueries, [&](size_t i) {
-      multiscale::projectOntoSurface(*c.tree, c.xyz.data(), c.n.data(), &c.xyz[3 * i * kStride], projectionRadius(), p, &out[3 * i]);
+      multiscale::projectOntoSurface(*c.tree, c.xyz.data(), c.unitN.data(), &c.xyz[3 * i * kStride], projectionRadius(), p, &out[3 * i]);
     });
   state.counters["points_per_s"] = benchmark::Counter(double(kQueries), benchmark::Counter::kIsIterationInvariantRate);
 }

@@ -167,3 +167,66 @@ TEST(Gls, ProjectionOntoTheFittedSphere) {
   EXPECT_EQ(y[2], 0.5);
   EXPECT_EQ(y[0], 3.0);
 }
+
+TEST(Gls, RingSortPutsThePointsWithinEachScaleFirst) {
+  const Cloud c = bumpyPatch(30000, 0.003);
+  const auto scales = fit::logScales(0.04, 0.8, 30);
+  const fit::ScaleSweep sweep(scales);
+  const double* q = &c.xyz[3 * 4321];
+  const auto nb = within(c, q, 1.1);  // some beyond the coarsest scale
+  fit::LocalPoints rings;
+  std::vector<uint32_t> ringEnd;
+  sweep.ringSort(c.xyz.data(), c.n.data(), q, nb, rings, ringEnd);
+  ASSERT_EQ(rings.size(), nb.size());
+  for (size_t l = 0; l < scales.size(); ++l) {
+    size_t inside = 0;  // brute force: points strictly within t_l
+    for (const auto& n : nb) inside += n.d2 < scales[l] * scales[l];
+    ASSERT_EQ(ringEnd[l], inside) << l;
+    for (size_t i = 0; i < rings.size(); ++i) {
+      const double d2 = rings.x[i] * rings.x[i] + rings.y[i] * rings.y[i] + rings.z[i] * rings.z[i];
+      EXPECT_EQ(i < ringEnd[l], d2 < scales[l] * scales[l]) << l << " " << i;
+    }
+  }
+}
+
+TEST(Gls, NormalsOfAnyLengthAreMadeUnitAndZeroNormalsCarryNoOrientation) {
+  Cloud c = bumpyPatch(20000, 0.001);
+  Cloud scaled = c;
+  for (size_t i = 0; i < scaled.n.size(); ++i) scaled.n[i] *= 7.5f;  // files may store any length
+  const double* q = &c.xyz[3 * 99];
+  const auto nb = within(c, q, 0.3);
+  const GlsSample a = fit::glsFit(c.xyz.data(), c.n.data(), q, nb, 0.3);
+  const GlsSample b = fit::glsFit(scaled.xyz.data(), scaled.n.data(), q, nb, 0.3);
+  EXPECT_NEAR(a.kappa, b.kappa, 1e-6 * std::fabs(a.kappa) + 1e-9);
+  EXPECT_NEAR(a.tau, b.tau, 1e-9);
+  double u[3];
+  const float zero[3] = {0, 0, 0}, nan[3] = {NAN, 0, 1};
+  fit::unitNormal(zero, u);
+  EXPECT_EQ(u[0] * u[0] + u[1] * u[1] + u[2] * u[2], 0.0);
+  fit::unitNormal(nan, u);
+  EXPECT_EQ(u[0] * u[0] + u[1] * u[1] + u[2] * u[2], 0.0);
+}
+
+TEST(Gls, SphereFitDependsOnThePointSetOnly) {
+  // The fit over a prefix with extra far points, over exactly the points within t, and over
+  // them shuffled: the same bits (the projections rely on it to pick their source freely).
+  const Cloud c = bumpyPatch(30000, 0.003);
+  const double* q = &c.xyz[3 * 2024];
+  const double t = 0.15, y[3] = {0.01, -0.02, 0.005};
+  fit::LocalPoints wide, tight;
+  const double yq[3] = {q[0] + y[0], q[1] + y[1], q[2] + y[2]};
+  fit::gatherLocal(c.xyz.data(), c.n.data(), q, within(c, q, 0.4), wide);
+  auto inner = within(c, yq, t);
+  std::mt19937 rng(9);
+  std::shuffle(inner.begin(), inner.end(), rng);
+  fit::gatherLocal(c.xyz.data(), c.n.data(), q, inner, tight);
+  const GlsSample a = fit::sphereFitLocal(wide, wide.size(), y, t);
+  const GlsSample b = fit::sphereFitLocal(tight, tight.size(), y, t);
+  ASSERT_EQ(a.status, fit::FitStatus::Stable);
+  EXPECT_EQ(a.neighbours, b.neighbours);
+  EXPECT_EQ(0, std::memcmp(&a.sphere, &b.sphere, sizeof a.sphere));
+  // And it is the plain double-precision fit to rounding.
+  const GlsSample ref = fit::glsFit(c.xyz.data(), c.n.data(), yq, inner, t);
+  EXPECT_NEAR(a.kappa, ref.kappa, 1e-9 * std::fabs(ref.kappa) + 1e-9);
+  EXPECT_NEAR(a.tau, ref.tau, 1e-12);
+}

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "mscale/spatial/kd_tree.h"
+#include "mscale/spatial/radius_block.h"
 #include "mscale/spatial/spacing.h"
 
 using namespace mscale::spatial;
@@ -84,4 +85,29 @@ TEST(Spacing, SquareGridGivesItsStep) {
   SpacingSampler s(12000);
   for (size_t i = 0; i < xyz.size() / 3; i += 1000) s.add(&xyz[3 * i], std::min<size_t>(1000, xyz.size() / 3 - i));
   EXPECT_NEAR(s.spacing() / h, std::sqrt(M_PI / 3), 0.25);
+}
+
+TEST(RadiusBlock, EveryQueryOfARunReturnsTheTreesRadiusSet) {
+  // Points along a Morton-like run (a jittered line through a cloud) share one query.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> xyz;
+  for (int i = 0; i < 20000; ++i) xyz.insert(xyz.end(), {u(rng), u(rng), 0.1 * u(rng)});
+  std::vector<double> queries;
+  for (int i = 0; i < 200; ++i) queries.insert(queries.end(), {-0.9 + 0.009 * i, 0.3 + 0.001 * u(rng), 0.0});
+  KdTree tree(xyz.data(), nullptr, xyz.size() / 3);
+  RadiusBlock block;
+  std::vector<Neighbor> got, want;
+  size_t runs = 0;
+  for (size_t i = 0, runEnd = 0; i < 200; ++i) {
+    if (i == runEnd) runEnd = block.gather(tree, xyz.data(), queries.data(), i, 200, 0.2, 0.02), ++runs;
+    block.query(&queries[3 * i], got);
+    tree.radiusUnsorted(&queries[3 * i], 0.2, want);
+    auto byIndex = [](const Neighbor& a, const Neighbor& b) { return a.index < b.index; };
+    std::sort(got.begin(), got.end(), byIndex);
+    std::sort(want.begin(), want.end(), byIndex);
+    expectEqual(got, want);
+  }
+  EXPECT_GT(runs, 50u);  // runs of at most 0.02 along a 1.8 line: about 90
+  EXPECT_LT(runs, 200u);
 }

@@ -2,7 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
+
+// The fixed-point kernels are built twice, for AVX2 and for baseline x86-64, and picked at
+// load time. Both round every term identically (no FMA contraction in ISO C++ mode), so the
+// results do not depend on the machine.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+#define MSCALE_TARGET_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define MSCALE_TARGET_CLONES
+#endif
 
 namespace mscale::fit {
 
@@ -56,14 +66,14 @@ GlsSample glsFit(const double* xyz, const float* normals, const double q[3], con
   const double t2 = t * t;
   for (const auto& n : nb) {
     const double* p = xyz + 3 * size_t(n.index);
-    const float* nn = normals + 3 * size_t(n.index);
     const Vec3 d{p[0] - q[0], p[1] - q[1], p[2] - q[2]};
     const double d2 = dot(d, d);
     if (!(d2 < t2)) continue;
     const double x2 = d2 / t2;
     const double w = (x2 - 1) * (x2 - 1);
     const double dw = 4 * d2 * (t2 - d2) / (t2 * t2 * t);
-    const Vec3 nv{nn[0], nn[1], nn[2]};
+    Vec3 nv;
+    unitNormal(normals + 3 * size_t(n.index), nv.data());
     for (auto [acc, f] : {std::pair<FitSums*, double>{&s, w}, {&ds, dw}}) {
       acc->w += f;
       for (int k = 0; k < 3; ++k) acc->p[size_t(k)] += f * d[size_t(k)], acc->n[size_t(k)] += f * nv[size_t(k)];
@@ -87,121 +97,229 @@ std::vector<double> logScales(double tmin, double tmax, size_t count) {
   return t;
 }
 
+namespace {
+/// Moments per point: 1, p (3), n (3), p.n, |p|^2; the sweep also takes each times d^2, d^4.
+constexpr int kMoments = 9;
+constexpr int kTerms = 27;
+/// Fractional bits of the fixed-point sums: terms are at most 1 in magnitude, so with n terms
+/// a sum stays below 2^62 when 2^F * n < 2^62; F <= 50 keeps every scaled term below 2^51,
+/// where roundToFixed is exact.
+int fractionalBits(size_t n) {
+  int bits = 0;
+  while ((size_t(1) << bits) <= n) ++bits;
+  return std::min(50, 62 - bits);
+}
+constexpr uint32_t kMaxCountAtFullPrecision = 4095;  // fractionalBits(n) = 50 up to here
+
+/// Round to nearest even for |v| < 2^51 by the 1.5 * 2^52 trick: adding it leaves round(v)
+/// in the low mantissa bits. Branch-free and vectorisable, unlike llrint. Returned as the
+/// two's complement bits, summed in unsigned (wrapping, never undefined) arithmetic.
+inline uint64_t roundToFixed(double v) {
+  const double s = v + 6755399441055744.0;
+  uint64_t b;
+  std::memcpy(&b, &s, sizeof b);
+  return b - uint64_t(0x4338000000000000);
+}
+
+uint64_t bitsOf(double v) {
+  uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+/// Fixed-point sums of the 9 moments of the oriented sphere fit at c, scale t, over the
+/// entries [0, end) strictly within t (weights phi(d/t), positions scaled by 1/t), with F
+/// fractional bits; returns the number of entries within t.
+MSCALE_TARGET_CLONES
+uint32_t sphereSums(const LocalPoints& pts, size_t end, const double c[3], double t, double fixed,
+                    uint64_t acc[kMoments]) {
+  const double* __restrict X = pts.x.data();
+  const double* __restrict Y = pts.y.data();
+  const double* __restrict Z = pts.z.data();
+  const double* __restrict NX = pts.nx.data();
+  const double* __restrict NY = pts.ny.data();
+  const double* __restrict NZ = pts.nz.data();
+  const double cx = c[0], cy = c[1], cz = c[2], t2 = t * t, inv = 1.0 / t, it2 = inv * inv;
+  uint32_t count = 0;
+  uint64_t a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0, a7 = 0, a8 = 0;
+  for (size_t i = 0; i < end; ++i) {
+    const double dx = X[i] - cx, dy = Y[i] - cy, dz = Z[i] - cz;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double x2 = d2 * it2;
+    // w = phi(d/t) = (x2 - 1)^2 inside, 0 outside (a multiplied mask, not a branch, so the
+    // loop vectorises): outside terms round to exactly 0.
+    const double inside = double(d2 < t2);
+    const double w = (x2 - 1) * (x2 - 1) * fixed * inside;
+    const double px = dx * inv, py = dy * inv, pz = dz * inv;
+    count += uint32_t(inside);
+    a0 += roundToFixed(w);
+    a1 += roundToFixed(w * px);
+    a2 += roundToFixed(w * py);
+    a3 += roundToFixed(w * pz);
+    a4 += roundToFixed(w * NX[i]);
+    a5 += roundToFixed(w * NY[i]);
+    a6 += roundToFixed(w * NZ[i]);
+    a7 += roundToFixed(w * (px * NX[i] + py * NY[i] + pz * NZ[i]));
+    a8 += roundToFixed(w * x2);
+  }
+  const uint64_t a[kMoments] = {a0, a1, a2, a3, a4, a5, a6, a7, a8};
+  std::copy(a, a + kMoments, acc);
+  return count;
+}
+
+/// The 27 fixed-point ring sums of entries [begin, end), all in ring b (t_{b+1} <= d < t_b):
+/// moments scaled by 1/t_b, times 1, r^2, r^4 with r = d / t_b < 1.
+MSCALE_TARGET_CLONES
+void ringSums(const LocalPoints& pts, size_t begin, size_t end, double tb, double fixed, uint64_t out[kTerms]) {
+  const double inv = 1.0 / tb, it2 = inv * inv;
+  uint64_t acc[kTerms] = {0};
+  for (size_t i = begin; i < end; ++i) {
+    const double px = pts.x[i] * inv, py = pts.y[i] * inv, pz = pts.z[i] * inv;
+    const double nx = pts.nx[i], ny = pts.ny[i], nz = pts.nz[i];
+    const double r2 = (pts.x[i] * pts.x[i] + pts.y[i] * pts.y[i] + pts.z[i] * pts.z[i]) * it2;
+    const double m[kMoments] = {fixed,      px * fixed, py * fixed, pz * fixed, nx * fixed, ny * fixed,
+                                nz * fixed, (px * nx + py * ny + pz * nz) * fixed, r2 * fixed};
+    const double r4 = r2 * r2;
+    for (int j = 0; j < kMoments; ++j) {
+      acc[j] += roundToFixed(m[j]);
+      acc[kMoments + j] += roundToFixed(m[j] * r2);
+      acc[2 * kMoments + j] += roundToFixed(m[j] * r4);
+    }
+  }
+  std::copy(acc, acc + kTerms, out);
+}
+}  // namespace
+
+GlsSample sphereFitLocal(const LocalPoints& pts, size_t end, const double c[3], double t) {
+  uint64_t acc[kMoments];
+  // One pass at F = 50, exact while at most 4095 points are within t; a second at the F of
+  // the count otherwise. Either way F depends on the count only, not on `end`.
+  double fixed = std::ldexp(1.0, fractionalBits(0));
+  const uint32_t count = sphereSums(pts, end, c, t, fixed, acc);
+  if (count > kMaxCountAtFullPrecision) {
+    fixed = std::ldexp(1.0, fractionalBits(count));
+    sphereSums(pts, end, c, t, fixed, acc);
+  }
+  FitSums s, ds;
+  const double f = 1.0 / fixed;
+  auto value = [&](int j) { return double(int64_t(acc[j])) * f; };
+  s.w = value(0);
+  for (int k = 0; k < 3; ++k) s.p[size_t(k)] = value(1 + k) * t, s.n[size_t(k)] = value(4 + k);
+  s.pn = value(7) * t;
+  s.pp = value(8) * t * t;
+  return glsFromSums(s, ds, t, count);
+}
+
 ScaleSweep::ScaleSweep(std::vector<double> scales) : t_(std::move(scales)) {
   for (size_t l = 0; l < t_.size(); ++l) {
     if (!(t_[l] > 0) || (l && !(t_[l] < t_[l - 1]))) throw std::invalid_argument("ScaleSweep: scales must decrease");
     t2_.push_back(t_[l] * t_[l]);
+    std::vector<double> pw(7, 1.0);
+    for (int e = 1; e < 7; ++e) pw[size_t(e)] = pw[size_t(e - 1)] * t_[l];
+    tpow_.push_back(pw);
+  }
+  // Ring lookup: the bits of a positive double grow with its value, so a shift of
+  // bits(d^2) - bits(t_{L-1}^2) indexes cells of nearly equal relative width between the finest
+  // and the coarsest squared scale; each cell stores the ring of its lower edge.
+  const size_t L = t_.size();
+  lowBits_ = bitsOf(t2_[L - 1]);
+  const uint64_t range = bitsOf(t2_[0]) - lowBits_;
+  shift_ = 0;
+  while ((range >> shift_) >= 4096) ++shift_;
+  ringOfCell_.resize(size_t(range >> shift_) + 1);
+  for (size_t c = 0; c < ringOfCell_.size(); ++c) {
+    uint64_t edgeBits = lowBits_ + (uint64_t(c) << shift_);
+    double edge;
+    std::memcpy(&edge, &edgeBits, sizeof edge);
+    size_t b = L - 1;
+    while (b > 0 && !(edge < t2_[b])) --b;
+    ringOfCell_[c] = uint16_t(b);
   }
 }
 
-namespace {
-/// Moments per neighbour: 1, p (3), n (3), p.n, |p|^2, each times d^0, d^2, d^4 (27 values).
-constexpr int kMoments = 9;
-constexpr int kTerms = 27;
-/// Fractional bits of the fixed-point sums: terms are at most 1 in magnitude, so with n terms
-/// a sum stays below 2^62 when 2^F * n < 2^62.
-int fractionalBits(size_t n) {
-  int bits = 0;
-  while ((size_t(1) << bits) <= n) ++bits;
-  return std::min(52, 62 - bits);
+uint32_t ScaleSweep::ringKey(double d2) const {
+  const size_t L = t_.size();
+  if (!(d2 < t2_[0])) return uint32_t(L);  // beyond the coarsest scale
+  if (d2 < t2_[L - 1]) return 0;           // the finest ring
+  size_t b = ringOfCell_[size_t((bitsOf(d2) - lowBits_) >> shift_)];
+  // The ring of d2 is the finest b with d2 < t_b^2; the cell's lower edge has b or finer.
+  while (!(d2 < t2_[b])) --b;
+  return uint32_t(L - 1 - b);
 }
-/// Round to nearest (halves away from zero). Inline, unlike std::llrint's libm call; exact
-/// for |x| < 2^52, which the fixed-point scale guarantees.
-inline int64_t toFixed(double x) { return int64_t(x < 0 ? x - 0.5 : x + 0.5); }
-}  // namespace
 
-GlsSample sphereFitAt(const double* xyz, const float* normals, const double q[3],
-                      const std::vector<spatial::Neighbor>& nb, double t) {
-  const double fixed = std::ldexp(1.0, fractionalBits(nb.size()));
-  const double inv = 1.0 / t, t2 = t * t;
-  int64_t acc[kMoments] = {0};
-  uint32_t count = 0;
-  for (const auto& n : nb) {
-    const double* p = xyz + 3 * size_t(n.index);
-    const Vec3 d{p[0] - q[0], p[1] - q[1], p[2] - q[2]};
-    const double d2 = dot(d, d);
-    if (!(d2 < t2)) continue;
-    const double x2 = d2 / t2, w = (x2 - 1) * (x2 - 1);
-    const float* nn = normals + 3 * size_t(n.index);
-    const Vec3 pn{d[0] * inv, d[1] * inv, d[2] * inv};
-    const double m[kMoments] = {1.0,   pn[0], pn[1], pn[2], double(nn[0]), double(nn[1]),
-                                double(nn[2]), pn[0] * nn[0] + pn[1] * nn[1] + pn[2] * nn[2], x2};
-    for (int j = 0; j < kMoments; ++j) acc[j] += toFixed(w * m[j] * fixed);
-    ++count;
+template <class Normal>
+void ScaleSweep::ringSortImpl(const double* xyz, const Normal* normals, const double q[3],
+                              const std::vector<spatial::Neighbor>& nb, LocalPoints& out,
+                              std::vector<uint32_t>& ringEnd) const {
+  const size_t L = t_.size(), n = nb.size();
+  thread_local std::vector<uint32_t> key, at;
+  key.resize(n);
+  at.assign(L + 2, 0);
+  for (size_t i = 0; i < n; ++i) {
+    key[i] = ringKey(nb[i].d2);
+    ++at[key[i] + 1];
   }
-  FitSums s, ds;
-  const double f = 1.0 / fixed;
-  s.w = double(acc[0]) * f;
-  for (int k = 0; k < 3; ++k) s.p[size_t(k)] = double(acc[1 + k]) * f * t, s.n[size_t(k)] = double(acc[4 + k]) * f;
-  s.pn = double(acc[7]) * f * t;
-  s.pp = double(acc[8]) * f * t2;
-  return glsFromSums(s, ds, t, count);
+  for (size_t k = 0; k <= L; ++k) at[k + 1] += at[k];
+  ringEnd.resize(L);
+  for (size_t l = 0; l < L; ++l) ringEnd[l] = at[L - l];  // keys 0 .. L-1-l lie within t_l
+  out.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t p = nb[i].index;
+    out.set(at[key[i]]++, xyz + 3 * p, normals + 3 * p, q, nb[i].index);
+  }
+}
+
+void ScaleSweep::ringSort(const double* xyz, const float* normals, const double q[3],
+                          const std::vector<spatial::Neighbor>& nb, LocalPoints& out,
+                          std::vector<uint32_t>& ringEnd) const {
+  ringSortImpl(xyz, normals, q, nb, out, ringEnd);
+}
+
+void ScaleSweep::ringSort(const double* xyz, const double* unitNormals, const double q[3],
+                          const std::vector<spatial::Neighbor>& nb, LocalPoints& out,
+                          std::vector<uint32_t>& ringEnd) const {
+  ringSortImpl(xyz, unitNormals, q, nb, out, ringEnd);
 }
 
 void ScaleSweep::compute(const double* xyz, const float* normals, const double q[3],
                          const std::vector<spatial::Neighbor>& nb, std::vector<GlsSample>& out) const {
+  thread_local LocalPoints pts;
+  thread_local std::vector<uint32_t> ringEnd;
+  ringSort(xyz, normals, q, nb, pts, ringEnd);
+  compute(pts, ringEnd, out);
+}
+
+void ScaleSweep::compute(const LocalPoints& pts, const std::vector<uint32_t>& ringEnd,
+                         std::vector<GlsSample>& out) const {
   const size_t L = t_.size();
   out.assign(L, GlsSample{});
-  // bins[b]: neighbours with t_{b+1} <= d < t_b (the finest scale containing them is b),
-  // accumulated in fixed point with every term scaled by powers of 1/t_b to be <= 1.
-  thread_local std::vector<int64_t> bins;
-  thread_local std::vector<uint32_t> counts;
-  bins.assign(L * kTerms, 0);
-  counts.assign(L, 0);
-  const double fixed = std::ldexp(1.0, fractionalBits(nb.size()));
-  for (const auto& n : nb) {
-    const double* p = xyz + 3 * size_t(n.index);
-    const Vec3 d{p[0] - q[0], p[1] - q[1], p[2] - q[2]};
-    const double d2 = dot(d, d);
-    if (!(d2 < t2_[0])) continue;
-    // Finest b with d2 < t2_[b]: binary search on the decreasing squares.
-    size_t lo = 0, hi = L - 1;
-    while (lo < hi) {
-      const size_t mid = (lo + hi + 1) / 2;
-      if (d2 < t2_[mid]) lo = mid;
-      else hi = mid - 1;
-    }
-    const size_t b = lo;
-    const double inv = 1.0 / t_[b];
-    const float* nn = normals + 3 * size_t(n.index);
-    const Vec3 pn{d[0] * inv, d[1] * inv, d[2] * inv};
-    const Vec3 nv{nn[0], nn[1], nn[2]};
-    const double r2 = d2 * inv * inv;  // (d / t_b)^2 <= 1
-    const double m[kMoments] = {1.0, pn[0], pn[1], pn[2], nv[0], nv[1], nv[2], dot(pn, nv), r2};
-    int64_t* bin = &bins[b * kTerms];
-    const double pw[3] = {1.0, r2, r2 * r2};
-    for (int k = 0; k < 3; ++k)
-      for (int j = 0; j < kMoments; ++j) bin[k * kMoments + j] += toFixed(m[j] * pw[k] * fixed);
-    ++counts[b];
-  }
-  // Fine to coarse: A_k(t_l) = sum over bins b >= l, each bin rescaled back by t_b^(k + deg m).
+  const double fixed = std::ldexp(1.0, fractionalBits(ringEnd[0]));
+  // Fine to coarse: A_k(t_l) = sum over rings b >= l, each rescaled back by t_b^(2k + deg m).
+  static const int deg[kMoments] = {0, 1, 1, 1, 0, 0, 0, 1, 2};  // length degree of each moment
   double A[kTerms] = {0};
-  uint32_t count = 0;
   for (size_t l = L; l-- > 0;) {
-    const int64_t* bin = &bins[l * kTerms];
-    const double tb = t_[l];
-    // Degrees in length of the moments: 1 -> 0, p -> 1, n -> 0, p.n -> 1, |p|^2 -> 2.
-    static const int deg[kMoments] = {0, 1, 1, 1, 0, 0, 0, 1, 2};
-    for (int k = 0; k < 3; ++k)
+    uint64_t ring[kTerms];
+    ringSums(pts, l + 1 < L ? ringEnd[l + 1] : 0, ringEnd[l], t_[l], fixed, ring);
+    const std::vector<double>& tp = tpow_[l];
+    for (int e = 0; e < 3; ++e)
       for (int j = 0; j < kMoments; ++j)
-        A[k * kMoments + j] += double(bin[k * kMoments + j]) / fixed * std::pow(tb, 2 * k + deg[j]);
-    count += counts[l];
-    const double t = tb, it2 = 1.0 / (t * t);
-    FitSums s, ds;
-    auto term = [&](int j, FitSums& sw, FitSums& sd) {
+        A[e * kMoments + j] += double(int64_t(ring[e * kMoments + j])) / fixed * tp[size_t(2 * e + deg[j])];
+    const double t = t_[l], it2 = 1.0 / (t * t);
+    double v[kMoments], dv[kMoments];
+    for (int j = 0; j < kMoments; ++j) {
       const double a0 = A[j], a2 = A[kMoments + j], a4 = A[2 * kMoments + j];
-      const double v = a0 - 2 * a2 * it2 + a4 * it2 * it2;
-      const double dv = 4 * a2 * it2 / t - 4 * a4 * it2 * it2 / t;
-      switch (j) {
-        case 0: sw.w = v, sd.w = dv; break;
-        case 1: case 2: case 3: sw.p[size_t(j - 1)] = v, sd.p[size_t(j - 1)] = dv; break;
-        case 4: case 5: case 6: sw.n[size_t(j - 4)] = v, sd.n[size_t(j - 4)] = dv; break;
-        case 7: sw.pn = v, sd.pn = dv; break;
-        case 8: sw.pp = v, sd.pp = dv; break;
-      }
-    };
-    for (int j = 0; j < kMoments; ++j) term(j, s, ds);
-    out[l] = glsFromSums(s, ds, t, count);
+      v[j] = a0 - 2 * a2 * it2 + a4 * it2 * it2;
+      dv[j] = 4 * a2 * it2 / t - 4 * a4 * it2 * it2 / t;
+    }
+    FitSums s, ds;
+    s.w = v[0], ds.w = dv[0];
+    for (int c = 0; c < 3; ++c) {
+      s.p[size_t(c)] = v[1 + c], ds.p[size_t(c)] = dv[1 + c];
+      s.n[size_t(c)] = v[4 + c], ds.n[size_t(c)] = dv[4 + c];
+    }
+    s.pn = v[7], ds.pn = dv[7];
+    s.pp = v[8], ds.pp = dv[8];
+    out[l] = glsFromSums(s, ds, t, ringEnd[l]);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mscale/fit/algebraic_sphere.h"
+#include "mscale/fit/local_points.h"
 #include "mscale/fit/pca_normal.h"
 #include "mscale/spatial/kd_tree.h"
 
@@ -48,32 +49,55 @@ GlsSample glsFromSums(const FitSums& s, const FitSums& ds, double t, uint32_t ne
 GlsSample glsFit(const double* xyz, const float* normals, const double q[3], const std::vector<spatial::Neighbor>& nb,
                  double t);
 
-/// The fit of glsFit without derivatives (dtau, deta, dkappa, nu stay 0), with the sums in
-/// fixed point as in ScaleSweep so that the result does not depend on neighbour order: the
-/// fit the decomposition's projections iterate on.
-GlsSample sphereFitAt(const double* xyz, const float* normals, const double q[3],
-                      const std::vector<spatial::Neighbor>& nb, double t);
+/// The fit of glsFit without derivatives (dtau, deta, dkappa, nu stay 0) at the point c and
+/// scale t, over the entries [0, end) of pts that lie strictly within t of c (c and pts in
+/// the same frame; the sphere comes out in the frame centred at c). The sums are in fixed
+/// point as in ScaleSweep, so the result depends on the set of points only, never on their
+/// order or on which extra entries lie in [0, end): the fit the decomposition's projections
+/// iterate on.
+GlsSample sphereFitLocal(const LocalPoints& pts, size_t end, const double c[3], double t);
 
 /// All scales at once (DESIGN §7). Inside the support, phi(d/t) = 1 - 2 d^2/t^2 + d^4/t^4 is a
 /// polynomial in 1/t^2, so every sum is A0 - 2 A2/t^2 + A4/t^4 and its t-derivative
 /// 4 A2/t^3 - 4 A4/t^5, with Ak(t) = sum over d < t of d^k m for each moment m. Neighbours are
-/// binned by the finest scale that still contains them and the bins summed from fine to
-/// coarse: one pass over the neighbours of the largest scale serves all L scales.
-/// Determinism: inside a bin every term is scaled by powers of 1/t_b to at most 1, rounded to
-/// F = min(52, 62 - bits(n)) fractional bits for n neighbours (50 for up to 4095) and summed in
-/// 64-bit integers, which cannot overflow; so sums do not depend on neighbour order (hence not
-/// on tiles or threads). Bins are then combined in a fixed order in double.
+/// put in rings by the finest scale that still contains them and the rings summed from fine
+/// to coarse: one pass over the neighbours of the largest scale serves all L scales.
+/// Determinism: inside a ring every term is scaled by powers of 1/t_b to at most 1, rounded to
+/// F = min(50, 62 - bits(n)) fractional bits for n neighbours (50 for up to 4095) and summed
+/// in 64-bit integers, which cannot overflow; so sums do not depend on neighbour order (hence
+/// not on tiles or threads). Rings are then combined in a fixed order in double.
 class ScaleSweep {
  public:
   /// `scales` strictly decreasing (index 0 = coarsest, as /scales/t).
   explicit ScaleSweep(std::vector<double> scales);
   const std::vector<double>& scales() const { return t_; }
-  /// Neighbours of q within scales[0], in any order. out gets one sample per scale.
+
+  /// The neighbours nb of q (any order, any radius; d2 as the tree computed it) in q's frame,
+  /// sorted into rings: finest first, points beyond scales[0] last, so that the points
+  /// strictly within scales[l] are the first ringEnd[l]. A prefix of `out` then serves any
+  /// fit near q (multiscale::FitSource). The sort is stable.
+  void ringSort(const double* xyz, const float* normals, const double q[3], const std::vector<spatial::Neighbor>& nb,
+                LocalPoints& out, std::vector<uint32_t>& ringEnd) const;
+  /// The same with unit normals (fit::unitNormals).
+  void ringSort(const double* xyz, const double* unitNormals, const double q[3],
+                const std::vector<spatial::Neighbor>& nb, LocalPoints& out, std::vector<uint32_t>& ringEnd) const;
+  /// One sample per scale from ring-sorted points.
+  void compute(const LocalPoints& rings, const std::vector<uint32_t>& ringEnd, std::vector<GlsSample>& out) const;
+  /// Neighbours of q within scales[0], in any order (indices into xyz / normals).
   void compute(const double* xyz, const float* normals, const double q[3], const std::vector<spatial::Neighbor>& nb,
                std::vector<GlsSample>& out) const;
 
  private:
   std::vector<double> t_, t2_;
+  std::vector<std::vector<double>> tpow_;  // tpow_[l][e] = t_l^e, e = 0..6
+  // Ring of d^2 by table lookup (see the constructor).
+  uint32_t ringKey(double d2) const;
+  template <class Normal>
+  void ringSortImpl(const double* xyz, const Normal* normals, const double q[3],
+                    const std::vector<spatial::Neighbor>& nb, LocalPoints& out, std::vector<uint32_t>& ringEnd) const;
+  uint64_t lowBits_ = 0;
+  int shift_ = 0;
+  std::vector<uint16_t> ringOfCell_;
 };
 
 /// L scales spread logarithmically from tmax down to tmin (seed 002 §6: 2x to 30x spacing).

@@ -10,6 +10,7 @@
 #include "mscale/core/error.h"
 #include "mscale/io/hdf5_store.h"
 #include "mscale/io/scan_writer.h"
+#include "mscale/spatial/radius_block.h"
 
 namespace mscale::multiscale {
 
@@ -27,48 +28,72 @@ void AnalyzeStage::configure(const engine::ScanSummary& s) {
       const double expected = M_PI * t_[l] * t_[l] / (s.spacing * s.spacing);
       while (level_[l] < 4 && expected / std::pow(4.0, level_[l] + 1) >= p_.projectionMinNeighbours) ++level_[l];
     }
+  // Layer j gathers its points within kGatherMargin x the coarsest scale projected on it (layer
+  // 0 at least t_0, for the sweep): projections drift little, so nearly every fit reads a
+  // prefix of the gathered points.
+  gather_.assign(5, 0.0);
+  for (size_t l = 0; l < t_.size(); ++l)
+    gather_[size_t(level_[l])] = std::max(gather_[size_t(level_[l])], kGatherMargin * t_[l]);
+  gather_[0] = std::max(gather_[0], t_[0]);
 }
 
 namespace {
-/// Whether point `id` belongs to subsample level j: a hash of the id, so membership does not
-/// depend on tiles.
-bool inSubsample(uint64_t id, int j) {
+/// A run sharing one neighbour query spans at most this fraction of the query radius, so the
+/// shared query returns at most (1 + kRunExtent)^2 ~ 1.2 times a single query's points.
+constexpr double kRunExtent = 0.1;
+
+/// The deepest subsample level j <= 4 that point `id` belongs to: level j keeps the points
+/// whose id hash is 0 modulo 4^j, so membership does not depend on tiles and level j+1 is a
+/// subset of level j.
+int subsampleLevel(uint64_t id) {
   uint64_t x = id + 0x9e3779b97f4a7c15ull;
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
   x ^= x >> 31;
-  return (x & ((uint64_t(1) << (2 * j)) - 1)) == 0;
+  int j = 0;
+  while (j < 4 && (x & 3) == 0) ++j, x >>= 2;
+  return j;
 }
 
-/// The subsampled copies of a tile's points (levels 1..4), each with its own tree.
-struct Subsamples {
-  struct Level {
-    std::vector<double> xyz;
-    std::vector<float> normals;
+/// The points a tile's fits read, on subsample layers j = 0 (all points) to 4: positions,
+/// unit normals and a tree per layer (layer 0 uses the tile's tree and positions).
+struct TileLayers {
+  struct Layer {
+    std::vector<double> xyz;  // empty for layer 0
+    std::vector<double> unitNormals;
     std::vector<uint64_t> ids;
     std::unique_ptr<spatial::KdTree> tree;
+    const spatial::KdTree* treePtr = nullptr;
+    const double* xyzPtr = nullptr;
   };
-  Level levels[5];
+  Layer layers[5];
 };
 }  // namespace
 
 std::shared_ptr<const void> AnalyzeStage::prepareTile(const engine::TileView& tile) const {
-  int deepest = 0;
-  for (int j : level_) deepest = std::max(deepest, j);
-  if (deepest == 0) return nullptr;
-  auto sub = std::make_shared<Subsamples>();
+  auto data = std::make_shared<TileLayers>();
   const PointSet& pts = tile.points;
-  for (int j = 1; j <= deepest; ++j) {
-    auto& L = sub->levels[j];
+  auto& base = data->layers[0];
+  base.unitNormals = fit::unitNormals(pts.normals.data(), pts.size());
+  base.treePtr = &tile.tree;
+  base.xyzPtr = pts.positions.data();
+  std::vector<uint8_t> level(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) level[i] = uint8_t(subsampleLevel(pts.ids[i]));
+  for (int j = 1; j < 5; ++j) {
+    if (!(gather_[size_t(j)] > 0)) continue;  // layer not used
+    auto& L = data->layers[j];
     for (size_t i = 0; i < pts.size(); ++i) {
-      if (!inSubsample(pts.ids[i], j)) continue;
+      if (level[i] < j) continue;
       L.xyz.insert(L.xyz.end(), pts.positions.begin() + long(3 * i), pts.positions.begin() + long(3 * i + 3));
-      L.normals.insert(L.normals.end(), pts.normals.begin() + long(3 * i), pts.normals.begin() + long(3 * i + 3));
+      L.unitNormals.insert(L.unitNormals.end(), base.unitNormals.begin() + long(3 * i),
+                           base.unitNormals.begin() + long(3 * i + 3));
       L.ids.push_back(pts.ids[i]);
     }
     L.tree = std::make_unique<spatial::KdTree>(L.xyz.data(), L.ids.data(), L.ids.size());
+    L.treePtr = L.tree.get();
+    L.xyzPtr = L.xyz.data();
   }
-  return sub;
+  return data;
 }
 
 engine::StageNeeds AnalyzeStage::needs() const { return {engine::StageNeeds::Kind::Neighbourhood, support_}; }
@@ -85,8 +110,17 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size
   const size_t L = t_.size();
   const fit::ScaleSweep sweep(t_);
   const double* xyz = tile.points.positions.data();
-  const float* nrm = tile.points.normals.data();
+  const auto& layers = static_cast<const TileLayers*>(tile.context)->layers;
+  // Per point and layer one neighbour set (runs of nearby points, Morton-sorted in the tile,
+  // share one tree query), in q's frame and ring order: layer 0 serves the sweep, and prefixes
+  // serve nearly every fit of the projections; a fit reaching further queries the layer's tree
+  // (FitSource). Neither choice changes a bit: the fits depend on point sets only.
+  spatial::RadiusBlock block[5];
+  size_t runEnd[5] = {begin, begin, begin, begin, begin};
   std::vector<spatial::Neighbor> nb;
+  fit::LocalPoints local[5];
+  std::vector<uint32_t> ringEnd[5];
+  FitSource source[5];
   std::vector<fit::GlsSample> gls;
   std::vector<double> nu(L), beta(L);
   std::vector<uint8_t> flags(L);
@@ -98,23 +132,28 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size
     unsigned char* r = out + (i - begin) * rec;
     std::memset(r, 0, rec);
     const double* q = xyz + 3 * i;
-    tile.tree.radiusUnsorted(q, t_[0], nb);
-    sweep.compute(xyz, nrm, q, nb, gls);
+    for (size_t j = 0; j < 5; ++j) {
+      if (!(gather_[j] > 0)) continue;
+      const auto& layer = layers[j];
+      if (i == runEnd[j])
+        runEnd[j] = block[j].gather(*layer.treePtr, layer.xyzPtr, xyz, i, end, gather_[j], kRunExtent * gather_[j]);
+      block[j].query(q, nb);
+      sweep.ringSort(layer.xyzPtr, layer.unitNormals.data(), q, nb, local[j], ringEnd[j]);
+      FitSource& s = source[j];
+      s.local = &local[j], s.ringScales = &t_, s.ringEnd = &ringEnd[j], s.gathered = gather_[j];
+      s.tree = layer.treePtr, s.xyz = layer.xyzPtr, s.unitNormals = layer.unitNormals.data();
+      for (int k = 0; k < 3; ++k) s.q[k] = q[k];
+    }
+    sweep.compute(local[0], ringEnd[0], gls);
     for (size_t l = 0; l < L; ++l) nu[l] = gls[l].status == fit::FitStatus::Undefined ? NAN : gls[l].nu;
     pertinence(nu.data(), L, p_.pertinence, beta.data());
-    // Decomposition (seed 002 §3): P^L = P, P^l = projection of P^{l+1} onto S(t_l).
-    double x[3] = {q[0], q[1], q[2]};
+    // Decomposition (seed 002 §3): P^L = P, P^l = projection of P^{l+1} onto S(t_l), in q's frame.
+    double x[3] = {0, 0, 0};
     std::fill(flags.begin(), flags.end(), uint8_t(0));
     std::fill(disp.begin(), disp.end(), 0.0f);
-    const auto* sub = static_cast<const Subsamples*>(tile.context);
     for (size_t l = L; l-- > 0;) {
       double y[3];
-      if (level_[l] > 0 && sub) {
-        const auto& s = sub->levels[level_[l]];
-        flags[l] = projectOntoSurface(*s.tree, s.xyz.data(), s.normals.data(), x, t_[l], proj, y);
-      } else {
-        flags[l] = projectOntoSurface(tile.tree, xyz, nrm, x, t_[l], proj, y);
-      }
+      flags[l] = projectOntoSurface(source[level_[l]], x, t_[l], proj, y);
       if (flags[l] & (kLeftSupport | kNoFit)) continue;  // P^l = P^{l+1}: D^l = 0
       for (int k = 0; k < 3; ++k) {
         disp[3 * l + size_t(k)] = float(x[k] - y[k]);

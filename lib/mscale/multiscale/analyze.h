@@ -56,11 +56,13 @@ class AnalyzeStage final : public engine::TileStage {
   /// Record layout: base position (3 double), then per scale l: tau, kappa, eta (3), nu,
   /// beta, displacement D^l (3) as float, and the status byte.
   static constexpr size_t kPerScaleBytes = 10 * 4 + 1;
+  static constexpr double kGatherMargin = 1.3;
 
  private:
   AnalyzeParams p_;
   std::vector<double> t_;
   std::vector<int> level_;
+  std::vector<double> gather_;  // per subsample layer: radius of the per-point neighbour sets, 0 = unused
   double support_ = 0;
 };
 

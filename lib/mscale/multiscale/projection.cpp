@@ -1,5 +1,6 @@
 #include "mscale/multiscale/projection.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -7,31 +8,65 @@
 
 namespace mscale::multiscale {
 
-uint8_t projectOntoSurface(const spatial::KdTree& tree, const double* xyz, const float* normals, const double x[3],
-                           double t, const ProjectionParams& params, double y[3]) {
-  thread_local std::vector<spatial::Neighbor> nb;
+namespace {
+/// The points for a fit at y, radius t: a prefix of the ring-sorted local points when it holds
+/// every point within |y| + t of q, else a tree query gathered into `scratch`.
+const fit::LocalPoints& fitPoints(const FitSource& s, const double y[3], double t, fit::LocalPoints& scratch,
+                                  size_t& end) {
+  // Points within t of y lie within |y| + t of q; the margin covers the rounding of |p - y|.
+  const double r = (std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]) + t) * (1 + 1e-9);
+  if (s.local && r <= s.gathered) {
+    const std::vector<double>& ts = *s.ringScales;
+    // The finest ring scale t_l >= r: its prefix holds every point closer than t_l.
+    auto it = std::upper_bound(ts.begin(), ts.end(), r, std::greater<double>());  // first t_l < r
+    if (it == ts.begin()) {
+      end = s.local->size();
+    } else {
+      end = (*s.ringEnd)[size_t(it - ts.begin()) - 1];
+    }
+    return *s.local;
+  }
+  const double at[3] = {s.q[0] + y[0], s.q[1] + y[1], s.q[2] + y[2]};
+  fit::gatherLocal(*s.tree, s.xyz, s.unitNormals, s.q, at, t, scratch);
+  end = scratch.size();
+  return scratch;
+}
+}  // namespace
+
+uint8_t projectOntoSurface(const FitSource& source, const double x[3], double t, const ProjectionParams& params,
+                           double y[3]) {
+  thread_local fit::LocalPoints scratch;
   for (int k = 0; k < 3; ++k) y[k] = x[k];
   for (unsigned it = 0; it < params.maxIterations; ++it) {
-    const double drift = std::sqrt((y[0] - x[0]) * (y[0] - x[0]) + (y[1] - x[1]) * (y[1] - x[1]) +
-                                   (y[2] - x[2]) * (y[2] - x[2]));
-    if (drift + t > params.reach) return kLeftSupport;
-    tree.radiusUnsorted(y, t, nb);
-    // Fixed-point sums: the fit does not depend on the neighbour order (tiles, threads).
-    const fit::GlsSample g = fit::sphereFitAt(xyz, normals, y, nb, t);
+    if (std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]) + t > params.reach) return kLeftSupport;
+    size_t end = 0;
+    const fit::LocalPoints& pts = fitPoints(source, y, t, scratch, end);
+    const fit::GlsSample g = fit::sphereFitLocal(pts, end, y, t);
     if (g.status == fit::FitStatus::Undefined) return kNoFit;
-    // x in the frame of the fit (centred at y), projected, back to global.
+    // x in the frame of the fit (centred at y), projected, back to q's frame.
     fit::Vec3 local{x[0] - y[0], x[1] - y[1], x[2] - y[2]};
     if (!g.sphere.project(local)) return kNoFit;
     double step2 = 0;
-    double next[3];
     for (int k = 0; k < 3; ++k) {
-      next[k] = y[k] + local[size_t(k)];
-      step2 += (next[k] - y[k]) * (next[k] - y[k]);
-      y[k] = next[k];
+      const double next = y[k] + local[size_t(k)];
+      step2 += (next - y[k]) * (next - y[k]);
+      y[k] = next;
     }
     if (step2 < (params.tolerance * t) * (params.tolerance * t)) return 0;
   }
   return kNotConverged;
+}
+
+uint8_t projectOntoSurface(const spatial::KdTree& tree, const double* xyz, const double* unitNormals,
+                           const double x[3], double t, const ProjectionParams& params, double y[3]) {
+  FitSource s;
+  s.tree = &tree, s.xyz = xyz, s.unitNormals = unitNormals;
+  for (int k = 0; k < 3; ++k) s.q[k] = x[k];
+  const double origin[3] = {0, 0, 0};
+  double local[3];
+  const uint8_t flags = projectOntoSurface(s, origin, t, params, local);
+  for (int k = 0; k < 3; ++k) y[k] = x[k] + local[k];
+  return flags;
 }
 
 }  // namespace mscale::multiscale

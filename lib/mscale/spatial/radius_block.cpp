@@ -1,0 +1,48 @@
+#include "mscale/spatial/radius_block.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mscale::spatial {
+
+size_t RadiusBlock::gather(const KdTree& tree, const double* treeXyz, const double* queries, size_t begin, size_t end,
+                           double r, double extent) {
+  const double* c = queries + 3 * begin;
+  size_t stop = begin + 1;
+  double reach = 0;
+  while (stop < end && stop - begin < kMaxRun) {
+    const double* p = queries + 3 * stop;
+    const double d = std::sqrt((p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1]) + (p[2] - c[2]) * (p[2] - c[2]));
+    if (d > extent) break;
+    reach = std::max(reach, d);
+    ++stop;
+  }
+  r_ = r;
+  // Every point within r of a run point is within r + reach of c; the factor covers rounding.
+  tree.radiusUnsorted(c, (r + reach) * (1 + 1e-12), scratch_);
+  const size_t n = scratch_.size();
+  x_.resize(n), y_.resize(n), z_.resize(n), index_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double* p = treeXyz + 3 * size_t(scratch_[i].index);
+    x_[i] = p[0], y_[i] = p[1], z_[i] = p[2];
+    index_[i] = scratch_[i].index;
+  }
+  return stop;
+}
+
+void RadiusBlock::query(const double q[3], std::vector<Neighbor>& out) const {
+  const size_t n = index_.size();
+  out.resize(n);
+  const double bound = r_ * r_, qx = q[0], qy = q[1], qz = q[2];
+  size_t m = 0;
+  // Branch-free compaction: every candidate is written, the count advances only for hits.
+  for (size_t i = 0; i < n; ++i) {
+    const double dx = x_[i] - qx, dy = y_[i] - qy, dz = z_[i] - qz;
+    const double d2 = dx * dx + dy * dy + dz * dz;  // as KdTree computes it
+    out[m] = {d2, index_[i]};
+    m += d2 <= bound ? 1 : 0;
+  }
+  out.resize(m);
+}
+
+}  // namespace mscale::spatial
