@@ -102,6 +102,10 @@ TEST(RadiusBlock, EveryQueryOfARunReturnsTheTreesRadiusSet) {
   for (size_t i = 0, runEnd = 0; i < 200; ++i) {
     if (i == runEnd) runEnd = block.gather(tree, xyz.data(), queries.data(), i, 200, 0.2, 0.02), ++runs;
     block.query(&queries[3 * i], got);
+    for (auto& n : got) {
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(block.positions()[3 * n.index + size_t(k)], xyz[3 * block.candidates()[n.index] + size_t(k)]);
+      n.index = block.candidates()[n.index];
+    }
     tree.radiusUnsorted(&queries[3 * i], 0.2, want);
     auto byIndex = [](const Neighbor& a, const Neighbor& b) { return a.index < b.index; };
     std::sort(got.begin(), got.end(), byIndex);

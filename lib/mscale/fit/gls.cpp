@@ -103,7 +103,7 @@ constexpr int kMoments = 9;
 constexpr int kTerms = 27;
 /// Fractional bits of the fixed-point sums: terms are at most 1 in magnitude, so with n terms
 /// a sum stays below 2^62 when 2^F * n < 2^62; F <= 50 keeps every scaled term below 2^51,
-/// where roundToFixed is exact.
+/// where fixedBits is exact.
 int fractionalBits(size_t n) {
   int bits = 0;
   while ((size_t(1) << bits) <= n) ++bits;
@@ -112,14 +112,18 @@ int fractionalBits(size_t n) {
 constexpr uint32_t kMaxCountAtFullPrecision = 4095;  // fractionalBits(n) = 50 up to here
 
 /// Round to nearest even for |v| < 2^51 by the 1.5 * 2^52 trick: adding it leaves round(v)
-/// in the low mantissa bits. Branch-free and vectorisable, unlike llrint. Returned as the
-/// two's complement bits, summed in unsigned (wrapping, never undefined) arithmetic.
-inline uint64_t roundToFixed(double v) {
-  const double s = v + 6755399441055744.0;
+/// in the low mantissa bits. Branch-free and vectorisable, unlike llrint. The kernels sum the
+/// raw bits (unsigned, wrapping, never undefined) and take kMagicBits off once per term count
+/// at the end (unbias): the same two's complement sum of round(v).
+constexpr double kMagic = 6755399441055744.0;
+constexpr uint64_t kMagicBits = 0x4338000000000000;
+inline uint64_t fixedBits(double v) {
+  const double s = v + kMagic;
   uint64_t b;
   std::memcpy(&b, &s, sizeof b);
-  return b - uint64_t(0x4338000000000000);
+  return b;
 }
+inline int64_t unbias(uint64_t sum, size_t terms) { return int64_t(sum - uint64_t(terms) * kMagicBits); }
 
 uint64_t bitsOf(double v) {
   uint64_t b;
@@ -152,18 +156,18 @@ uint32_t sphereSums(const LocalPoints& pts, size_t end, const double c[3], doubl
     const double w = (x2 - 1) * (x2 - 1) * fixed * inside;
     const double px = dx * inv, py = dy * inv, pz = dz * inv;
     count += uint32_t(inside);
-    a0 += roundToFixed(w);
-    a1 += roundToFixed(w * px);
-    a2 += roundToFixed(w * py);
-    a3 += roundToFixed(w * pz);
-    a4 += roundToFixed(w * NX[i]);
-    a5 += roundToFixed(w * NY[i]);
-    a6 += roundToFixed(w * NZ[i]);
-    a7 += roundToFixed(w * (px * NX[i] + py * NY[i] + pz * NZ[i]));
-    a8 += roundToFixed(w * x2);
+    a0 += fixedBits(w);
+    a1 += fixedBits(w * px);
+    a2 += fixedBits(w * py);
+    a3 += fixedBits(w * pz);
+    a4 += fixedBits(w * NX[i]);
+    a5 += fixedBits(w * NY[i]);
+    a6 += fixedBits(w * NZ[i]);
+    a7 += fixedBits(w * (px * NX[i] + py * NY[i] + pz * NZ[i]));
+    a8 += fixedBits(w * x2);
   }
   const uint64_t a[kMoments] = {a0, a1, a2, a3, a4, a5, a6, a7, a8};
-  std::copy(a, a + kMoments, acc);
+  for (int j = 0; j < kMoments; ++j) acc[j] = uint64_t(unbias(a[j], end));
   return count;
 }
 
@@ -181,12 +185,12 @@ void ringSums(const LocalPoints& pts, size_t begin, size_t end, double tb, doubl
                                 nz * fixed, (px * nx + py * ny + pz * nz) * fixed, r2 * fixed};
     const double r4 = r2 * r2;
     for (int j = 0; j < kMoments; ++j) {
-      acc[j] += roundToFixed(m[j]);
-      acc[kMoments + j] += roundToFixed(m[j] * r2);
-      acc[2 * kMoments + j] += roundToFixed(m[j] * r4);
+      acc[j] += fixedBits(m[j]);
+      acc[kMoments + j] += fixedBits(m[j] * r2);
+      acc[2 * kMoments + j] += fixedBits(m[j] * r4);
     }
   }
-  std::copy(acc, acc + kTerms, out);
+  for (int j = 0; j < kTerms; ++j) out[j] = uint64_t(unbias(acc[j], end - begin));
 }
 }  // namespace
 
@@ -218,33 +222,40 @@ ScaleSweep::ScaleSweep(std::vector<double> scales) : t_(std::move(scales)) {
     for (int e = 1; e < 7; ++e) pw[size_t(e)] = pw[size_t(e - 1)] * t_[l];
     tpow_.push_back(pw);
   }
-  // Ring lookup: the bits of a positive double grow with its value, so a shift of
+  // Ring keys: key k in [0, L] is the smallest k with d^2 < keyBound_[k], where keyBound_[k] =
+  // t_{L-1-k}^2 (key 0 the finest ring) and keyBound_[L] = infinity (beyond the coarsest
+  // scale). The bits of a positive double grow with its value, so a shift of
   // bits(d^2) - bits(t_{L-1}^2) indexes cells of nearly equal relative width between the finest
-  // and the coarsest squared scale; each cell stores the ring of its lower edge.
+  // and the coarsest squared scale; each cell stores the key of its lower edge.
   const size_t L = t_.size();
+  keyBound_.resize(L + 1);
+  for (size_t k = 0; k < L; ++k) keyBound_[k] = t2_[L - 1 - k];
+  keyBound_[L] = INFINITY;
   lowBits_ = bitsOf(t2_[L - 1]);
   const uint64_t range = bitsOf(t2_[0]) - lowBits_;
   shift_ = 0;
   while ((range >> shift_) >= 4096) ++shift_;
-  ringOfCell_.resize(size_t(range >> shift_) + 1);
-  for (size_t c = 0; c < ringOfCell_.size(); ++c) {
-    uint64_t edgeBits = lowBits_ + (uint64_t(c) << shift_);
+  keyOfCell_.resize(size_t(range >> shift_) + 1);
+  for (size_t c = 0; c < keyOfCell_.size(); ++c) {
+    const uint64_t edgeBits = lowBits_ + (uint64_t(c) << shift_);
     double edge;
     std::memcpy(&edge, &edgeBits, sizeof edge);
-    size_t b = L - 1;
-    while (b > 0 && !(edge < t2_[b])) --b;
-    ringOfCell_[c] = uint16_t(b);
+    uint16_t k = 0;
+    while (!(edge < keyBound_[k])) ++k;
+    keyOfCell_[c] = k;
   }
+  keyOfCell_[0] = 0;  // cell 0 also holds every d^2 below the table (clamped): key 0
 }
 
-uint32_t ScaleSweep::ringKey(double d2) const {
-  const size_t L = t_.size();
-  if (!(d2 < t2_[0])) return uint32_t(L);  // beyond the coarsest scale
-  if (d2 < t2_[L - 1]) return 0;           // the finest ring
-  size_t b = ringOfCell_[size_t((bitsOf(d2) - lowBits_) >> shift_)];
-  // The ring of d2 is the finest b with d2 < t_b^2; the cell's lower edge has b or finer.
-  while (!(d2 < t2_[b])) --b;
-  return uint32_t(L - 1 - b);
+inline uint32_t ScaleSweep::ringKey(double d2) const {
+  // The cell of d2, clamped into the table (below the finest scale: cell 0; beyond the
+  // coarsest: the last cell), then up to the first key whose bound exceeds d2. Branch-free
+  // but for the rare step over a boundary inside a cell.
+  const int64_t diff = int64_t(bitsOf(d2) - lowBits_);
+  const size_t cell = size_t(std::min<int64_t>(std::max<int64_t>(diff, 0) >> shift_, int64_t(keyOfCell_.size() - 1)));
+  uint32_t k = keyOfCell_[cell];
+  while (!(d2 < keyBound_[k])) ++k;
+  return k;
 }
 
 template <class Normal>
@@ -253,19 +264,36 @@ void ScaleSweep::ringSortImpl(const double* xyz, const Normal* normals, const do
                               std::vector<uint32_t>& ringEnd) const {
   const size_t L = t_.size(), n = nb.size();
   thread_local std::vector<uint32_t> key, at;
+  thread_local std::vector<uint32_t> odd;
   key.resize(n);
   at.assign(L + 2, 0);
-  for (size_t i = 0; i < n; ++i) {
+  odd.assign(L + 2, 0);
+  // Two histograms: runs of equal keys would otherwise wait on each other's increments.
+  for (size_t i = 0; i + 1 < n; i += 2) {
     key[i] = ringKey(nb[i].d2);
+    key[i + 1] = ringKey(nb[i + 1].d2);
     ++at[key[i] + 1];
+    ++odd[key[i + 1] + 1];
   }
-  for (size_t k = 0; k <= L; ++k) at[k + 1] += at[k];
+  if (n % 2) key[n - 1] = ringKey(nb[n - 1].d2), ++at[key[n - 1] + 1];
+  for (size_t k = 0; k <= L; ++k) at[k + 1] += at[k] + odd[k + 1];
   ringEnd.resize(L);
   for (size_t l = 0; l < L; ++l) ringEnd[l] = at[L - l];  // keys 0 .. L-1-l lie within t_l
+  // The permutation first (one small scatter), then the points in ring order: sequential
+  // writes to the seven arrays, reads from the (cache-resident) source.
+  thread_local std::vector<uint32_t> perm;
+  perm.resize(n);
+  for (size_t i = 0; i < n; ++i) perm[at[key[i]]++] = uint32_t(i);
   out.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const size_t p = nb[i].index;
-    out.set(at[key[i]]++, xyz + 3 * p, normals + 3 * p, q, nb[i].index);
+  constexpr size_t kAhead = 16;  // the reads are random: fetch them ahead
+  for (size_t j = 0; j < n; ++j) {
+    if (j + kAhead < n) {
+      const size_t f = nb[perm[j + kAhead]].index;
+      __builtin_prefetch(xyz + 3 * f);
+      __builtin_prefetch(normals + 3 * f);
+    }
+    const uint32_t p = nb[perm[j]].index;
+    out.set(j, xyz + 3 * size_t(p), normals + 3 * size_t(p), q, p);
   }
 }
 

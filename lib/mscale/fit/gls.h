@@ -95,9 +95,10 @@ class ScaleSweep {
   template <class Normal>
   void ringSortImpl(const double* xyz, const Normal* normals, const double q[3],
                     const std::vector<spatial::Neighbor>& nb, LocalPoints& out, std::vector<uint32_t>& ringEnd) const;
+  std::vector<double> keyBound_;
   uint64_t lowBits_ = 0;
   int shift_ = 0;
-  std::vector<uint16_t> ringOfCell_;
+  std::vector<uint16_t> keyOfCell_;
 };
 
 /// L scales spread logarithmically from tmax down to tmin (seed 002 §6: 2x to 30x spacing).

@@ -116,6 +116,7 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size
   // serve nearly every fit of the projections; a fit reaching further queries the layer's tree
   // (FitSource). Neither choice changes a bit: the fits depend on point sets only.
   spatial::RadiusBlock block[5];
+  std::vector<double> blockNormals[5];
   size_t runEnd[5] = {begin, begin, begin, begin, begin};
   std::vector<spatial::Neighbor> nb;
   fit::LocalPoints local[5];
@@ -135,10 +136,15 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size
     for (size_t j = 0; j < 5; ++j) {
       if (!(gather_[j] > 0)) continue;
       const auto& layer = layers[j];
-      if (i == runEnd[j])
+      if (i == runEnd[j]) {
         runEnd[j] = block[j].gather(*layer.treePtr, layer.xyzPtr, xyz, i, end, gather_[j], kRunExtent * gather_[j]);
+        const auto& c = block[j].candidates();
+        blockNormals[j].resize(3 * c.size());
+        for (size_t m = 0; m < c.size(); ++m)
+          std::copy_n(&layer.unitNormals[3 * size_t(c[m])], 3, &blockNormals[j][3 * m]);
+      }
       block[j].query(q, nb);
-      sweep.ringSort(layer.xyzPtr, layer.unitNormals.data(), q, nb, local[j], ringEnd[j]);
+      sweep.ringSort(block[j].positions().data(), blockNormals[j].data(), q, nb, local[j], ringEnd[j]);
       FitSource& s = source[j];
       s.local = &local[j], s.ringScales = &t_, s.ringEnd = &ringEnd[j], s.gathered = gather_[j];
       s.tree = layer.treePtr, s.xyz = layer.xyzPtr, s.unitNormals = layer.unitNormals.data();

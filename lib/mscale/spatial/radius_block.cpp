@@ -21,10 +21,11 @@ size_t RadiusBlock::gather(const KdTree& tree, const double* treeXyz, const doub
   // Every point within r of a run point is within r + reach of c; the factor covers rounding.
   tree.radiusUnsorted(c, (r + reach) * (1 + 1e-12), scratch_);
   const size_t n = scratch_.size();
-  x_.resize(n), y_.resize(n), z_.resize(n), index_.resize(n);
+  x_.resize(n), y_.resize(n), z_.resize(n), xyz_.resize(3 * n), index_.resize(n);
   for (size_t i = 0; i < n; ++i) {
     const double* p = treeXyz + 3 * size_t(scratch_[i].index);
     x_[i] = p[0], y_[i] = p[1], z_[i] = p[2];
+    std::copy_n(p, 3, &xyz_[3 * i]);
     index_[i] = scratch_[i].index;
   }
   return stop;
@@ -39,7 +40,7 @@ void RadiusBlock::query(const double q[3], std::vector<Neighbor>& out) const {
   for (size_t i = 0; i < n; ++i) {
     const double dx = x_[i] - qx, dy = y_[i] - qy, dz = z_[i] - qz;
     const double d2 = dx * dx + dy * dy + dz * dz;  // as KdTree computes it
-    out[m] = {d2, index_[i]};
+    out[m] = {d2, uint32_t(i)};
     m += d2 <= bound ? 1 : 0;
   }
   out.resize(m);

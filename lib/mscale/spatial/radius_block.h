@@ -11,10 +11,12 @@ namespace mscale::spatial {
 
 /// For points visited in a space-filling-curve order (the engine's Morton-sorted tiles),
 /// consecutive queries of the same radius overlap almost entirely. gather() queries the tree
-/// once around the first point of a run with r + the run's extent; query() then filters those
-/// candidates. Each query returns exactly the set KdTree::radiusUnsorted returns (distances
-/// computed with the same expression, the same inclusive bound), in another order: callers
-/// must not depend on the order (the fixed-point fits do not).
+/// once around the first point of a run with r + the run's extent and copies the candidates
+/// into compact arrays; query() then filters those. Each query returns exactly the set
+/// KdTree::radiusUnsorted returns (distances computed with the same expression, the same
+/// inclusive bound), in another order, as indices into the candidates: callers must not
+/// depend on the order (the fixed-point fits do not). Reading the compact candidates instead
+/// of the tile's arrays keeps the per-point work in cache.
 class RadiusBlock {
  public:
   /// `treeXyz` are the points the tree was built on. The run starts at query point `begin`
@@ -22,14 +24,17 @@ class RadiusBlock {
   /// at most kMaxRun. Returns the run's end.
   size_t gather(const KdTree& tree, const double* treeXyz, const double* queries, size_t begin, size_t end, double r,
                 double extent);
-  /// The points within r of q (q one of the run's points, or any point within `extent` of the first).
+  /// The points within r of q (a point of the run), as indices into candidates().
   void query(const double q[3], std::vector<Neighbor>& out) const;
+  /// The run's candidates: their indices in the tree's points, and their positions (3 each).
+  const std::vector<uint32_t>& candidates() const { return index_; }
+  const std::vector<double>& positions() const { return xyz_; }
 
   static constexpr size_t kMaxRun = 32;
 
  private:
   double r_ = 0;
-  std::vector<double> x_, y_, z_;
+  std::vector<double> x_, y_, z_, xyz_;
   std::vector<uint32_t> index_;
   std::vector<Neighbor> scratch_;
 };
