@@ -8,5 +8,7 @@ int cmdSynth(int argc, char** argv);
 int cmdNormals(int argc, char** argv);
 int cmdExport(int argc, char** argv);
 int cmdAnalyze(int argc, char** argv);
+int cmdScales(int argc, char** argv);
+int cmdEdit(int argc, char** argv);
 
 }  // namespace mscale::cli

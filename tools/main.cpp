@@ -25,6 +25,8 @@ const Command kCommands[] = {
     {"synth", mscale::cli::cmdSynth, "deterministic synthetic scans with known ground truth"},
     {"normals", mscale::cli::cmdNormals, "normal estimation and orientation through the streaming engine"},
     {"analyze", mscale::cli::cmdAnalyze, "GLS multi-scale analysis and decomposition (seed 002 §3-§4.2)"},
+    {"scales", mscale::cli::cmdScales, "pertinent scales of a region of an analyze output (seed 002 §4.3)"},
+    {"edit", mscale::cli::cmdEdit, "equalizer editing of surface features, global or local (seed 002 §5)"},
     {"export", mscale::cli::cmdExport, "per-point fields of an mscale HDF5 file as PLY properties"},
 #endif
 };

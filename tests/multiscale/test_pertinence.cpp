@@ -15,7 +15,7 @@ double phi(double x) { return std::pow(std::min(1.0, x * x) - 1.0, 2); }
 /// Eq. 5 and the beta sum written out for increasing scales, extrema as documented.
 std::vector<double> literal(const std::vector<double>& v, double hV, double HV) {
   const size_t L = v.size();
-  auto isMin = [&](size_t i) { return (i == 0 || v[i] < v[i - 1]) && (i + 1 == L || v[i] <= v[i + 1]); };
+  auto isMin = [&](size_t i) { return i > 0 && v[i] < v[i - 1] && (i + 1 == L || v[i] <= v[i + 1]); };
   auto isMax = [&](size_t j) { return (j == 0 || v[j] > v[j - 1]) && (j + 1 == L || v[j] >= v[j + 1]); };
   std::vector<double> beta(L, 0);
   for (size_t i = 0; i < L; ++i) {
@@ -48,14 +48,13 @@ TEST(Pertinence, MatchesTheFormulaOnProfiles) {
 }
 
 TEST(Pertinence, HandComputedCase) {
-  // Increasing scales: v = (0.1, 1.0, 0.05, 3.0). Minima at 0 and 2, maxima at 1 and 3.
-  // beta_0 = (1.0 - 0.1) phi(0.5) + (2 - 0.1) phi(0.5) (1 - phi(5)) (1 - phi(0.25))
-  // beta_2 = (2 - 0.05) phi(0.25)
-  const double p05 = std::pow(0.25 - 1, 2), p025 = std::pow(0.0625 - 1, 2);
+  // Increasing scales: v = (0.1, 1.0, 0.05, 3.0). Minimum at 2 (the smallest scale is never
+  // one), maxima at 1 and 3. beta_2 = (2 - 0.05) phi(0.25).
+  const double p025 = std::pow(0.0625 - 1, 2);
   const double store[4] = {3.0, 0.05, 1.0, 0.1};
   double beta[4];
   pertinence(store, 4, PertinenceParams{}, beta);
-  EXPECT_NEAR(beta[3], 0.9 * p05 + 1.9 * p05 * 1.0 * (1 - p025), 1e-15);
+  EXPECT_EQ(beta[3], 0.0);
   EXPECT_NEAR(beta[1], 1.95 * p025, 1e-15);
   EXPECT_EQ(beta[2], 0.0);
   EXPECT_EQ(beta[0], 0.0);

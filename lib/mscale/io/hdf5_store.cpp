@@ -404,4 +404,13 @@ int64_t StoreReader::intAttribute(const std::string& object, const std::string& 
   return v;
 }
 
+double StoreReader::doubleAttribute(const std::string& object, const std::string& name) const {
+  hid_t a = H5Aopen_by_name(impl_->file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) throw InputError(impl_->path, "no attribute " + object + ":" + name);
+  double v = 0;
+  H5Aread(a, H5T_NATIVE_DOUBLE, &v);
+  H5Aclose(a);
+  return v;
+}
+
 }  // namespace mscale::io

@@ -57,6 +57,7 @@ class StoreReader {
   std::vector<uint8_t> readUInt8(const std::string& name, uint64_t row0 = 0, uint64_t rows = UINT64_MAX) const;
   std::string stringAttribute(const std::string& object, const std::string& name) const;
   int64_t intAttribute(const std::string& object, const std::string& name) const;
+  double doubleAttribute(const std::string& object, const std::string& name) const;
   bool hasAttribute(const std::string& object, const std::string& name) const;
 
  private:

@@ -187,8 +187,8 @@ namespace {
 
 class AnalyzeOutput {
  public:
-  AnalyzeOutput(const std::string& path, uint64_t n, const std::vector<double>& t, const std::string& input,
-                const std::string& command, const std::string& config)
+  AnalyzeOutput(const std::string& path, uint64_t n, const std::vector<double>& t, double spacing,
+                const std::string& input, const std::string& command, const std::string& config)
       : store_(path, io::StoreInfo{command, config, input, n}), n_(n), L_(t.size()) {
     const uint64_t L = L_;
     store_.createDataset("/points/position", io::H5Type::Float64, {n, 3}, "input positions", "input units");
@@ -196,6 +196,7 @@ class AnalyzeOutput {
     store_.createDataset("/scales/t", io::H5Type::Float64, {L},
                          "scales t_l, index 0 = coarsest, strictly decreasing (seed 002 §3)", "input units");
     store_.writeRows("/scales/t", 0, L, t.data());
+    store_.setDoubleAttribute("/scales/t", "spacing", spacing);
     store_.createDataset("/multiscale/base", io::H5Type::Float64, {n, 3}, "P^0, the coarsest level", "input units");
     store_.createDataset("/multiscale/displacement", io::H5Type::Float32, {n, L, 3},
                          "D^l = P^{l+1} - P^l with P^L the input; P(a) = P^0 + sum a_l D^l (seed 002 Eq. 3)",
@@ -305,7 +306,7 @@ AnalyzeReport runAnalyze(const std::string& input, const std::string& output, co
                 params.projectionMinNeighbours, s.spacing);
   job.run(stage);
   rep.engine = job.stats();
-  AnalyzeOutput out(output, s.points, stage.scales(), input, commandLine, config);
+  AnalyzeOutput out(output, s.points, stage.scales(), s.spacing, input, commandLine, config);
   const size_t recBytes = stage.recordBytes();
   job.forEachChunk(1 << 14, [&](const PointSet& pts, const unsigned char* rec) { out.write(pts, rec, recBytes, rep); });
   out.commit();

@@ -20,7 +20,9 @@ void pertinence(const double* nuStore, size_t L, const PertinenceParams& p, doub
   auto finite = [&](size_t i) { return std::isfinite(v[i]); };
   auto isMin = [&](size_t i) {
     if (!finite(i)) return false;
-    if (i > 0 && !(v[i] < v[i - 1])) return false;
+    // The finest scale is never a minimum: whether nu falls further below the range is not
+    // observed, and counting it put a spurious pertinent scale at t_min on every cloud.
+    if (i == 0 || !(v[i] < v[i - 1])) return false;
     if (i + 1 < L && !(v[i] <= v[i + 1])) return false;
     return true;
   };

@@ -15,9 +15,11 @@ struct PertinenceParams {
 ///   H(t_i, T_j) = (min(H_V, v(T_j)) - v(t_i)) * phi(v(t_i)/h_V) * prod_{t_i < t_k < T_j} (1 - phi(v(t_k)/h_V))
 ///   beta(p, t_i) = sum over maxima T_j > t_i of H(t_i, T_j) if t_i is a minimum of v, else 0,
 /// phi(x) = (min(1, x^2) - 1)^2 (Eq. 2). Extrema of the discrete profile: t_i is a minimum
-/// when v_i < v at the next smaller scale and v_i <= v at the next larger one (a missing
-/// neighbour at either end counts as satisfied); maxima likewise with the inequalities
-/// reversed. Non-finite values of v make no extremum.
+/// when v_i < v at the next smaller scale and v_i <= v at the next larger one (the largest
+/// scale may be one; the smallest never is, since whether v falls further below the range is
+/// not observed); t_j is a maximum when v_j > v at the next smaller scale and v_j >= v at the
+/// next larger one (a missing larger neighbour counts as satisfied, so the largest scale can
+/// close the last stable interval). Non-finite values of v make no extremum.
 void pertinence(const double* nu, size_t L, const PertinenceParams& p, double* beta);
 
 }  // namespace mscale::multiscale

@@ -1,0 +1,77 @@
+#include "mscale/multiscale/edit.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "mscale/core/error.h"
+#include "mscale/core/point_set.h"
+#include "mscale/fit/normals.h"
+#include "mscale/io/hdf5_store.h"
+#include "mscale/spatial/spacing.h"
+
+namespace mscale::multiscale {
+
+std::vector<LevelRange> levelBands(size_t levels) {
+  std::vector<LevelRange> b(levels);
+  for (size_t l = 0; l < levels; ++l) b[l] = {int(l), int(l)};
+  return b;
+}
+
+EditResult editSurface(const Analysis& a, const EditRequest& q) {
+  const size_t n = a.points(), L = a.t.size();
+  if (q.gains.size() != q.bands.size())
+    throw UsageError("edit: " + std::to_string(q.gains.size()) + " gains for " + std::to_string(q.bands.size()) +
+                     " bands (give one gain per band b_0..b_" + std::to_string(q.bands.size() - 1) + ")");
+  for (const auto& b : q.bands)
+    if (!b.empty() && (b.first < 0 || size_t(b.last) >= L))
+      throw UsageError("edit: a band reaches beyond the " + std::to_string(L) + " levels of " + a.path);
+  io::StoreReader r(a.path);
+  const auto disp = r.readFloat("/multiscale/displacement");
+  if (disp.size() != n * L * 3) throw InputError(a.path, "/multiscale/displacement is not N x L x 3");
+  std::vector<LevelRange> bands;
+  std::vector<double> gains;
+  for (size_t b = 0; b < q.bands.size(); ++b)  // empty bands steer no level
+    if (!q.bands[b].empty()) bands.push_back(q.bands[b]), gains.push_back(q.gains[b]);
+  const Equalizer eq(a.positions, disp, L, bands);
+  EditResult out;
+  out.weight.assign(n, 1.0f);
+  if (q.region.kind() != Region::Kind::Whole) {
+    const auto res = q.region.resolve(a.positions.data(), n, true, q.falloff);
+    out.regionPoints = res.members.size();
+    for (size_t i = 0; i < n; ++i) out.weight[i] = editWeight(res.distance[i], q.falloff);
+  } else {
+    out.regionPoints = n;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  eq.apply(gains, q.region.kind() == Region::Kind::Whole ? nullptr : out.weight.data(), out.positions);
+  out.applySeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.offset.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) d2 += (out.positions[3 * i + size_t(k)] - a.positions[3 * i + size_t(k)]) *
+                                      (out.positions[3 * i + size_t(k)] - a.positions[3 * i + size_t(k)]);
+    out.offset[i] = float(std::sqrt(d2));
+  }
+  if (q.normals) {
+    // PCA normals of the edited surface (16 nearest), each turned to agree with the input's
+    // normal at the same point: the edit keeps the orientation the analysis worked with.
+    PointSet pts;
+    pts.positions = out.positions;
+    Bounds3 box;
+    for (size_t i = 0; i < n; ++i) box.extend(&pts.positions[3 * i]);
+    fit::NormalParams np;
+    np.cellSpacings = 0;  // no MST: oriented by the input normals below
+    const double spacing = spatial::spacingOfPoints(pts.positions.data(), n, n > 200000 ? 0.1 : 1.0);
+    auto res = fit::estimateNormals(pts, np, spacing, box);
+    const auto inputNormals = r.readFloat("/points/normal");
+    for (size_t i = 0; i < n; ++i) {
+      const float* m = &inputNormals[3 * i];
+      float* v = &res.normals[3 * i];
+      if (v[0] * m[0] + v[1] * m[1] + v[2] * m[2] < 0) v[0] = -v[0], v[1] = -v[1], v[2] = -v[2];
+    }
+    out.normals = std::move(res.normals);
+  }
+  return out;
+}
+
+}  // namespace mscale::multiscale

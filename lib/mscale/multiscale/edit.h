@@ -1,0 +1,36 @@
+// `mscale edit`: equalizer editing of surface features, global or local (seed 002 §5).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "mscale/multiscale/equalizer.h"
+#include "mscale/multiscale/pertinent_scales.h"
+#include "mscale/multiscale/region.h"
+
+namespace mscale::multiscale {
+
+struct EditRequest {
+  std::vector<LevelRange> bands;  // b_0..b_k (from `scales`), or one band per level
+  std::vector<double> gains;      // one per band
+  Region region;                  // where the edit applies (Whole: everywhere)
+  double falloff = 0;             // outside the region the edit fades to nothing over this distance
+  bool normals = true;            // recompute normals of the edited surface
+};
+
+struct EditResult {
+  std::vector<double> positions;  // N x 3, the edited points
+  std::vector<float> normals;     // N x 3, PCA normals of the edited points, oriented like the input's
+  std::vector<float> weight;      // N, the edit's strength (1 inside the region, 0 beyond the falloff)
+  std::vector<float> offset;      // N, |edited - input|
+  size_t regionPoints = 0;
+  double applySeconds = 0;        // the Equalizer pass alone
+};
+
+/// Reads the decomposition of `a`, builds the Equalizer for the bands and applies the gains,
+/// weighted by the region's falloff (editWeight) for a local edit.
+EditResult editSurface(const Analysis& a, const EditRequest& request);
+
+/// One band per level: --levels a_0..a_{L-1} gives direct control of Eq. 3.
+std::vector<LevelRange> levelBands(size_t levels);
+
+}  // namespace mscale::multiscale

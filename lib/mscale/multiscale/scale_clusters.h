@@ -1,0 +1,56 @@
+// Pertinent scales of a region: weighted k-means++ on the scale axis and the choice of k
+// (seed 002 §4.3, Eq. 6 to 8; REFERENCE.md §e).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+namespace mscale::multiscale {
+
+/// A range of decomposition levels [first, last] (level 0 = coarsest); empty when first > last.
+struct LevelRange {
+  int first = 0, last = -1;
+  bool empty() const { return first > last; }
+  bool contains(int l) const { return l >= first && l <= last; }
+};
+
+struct ScaleClusters {
+  int k = 0;                        // number of pertinent scales (0: the region has no pertinence mass)
+  std::vector<double> centres;      // c_1 > ... > c_k, absolute units
+  std::vector<LevelRange> bands;    // b_0 .. b_k (Eq. 8)
+  std::vector<double> s;            // s[k - 1] = s_k (Eq. 7) of the best clustering into k, k = 1..k_max
+  std::vector<double> alpha;        // alpha[k - 1] = s_k / s_{k-1}, alpha_1 = 1 (k = 1 has no predecessor)
+  std::vector<double> pham;         // pham[k - 1] = f(k) = alpha_k / ((k-1)/k)^2, f(1) = 1 (REFERENCE §e)
+  std::vector<int> cluster;         // per level: its cluster (0 = the coarsest centre c_1) for the chosen k
+};
+
+struct ScaleClusterParams {
+  int kMax = 7;               // seed 002 §4.3
+  uint64_t seed = 1;          // k-means++ draws: the same seed, the same result
+  int restarts = 10;          // k-means++ runs per k; the lowest s_k is kept
+  double noStructure = 0.85;  // Pham et al.: f(k) < 0.85 marks cluster structure
+  /// Cluster log t_l rather than t_l (an mscale choice; seed 002 Eq. 7 writes t_l): the levels
+  /// are spread logarithmically and features sit at scale ratios, so on the linear axis the
+  /// fine features crowd together near 0 and merge (three plane waves at ratios of 3 give
+  /// k = 2 linear, k = 3 logarithmic). Centres are then weighted geometric means.
+  bool logAxis = true;
+};
+
+/// Eq. 6 to 8 over the scales t (on the axis of params.logAxis) (decreasing, /scales/t) and the accumulated pertinence beta_l.
+/// For each k in [1, k_max]: weighted k-means++ seeding (the first centre drawn among the t_l
+/// with probability ~ beta_l, each next with probability ~ beta_l d(t_l)^2), then Lloyd
+/// iterations with weighted means; `restarts` runs plus one run started from the best
+/// (k-1)-clustering and one more drawn centre, the lowest s_k kept, so s_k never increases
+/// with k. The choice of k follows the seed: the k in [2, k_max] with the smallest
+/// alpha_k = s_k / s_{k-1}. The seed's rule never answers k = 1, so Pham et al.'s test
+/// decides it: for structureless 1-D data alpha_k is ((k-1)/k)^2 (uniform weights; Pham's
+/// recursion with N_d = 1 gives the same 1/4 at k = 2), and when the chosen alpha_k is not
+/// below 0.85 times that, splitting the scale axis gains no more than on a featureless
+/// distribution: k = 1. k = 0 when beta is zero everywhere.
+ScaleClusters findPertinentScales(const std::vector<double>& t, const std::vector<double>& beta,
+                                  const ScaleClusterParams& params = {});
+
+/// The bands of Eq. 8 for centres c_1 > ... > c_k over scales t (decreasing): b_0 = levels with
+/// t_l >= c_1, b_j = levels with c_{j+1} <= t_l < c_j, b_k = levels with t_l < c_k.
+std::vector<LevelRange> bandsOf(const std::vector<double>& t, const std::vector<double>& centres);
+
+}  // namespace mscale::multiscale

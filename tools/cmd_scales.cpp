@@ -1,0 +1,79 @@
+// mscale scales OUT.h5 [--roi ROI] [--json FILE] [--plot FILE.svg|.png]: pertinent scales of a
+// region of an analyze output (seed 002 §4.3).
+#include <cstdio>
+
+#include "commands.h"
+#include "mscale/core/error.h"
+#include "mscale/multiscale/pertinent_scales.h"
+#include "options.h"
+
+namespace mscale::cli {
+
+void printScales(const multiscale::Analysis& a, const multiscale::RegionScales& r, FILE* out) {
+  const auto& c = r.clusters;
+  std::fprintf(out, "scales: %s, %zu of %zu points, %zu levels (t %.6g .. %.6g)\n", r.region.c_str(), r.regionPoints,
+               a.points(), a.t.size(), a.t.front(), a.t.back());
+  if (r.maxMatchDistance > 0) std::fprintf(out, "  selection matched to input points within %.6g\n", r.maxMatchDistance);
+  if (c.k == 0) {
+    std::fprintf(out, "  no pertinence in the region (beta = 0 at every level): k = 0, one band\n");
+    return;
+  }
+  std::fprintf(out, "  k = %d pertinent scale%s:", c.k, c.k > 1 ? "s" : "");
+  for (double v : c.centres) {
+    if (a.spacing > 0) std::fprintf(out, " %.6g (%.3gx spacing)", v, v / a.spacing);
+    else std::fprintf(out, " %.6g", v);
+  }
+  std::fprintf(out, "\n  bands (levels, 0 = coarsest):");
+  for (size_t b = 0; b < c.bands.size(); ++b) {
+    if (c.bands[b].empty()) std::fprintf(out, " b%zu = (empty)", b);
+    else std::fprintf(out, " b%zu = %d-%d", b, c.bands[b].first, c.bands[b].last);
+  }
+  std::fprintf(out, "\n  alpha_k (k = 1..%zu):", c.alpha.size());
+  for (double v : c.alpha) std::fprintf(out, " %.3g", v);
+  std::fprintf(out, "\n  clustering %.1f ms\n", 1e3 * r.seconds);
+}
+
+multiscale::ScaleClusterParams clusterParams(const Options& o) {
+  multiscale::ScaleClusterParams p;
+  const long long k = o.getInt("k-max");
+  if (k < 1 || k > 20) throw UsageError("--k-max must be in [1, 20]");
+  p.kMax = int(k);
+  const long long seed = o.getInt("seed");
+  if (seed < 0) throw UsageError("--seed must be >= 0");
+  p.seed = uint64_t(seed);
+  return p;
+}
+
+int cmdScales(int argc, char** argv) {
+  Options o("scales", "FILE.h5 [--roi ROI] [--json FILE] [--plot FILE.svg|.png]",
+            "Pertinent scales of a region (seed 002 §4.3): the pertinence beta of the region's points summed\n"
+            "per level (Eq. 6), weighted k-means++ on the scale axis for k = 1..k_max (Eq. 7), and k chosen\n"
+            "by the smallest alpha_k = s_k / s_{k-1} (k = 1 when no k beats a structureless distribution by\n"
+            "Pham et al.'s 0.85). Prints k, the scales c_1 > ... > c_k (absolute and in spacings), the bands\n"
+            "b_0..b_k of Eq. 8 as level ranges, and alpha_k.\n"
+            "ROI: sphere:x,y,z,r | box:x0,y0,z0,x1,y1,z1 | ids:FILE (a point index per line) |\n"
+            "     ply:FILE (a selection saved from CloudCompare or MeshLab); default the whole cloud.");
+  o.positional("FILE", "an `mscale analyze` output")
+      .value("roi", "ROI", "region of interest (default: the whole cloud)")
+      .value("json", "FILE", "write the result as JSON")
+      .value("plot", "FILE", "write the figure (beta_l with clusters, alpha_k) as .svg or .png")
+      .value("k-max", "K", "largest number of scales searched (seed 002: 7)", "7")
+      .value("seed", "S", "k-means++ seed: the same seed, the same result", "1")
+      .flag("quiet", "print nothing");
+  if (!o.parse(argc, argv)) return 0;
+  const auto params = clusterParams(o);
+  const auto roi = multiscale::Region::parse(o.has("roi") ? o.get("roi") : "");
+  const auto a = multiscale::openAnalysis(o.get("FILE"));
+  const auto r = multiscale::regionScales(a, roi, params);
+  if (o.has("json")) {
+    const std::string text = multiscale::scalesJson(a, r);
+    FILE* f = std::fopen(o.get("json").c_str(), "wb");
+    if (!f || std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fclose(f) != 0)
+      throw IoError(o.get("json"), "cannot write the JSON");
+  }
+  if (o.has("plot")) multiscale::writeScalesFigure(o.get("plot"), a, r);
+  if (!o.on("quiet")) printScales(a, r, stdout);
+  return 0;
+}
+
+}  // namespace mscale::cli
