@@ -1,0 +1,368 @@
+// Pertinent scales (seed 002 §4.3) and equalizer editing (§5): clustering against analytic
+// cases, regions against brute force, the Equalizer against Eq. 3 summed directly, and end to
+// end on plane waves and a golf ball with known feature sizes.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+#include "mscale/core/error.h"
+#include "mscale/io/hdf5_store.h"
+#include "mscale/io/scan_writer.h"
+#include "mscale/multiscale/edit.h"
+#include "mscale/multiscale/equalizer.h"
+#include "mscale/multiscale/pertinent_scales.h"
+#include "mscale/multiscale/region.h"
+#include "mscale/multiscale/scale_clusters.h"
+#include "mscale/synth/shapes.h"
+#include "support/test_support.h"
+
+using namespace mscale;
+using namespace mscale::multiscale;
+
+namespace {
+
+std::vector<double> levels30() {
+  std::vector<double> t(30);
+  for (size_t l = 0; l < 30; ++l) t[l] = 0.3 * std::pow(0.01 / 0.3, double(l) / 29.0);
+  return t;
+}
+
+/// Jittered plane waves analysed from 2x the spacing to 0.3 (30 scales): the lattice sampling
+/// makes nu zig-zag from level to level, random sampling is what scans look like.
+std::string analyzedWaves(const std::string& dir, const std::string& name, std::vector<double> lambda,
+                          std::vector<double> amplitude, uint64_t n) {
+  synth::ShapeParams p;
+  p.shape = "plane-waves";
+  p.points = n;
+  p.wavelengths = std::move(lambda);
+  p.amplitudes = std::move(amplitude);
+  p.sampling = synth::Sampling::Jittered;
+  const std::string in = dir + "/" + name + ".ply", out = dir + "/" + name + ".h5";
+  synth::writeSynthetic(p, in, false);
+  const auto r = test::runMscale("analyze '" + in + "' -o '" + out + "' --scale-max 0.3 --quiet");
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  return out;
+}
+
+const Region kInterior = Region::parse("box:0.25,0.25,-1,0.75,0.75,1");
+
+}  // namespace
+
+TEST(ScaleClusters, TwoSeparatedGroupsGiveTwoCentresAtTheirWeightedMeans) {
+  const auto t = levels30();
+  std::vector<double> beta(30, 0.0);
+  const double wc[4] = {1, 3, 2, 1}, wf[4] = {2, 1, 1, 3};
+  for (int j = 0; j < 4; ++j) beta[size_t(4 + j)] = wc[j], beta[size_t(20 + j)] = wf[j];
+  const auto r = findPertinentScales(t, beta);
+  ASSERT_EQ(r.k, 2);
+  // Weighted geometric means (log axis).
+  double lc = 0, lf = 0;
+  for (int j = 0; j < 4; ++j) lc += wc[j] * std::log(t[size_t(4 + j)]) / 7, lf += wf[j] * std::log(t[size_t(20 + j)]) / 7;
+  EXPECT_NEAR(r.centres[0], std::exp(lc), 1e-12);
+  EXPECT_NEAR(r.centres[1], std::exp(lf), 1e-12);
+  EXPECT_LT(r.alpha[1], 0.05);
+  // Bands (Eq. 8): b0 = t >= c1, b1 = c2 <= t < c1, b2 = t < c2.
+  ASSERT_EQ(r.bands.size(), 3u);
+  const auto expect = bandsOf(t, r.centres);
+  for (size_t b = 0; b < 3; ++b) EXPECT_TRUE(r.bands[b].first == expect[b].first && r.bands[b].last == expect[b].last);
+  EXPECT_EQ(r.bands[0].first, 0);
+  EXPECT_EQ(r.bands[2].last, 29);
+  for (int l = 0; l < 30; ++l) {
+    const int band = t[size_t(l)] >= r.centres[0] ? 0 : t[size_t(l)] >= r.centres[1] ? 1 : 2;
+    EXPECT_TRUE(r.bands[size_t(band)].contains(l)) << l;
+  }
+}
+
+TEST(ScaleClusters, DeterministicForASeedAndSNeverIncreases) {
+  const auto t = levels30();
+  std::vector<double> beta(30);
+  for (size_t l = 0; l < 30; ++l) beta[l] = 1 + std::sin(0.9 * double(l)) + (l % 7 == 0 ? 5 : 0);
+  for (uint64_t seed : {1u, 7u, 12345u}) {
+    ScaleClusterParams p;
+    p.seed = seed;
+    const auto a = findPertinentScales(t, beta, p), b = findPertinentScales(t, beta, p);
+    EXPECT_EQ(a.k, b.k);
+    EXPECT_EQ(a.centres, b.centres);
+    EXPECT_EQ(a.s, b.s);
+    ASSERT_EQ(a.s.size(), 7u);
+    for (size_t k = 1; k < a.s.size(); ++k) EXPECT_LE(a.s[k], a.s[k - 1]) << "k = " << k + 1;
+    // With one restart the (k-1)-based run alone still keeps s_k from increasing.
+    p.restarts = 1;
+    const auto c = findPertinentScales(t, beta, p);
+    for (size_t k = 1; k < c.s.size(); ++k) EXPECT_LE(c.s[k], c.s[k - 1]) << "k = " << k + 1;
+  }
+}
+
+TEST(ScaleClusters, StructurelessWeightsGiveOneScaleAndNoWeightGivesNone) {
+  const auto t = levels30();
+  // Uniform weights on the (log) axis: alpha_k follows ((k-1)/k)^2, Pham's f(k) ~ 1: k = 1,
+  // the centre at the geometric mean of the range.
+  const auto r = findPertinentScales(t, std::vector<double>(30, 1.0));
+  EXPECT_EQ(r.k, 1);
+  EXPECT_NEAR(r.alpha[1], 0.25, 0.02);
+  EXPECT_NEAR(r.centres[0], std::sqrt(0.3 * 0.01), 1e-9);
+  EXPECT_EQ(r.bands.size(), 2u);
+  const auto none = findPertinentScales(t, std::vector<double>(30, 0.0));
+  EXPECT_EQ(none.k, 0);
+  ASSERT_EQ(none.bands.size(), 1u);
+  EXPECT_EQ(none.bands[0].first, 0);
+  EXPECT_EQ(none.bands[0].last, 29);
+}
+
+TEST(Region, SphereAndBoxAgainstBruteForce) {
+  std::vector<double> xyz;
+  for (int i = 0; i < 2000; ++i) xyz.insert(xyz.end(), {std::sin(i * 1.3), std::cos(i * 0.7), std::sin(i * 0.11)});
+  const Region s = Region::parse("sphere:0.1,0.2,0.0,0.5"), b = Region::parse("box:-0.5,-0.5,-0.5,0.2,0.5,0.1");
+  const auto rs = s.resolve(xyz.data(), 2000, true), rb = b.resolve(xyz.data(), 2000, true);
+  size_t inS = 0, inB = 0;
+  for (size_t i = 0; i < 2000; ++i) {
+    const double* p = &xyz[3 * i];
+    const double d = std::sqrt((p[0] - 0.1) * (p[0] - 0.1) + (p[1] - 0.2) * (p[1] - 0.2) + p[2] * p[2]);
+    inS += d <= 0.5;
+    EXPECT_NEAR(rs.distance[i], std::max(0.0, d - 0.5), 1e-12);
+    const bool box = p[0] >= -0.5 && p[0] <= 0.2 && p[1] >= -0.5 && p[1] <= 0.5 && p[2] >= -0.5 && p[2] <= 0.1;
+    inB += box;
+    EXPECT_EQ(rb.distance[i] == 0, box);
+  }
+  EXPECT_EQ(rs.members.size(), inS);
+  EXPECT_EQ(rb.members.size(), inB);
+  EXPECT_THROW(Region::parse("sphere:1,2,3"), UsageError);
+  EXPECT_THROW(Region::parse("box:1,1,1,0,0,0"), UsageError);
+  EXPECT_THROW(Region::parse("cube:1"), UsageError);
+}
+
+TEST(Region, IdsAndSelectionFiles) {
+  const auto dir = test::tempDir("region");
+  std::vector<double> xyz;
+  for (int i = 0; i < 100; ++i) xyz.insert(xyz.end(), {double(i), 0.0, 0.0});
+  {
+    std::ofstream f(dir + "/ids.txt");
+    f << "# selection\n3\n7\n\n7\n42  \n";
+  }
+  const auto r = Region::parse("ids:" + dir + "/ids.txt").resolve(xyz.data(), 100, true, 5.0);
+  EXPECT_EQ(r.members, (std::vector<uint32_t>{3, 7, 42}));
+  EXPECT_EQ(r.distance[5], 2.0);
+  EXPECT_EQ(r.distance[0], 3.0);
+  EXPECT_TRUE(std::isinf(r.distance[90]));  // beyond the reach
+  {
+    std::ofstream f(dir + "/bad.txt");
+    f << "1\n2\nthree\n";
+  }
+  try {
+    Region::parse("ids:" + dir + "/bad.txt").resolve(xyz.data(), 100);
+    FAIL() << "a bad id list must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+  }
+  {
+    std::ofstream f(dir + "/far.txt");
+    f << "100\n";
+  }
+  EXPECT_THROW(Region::parse("ids:" + dir + "/far.txt").resolve(xyz.data(), 100), InputError);
+  // A PLY selection (as CloudCompare saves it): points near input points 10 and 11.
+  PointSet sel;
+  sel.positions = {10.01, 0.0, 0.0, 10.8, 0.1, 0.0};
+  io::writeScan(dir + "/sel.ply", sel);
+  const auto p = Region::parse("ply:" + dir + "/sel.ply").resolve(xyz.data(), 100);
+  EXPECT_EQ(p.members, (std::vector<uint32_t>{10, 11}));
+  EXPECT_NEAR(p.maxMatchDistance, std::hypot(0.2, 0.1), 1e-12);
+}
+
+TEST(Equalizer, GainsAgainstEquation3AndUnitGainsGiveTheInputBack) {
+  const size_t n = 500, L = 12;
+  std::vector<double> input(3 * n);
+  std::vector<float> disp(n * L * 3);
+  for (size_t i = 0; i < input.size(); ++i) input[i] = 1e5 + std::sin(double(i));  // UTM-like offsets
+  for (size_t i = 0; i < disp.size(); ++i) disp[i] = float(1e-3 * std::cos(0.37 * double(i)));
+  const std::vector<LevelRange> bands = {{0, 3}, {4, 8}, {9, 11}};
+  const Equalizer eq(input, disp, L, bands);
+  std::vector<double> out;
+  eq.apply({1, 1, 1}, nullptr, out);
+  EXPECT_EQ(0, std::memcmp(out.data(), input.data(), 8 * input.size()));
+  const std::vector<double> g = {0.5, 0.0, 2.0};
+  eq.apply(g, nullptr, out);
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      // Eq. 3 directly: P^0 + sum a_l D^l with P^0 = P^L - sum D^l.
+      double base = input[3 * i + size_t(k)], edited = 0;
+      for (size_t l = 0; l < L; ++l) {
+        const double d = disp[(i * L + l) * 3 + size_t(k)];
+        base -= d;
+        edited += (l <= 3 ? g[0] : l <= 8 ? g[1] : g[2]) * d;
+      }
+      EXPECT_NEAR(out[3 * i + size_t(k)], base + edited, 1e-9) << i;
+    }
+  // Weight 0: bitwise the input; weight 1: bitwise the global edit.
+  std::vector<float> w(n, 0.0f);
+  for (size_t i = 0; i < n / 2; ++i) w[i] = 1.0f;
+  std::vector<double> local;
+  eq.apply(g, w.data(), local);
+  EXPECT_EQ(0, std::memcmp(local.data(), out.data(), 8 * 3 * (n / 2)));
+  EXPECT_EQ(0, std::memcmp(local.data() + 3 * (n / 2), input.data() + 3 * (n / 2), 8 * 3 * (n - n / 2)));
+  EXPECT_THROW(Equalizer(input, disp, L, {{0, 5}, {5, 6}}), std::invalid_argument);
+}
+
+TEST(Equalizer, EditWeightFallsSmoothlyToZero) {
+  EXPECT_EQ(editWeight(0, 1), 1.0f);
+  EXPECT_EQ(editWeight(1, 1), 0.0f);
+  EXPECT_EQ(editWeight(5, 1), 0.0f);
+  EXPECT_NEAR(editWeight(0.5, 1), 0.5f, 1e-7);
+  // C1: slopes vanish at both ends, and no step anywhere exceeds the largest slope 1.5 / W.
+  EXPECT_NEAR((1 - editWeight(1e-4, 1)) / 1e-4, 0.0, 1e-3);
+  EXPECT_NEAR(editWeight(1 - 1e-4, 1) / 1e-4, 0.0, 1e-3);
+  for (double d = 0; d < 1; d += 0.01) EXPECT_LE(std::fabs(editWeight(d, 1) - editWeight(d + 0.01, 1)), 0.0151);
+}
+
+TEST(PertinentScales, PlaneWavesGiveOneScalePerWaveInTheRatioOfTheWavelengths) {
+  const auto dir = test::tempDir("scales");
+  // Measured 2026-12-12: each wave's pertinent scale sits near 0.45 lambda (two waves 0.05 and
+  // 0.25: 0.0218 and 0.1126; three waves 0.03, 0.09, 0.27: 0.0143, 0.0422, 0.1220).
+  {
+    const auto a = openAnalysis(analyzedWaves(dir, "two", {0.05, 0.25}, {0.003, 0.015}, 40000));
+    const auto r = regionScales(a, kInterior, {});
+    ASSERT_EQ(r.clusters.k, 2);
+    EXPECT_NEAR(r.clusters.centres[0] / r.clusters.centres[1], 0.25 / 0.05, 0.25 * 5);
+    EXPECT_NEAR(r.clusters.centres[1] / 0.05, 0.45, 0.15);
+  }
+  {
+    const auto a = openAnalysis(analyzedWaves(dir, "three", {0.03, 0.09, 0.27}, {0.0018, 0.0054, 0.0162}, 50000));
+    const auto r = regionScales(a, Region::parse("box:0.3,0.3,-1,0.7,0.7,1"), {});
+    ASSERT_EQ(r.clusters.k, 3);
+    EXPECT_NEAR(r.clusters.centres[0] / r.clusters.centres[1], 3, 0.75);
+    EXPECT_NEAR(r.clusters.centres[1] / r.clusters.centres[2], 3, 0.75);
+  }
+  {
+    // One wave (0.08): two scales, the wave's (measured 0.020 = 0.25 lambda, pulled below
+    // 0.45 lambda by the sampling-scale tail) and the carrier plane's once the wave is smoothed
+    // away (measured 0.135 = 1.7 lambda).
+    const auto a = openAnalysis(analyzedWaves(dir, "one", {0.08}, {0.005}, 40000));
+    const auto r = regionScales(a, kInterior, {});
+    ASSERT_EQ(r.clusters.k, 2);
+    EXPECT_GT(r.clusters.centres[0], 1.2 * 0.08);
+    EXPECT_GT(r.clusters.centres[1], 0.15 * 0.08);
+    EXPECT_LT(r.clusters.centres[1], 0.6 * 0.08);
+  }
+}
+
+TEST(PertinentScales, GolfBallHasAScaleAtTheDimpleRadius) {
+  const auto dir = test::tempDir("scales");
+  synth::ShapeParams p;
+  p.shape = "golfball";
+  p.points = 100000;
+  p.sampling = synth::Sampling::Jittered;
+  synth::writeSynthetic(p, dir + "/g.ply", false);
+  const auto run = test::runMscale("analyze '" + dir + "/g.ply' -o '" + dir + "/g.h5' --quiet");
+  ASSERT_EQ(run.exitCode, 0) << run.err;
+  const auto r = regionScales(openAnalysis(dir + "/g.h5"), Region::parse(""), {});
+  // Measured 2026-12-12: k = 3 at 0.266 (the ball), 0.0792 (the dimples, radius 0.08), 0.031.
+  bool dimple = false;
+  for (double c : r.clusters.centres) dimple = dimple || std::fabs(c / p.dimpleRadius - 1) < 0.25;
+  EXPECT_TRUE(dimple) << r.clusters.k;
+  // The CLI writes the JSON, the figure and the same result.
+  const auto cli = test::runMscale("scales '" + dir + "/g.h5' --json '" + dir + "/g.json' --plot '" + dir +
+                                   "/g.svg' --quiet");
+  ASSERT_EQ(cli.exitCode, 0) << cli.err;
+  std::ifstream js(dir + "/g.json");
+  const std::string text((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"k\"", "\"scales\"", "\"scales_in_spacing\"", "\"bands\"", "\"beta\"", "\"s\"", "\"alpha\""})
+    EXPECT_NE(text.find(key), std::string::npos) << key;
+  EXPECT_NE(text.find("\"k\": " + std::to_string(r.clusters.k)), std::string::npos);
+  EXPECT_EQ(readBandsJson(dir + "/g.json").size(), r.clusters.bands.size());
+  EXPECT_EQ(test::runMscale("scales '" + dir + "/g.h5' --plot '" + dir + "/g.png' --quiet").exitCode, 0);
+  EXPECT_EQ(test::runMscale("scales '" + dir + "/g.h5' --plot '" + dir + "/g.gif' --quiet").exitCode, 2);
+  EXPECT_EQ(test::runMscale("scales '" + dir + "/g.h5' --roi sphere:9,9,9,0.1 --quiet").exitCode, 2);
+}
+
+TEST(Edit, PlaneWaveGainsRemoveAndDoubleTheFineWave) {
+  const auto dir = test::tempDir("edit");
+  const auto file = analyzedWaves(dir, "w", {0.05, 0.25}, {0.003, 0.015}, 40000);
+  const auto a = openAnalysis(file);
+  const auto sc = regionScales(a, kInterior, {});
+  ASSERT_EQ(sc.clusters.k, 2);
+  // Least-squares amplitudes of both waves over the interior: z = c + sum_j (s_j sin + c_j cos).
+  auto amplitudes = [&](const std::vector<double>& pos) {
+    double M[5][5] = {{0}}, b[5] = {0};
+    for (size_t i = 0; i < pos.size() / 3; ++i) {
+      const double* q = &pos[3 * i];
+      if (q[0] < 0.25 || q[0] > 0.75 || q[1] < 0.25 || q[1] > 0.75) continue;
+      const double f[5] = {1, std::sin(2 * M_PI * q[0] / 0.05), std::cos(2 * M_PI * q[0] / 0.05),
+                           std::sin(2 * M_PI * q[0] / 0.25), std::cos(2 * M_PI * q[0] / 0.25)};
+      for (int u = 0; u < 5; ++u) {
+        b[u] += f[u] * q[2];
+        for (int v = 0; v < 5; ++v) M[u][v] += f[u] * f[v];
+      }
+    }
+    for (int c = 0; c < 5; ++c)
+      for (int r2 = 0; r2 < 5; ++r2) {
+        if (r2 == c) continue;
+        const double f = M[r2][c] / M[c][c];
+        for (int v = 0; v < 5; ++v) M[r2][v] -= f * M[c][v];
+        b[r2] -= f * b[c];
+      }
+    double x[5];
+    for (int u = 0; u < 5; ++u) x[u] = b[u] / M[u][u];
+    return std::array<double, 2>{std::hypot(x[1], x[2]), std::hypot(x[3], x[4])};
+  };
+  const auto in = amplitudes(a.positions);
+  EditRequest q;
+  q.bands = sc.clusters.bands;
+  q.normals = false;
+  // The fine wave lives in the bands finer than the coarse pertinent scale: b_1 and b_2.
+  q.gains = {1, 0, 0};
+  const auto removed = amplitudes(editSurface(a, q).positions);
+  EXPECT_LT(removed[0], 0.1 * in[0]);
+  EXPECT_NEAR(removed[1], in[1], 0.1 * in[1]);
+  q.gains = {1, 2, 2};
+  const auto doubled = amplitudes(editSurface(a, q).positions);
+  EXPECT_NEAR(doubled[0], 2 * in[0], 0.15 * 2 * in[0]);
+  q.gains = {1, 1, 1};
+  const auto same = editSurface(a, q);
+  EXPECT_EQ(0, std::memcmp(same.positions.data(), a.positions.data(), 8 * a.positions.size()));
+}
+
+TEST(Edit, LocalEditsLeaveFarPointsAndMatchTheGlobalEditDeepInside) {
+  const auto dir = test::tempDir("edit");
+  const auto file = analyzedWaves(dir, "w", {0.05, 0.25}, {0.003, 0.015}, 20000);
+  const auto a = openAnalysis(file);
+  EditRequest q;
+  q.bands = {{0, 9}, {10, 19}, {20, 29}};
+  q.gains = {1, 0, 3};
+  q.normals = false;
+  const auto global = editSurface(a, q);
+  q.region = Region::parse("sphere:0.5,0.5,0,0.15");
+  q.falloff = 0.1;
+  const auto local = editSurface(a, q);
+  size_t far = 0, inside = 0;
+  double worstJump = 0;
+  for (size_t i = 0; i < a.points(); ++i) {
+    const double* p = &a.positions[3 * i];
+    const double r = std::hypot(p[0] - 0.5, p[1] - 0.5, p[2]);
+    if (r > 0.15 + 0.1 + 1e-9) {
+      ++far;
+      ASSERT_EQ(0, std::memcmp(&local.positions[3 * i], p, 24)) << i;
+    } else if (r <= 0.15) {
+      ++inside;
+      ASSERT_EQ(0, std::memcmp(&local.positions[3 * i], &global.positions[3 * i], 24)) << i;
+    }
+    // Continuity: the edit's strength changes by at most 1.5 x the step / W between points.
+    worstJump = std::max(worstJump, double(local.weight[i]));
+  }
+  EXPECT_GT(far, 1000u);
+  EXPECT_GT(inside, 500u);
+  // Across the boundary: neighbouring points (along x) differ in displacement by little more
+  // than the global edit's own variation. Sorted by radius, the weight steps are bounded.
+  std::vector<std::pair<double, float>> byRadius;
+  for (size_t i = 0; i < a.points(); ++i) {
+    const double* p = &a.positions[3 * i];
+    byRadius.push_back({std::hypot(p[0] - 0.5, p[1] - 0.5, p[2]), local.weight[i]});
+  }
+  std::sort(byRadius.begin(), byRadius.end());
+  for (size_t i = 1; i < byRadius.size(); ++i) {
+    const double dr = byRadius[i].first - byRadius[i - 1].first;
+    EXPECT_LE(std::fabs(byRadius[i].second - byRadius[i - 1].second), 1.5 * dr / 0.1 + 1e-6) << i;
+  }
+  EXPECT_EQ(worstJump, 1.0);
+}
