@@ -16,3 +16,6 @@ add_executable(bench_gls bench_gls.cpp)
 target_include_directories(bench_gls SYSTEM PRIVATE ${PCL_INCLUDE})
 target_link_libraries(bench_gls PRIVATE mscale benchmark::benchmark pcl_surface pcl_search pcl_kdtree pcl_common
                       flann_cpp lz4 OpenMP::OpenMP_CXX)
+
+add_executable(bench_equalizer bench_equalizer.cpp)
+target_link_libraries(bench_equalizer PRIVATE mscale benchmark::benchmark)
