@@ -107,7 +107,11 @@ int cmdEdit(int argc, char** argv) {
   atomic.commit();
   if (o.has("h5")) {
     std::string config = "[edit]\ngains = [";
-    for (size_t b = 0; b < q.gains.size(); ++b) config += (b ? ", " : "") + std::to_string(q.gains[b]);
+    for (size_t b = 0; b < q.gains.size(); ++b) {
+      char g[32];
+      std::snprintf(g, sizeof g, "%s%.17g", b ? ", " : "", q.gains[b]);
+      config += g;
+    }
     config += "]\n";
     writeEditStore(o.get("h5"), a, e, o.commandLine(), config);
   }

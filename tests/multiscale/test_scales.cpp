@@ -3,6 +3,7 @@
 // end on plane waves and a golf ball with known feature sizes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -16,6 +17,7 @@
 #include "mscale/multiscale/pertinent_scales.h"
 #include "mscale/multiscale/region.h"
 #include "mscale/multiscale/scale_clusters.h"
+#include "mscale/spatial/kd_tree.h"
 #include "mscale/synth/shapes.h"
 #include "support/test_support.h"
 
@@ -347,22 +349,37 @@ TEST(Edit, LocalEditsLeaveFarPointsAndMatchTheGlobalEditDeepInside) {
       ++inside;
       ASSERT_EQ(0, std::memcmp(&local.positions[3 * i], &global.positions[3 * i], 24)) << i;
     }
-    // Continuity: the edit's strength changes by at most 1.5 x the step / W between points.
     worstJump = std::max(worstJump, double(local.weight[i]));
   }
   EXPECT_GT(far, 1000u);
   EXPECT_GT(inside, 500u);
-  // Across the boundary: neighbouring points (along x) differ in displacement by little more
-  // than the global edit's own variation. Sorted by radius, the weight steps are bounded.
-  std::vector<std::pair<double, float>> byRadius;
+  // Across the boundary the displacement is continuous: between a point and its 6 nearest
+  // neighbours, local = w * global, so |local_i - local_j| <= |w_i - w_j| |global_i| + |global_i -
+  // global_j| with |w_i - w_j| <= 1.5 |p_i - p_j| / W (the falloff's largest slope).
+  spatial::KdTree tree(a.positions.data(), nullptr, a.points());
+  std::vector<spatial::Neighbor> nb;
+  double worstExcess = -1;
+  size_t checked = 0;
   for (size_t i = 0; i < a.points(); ++i) {
     const double* p = &a.positions[3 * i];
-    byRadius.push_back({std::hypot(p[0] - 0.5, p[1] - 0.5, p[2]), local.weight[i]});
+    const double r = std::hypot(p[0] - 0.5, p[1] - 0.5, p[2]);
+    if (r < 0.13 || r > 0.27) continue;  // the falloff ring and a margin on both sides
+    tree.knn(p, 7, 0.05, nb);
+    for (const auto& n : nb) {
+      if (n.index == i) continue;
+      const size_t j = n.index;
+      double dl = 0, dg = 0, gi = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double li = local.positions[3 * i + size_t(k)] - p[k], lj = local.positions[3 * j + size_t(k)] - a.positions[3 * j + size_t(k)];
+        const double ggi = global.positions[3 * i + size_t(k)] - p[k], ggj = global.positions[3 * j + size_t(k)] - a.positions[3 * j + size_t(k)];
+        dl += (li - lj) * (li - lj), dg += (ggi - ggj) * (ggi - ggj), gi += ggi * ggi;
+      }
+      const double bound = 1.5 * std::sqrt(n.d2) / 0.1 * std::sqrt(gi) + std::sqrt(dg);
+      worstExcess = std::max(worstExcess, std::sqrt(dl) - bound);
+      ++checked;
+    }
   }
-  std::sort(byRadius.begin(), byRadius.end());
-  for (size_t i = 1; i < byRadius.size(); ++i) {
-    const double dr = byRadius[i].first - byRadius[i - 1].first;
-    EXPECT_LE(std::fabs(byRadius[i].second - byRadius[i - 1].second), 1.5 * dr / 0.1 + 1e-6) << i;
-  }
+  EXPECT_GT(checked, 10000u);
+  EXPECT_LE(worstExcess, 1e-9);
   EXPECT_EQ(worstJump, 1.0);
 }
