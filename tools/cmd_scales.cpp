@@ -30,7 +30,7 @@ void printScales(const multiscale::Analysis& a, const multiscale::RegionScales& 
   }
   std::fprintf(out, "\n  alpha_k (k = 1..%zu):", c.alpha.size());
   for (double v : c.alpha) std::fprintf(out, " %.3g", v);
-  std::fprintf(out, "\n  clustering %.1f ms\n", 1e3 * r.seconds);
+  std::fprintf(out, "\n  pertinence summed and clustered in %.1f ms\n", 1e3 * r.seconds);
 }
 
 multiscale::ScaleClusterParams clusterParams(const Options& o) {

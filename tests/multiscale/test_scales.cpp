@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 
@@ -14,7 +15,9 @@
 #include "mscale/io/scan_writer.h"
 #include "mscale/multiscale/edit.h"
 #include "mscale/multiscale/equalizer.h"
+#include "mscale/fit/local_points.h"
 #include "mscale/multiscale/pertinent_scales.h"
+#include "mscale/multiscale/projection.h"
 #include "mscale/multiscale/region.h"
 #include "mscale/multiscale/scale_clusters.h"
 #include "mscale/spatial/kd_tree.h"
@@ -382,4 +385,55 @@ TEST(Edit, LocalEditsLeaveFarPointsAndMatchTheGlobalEditDeepInside) {
   EXPECT_GT(checked, 10000u);
   EXPECT_LE(worstExcess, 1e-9);
   EXPECT_EQ(worstJump, 1.0);
+}
+
+TEST(Projection, AcceleratedIterationReachesThePlainIterationsFixedPoint) {
+  // A noisy height field (noise 1 x spacing): the plain iteration y_{k+1} = P(y_k) is slow
+  // there. Reference: the plain iteration run to a tight tolerance with a high cap.
+  synth::ShapeParams p;
+  p.shape = "plane-waves";
+  p.points = 40000;
+  p.wavelengths = {0.05, 0.25};
+  p.amplitudes = {0.003, 0.015};
+  p.sampling = synth::Sampling::Jittered;
+  p.noise = 0.005;
+  std::vector<double> xyz;
+  std::vector<float> n;
+  for (uint64_t i = 0; i < p.points; ++i) {
+    const auto s = synth::sampleAt(p, i);
+    xyz.insert(xyz.end(), s.p, s.p + 3);
+    n.insert(n.end(), s.n, s.n + 3);
+  }
+  const auto unit = fit::unitNormals(n.data(), p.points);
+  const spatial::KdTree tree(xyz.data(), nullptr, p.points);
+  ProjectionParams plain, tight, fast;
+  plain.accelerate = false;
+  tight.accelerate = false, tight.tolerance = 1e-9, tight.maxIterations = 500;
+  size_t plainCapped = 0, fastCapped = 0, compared = 0, far = 0;
+  double worst = 0;
+  for (uint64_t i = 0; i < p.points; i += 10) {
+    const double* x = &xyz[3 * i];
+    if (x[0] < 0.2 || x[0] > 0.8 || x[1] < 0.2 || x[1] > 0.8) continue;
+    for (double t : {0.012, 0.03}) {
+      double yr[3], yp[3], yf[3];
+      const uint8_t fr = projectOntoSurface(tree, xyz.data(), unit.data(), x, t, tight, yr);
+      plainCapped += projectOntoSurface(tree, xyz.data(), unit.data(), x, t, plain, yp) == kNotConverged;
+      const uint8_t ff = projectOntoSurface(tree, xyz.data(), unit.data(), x, t, fast, yf);
+      fastCapped += ff == kNotConverged;
+      if (fr != 0 || ff != 0) continue;
+      const double e = std::hypot(yf[0] - yr[0], yf[1] - yr[1], yf[2] - yr[2]) / t;
+      worst = std::max(worst, e);
+      far += e > 2e-3;  // a stop at step < 1e-4 t with ratio r is within 1e-4 t r / (1 - r) of the limit
+      ++compared;
+    }
+  }
+  // Measured 2026-12-12: 2773 compared, worst 8.6e-4 t; at the 10-step cap: plain 651,
+  // accelerated 89. On lone-star.las: 9.1% of projections at the cap before, 2.0% after, and
+  // 23% less compute; against a 30-step plain run, mean 1.6e-5 t, 99th percentile 2.4e-4 t,
+  // 5e-7 of the level positions at another fixed point (> 0.01 t away).
+  EXPECT_GT(compared, 2000u);
+  EXPECT_EQ(far, 0u) << "worst " << worst;
+  EXPECT_LT(fastCapped, plainCapped / 2 + 1) << plainCapped;
+  std::printf("projection: %zu compared, worst %.3g t; at the cap: plain %zu, accelerated %zu\n", compared, worst,
+              plainCapped, fastCapped);
 }

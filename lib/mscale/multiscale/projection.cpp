@@ -37,6 +37,8 @@ uint8_t projectOntoSurface(const FitSource& source, const double x[3], double t,
                            double y[3]) {
   thread_local fit::LocalPoints scratch;
   for (int k = 0; k < 3; ++k) y[k] = x[k];
+  double prev[3] = {0, 0, 0}, prevLen = 0;
+  bool prevPlain = false;
   for (unsigned it = 0; it < params.maxIterations; ++it) {
     if (std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]) + t > params.reach) return kLeftSupport;
     size_t end = 0;
@@ -46,13 +48,27 @@ uint8_t projectOntoSurface(const FitSource& source, const double x[3], double t,
     // x in the frame of the fit (centred at y), projected, back to q's frame.
     fit::Vec3 local{x[0] - y[0], x[1] - y[1], x[2] - y[2]};
     if (!g.sphere.project(local)) return kNoFit;
-    double step2 = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double next = y[k] + local[size_t(k)];
-      step2 += (next - y[k]) * (next - y[k]);
-      y[k] = next;
+    double step[3], len2 = 0;
+    for (int k = 0; k < 3; ++k) step[k] = (y[k] + local[size_t(k)]) - y[k], len2 += step[k] * step[k];
+    if (len2 < (params.tolerance * t) * (params.tolerance * t)) {
+      for (int k = 0; k < 3; ++k) y[k] += step[k];
+      return 0;
     }
-    if (step2 < (params.tolerance * t) * (params.tolerance * t)) return 0;
+    // y_{k+1} = P(y_k) converges linearly; on noisy data slowly (successive steps nearly
+    // parallel, ratio r close to 1) or by oscillating (steps flipping). After a plain step,
+    // the next one is extrapolated to the limit (Aitken: times 1 / (1 - r)) or halved. The
+    // fixed point is the same; only the path to it is shorter.
+    const double len = std::sqrt(len2);
+    double scale = 1;
+    if (params.accelerate && prevPlain && prevLen > 0) {
+      const double r = len / prevLen;
+      const double cosine = (step[0] * prev[0] + step[1] * prev[1] + step[2] * prev[2]) / (len * prevLen);
+      if (cosine < -0.5) scale = 0.5;
+      else if (cosine > 0.95 && r > 0.2 && r < 0.9) scale = std::min(1 / (1 - r), 0.1 * t / len);
+    }
+    for (int k = 0; k < 3; ++k) prev[k] = step[k], y[k] += scale * step[k];
+    prevLen = len;
+    prevPlain = scale == 1;  // (a capped extrapolation below 1 counts as plain: harmless)
   }
   return kNotConverged;
 }

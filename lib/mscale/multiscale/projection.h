@@ -17,6 +17,9 @@ struct ProjectionParams {
   /// Every point within `reach` of the centre q is in the tree (the engine's halo): a fit
   /// that would need points further out stops the iteration (flag LeftSupport).
   double reach = INFINITY;
+  /// Shorten the path to the fixed point (Aitken extrapolation of slow steps, halving of
+  /// flipping ones); off: the plain iteration y_{k+1} = P(y_k).
+  bool accelerate = true;
 };
 
 enum ProjectionFlags : uint8_t {
