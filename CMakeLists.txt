@@ -44,7 +44,7 @@ target_compile_definitions(mscale_core PUBLIC MSCALE_VERSION="${PROJECT_VERSION}
 mscale_module(io mscale_core)
 # HDF5 stays private to io: no HDF5 type in a public header.
 target_include_directories(mscale_io PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(mscale_io PRIVATE ${HDF5_C_LIBRARIES} z TBB::tbb)
+target_link_libraries(mscale_io PRIVATE ${HDF5_C_LIBRARIES} z deflate TBB::tbb)
 
 function(mscale_test module)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${module}/*.cpp)

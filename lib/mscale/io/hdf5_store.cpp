@@ -3,7 +3,7 @@
 #include <hdf5.h>
 #include <tbb/task_group.h>
 #include <unistd.h>
-#include <zlib.h>
+#include <libdeflate.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -103,15 +103,27 @@ struct CompressedChunk {
 };
 
 /// The HDF5 filter pipeline of every chunked dataset, done by hand: byte shuffle, then
-/// deflate level 1 (zlib stream), exactly what H5Pset_shuffle + H5Pset_deflate(1) store.
+/// deflate level 1 as a zlib stream, which is what H5Pset_shuffle + H5Pset_deflate(1) store and
+/// what every HDF5 reader decodes. libdeflate writes the stream about twice as fast as zlib's
+/// compress2 (the store's write phase is compression-bound); one compressor per thread.
 void shuffleDeflate(const unsigned char* in, size_t bytes, size_t elemSize, CompressedChunk& out) {
-  std::vector<unsigned char> shuffled(bytes);
+  thread_local std::vector<unsigned char> shuffled;
+  shuffled.resize(bytes);
   const size_t n = bytes / elemSize;
   for (size_t i = 0; i < n; ++i)
     for (size_t b = 0; b < elemSize; ++b) shuffled[b * n + i] = in[i * elemSize + b];
-  uLongf len = compressBound(uLong(bytes));
-  out.bytes.resize(len);
-  out.failed = compress2(out.bytes.data(), &len, shuffled.data(), uLong(bytes), 1) != Z_OK;
+  struct Compressor {
+    libdeflate_compressor* c = libdeflate_alloc_compressor(1);
+    ~Compressor() { libdeflate_free_compressor(c); }
+  };
+  thread_local Compressor z;
+  if (!z.c) {
+    out.failed = true;
+    return;
+  }
+  out.bytes.resize(libdeflate_zlib_compress_bound(z.c, bytes));
+  const size_t len = libdeflate_zlib_compress(z.c, shuffled.data(), bytes, out.bytes.data(), out.bytes.size());
+  out.failed = len == 0;
   out.bytes.resize(len);
 }
 
