@@ -5,11 +5,11 @@
 #include <cstring>
 #include <stdexcept>
 
-// The fixed-point kernels are built twice, for AVX2 and for baseline x86-64, and picked at
-// load time. Both round every term identically (no FMA contraction in ISO C++ mode), so the
-// results do not depend on the machine.
+// The fixed-point kernels are built for AVX-512, AVX2 and baseline x86-64 and picked at load
+// time. All round every term identically (-ffp-contract=off: no FMA contraction), so results do
+// not depend on the machine (a 1M analyze is bitwise the same with the AVX2 and AVX-512 builds).
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
-#define MSCALE_TARGET_CLONES __attribute__((target_clones("avx2", "default")))
+#define MSCALE_TARGET_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define MSCALE_TARGET_CLONES
 #endif
