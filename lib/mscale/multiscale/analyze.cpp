@@ -39,8 +39,8 @@ void AnalyzeStage::configure(const engine::ScanSummary& s) {
 
 namespace {
 /// A run sharing one neighbour query spans at most this fraction of the query radius, so the
-/// shared query returns at most (1 + kRunExtent)^2 ~ 1.2 times a single query's points.
-constexpr double kRunExtent = 0.1;
+/// shared query returns at most (1 + kRunExtent)^2 ~ 1.3 times a single query's points.
+constexpr double kRunExtent = 0.15;
 
 /// The deepest subsample level j <= 4 that point `id` belongs to: level j keeps the points
 /// whose id hash is 0 modulo 4^j, so membership does not depend on tiles and level j+1 is a

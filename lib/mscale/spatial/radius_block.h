@@ -30,7 +30,7 @@ class RadiusBlock {
   const std::vector<uint32_t>& candidates() const { return index_; }
   const std::vector<double>& positions() const { return xyz_; }
 
-  static constexpr size_t kMaxRun = 32;
+  static constexpr size_t kMaxRun = 64;
 
  private:
   double r_ = 0;
