@@ -104,29 +104,14 @@ TEST(Analyze, PlaneWavesFineWaveLeavesCoarseLevels) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const Analysis a = load(dir + "/w.h5");
   // Least-squares amplitudes of both waves on the interior (a border of 0.2 avoids the
-  // patch's edges): z = c + sum_j (s_j sin + c_j cos)(2 pi x / lambda_j).
+  // patch's edges), level by level.
   auto amplitudes = [&](size_t l) {
-    double M[5][5] = {{0}}, b[5] = {0};
+    std::vector<double> level(3 * a.n);
     for (size_t i = 0; i < a.n; ++i) {
       const auto q = a.level(i, l);
-      if (q[0] < 0.2 || q[0] > 0.8 || q[1] < 0.2 || q[1] > 0.8) continue;
-      const double f[5] = {1, std::sin(2 * M_PI * q[0] / 0.06), std::cos(2 * M_PI * q[0] / 0.06),
-                           std::sin(2 * M_PI * q[0] / 0.4), std::cos(2 * M_PI * q[0] / 0.4)};
-      for (int u = 0; u < 5; ++u) {
-        b[u] += f[u] * q[2];
-        for (int v = 0; v < 5; ++v) M[u][v] += f[u] * f[v];
-      }
+      std::copy(q.begin(), q.end(), &level[3 * i]);
     }
-    for (int c = 0; c < 5; ++c)  // Gauss-Jordan, the system is well conditioned
-      for (int r2 = 0; r2 < 5; ++r2) {
-        if (r2 == c) continue;
-        const double f = M[r2][c] / M[c][c];
-        for (int v = 0; v < 5; ++v) M[r2][v] -= f * M[c][v];
-        b[r2] -= f * b[c];
-      }
-    double x[5];
-    for (int u = 0; u < 5; ++u) x[u] = b[u] / M[u][u];
-    return std::array<double, 2>{std::hypot(x[1], x[2]), std::hypot(x[3], x[4])};
+    return test::waveAmplitudes(level, 0.06, 0.4, 0.2, 0.8);
   };
   const auto input = amplitudes(a.L);
   EXPECT_NEAR(input[0], 0.004, 2e-4);

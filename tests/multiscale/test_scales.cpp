@@ -287,30 +287,7 @@ TEST(Edit, PlaneWaveGainsRemoveAndDoubleTheFineWave) {
   const auto a = openAnalysis(file);
   const auto sc = regionScales(a, kInterior, {});
   ASSERT_EQ(sc.clusters.k, 2);
-  // Least-squares amplitudes of both waves over the interior: z = c + sum_j (s_j sin + c_j cos).
-  auto amplitudes = [&](const std::vector<double>& pos) {
-    double M[5][5] = {{0}}, b[5] = {0};
-    for (size_t i = 0; i < pos.size() / 3; ++i) {
-      const double* q = &pos[3 * i];
-      if (q[0] < 0.25 || q[0] > 0.75 || q[1] < 0.25 || q[1] > 0.75) continue;
-      const double f[5] = {1, std::sin(2 * M_PI * q[0] / 0.05), std::cos(2 * M_PI * q[0] / 0.05),
-                           std::sin(2 * M_PI * q[0] / 0.25), std::cos(2 * M_PI * q[0] / 0.25)};
-      for (int u = 0; u < 5; ++u) {
-        b[u] += f[u] * q[2];
-        for (int v = 0; v < 5; ++v) M[u][v] += f[u] * f[v];
-      }
-    }
-    for (int c = 0; c < 5; ++c)
-      for (int r2 = 0; r2 < 5; ++r2) {
-        if (r2 == c) continue;
-        const double f = M[r2][c] / M[c][c];
-        for (int v = 0; v < 5; ++v) M[r2][v] -= f * M[c][v];
-        b[r2] -= f * b[c];
-      }
-    double x[5];
-    for (int u = 0; u < 5; ++u) x[u] = b[u] / M[u][u];
-    return std::array<double, 2>{std::hypot(x[1], x[2]), std::hypot(x[3], x[4])};
-  };
+  auto amplitudes = [](const std::vector<double>& pos) { return test::waveAmplitudes(pos, 0.05, 0.25, 0.25, 0.75); };
   const auto in = amplitudes(a.positions);
   EditRequest q;
   q.bands = sc.clusters.bands;

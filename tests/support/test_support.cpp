@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -67,6 +68,31 @@ RunResult runMscale(const std::string& args) {
   r.out = readText(dir + "/out");
   r.err = readText(dir + "/err");
   return r;
+}
+
+std::array<double, 2> waveAmplitudes(const std::vector<double>& xyz, double lambda1, double lambda2, double lo,
+                                     double hi) {
+  double M[5][5] = {{0}}, b[5] = {0};
+  for (size_t i = 0; i < xyz.size() / 3; ++i) {
+    const double* q = &xyz[3 * i];
+    if (q[0] < lo || q[0] > hi || q[1] < lo || q[1] > hi) continue;
+    const double f[5] = {1, std::sin(2 * M_PI * q[0] / lambda1), std::cos(2 * M_PI * q[0] / lambda1),
+                         std::sin(2 * M_PI * q[0] / lambda2), std::cos(2 * M_PI * q[0] / lambda2)};
+    for (int u = 0; u < 5; ++u) {
+      b[u] += f[u] * q[2];
+      for (int v = 0; v < 5; ++v) M[u][v] += f[u] * f[v];
+    }
+  }
+  for (int c = 0; c < 5; ++c)  // Gauss-Jordan: the system is well conditioned
+    for (int r = 0; r < 5; ++r) {
+      if (r == c) continue;
+      const double f = M[r][c] / M[c][c];
+      for (int v = 0; v < 5; ++v) M[r][v] -= f * M[c][v];
+      b[r] -= f * b[c];
+    }
+  double x[5];
+  for (int u = 0; u < 5; ++u) x[u] = b[u] / M[u][u];
+  return {std::hypot(x[1], x[2]), std::hypot(x[3], x[4])};
 }
 
 }  // namespace mscale::test

@@ -1,6 +1,8 @@
 // Helpers shared by the test executables: temporary folders, real-data paths, running the CLI.
 #pragma once
+#include <array>
 #include <string>
+#include <vector>
 
 namespace mscale::test {
 
@@ -18,6 +20,12 @@ RunResult runMscale(const std::string& args);
 std::string readText(const std::string& path);
 void writeText(const std::string& path, const std::string& text);
 bool fileExists(const std::string& path);
+
+/// Least-squares amplitudes of two plane waves z = c + sum_j (s_j sin + c_j cos)(2 pi x /
+/// lambda_j) fitted to the points (N x 3) with lo <= x, y <= hi: the oracle of the
+/// decomposition and editing tests.
+std::array<double, 2> waveAmplitudes(const std::vector<double>& xyz, double lambda1, double lambda2, double lo,
+                                     double hi);
 
 }  // namespace mscale::test
 
