@@ -77,9 +77,11 @@ mscale_module(fit mscale_engine mscale_spatial TBB::tbb)
 target_compile_options(mscale_fit PRIVATE -fno-trapping-math)
 mscale_module(synth mscale_io)
 mscale_module(multiscale mscale_fit mscale_engine TBB::tbb)
+mscale_module(mesh mscale_core)
 
 add_library(mscale INTERFACE)
-target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth mscale_multiscale)
+target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth mscale_multiscale
+                      mscale_mesh)
 
 # --- the CLI: build/mscale ---
 file(GLOB tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
@@ -95,6 +97,7 @@ mscale_test(engine mscale)
 mscale_test(fit mscale)
 mscale_test(synth mscale)
 mscale_test(multiscale mscale)
+mscale_test(mesh mscale)
 
 # --- benchmarks ---
 if(MSCALE_BENCH)

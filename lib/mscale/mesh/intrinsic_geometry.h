@@ -1,0 +1,43 @@
+// IntrinsicGeometry: angles, areas, curvature and the cotangent Laplacian of a triangle mesh
+// from its edge lengths only (the Ricci flow changes lengths, never positions; seed 000 §2,
+// REFERENCE.md §f).
+#pragma once
+#include <vector>
+
+#include "mscale/mesh/surface_mesh.h"
+
+namespace mscale::mesh {
+
+class IntrinsicGeometry {
+ public:
+  /// `lengths` per edge of `mesh` (SurfaceMesh::edge order), all positive and satisfying the
+  /// triangle inequality in every face (else std::invalid_argument naming the face).
+  IntrinsicGeometry(const SurfaceMesh& mesh, std::vector<double> lengths);
+
+  const SurfaceMesh& mesh() const { return *mesh_; }
+  double length(size_t e) const { return l_[e]; }
+
+  /// The angle at corner c of face f, by the cosine law (clamped to [-1, 1]).
+  double cornerAngle(size_t f, int c) const { return angle_[3 * f + size_t(c)]; }
+  /// Face area by Kahan's stable form of Heron's formula.
+  double faceArea(size_t f) const { return area_[f]; }
+  /// Angle deficit: 2 pi - sum of angles at an interior vertex (Gaussian curvature integrated
+  /// over the vertex's area), pi - sum at a boundary vertex (its geodesic curvature); 0 at an
+  /// isolated vertex. Their sum is 2 pi chi (Gauss-Bonnet).
+  double angleDeficit(size_t v) const;
+  /// Edge weight 1/2 (cot alpha + cot beta) of the angles opposite edge e (one term on the
+  /// boundary), from the cosine-law angles.
+  double cotanWeight(size_t e) const;
+  /// Mixed Voronoi area of vertex v (Meyer, Desbrun, Schroeder, Barr 2003): Voronoi regions
+  /// in non-obtuse faces, half or a quarter of an obtuse face's area. The areas sum to the
+  /// total area.
+  double mixedArea(size_t v) const;
+  /// (L f)_i = 1 / A_i sum_j w_ij (f_j - f_i): the cotangent Laplacian with mixed areas.
+  std::vector<double> laplacian(const std::vector<double>& f) const;
+
+ private:
+  const SurfaceMesh* mesh_;
+  std::vector<double> l_, angle_, area_;
+};
+
+}  // namespace mscale::mesh
