@@ -78,10 +78,11 @@ target_compile_options(mscale_fit PRIVATE -fno-trapping-math)
 mscale_module(synth mscale_io)
 mscale_module(multiscale mscale_fit mscale_engine TBB::tbb)
 mscale_module(mesh mscale_core)
+mscale_module(ricci mscale_mesh)
 
 add_library(mscale INTERFACE)
 target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth mscale_multiscale
-                      mscale_mesh)
+                      mscale_mesh mscale_ricci)
 
 # --- the CLI: build/mscale ---
 file(GLOB tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
@@ -98,6 +99,7 @@ mscale_test(fit mscale)
 mscale_test(synth mscale)
 mscale_test(multiscale mscale)
 mscale_test(mesh mscale)
+mscale_test(ricci mscale)
 
 # --- benchmarks ---
 if(MSCALE_BENCH)

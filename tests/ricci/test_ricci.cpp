@@ -1,0 +1,146 @@
+// Circle-packing metric and discrete Ricci flow (seed 000 §2.2): the metric reproduces the
+// input lengths, Gauss-Bonnet holds at every step, a flat disk stays flat, and a closed genus-0
+// mesh flows to its uniform-curvature target.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "mscale/io/scan_reader.h"
+#include "mscale/mesh/embedding.h"
+#include "mscale/mesh/surface_mesh.h"
+#include "mscale/ricci/circle_packing.h"
+#include "mscale/ricci/ricci_flow.h"
+#include "support/test_support.h"
+
+using namespace mscale;
+using namespace mscale::ricci;
+using mesh::SurfaceMesh;
+
+namespace {
+/// An icosahedron subdivided `levels` times, projected to the unit sphere, radii perturbed.
+void bumpySphere(int levels, double bump, std::vector<double>& xyz, std::vector<Triangle>& faces) {
+  const double p = (1 + std::sqrt(5.0)) / 2;
+  xyz = {-1, p, 0, 1, p, 0, -1, -p, 0, 1, -p, 0, 0, -1, p, 0, 1, p, 0, -1, -p, 0, 1, -p, p, 0, -1, p, 0, 1, -p, 0, -1, -p, 0, 1};
+  faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+           {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+           {3, 8, 9},  {4, 9, 5},  {2, 4, 11},  {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (int s = 0; s < levels; ++s) {
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
+    auto middle = [&](uint32_t a, uint32_t b) {
+      const auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      const uint32_t id = uint32_t(xyz.size() / 3);
+      for (int k = 0; k < 3; ++k) xyz.push_back(0.5 * (xyz[3 * a + uint32_t(k)] + xyz[3 * b + uint32_t(k)]));
+      mid[key] = id;
+      return id;
+    };
+    std::vector<Triangle> next;
+    for (const auto& t : faces) {
+      const uint32_t ab = middle(t[0], t[1]), bc = middle(t[1], t[2]), ca = middle(t[2], t[0]);
+      next.push_back({t[0], ab, ca});
+      next.push_back({t[1], bc, ab});
+      next.push_back({t[2], ca, bc});
+      next.push_back({ab, bc, ca});
+    }
+    faces.swap(next);
+  }
+  for (size_t v = 0; v < xyz.size() / 3; ++v) {
+    double* q = &xyz[3 * v];
+    const double r = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    const double s = (1 + bump * std::sin(3 * q[0] + 2 * q[1]) * std::cos(2 * q[2])) / r;
+    for (int k = 0; k < 3; ++k) q[k] *= s;
+  }
+}
+
+double sum(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s;
+}
+}  // namespace
+
+TEST(CirclePacking, MetricReproducesTheInputLengths) {
+  MSCALE_REQUIRE_DATA(path, "faces/neutral.ply");
+  const PointSet p = io::readScan(path);
+  const SurfaceMesh m(p.size(), p.faces, path);
+  const auto l = mesh::edgeLengths(m, p.positions);
+  const auto metric = initialMetric(m, l);
+  std::vector<double> u(m.vertexCount());
+  for (size_t v = 0; v < u.size(); ++v) u[v] = std::log(metric.gamma[v]);
+  const auto back = metric.lengths(m, u);
+  double worst = 0;
+  for (size_t e = 0; e < l.size(); ++e) worst = std::max(worst, std::fabs(back[e] - l[e]) / l[e]);
+  EXPECT_LT(worst, 1e-12);
+  for (double g : metric.gamma) EXPECT_GT(g, 0);
+  // Measured 2026-12-12: on the face mesh the seed's least-squares radii give some I_ij < 0, so
+  // the tangent radii are used, and they make every I_ij >= 1 (to rounding).
+  EXPECT_EQ(metric.initialisation, "tangent") << metric.cgIterations;
+  for (double I : metric.inversive) EXPECT_GE(I, 1 - 1e-9);
+}
+
+TEST(RicciFlow, StepControlKeepsEveryMetricValidAndGaussBonnetHolds) {
+  // On the scanned face mesh the explicit flow from the tangent radii must halve its step from
+  // the first step on (a sliver face has a triangle-inequality margin of 1.3e-4; measured
+  // 2026-12-12: dt 0.05 -> 7e-10 within 10 steps): the step control is what is tested here.
+  MSCALE_REQUIRE_DATA(path, "faces/neutral.ply");
+  const PointSet p = io::readScan(path);
+  const SurfaceMesh m(p.size(), p.faces, path);
+  const auto metric = initialMetric(m, mesh::edgeLengths(m, p.positions));
+  RicciFlow flow(m, metric);
+  for (int s = 0; s < 6; ++s) {
+    const double dt = flow.step(0.05);
+    ASSERT_GT(dt, 0.0) << s;
+    ASSERT_TRUE(validMetric(m, flow.lengths())) << s;
+    EXPECT_NEAR(sum(flow.curvature()), 2 * M_PI * double(m.eulerCharacteristic()), 1e-8) << s;
+    for (size_t v = 0; v < m.vertexCount(); ++v)  // boundary radii stay fixed (adiabatic boundary)
+      if (m.isBoundaryVertex(v)) ASSERT_EQ(flow.u()[v], std::log(metric.gamma[v])) << v;
+  }
+  EXPECT_GT(flow.halvings(), 0u);
+}
+
+TEST(RicciFlow, FlatDiskStaysFlat) {
+  std::vector<double> xyz;
+  std::vector<Triangle> f;
+  const int n = 12;
+  for (int y = 0; y <= n; ++y)
+    for (int x = 0; x <= n; ++x) xyz.insert(xyz.end(), {x + 0.3 * std::sin(x * y), y + 0.2 * std::cos(x + y), 0.0});
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const uint32_t a = uint32_t(y * (n + 1) + x);
+      f.push_back({a, a + 1, a + uint32_t(n) + 2});
+      f.push_back({a, a + uint32_t(n) + 2, a + uint32_t(n) + 1});
+    }
+  const SurfaceMesh m(xyz.size() / 3, f, "disk");
+  const auto l0 = mesh::edgeLengths(m, xyz);
+  RicciFlow flow(m, initialMetric(m, l0));
+  for (int s = 0; s < 20; ++s) flow.step(0.1);
+  double worst = 0;
+  for (size_t e = 0; e < l0.size(); ++e) worst = std::max(worst, std::fabs(flow.lengths()[e] - l0[e]) / l0[e]);
+  EXPECT_LT(worst, 1e-10);
+  for (size_t v = 0; v < m.vertexCount(); ++v)
+    if (!m.isBoundaryVertex(v)) EXPECT_NEAR(flow.curvature()[v], 0.0, 1e-10);
+}
+
+TEST(RicciFlow, ClosedGenusZeroMeshReachesItsTarget) {
+  std::vector<double> xyz;
+  std::vector<Triangle> f;
+  bumpySphere(2, 0.25, xyz, f);  // 162 vertices
+  const SurfaceMesh m(xyz.size() / 3, f, "sphere");
+  ASSERT_EQ(m.eulerCharacteristic(), 2);
+  RicciFlow flow(m, initialMetric(m, mesh::edgeLengths(m, xyz)));
+  EXPECT_NEAR(sum(flow.target()), 4 * M_PI, 1e-9);
+  auto gap = [&] {
+    double g = 0;
+    for (size_t v = 0; v < m.vertexCount(); ++v) g = std::max(g, std::fabs(flow.curvature()[v] - flow.target()[v]));
+    return g;
+  };
+  const double start = gap();
+  for (int s = 0; s < 3000 && gap() > 1e-8; ++s) {
+    ASSERT_GT(flow.step(0.1), 0.0);
+    ASSERT_NEAR(sum(flow.curvature()), 4 * M_PI, 1e-9);
+  }
+  EXPECT_LT(gap(), 1e-6 * std::max(1.0, start)) << "from " << start;
+}
