@@ -75,7 +75,7 @@ TEST(CirclePacking, MetricReproducesTheInputLengths) {
   for (size_t e = 0; e < l.size(); ++e) worst = std::max(worst, std::fabs(back[e] - l[e]) / l[e]);
   EXPECT_LT(worst, 1e-12);
   for (double g : metric.gamma) EXPECT_GT(g, 0);
-  // Measured 2026-12-12: on the face mesh the seed's least-squares radii give some I_ij < 0, so
+  // Measured 2026-12-12: on the face mesh the seed's least-squares radii include some gamma_i <= 0, so
   // the tangent radii are used, and they make every I_ij >= 1 (to rounding).
   EXPECT_EQ(metric.initialisation, "tangent") << metric.cgIterations;
   for (double I : metric.inversive) EXPECT_GE(I, 1 - 1e-9);
