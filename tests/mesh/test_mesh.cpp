@@ -57,17 +57,17 @@ TEST(SurfaceMesh, RealMeshesGaussBonnetAndTopology) {
   struct Case {
     const char* file;
     long long chi;   // measured once and kept (2026-12-12): 2 - 2g - b
-    size_t loops;
+    size_t loops, isolated;
   };
   // bun_zipper: genus 0 with 5 holes in its base, and 1,113 isolated vertices (ignored).
-  for (const Case& c : {Case{"meshes/bun_zipper.ply", -3, 5}, Case{"meshes/armadillo_50k.obj", 2, 0},
-                        Case{"faces/neutral.ply", 0, 2}, Case{"meshes/gargoyle_10k.off", 2, 0}}) {
-    const std::string path = test::dataFile(c.file);
-    if (path.empty()) GTEST_SKIP() << "../shared/data is absent";
+  for (const Case& c : {Case{"meshes/bun_zipper.ply", -3, 5, 1113}, Case{"meshes/armadillo_50k.obj", 2, 0, 0},
+                        Case{"faces/neutral.ply", 0, 2, 0}, Case{"meshes/gargoyle_10k.off", 2, 0, 0}}) {
+    MSCALE_REQUIRE_DATA(path, c.file);
     const PointSet p = io::readScan(path);
     const SurfaceMesh m(p.size(), p.faces, path, SurfaceMesh::Isolated::Ignore);
     EXPECT_EQ(m.eulerCharacteristic(), c.chi) << c.file;
     EXPECT_EQ(m.boundaryLoops().size(), c.loops) << c.file;
+    EXPECT_EQ(m.isolatedCount(), c.isolated) << c.file;
     const IntrinsicGeometry g(m, edgeLengths(m, p.positions));
     EXPECT_NEAR(gaussBonnetDefect(g), 0.0, 1e-8) << c.file;
     double total = 0, mixed = 0;
@@ -128,13 +128,9 @@ TEST(IntrinsicGeometry, FlatMeshHasNoCurvatureAndTheLaplacianOfALinearFunctionVa
   for (size_t v = 0; v < m.vertexCount(); ++v)
     if (!m.isBoundaryVertex(v)) mean += Lsq[v], ++count;
   EXPECT_NEAR(mean / double(count), 4.0, 0.05);
-  EXPECT_THROW(IntrinsicGeometry(m, std::vector<double>(m.edgeCount(), 1.0)).faceArea(0) +
-                   IntrinsicGeometry(m, [&] {
-                     auto l = edgeLengths(m, xyz);
-                     l[0] = 100;  // breaks the triangle inequality
-                     return l;
-                   }()).faceArea(0),
-               std::invalid_argument);
+  auto broken = edgeLengths(m, xyz);
+  broken[0] = 100;  // breaks the triangle inequality of the faces at edge 0
+  EXPECT_THROW(IntrinsicGeometry(m, broken), std::invalid_argument);
 }
 
 TEST(SurfaceMesh, BadMeshesGetErrorsNamingTheProblem) {

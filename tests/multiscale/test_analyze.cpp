@@ -128,8 +128,12 @@ TEST(Analyze, PlaneWavesFineWaveLeavesCoarseLevels) {
       ++coarser;
       EXPECT_LT(amp[0], 0.1 * input[0]) << "level " << l;
     }
-    if (a.t[l] <= 0.45 * 0.4) EXPECT_GT(amp[1], 0.8 * input[1]) << "level " << l;
-    if (a.t[l] <= 0.5 * 0.06) EXPECT_GT(amp[0], 0.85 * input[0]) << "fine levels keep the fine wave, level " << l;
+    if (a.t[l] <= 0.45 * 0.4) {
+      EXPECT_GT(amp[1], 0.8 * input[1]) << "level " << l;
+    }
+    if (a.t[l] <= 0.5 * 0.06) {
+      EXPECT_GT(amp[0], 0.85 * input[0]) << "fine levels keep the fine wave, level " << l;
+    }
   }
   EXPECT_GE(coarser, 2u);
 }

@@ -138,6 +138,7 @@ TEST(RicciFlow, ClosedGenusZeroMeshReachesItsTarget) {
     return g;
   };
   const double start = gap();
+  ASSERT_GT(start, 1e-2);  // the bumps make the initial curvature far from uniform
   for (int s = 0; s < 3000 && gap() > 1e-8; ++s) {
     ASSERT_GT(flow.step(0.1), 0.0);
     ASSERT_NEAR(sum(flow.curvature()), 4 * M_PI, 1e-9);

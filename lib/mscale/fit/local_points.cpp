@@ -8,8 +8,6 @@ std::vector<double> unitNormals(const float* normals, size_t n) {
   return u;
 }
 
-void LocalPoints::clear() { resize(0); }
-
 void LocalPoints::resize(size_t n) {
   for (auto* v : {&x, &y, &z, &nx, &ny, &nz}) v->resize(n);
   index.resize(n);

@@ -31,7 +31,6 @@ struct LocalPoints {
   std::vector<uint32_t> index;
 
   size_t size() const { return index.size(); }
-  void clear();
   void resize(size_t n);
   /// Entry j (< size()) set to the point p with unit normal n (from unitNormal), index i.
   void set(size_t j, const double* p, const double* n, const double q[3], uint32_t i) {

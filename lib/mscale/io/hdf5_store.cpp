@@ -19,17 +19,6 @@
 namespace mscale::io {
 namespace {
 
-hid_t nativeType(H5Type t) {
-  switch (t) {
-    case H5Type::Float64: return H5T_NATIVE_DOUBLE;
-    case H5Type::Float32: return H5T_NATIVE_FLOAT;
-    case H5Type::UInt8: return H5T_NATIVE_UINT8;
-    case H5Type::Int64: return H5T_NATIVE_INT64;
-    case H5Type::UInt64: return H5T_NATIVE_UINT64;
-  }
-  return H5T_NATIVE_DOUBLE;
-}
-
 hid_t fileType(H5Type t) {
   switch (t) {
     case H5Type::Float64: return H5T_IEEE_F64LE;
@@ -407,22 +396,25 @@ std::string StoreReader::stringAttribute(const std::string& object, const std::s
   return s;
 }
 
-int64_t StoreReader::intAttribute(const std::string& object, const std::string& name) const {
-  hid_t a = H5Aopen_by_name(impl_->file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
-  if (a < 0) throw InputError(impl_->path, "no attribute " + object + ":" + name);
-  int64_t v = 0;
-  H5Aread(a, H5T_NATIVE_INT64, &v);
+namespace {
+/// One scalar attribute converted by HDF5 to the native type `type` (T's).
+template <class T>
+T scalarAttribute(hid_t file, const std::string& path, const std::string& object, const std::string& name, hid_t type) {
+  hid_t a = H5Aopen_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) throw InputError(path, "no attribute " + object + ":" + name);
+  T v = 0;
+  H5Aread(a, type, &v);
   H5Aclose(a);
   return v;
 }
+}  // namespace
+
+int64_t StoreReader::intAttribute(const std::string& object, const std::string& name) const {
+  return scalarAttribute<int64_t>(impl_->file, impl_->path, object, name, H5T_NATIVE_INT64);
+}
 
 double StoreReader::doubleAttribute(const std::string& object, const std::string& name) const {
-  hid_t a = H5Aopen_by_name(impl_->file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
-  if (a < 0) throw InputError(impl_->path, "no attribute " + object + ":" + name);
-  double v = 0;
-  H5Aread(a, H5T_NATIVE_DOUBLE, &v);
-  H5Aclose(a);
-  return v;
+  return scalarAttribute<double>(impl_->file, impl_->path, object, name, H5T_NATIVE_DOUBLE);
 }
 
 }  // namespace mscale::io

@@ -19,6 +19,7 @@ void AnalyzeStage::configure(const engine::ScanSummary& s) {
   if (!(tmin > 0) || !(tmax > tmin)) throw UsageError("analyze: need 0 < --scale-min < --scale-max");
   if (p_.scales < 2 || p_.scales > 200) throw UsageError("analyze: --scales must be between 2 and 200");
   t_ = fit::logScales(tmin, tmax, p_.scales);
+  sweep_ = std::make_unique<const fit::ScaleSweep>(t_);
   // The projections may drift from their start point; fits near the drifted point must still
   // see all their neighbours: a halo of twice the coarsest scale, checked per query.
   support_ = 2 * t_[0];
@@ -110,7 +111,7 @@ std::string AnalyzeStage::signature() const {
 
 void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size_t end, unsigned char* out) const {
   const size_t L = t_.size();
-  const fit::ScaleSweep sweep(t_);
+  const fit::ScaleSweep& sweep = *sweep_;
   const double* xyz = tile.points.positions.data();
   const auto& layers = static_cast<const TileLayers*>(tile.context)->layers;
   // Per point and layer one neighbour set (runs of nearby points, Morton-sorted in the tile,

@@ -1,6 +1,7 @@
 // `mscale analyze`: GLS profiles, pertinence and the multi-scale decomposition of a point
 // cloud, streamed through the engine (seed 002 §3, §4.1, §4.2; DESIGN §4, §7).
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -49,9 +50,6 @@ class AnalyzeStage final : public engine::TileStage {
   void computeRange(const engine::TileView& tile, size_t begin, size_t end, unsigned char* out) const override;
 
   const std::vector<double>& scales() const { return t_; }
-  /// Subsampling level j used by the projections at scale index l (0 = all points).
-  const std::vector<int>& projectionLevels() const { return level_; }
-  double support() const { return support_; }
 
   /// Record layout: base position (3 double), then per scale l: tau, kappa, eta (3), nu,
   /// beta, displacement D^l (3) as float, and the status byte.
@@ -62,6 +60,7 @@ class AnalyzeStage final : public engine::TileStage {
   AnalyzeParams p_;
   std::vector<double> t_;
   std::vector<int> level_;
+  std::unique_ptr<const fit::ScaleSweep> sweep_;  // of t_, with its ring table: built once
   std::vector<double> gather_;  // per subsample layer: radius of the per-point neighbour sets, 0 = unused
   double support_ = 0;
 };

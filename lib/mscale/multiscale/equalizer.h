@@ -25,8 +25,6 @@ class Equalizer {
             std::vector<LevelRange> bands);
   size_t points() const { return input_.size() / 3; }
   size_t bands() const { return bands_.size(); }
-  const std::vector<LevelRange>& bandLevels() const { return bands_; }
-  const std::vector<double>& input() const { return input_; }
 
   /// out (N x 3) = the edited points for gains g_0..g_{bands-1}; weights (N, in [0, 1]) or
   /// null for a global edit. Runs in parallel; each point's arithmetic is fixed, so the result

@@ -68,7 +68,7 @@ uint8_t projectOntoSurface(const FitSource& source, const double x[3], double t,
     }
     for (int k = 0; k < 3; ++k) prev[k] = step[k], y[k] += scale * step[k];
     prevLen = len;
-    prevPlain = scale == 1;  // (a capped extrapolation below 1 counts as plain: harmless)
+    prevPlain = scale == 1;
   }
   return kNotConverged;
 }

@@ -93,8 +93,10 @@ Region::Resolved Region::resolve(const double* xyz, size_t n, bool distances, do
         double d;
         if (kind_ == Kind::Sphere) {
           const double dx = p[0] - v_[0], dy = p[1] - v_[1], dz = p[2] - v_[2];
-          d = std::max(0.0, std::sqrt(dx * dx + dy * dy + dz * dz) - v_[3]);
-          if (dx * dx + dy * dy + dz * dz <= v_[3] * v_[3]) d = 0, out.members.push_back(uint32_t(i));
+          const double d2 = dx * dx + dy * dy + dz * dz;
+          const bool inside = d2 <= v_[3] * v_[3];
+          d = inside ? 0.0 : std::sqrt(d2) - v_[3];
+          if (inside) out.members.push_back(uint32_t(i));
         } else {
           d = boxDistance(v_, p);
           if (d == 0) out.members.push_back(uint32_t(i));

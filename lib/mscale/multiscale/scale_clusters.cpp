@@ -105,12 +105,10 @@ ScaleClusters findPertinentScales(const std::vector<double>& scales, const std::
   if (p.logAxis)
     for (double& v : t) v = std::log(v);
   const size_t L = t.size();
+  std::vector<double> w(L);  // negative weights (none from Eq. 5) count as 0
   double mass = 0;
-  for (double b : beta) mass += std::max(0.0, b);
-  std::vector<double> w(L);
-  for (size_t l = 0; l < L; ++l) w[l] = std::max(0.0, beta[l]);
   int positive = 0;
-  for (double v : w) positive += v > 0;
+  for (size_t l = 0; l < L; ++l) w[l] = std::max(0.0, beta[l]), mass += w[l], positive += w[l] > 0;
   r.cluster.assign(L, 0);
   if (!(mass > 0)) {
     r.k = 0;
