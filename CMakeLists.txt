@@ -77,12 +77,14 @@ mscale_module(fit mscale_engine mscale_spatial TBB::tbb)
 target_compile_options(mscale_fit PRIVATE -fno-trapping-math)
 mscale_module(synth mscale_io)
 mscale_module(multiscale mscale_fit mscale_engine TBB::tbb)
-mscale_module(mesh mscale_core)
-mscale_module(ricci mscale_mesh)
+mscale_module(mesh mscale_core TBB::tbb)
+mscale_module(ricci mscale_mesh TBB::tbb metis)
+mscale_module(igss mscale_ricci)
+mscale_module(simplify mscale_mesh)
 
 add_library(mscale INTERFACE)
 target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth mscale_multiscale
-                      mscale_mesh mscale_ricci)
+                      mscale_mesh mscale_ricci mscale_igss mscale_simplify)
 
 # --- the CLI: build/mscale ---
 file(GLOB tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
@@ -100,6 +102,8 @@ mscale_test(synth mscale)
 mscale_test(multiscale mscale)
 mscale_test(mesh mscale)
 mscale_test(ricci mscale)
+mscale_test(igss mscale)
+mscale_test(simplify mscale)
 
 # --- benchmarks ---
 if(MSCALE_BENCH)

@@ -1,5 +1,6 @@
 // mscale export OUT.h5 -o OUT.ply --field NAME[,NAME...] [--scale l]: HDF5 fields as PLY
 // scalar properties that CloudCompare and MeshLab display.
+#include <algorithm>
 #include <cstdio>
 
 #include "commands.h"
@@ -21,6 +22,37 @@ std::string datasetOf(const io::StoreReader& r, const std::string& file, const s
   }
   throw InputError(file, "no field '" + field + "' in the file (give a dataset path such as /points/normal_status)");
 }
+
+/// The keypoints of an `mscale igss` output as a point set with radius, response, t and
+/// scale_index properties (CloudCompare can draw each as a sphere of its radius).
+int exportKeypoints(const io::StoreReader& r, const std::string& file, const std::vector<double>& vertices,
+                    const std::string& output) {
+  if (!r.has("/igss/keypoints/vertex")) throw InputError(file, "no /igss/keypoints: not an `mscale igss` output");
+  const auto vertex = r.readDouble("/igss/keypoints/vertex");
+  PointSet out;
+  io::ScanLayout layout;
+  layout.points = vertex.size();
+  layout.comments = {"mscale keypoints of " + file};
+  for (double v : vertex) {
+    const size_t i = size_t(v);
+    if (3 * i + 2 >= vertices.size()) throw InputError(file, "keypoint vertex " + std::to_string(i) + " out of range");
+    out.positions.insert(out.positions.end(), {vertices[3 * i], vertices[3 * i + 1], vertices[3 * i + 2]});
+  }
+  for (const char* name : {"radius", "response", "t", "scale_index", "vertex"}) {
+    Attribute a;
+    a.name = name;
+    a.type = ScalarType::Float64;
+    a.values = r.readDouble(std::string("/igss/keypoints/") + name);
+    layout.attributes.emplace_back(a.name, a.type);
+    out.attributes.push_back(std::move(a));
+  }
+  io::AtomicFile atomic(output);
+  auto w = io::createPlyWriter(atomic.tempPath(), layout);
+  w->write(out);
+  w->close();
+  atomic.commit();
+  return 0;
+}
 }  // namespace
 
 int cmdExport(int argc, char** argv) {
@@ -29,7 +61,9 @@ int cmdExport(int argc, char** argv) {
             "float properties. Fields of shape N x L need --scale l (0 = coarsest); N x 3 fields become\n"
             "three properties NAME_x, NAME_y, NAME_z (normals become nx ny nz). --field level --scale l\n"
             "writes the points of decomposition level l (P^l, seed 002 Eq. 3) of an analyze output.\n"
-            "Short names: normal, normal_status, tau, kappa, eta, variation, status, beta, displacement.");
+            "Short names: normal, normal_status, tau, kappa, eta, variation, status, beta, displacement.\n"
+            "Of an `mscale igss` output: --field saliency (on the mesh, with its faces), --field curvature\n"
+            "--scale s (saved step s), --field keypoints (the keypoints as points with radius, response, t).");
   o.positional("FILE", "an mscale .h5 file")
       .value("output", "OUT", "output .ply (-o)")
       .value("field", "NAMES", "comma-separated fields (default: normal if present)")
@@ -40,7 +74,8 @@ int cmdExport(int argc, char** argv) {
   io::StoreReader r(file);
   if (!r.hasAttribute("/", "complete") || r.intAttribute("/", "complete") != 1)
     throw InputError(file, "the file is not marked complete (an interrupted run?)");
-  const auto pos = r.readDouble("/points/position");
+  const bool isMesh = !r.has("/points/position") && r.has("/mesh/vertices");
+  const auto pos = r.readDouble(isMesh ? "/mesh/vertices" : "/points/position");
   const uint64_t n = pos.size() / 3;
   std::vector<std::string> fields;
   {
@@ -57,7 +92,31 @@ int cmdExport(int argc, char** argv) {
   io::ScanLayout layout;
   layout.points = n;
   layout.comments = {"mscale export of " + file};
+  if (std::find(fields.begin(), fields.end(), "keypoints") != fields.end()) {
+    if (fields.size() != 1) throw UsageError("mscale export: --field keypoints is written alone (a point set of its own)");
+    return exportKeypoints(r, file, pos, o.get("output"));
+  }
+  if (isMesh) {  // the saliency or curvature on the surface, for MeshLab
+    const auto f = r.readDouble("/mesh/faces");
+    out.faces.resize(f.size() / 3);
+    for (size_t i = 0; i < out.faces.size(); ++i)
+      out.faces[i] = {uint32_t(f[3 * i]), uint32_t(f[3 * i + 1]), uint32_t(f[3 * i + 2])};
+    layout.faces = out.faces.size();
+  }
   for (const auto& f : fields) {
+    if (f == "curvature" && r.has("/igss/curvature")) {  // S x V: one saved step
+      const auto dims = r.dims("/igss/curvature");
+      if (!o.has("scale")) throw UsageError("mscale export: /igss/curvature has " + std::to_string(dims[0]) + " saved steps; give --scale");
+      const long long l = o.getInt("scale");
+      if (l < 0 || uint64_t(l) >= dims[0]) throw UsageError("mscale export: --scale must be in [0, " + std::to_string(dims[0] - 1) + "]");
+      Attribute a;
+      a.name = "curvature_s" + std::to_string(l);
+      a.type = ScalarType::Float32;
+      a.values = r.readDouble("/igss/curvature", uint64_t(l), 1);
+      layout.attributes.emplace_back(a.name, a.type);
+      out.attributes.push_back(std::move(a));
+      continue;
+    }
     if (f == "level") {
       // P^l = P^0 + sum_{m < l} D^m (seed 002 Eq. 3): the points of level l replace x y z;
       // l = L is the input.
@@ -114,6 +173,7 @@ int cmdExport(int argc, char** argv) {
   io::AtomicFile atomic(o.get("output"));
   auto w = io::createPlyWriter(atomic.tempPath(), layout);
   w->write(out);
+  if (isMesh) w->writeFaces(out.faces);
   w->close();
   atomic.commit();
   return 0;

@@ -10,5 +10,7 @@ int cmdExport(int argc, char** argv);
 int cmdAnalyze(int argc, char** argv);
 int cmdScales(int argc, char** argv);
 int cmdEdit(int argc, char** argv);
+int cmdIgss(int argc, char** argv);
+int cmdSimplify(int argc, char** argv);
 
 }  // namespace mscale::cli

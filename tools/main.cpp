@@ -27,6 +27,8 @@ const Command kCommands[] = {
     {"analyze", mscale::cli::cmdAnalyze, "GLS multi-scale analysis and decomposition (seed 002 §3-§4.2)"},
     {"scales", mscale::cli::cmdScales, "pertinent scales of a region of an analyze output (seed 002 §4.3)"},
     {"edit", mscale::cli::cmdEdit, "equalizer editing of surface features, global or local (seed 002 §5)"},
+    {"igss", mscale::cli::cmdIgss, "intrinsic geometric scale space of a mesh by Ricci flow: keypoints, saliency (seed 000)"},
+    {"simplify", mscale::cli::cmdSimplify, "saliency-guided QSlim simplification of a mesh (seed 000 §4.1)"},
     {"export", mscale::cli::cmdExport, "per-point fields of an mscale HDF5 file as PLY properties"},
 #endif
 };

@@ -2,22 +2,35 @@
 
 #include <algorithm>
 #include <cmath>
+
+#include <tbb/parallel_for.h>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace mscale::mesh {
 
-IntrinsicGeometry::IntrinsicGeometry(const SurfaceMesh& mesh, std::vector<double> lengths)
+IntrinsicGeometry::IntrinsicGeometry(const SurfaceMesh& mesh, std::vector<double> lengths, Degenerate degenerate)
     : mesh_(&mesh), l_(std::move(lengths)) {
   if (l_.size() != mesh.edgeCount()) throw std::invalid_argument("IntrinsicGeometry: one length per edge");
   const size_t F = mesh.faceCount();
   angle_.resize(3 * F);
   area_.resize(F);
-  for (size_t f = 0; f < F; ++f) {
+  std::vector<uint8_t> flat(F, 0);  // per face: on the degenerate-angle extension
+  tbb::parallel_for(size_t(0), F, [&](size_t f) {
     // a[c]: the length of the edge opposite corner c.
     const double a[3] = {l_[mesh.faceEdge(f, 0)], l_[mesh.faceEdge(f, 1)], l_[mesh.faceEdge(f, 2)]};
-    if (!(a[0] > 0 && a[1] > 0 && a[2] > 0) || !(a[0] < a[1] + a[2] && a[1] < a[0] + a[2] && a[2] < a[0] + a[1]))
-      throw std::invalid_argument("IntrinsicGeometry: face " + std::to_string(f) + " violates the triangle inequality");
+    if (!(a[0] > 0 && a[1] > 0 && a[2] > 0))
+      throw std::invalid_argument("IntrinsicGeometry: face " + std::to_string(f) + " has an edge of length <= 0");
+    if (!(a[0] < a[1] + a[2] && a[1] < a[0] + a[2] && a[2] < a[0] + a[1])) {
+      if (degenerate == Degenerate::Reject)
+        throw std::invalid_argument("IntrinsicGeometry: face " + std::to_string(f) + " violates the triangle inequality");
+      const int longest = a[0] >= a[1] && a[0] >= a[2] ? 0 : (a[1] >= a[2] ? 1 : 2);
+      for (int c = 0; c < 3; ++c) angle_[3 * f + size_t(c)] = c == longest ? M_PI : 0.0;
+      area_[f] = 0;
+      flat[f] = 1;
+      return;
+    }
     for (int c = 0; c < 3; ++c) {
       const double x = a[c], y = a[(c + 1) % 3], z = a[(c + 2) % 3];
       const double cosine = (y * y + z * z - x * x) / (2 * y * z);
@@ -26,8 +39,10 @@ IntrinsicGeometry::IntrinsicGeometry(const SurfaceMesh& mesh, std::vector<double
     double s[3] = {a[0], a[1], a[2]};
     std::sort(s, s + 3, std::greater<double>());  // Kahan: a >= b >= c, parentheses matter
     const double p = (s[0] + (s[1] + s[2])) * (s[2] - (s[0] - s[1])) * (s[2] + (s[0] - s[1])) * (s[0] + (s[1] - s[2]));
-    area_[f] = 0.25 * std::sqrt(std::max(0.0, p));
-  }
+    // A valid face keeps a positive area (isDegenerate tests area == 0).
+    area_[f] = std::max(0.25 * std::sqrt(std::max(0.0, p)), std::numeric_limits<double>::min());
+  });
+  for (uint8_t d : flat) degenerate_ += d;
 }
 
 double IntrinsicGeometry::angleDeficit(size_t v) const {
@@ -42,7 +57,7 @@ double IntrinsicGeometry::angleDeficit(size_t v) const {
 double IntrinsicGeometry::cotanWeight(size_t e) const {
   double w = 0;
   for (uint32_t f : mesh_->edgeFaces(e)) {
-    if (f == SurfaceMesh::kNone) continue;
+    if (f == SurfaceMesh::kNone || isDegenerate(f)) continue;
     for (int c = 0; c < 3; ++c)
       if (mesh_->faceEdge(f, c) == e) w += 0.5 / std::tan(cornerAngle(f, c));
   }
@@ -52,6 +67,7 @@ double IntrinsicGeometry::cotanWeight(size_t e) const {
 double IntrinsicGeometry::mixedArea(size_t v) const {
   double A = 0;
   for (uint32_t f : mesh_->vertexFaces(v)) {
+    if (isDegenerate(f)) continue;
     int c = 0;
     while (mesh_->face(f)[size_t(c)] != v) ++c;
     const int c1 = (c + 1) % 3, c2 = (c + 2) % 3;

@@ -10,9 +10,18 @@ namespace mscale::mesh {
 
 class IntrinsicGeometry {
  public:
-  /// `lengths` per edge of `mesh` (SurfaceMesh::edge order), all positive and satisfying the
-  /// triangle inequality in every face (else std::invalid_argument naming the face).
-  IntrinsicGeometry(const SurfaceMesh& mesh, std::vector<double> lengths);
+  /// What a face whose lengths break the (strict) triangle inequality means.
+  enum class Degenerate {
+    Reject,  ///< std::invalid_argument naming the face
+    /// The degenerate-angle extension (Luo; Bobenko, Pinkall, Springborn 2015; for inversive
+    /// distances Ge and Jiang, REFERENCE.md §f option 2): angle pi at the corner opposite the
+    /// longest edge, 0 at the others, area 0; such a face adds nothing to the cotangent
+    /// weights, the vertex areas or the Jacobian. The angle sums stay continuous, so K stays
+    /// continuous and Gauss-Bonnet still holds.
+    Extend,
+  };
+  /// `lengths` per edge of `mesh` (SurfaceMesh::edge order), all positive.
+  IntrinsicGeometry(const SurfaceMesh& mesh, std::vector<double> lengths, Degenerate degenerate = Degenerate::Reject);
 
   const SurfaceMesh& mesh() const { return *mesh_; }
   double length(size_t e) const { return l_[e]; }
@@ -21,6 +30,9 @@ class IntrinsicGeometry {
   double cornerAngle(size_t f, int c) const { return angle_[3 * f + size_t(c)]; }
   /// Face area by Kahan's stable form of Heron's formula.
   double faceArea(size_t f) const { return area_[f]; }
+  /// Whether face f breaks the strict triangle inequality (only with Degenerate::Extend).
+  bool isDegenerate(size_t f) const { return area_[f] == 0; }
+  size_t degenerateCount() const { return degenerate_; }
   /// Angle deficit: 2 pi - sum of angles at an interior vertex (Gaussian curvature integrated
   /// over the vertex's area), pi - sum at a boundary vertex (its geodesic curvature); 0 at an
   /// isolated vertex. Their sum is 2 pi chi (Gauss-Bonnet).
@@ -38,6 +50,7 @@ class IntrinsicGeometry {
  private:
   const SurfaceMesh* mesh_;
   std::vector<double> l_, angle_, area_;
+  size_t degenerate_ = 0;
 };
 
 }  // namespace mscale::mesh

@@ -1,6 +1,11 @@
 #include "mscale/ricci/ricci_flow.h"
 
 #include <cmath>
+#include <stdexcept>
+
+#include <tbb/parallel_for.h>
+
+#include "mscale/ricci/curvature_jacobian.h"
 
 namespace mscale::ricci {
 
@@ -12,13 +17,19 @@ bool validMetric(const mesh::SurfaceMesh& m, const std::vector<double>& l) {
   return true;
 }
 
-RicciFlow::RicciFlow(const mesh::SurfaceMesh& mesh, CirclePackingMetric metric)
-    : mesh_(&mesh), metric_(std::move(metric)) {
+RicciFlow::RicciFlow(const mesh::SurfaceMesh& mesh, CirclePackingMetric metric, TimeScheme scheme)
+    : mesh_(&mesh), metric_(std::move(metric)), scheme_(scheme) {
   const size_t V = mesh.vertexCount();
   u_.resize(V);
-  for (size_t v = 0; v < V; ++v) u_[v] = std::log(metric_.gamma[v]);
-  l_ = metric_.lengths(mesh, u_);
-  measure();
+  free_.resize(V);
+  for (size_t v = 0; v < V; ++v) {
+    u_[v] = std::log(metric_.gamma[v]);
+    free_[v] = !mesh.isBoundaryVertex(v) && !mesh.isIsolated(v);
+  }
+  std::vector<double> u = u_;
+  degenerate_.assign(mesh.faceCount(), 0);
+  if (!tryMetric(u, false) || degenerateCount() > 0)
+    throw std::invalid_argument("RicciFlow: the initial metric violates a triangle inequality");
   target_.assign(V, 0.0);
   if (mesh.boundaryLoops().empty()) {
     double A = 0;
@@ -29,31 +40,92 @@ RicciFlow::RicciFlow(const mesh::SurfaceMesh& mesh, CirclePackingMetric metric)
   }
 }
 
-void RicciFlow::measure() {
-  geo_ = std::make_unique<mesh::IntrinsicGeometry>(*mesh_, l_);
+bool RicciFlow::tryMetric(std::vector<double>& u, bool allowNewDegenerate) {
+  std::vector<double> l = metric_.lengths(*mesh_, u);
+  for (double x : l)
+    if (!(x > 0 && std::isfinite(x))) return false;
+  std::vector<uint8_t> degenerate(mesh_->faceCount());
+  for (size_t f = 0; f < degenerate.size(); ++f) {
+    const double a = l[mesh_->faceEdge(f, 0)], b = l[mesh_->faceEdge(f, 1)], c = l[mesh_->faceEdge(f, 2)];
+    degenerate[f] = !(a < b + c && b < a + c && c < a + b);
+    if (degenerate[f] && !degenerate_[f] && !allowNewDegenerate) return false;
+  }
+  u_.swap(u);
+  l_.swap(l);
+  degenerate_.swap(degenerate);
+  geo_ = std::make_unique<mesh::IntrinsicGeometry>(*mesh_, l_, mesh::IntrinsicGeometry::Degenerate::Extend);
   K_.resize(mesh_->vertexCount());
-  for (size_t v = 0; v < K_.size(); ++v) K_[v] = geo_->angleDeficit(v);
+  tbb::parallel_for(size_t(0), K_.size(), [&](size_t v) { K_[v] = geo_->angleDeficit(v); });
+  return true;
 }
 
-double RicciFlow::step(double dt) {
-  std::vector<double> u(u_.size());
-  for (int tries = 0; tries <= 40; ++tries, dt /= 2) {
-    for (size_t v = 0; v < u.size(); ++v) {
-      const bool free = !mesh_->isBoundaryVertex(v) && !mesh_->isIsolated(v);
-      u[v] = free ? u_[v] + dt * (target_[v] - K_[v]) : u_[v];
-    }
-    std::vector<double> l = metric_.lengths(*mesh_, u);
-    if (!validMetric(*mesh_, l)) {
-      ++halvings_;
-      continue;
-    }
-    u_.swap(u);
-    l_.swap(l);
-    measure();
-    t_ += dt;
-    return dt;
+double RicciFlow::targetGap() const {
+  double g = 0;
+  for (size_t v = 0; v < K_.size(); ++v)
+    if (free_[v]) g = std::max(g, std::fabs(target_[v] - K_[v]));
+  return g;
+}
+
+EdgeMatrix RicciFlow::jacobian() const {
+  std::vector<double> gamma(u_.size());
+  for (size_t v = 0; v < u_.size(); ++v) gamma[v] = std::exp(u_[v]);
+  return curvatureJacobian(*mesh_, l_, gamma);
+}
+
+StepReport RicciFlow::step(double dt) {
+  const size_t V = u_.size();
+  StepReport rep;
+  std::vector<double> rhs(V, 0.0), du(V, 0.0), u(V);
+  for (size_t v = 0; v < V; ++v)
+    if (free_[v]) rhs[v] = target_[v] - K_[v];
+  std::unique_ptr<EdgeMatrix> L, system;
+  if (scheme_ == TimeScheme::LinearlyImplicit) {
+    L = std::make_unique<EdgeMatrix>(jacobian());
+    system = std::make_unique<EdgeMatrix>(*L);
   }
-  return 0;
+  for (; rep.halvings <= 40; ++rep.halvings, ++halvings_, dt /= 2) {
+    for (size_t v = 0; v < V; ++v) du[v] = dt * rhs[v];
+    if (system) {
+      // (I + dt L) du = dt rhs, divided by dt: (I / dt + L) du = rhs. Start: the explicit step.
+      for (size_t v = 0; v < V; ++v) system->diagonal[v] = L->diagonal[v] + 1 / dt;
+      const SolveReport s = solver_ ? solver_->solve(*system, free_, rhs, du, 1e-12)
+                                    : solveConjugateGradient(*system, free_, rhs, du, 1e-12, 10 * V + 100);
+      rep.cgIterations += s.iterations;
+      if (!s.converged) continue;
+    }
+    for (size_t v = 0; v < V; ++v) u[v] = u_[v] + du[v];
+    const size_t before = degenerateCount();
+    if (!tryMetric(u, rep.halvings >= kDegenerateHalvings)) continue;
+    t_ += dt;
+    rep.dt = dt;
+    rep.degenerateFaces = degenerateCount();
+    rep.newlyDegenerate = rep.degenerateFaces > before ? rep.degenerateFaces - before : 0;
+    return rep;
+  }
+  rep.halvings = 41;
+  return rep;
+}
+
+size_t RicciFlow::solveToTarget(double tol, size_t maxSteps) {
+  const size_t V = u_.size();
+  size_t steps = 0;
+  for (double gap = targetGap(); gap > tol && steps < maxSteps; ++steps) {
+    std::vector<double> rhs(V, 0.0), du(V, 0.0), u(V);
+    for (size_t v = 0; v < V; ++v)
+      if (free_[v]) rhs[v] = target_[v] - K_[v];
+    solveConjugateGradient(jacobian(), free_, rhs, du, 1e-10, 10 * V + 100);
+    const std::vector<double> start = u_;
+    bool accepted = false;
+    for (double s = 1; s > 1e-6 && !accepted; s /= 2) {
+      for (size_t v = 0; v < V; ++v) u[v] = start[v] + s * du[v];
+      if (!tryMetric(u, true)) continue;
+      accepted = targetGap() < gap;
+      if (!accepted) (void)tryMetric(u = start, true);  // back to the valid start
+    }
+    if (!accepted) break;
+    gap = targetGap();
+  }
+  return steps;
 }
 
 }  // namespace mscale::ricci

@@ -7,8 +7,28 @@
 
 #include "mscale/mesh/intrinsic_geometry.h"
 #include "mscale/ricci/circle_packing.h"
+#include "mscale/ricci/edge_matrix.h"
 
 namespace mscale::ricci {
+
+enum class TimeScheme {
+  /// u += dt (K_hat - K): Algorithm 1 as printed. Stable only for dt < 2 / lambda_max(L),
+  /// which a sliver face of a scanned mesh makes tiny.
+  Explicit,
+  /// Linearly implicit Euler: (I + dt L) du = dt (K_hat - K), L = dK/du (the power-centre
+  /// Jacobian). Follows the same curvature diffusion dK/dt = -L K (exact for its linearisation:
+  /// the error per step is O(dt^2), like the explicit step's) and is stable for any dt while
+  /// L is positive semi-definite (every I_ij >= 0). The default.
+  LinearlyImplicit,
+};
+
+struct StepReport {
+  double dt = 0;          // the step taken (0: none was valid; the metric is unchanged)
+  size_t halvings = 0;    // halvings of the requested step
+  size_t cgIterations = 0;
+  size_t degenerateFaces = 0;  // faces on the degenerate-angle extension after the step
+  size_t newlyDegenerate = 0;  // of which became degenerate in this step
+};
 
 class RicciFlow {
  public:
@@ -16,12 +36,23 @@ class RicciFlow {
   /// surface with boundary (the seed's flow du/dt = -K); on a closed surface, where curvature
   /// cannot vanish (Gauss-Bonnet: sum K = 2 pi chi), K_hat_i = 2 pi chi A_i / A with A_i the
   /// initial mixed areas: the uniform-curvature metric, consistent with Gauss-Bonnet.
-  RicciFlow(const mesh::SurfaceMesh& mesh, CirclePackingMetric metric);
+  RicciFlow(const mesh::SurfaceMesh& mesh, CirclePackingMetric metric,
+            TimeScheme scheme = TimeScheme::LinearlyImplicit);
 
-  /// One explicit Euler step u_I += dt (K_hat - K)_I. When the new lengths would break a
-  /// triangle inequality, dt is halved (at most 40 times) and the step retried. Returns the dt
-  /// taken (0: no valid step was found; the metric is unchanged).
-  double step(double dt);
+  /// One step of length dt. Step control: when the new lengths would make a face degenerate
+  /// (break its triangle inequality), dt is halved, at most kDegenerateHalvings times; a face
+  /// that still degenerates at dt / 2^kDegenerateHalvings has reached a singularity of the flow
+  /// (measured: faces/neutral.ply, a sliver at the boundary collapses at t = 0.0616 whatever the
+  /// step), and the step is taken with the degenerate-angle extension (IntrinsicGeometry::
+  /// Degenerate::Extend; StepReport counts such faces). An edge of length^2 <= 0, a non-finite
+  /// value or an implicit system that is not positive definite halves dt up to 40 times.
+  StepReport step(double dt);
+  static constexpr size_t kDegenerateHalvings = 6;
+
+  /// Newton's method on the Ricci energy to the converged metric: L_FF du = (K_hat - K)_F,
+  /// with the step halved until the metric is valid and max |K_hat - K| decreases. Stops at
+  /// max |K_hat - K| <= tol. Returns the Newton steps taken.
+  size_t solveToTarget(double tol, size_t maxSteps = 200);
 
   double time() const { return t_; }
   size_t halvings() const { return halvings_; }
@@ -31,15 +62,29 @@ class RicciFlow {
   const std::vector<double>& curvature() const { return K_; }
   const std::vector<double>& lengths() const { return l_; }
   const mesh::IntrinsicGeometry& geometry() const { return *geo_; }
+  /// max over free vertices of |K_hat - K|.
+  double targetGap() const;
+  /// L = dK/du at the current metric.
+  EdgeMatrix jacobian() const;
+  /// Solves the implicit steps with `solver` (nullptr: sequential CG). Not owned.
+  void setSolver(const LinearSolver* solver) { solver_ = solver; }
+  /// Vertices whose u changes: interior, not isolated.
+  const std::vector<uint8_t>& freeVertices() const { return free_; }
 
  private:
-  void measure();
+  /// Moves to radii exp(u) (swapping u in) when every length is positive and finite and, unless
+  /// allowNewDegenerate, no face becomes degenerate that was not; false leaves the metric as it was.
+  bool tryMetric(std::vector<double>& u, bool allowNewDegenerate);
+  size_t degenerateCount() const { return geo_ ? geo_->degenerateCount() : 0; }
   const mesh::SurfaceMesh* mesh_;
   CirclePackingMetric metric_;
+  TimeScheme scheme_;
   std::vector<double> u_, l_, K_, target_;
+  std::vector<uint8_t> free_, degenerate_;
   std::unique_ptr<mesh::IntrinsicGeometry> geo_;
   double t_ = 0;
   size_t halvings_ = 0;
+  const LinearSolver* solver_ = nullptr;
 };
 
 /// Whether every face of `m` satisfies the strict triangle inequality with lengths l.

@@ -1,0 +1,65 @@
+#include "mscale/igss/scale_space.h"
+
+#include <chrono>
+
+#include "mscale/core/progress.h"
+#include "mscale/ricci/partitioned_flow.h"
+
+namespace mscale::igss {
+
+std::vector<double> curvatureLaplacian(const mesh::IntrinsicGeometry& geo, const std::vector<double>& K) {
+  const mesh::SurfaceMesh& m = geo.mesh();
+  std::vector<double> out(m.vertexCount(), 0.0);
+  for (size_t e = 0; e < m.edgeCount(); ++e) {
+    const auto& ij = m.edge(e);
+    const double w = geo.cotanWeight(e), d = K[ij[0]] - K[ij[1]];
+    out[ij[0]] += w * d;
+    out[ij[1]] -= w * d;
+  }
+  for (size_t v = 0; v < out.size(); ++v)
+    if (m.isBoundaryVertex(v) || m.isIsolated(v)) out[v] = 0;
+  return out;
+}
+
+ScaleSpace buildScaleSpace(const mesh::SurfaceMesh& mesh, const std::vector<double>& lengths,
+                           const ScaleSpaceOptions& o, const std::function<void(size_t)>& onStep) {
+  const auto start = std::chrono::steady_clock::now();
+  ScaleSpace s;
+  ricci::RicciFlow flow(mesh, ricci::initialMetric(mesh, lengths), o.scheme);
+  std::unique_ptr<ricci::PartitionedSolver> partitioned;
+  if (o.partitions > 1) {
+    partitioned = std::make_unique<ricci::PartitionedSolver>(mesh, o.partitions);
+    flow.setSolver(partitioned.get());
+  }
+  size_t area = 0;
+  for (size_t v = 0; v < mesh.vertexCount(); ++v)
+    if (!mesh.isIsolated(v)) s.meanVertexArea += flow.geometry().mixedArea(v), ++area;
+  s.meanVertexArea /= double(std::max<size_t>(area, 1));
+  auto save = [&] {
+    s.t.push_back(flow.time());
+    s.curvature.push_back(flow.curvature());
+    std::vector<double> r = curvatureLaplacian(flow.geometry(), flow.curvature());
+    for (double& x : r) x *= flow.time();
+    s.response.push_back(std::move(r));
+  };
+  save();
+  for (size_t k = 1; k <= o.steps; ++k) {
+    checkInterrupt();
+    // Each step aims at the scheduled time k dt; a step shortened by the step control is
+    // made up by the next ones, so saved times stay on the schedule when the flow allows.
+    const double goal = double(k) * o.dt;
+    while (flow.time() < goal * (1 - 1e-12)) {
+      const ricci::StepReport r = flow.step(goal - flow.time());
+      if (r.dt == 0) throw std::runtime_error("Ricci flow: no valid step at t = " + std::to_string(flow.time()));
+      s.halvings += r.halvings;
+      s.cgIterations += r.cgIterations;
+      s.degenerateFaces = r.degenerateFaces;
+    }
+    if (k % o.saveEvery == 0) save();
+    if (onStep) onStep(k);
+  }
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+}  // namespace mscale::igss

@@ -1,0 +1,59 @@
+// EdgeMatrix: a symmetric matrix with the sparsity of a mesh's vertex graph (a diagonal entry
+// per vertex, an off-diagonal entry per edge), and a Jacobi-preconditioned conjugate-gradient
+// solve over a subset of free vertices. The Ricci flow's Jacobian and the circle-packing normal
+// equations are both of this form.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "mscale/mesh/surface_mesh.h"
+
+namespace mscale::ricci {
+
+class EdgeMatrix {
+ public:
+  explicit EdgeMatrix(const mesh::SurfaceMesh& mesh);
+
+  std::vector<double> diagonal;  // per vertex
+  std::vector<double> offDiagonal;  // per edge (SurfaceMesh::edge order)
+
+  /// y = A x, one row at a time (each row's sum in a fixed order, so the result does not
+  /// depend on how rows are shared among threads).
+  void apply(const std::vector<double>& x, std::vector<double>& y) const;
+  /// diagonal[v] = -sum of the off-diagonal entries of row v (zero row sums, as for dK/du).
+  void setZeroRowSums();
+  /// Row v of A times x.
+  double row(size_t v, const std::vector<double>& x) const;
+  const mesh::SurfaceMesh& mesh() const { return *mesh_; }
+
+ private:
+  const mesh::SurfaceMesh* mesh_;
+  // Vertex adjacency (CSR): neighbours of v are col_[start_[v] .. start_[v+1]) through edge_[].
+  std::vector<uint32_t> start_, col_, edge_;
+};
+
+struct SolveReport {
+  size_t iterations = 0;
+  double relativeResidual = 0;
+  bool converged = false;
+};
+
+/// Solves A_FF x_F = b_F on the vertices with free[v] != 0 (x = 0 elsewhere, as if those rows
+/// were Dirichlet rows) by Jacobi-preconditioned CG, stopping when |r| <= tol |b|. `x` holds
+/// the start on entry. A must be positive semi-definite on the free set and b consistent with
+/// its kernel; a non-positive curvature p.Ap stops the solve (converged = false). Dot
+/// products are summed in vertex order: the result is deterministic.
+SolveReport solveConjugateGradient(const EdgeMatrix& A, const std::vector<uint8_t>& free,
+                                   const std::vector<double>& b, std::vector<double>& x, double tol,
+                                   size_t maxIterations);
+
+/// How the flow solves its linear systems: sequential CG (the default) or the partitioned
+/// solver of ricci/partitioned_flow.h.
+class LinearSolver {
+ public:
+  virtual ~LinearSolver() = default;
+  virtual SolveReport solve(const EdgeMatrix& A, const std::vector<uint8_t>& free, const std::vector<double>& b,
+                            std::vector<double>& x, double tol) const = 0;
+};
+
+}  // namespace mscale::ricci

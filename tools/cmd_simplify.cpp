@@ -1,0 +1,65 @@
+// mscale simplify MESH --faces F [--saliency OUT.h5 | --plain] -o OUT.ply: quadric-error
+// simplification, weighted by the IGSS saliency (seed 000 §4.1, Eq. 20).
+#include <cstdio>
+
+#include "commands.h"
+#include "mscale/core/error.h"
+#include "mscale/igss/igss_store.h"
+#include "mscale/io/scan_reader.h"
+#include "mscale/io/scan_writer.h"
+#include "mscale/simplify/quadric_simplify.h"
+#include "options.h"
+
+namespace mscale::cli {
+
+int cmdSimplify(int argc, char** argv) {
+  Options o("simplify", "MESH --faces F [--saliency OUT.h5 | --plain] -o OUT.ply",
+            "Simplifies a triangle mesh to at most F faces by quadric-error edge collapses (Garland and\n"
+            "Heckbert's QSlim: area-weighted face quadrics, boundary planes weighted 1000 |e|^2, no collapse\n"
+            "that makes the mesh non-manifold or turns a face over). With --saliency, each vertex quadric is\n"
+            "multiplied by 1 + lambda S(v) / max S from an `mscale igss` output of the same mesh (seed 000\n"
+            "Eq. 20), so salient regions keep more of their detail; --plain is QSlim alone.");
+  o.positional("MESH", "a triangle mesh (PLY, OBJ, OFF)")
+      .value("output", "OUT", "output .ply (-o)")
+      .value("faces", "F", "face budget")
+      .value("saliency", "FILE", "an `mscale igss` output of MESH")
+      .value("lambda", "L", "saliency amplification lambda", "100")
+      .flag("plain", "plain QSlim (no saliency)")
+      .flag("quiet", "print nothing");
+  if (!o.parse(argc, argv)) return 0;
+  if (!o.has("output")) throw UsageError("mscale simplify: -o OUT.ply is required");
+  if (!o.has("faces")) throw UsageError("mscale simplify: --faces F is required");
+  if (o.has("saliency") == o.on("plain")) throw UsageError("mscale simplify: give exactly one of --saliency FILE and --plain");
+  const long long F = o.getInt("faces");
+  if (F < 4) throw UsageError("--faces must be >= 4");
+  const double lambda = o.getDouble("lambda");
+  if (!(lambda >= 0)) throw UsageError("--lambda must be >= 0");
+  const std::string input = o.get("MESH"), output = o.get("output");
+  io::checkWritable(output);
+  const PointSet p = io::readScan(input);
+  if (p.faces.empty()) throw InputError(input, "no faces: `mscale simplify` needs a triangle mesh");
+  const mesh::SurfaceMesh m(p.size(), p.faces, input, mesh::SurfaceMesh::Isolated::Ignore);
+  simplify::SimplifyOptions opt;
+  opt.targetFaces = size_t(F);
+  if (o.has("saliency")) opt.vertexWeights = igss::simplificationWeights(igss::readSaliency(o.get("saliency"), p.size()), lambda);
+  const auto r = simplify::simplifyByQuadrics(p.positions, m, opt);
+  PointSet out;
+  out.positions = r.positions;
+  out.faces = r.faces;
+  io::ScanLayout layout;
+  layout.points = out.size();
+  layout.faces = out.faces.size();
+  layout.comments = {"mscale simplify of " + input + (o.has("saliency") ? " weighted by " + o.get("saliency") : "")};
+  io::AtomicFile atomic(output);
+  auto w = io::createPlyWriter(atomic.tempPath(), layout);
+  w->write(out);
+  w->writeFaces(out.faces);
+  w->close();
+  atomic.commit();
+  if (!o.on("quiet"))
+    std::printf("simplify: %zu -> %zu faces (%zu vertices), %zu collapses, %zu refused\n", p.faces.size(), r.faces.size(),
+                out.size(), r.collapses, r.rejected);
+  return 0;
+}
+
+}  // namespace mscale::cli
