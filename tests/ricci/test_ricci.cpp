@@ -62,43 +62,73 @@ double sum(const std::vector<double>& v) {
 }
 }  // namespace
 
-TEST(CirclePacking, MetricReproducesTheInputLengths) {
+TEST(CirclePacking, BoundedRadiiReproduceTheInputLengthsWithNonNegativeInversiveDistances) {
   MSCALE_REQUIRE_DATA(path, "faces/neutral.ply");
   const PointSet p = io::readScan(path);
   const SurfaceMesh m(p.size(), p.faces, path);
   const auto l = mesh::edgeLengths(m, p.positions);
-  const auto metric = initialMetric(m, l);
-  std::vector<double> u(m.vertexCount());
-  for (size_t v = 0; v < u.size(); ++v) u[v] = std::log(metric.gamma[v]);
-  const auto back = metric.lengths(m, u);
-  double worst = 0;
-  for (size_t e = 0; e < l.size(); ++e) worst = std::max(worst, std::fabs(back[e] - l[e]) / l[e]);
-  EXPECT_LT(worst, 1e-12);
-  for (double g : metric.gamma) EXPECT_GT(g, 0);
-  // Measured 2026-12-12: on the face mesh the seed's least-squares radii include some gamma_i <= 0, so
-  // the tangent radii are used, and they make every I_ij >= 1 (to rounding).
-  EXPECT_EQ(metric.initialisation, "tangent") << metric.cgIterations;
-  for (double I : metric.inversive) EXPECT_GE(I, 1 - 1e-9);
+  for (RadiusInit init : {RadiusInit::BoundedLeastSquares, RadiusInit::Tangent}) {
+    const auto metric = initialMetric(m, l, init);
+    std::vector<double> u(m.vertexCount());
+    for (size_t v = 0; v < u.size(); ++v) u[v] = std::log(metric.gamma[v]);
+    const auto back = metric.lengths(m, u);
+    double worst = 0;
+    for (size_t e = 0; e < l.size(); ++e) worst = std::max(worst, std::fabs(back[e] - l[e]) / l[e]);
+    EXPECT_LT(worst, 1e-12);
+    for (double g : metric.gamma) EXPECT_GT(g, 0);
+    const double lowest = init == RadiusInit::Tangent ? 1.0 : 0.0;  // tangent radii: disjoint circles
+    for (double I : metric.inversive) EXPECT_GE(I, lowest - 1e-9);
+  }
 }
 
-TEST(RicciFlow, StepControlKeepsEveryMetricValidAndGaussBonnetHolds) {
-  // On the scanned face mesh the explicit flow from the tangent radii must halve its step from
-  // the first step on (a sliver face has a triangle-inequality margin of 1.3e-4; measured
-  // 2026-12-12: dt 0.05 -> 7e-10 within 10 steps): the step control is what is tested here.
+TEST(CirclePacking, BoundedLeastSquaresIsTheUnboundedSolutionWhenNoBoundIsActive) {
+  // A regular triangulated strip: every edge has length 1, so gamma = 1/2 solves
+  // gamma_i + gamma_j = l_ij exactly and lies inside the bounds [1/(20 sqrt 2), 1/sqrt 2].
+  std::vector<double> xyz;
+  std::vector<Triangle> f;
+  for (int y = 0; y <= 4; ++y)
+    for (int x = 0; x <= 6; ++x) xyz.insert(xyz.end(), {x + 0.5 * (y % 2), y * std::sqrt(3.0) / 2, 0.0});
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 6; ++x) {
+      const uint32_t a = uint32_t(y * 7 + x), b = a + 1, c = a + 7, d = c + 1;
+      if (y % 2 == 0) f.push_back({a, b, c}), f.push_back({b, d, c});
+      else f.push_back({a, d, c}), f.push_back({a, b, d});
+    }
+  const SurfaceMesh m(xyz.size() / 3, f, "strip");
+  const auto metric = initialMetric(m, mesh::edgeLengths(m, xyz));
+  for (double g : metric.gamma) EXPECT_NEAR(g, 0.5, 1e-9);
+  for (double I : metric.inversive) EXPECT_NEAR(I, 1.0, 1e-8);
+  EXPECT_EQ(metric.radiiAtBound, 0u);
+}
+
+TEST(RicciFlow, GaussBonnetHoldsAndBoundaryRadiiStayFixedOnTheFaceMesh) {
+  // The face scan has a boundary sliver (margin 0.6% of its perimeter) that the flow collapses
+  // at t = 0.0616 whatever the step (measured 2026-12-12): the step control halves, then takes
+  // the step on the degenerate-angle extension. Gauss-Bonnet must hold throughout.
   MSCALE_REQUIRE_DATA(path, "faces/neutral.ply");
   const PointSet p = io::readScan(path);
   const SurfaceMesh m(p.size(), p.faces, path);
   const auto metric = initialMetric(m, mesh::edgeLengths(m, p.positions));
-  RicciFlow flow(m, metric);
-  for (int s = 0; s < 6; ++s) {
-    const double dt = flow.step(0.05);
-    ASSERT_GT(dt, 0.0) << s;
-    ASSERT_TRUE(validMetric(m, flow.lengths())) << s;
-    EXPECT_NEAR(sum(flow.curvature()), 2 * M_PI * double(m.eulerCharacteristic()), 1e-8) << s;
+  for (TimeScheme scheme : {TimeScheme::LinearlyImplicit, TimeScheme::Explicit}) {
+    RicciFlow flow(m, metric, scheme);
+    size_t degenerate = 0;
+    while (flow.time() < 0.3) {
+      const StepReport r = flow.step(0.05);
+      ASSERT_GT(r.dt, 0.0) << flow.time();
+      degenerate = std::max(degenerate, r.degenerateFaces);
+      ASSERT_NEAR(sum(flow.curvature()), 2 * M_PI * double(m.eulerCharacteristic()), 1e-8) << flow.time();
+    }
     for (size_t v = 0; v < m.vertexCount(); ++v)  // boundary radii stay fixed (adiabatic boundary)
       if (m.isBoundaryVertex(v)) ASSERT_EQ(flow.u()[v], std::log(metric.gamma[v])) << v;
+    EXPECT_GT(flow.halvings(), 0u);
+    EXPECT_GE(degenerate, 1u);
+    // The flow diffuses curvature: its largest magnitude on the interior falls.
+    double k0 = 0, k1 = 0;
+    RicciFlow start(m, metric, scheme);
+    for (size_t v = 0; v < m.vertexCount(); ++v)
+      if (flow.freeVertices()[v]) k0 = std::max(k0, std::fabs(start.curvature()[v])), k1 = std::max(k1, std::fabs(flow.curvature()[v]));
+    EXPECT_LT(k1, 0.7 * k0);
   }
-  EXPECT_GT(flow.halvings(), 0u);
 }
 
 TEST(RicciFlow, FlatDiskStaysFlat) {
@@ -140,8 +170,21 @@ TEST(RicciFlow, ClosedGenusZeroMeshReachesItsTarget) {
   const double start = gap();
   ASSERT_GT(start, 1e-2);  // the bumps make the initial curvature far from uniform
   for (int s = 0; s < 3000 && gap() > 1e-8; ++s) {
-    ASSERT_GT(flow.step(0.1), 0.0);
+    ASSERT_GT(flow.step(0.1).dt, 0.0);
     ASSERT_NEAR(sum(flow.curvature()), 4 * M_PI, 1e-9);
   }
   EXPECT_LT(gap(), 1e-6 * std::max(1.0, start)) << "from " << start;
+}
+
+TEST(RicciFlow, NewtonReachesTheTargetOfAClosedMeshInFewSteps) {
+  std::vector<double> xyz;
+  std::vector<Triangle> f;
+  bumpySphere(3, 0.25, xyz, f);  // 642 vertices
+  const SurfaceMesh m(xyz.size() / 3, f, "sphere");
+  RicciFlow flow(m, initialMetric(m, mesh::edgeLengths(m, xyz)));
+  ASSERT_GT(flow.targetGap(), 1e-2);
+  const size_t steps = flow.solveToTarget(1e-9);
+  EXPECT_LT(flow.targetGap(), 1e-9) << steps;
+  EXPECT_LE(steps, 20u);  // quadratic convergence from a convex energy's nearby start
+  EXPECT_NEAR(sum(flow.curvature()), 4 * M_PI, 1e-9);
 }

@@ -111,9 +111,15 @@ size_t RicciFlow::solveToTarget(double tol, size_t maxSteps) {
   size_t steps = 0;
   for (double gap = targetGap(); gap > tol && steps < maxSteps; ++steps) {
     std::vector<double> rhs(V, 0.0), du(V, 0.0), u(V);
+    double mean = 0, count = 0;
     for (size_t v = 0; v < V; ++v)
-      if (free_[v]) rhs[v] = target_[v] - K_[v];
-    solveConjugateGradient(jacobian(), free_, rhs, du, 1e-10, 10 * V + 100);
+      if (free_[v]) rhs[v] = target_[v] - K_[v], mean += rhs[v], ++count;
+    // Closed surface: L's kernel is the constant vector (a global scaling changes no angle), and
+    // CG needs the right-hand side orthogonal to it; sum(K_hat - K) is 0 up to rounding.
+    if (mesh_->boundaryLoops().empty() && count > 0)
+      for (size_t v = 0; v < V; ++v)
+        if (free_[v]) rhs[v] -= mean / count;
+    solveConjugateGradient(jacobian(), free_, rhs, du, 1e-12, 10 * V + 100);
     const std::vector<double> start = u_;
     bool accepted = false;
     for (double s = 1; s > 1e-6 && !accepted; s /= 2) {
