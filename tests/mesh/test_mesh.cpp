@@ -3,7 +3,9 @@
 // Laplacian, mixed areas, and clear errors for meshes that are not oriented 2-manifolds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "mscale/core/error.h"
 #include "mscale/io/scan_reader.h"
@@ -152,4 +154,103 @@ TEST(SurfaceMesh, BadMeshesGetErrorsNamingTheProblem) {
   EXPECT_EQ(SurfaceMesh(4, {{0, 1, 2}}, "ok", SurfaceMesh::Isolated::Ignore).eulerCharacteristic(), 1);
   // Bowtie: two triangles sharing only vertex 0.
   expectError(5, {{0, 1, 2}, {0, 3, 4}}, "non-manifold vertex");
+}
+
+// --- geodesic balls and the degenerate-angle extension ---
+#include "mscale/mesh/geodesic_ball.h"
+
+namespace {
+/// A planar grid of n x n squares of side h, jittered, each split along alternating diagonals.
+void grid(int n, double h, double jitter, std::vector<double>& xyz, std::vector<Triangle>& f) {
+  for (int y = 0; y <= n; ++y)
+    for (int x = 0; x <= n; ++x) {
+      const bool edge = x == 0 || y == 0 || x == n || y == n;
+      const double jx = edge ? 0 : jitter * std::sin(12.9898 * x + 78.233 * y);
+      const double jy = edge ? 0 : jitter * std::cos(4.1414 * x + 3.7 * y);
+      xyz.insert(xyz.end(), {h * (x + jx), h * (y + jy), 0.0});
+    }
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const uint32_t a = uint32_t(y * (n + 1) + x), b = a + 1, c = a + uint32_t(n) + 1, d = c + 1;
+      if ((x + y) % 2) f.push_back({a, b, d}), f.push_back({a, d, c});
+      else f.push_back({a, b, c}), f.push_back({b, d, c});
+    }
+}
+}  // namespace
+
+TEST(GeodesicBall, FastMarchingOnAPlaneIsCloseToEuclideanAndBeatsDijkstra) {
+  std::vector<double> xyz;
+  std::vector<Triangle> f;
+  grid(40, 0.1, 0.15, xyz, f);
+  const SurfaceMesh m(xyz.size() / 3, f, "grid");
+  const IntrinsicGeometry g(m, edgeLengths(m, xyz));
+  GeodesicBall ball(g);
+  const uint32_t source = 20 * 41 + 20;
+  const double R = 1.5;
+  const auto& b = ball.compute(source, R);
+  double worst = 0, mean = 0;
+  size_t n = 0;
+  for (const auto& [v, d] : b) {
+    const double ex = std::hypot(xyz[3 * v] - xyz[3 * source], xyz[3 * v + 1] - xyz[3 * source + 1]);
+    EXPECT_LE(d, R);
+    if (ex < 0.3) continue;  // the point source's own first-order error
+    worst = std::max(worst, std::fabs(d - ex) / ex), mean += std::fabs(d - ex) / ex, ++n;
+  }
+  mean /= double(n);
+  // Every vertex within R (by Euclidean distance less a margin) is in the ball.
+  size_t inside = 0;
+  for (size_t v = 0; v < m.vertexCount(); ++v)
+    if (std::hypot(xyz[3 * v] - xyz[3 * source], xyz[3 * v + 1] - xyz[3 * source + 1]) < 0.95 * R) ++inside;
+  size_t ballInside = 0;
+  for (const auto& [v, d] : b)
+    if (std::hypot(xyz[3 * v] - xyz[3 * source], xyz[3 * v + 1] - xyz[3 * source + 1]) < 0.95 * R) ++ballInside;
+  EXPECT_EQ(ballInside, inside);
+  // The edge-graph distance (Dijkstra) as the baseline fast marching must beat clearly.
+  std::vector<double> dj(m.vertexCount(), 1e300);
+  std::vector<std::pair<double, uint32_t>> heap = {{0.0, source}};
+  dj[source] = 0;
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+    const auto [d, v] = heap.back();
+    heap.pop_back();
+    if (d > dj[v]) continue;
+    for (size_t e = 0; e < m.edgeCount(); ++e) {
+      const auto& ij = m.edge(e);
+      if (ij[0] != v && ij[1] != v) continue;
+      const uint32_t w = ij[0] == v ? ij[1] : ij[0];
+      if (d + g.length(e) < dj[w]) dj[w] = d + g.length(e), heap.push_back({dj[w], w}), std::push_heap(heap.begin(), heap.end(), std::greater<>());
+    }
+  }
+  double djMean = 0;
+  for (const auto& [v, d] : b) {
+    const double ex = std::hypot(xyz[3 * v] - xyz[3 * source], xyz[3 * v + 1] - xyz[3 * source + 1]);
+    if (ex >= 0.3) djMean += std::fabs(dj[v] - ex) / ex;
+  }
+  djMean /= double(n);
+  // Measured 2026-12-12: fast marching mean 2.6%, worst 11.8% (near the source, where a
+  // point source is far from a planar wave); Dijkstra mean 6.0%.
+  EXPECT_LT(mean, 0.5 * djMean) << djMean;
+  EXPECT_LT(mean, 0.03) << worst;
+  // Sorted by distance, and the source first.
+  EXPECT_EQ(b.front().first, source);
+  for (size_t i = 1; i < b.size(); ++i) EXPECT_GE(b[i].second, b[i - 1].second);
+}
+
+TEST(IntrinsicGeometry, DegenerateAngleExtensionKeepsGaussBonnet) {
+  // Two faces sharing an edge; the lengths of one break its triangle inequality.
+  const std::vector<Triangle> f = {{0, 1, 2}, {0, 2, 3}};
+  const SurfaceMesh m(4, f, "pair");
+  std::vector<double> l(m.edgeCount(), 1.0);
+  for (size_t e = 0; e < m.edgeCount(); ++e)
+    if (m.edge(e) == std::array<uint32_t, 2>{1, 2}) l[e] = 2.5;  // 2.5 > 1 + 1
+  EXPECT_THROW(IntrinsicGeometry(m, l), std::invalid_argument);
+  const IntrinsicGeometry g(m, l, IntrinsicGeometry::Degenerate::Extend);
+  EXPECT_EQ(g.degenerateCount(), 1u);
+  EXPECT_TRUE(g.isDegenerate(0));
+  EXPECT_EQ(g.faceArea(0), 0.0);
+  EXPECT_DOUBLE_EQ(g.cornerAngle(0, 0), M_PI);  // opposite the long edge 1-2
+  double total = 0;
+  for (size_t v = 0; v < 4; ++v) total += g.angleDeficit(v);
+  EXPECT_NEAR(total, 2 * M_PI * double(m.eulerCharacteristic()), 1e-12);
+  EXPECT_TRUE(std::isfinite(g.cotanWeight(0)));
 }
