@@ -77,6 +77,7 @@ class Collapser {
     if (!o.vertexWeights.empty())
       for (size_t v = 0; v < V; ++v) Q_[v] *= o.vertexWeights[v];
     stamp_.assign(V, 0);
+    refused_.resize(V);
     for (size_t e = 0; e < m.edgeCount(); ++e) push(m.edge(e)[0], m.edge(e)[1]);
     faceCount_ = m.faceCount();
   }
@@ -87,6 +88,8 @@ class Collapser {
       heap_.pop();
       if (!vf_[c.u].size() || !vf_[c.v].size() || stamp_[c.u] != c.stampU || stamp_[c.v] != c.stampV) continue;
       if (!collapse(c.u, c.v, c.x)) {
+        // Refused now; it may become allowed when its neighbourhood changes (see collapse()).
+        refused_[c.u].push_back(c.v);
         ++out.rejected;
         continue;
       }
@@ -171,7 +174,11 @@ class Collapser {
         const Vec3 after = (q[1] - q[0]).cross(q[2] - q[0]);
         if (!(after.dot(before) > 0)) return false;
       }
-    for (uint32_t f : shared) alive_[f] = 0, --faceCount_;
+    for (uint32_t f : shared) {
+      alive_[f] = 0, --faceCount_;
+      for (uint32_t w : faces_[f])
+        if (w != u && w != v) vf_[w].erase(std::find(vf_[w].begin(), vf_[w].end(), f));
+    }
     std::vector<uint32_t> merged;
     for (uint32_t a : {u, v})
       for (uint32_t f : vf_[a]) {
@@ -189,7 +196,18 @@ class Collapser {
     Q_[u] += Q_[v];
     ++stamp_[u];
     ++stamp_[v];
-    for (uint32_t w : neighbours(u)) push(u, w);
+    const auto ring = neighbours(u);
+    for (uint32_t w : ring) push(u, w);
+    // Refused collapses next to the change get another chance: the link condition and the face
+    // flips of an edge depend on its neighbours.
+    for (uint32_t a : ring) {
+      std::vector<uint32_t> again;
+      again.swap(refused_[a]);
+      for (uint32_t b : again)
+        if (!vf_[a].empty() && !vf_[b].empty() && b != u) push(a, b);
+    }
+    refused_[u].clear();
+    refused_[v].clear();
     return true;
   }
 
@@ -201,6 +219,7 @@ class Collapser {
   std::vector<std::vector<uint32_t>> vf_;
   std::vector<Quadric> Q_;
   std::vector<uint32_t> stamp_;
+  std::vector<std::vector<uint32_t>> refused_;  // per vertex: the other ends of refused collapses
   size_t faceCount_ = 0;
   std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> heap_;
 };
