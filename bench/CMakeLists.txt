@@ -19,3 +19,7 @@ target_link_libraries(bench_gls PRIVATE mscale benchmark::benchmark pcl_surface 
 
 add_executable(bench_equalizer bench_equalizer.cpp)
 target_link_libraries(bench_equalizer PRIVATE mscale benchmark::benchmark)
+
+# Experiments of seed 000 (figures for the issue notes), run by harness.sh.
+add_executable(igss_repeatability igss_repeatability.cpp)
+target_link_libraries(igss_repeatability PRIVATE mscale)

@@ -32,6 +32,12 @@ std::array<double, 3> powerCentreWeights(const std::array<double, 3>& a, const s
 EdgeMatrix curvatureJacobian(const mesh::SurfaceMesh& mesh, const std::vector<double>& l,
                              const std::vector<double>& gamma) {
   EdgeMatrix L(mesh);
+  curvatureJacobian(mesh, l, gamma, L);
+  return L;
+}
+
+void curvatureJacobian(const mesh::SurfaceMesh& mesh, const std::vector<double>& l, const std::vector<double>& gamma,
+                       EdgeMatrix& L) {
   // Per face, then gathered per edge and per row: every entry is written by one task, its
   // terms added in a fixed order, so the matrix does not depend on the thread count.
   std::vector<std::array<double, 3>> w(mesh.faceCount());
@@ -52,7 +58,6 @@ EdgeMatrix curvatureJacobian(const mesh::SurfaceMesh& mesh, const std::vector<do
     L.offDiagonal[e] = s;
   });
   L.setZeroRowSums();
-  return L;
 }
 
 }  // namespace mscale::ricci

@@ -25,5 +25,8 @@ std::array<double, 3> powerCentreWeights(const std::array<double, 3>& a, const s
 /// inequality broken) adds nothing: its extended angles (0, 0, pi) do not depend on u.
 EdgeMatrix curvatureJacobian(const mesh::SurfaceMesh& mesh, const std::vector<double>& lengths,
                              const std::vector<double>& gamma);
+/// The same, into `L` (a matrix of this mesh: its adjacency is reused).
+void curvatureJacobian(const mesh::SurfaceMesh& mesh, const std::vector<double>& lengths,
+                       const std::vector<double>& gamma, EdgeMatrix& L);
 
 }  // namespace mscale::ricci

@@ -1,5 +1,6 @@
 #include "mscale/ricci/edge_matrix.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <tbb/parallel_for.h>
@@ -9,30 +10,33 @@ namespace mscale::ricci {
 EdgeMatrix::EdgeMatrix(const mesh::SurfaceMesh& mesh)
     : diagonal(mesh.vertexCount(), 0.0), offDiagonal(mesh.edgeCount(), 0.0), mesh_(&mesh) {
   const size_t V = mesh.vertexCount(), E = mesh.edgeCount();
-  start_.assign(V + 1, 0);
+  auto adj = std::make_shared<Adjacency>();
+  adj->start.assign(V + 1, 0);
   for (size_t e = 0; e < E; ++e)
-    for (uint32_t v : mesh.edge(e)) ++start_[v + 1];
-  for (size_t v = 0; v < V; ++v) start_[v + 1] += start_[v];
-  col_.resize(2 * E);
-  edge_.resize(2 * E);
-  std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (uint32_t v : mesh.edge(e)) ++adj->start[v + 1];
+  for (size_t v = 0; v < V; ++v) adj->start[v + 1] += adj->start[v];
+  adj->col.resize(2 * E);
+  adj->edge.resize(2 * E);
+  std::vector<uint32_t> fill(adj->start.begin(), adj->start.end() - 1);
   for (size_t e = 0; e < E; ++e) {
     const auto& ij = mesh.edge(e);
-    col_[fill[ij[0]]] = ij[1], edge_[fill[ij[0]]++] = uint32_t(e);
-    col_[fill[ij[1]]] = ij[0], edge_[fill[ij[1]]++] = uint32_t(e);
+    adj->col[fill[ij[0]]] = ij[1], adj->edge[fill[ij[0]]++] = uint32_t(e);
+    adj->col[fill[ij[1]]] = ij[0], adj->edge[fill[ij[1]]++] = uint32_t(e);
   }
+  adj_ = std::move(adj);
 }
 
 double EdgeMatrix::row(size_t v, const std::vector<double>& x) const {
+  const Adjacency& a = *adj_;
   double y = diagonal[v] * x[v];
-  for (uint32_t k = start_[v]; k < start_[v + 1]; ++k) y += offDiagonal[edge_[k]] * x[col_[k]];
+  for (uint32_t k = a.start[v]; k < a.start[v + 1]; ++k) y += offDiagonal[a.edge[k]] * x[a.col[k]];
   return y;
 }
 
 void EdgeMatrix::setZeroRowSums() {
   tbb::parallel_for(size_t(0), diagonal.size(), [&](size_t v) {
     double d = 0;
-    for (uint32_t k = start_[v]; k < start_[v + 1]; ++k) d -= offDiagonal[edge_[k]];
+    for (uint32_t k = adj_->start[v]; k < adj_->start[v + 1]; ++k) d -= offDiagonal[adj_->edge[k]];
     diagonal[v] = d;
   });
 }

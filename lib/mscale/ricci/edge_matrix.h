@@ -4,6 +4,7 @@
 // equations are both of this form.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "mscale/mesh/surface_mesh.h"
@@ -28,8 +29,12 @@ class EdgeMatrix {
 
  private:
   const mesh::SurfaceMesh* mesh_;
-  // Vertex adjacency (CSR): neighbours of v are col_[start_[v] .. start_[v+1]) through edge_[].
-  std::vector<uint32_t> start_, col_, edge_;
+  // Vertex adjacency (CSR): neighbours of v are col[start[v] .. start[v+1]) through edge[];
+  // shared by the matrices of one mesh.
+  struct Adjacency {
+    std::vector<uint32_t> start, col, edge;
+  };
+  std::shared_ptr<const Adjacency> adj_;
 };
 
 struct SolveReport {

@@ -26,6 +26,7 @@ RicciFlow::RicciFlow(const mesh::SurfaceMesh& mesh, CirclePackingMetric metric, 
     u_[v] = std::log(metric_.gamma[v]);
     free_[v] = !mesh.isBoundaryVertex(v) && !mesh.isIsolated(v);
   }
+  pattern_ = std::make_unique<EdgeMatrix>(mesh);
   std::vector<double> u = u_;
   degenerate_.assign(mesh.faceCount(), 0);
   if (!tryMetric(u, false) || degenerateCount() > 0)
@@ -45,11 +46,13 @@ bool RicciFlow::tryMetric(std::vector<double>& u, bool allowNewDegenerate) {
   for (double x : l)
     if (!(x > 0 && std::isfinite(x))) return false;
   std::vector<uint8_t> degenerate(mesh_->faceCount());
-  for (size_t f = 0; f < degenerate.size(); ++f) {
+  tbb::parallel_for(size_t(0), degenerate.size(), [&](size_t f) {
     const double a = l[mesh_->faceEdge(f, 0)], b = l[mesh_->faceEdge(f, 1)], c = l[mesh_->faceEdge(f, 2)];
     degenerate[f] = !(a < b + c && b < a + c && c < a + b);
-    if (degenerate[f] && !degenerate_[f] && !allowNewDegenerate) return false;
-  }
+  });
+  if (!allowNewDegenerate)
+    for (size_t f = 0; f < degenerate.size(); ++f)
+      if (degenerate[f] && !degenerate_[f]) return false;
   u_.swap(u);
   l_.swap(l);
   degenerate_.swap(degenerate);
@@ -68,8 +71,10 @@ double RicciFlow::targetGap() const {
 
 EdgeMatrix RicciFlow::jacobian() const {
   std::vector<double> gamma(u_.size());
-  for (size_t v = 0; v < u_.size(); ++v) gamma[v] = std::exp(u_[v]);
-  return curvatureJacobian(*mesh_, l_, gamma);
+  tbb::parallel_for(size_t(0), u_.size(), [&](size_t v) { gamma[v] = std::exp(u_[v]); });
+  EdgeMatrix L = *pattern_;
+  curvatureJacobian(*mesh_, l_, gamma, L);
+  return L;
 }
 
 StepReport RicciFlow::step(double dt) {

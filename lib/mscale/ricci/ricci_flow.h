@@ -82,6 +82,7 @@ class RicciFlow {
   std::vector<double> u_, l_, K_, target_;
   std::vector<uint8_t> free_, degenerate_;
   std::unique_ptr<mesh::IntrinsicGeometry> geo_;
+  std::unique_ptr<EdgeMatrix> pattern_;  // the mesh's matrix sparsity, built once
   double t_ = 0;
   size_t halvings_ = 0;
   const LinearSolver* solver_ = nullptr;

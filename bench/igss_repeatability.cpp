@@ -1,0 +1,82 @@
+// Keypoint repeatability under noise (seed 000 §4.2, Fig. 4 and 5): the mesh's vertices are
+// moved along their normals by uniform noise in [-a, a], a = 0, 5, 7.5 and 10% of the bounding
+// ball radius; a keypoint of the clean mesh repeats when the noisy mesh has a keypoint within
+// its support radius (geodesic, on the clean metric) at a saved scale at most one step away.
+// Usage: igss_repeatability MESH [--steps N --dt D --save-every S]. Prints a table.
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "mscale/igss/keypoints.h"
+#include "mscale/igss/scale_space.h"
+#include "mscale/io/scan_reader.h"
+#include "mscale/mesh/embedding.h"
+#include "mscale/mesh/geodesic_ball.h"
+
+using namespace mscale;
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: igss_repeatability MESH\n");
+    return 2;
+  }
+  const PointSet p = io::readScan(argv[1]);
+  const mesh::SurfaceMesh m(p.size(), p.faces, argv[1], mesh::SurfaceMesh::Isolated::Ignore);
+  const size_t V = p.size();
+  // Area-weighted vertex normals and the bounding ball (centroid, farthest vertex).
+  std::vector<double> n(3 * V, 0.0);
+  for (const auto& t : p.faces) {
+    const double* a = &p.positions[3 * t[0]];
+    const double* b = &p.positions[3 * t[1]];
+    const double* c = &p.positions[3 * t[2]];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double x[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    for (uint32_t v : t)
+      for (int k = 0; k < 3; ++k) n[3 * v + size_t(k)] += x[k];
+  }
+  double centre[3] = {0, 0, 0}, radius = 0;
+  for (size_t v = 0; v < V; ++v)
+    for (int k = 0; k < 3; ++k) centre[k] += p.positions[3 * v + size_t(k)] / double(V);
+  for (size_t v = 0; v < V; ++v) {
+    const double* q = &p.positions[3 * v];
+    radius = std::max(radius, std::hypot(q[0] - centre[0], q[1] - centre[1], q[2] - centre[2]));
+    const double len = std::hypot(n[3 * v], n[3 * v + 1], n[3 * v + 2]);
+    for (int k = 0; k < 3; ++k) n[3 * v + size_t(k)] = len > 0 ? n[3 * v + size_t(k)] / len : 0;
+  }
+  igss::ScaleSpaceOptions o;  // the `mscale igss` defaults
+  const auto l0 = mesh::edgeLengths(m, p.positions);
+  const auto clean = igss::detectKeypoints(m, igss::buildScaleSpace(m, l0, o));
+  const mesh::IntrinsicGeometry g(m, l0);
+  mesh::GeodesicBall ball(g);
+  std::printf("%s: %zu vertices, bounding radius %.4g, %zu clean keypoints\n", argv[1], V, radius, clean.size());
+  std::printf("noise %%R | keypoints | repeated all | repeated t >= 0.5 | repeated t >= 1\n");
+  for (double level : {0.0, 0.05, 0.075, 0.10}) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> U(-1, 1);
+    std::vector<double> xyz = p.positions;
+    for (size_t v = 0; v < V; ++v) {
+      const double d = level * radius * U(rng);
+      for (int k = 0; k < 3; ++k) xyz[3 * v + size_t(k)] += d * n[3 * v + size_t(k)];
+    }
+    const auto noisy = igss::detectKeypoints(m, igss::buildScaleSpace(m, mesh::edgeLengths(m, xyz), o));
+    std::vector<std::vector<uint32_t>> scalesAt(V);
+    for (const auto& k : noisy) scalesAt[k.vertex].push_back(k.scaleIndex);
+    size_t rep[3] = {0, 0, 0}, tot[3] = {0, 0, 0};
+    for (const auto& k : clean) {
+      bool found = false;
+      for (const auto& [v, d] : ball.compute(k.vertex, k.radius)) {
+        for (uint32_t s : scalesAt[v]) found = found || (s + 1 >= k.scaleIndex && s <= k.scaleIndex + 1);
+        if (found) break;
+      }
+      const bool cls[3] = {true, k.t >= 0.5, k.t >= 1.0};
+      for (int c = 0; c < 3; ++c)
+        if (cls[c]) ++tot[c], rep[c] += found;
+    }
+    std::printf("%7.1f%% | %9zu | %5.1f%% of %zu | %5.1f%% of %zu | %5.1f%% of %zu\n", 100 * level, noisy.size(),
+                100.0 * double(rep[0]) / double(std::max<size_t>(tot[0], 1)), tot[0],
+                100.0 * double(rep[1]) / double(std::max<size_t>(tot[1], 1)), tot[1],
+                100.0 * double(rep[2]) / double(std::max<size_t>(tot[2], 1)), tot[2]);
+  }
+  return 0;
+}
