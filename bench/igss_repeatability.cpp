@@ -2,7 +2,7 @@
 // moved along their normals by uniform noise in [-a, a], a = 0, 5, 7.5 and 10% of the bounding
 // ball radius; a keypoint of the clean mesh repeats when the noisy mesh has a keypoint within
 // its support radius (geodesic, on the clean metric) at a saved scale at most one step away.
-// Usage: igss_repeatability MESH [--steps N --dt D --save-every S]. Prints a table.
+// Usage: igss_repeatability MESH [DT [STEPS]] (defaults: those of `mscale igss`). Prints a table.
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -45,12 +45,16 @@ int main(int argc, char** argv) {
     for (int k = 0; k < 3; ++k) n[3 * v + size_t(k)] = len > 0 ? n[3 * v + size_t(k)] / len : 0;
   }
   igss::ScaleSpaceOptions o;  // the `mscale igss` defaults
+  if (argc > 2) o.dt = std::stod(argv[2]);
+  if (argc > 3) o.steps = size_t(std::stoul(argv[3]));
+  const double tBig = 0.25 * o.dt * double(o.steps), tHuge = 0.5 * o.dt * double(o.steps);
   const auto l0 = mesh::edgeLengths(m, p.positions);
   const auto clean = igss::detectKeypoints(m, igss::buildScaleSpace(m, l0, o));
   const mesh::IntrinsicGeometry g(m, l0);
   mesh::GeodesicBall ball(g);
   std::printf("%s: %zu vertices, bounding radius %.4g, %zu clean keypoints\n", argv[1], V, radius, clean.size());
-  std::printf("noise %%R | keypoints | repeated all | repeated t >= 0.5 | repeated t >= 1\n");
+  std::printf("dt %g, %zu steps; noise %%R | keypoints | repeated all | repeated t >= %g | repeated t >= %g\n", o.dt,
+              o.steps, tBig, tHuge);
   for (double level : {0.0, 0.05, 0.075, 0.10}) {
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> U(-1, 1);
@@ -69,7 +73,7 @@ int main(int argc, char** argv) {
         for (uint32_t s : scalesAt[v]) found = found || (s + 1 >= k.scaleIndex && s <= k.scaleIndex + 1);
         if (found) break;
       }
-      const bool cls[3] = {true, k.t >= 0.5, k.t >= 1.0};
+      const bool cls[3] = {true, k.t >= tBig, k.t >= tHuge};
       for (int c = 0; c < 3; ++c)
         if (cls[c]) ++tot[c], rep[c] += found;
     }
