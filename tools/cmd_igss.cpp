@@ -76,7 +76,7 @@ int cmdIgss(int argc, char** argv) {
                 mesh.size(), mesh.faces.size(), s.t.size(), s.t.front(), s.t.back(), s.seconds,
                 s.seconds / double(opt.flow.steps));
     std::printf("  radii: %s; step halvings %zu; faces on the degenerate-angle extension at the end: %zu\n",
-                run.initialisation.c_str(), s.halvings, s.degenerateFaces);
+                s.initialisation.c_str(), s.halvings, s.degenerateFaces);
     std::printf("  %zu keypoints; saliency > 0 on %zu vertices\n", run.keypoints.size(),
                 size_t(std::count_if(run.saliency.begin(), run.saliency.end(), [](double x) { return x > 0; })));
   }

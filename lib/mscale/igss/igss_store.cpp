@@ -44,7 +44,7 @@ void writeIgssStore(const std::string& path, const io::StoreInfo& info, const Po
   w.writeRows("/igss/saliency", 0, V, run.saliency.data());
   w.setDoubleAttribute("/igss/curvature", "mean_vertex_area", s.meanVertexArea);
   w.setStringAttribute("/igss/curvature", "scheme", run.scheme);
-  w.setStringAttribute("/igss/curvature", "initial_radii", run.initialisation);
+  w.setStringAttribute("/igss/curvature", "initial_radii", s.initialisation);
   w.setIntAttribute("/igss/curvature", "partitions", int64_t(run.partitions));
   w.setIntAttribute("/igss/curvature", "step_halvings", int64_t(s.halvings));
   w.setIntAttribute("/igss/curvature", "degenerate_faces", int64_t(s.degenerateFaces));

@@ -16,7 +16,6 @@ struct IgssRun {
   std::vector<Keypoint> keypoints;
   std::vector<double> saliency;
   std::string scheme;          // "implicit" or "explicit"
-  std::string initialisation;  // of the circle-packing radii
   size_t partitions = 1;
 };
 

@@ -27,7 +27,6 @@ IgssRun runIgss(const PointSet& points, const std::string& source, const IgssOpt
   const mesh::IntrinsicGeometry& input = *inputMetric;
   IgssRun run;
   run.scheme = o.flow.scheme == ricci::TimeScheme::LinearlyImplicit ? "implicit" : "explicit";
-  run.initialisation = ricci::initialMetric(m, lengths).initialisation;
   run.partitions = o.flow.partitions;
   {
     Progress progress("igss flow", o.flow.steps, "steps", o.quiet);

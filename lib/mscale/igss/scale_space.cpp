@@ -25,7 +25,9 @@ ScaleSpace buildScaleSpace(const mesh::SurfaceMesh& mesh, const std::vector<doub
                            const ScaleSpaceOptions& o, const std::function<void(size_t)>& onStep) {
   const auto start = std::chrono::steady_clock::now();
   ScaleSpace s;
-  ricci::RicciFlow flow(mesh, ricci::initialMetric(mesh, lengths), o.scheme);
+  ricci::CirclePackingMetric metric = ricci::initialMetric(mesh, lengths);
+  s.initialisation = metric.initialisation;
+  ricci::RicciFlow flow(mesh, std::move(metric), o.scheme);
   std::unique_ptr<ricci::PartitionedSolver> partitioned;
   if (o.partitions > 1) {
     partitioned = std::make_unique<ricci::PartitionedSolver>(mesh, o.partitions);
@@ -52,7 +54,6 @@ ScaleSpace buildScaleSpace(const mesh::SurfaceMesh& mesh, const std::vector<doub
       const ricci::StepReport r = flow.step(goal - flow.time());
       if (r.dt == 0) throw std::runtime_error("Ricci flow: no valid step at t = " + std::to_string(flow.time()));
       s.halvings += r.halvings;
-      s.cgIterations += r.cgIterations;
       s.degenerateFaces = r.degenerateFaces;
     }
     if (k % o.saveEvery == 0) save();

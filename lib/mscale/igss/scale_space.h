@@ -3,6 +3,7 @@
 #pragma once
 #include <cstddef>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "mscale/mesh/surface_mesh.h"
@@ -23,7 +24,8 @@ struct ScaleSpace {
   std::vector<std::vector<double>> curvature;  // [step][vertex]: K_i (Eq. 5)
   std::vector<std::vector<double>> response;   // [step][vertex]: t * Delta K (Eq. 13 to 15)
   double meanVertexArea = 0;  // mean mixed area of the input metric (radius normalisation)
-  size_t halvings = 0, degenerateFaces = 0, cgIterations = 0;
+  size_t halvings = 0, degenerateFaces = 0;
+  std::string initialisation;  // of the circle-packing radii (CirclePackingMetric)
   double seconds = 0;  // flow time in seconds, for reports
 };
 

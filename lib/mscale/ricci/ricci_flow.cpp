@@ -99,12 +99,10 @@ StepReport RicciFlow::step(double dt) {
       if (!s.converged) continue;
     }
     for (size_t v = 0; v < V; ++v) u[v] = u_[v] + du[v];
-    const size_t before = degenerateCount();
     if (!tryMetric(u, rep.halvings >= kDegenerateHalvings)) continue;
     t_ += dt;
     rep.dt = dt;
     rep.degenerateFaces = degenerateCount();
-    rep.newlyDegenerate = rep.degenerateFaces > before ? rep.degenerateFaces - before : 0;
     return rep;
   }
   rep.halvings = 41;

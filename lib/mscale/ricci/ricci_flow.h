@@ -27,7 +27,6 @@ struct StepReport {
   size_t halvings = 0;    // halvings of the requested step
   size_t cgIterations = 0;
   size_t degenerateFaces = 0;  // faces on the degenerate-angle extension after the step
-  size_t newlyDegenerate = 0;  // of which became degenerate in this step
 };
 
 class RicciFlow {
