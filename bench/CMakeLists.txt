@@ -23,3 +23,6 @@ target_link_libraries(bench_equalizer PRIVATE mscale benchmark::benchmark)
 # Experiments of seed 000 (figures for the issue notes), run by harness.sh.
 add_executable(igss_repeatability igss_repeatability.cpp)
 target_link_libraries(igss_repeatability PRIVATE mscale)
+
+add_executable(igss_face_matching igss_face_matching.cpp)
+target_link_libraries(igss_face_matching PRIVATE mscale)
