@@ -81,10 +81,11 @@ mscale_module(mesh mscale_core TBB::tbb)
 mscale_module(ricci mscale_mesh TBB::tbb metis)
 mscale_module(igss mscale_ricci)
 mscale_module(simplify mscale_mesh)
+mscale_module(volume mscale_mesh TBB::tbb)
 
 add_library(mscale INTERFACE)
 target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth mscale_multiscale
-                      mscale_mesh mscale_ricci mscale_igss mscale_simplify)
+                      mscale_mesh mscale_ricci mscale_igss mscale_simplify mscale_volume)
 
 # --- the CLI: build/mscale ---
 file(GLOB tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
@@ -104,6 +105,7 @@ mscale_test(mesh mscale)
 mscale_test(ricci mscale)
 mscale_test(igss mscale)
 mscale_test(simplify mscale)
+mscale_test(volume mscale)
 
 # --- benchmarks ---
 if(MSCALE_BENCH)

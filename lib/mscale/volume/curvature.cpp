@@ -1,0 +1,113 @@
+#include "mscale/volume/curvature.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+
+#include <tbb/parallel_for.h>
+
+#include "mscale/core/error.h"
+#include "mscale/mesh/surface_mesh.h"
+
+namespace mscale::volume {
+
+CurvatureField integralInvariantCurvature(const PointSet& in, const std::string& name, const CurvatureOptions& o,
+                                          const std::function<void(size_t)>& onRadius) {
+  if (in.faces.empty()) throw InputError(name, "no faces: integral invariants need a closed mesh (a solid)");
+  if (o.radii.empty()) throw std::invalid_argument("integralInvariantCurvature: no radius");
+  if (!(o.voxelsPerRadius >= 2)) throw std::invalid_argument("integralInvariantCurvature: voxelsPerRadius must be >= 2");
+  const mesh::SurfaceMesh m(in.size(), in.faces, name, mesh::SurfaceMesh::Isolated::Ignore);
+  if (!m.boundaryLoops().empty())
+    throw InputError(name, "the mesh has " + std::to_string(m.boundaryLoops().size()) +
+                               " boundary loop(s): integral invariants need a closed (watertight) mesh");
+  const size_t V = in.size();
+  // Centred frame: the bounding-box centre at the origin (UTM-sized coordinates lose no digits).
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = in.positions[size_t(k)];
+  for (size_t i = 0; i < 3 * V; ++i) lo[i % 3] = std::min(lo[i % 3], in.positions[i]), hi[i % 3] = std::max(hi[i % 3], in.positions[i]);
+  const double c[3] = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+  std::vector<double> P(3 * V);
+  for (size_t i = 0; i < 3 * V; ++i) P[i] = in.positions[i] - c[i % 3];
+  CurvatureField out;
+  out.unitScale = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) / 2;
+  if (!(out.unitScale > 0)) throw InputError(name, "all vertices coincide");
+  const size_t R = o.radii.size();
+  out.vertices = V;
+  out.estimates.resize(V * R);
+  // Rows run along one axis; where the surface is tangent to the rows (its silhouette seen
+  // along them), inside intervals appear and vanish between neighbouring rows and the (y, z)
+  // quadrature aliases (up to 5% of k at r = 32 h on a sphere). So each vertex uses the rows
+  // of the axis closest to its normal (area-weighted; |n_axis| >= 1/sqrt 3): the surface in
+  // its ball is then a graph over the rows' plane.
+  std::vector<uint8_t> axisOf(V, 0);
+  {
+    std::vector<double> n(3 * V, 0.0);
+    for (const auto& t : in.faces) {
+      const double* A = &P[3 * t[0]];
+      const double* B = &P[3 * t[1]];
+      const double* C = &P[3 * t[2]];
+      const double u[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]}, w[3] = {C[0] - A[0], C[1] - A[1], C[2] - A[2]};
+      const double x[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      for (uint32_t v : t)
+        for (int k = 0; k < 3; ++k) n[3 * v + size_t(k)] += x[k];
+    }
+    for (size_t v = 0; v < V; ++v) {
+      const double* q = &n[3 * v];
+      axisOf[v] = uint8_t(std::fabs(q[0]) >= std::fabs(q[1]) && std::fabs(q[0]) >= std::fabs(q[2]) ? 0
+                          : std::fabs(q[1]) >= std::fabs(q[2])                                   ? 1
+                                                                                                 : 2);
+    }
+  }
+  // Axis a's solid sees coordinates rotated cyclically so that axis a comes first.
+  std::array<std::vector<double>, 3> rotated;
+  for (int a = 0; a < 3; ++a) {
+    rotated[size_t(a)].resize(3 * V);
+    for (size_t v = 0; v < V; ++v)
+      for (int k = 0; k < 3; ++k) rotated[size_t(a)][3 * v + size_t(k)] = P[3 * v + size_t((a + k) % 3)];
+  }
+  for (size_t ri = 0; ri < R; ++ri) {
+    const double r = o.radii[ri] * (o.normalisedRadii ? out.unitScale : 1.0);
+    if (!(r > 0) || !std::isfinite(r)) throw std::invalid_argument("integralInvariantCurvature: radii must be positive");
+    const auto t0 = std::chrono::steady_clock::now();
+    size_t crossings = 0;
+    for (int a = 0; a < 3; ++a) {
+      const std::vector<double>& Q = rotated[size_t(a)];
+      const SolidColumns solid = [&] {
+        try {
+          return SolidColumns(Q, in.faces, r / o.voxelsPerRadius, r);
+        } catch (const NotWatertight& e) {
+          throw InputError(name, e.what());
+        }
+      }();
+      crossings += solid.crossingCount();
+      tbb::parallel_for(size_t(0), V, [&](size_t v) {
+        if (axisOf[v] != a) return;
+        if (m.isIsolated(v)) {
+          out.estimates[v * R + ri].status = CurvatureStatus::EmptyBall;
+          return;
+        }
+        const BallMoments local = ballMoments(solid, {Q[3 * v], Q[3 * v + 1], Q[3 * v + 2]}, r);
+        // Back to (x, y, z): rotated component k is original component (a + k) % 3.
+        BallMoments mo;
+        mo.volume = local.volume;
+        int back[3];
+        for (int k = 0; k < 3; ++k) back[(a + k) % 3] = k;
+        for (int i = 0; i < 3; ++i) mo.first[size_t(i)] = local.first[size_t(back[i])];
+        auto second = [&](int i, int j) {  // local.second in xx, yy, zz, xy, xz, yz order
+          static const int index[3][3] = {{0, 3, 4}, {3, 1, 5}, {4, 5, 2}};
+          return local.second[size_t(index[back[i]][back[j]])];
+        };
+        mo.second = {second(0, 0), second(1, 1), second(2, 2), second(0, 1), second(0, 2), second(1, 2)};
+        out.estimates[v * R + ri] = curvatureFromMoments(mo, r);
+      });
+    }
+    out.radii.push_back(r);
+    out.crossings.push_back(crossings);
+    out.seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (onRadius) onRadius(ri + 1);
+  }
+  return out;
+}
+
+}  // namespace mscale::volume

@@ -1,0 +1,41 @@
+// Integral-invariant curvature of a closed mesh at several radii (seed 001 §3.1): column solids
+// per radius (spacing r / voxelsPerRadius, so every radius costs the same number of rows per
+// ball), one per axis, each vertex's ball moments from the rows closest to its normal, in parallel.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mscale/core/point_set.h"
+#include "mscale/volume/integral_invariants.h"
+
+namespace mscale::volume {
+
+struct CurvatureOptions {
+  std::vector<double> radii = {0.03, 0.1};  // seed 001 §4.3
+  /// true: radii in the unit box, the model scaled so that its largest bounding-box side spans
+  /// [-1, 1] (seed 001 §4.3); false: radii in the input's units.
+  bool normalisedRadii = true;
+  /// The lattice spacing is h = r / voxelsPerRadius. On a sphere at r = R/5 the rms error of
+  /// k1, k2 is 10.5%, 2.5%, 0.63% of 1/R at 8, 16, 32 (tests/volume: about h^2); 32 keeps
+  /// every vertex within 2%.
+  double voxelsPerRadius = 32;
+};
+
+struct CurvatureField {
+  std::vector<double> radii;  // absolute (input units)
+  double unitScale = 1;       // input length per unit-box length: r_abs = r_unit * unitScale
+  size_t vertices = 0;
+  std::vector<CurvatureEstimate> estimates;  // [v * radii.size() + r], curvatures in 1 / input unit
+  std::vector<double> seconds;               // per radius: lattice and balls
+  std::vector<size_t> crossings;             // per radius: size of the column solid
+};
+
+/// Throws InputError (naming `name`) when the mesh has no faces, is not manifold (mesh::SurfaceMesh's
+/// checks) or has a boundary: integral invariants need the solid a closed surface bounds.
+/// `onRadius(done)` reports progress. Results do not depend on the thread count: each vertex's
+/// moments are summed by one task in a fixed row order.
+CurvatureField integralInvariantCurvature(const PointSet& mesh, const std::string& name, const CurvatureOptions& options,
+                                          const std::function<void(size_t)>& onRadius = {});
+
+}  // namespace mscale::volume

@@ -1,0 +1,102 @@
+#include "mscale/volume/solid_columns.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+namespace mscale::volume {
+
+namespace {
+struct Crossing {
+  uint64_t row;
+  double x;
+  bool operator<(const Crossing& o) const { return row != o.row ? row < o.row : x < o.x; }
+};
+
+/// Edge function of the directed edge a -> b at point (y, z) in the (y, z) plane, computed from
+/// the endpoints in a canonical (lexicographic) order and negated when a -> b runs the other
+/// way: the two triangles sharing an edge get exactly opposite values, so the top-left rule
+/// below gives a crossing on a shared edge to exactly one of them.
+double edgeFunction(const double* a, const double* b, double y, double z, bool& reversed) {
+  reversed = (a[1] > b[1]) || (a[1] == b[1] && a[2] > b[2]);
+  const double* p = reversed ? b : a;
+  const double* q = reversed ? a : b;
+  const double e = (q[1] - p[1]) * (z - p[2]) - (q[2] - p[2]) * (y - p[1]);
+  return reversed ? -e : e;
+}
+
+/// Top-left rule for a counter-clockwise triangle in (y, z): a point on an edge belongs to it
+/// when the edge points "down" (dz < 0), or is horizontal and points in -y.
+bool ownsEdge(const double* a, const double* b) {
+  const double dy = b[1] - a[1], dz = b[2] - a[2];
+  return dz < 0 || (dz == 0 && dy < 0);
+}
+}  // namespace
+
+SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::array<uint32_t, 3>>& T, double h,
+                           double margin)
+    : h_(h) {
+  if (!(h > 0) || !std::isfinite(h)) throw std::invalid_argument("SolidColumns: the spacing must be positive");
+  double lo[3] = {std::numeric_limits<double>::infinity(), 0, 0}, hi[3];
+  lo[1] = lo[2] = lo[0];
+  hi[0] = hi[1] = hi[2] = -lo[0];
+  for (size_t i = 0; i < P.size(); ++i) lo[i % 3] = std::min(lo[i % 3], P[i]), hi[i % 3] = std::max(hi[i % 3], P[i]);
+  if (P.empty() || T.empty()) throw std::invalid_argument("SolidColumns: an empty mesh bounds no solid");
+  y0_ = lo[1] - margin - h, z0_ = lo[2] - margin - h;
+  ny_ = size_t(std::ceil((hi[1] + margin + h - y0_) / h)) + 1;
+  nz_ = size_t(std::ceil((hi[2] + margin + h - z0_) / h)) + 1;
+  if (double(ny_) * double(nz_) > 4e8)
+    throw std::invalid_argument("SolidColumns: " + std::to_string(ny_) + " x " + std::to_string(nz_) +
+                                " rows: the spacing is too small for this model");
+
+  tbb::enumerable_thread_specific<std::vector<Crossing>> found;
+  tbb::parallel_for(size_t(0), T.size(), [&](size_t f) {
+    const double* v[3] = {&P[3 * T[f][0]], &P[3 * T[f][1]], &P[3 * T[f][2]]};
+    const double area2 = (v[1][1] - v[0][1]) * (v[2][2] - v[0][2]) - (v[1][2] - v[0][2]) * (v[2][1] - v[0][1]);
+    if (area2 == 0) return;  // seen edge-on: the neighbours' edges take its crossings
+    if (area2 < 0) std::swap(v[1], v[2]);  // counter-clockwise in (y, z)
+    const double ylo = std::min({v[0][1], v[1][1], v[2][1]}), yhi = std::max({v[0][1], v[1][1], v[2][1]});
+    const double zlo = std::min({v[0][2], v[1][2], v[2][2]}), zhi = std::max({v[0][2], v[1][2], v[2][2]});
+    const long jlo = long(std::ceil((ylo - y0_) / h - 0.5)), jhi = long(std::floor((yhi - y0_) / h - 0.5));
+    const long klo = long(std::ceil((zlo - z0_) / h - 0.5)), khi = long(std::floor((zhi - z0_) / h - 0.5));
+    auto& out = found.local();
+    for (long j = std::max(jlo, 0L); j <= jhi && j < long(ny_); ++j)
+      for (long k = std::max(klo, 0L); k <= khi && k < long(nz_); ++k) {
+        const double y = y0_ + (double(j) + 0.5) * h, z = z0_ + (double(k) + 0.5) * h;
+        double w[3];
+        bool inside = true;
+        for (int e = 0; e < 3 && inside; ++e) {
+          const double* a = v[(e + 1) % 3];
+          const double* b = v[(e + 2) % 3];
+          bool reversed;
+          w[e] = edgeFunction(a, b, y, z, reversed);
+          inside = w[e] > 0 || (w[e] == 0 && ownsEdge(a, b));
+        }
+        if (!inside) continue;
+        const double s = w[0] + w[1] + w[2];
+        const double x = (w[0] * v[0][0] + w[1] * v[1][0] + w[2] * v[2][0]) / s;
+        out.push_back({uint64_t(j) * nz_ + uint64_t(k), x});
+      }
+  });
+  std::vector<Crossing> all;
+  for (auto& part : found) all.insert(all.end(), part.begin(), part.end());
+  // Sorted by (row, x): the order of the threads' lists does not matter.
+  tbb::parallel_sort(all.begin(), all.end());
+  start_.assign(ny_ * nz_ + 1, 0);
+  for (const auto& c : all) ++start_[c.row + 1];
+  for (size_t r = 0; r < ny_ * nz_; ++r) {
+    if (start_[r + 1] % 2 != 0)
+      throw NotWatertight("row y = " + std::to_string(y0_ + (double(r / nz_) + 0.5) * h) +
+                          ", z = " + std::to_string(z0_ + (double(r % nz_) + 0.5) * h) + " crosses the surface " +
+                          std::to_string(start_[r + 1]) + " times (odd): the mesh does not bound a solid");
+    start_[r + 1] += start_[r];
+  }
+  x_.resize(all.size());
+  for (size_t i = 0; i < all.size(); ++i) x_[i] = all[i].x;
+}
+
+}  // namespace mscale::volume

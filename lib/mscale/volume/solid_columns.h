@@ -1,0 +1,51 @@
+// The solid bounded by a closed triangle mesh, sampled as columns: on a lattice of rows
+// parallel to x (spacing h in y and z), each row holds the exact intervals of x where the row
+// is inside the solid, from its crossings with the triangles (scanline voxelisation).
+//
+// Why columns instead of voxels: the ball integrals of integral invariants (REFERENCE §c) then
+// need one closed-form integral per row and interval instead of one term per voxel, the solid
+// is exact along x, and memory grows with the surface (crossings), not with the volume.
+// The quadrature is the midpoint rule in (y, z) with cells of area h^2.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mscale::volume {
+
+/// A row of the lattice had an odd number of crossings: the mesh does not bound a solid there.
+struct NotWatertight : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class SolidColumns {
+ public:
+  /// positions: 3V coordinates (already in the frame the caller works in: centred, scaled);
+  /// triangles: the faces of a closed, consistently oriented or not, manifold mesh. Rows cover
+  /// the mesh's bounding box grown by `margin` in y and z. Crossings exactly on a shared edge or
+  /// vertex are claimed by exactly one triangle (top-left rule on edges in a canonical order),
+  /// so a closed mesh gives an even count on every row. Throws NotWatertight naming the row.
+  SolidColumns(const std::vector<double>& positions, const std::vector<std::array<uint32_t, 3>>& triangles, double h,
+               double margin);
+
+  double spacing() const { return h_; }
+  /// Row (j, k) runs along x at y = y0 + (j + 1/2) h, z = z0 + (k + 1/2) h.
+  double y0() const { return y0_; }
+  double z0() const { return z0_; }
+  size_t ny() const { return ny_; }
+  size_t nz() const { return nz_; }
+  /// The inside intervals of row (j, k) as [x_0, x_1, x_2, x_3, ...]: inside on [x_0, x_1], ...
+  const double* rowBegin(size_t j, size_t k) const { return &x_[start_[j * nz_ + k]]; }
+  const double* rowEnd(size_t j, size_t k) const { return &x_[start_[j * nz_ + k + 1]]; }
+  size_t crossingCount() const { return x_.size(); }
+
+ private:
+  double h_, y0_, z0_;
+  size_t ny_, nz_;
+  std::vector<uint64_t> start_;  // CSR over rows j * nz + k
+  std::vector<double> x_;
+};
+
+}  // namespace mscale::volume

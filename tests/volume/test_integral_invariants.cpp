@@ -1,0 +1,163 @@
+// Integral-invariant curvature (seed 001 §3.1, REFERENCE §c) against analytic solids: sphere,
+// cylinder, torus (convex outer and saddle inner equator); convergence in the lattice
+// spacing; independence from the tessellation; the column solid's volume; bad inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lathe.h"
+#include "mscale/core/error.h"
+#include "mscale/volume/curvature.h"
+
+using namespace mscale;
+using volume::CurvatureOptions;
+
+namespace {
+CurvatureOptions absolute(double r, double voxels = 32) {
+  CurvatureOptions o;
+  o.radii = {r};
+  o.normalisedRadii = false;
+  o.voxelsPerRadius = voxels;
+  return o;
+}
+
+/// The largest |k1 - a|, |k2 - b| over the vertices that `use` picks.
+template <class Pick>
+std::array<double, 3> worst(const PointSet& p, const volume::CurvatureField& f, Pick use, double a, double b) {
+  std::array<double, 3> w = {0, 0, 0};
+  for (size_t v = 0; v < p.size(); ++v) {
+    if (!use(&p.positions[3 * v])) continue;
+    const auto& e = f.estimates[v];
+    EXPECT_EQ(e.status, volume::CurvatureStatus::Ok);
+    w[0] = std::max(w[0], std::fabs(e.k1 - a));
+    w[1] = std::max(w[1], std::fabs(e.k2 - b));
+    w[2] = std::max(w[2], std::fabs(e.mean - (a + b) / 2));
+  }
+  return w;
+}
+}  // namespace
+
+TEST(ColumnSolid, VolumeOfAClosedMeshIsItsEnclosedVolume) {
+  // A sphere mesh's enclosed volume is known exactly from its triangles (divergence theorem).
+  const PointSet p = lathe::sphere(1.0, 96);
+  double exact = 0;
+  for (const auto& t : p.faces) {
+    const double* a = &p.positions[3 * t[0]];
+    const double* b = &p.positions[3 * t[1]];
+    const double* c = &p.positions[3 * t[2]];
+    exact += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+  }
+  const volume::SolidColumns s(p.positions, p.faces, 0.01, 0.0);
+  const auto m = volume::ballMoments(s, {0, 0, 0}, 10.0);  // a ball holding the whole solid
+  EXPECT_NEAR(m.volume, std::fabs(exact), 2e-4 * std::fabs(exact));
+  for (double x : m.first) EXPECT_NEAR(x, 0, 1e-5);
+}
+
+TEST(IntegralInvariants, SphereAtAFifthOfItsRadius) {
+  const double R = 1.0;
+  const PointSet p = lathe::sphere(R, 256);
+  const auto f = volume::integralInvariantCurvature(p, "sphere", absolute(R / 5));
+  const auto w = worst(p, f, [](const double*) { return true; }, 1 / R, 1 / R);
+  EXPECT_LT(w[0], 0.02 / R);
+  EXPECT_LT(w[1], 0.02 / R);
+  EXPECT_LT(w[2], 0.02 / R);
+  for (size_t v = 0; v < p.size(); v += 97) {  // outward normals
+    const double* x = &p.positions[3 * v];
+    double d = 0;
+    for (int k = 0; k < 3; ++k) d += f.estimates[v].normal[size_t(k)] * x[k] / R;
+    EXPECT_GT(d, 0.999);
+  }
+}
+
+TEST(IntegralInvariants, ErrorShrinksWithTheLatticeSpacing) {
+  const PointSet p = lathe::sphere(1.0, 256);
+  double previous = 1e9;
+  for (double voxels : {4.0, 8.0, 16.0, 32.0}) {
+    const auto f = volume::integralInvariantCurvature(p, "sphere", absolute(0.2, voxels));
+    double rms = 0;
+    for (const auto& e : f.estimates) rms += (e.k1 - 1) * (e.k1 - 1) + (e.k2 - 1) * (e.k2 - 1);
+    rms = std::sqrt(rms / double(2 * f.estimates.size()));
+    std::printf("voxels per radius %g: rms error of k1, k2 %.5f\n", voxels, rms);
+    EXPECT_LT(rms, previous);
+    previous = rms;
+  }
+  EXPECT_LT(previous, 0.01);
+}
+
+TEST(IntegralInvariants, CylinderHasOneCurvedDirection) {
+  const double R = 1.0;
+  const PointSet p = lathe::cylinder(R, 2.0, 256, 0.025);
+  const auto f = volume::integralInvariantCurvature(p, "cylinder", absolute(0.2));
+  auto middle = [](const double* x) { return std::fabs(x[2]) < 1.0; };
+  const auto w = worst(p, f, middle, 1 / R, 0);
+  EXPECT_LT(w[0], 0.02);
+  EXPECT_LT(w[1], 0.02);
+  for (size_t v = 0; v < p.size(); ++v)
+    if (middle(&p.positions[3 * v])) EXPECT_GT(std::fabs(f.estimates[v].dir2[2]), 0.99);  // k2 along the axis
+}
+
+TEST(IntegralInvariants, TorusConvexOutsideSaddleInside) {
+  const double R = 2.0, a = 0.5, r = a / 5;
+  const PointSet p = lathe::torus(R, a, 512, 128);
+  const auto f = volume::integralInvariantCurvature(p, "torus", absolute(r));
+  auto ring = [&](double rho) {
+    return [=](const double* x) { return std::fabs(x[2]) < 1e-9 && std::fabs(std::hypot(x[0], x[1]) - rho) < 1e-6; };
+  };
+  const auto outer = worst(p, f, ring(R + a), 1 / a, 1 / (R + a));  // k2 = cos(0)/(R + a)
+  const auto inner = worst(p, f, ring(R - a), 1 / a, -1 / (R - a));
+  // 4% of the largest curvature: at r = a/5 the estimator's own bias (the O(r^7) terms of
+  // REFERENCE §c's expansions, relative O(k r)) is of that order on a non-umbilic surface.
+  std::printf("torus at r = a/5: outer k1, k2 errors %.4f %.4f, inner %.4f %.4f (k1 = %g)\n", outer[0], outer[1],
+              inner[0], inner[1], 1 / a);
+  EXPECT_LT(outer[0], 0.04 / a);
+  EXPECT_LT(outer[1], 0.04 / a);
+  EXPECT_LT(inner[0], 0.04 / a);
+  EXPECT_LT(inner[1], 0.04 / a);
+  for (size_t v = 0; v < p.size(); ++v)
+    if (ring(R - a)(&p.positions[3 * v])) EXPECT_LT(f.estimates[v].gaussian, 0);  // a saddle
+}
+
+TEST(IntegralInvariants, IndependentOfTheTessellation) {
+  // The coarse torus's vertices are vertices of the fine one (2x finer in both directions).
+  const double R = 2.0, a = 0.5;
+  const PointSet coarse = lathe::torus(R, a, 256, 64), fine = lathe::torus(R, a, 512, 128);
+  const auto fc = volume::integralInvariantCurvature(coarse, "coarse", absolute(0.2));
+  const auto ff = volume::integralInvariantCurvature(fine, "fine", absolute(0.2));
+  double worstDiff = 0;
+  for (size_t i = 0; i < 64; ++i)
+    for (size_t k = 0; k < 256; ++k) {
+      const auto& c = fc.estimates[i * 256 + k];
+      const auto& g = ff.estimates[2 * i * 512 + 2 * k];
+      worstDiff = std::max({worstDiff, std::fabs(c.k1 - g.k1), std::fabs(c.k2 - g.k2)});
+    }
+  // The coarse mesh is a different polyhedron: its faces cut up to a (1 - cos(pi/64)) / 2 =
+  // 6e-4 into the tube, which moves V by about that depth over the ball's disk, i.e. H by
+  // ~ 8/(3r) * 6e-4/r = 0.04. Bound: 5% of the largest curvature 1/a.
+  std::printf("torus 256x64 vs 512x128 at r = 0.2: largest k difference %.4f\n", worstDiff);
+  EXPECT_LT(worstDiff, 0.05 / a);
+}
+
+TEST(IntegralInvariants, UnitBoxRadiiScaleWithTheModel) {
+  const PointSet p = lathe::sphere(3.0, 128);
+  CurvatureOptions o;
+  o.radii = {0.2};
+  const auto f = volume::integralInvariantCurvature(p, "sphere", o);
+  EXPECT_NEAR(f.unitScale, 3.0, 1e-12);
+  EXPECT_NEAR(f.radii[0], 0.6, 1e-12);
+  EXPECT_NEAR(f.estimates[10].k1, 1 / 3.0, 0.02 / 3.0);
+}
+
+TEST(IntegralInvariants, RefusesMeshesThatBoundNoSolid) {
+  PointSet p = lathe::sphere(1.0, 32);
+  PointSet cloud = p;
+  cloud.faces.clear();
+  EXPECT_THROW(volume::integralInvariantCurvature(cloud, "cloud", absolute(0.2)), InputError);
+  p.faces.pop_back();
+  try {
+    volume::integralInvariantCurvature(p, "open.ply", absolute(0.2));
+    FAIL() << "an open mesh was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("open.ply"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("boundary"), std::string::npos);
+  }
+}
