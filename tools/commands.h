@@ -12,5 +12,6 @@ int cmdScales(int argc, char** argv);
 int cmdEdit(int argc, char** argv);
 int cmdIgss(int argc, char** argv);
 int cmdSimplify(int argc, char** argv);
+int cmdCurvature(int argc, char** argv);
 
 }  // namespace mscale::cli

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include <tbb/global_control.h>
+
 #include "lathe.h"
 #include "mscale/core/error.h"
 #include "mscale/volume/curvature.h"
@@ -159,5 +161,21 @@ TEST(IntegralInvariants, RefusesMeshesThatBoundNoSolid) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("open.ply"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("boundary"), std::string::npos);
+  }
+}
+
+TEST(IntegralInvariants, SameBitsOnOneThreadAndOnAll) {
+  const PointSet p = lathe::torus(2.0, 0.5, 128, 48);
+  const auto all = volume::integralInvariantCurvature(p, "torus", absolute(0.2, 16));
+  volume::CurvatureField one;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = volume::integralInvariantCurvature(p, "torus", absolute(0.2, 16));
+  }
+  ASSERT_EQ(all.estimates.size(), one.estimates.size());
+  for (size_t i = 0; i < all.estimates.size(); ++i) {
+    EXPECT_EQ(all.estimates[i].k1, one.estimates[i].k1);
+    EXPECT_EQ(all.estimates[i].k2, one.estimates[i].k2);
+    EXPECT_EQ(all.estimates[i].mean, one.estimates[i].mean);
   }
 }

@@ -66,6 +66,9 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
     for (size_t v = 0; v < V; ++v)
       for (int k = 0; k < 3; ++k) rotated[size_t(a)][3 * v + size_t(k)] = P[3 * v + size_t((a + k) % 3)];
   }
+  std::array<std::vector<uint32_t>, 3> verticesOf;
+  for (size_t v = 0; v < V; ++v)
+    if (!m.isIsolated(v)) verticesOf[axisOf[v]].push_back(uint32_t(v));
   for (size_t ri = 0; ri < R; ++ri) {
     const double r = o.radii[ri] * (o.normalisedRadii ? out.unitScale : 1.0);
     if (!(r > 0) || !std::isfinite(r)) throw std::invalid_argument("integralInvariantCurvature: radii must be positive");
@@ -75,7 +78,7 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
       const std::vector<double>& Q = rotated[size_t(a)];
       const SolidColumns solid = [&] {
         try {
-          return SolidColumns(Q, in.faces, r / o.voxelsPerRadius, r);
+          return SolidColumns(Q, in.faces, r / o.voxelsPerRadius, r, &verticesOf[size_t(a)]);
         } catch (const NotWatertight& e) {
           throw InputError(name, e.what());
         }

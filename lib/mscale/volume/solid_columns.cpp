@@ -6,7 +6,6 @@
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 namespace mscale::volume {
 
@@ -14,7 +13,6 @@ namespace {
 struct Crossing {
   uint64_t row;
   double x;
-  bool operator<(const Crossing& o) const { return row != o.row ? row < o.row : x < o.x; }
 };
 
 /// Edge function of the directed edge a -> b at point (y, z) in the (y, z) plane, computed from
@@ -38,7 +36,7 @@ bool ownsEdge(const double* a, const double* b) {
 }  // namespace
 
 SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::array<uint32_t, 3>>& T, double h,
-                           double margin)
+                           double margin, const std::vector<uint32_t>* only)
     : h_(h) {
   if (!(h > 0) || !std::isfinite(h)) throw std::invalid_argument("SolidColumns: the spacing must be positive");
   double lo[3] = {std::numeric_limits<double>::infinity(), 0, 0}, hi[3];
@@ -53,6 +51,17 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
     throw std::invalid_argument("SolidColumns: " + std::to_string(ny_) + " x " + std::to_string(nz_) +
                                 " rows: the spacing is too small for this model");
 
+  // Tiles of rows that some ball of `only` reaches.
+  const size_t ty = (ny_ + kTile - 1) / kTile, tz = (nz_ + kTile - 1) / kTile;
+  std::vector<uint8_t> wanted(ty * tz, only ? 0 : 1);
+  if (only)
+    for (uint32_t v : *only) {
+      const double y = P[3 * size_t(v) + 1], z = P[3 * size_t(v) + 2];
+      const long j0 = std::max(0L, long((y - margin - y0_) / h) - 1), j1 = std::min(long(ny_) - 1, long((y + margin - y0_) / h) + 1);
+      const long k0 = std::max(0L, long((z - margin - z0_) / h) - 1), k1 = std::min(long(nz_) - 1, long((z + margin - z0_) / h) + 1);
+      for (long a = j0 / long(kTile); a <= j1 / long(kTile); ++a)
+        for (long b = k0 / long(kTile); b <= k1 / long(kTile); ++b) wanted[size_t(a) * tz + size_t(b)] = 1;
+    }
   tbb::enumerable_thread_specific<std::vector<Crossing>> found;
   tbb::parallel_for(size_t(0), T.size(), [&](size_t f) {
     const double* v[3] = {&P[3 * T[f][0]], &P[3 * T[f][1]], &P[3 * T[f][2]]};
@@ -66,6 +75,7 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
     auto& out = found.local();
     for (long j = std::max(jlo, 0L); j <= jhi && j < long(ny_); ++j)
       for (long k = std::max(klo, 0L); k <= khi && k < long(nz_); ++k) {
+        if (!wanted[size_t(j) / kTile * tz + size_t(k) / kTile]) continue;
         const double y = y0_ + (double(j) + 0.5) * h, z = z0_ + (double(k) + 0.5) * h;
         double w[3];
         bool inside = true;
@@ -82,12 +92,11 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
         out.push_back({uint64_t(j) * nz_ + uint64_t(k), x});
       }
   });
-  std::vector<Crossing> all;
-  for (auto& part : found) all.insert(all.end(), part.begin(), part.end());
-  // Sorted by (row, x): the order of the threads' lists does not matter.
-  tbb::parallel_sort(all.begin(), all.end());
+  // Counting sort by row, then each row by x: the result does not depend on the order of
+  // the threads' lists.
   start_.assign(ny_ * nz_ + 1, 0);
-  for (const auto& c : all) ++start_[c.row + 1];
+  for (const auto& part : found)
+    for (const auto& c : part) ++start_[c.row + 1];
   for (size_t r = 0; r < ny_ * nz_; ++r) {
     if (start_[r + 1] % 2 != 0)
       throw NotWatertight("row y = " + std::to_string(y0_ + (double(r / nz_) + 0.5) * h) +
@@ -95,8 +104,15 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
                           std::to_string(start_[r + 1]) + " times (odd): the mesh does not bound a solid");
     start_[r + 1] += start_[r];
   }
-  x_.resize(all.size());
-  for (size_t i = 0; i < all.size(); ++i) x_[i] = all[i].x;
+  x_.resize(start_.back());
+  {
+    std::vector<uint64_t> fill(start_.begin(), start_.end() - 1);
+    for (const auto& part : found)
+      for (const auto& c : part) x_[fill[c.row]++] = c.x;
+  }
+  tbb::parallel_for(size_t(0), ny_ * nz_, [&](size_t r) {
+    if (start_[r + 1] - start_[r] > 1) std::sort(x_.begin() + long(start_[r]), x_.begin() + long(start_[r + 1]));
+  });
 }
 
 }  // namespace mscale::volume

@@ -27,8 +27,13 @@ class SolidColumns {
   /// the mesh's bounding box grown by `margin` in y and z. Crossings exactly on a shared edge or
   /// vertex are claimed by exactly one triangle (top-left rule on edges in a canonical order),
   /// so a closed mesh gives an even count on every row. Throws NotWatertight naming the row.
+  ///
+  /// `only` (optional): the vertices whose balls of radius `margin` will be evaluated; rows
+  /// farther from all of them (by tiles of kTile x kTile rows) get no crossings, which saves
+  /// their memory and time. ballMoments is then valid only for balls around those vertices.
   SolidColumns(const std::vector<double>& positions, const std::vector<std::array<uint32_t, 3>>& triangles, double h,
-               double margin);
+               double margin, const std::vector<uint32_t>* only = nullptr);
+  static constexpr size_t kTile = 8;
 
   double spacing() const { return h_; }
   /// Row (j, k) runs along x at y = y0 + (j + 1/2) h, z = z0 + (k + 1/2) h.

@@ -1,0 +1,47 @@
+// `mscale curvature` end to end on a real closed mesh (fandisk), its export to PLY, and the
+// refusal of an open mesh (bun_zipper has holes) and of bad radii.
+#include <gtest/gtest.h>
+
+#include "mscale/io/hdf5_store.h"
+#include "mscale/io/scan_reader.h"
+#include "support/test_support.h"
+
+using namespace mscale;
+
+TEST(CurvatureCli, WritesTheStoreAndExportsToPly) {
+  MSCALE_REQUIRE_DATA(path, "meshes/fandisk.obj");
+  const std::string dir = test::tempDir("curvature");
+  const auto r = test::runMscale("curvature " + path + " -o " + dir + "/f.h5 --radii 0.05,0.1 --voxels-per-radius 16 --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  io::StoreReader s(dir + "/f.h5");
+  EXPECT_EQ(s.dims("/curvature/k1"), (std::vector<uint64_t>{6475, 2}));
+  EXPECT_EQ(s.dims("/curvature/dir1"), (std::vector<uint64_t>{6475, 2, 3}));
+  const auto radii = s.readDouble("/curvature/radii");
+  ASSERT_EQ(radii.size(), 2u);
+  EXPECT_NEAR(radii[1] / radii[0], 2.0, 1e-12);
+  const auto k1 = s.readDouble("/curvature/k1"), k2 = s.readDouble("/curvature/k2");
+  const auto status = s.readDouble("/curvature/status");
+  size_t ok = 0;
+  for (size_t i = 0; i < k1.size(); ++i) {
+    EXPECT_GE(k1[i], k2[i]);
+    ok += status[i] == 0;
+  }
+  EXPECT_EQ(ok, k1.size());  // a closed mesh: every ball meets the boundary
+  ASSERT_EQ(test::runMscale("export " + dir + "/f.h5 -o " + dir + "/f.ply --field k1,k2,mean --scale 1").exitCode, 0);
+  const PointSet p = io::readScan(dir + "/f.ply");
+  EXPECT_EQ(p.size(), 6475u);
+  EXPECT_EQ(p.faces.size(), 12946u);
+  ASSERT_NE(p.attribute("k1_l1"), nullptr);
+}
+
+TEST(CurvatureCli, RefusesOpenMeshesAndBadRadii) {
+  MSCALE_REQUIRE_DATA(path, "meshes/bun_zipper.ply");
+  const std::string dir = test::tempDir("curvature-bad");
+  auto r = test::runMscale("curvature " + path + " -o " + dir + "/b.h5");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("bun_zipper.ply"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("boundary"), std::string::npos) << r.err;
+  r = test::runMscale("curvature " + path + " -o " + dir + "/b.h5 --radii 0.1,x");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("'x'"), std::string::npos) << r.err;
+}

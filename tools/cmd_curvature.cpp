@@ -1,0 +1,90 @@
+// mscale curvature MESH -o OUT.h5 [--radii r1,r2,...]: integral-invariant principal curvatures
+// of a closed mesh at several radii (seed 001 §3.1).
+#include <cstdio>
+#include <memory>
+
+#include <tbb/global_control.h>
+
+#include "commands.h"
+#include "mscale/core/error.h"
+#include "mscale/core/progress.h"
+#include "mscale/io/scan_reader.h"
+#include "mscale/io/scan_writer.h"
+#include "mscale/volume/curvature_store.h"
+#include "options.h"
+
+namespace mscale::cli {
+
+int cmdCurvature(int argc, char** argv) {
+  Options o("curvature", "MESH -o OUT.h5 [--radii r1,r2,...] [--absolute]",
+            "Integral invariants (seed 001 §3.1): for each vertex of a closed mesh and each radius r, the volume\n"
+            "and covariance of the ball B_r(vertex) intersected with the solid give k1 >= k2, their directions,\n"
+            "the outward normal (covariance), the mean curvature (volume) and the Gaussian curvature k1 k2.\n"
+            "Radii are in the unit box (the model's largest bounding-box side spans [-1, 1], seed 001 §4.3)\n"
+            "unless --absolute. Curvatures are in 1 / (input length unit). `mscale export OUT.h5 -o C.ply\n"
+            "--field k1,k2,mean --scale r` writes the mesh with the curvatures at radius index r.");
+  o.positional("MESH", "a closed triangle mesh (PLY, OBJ, OFF)")
+      .value("output", "OUT", "output .h5 (-o)")
+      .value("radii", "LIST", "comma-separated ball radii", "0.03,0.1")
+      .flag("absolute", "radii in the input's length unit instead of the unit box")
+      .value("voxels-per-radius", "N", "lattice rows per radius (spacing r / N)", "32")
+      .value("threads", "N", "worker threads (0: all cores)", "0")
+      .flag("quiet", "no progress line");
+  if (!o.parse(argc, argv)) return 0;
+  if (!o.has("output")) throw UsageError("mscale curvature: -o OUT.h5 is required");
+  volume::CurvatureOptions opt;
+  opt.radii.clear();
+  const std::string list = o.get("radii");
+  for (size_t a = 0; a < list.size();) {
+    size_t b = list.find(',', a);
+    if (b == std::string::npos) b = list.size();
+    const std::string item = list.substr(a, b - a);
+    size_t used = 0;
+    double r = 0;
+    try {
+      r = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || !(r > 0)) throw UsageError("--radii: '" + item + "' is not a positive number");
+    opt.radii.push_back(r);
+    a = b + 1;
+  }
+  if (opt.radii.empty()) throw UsageError("--radii: at least one radius");
+  opt.normalisedRadii = !o.on("absolute");
+  if (opt.normalisedRadii)
+    for (double r : opt.radii)
+      if (r > 2) throw UsageError("--radii: " + std::to_string(r) + " is larger than the unit box (use --absolute?)");
+  opt.voxelsPerRadius = o.getDouble("voxels-per-radius");
+  if (!(opt.voxelsPerRadius >= 2 && opt.voxelsPerRadius <= 256)) throw UsageError("--voxels-per-radius must be in [2, 256]");
+  const long long threads = o.getInt("threads");
+  if (threads < 0) throw UsageError("--threads must be >= 0");
+  std::unique_ptr<tbb::global_control> limit;
+  if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  const std::string input = o.get("MESH"), output = o.get("output");
+  io::checkWritable(output);
+  const PointSet mesh = io::readScan(input);
+  Progress progress("curvature", opt.radii.size(), "radii", o.on("quiet"));
+  size_t reported = 0;
+  const auto field = volume::integralInvariantCurvature(mesh, input, opt, [&](size_t done) {
+    progress.add(done - reported);
+    reported = done;
+  });
+  progress.finish();
+  io::StoreInfo info;
+  info.command = o.commandLine();
+  info.config = "radii = [" + list + "]\nabsolute = " + (o.on("absolute") ? "true" : "false") +
+                "\nvoxels_per_radius = " + std::to_string(opt.voxelsPerRadius) + "\n";
+  info.input = input;
+  info.pointCount = mesh.size();
+  volume::writeCurvatureStore(output, info, mesh, field);
+  if (!o.on("quiet")) {
+    std::printf("curvature: %zu vertices, %zu faces; unit box scale %.6g\n", mesh.size(), mesh.faces.size(), field.unitScale);
+    for (size_t r = 0; r < field.radii.size(); ++r)
+      std::printf("  r = %.6g (%.4g in the unit box): %.2f s, %zu crossings\n", field.radii[r], field.radii[r] / field.unitScale,
+                  field.seconds[r], field.crossings[r]);
+  }
+  return 0;
+}
+
+}  // namespace mscale::cli
