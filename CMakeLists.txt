@@ -82,10 +82,11 @@ mscale_module(ricci mscale_mesh TBB::tbb metis)
 mscale_module(igss mscale_ricci)
 mscale_module(simplify mscale_mesh)
 mscale_module(volume mscale_mesh mscale_io TBB::tbb)
+mscale_module(salient mscale_volume TBB::tbb)
 
 add_library(mscale INTERFACE)
 target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth mscale_multiscale
-                      mscale_mesh mscale_ricci mscale_igss mscale_simplify mscale_volume)
+                      mscale_mesh mscale_ricci mscale_igss mscale_simplify mscale_volume mscale_salient)
 
 # --- the CLI: build/mscale ---
 file(GLOB tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
@@ -106,6 +107,7 @@ mscale_test(ricci mscale)
 mscale_test(igss mscale)
 mscale_test(simplify mscale)
 mscale_test(volume mscale)
+mscale_test(salient mscale)
 
 # --- benchmarks ---
 if(MSCALE_BENCH)

@@ -13,5 +13,6 @@ int cmdEdit(int argc, char** argv);
 int cmdIgss(int argc, char** argv);
 int cmdSimplify(int argc, char** argv);
 int cmdCurvature(int argc, char** argv);
+int cmdSalient(int argc, char** argv);
 
 }  // namespace mscale::cli

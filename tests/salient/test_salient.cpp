@@ -1,0 +1,234 @@
+// seed 001 §3.2-§4.2: spin images against their analytic forms, MDS recovering a planar
+// configuration, k-means with Pham's K on separated blobs, visibility on a cube, descriptors
+// and salient features on a sphere with bumps (where they must be, deterministic), the CLI.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+
+#include "../volume/lathe.h"
+#include "mscale/io/scan_reader.h"
+#include "mscale/salient/pipeline.h"
+#include "support/test_support.h"
+
+using namespace mscale;
+
+TEST(SpinImage, PlaneFillsOneColumnWithLinearlyGrowingRows) {
+  // A dense square grid in the plane z = 0, basis (0, 0, 0) with n = z, support D = 1.
+  std::vector<double> P;
+  std::vector<uint32_t> ids;
+  const int n = 801;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x = -1 + 2.0 * i / (n - 1), y = -1 + 2.0 * j / (n - 1);
+      if (x * x + y * y >= 0.999) continue;
+      ids.push_back(uint32_t(P.size() / 3));
+      P.insert(P.end(), {x, y, 0.0});
+    }
+  salient::SpinImageOptions o;
+  o.width = 10;
+  const auto img = salient::spinImage(P, ids, {}, {0, 0, 0}, {0, 0, 1}, 1.0, o);
+  const size_t cols = 2 * o.width + 1;
+  double column = 0;
+  for (size_t r = 0; r <= o.width; ++r) column += img[r * cols + o.width];
+  EXPECT_NEAR(column, 1.0, 1e-12);  // beta = 0 for every point
+  // Row i (alpha = i b): the hat-weighted area 2 pi b^2 i over pi D^2 = 2 i / W^2.
+  for (size_t i = 1; i < o.width; ++i) EXPECT_NEAR(img[i * cols + o.width], 2.0 * double(i) / 100.0, 0.03 * 2.0 * double(i) / 100.0);
+}
+
+TEST(SpinImage, SphereLiesOnItsCircle) {
+  // Points of a sphere of radius rho through the basis point, outward normal: alpha^2 +
+  // (beta + rho)^2 = rho^2, so every filled bin lies within a bin of that circle.
+  const double rho = 0.7;
+  const PointSet s = lathe::sphere(rho, 128);
+  std::vector<uint32_t> ids(s.size());
+  for (size_t v = 0; v < s.size(); ++v) ids[v] = uint32_t(v);
+  salient::SpinImageOptions o;
+  o.width = 16;
+  const double D = 2 * rho + 1e-6;
+  const auto img = salient::spinImage(s.positions, ids, {}, {0, 0, rho}, {0, 0, 1}, D, o);
+  const size_t cols = 2 * o.width + 1;
+  const double b = D / double(o.width);
+  double mass = 0;
+  for (size_t r = 0; r <= o.width; ++r)
+    for (size_t c = 0; c < cols; ++c) {
+      if (img[r * cols + c] <= 0) continue;
+      mass += img[r * cols + c];
+      const double alpha = double(r) * b, beta = double(c) * b - D;
+      EXPECT_LT(std::fabs(std::hypot(alpha, beta + rho) - rho), 1.5 * b) << r << " " << c;
+    }
+  EXPECT_NEAR(mass, 1.0, 1e-9);
+}
+
+TEST(Embedding, ClassicalMdsRecoversAPlanarConfiguration) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(-3, 3);
+  const size_t n = 12;
+  std::vector<std::array<double, 2>> X(n);
+  for (auto& x : X) x = {U(rng), U(rng)};
+  std::vector<double> D(n * n);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j) D[i * n + j] = std::hypot(X[i][0] - X[j][0], X[i][1] - X[j][1]);
+  const auto Y = salient::classicalMds(D, n);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j) EXPECT_NEAR(std::hypot(Y[i][0] - Y[j][0], Y[i][1] - Y[j][1]), D[i * n + j], 1e-9);
+}
+
+TEST(Embedding, KMeansFindsThreeSeparatedBlobs) {
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> N(0, 0.1);
+  const std::array<double, 2> centres[3] = {{0, 0}, {5, 0}, {0, 5}};
+  std::vector<std::array<double, 2>> X;
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < 20; ++i) X.push_back({centres[c][0] + N(rng), centres[c][1] + N(rng)});
+  const auto k = salient::kMeansPham(X, 8);
+  EXPECT_EQ(k.k, 3u);
+  for (int c = 0; c < 3; ++c)
+    for (int i = 1; i < 20; ++i) EXPECT_EQ(k.label[size_t(20 * c + i)], k.label[size_t(20 * c)]);
+  EXPECT_NE(k.label[0], k.label[20]);
+  EXPECT_NE(k.label[0], k.label[40]);
+  EXPECT_NE(k.label[20], k.label[40]);
+}
+
+namespace {
+/// A cube [-1, 1]^3, each face an n x n grid of quads (shared edge vertices merged).
+PointSet cube(int n) {
+  PointSet p;
+  std::map<std::array<long, 3>, uint32_t> index;
+  auto vertex = [&](double x, double y, double z) {
+    const std::array<long, 3> key = {std::lround(x * 1e6), std::lround(y * 1e6), std::lround(z * 1e6)};
+    auto it = index.find(key);
+    if (it != index.end()) return it->second;
+    const uint32_t id = uint32_t(p.size());
+    p.positions.insert(p.positions.end(), {x, y, z});
+    index[key] = id;
+    return id;
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = -1; side <= 1; side += 2)
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          uint32_t q[4];
+          const int di[4] = {0, 1, 1, 0}, dj[4] = {0, 0, 1, 1};
+          for (int k = 0; k < 4; ++k) {
+            double c[3];
+            c[axis] = side;
+            c[(axis + 1) % 3] = -1 + 2.0 * (i + di[k]) / n;
+            c[(axis + 2) % 3] = -1 + 2.0 * (j + dj[k]) / n;
+            q[k] = vertex(c[0], c[1], c[2]);
+          }
+          if (side > 0) {
+            p.faces.push_back({q[0], q[1], q[2]}), p.faces.push_back({q[0], q[2], q[3]});
+          } else {
+            p.faces.push_back({q[0], q[2], q[1]}), p.faces.push_back({q[0], q[3], q[2]});
+          }
+        }
+  return p;
+}
+}  // namespace
+
+TEST(Viewpoints, EachCubeFaceIsSeenFromItsOwnSide) {
+  const PointSet c = cube(8);
+  const auto [centre, radius] = salient::boundingBall(c);
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = -1; side <= 1; side += 2) {
+      std::array<double, 3> d = {0, 0, 0};
+      d[size_t(axis)] = side;
+      // Slightly off-axis, so that the four side faces are not seen edge-on.
+      d[size_t((axis + 1) % 3)] = 0.05;
+      const auto vis = salient::visibleVertices(c, salient::Camera(centre, radius, d, 256));
+      for (size_t v = 0; v < c.size(); ++v) {
+        const double* x = &c.positions[3 * v];
+        const double other = std::max(std::fabs(x[(axis + 1) % 3]), std::fabs(x[(axis + 2) % 3]));
+        if (x[axis] == side) EXPECT_TRUE(vis[v]) << axis << side << " vertex " << v;
+        if (x[axis] == -side && other < 0.99) EXPECT_FALSE(vis[v]) << axis << side << " vertex " << v;
+      }
+    }
+}
+
+TEST(Viewpoints, FibonacciDirectionsAreUnitAndSpread) {
+  const auto d = salient::fibonacciSphere(200);
+  std::array<double, 3> mean = {0, 0, 0};
+  for (const auto& x : d) {
+    EXPECT_NEAR(std::hypot(x[0], x[1], x[2]), 1.0, 1e-12);
+    for (int k = 0; k < 3; ++k) mean[size_t(k)] += x[size_t(k)] / 200;
+  }
+  EXPECT_LT(std::hypot(mean[0], mean[1], mean[2]), 0.01);
+}
+
+namespace {
+/// A unit sphere with Gaussian bumps of height h at the six axis directions.
+PointSet bumpySphere(double h) {
+  PointSet p = lathe::sphere(1.0, 160);
+  for (size_t v = 0; v < p.size(); ++v) {
+    double* x = &p.positions[3 * v];
+    double bump = 0;
+    for (int axis = 0; axis < 3; ++axis)
+      for (int side = -1; side <= 1; side += 2) {
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) d2 += (x[k] - (k == axis ? side : 0)) * (x[k] - (k == axis ? side : 0));
+        bump += h * std::exp(-d2 / (2 * 0.12 * 0.12));
+      }
+    for (int k = 0; k < 3; ++k) x[k] *= 1 + bump;
+  }
+  return p;
+}
+}  // namespace
+
+TEST(SalientFeatures, TheBumpsOfABumpySphereAreItsSalientFeatures) {
+  const PointSet p = bumpySphere(0.15);
+  salient::SalientOptions o;
+  o.curvature.radii = {0.04};
+  o.viewpoints = 32;
+  o.quiet = true;
+  const auto run = salient::runSalient(p, "bumpy", o);
+  const auto again = salient::runSalient(p, "bumpy", o);
+  const auto& s = run.scales[0];
+  ASSERT_EQ(s.features.size(), again.scales[0].features.size());
+  for (size_t f = 0; f < s.features.size(); ++f) {
+    EXPECT_EQ(s.features[f].vertices, again.scales[0].features[f].vertices);
+    EXPECT_EQ(s.features[f].grade, again.scales[0].features[f].grade);
+  }
+  ASSERT_GE(s.salient.size(), 6u);
+  // Each bump's tip lies in one of the six best-graded features.
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = -1; side <= 1; side += 2) {
+      bool found = false;
+      for (size_t f = 0; f < 6 && !found; ++f)
+        for (uint32_t v : s.features[f].vertices) {
+          const double* x = &p.positions[3 * size_t(v)];
+          if (x[axis] * side > 1.1) found = true;
+        }
+      EXPECT_TRUE(found) << "bump at axis " << axis << " side " << side;
+    }
+  // Symmetry: the six bumps are one shape, so their spin images are close and the features fall
+  // into few classes; the best view sees some saliency.
+  EXPECT_GT(s.views.score[s.views.order.front()], 0);
+}
+
+TEST(SalientCli, WritesEveryOutputOnGargoyle) {
+  MSCALE_REQUIRE_DATA(path, "meshes/gargoyle_10k.off");
+  const std::string dir = test::tempDir("salient");
+  const auto r = test::runMscale("salient " + path + " -o " + dir + "/out --viewpoints 32 --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  for (const char* f : {"curvature.h5", "salient.json", "features_s0.json", "features_s1.json", "embedding_s0.svg",
+                        "classes_s1.ply", "viewpoints_s0.json", "viewpoints_s0.ply", "view_s0.png", "view_s1.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + f)) << f;
+  const PointSet c = io::readScan(dir + "/out/classes_s0.ply");
+  EXPECT_EQ(c.size(), 10002u);
+  ASSERT_NE(c.attribute("class"), nullptr);
+  const PointSet v = io::readScan(dir + "/out/viewpoints_s0.ply");
+  EXPECT_EQ(v.size(), 32u);
+}
+
+TEST(SalientCli, RefusesAnOpenMesh) {
+  MSCALE_REQUIRE_DATA(path, "meshes/bun_zipper.ply");
+  const std::string dir = test::tempDir("salient-bad");
+  const auto r = test::runMscale("salient " + path + " -o " + dir + "/out");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("boundary"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/salient.json"));
+}

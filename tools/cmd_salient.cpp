@@ -1,0 +1,122 @@
+// mscale salient MESH -o OUTDIR [--radii ...]: multi-scale salient features, their
+// classification and the best viewpoints (seed 001 §3-§4).
+#include <cstdio>
+#include <memory>
+
+#include <tbb/global_control.h>
+
+#include "commands.h"
+#include "mscale/core/config.h"
+#include "mscale/core/error.h"
+#include "mscale/io/scan_reader.h"
+#include "mscale/salient/pipeline.h"
+#include "options.h"
+
+namespace mscale::cli {
+
+namespace {
+std::vector<double> parseRadii(const std::string& list) {
+  std::vector<double> radii;
+  for (size_t a = 0; a < list.size();) {
+    size_t b = list.find(',', a);
+    if (b == std::string::npos) b = list.size();
+    const std::string item = list.substr(a, b - a);
+    size_t used = 0;
+    double r = 0;
+    try {
+      r = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || !(r > 0)) throw UsageError("--radii: '" + item + "' is not a positive number");
+    radii.push_back(r);
+    a = b + 1;
+  }
+  if (radii.empty()) throw UsageError("--radii: at least one radius");
+  return radii;
+}
+}  // namespace
+
+int cmdSalient(int argc, char** argv) {
+  Options o("salient", "MESH -o OUTDIR [--radii r1,r2,...] [--config salient.toml]",
+            "Multi-scale salient features (seed 001): integral-invariant curvature at each radius (unit box unless\n"
+            "--absolute), local surface descriptors grown by the osculating-paraboloid test (Eq. 1), salient\n"
+            "features as graded clusters of descriptors (concave ones suppressed; the grade is this project's, see\n"
+            "configs/salient.toml), spin images of the salient features, classical MDS to 2-D and k-means with\n"
+            "Pham's f(K), and viewpoints ranked by visible saliency. Writes OUTDIR/curvature.h5, salient.json and,\n"
+            "per radius index s, features_s.json, embedding_s.svg, classes_s.ply, viewpoints_s.json,\n"
+            "viewpoints_s.ply and view_s.png.");
+  o.positional("MESH", "a closed triangle mesh (PLY, OBJ, OFF)")
+      .value("output", "OUTDIR", "output folder (-o)")
+      .value("radii", "LIST", "comma-separated ball radii", "0.03,0.1")
+      .flag("absolute", "radii in the input's length unit instead of the unit box")
+      .value("config", "FILE", "a TOML file with a [salient] table (configs/salient.toml lists every key)")
+      .value("curvature", "NAME", "descriptor curvature function: gaussian (|k1 k2|) or principal (max |k|, for CAD)",
+             "gaussian")
+      .value("viewpoints", "N", "viewpoints on the sphere", "128")
+      .value("threads", "N", "worker threads (0: all cores)", "0")
+      .flag("quiet", "no progress line");
+  if (!o.parse(argc, argv)) return 0;
+  if (!o.has("output")) throw UsageError("mscale salient: -o OUTDIR is required");
+  salient::SalientOptions opt;
+  Config cfg;
+  if (o.has("config"))
+    cfg = Config::load(o.get("config"), "salient",
+                       "w_curvature,w_variance,w_size,min_gain,concave_factor,top_fraction,min_grade,threshold_ratio,"
+                       "max_extent_radii,spin_width,k_max,voxels_per_radius,view_resolution,render_resolution");
+  auto num = [&](const char* key, double fallback) { return cfg.number(key).value_or(fallback); };
+  opt.features.wCurvature = num("w_curvature", opt.features.wCurvature);
+  opt.features.wVariance = num("w_variance", opt.features.wVariance);
+  opt.features.wSize = num("w_size", opt.features.wSize);
+  opt.features.minGain = num("min_gain", opt.features.minGain);
+  opt.features.concaveFactor = num("concave_factor", opt.features.concaveFactor);
+  opt.features.topFraction = num("top_fraction", opt.features.topFraction);
+  opt.features.minGrade = num("min_grade", opt.features.minGrade);
+  opt.descriptors.thresholdRatio = num("threshold_ratio", opt.descriptors.thresholdRatio);
+  opt.descriptors.maxExtentRadii = num("max_extent_radii", opt.descriptors.maxExtentRadii);
+  opt.spin.width = size_t(num("spin_width", double(opt.spin.width)));
+  opt.kMax = size_t(num("k_max", double(opt.kMax)));
+  opt.curvature.voxelsPerRadius = num("voxels_per_radius", opt.curvature.voxelsPerRadius);
+  opt.viewResolution = int(num("view_resolution", opt.viewResolution));
+  opt.renderResolution = int(num("render_resolution", opt.renderResolution));
+  if (!(opt.features.topFraction > 0 && opt.features.topFraction <= 1)) throw UsageError("top_fraction must be in (0, 1]");
+  if (opt.spin.width < 2 || opt.spin.width > 256) throw UsageError("spin_width must be in [2, 256]");
+  if (opt.kMax < 1 || opt.kMax > 64) throw UsageError("k_max must be in [1, 64]");
+  if (opt.viewResolution < 16 || opt.viewResolution > 4096 || opt.renderResolution < 16 || opt.renderResolution > 4096)
+    throw UsageError("view_resolution and render_resolution must be in [16, 4096]");
+  if (!(opt.curvature.voxelsPerRadius >= 2 && opt.curvature.voxelsPerRadius <= 256))
+    throw UsageError("voxels_per_radius must be in [2, 256]");
+  opt.curvature.radii = parseRadii(o.get("radii"));
+  opt.curvature.normalisedRadii = !o.on("absolute");
+  const std::string curv = o.get("curvature");
+  if (curv != "gaussian" && curv != "principal") throw UsageError("--curvature must be gaussian or principal");
+  opt.descriptors.curvature =
+      curv == "gaussian" ? salient::CurvatureFunction::AbsGaussian : salient::CurvatureFunction::MaxAbsPrincipal;
+  const long long views = o.getInt("viewpoints"), threads = o.getInt("threads");
+  if (views < 1 || views > 100000) throw UsageError("--viewpoints must be in [1, 100000]");
+  if (threads < 0) throw UsageError("--threads must be >= 0");
+  opt.viewpoints = size_t(views);
+  opt.quiet = o.on("quiet");
+  std::unique_ptr<tbb::global_control> limit;
+  if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  const std::string input = o.get("MESH"), dir = o.get("output");
+  const PointSet mesh = io::readScan(input);
+  const auto run = salient::runSalient(mesh, input, opt);
+  io::StoreInfo info;
+  info.command = o.commandLine();
+  info.config = "radii = [" + o.get("radii") + "]\ncurvature = \"" + curv + "\"\n";
+  info.input = input;
+  info.pointCount = mesh.size();
+  salient::writeSalientOutputs(dir, info, mesh, run, opt);
+  if (!opt.quiet)
+    for (size_t s = 0; s < run.scales.size(); ++s) {
+      const auto& r = run.scales[s];
+      std::printf("salient r = %.5g: curvature %.2f s, features %.2f s; %zu descriptors, %zu features, %zu salient, %zu classes, "
+                  "best view %u\n",
+                  r.radius, run.curvature.seconds[s], r.seconds, r.descriptors.size(), r.features.size(), r.salient.size(),
+                  r.classes.k, r.views.order.front());
+    }
+  return 0;
+}
+
+}  // namespace mscale::cli
