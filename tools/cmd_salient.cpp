@@ -62,13 +62,17 @@ int cmdSalient(int argc, char** argv) {
   Config cfg;
   if (o.has("config"))
     cfg = Config::load(o.get("config"), "salient",
-                       "w_curvature,w_variance,w_size,min_gain,concave_factor,top_fraction,min_grade,threshold_ratio,"
+                       "w_curvature,w_variance,w_size,size_radii,max_salient,min_gain,concave_factor,top_fraction,min_grade,threshold_ratio,"
                        "max_extent_radii,spin_width,k_max,voxels_per_radius,view_resolution,render_resolution");
   auto num = [&](const char* key, double fallback) { return cfg.number(key).value_or(fallback); };
   opt.features.wCurvature = num("w_curvature", opt.features.wCurvature);
   opt.features.wVariance = num("w_variance", opt.features.wVariance);
   opt.features.wSize = num("w_size", opt.features.wSize);
   opt.features.minGain = num("min_gain", opt.features.minGain);
+  opt.features.sizeRadii = num("size_radii", opt.features.sizeRadii);
+  opt.features.maxSalient = size_t(num("max_salient", double(opt.features.maxSalient)));
+  if (opt.features.maxSalient < 1) throw UsageError("max_salient must be >= 1");
+  if (!(opt.features.sizeRadii > 0)) throw UsageError("size_radii must be > 0");
   opt.features.concaveFactor = num("concave_factor", opt.features.concaveFactor);
   opt.features.topFraction = num("top_fraction", opt.features.topFraction);
   opt.features.minGrade = num("min_grade", opt.features.minGrade);

@@ -37,7 +37,7 @@ SalientRun runSalient(const PointSet& in, const std::string& name, const Salient
     std::vector<volume::CurvatureEstimate> est(V);
     for (size_t v = 0; v < V; ++v) est[v] = run.curvature.estimates[v * R + ri];
     s.descriptors = growDescriptors(m, in.positions, est, s.radius, o.descriptors);
-    s.features = extractFeatures(m, s.descriptors, est, area, o.features);
+    s.features = extractFeatures(m, s.descriptors, est, area, s.radius, o.features);
     for (size_t f = 0; f < s.features.size(); ++f)
       if (s.features[f].salient) s.salient.push_back(uint32_t(f));
     // Spin images about each salient feature's seed vertex, its normal at this radius.

@@ -12,17 +12,17 @@ namespace {
 struct Grade {
   double sum = 0, sumSq = 0, area = 0;
   size_t n = 0;
-  double value(const FeatureOptions& o, double totalArea) const {
+  double value(const FeatureOptions& o, double scaleArea) const {
     const double mean = n ? sum / double(n) : 0;
     const double var = n ? std::max(0.0, sumSq / double(n) - mean * mean) : 0;
-    return o.wCurvature * sum + o.wVariance * var + o.wSize * area / totalArea;
+    return o.wCurvature * mean + o.wVariance * var + o.wSize * mean * std::min(1.0, area / scaleArea);
   }
 };
 }  // namespace
 
 std::vector<Feature> extractFeatures(const mesh::SurfaceMesh& m, const std::vector<SurfaceDescriptor>& D,
                                      const std::vector<volume::CurvatureEstimate>& est,
-                                     const std::vector<double>& vertexArea, const FeatureOptions& o) {
+                                     const std::vector<double>& vertexArea, double r, const FeatureOptions& o) {
   const size_t V = m.vertexCount(), n = D.size();
   std::vector<Feature> out;
   if (n == 0) return out;
@@ -39,10 +39,13 @@ std::vector<Feature> extractFeatures(const mesh::SurfaceMesh& m, const std::vect
   for (size_t v = 0; v < V; ++v) link(holders[v], holders[v]);
   for (size_t e = 0; e < m.edgeCount(); ++e) link(holders[m.edge(e)[0]], holders[m.edge(e)[1]]);
 
-  double maxValue = 0, totalArea = 0;
-  for (const auto& d : D) maxValue = std::max(maxValue, d.value);
-  for (double a : vertexArea) totalArea += a;
+  std::vector<double> values(n);
+  for (size_t d = 0; d < n; ++d) values[d] = D[d].value;
+  std::nth_element(values.begin(), values.begin() + long(0.95 * double(n - 1)), values.end());
+  double maxValue = values[size_t(0.95 * double(n - 1))];
+  if (!(maxValue > 0)) maxValue = *std::max_element(values.begin(), values.end());
   if (!(maxValue > 0)) maxValue = 1;
+  const double totalArea = M_PI * (o.sizeRadii * r) * (o.sizeRadii * r);
   std::vector<uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
   std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return D[a].value > D[b].value; });
@@ -72,7 +75,7 @@ std::vector<Feature> extractFeatures(const mesh::SurfaceMesh& m, const std::vect
         const double gain = h.value(o, totalArea) - now;
         if (gain > bestGain) bestGain = gain, best = a;
       }
-      if (frontier.empty() || bestGain < o.minGain) break;
+      if (frontier.empty() || !(bestGain > o.minGain)) break;
       frontier.erase(best);
       join(best);
       for (uint32_t a : adjacent[best])
@@ -93,9 +96,9 @@ std::vector<Feature> extractFeatures(const mesh::SurfaceMesh& m, const std::vect
     out.push_back(std::move(f));
   }
   std::stable_sort(out.begin(), out.end(), [](const Feature& a, const Feature& b) { return a.grade > b.grade; });
-  const size_t top = size_t(std::ceil(o.topFraction * double(out.size())));
+  const size_t top = std::min(o.maxSalient, size_t(std::ceil(o.topFraction * double(out.size()))));
   for (size_t i = 0; i < out.size(); ++i)
-    out[i].salient = o.minGrade > 0 ? out[i].grade >= o.minGrade : i < top;
+    out[i].salient = i < o.maxSalient && (o.minGrade > 0 ? out[i].grade >= o.minGrade : i < top);
   return out;
 }
 

@@ -95,8 +95,8 @@ std::vector<SurfaceDescriptor> growDescriptors(const mesh::SurfaceMesh& m, const
       const double s = 1 + (e.k1 * qx) * (e.k1 * qx) + (e.k2 * qy) * (e.k2 * qy);
       const double Khat = e.k1 * e.k2 / (s * s);  // Eq. 1
       const double Kq = est[q].status == volume::CurvatureStatus::Ok ? est[q].k1 * est[q].k2 : Khat;
-      const double added = area[q] * std::fabs(Khat - Kq);
-      if (q != p && (error + added > threshold || dq > maxExtent)) break;
+      const double added = o.signedError ? area[q] * (Khat - Kq) : area[q] * std::fabs(Khat - Kq);
+      if (q != p && (std::fabs(error + added) > threshold || dq > maxExtent)) break;
       error += added;
       dist[q] = -std::numeric_limits<double>::infinity();  // taken: later pops and relaxations skip it
       d.vertices.push_back(q);

@@ -24,6 +24,9 @@ struct DescriptorOptions {
   /// centre (a paraboloid is no model of the surface there, and flat regions, where the error
   /// never grows, would otherwise become one patch of the whole mesh).
   double maxExtentRadii = 3;
+  /// Accumulate Area(q) (K_hat - K) and stop on |sum| > threshold, instead of Area(q) |K_hat - K|
+  /// (REFERENCE §c: which one the seed uses is unconfirmed).
+  bool signedError = false;
 };
 
 struct SurfaceDescriptor {
