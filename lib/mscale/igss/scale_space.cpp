@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include <tbb/parallel_for.h>
+
 #include "mscale/core/progress.h"
 #include "mscale/ricci/partitioned_flow.h"
 
@@ -9,15 +11,15 @@ namespace mscale::igss {
 
 std::vector<double> curvatureLaplacian(const mesh::IntrinsicGeometry& geo, const std::vector<double>& K) {
   const mesh::SurfaceMesh& m = geo.mesh();
-  std::vector<double> out(m.vertexCount(), 0.0);
-  for (size_t e = 0; e < m.edgeCount(); ++e) {
-    const auto& ij = m.edge(e);
-    const double w = geo.cotanWeight(e), d = K[ij[0]] - K[ij[1]];
-    out[ij[0]] += w * d;
-    out[ij[1]] -= w * d;
-  }
-  for (size_t v = 0; v < out.size(); ++v)
-    if (m.isBoundaryVertex(v) || m.isIsolated(v)) out[v] = 0;
+  std::vector<double> w(m.edgeCount()), out(m.vertexCount(), 0.0);
+  tbb::parallel_for(size_t(0), w.size(), [&](size_t e) { w[e] = geo.cotanWeight(e); });
+  // Per vertex over its edges in ascending id: each entry from one task, a fixed order.
+  tbb::parallel_for(size_t(0), out.size(), [&](size_t v) {
+    if (m.isBoundaryVertex(v) || m.isIsolated(v)) return;
+    double s = 0;
+    for (uint32_t e : m.vertexEdges(v)) s += w[e] * (K[v] - K[m.opposite(e, v)]);
+    out[v] = s;
+  });
   return out;
 }
 

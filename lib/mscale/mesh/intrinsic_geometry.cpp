@@ -48,9 +48,7 @@ IntrinsicGeometry::IntrinsicGeometry(const SurfaceMesh& mesh, std::vector<double
 double IntrinsicGeometry::angleDeficit(size_t v) const {
   if (mesh_->isIsolated(v)) return 0;
   double sum = 0;
-  for (uint32_t f : mesh_->vertexFaces(v))
-    for (int c = 0; c < 3; ++c)
-      if (mesh_->face(f)[size_t(c)] == v) sum += cornerAngle(f, c);
+  for (uint32_t corner : mesh_->vertexCorners(v)) sum += angle_[corner];
   return (mesh_->isBoundaryVertex(v) ? M_PI : 2 * M_PI) - sum;
 }
 

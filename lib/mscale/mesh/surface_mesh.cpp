@@ -101,6 +101,24 @@ SurfaceMesh::SurfaceMesh(size_t vertices, const std::vector<Triangle>& faces, co
     if (reached.size() != around.size())
       throw InputError(source, "vertex " + std::to_string(v) + ": its faces form more than one fan (non-manifold vertex)");
   }
+  // The per-vertex CSRs (edges in ascending id, corners in ascending face).
+  edgeStart_.assign(vertices + 1, 0);
+  for (const auto& e : edges_) ++edgeStart_[e[0] + 1], ++edgeStart_[e[1] + 1];
+  for (size_t v = 0; v < vertices; ++v) edgeStart_[v + 1] += edgeStart_[v];
+  vertexEdges_.resize(edgeStart_[vertices]);
+  {
+    std::vector<uint32_t> fill(edgeStart_.begin(), edgeStart_.end() - 1);
+    for (size_t e = 0; e < edges_.size(); ++e) vertexEdges_[fill[edges_[e][0]]++] = uint32_t(e), vertexEdges_[fill[edges_[e][1]]++] = uint32_t(e);
+  }
+  cornerStart_.assign(vertices + 1, 0);
+  for (size_t v = 0; v < vertices; ++v) cornerStart_[v + 1] = cornerStart_[v] + uint32_t(vertexFaces_[v].size());
+  vertexCorners_.resize(cornerStart_[vertices]);
+  for (size_t v = 0; v < vertices; ++v) {
+    uint32_t k = cornerStart_[v];
+    for (uint32_t f : vertexFaces_[v])
+      for (int c = 0; c < 3; ++c)
+        if (faces_[f][size_t(c)] == v) vertexCorners_[k++] = 3 * f + uint32_t(c);
+  }
 }
 
 }  // namespace mscale::mesh

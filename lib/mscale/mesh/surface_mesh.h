@@ -37,6 +37,21 @@ class SurfaceMesh {
   /// The edge opposite corner c (0, 1, 2) of face f, i.e. joining its two other vertices.
   uint32_t faceEdge(size_t f, int c) const { return faceEdges_[f][size_t(c)]; }
   const std::vector<uint32_t>& vertexFaces(size_t v) const { return vertexFaces_[v]; }
+  /// Contiguous index lists per vertex (one CSR each, built once): the edges at v, and the
+  /// corners of v as 3 f + c (face f, corner c), both ascending.
+  struct IndexRange {
+    const uint32_t* first;
+    const uint32_t* last;
+    const uint32_t* begin() const { return first; }
+    const uint32_t* end() const { return last; }
+    size_t size() const { return size_t(last - first); }
+  };
+  IndexRange vertexEdges(size_t v) const { return {&vertexEdges_[edgeStart_[v]], &vertexEdges_[edgeStart_[v + 1]]}; }
+  IndexRange vertexCorners(size_t v) const {
+    return {&vertexCorners_[cornerStart_[v]], &vertexCorners_[cornerStart_[v + 1]]};
+  }
+  /// The other end of edge e from v.
+  uint32_t opposite(size_t e, size_t v) const { return edges_[e][0] == v ? edges_[e][1] : edges_[e][0]; }
   bool isBoundaryEdge(size_t e) const { return edgeFaces_[e][1] == kNone; }
   bool isBoundaryVertex(size_t v) const { return boundaryVertex_[v] != 0; }
   bool isIsolated(size_t v) const { return vertexFaces_[v].empty(); }
@@ -54,6 +69,7 @@ class SurfaceMesh {
   std::vector<std::array<uint32_t, 2>> edges_, edgeFaces_;
   std::vector<std::array<uint32_t, 3>> faceEdges_;
   std::vector<std::vector<uint32_t>> vertexFaces_;
+  std::vector<uint32_t> edgeStart_, vertexEdges_, cornerStart_, vertexCorners_;
   std::vector<uint8_t> boundaryVertex_;
   std::vector<std::vector<uint32_t>> loops_;
   size_t isolated_ = 0;
