@@ -224,11 +224,11 @@ TEST(SalientCli, WritesEveryOutputOnGargoyle) {
   EXPECT_EQ(v.size(), 32u);
 }
 
-TEST(SalientCli, RefusesAnOpenMesh) {
-  MSCALE_REQUIRE_DATA(path, "meshes/bun_zipper.ply");
+TEST(SalientCli, RefusesAPointCloud) {
   const std::string dir = test::tempDir("salient-bad");
-  const auto r = test::runMscale("salient " + path + " -o " + dir + "/out");
+  test::writeText(dir + "/pts.xyz", "0 0 0\n1 0 0\n0 1 0\n");
+  const auto r = test::runMscale("salient " + dir + "/pts.xyz -o " + dir + "/out");
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("boundary"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no faces"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/out/salient.json"));
 }

@@ -34,13 +34,32 @@ TEST(CurvatureCli, WritesTheStoreAndExportsToPly) {
   ASSERT_NE(p.attribute("k1_l1"), nullptr);
 }
 
-TEST(CurvatureCli, RefusesOpenMeshesAndBadRadii) {
+TEST(CurvatureCli, OpenMeshesFlagBallsPastTheBoundary) {
+  // bun_zipper has five holes (the base and four small ones): the balls that reach them are
+  // flagged 3, the rest are 0.
+  MSCALE_REQUIRE_DATA(path, "meshes/bun_zipper.ply");
+  const std::string dir = test::tempDir("curvature-open");
+  const auto r = test::runMscale("curvature " + path + " -o " + dir + "/b.h5 --radii 0.05 --voxels-per-radius 16 --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  io::StoreReader s(dir + "/b.h5");
+  const auto status = s.readDouble("/curvature/status");
+  size_t ok = 0, unreliable = 0;
+  for (double x : status) ok += x == 0, unreliable += x == 3;
+  EXPECT_GT(ok, status.size() * 8 / 10);
+  EXPECT_GT(unreliable, 100u);
+}
+
+TEST(CurvatureCli, RefusesCloudsNonManifoldMeshesAndBadRadii) {
   MSCALE_REQUIRE_DATA(path, "meshes/bun_zipper.ply");
   const std::string dir = test::tempDir("curvature-bad");
-  auto r = test::runMscale("curvature " + path + " -o " + dir + "/b.h5");
+  test::writeText(dir + "/pts.xyz", "0 0 0\n1 0 0\n0 1 0\n");
+  auto r = test::runMscale("curvature " + dir + "/pts.xyz -o " + dir + "/o.h5");
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("bun_zipper.ply"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("boundary"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no faces"), std::string::npos) << r.err;
+  test::writeText(dir + "/nm.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n");
+  r = test::runMscale("curvature " + dir + "/nm.off -o " + dir + "/o.h5");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("nm.off"), std::string::npos) << r.err;
   r = test::runMscale("curvature " + path + " -o " + dir + "/b.h5 --radii 0.1,x");
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("'x'"), std::string::npos) << r.err;

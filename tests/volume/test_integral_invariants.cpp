@@ -150,17 +150,62 @@ TEST(IntegralInvariants, UnitBoxRadiiScaleWithTheModel) {
 }
 
 TEST(IntegralInvariants, RefusesMeshesThatBoundNoSolid) {
-  PointSet p = lathe::sphere(1.0, 32);
-  PointSet cloud = p;
+  PointSet cloud = lathe::sphere(1.0, 32);
   cloud.faces.clear();
   EXPECT_THROW(volume::integralInvariantCurvature(cloud, "cloud", absolute(0.2)), InputError);
-  p.faces.pop_back();
+  PointSet flipped = lathe::sphere(1.0, 32);  // one face against its neighbours' orientation
+  std::swap(flipped.faces[100][1], flipped.faces[100][2]);
   try {
-    volume::integralInvariantCurvature(p, "open.ply", absolute(0.2));
-    FAIL() << "an open mesh was accepted";
+    volume::integralInvariantCurvature(flipped, "flipped.ply", absolute(0.2));
+    FAIL() << "an inconsistently oriented mesh was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("open.ply"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("boundary"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("flipped.ply"), std::string::npos);
+  }
+}
+
+namespace {
+/// The sphere without its faces below z = zCut: an open cap, normals outward.
+PointSet cap(double R, size_t n, double zCut, bool flip) {
+  PointSet s = lathe::sphere(R, n);
+  std::vector<Triangle> kept;
+  for (const auto& t : s.faces) {
+    bool low = false;
+    for (uint32_t v : t) low = low || s.positions[3 * size_t(v) + 2] < zCut;
+    if (!low) kept.push_back(flip ? Triangle{t[0], t[2], t[1]} : t);
+  }
+  s.faces = kept;
+  return s;
+}
+}  // namespace
+
+TEST(IntegralInvariants, OpenMeshesBoundTheSideTheirNormalsLeave) {
+  // A sphere cap (open below z = -0.3): the solid is the ball behind the cap, so k = 1/R away
+  // from the rim; with the faces flipped the solid is outside and k = -1/R. Vertices whose ball
+  // reaches past the rim are flagged, the others are not.
+  const double R = 1.0, r = 0.2;
+  for (bool flip : {false, true}) {
+    const PointSet p = cap(R, 256, -0.3, flip);
+    const auto f = volume::integralInvariantCurvature(p, "cap", absolute(r));
+    size_t flagged = 0, checked = 0;
+    double worst = 0;
+    for (size_t v = 0; v < p.size(); ++v) {
+      const double z = p.positions[3 * v + 2];
+      const auto& e = f.estimates[v];
+      if (z < -0.3 - 1e-9) continue;  // not on the cap
+      if (z > 0) {                    // farther than r from the rim
+        EXPECT_EQ(e.status, volume::CurvatureStatus::Ok) << v;
+        worst = std::max({worst, std::fabs(e.k1 - (flip ? -1 / R : 1 / R)), std::fabs(e.k2 - (flip ? -1 / R : 1 / R))});
+        ++checked;
+      }
+      if (z < -0.25) flagged += e.status == volume::CurvatureStatus::Unreliable;
+    }
+    std::printf("cap at r = R/5, %s: largest k error %.4f over %zu vertices; %zu flagged near the rim\n",
+                flip ? "concave (flipped)" : "convex", worst, checked, flagged);
+    // Convex: the closed sphere's 2%. Concave: the ball minus the sphere is a different region
+    // whose expansion's next terms are larger at r = R/5 (measured 3.2%); bound 4%.
+    EXPECT_LT(worst, flip ? 0.04 / R : 0.02 / R);
+    EXPECT_GT(checked, 1000u);
+    EXPECT_GT(flagged, 100u);
   }
 }
 

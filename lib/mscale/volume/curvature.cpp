@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <climits>
+#include <unordered_map>
 #include <cmath>
 
 #include <tbb/parallel_for.h>
@@ -18,9 +20,9 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
   if (o.radii.empty()) throw std::invalid_argument("integralInvariantCurvature: no radius");
   if (!(o.voxelsPerRadius >= 2)) throw std::invalid_argument("integralInvariantCurvature: voxelsPerRadius must be >= 2");
   const mesh::SurfaceMesh m(in.size(), in.faces, name, mesh::SurfaceMesh::Isolated::Ignore);
-  if (!m.boundaryLoops().empty())
-    throw InputError(name, "the mesh has " + std::to_string(m.boundaryLoops().size()) +
-                               " boundary loop(s): integral invariants need a closed (watertight) mesh");
+  // A closed mesh bounds its solid by parity; an open one (consistently oriented: SurfaceMesh
+  // checks it) bounds the side its normals point away from, undefined past its boundary.
+  const Fill fill = m.boundaryLoops().empty() ? Fill::Parity : Fill::Oriented;
   const size_t V = in.size();
   // Centred frame: the bounding-box centre at the origin (UTM-sized coordinates lose no digits).
   double lo[3], hi[3];
@@ -66,6 +68,20 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
     for (size_t v = 0; v < V; ++v)
       for (int k = 0; k < 3; ++k) rotated[size_t(a)][3 * v + size_t(k)] = P[3 * v + size_t((a + k) % 3)];
   }
+  // Open meshes: which balls reach the boundary, past which the solid is unknown. Boundary
+  // edges are hashed into cells of the largest radius; a ball tests the edges of the 27 cells
+  // around its centre.
+  std::vector<std::array<uint32_t, 2>> boundaryEdges;
+  for (size_t e = 0; e < m.edgeCount(); ++e)
+    if (m.isBoundaryEdge(e)) boundaryEdges.push_back(m.edge(e));
+  auto segmentDistance = [&](const double* p, const std::array<uint32_t, 2>& e) {
+    const double* a = &P[3 * size_t(e[0])];
+    const double* b = &P[3 * size_t(e[1])];
+    const double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, q[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]};
+    const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    const double t = dd > 0 ? std::clamp((q[0] * d[0] + q[1] * d[1] + q[2] * d[2]) / dd, 0.0, 1.0) : 0.0;
+    return std::hypot(q[0] - t * d[0], q[1] - t * d[1], q[2] - t * d[2]);
+  };
   std::array<std::vector<uint32_t>, 3> verticesOf;
   for (size_t v = 0; v < V; ++v)
     if (!m.isIsolated(v)) verticesOf[axisOf[v]].push_back(uint32_t(v));
@@ -73,12 +89,52 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
     const double r = o.radii[ri] * (o.normalisedRadii ? out.unitScale : 1.0);
     if (!(r > 0) || !std::isfinite(r)) throw std::invalid_argument("integralInvariantCurvature: radii must be positive");
     const auto t0 = std::chrono::steady_clock::now();
+    // Distance to the nearest boundary edge, up to r (cells of side r hold the edges that
+    // pass through them, by their samples every r/2).
+    std::vector<uint8_t> nearBoundary(V, 0);
+    if (!boundaryEdges.empty()) {
+      std::unordered_map<uint64_t, std::vector<uint32_t>> cells;
+      auto key = [&](long x, long y, long z) {
+        return (uint64_t(x + (1L << 20)) << 42) | (uint64_t(y + (1L << 20)) << 21) | uint64_t(z + (1L << 20));
+      };
+      for (size_t i = 0; i < boundaryEdges.size(); ++i) {
+        const double* a = &P[3 * size_t(boundaryEdges[i][0])];
+        const double* b = &P[3 * size_t(boundaryEdges[i][1])];
+        const double len = std::hypot(b[0] - a[0], b[1] - a[1], b[2] - a[2]);
+        const int samples = 1 + int(std::ceil(2 * len / r));
+        long last[3] = {LONG_MIN, 0, 0};
+        for (int k = 0; k <= samples; ++k) {
+          const double t = double(k) / samples;
+          const long c[3] = {long(std::floor((a[0] + t * (b[0] - a[0])) / r)), long(std::floor((a[1] + t * (b[1] - a[1])) / r)),
+                             long(std::floor((a[2] + t * (b[2] - a[2])) / r))};
+          if (c[0] == last[0] && c[1] == last[1] && c[2] == last[2]) continue;
+          auto& list = cells[key(c[0], c[1], c[2])];
+          if (list.empty() || list.back() != i) list.push_back(uint32_t(i));
+          std::copy(c, c + 3, last);
+        }
+      }
+      tbb::parallel_for(size_t(0), V, [&](size_t v) {
+        const double* p = &P[3 * v];
+        const long c[3] = {long(std::floor(p[0] / r)), long(std::floor(p[1] / r)), long(std::floor(p[2] / r))};
+        for (long dx = -1; dx <= 1 && !nearBoundary[v]; ++dx)
+          for (long dy = -1; dy <= 1 && !nearBoundary[v]; ++dy)
+            for (long dz = -1; dz <= 1 && !nearBoundary[v]; ++dz) {
+              const auto it = cells.find(key(c[0] + dx, c[1] + dy, c[2] + dz));
+              if (it == cells.end()) continue;
+              for (uint32_t i : it->second)
+                if (segmentDistance(p, boundaryEdges[i]) < r) {
+                  nearBoundary[v] = 1;
+                  break;
+                }
+            }
+      });
+    }
     size_t crossings = 0;
     for (int a = 0; a < 3; ++a) {
       const std::vector<double>& Q = rotated[size_t(a)];
       const SolidColumns solid = [&] {
         try {
-          return SolidColumns(Q, in.faces, r / o.voxelsPerRadius, r, &verticesOf[size_t(a)]);
+          return SolidColumns(Q, in.faces, r / o.voxelsPerRadius, r, &verticesOf[size_t(a)], fill);
         } catch (const NotWatertight& e) {
           throw InputError(name, e.what());
         }
@@ -102,7 +158,10 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
           return local.second[size_t(index[back[i]][back[j]])];
         };
         mo.second = {second(0, 0), second(1, 1), second(2, 2), second(0, 1), second(0, 2), second(1, 2)};
-        out.estimates[v * R + ri] = curvatureFromMoments(mo, r);
+        mo.undefinedRows = local.undefinedRows;
+        auto& e = out.estimates[v * R + ri];
+        e = curvatureFromMoments(mo, r);
+        if (e.status == CurvatureStatus::Ok && (mo.undefinedRows > 0 || nearBoundary[v])) e.status = CurvatureStatus::Unreliable;
       });
     }
     out.radii.push_back(r);

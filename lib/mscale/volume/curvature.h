@@ -31,8 +31,10 @@ struct CurvatureField {
   std::vector<size_t> crossings;             // per radius: size of the column solid
 };
 
-/// Throws InputError (naming `name`) when the mesh has no faces, is not manifold (mesh::SurfaceMesh's
-/// checks) or has a boundary: integral invariants need the solid a closed surface bounds.
+/// Throws InputError (naming `name`) when the mesh has no faces or is not manifold and
+/// consistently oriented (mesh::SurfaceMesh's checks). A closed mesh bounds its solid; an open
+/// one bounds the side its normals point away from (Fill::Oriented), and a vertex whose ball
+/// reaches past the mesh's boundary gets CurvatureStatus::Unreliable (values still computed).
 /// `onRadius(done)` reports progress. Results do not depend on the thread count: each vertex's
 /// moments are summed by one task in a fixed row order.
 CurvatureField integralInvariantCurvature(const PointSet& mesh, const std::string& name, const CurvatureOptions& options,

@@ -54,7 +54,7 @@ void writeCurvatureStore(const std::string& path, const io::StoreInfo& info, con
   std::vector<uint8_t> status(V * R);
   for (size_t i = 0; i < V * R; ++i) status[i] = uint8_t(f.estimates[i].status);
   w.createDataset("/curvature/status", H5Type::UInt8, {V, R},
-                  "0 = ok, 1 = the ball misses the solid, 2 = the ball lies inside the solid");
+                  "0 = ok, 1 = the ball misses the solid, 2 = the ball lies inside the solid, 3 = unreliable: the ball reaches past an open mesh's boundary");
   w.writeRows("/curvature/status", 0, V, status.data());
   w.commit();
 }

@@ -10,7 +10,8 @@ namespace mscale::volume {
 
 /// /curvature/radii (R, absolute), /curvature/{k1, k2, mean, gaussian} (V x R float32),
 /// /curvature/{dir1, dir2, normal} (V x R x 3 float32), /curvature/status (V x R uint8, 0 = ok,
-/// 1 = the ball misses the solid, 2 = the ball lies inside it). Written under a temporary name
+/// 1 = the ball misses the solid, 2 = the ball lies inside it, 3 = it reaches past an open
+/// mesh's boundary). Written under a temporary name
 /// and committed: an interrupted run leaves no file that looks complete.
 void writeCurvatureStore(const std::string& path, const io::StoreInfo& info, const PointSet& mesh,
                          const CurvatureField& field);

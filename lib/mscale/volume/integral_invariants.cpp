@@ -42,9 +42,10 @@ BallMoments ballMoments(const SolidColumns& s, const std::array<double, 3>& p, d
     for (long k = klo; k <= khi; ++k) {
       const double* begin = s.rowBegin(size_t(j), size_t(k));
       const double* end = s.rowEnd(size_t(j), size_t(k));
-      if (begin == end) continue;
       const double dz = s.z0() + (double(k) + 0.5) * h - p[2];
       const double w2 = r * r - dy * dy - dz * dz;
+      if (w2 > 0 && !s.rowDefined(size_t(j), size_t(k))) ++m.undefinedRows;
+      if (begin == end) continue;
       if (w2 > 0) add(clipChord(begin, end, p[0], std::sqrt(w2)), dy, dz, 1.0, h * h / 12);
     }
   }

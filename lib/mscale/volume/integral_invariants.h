@@ -16,6 +16,7 @@ struct BallMoments {
   double volume = 0;
   std::array<double, 3> first{};   // integral of (x - p)
   std::array<double, 6> second{};  // integral of (x - p)(x - p)^T: xx, yy, zz, xy, xz, yz
+  size_t undefinedRows = 0;        // rows of the ball where the solid is undefined (Fill::Oriented)
 };
 
 /// Per row of the lattice inside the ball: the chord [p_x - w, p_x + w], w^2 = r^2 - dy^2 - dz^2,
@@ -27,6 +28,7 @@ enum class CurvatureStatus : uint8_t {
   Ok = 0,
   EmptyBall = 1,     // the ball misses the solid: p is not on its boundary
   FullBall = 2,      // the ball lies inside the solid: p is not on its boundary
+  Unreliable = 3,    // the ball reaches rows where an open mesh leaves the solid undefined
 };
 
 struct CurvatureEstimate {

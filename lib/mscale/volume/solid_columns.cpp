@@ -13,6 +13,7 @@ namespace {
 struct Crossing {
   uint64_t row;
   double x;
+  bool enters;  // the face's normal has n_x < 0 (Fill::Oriented)
 };
 
 /// Edge function of the directed edge a -> b at point (y, z) in the (y, z) plane, computed from
@@ -36,7 +37,7 @@ bool ownsEdge(const double* a, const double* b) {
 }  // namespace
 
 SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::array<uint32_t, 3>>& T, double h,
-                           double margin, const std::vector<uint32_t>* only)
+                           double margin, const std::vector<uint32_t>* only, Fill fill)
     : h_(h) {
   if (!(h > 0) || !std::isfinite(h)) throw std::invalid_argument("SolidColumns: the spacing must be positive");
   double lo[3] = {std::numeric_limits<double>::infinity(), 0, 0}, hi[3];
@@ -67,6 +68,7 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
     const double* v[3] = {&P[3 * T[f][0]], &P[3 * T[f][1]], &P[3 * T[f][2]]};
     const double area2 = (v[1][1] - v[0][1]) * (v[2][2] - v[0][2]) - (v[1][2] - v[0][2]) * (v[2][1] - v[0][1]);
     if (area2 == 0) return;  // seen edge-on: the neighbours' edges take its crossings
+    const bool enters = area2 < 0;           // area2 is twice the x component of the face normal
     if (area2 < 0) std::swap(v[1], v[2]);  // counter-clockwise in (y, z)
     const double ylo = std::min({v[0][1], v[1][1], v[2][1]}), yhi = std::max({v[0][1], v[1][1], v[2][1]});
     const double zlo = std::min({v[0][2], v[1][2], v[2][2]}), zhi = std::max({v[0][2], v[1][2], v[2][2]});
@@ -89,30 +91,71 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
         if (!inside) continue;
         const double s = w[0] + w[1] + w[2];
         const double x = (w[0] * v[0][0] + w[1] * v[1][0] + w[2] * v[2][0]) / s;
-        out.push_back({uint64_t(j) * nz_ + uint64_t(k), x});
+        out.push_back({uint64_t(j) * nz_ + uint64_t(k), x, enters});
       }
   });
   // Counting sort by row, then each row by x: the result does not depend on the order of
   // the threads' lists.
-  start_.assign(ny_ * nz_ + 1, 0);
+  const size_t rows = ny_ * nz_;
+  std::vector<uint64_t> count(rows + 1, 0);
   for (const auto& part : found)
-    for (const auto& c : part) ++start_[c.row + 1];
-  for (size_t r = 0; r < ny_ * nz_; ++r) {
-    if (start_[r + 1] % 2 != 0)
-      throw NotWatertight("row y = " + std::to_string(y0_ + (double(r / nz_) + 0.5) * h) +
-                          ", z = " + std::to_string(z0_ + (double(r % nz_) + 0.5) * h) + " crosses the surface " +
-                          std::to_string(start_[r + 1]) + " times (odd): the mesh does not bound a solid");
-    start_[r + 1] += start_[r];
-  }
-  x_.resize(start_.back());
+    for (const auto& c : part) ++count[c.row + 1];
+  for (size_t r = 0; r < rows; ++r) count[r + 1] += count[r];
+  std::vector<std::pair<double, bool>> sorted(count.back());
   {
-    std::vector<uint64_t> fill(start_.begin(), start_.end() - 1);
+    std::vector<uint64_t> fill(count.begin(), count.end() - 1);
     for (const auto& part : found)
-      for (const auto& c : part) x_[fill[c.row]++] = c.x;
+      for (const auto& c : part) sorted[fill[c.row]++] = {c.x, c.enters};
   }
-  tbb::parallel_for(size_t(0), ny_ * nz_, [&](size_t r) {
-    if (start_[r + 1] - start_[r] > 1) std::sort(x_.begin() + long(start_[r]), x_.begin() + long(start_[r + 1]));
+  tbb::parallel_for(size_t(0), rows, [&](size_t r) {
+    if (count[r + 1] - count[r] > 1) std::sort(sorted.begin() + long(count[r]), sorted.begin() + long(count[r + 1]));
   });
+  start_.assign(rows + 1, 0);
+  if (fill == Fill::Parity) {
+    for (size_t r = 0; r < rows; ++r)
+      if ((count[r + 1] - count[r]) % 2 != 0)
+        throw NotWatertight("row y = " + std::to_string(y0_ + (double(r / nz_) + 0.5) * h) +
+                            ", z = " + std::to_string(z0_ + (double(r % nz_) + 0.5) * h) + " crosses the surface " +
+                            std::to_string(count[r + 1] - count[r]) + " times (odd): the mesh does not bound a solid");
+    start_ = count;
+    x_.resize(sorted.size());
+    for (size_t i = 0; i < sorted.size(); ++i) x_[i] = sorted[i].first;
+    return;
+  }
+  // Fill::Oriented: intervals from the crossings' directions; +-kFar stands for "beyond the
+  // row's crossings" (the ball's chord clips it). A row without crossings takes the state its
+  // nearest crossed row has far from its crossings (before the first one): outside next to a
+  // convex sheet, inside next to a concave one (a multi-source breadth-first pass over the
+  // lattice of rows, in a fixed order).
+  constexpr double kFar = 1e300;
+  undefined_.assign(rows, 0);
+  std::vector<int8_t> farInside(rows, -1);
+  std::vector<uint64_t> queue;
+  for (size_t r = 0; r < rows; ++r)
+    if (count[r + 1] > count[r]) farInside[r] = !sorted[count[r]].second, queue.push_back(r);
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const uint64_t r = queue[head];
+    const size_t j = r / nz_, k = r % nz_;
+    const uint64_t next[4] = {j > 0 ? r - nz_ : r, j + 1 < ny_ ? r + nz_ : r, k > 0 ? r - 1 : r, k + 1 < nz_ ? r + 1 : r};
+    for (uint64_t n : next)
+      if (farInside[n] < 0) farInside[n] = farInside[r], queue.push_back(n);
+  }
+  for (size_t r = 0; r < rows; ++r) {
+    const uint64_t b0 = count[r], b1 = count[r + 1];
+    bool inside = farInside[r] == 1;
+    if (inside) x_.push_back(-kFar);
+    for (uint64_t i = b0; i < b1; ++i) {
+      const bool enters = sorted[i].second;
+      if (enters == inside) {  // two entries or two exits in a row
+        undefined_[r] = 1;
+        continue;
+      }
+      x_.push_back(sorted[i].first);
+      inside = enters;
+    }
+    if (inside) x_.push_back(kFar);
+    start_[r + 1] = x_.size();
+  }
 }
 
 }  // namespace mscale::volume

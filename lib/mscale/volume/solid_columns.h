@@ -20,6 +20,18 @@ struct NotWatertight : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// How the crossings of a row become inside intervals.
+enum class Fill {
+  /// Closed mesh: inside between the 1st and 2nd crossing, the 3rd and 4th, ... (any orientation).
+  Parity,
+  /// Oriented open mesh: the solid lies on the side the face normals point away from; a row
+  /// enters it where it crosses a face whose normal has n_x < 0 and leaves where n_x > 0, and
+  /// is inside before its first crossing when that one leaves; a row without a crossing is in
+  /// the state its nearest crossed row has far from the sheet. Rows with two entries (or exits) in a row (a second sheet, a fold) are undefined:
+  /// rowDefined() says so.
+  Oriented,
+};
+
 class SolidColumns {
  public:
   /// positions: 3V coordinates (already in the frame the caller works in: centred, scaled);
@@ -32,7 +44,7 @@ class SolidColumns {
   /// farther from all of them (by tiles of kTile x kTile rows) get no crossings, which saves
   /// their memory and time. ballMoments is then valid only for balls around those vertices.
   SolidColumns(const std::vector<double>& positions, const std::vector<std::array<uint32_t, 3>>& triangles, double h,
-               double margin, const std::vector<uint32_t>* only = nullptr);
+               double margin, const std::vector<uint32_t>* only = nullptr, Fill fill = Fill::Parity);
   static constexpr size_t kTile = 8;
 
   double spacing() const { return h_; }
@@ -45,12 +57,14 @@ class SolidColumns {
   const double* rowBegin(size_t j, size_t k) const { return &x_[start_[j * nz_ + k]]; }
   const double* rowEnd(size_t j, size_t k) const { return &x_[start_[j * nz_ + k + 1]]; }
   size_t crossingCount() const { return x_.size(); }
+  bool rowDefined(size_t j, size_t k) const { return undefined_.empty() || !undefined_[j * nz_ + k]; }
 
  private:
   double h_, y0_, z0_;
   size_t ny_, nz_;
   std::vector<uint64_t> start_;  // CSR over rows j * nz + k
   std::vector<double> x_;
+  std::vector<uint8_t> undefined_;  // Fill::Oriented: per row
 };
 
 }  // namespace mscale::volume
