@@ -81,7 +81,7 @@ mscale_module(mesh mscale_core TBB::tbb)
 mscale_module(ricci mscale_mesh TBB::tbb metis)
 mscale_module(igss mscale_ricci)
 mscale_module(simplify mscale_mesh)
-mscale_module(volume mscale_mesh mscale_io TBB::tbb)
+mscale_module(volume mscale_mesh mscale_io mscale_spatial TBB::tbb)
 mscale_module(salient mscale_volume TBB::tbb)
 
 add_library(mscale INTERFACE)

@@ -224,3 +224,56 @@ TEST(IntegralInvariants, SameBitsOnOneThreadAndOnAll) {
     EXPECT_EQ(all.estimates[i].mean, one.estimates[i].mean);
   }
 }
+
+namespace {
+/// n points of the Fibonacci spiral on a sphere (those above zCut) with outward normals.
+PointSet sphereCloud(double R, size_t n, double zCut) {
+  PointSet c;
+  const double golden = M_PI * (3 - std::sqrt(5.0));
+  for (size_t i = 0; i < n; ++i) {
+    const double z = 1 - (2 * double(i) + 1) / double(n), q = std::sqrt(1 - z * z);
+    const double u[3] = {q * std::cos(golden * double(i)), q * std::sin(golden * double(i)), z};
+    if (R * z < zCut) continue;
+    c.positions.insert(c.positions.end(), {R * u[0], R * u[1], R * u[2]});
+    for (int k = 0; k < 3; ++k) c.normals.push_back(float(u[k]));
+  }
+  return c;
+}
+}  // namespace
+
+TEST(IntegralInvariants, OrientedPointCloudsOfASphereAndACap) {
+  // A sphere as a cloud of 40k oriented points (disks of 2x the spacing, the nearest kept per
+  // row): k within 4%. The rows are no closer than half the spacing (22 per radius here, the
+  // mesh tests use 32), and the disks' facets add their own noise. The cap's rim points are
+  // boundary points; the balls that reach them are flagged.
+  const double R = 1.0, r = 0.2;
+  const PointSet full = sphereCloud(R, 40000, -2);
+  const auto f = volume::integralInvariantCurvature(full, "cloud", absolute(r));
+  double worst = 0, rms = 0;
+  size_t at = 0;
+  for (size_t v = 0; v < f.estimates.size(); ++v) {
+    const auto& e = f.estimates[v];
+    EXPECT_EQ(e.status, volume::CurvatureStatus::Ok);
+    const double err = std::max(std::fabs(e.k1 - 1 / R), std::fabs(e.k2 - 1 / R));
+    rms += err * err;
+    if (err > worst) worst = err, at = v;
+  }
+  std::printf("sphere cloud at r = R/5: largest k error %.4f at (%.3f %.3f %.3f), rms %.4f\n", worst, full.positions[3 * at],
+              full.positions[3 * at + 1], full.positions[3 * at + 2], std::sqrt(rms / double(f.estimates.size())));
+  EXPECT_LT(worst, 0.04 / R);
+  EXPECT_LT(std::sqrt(rms / double(f.estimates.size())), 0.02 / R);  // measured 1.76%
+  const PointSet capCloud = sphereCloud(R, 40000, -0.3);
+  const auto g = volume::integralInvariantCurvature(capCloud, "cap cloud", absolute(r));
+  size_t flagged = 0, interiorFlagged = 0;
+  for (size_t v = 0; v < capCloud.size(); ++v) {
+    const double z = capCloud.positions[3 * v + 2];
+    const bool unreliable = g.estimates[v].status == volume::CurvatureStatus::Unreliable;
+    flagged += z < -0.25 && unreliable;
+    interiorFlagged += z > 0 && unreliable;
+  }
+  EXPECT_GT(flagged, 100u);
+  EXPECT_EQ(interiorFlagged, 0u);
+  PointSet bare = full;
+  bare.normals.clear();
+  EXPECT_THROW(volume::integralInvariantCurvature(bare, "bare.xyz", absolute(r)), InputError);
+}

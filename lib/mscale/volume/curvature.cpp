@@ -7,23 +7,36 @@
 #include <unordered_map>
 #include <cmath>
 
+#include <optional>
+
+#include <Eigen/Geometry>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "mscale/core/error.h"
 #include "mscale/mesh/surface_mesh.h"
+#include "mscale/spatial/kd_tree.h"
+#include "mscale/spatial/spacing.h"
 
 namespace mscale::volume {
 
 CurvatureField integralInvariantCurvature(const PointSet& in, const std::string& name, const CurvatureOptions& o,
                                           const std::function<void(size_t)>& onRadius) {
-  if (in.faces.empty()) throw InputError(name, "no faces: integral invariants need a closed mesh (a solid)");
   if (o.radii.empty()) throw std::invalid_argument("integralInvariantCurvature: no radius");
   if (!(o.voxelsPerRadius >= 2)) throw std::invalid_argument("integralInvariantCurvature: voxelsPerRadius must be >= 2");
-  const mesh::SurfaceMesh m(in.size(), in.faces, name, mesh::SurfaceMesh::Isolated::Ignore);
-  // A closed mesh bounds its solid by parity; an open one (consistently oriented: SurfaceMesh
-  // checks it) bounds the side its normals point away from, undefined past its boundary.
-  const Fill fill = m.boundaryLoops().empty() ? Fill::Parity : Fill::Oriented;
   const size_t V = in.size();
+  const bool cloud = in.faces.empty();
+  if (V == 0) throw InputError(name, "no points");
+  if (cloud && in.normals.size() != 3 * V)
+    throw InputError(name, "no faces and no normals: integral invariants need a mesh or an oriented point cloud "
+                           "(normals pointing out of the solid; `mscale normals` estimates them)");
+  // A closed mesh bounds its solid by parity; an open one (consistently oriented: SurfaceMesh
+  // checks it) bounds the side its normals point away from, undefined past its boundary; a
+  // point cloud is an open sheet of oriented disks.
+  std::optional<mesh::SurfaceMesh> m;
+  if (!cloud) m.emplace(in.size(), in.faces, name, mesh::SurfaceMesh::Isolated::Ignore);
+  const Fill fill = !cloud && m->boundaryLoops().empty() ? Fill::Parity : Fill::Oriented;
+  auto isolated = [&](size_t v) { return !cloud && m->isIsolated(v); };
   // Centred frame: the bounding-box centre at the origin (UTM-sized coordinates lose no digits).
   double lo[3], hi[3];
   for (int k = 0; k < 3; ++k) lo[k] = hi[k] = in.positions[size_t(k)];
@@ -45,6 +58,8 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
   std::vector<uint8_t> axisOf(V, 0);
   {
     std::vector<double> n(3 * V, 0.0);
+    if (cloud)
+      for (size_t i = 0; i < 3 * V; ++i) n[i] = in.normals[i];
     for (const auto& t : in.faces) {
       const double* A = &P[3 * t[0]];
       const double* B = &P[3 * t[1]];
@@ -72,8 +87,43 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
   // edges are hashed into cells of the largest radius; a ball tests the edges of the 27 cells
   // around its centre.
   std::vector<std::array<uint32_t, 2>> boundaryEdges;
-  for (size_t e = 0; e < m.edgeCount(); ++e)
-    if (m.isBoundaryEdge(e)) boundaryEdges.push_back(m.edge(e));
+  double spacing = 0;
+  if (!cloud) {
+    for (size_t e = 0; e < m->edgeCount(); ++e)
+      if (m->isBoundaryEdge(e)) boundaryEdges.push_back(m->edge(e));
+  } else {
+    // A cloud's boundary points (PCL's BoundaryEstimation criterion): the 16 nearest
+    // neighbours, projected on the tangent plane, leave an angular gap wider than pi/2.
+    spacing = spatial::spacingOfPoints(P.data(), V);
+    if (!(spacing > 0)) throw InputError(name, "too few distinct points to estimate the spacing");
+    const spatial::KdTree tree(P.data(), nullptr, V);
+    std::vector<uint8_t> boundary(V, 0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, V), [&](const tbb::blocked_range<size_t>& range) {
+      std::vector<spatial::Neighbor> nb;
+      std::vector<double> angle;
+      for (size_t v = range.begin(); v < range.end(); ++v) {
+        tree.knn(&P[3 * v], 17, 10 * spacing, nb);
+        const Eigen::Vector3d n(in.normals[3 * v], in.normals[3 * v + 1], in.normals[3 * v + 2]);
+        const Eigen::Vector3d u = n.unitOrthogonal(), w = n.cross(u);
+        angle.clear();
+        for (const auto& q : nb) {
+          if (q.index == v) continue;
+          const Eigen::Vector3d d(P[3 * q.index] - P[3 * v], P[3 * q.index + 1] - P[3 * v + 1], P[3 * q.index + 2] - P[3 * v + 2]);
+          angle.push_back(std::atan2(d.dot(w), d.dot(u)));
+        }
+        if (angle.size() < 3) {
+          boundary[v] = 1;
+          continue;
+        }
+        std::sort(angle.begin(), angle.end());
+        double gap = angle.front() + 2 * M_PI - angle.back();
+        for (size_t i = 1; i < angle.size(); ++i) gap = std::max(gap, angle[i] - angle[i - 1]);
+        boundary[v] = gap > M_PI / 2;
+      }
+    });
+    for (size_t v = 0; v < V; ++v)
+      if (boundary[v]) boundaryEdges.push_back({uint32_t(v), uint32_t(v)});
+  }
   auto segmentDistance = [&](const double* p, const std::array<uint32_t, 2>& e) {
     const double* a = &P[3 * size_t(e[0])];
     const double* b = &P[3 * size_t(e[1])];
@@ -84,7 +134,7 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
   };
   std::array<std::vector<uint32_t>, 3> verticesOf;
   for (size_t v = 0; v < V; ++v)
-    if (!m.isIsolated(v)) verticesOf[axisOf[v]].push_back(uint32_t(v));
+    if (!isolated(v)) verticesOf[axisOf[v]].push_back(uint32_t(v));
   for (size_t ri = 0; ri < R; ++ri) {
     const double r = o.radii[ri] * (o.normalisedRadii ? out.unitScale : 1.0);
     if (!(r > 0) || !std::isfinite(r)) throw std::invalid_argument("integralInvariantCurvature: radii must be positive");
@@ -134,7 +184,13 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
       const std::vector<double>& Q = rotated[size_t(a)];
       const SolidColumns solid = [&] {
         try {
-          return SolidColumns(Q, in.faces, r / o.voxelsPerRadius, r, &verticesOf[size_t(a)], fill);
+          if (!cloud) return SolidColumns(Q, in.faces, r / o.voxelsPerRadius, r, &verticesOf[size_t(a)], fill);
+          // A cloud: disks of twice the spacing (they overlap, so a sheet has no gaps), and rows no
+          // closer than half the spacing (finer rows only resample the same disks).
+          std::vector<float> nq(3 * V);
+          for (size_t v = 0; v < V; ++v)
+            for (int k = 0; k < 3; ++k) nq[3 * v + size_t(k)] = in.normals[3 * v + size_t((a + k) % 3)];
+          return SolidColumns(Q, nq, 2 * spacing, std::max(r / o.voxelsPerRadius, spacing / 2), r, &verticesOf[size_t(a)]);
         } catch (const NotWatertight& e) {
           throw InputError(name, e.what());
         }
@@ -142,7 +198,7 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
       crossings += solid.crossingCount();
       tbb::parallel_for(size_t(0), V, [&](size_t v) {
         if (axisOf[v] != a) return;
-        if (m.isIsolated(v)) {
+        if (isolated(v)) {
           out.estimates[v * R + ri].status = CurvatureStatus::EmptyBall;
           return;
         }

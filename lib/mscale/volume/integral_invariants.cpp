@@ -39,7 +39,11 @@ BallMoments ballMoments(const SolidColumns& s, const std::array<double, 3>& p, d
   };
   for (long j = jlo; j <= jhi; ++j) {
     const double dy = s.y0() + (double(j) + 0.5) * h - p[1];
-    for (long k = klo; k <= khi; ++k) {
+    // The rows of this j inside the disk: |dz| < sqrt(r^2 - dy^2).
+    const double zr = std::sqrt(std::max(0.0, r * r - dy * dy));
+    const long k0 = std::max(klo, long(std::ceil((p[2] - zr - s.z0()) / h - 0.5)));
+    const long k1 = std::min(khi, long(std::floor((p[2] + zr - s.z0()) / h - 0.5)));
+    for (long k = k0; k <= k1; ++k) {
       const double* begin = s.rowBegin(size_t(j), size_t(k));
       const double* end = s.rowEnd(size_t(j), size_t(k));
       const double dz = s.z0() + (double(k) + 0.5) * h - p[2];

@@ -4,17 +4,11 @@
 #include <cmath>
 #include <limits>
 
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 namespace mscale::volume {
 
 namespace {
-struct Crossing {
-  uint64_t row;
-  double x;
-  bool enters;  // the face's normal has n_x < 0 (Fill::Oriented)
-};
 
 /// Edge function of the directed edge a -> b at point (y, z) in the (y, z) plane, computed from
 /// the endpoints in a canonical (lexicographic) order and negated when a -> b runs the other
@@ -36,15 +30,13 @@ bool ownsEdge(const double* a, const double* b) {
 }
 }  // namespace
 
-SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::array<uint32_t, 3>>& T, double h,
-                           double margin, const std::vector<uint32_t>* only, Fill fill)
-    : h_(h) {
+void SolidColumns::setUp(const std::vector<double>& P, double h, double margin, const std::vector<uint32_t>* only) {
+  h_ = h;
   if (!(h > 0) || !std::isfinite(h)) throw std::invalid_argument("SolidColumns: the spacing must be positive");
   double lo[3] = {std::numeric_limits<double>::infinity(), 0, 0}, hi[3];
   lo[1] = lo[2] = lo[0];
   hi[0] = hi[1] = hi[2] = -lo[0];
   for (size_t i = 0; i < P.size(); ++i) lo[i % 3] = std::min(lo[i % 3], P[i]), hi[i % 3] = std::max(hi[i % 3], P[i]);
-  if (P.empty() || T.empty()) throw std::invalid_argument("SolidColumns: an empty mesh bounds no solid");
   y0_ = lo[1] - margin - h, z0_ = lo[2] - margin - h;
   ny_ = size_t(std::ceil((hi[1] + margin + h - y0_) / h)) + 1;
   nz_ = size_t(std::ceil((hi[2] + margin + h - z0_) / h)) + 1;
@@ -54,17 +46,25 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
 
   // Tiles of rows that some ball of `only` reaches.
   const size_t ty = (ny_ + kTile - 1) / kTile, tz = (nz_ + kTile - 1) / kTile;
-  std::vector<uint8_t> wanted(ty * tz, only ? 0 : 1);
+  tz_ = tz;
+  wanted_.assign(ty * tz, only ? 0 : 1);
   if (only)
     for (uint32_t v : *only) {
       const double y = P[3 * size_t(v) + 1], z = P[3 * size_t(v) + 2];
       const long j0 = std::max(0L, long((y - margin - y0_) / h) - 1), j1 = std::min(long(ny_) - 1, long((y + margin - y0_) / h) + 1);
       const long k0 = std::max(0L, long((z - margin - z0_) / h) - 1), k1 = std::min(long(nz_) - 1, long((z + margin - z0_) / h) + 1);
       for (long a = j0 / long(kTile); a <= j1 / long(kTile); ++a)
-        for (long b = k0 / long(kTile); b <= k1 / long(kTile); ++b) wanted[size_t(a) * tz + size_t(b)] = 1;
+        for (long b = k0 / long(kTile); b <= k1 / long(kTile); ++b) wanted_[size_t(a) * tz + size_t(b)] = 1;
     }
-  tbb::enumerable_thread_specific<std::vector<Crossing>> found;
-  tbb::parallel_for(size_t(0), T.size(), [&](size_t f) {
+}
+
+SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::array<uint32_t, 3>>& T, double h,
+                           double margin, const std::vector<uint32_t>* only, Fill fill) {
+  if (P.empty() || T.empty()) throw std::invalid_argument("SolidColumns: an empty mesh bounds no solid");
+  setUp(P, h, margin, only);
+  // Two passes over the faces, counting then writing each face's crossings at its offset: no
+  // per-thread lists to grow and merge, and the array's order is the faces' order.
+  auto scan = [&](size_t f, auto&& emit) {
     const double* v[3] = {&P[3 * T[f][0]], &P[3 * T[f][1]], &P[3 * T[f][2]]};
     const double area2 = (v[1][1] - v[0][1]) * (v[2][2] - v[0][2]) - (v[1][2] - v[0][2]) * (v[2][1] - v[0][1]);
     if (area2 == 0) return;  // seen edge-on: the neighbours' edges take its crossings
@@ -74,10 +74,9 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
     const double zlo = std::min({v[0][2], v[1][2], v[2][2]}), zhi = std::max({v[0][2], v[1][2], v[2][2]});
     const long jlo = long(std::ceil((ylo - y0_) / h - 0.5)), jhi = long(std::floor((yhi - y0_) / h - 0.5));
     const long klo = long(std::ceil((zlo - z0_) / h - 0.5)), khi = long(std::floor((zhi - z0_) / h - 0.5));
-    auto& out = found.local();
     for (long j = std::max(jlo, 0L); j <= jhi && j < long(ny_); ++j)
       for (long k = std::max(klo, 0L); k <= khi && k < long(nz_); ++k) {
-        if (!wanted[size_t(j) / kTile * tz + size_t(k) / kTile]) continue;
+        if (!wanted_[size_t(j) / kTile * tz_ + size_t(k) / kTile]) continue;
         const double y = y0_ + (double(j) + 0.5) * h, z = z0_ + (double(k) + 0.5) * h;
         double w[3];
         bool inside = true;
@@ -90,22 +89,83 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
         }
         if (!inside) continue;
         const double s = w[0] + w[1] + w[2];
-        const double x = (w[0] * v[0][0] + w[1] * v[1][0] + w[2] * v[2][0]) / s;
-        out.push_back({uint64_t(j) * nz_ + uint64_t(k), x, enters});
+        emit(Crossing{uint64_t(j) * nz_ + uint64_t(k), (w[0] * v[0][0] + w[1] * v[1][0] + w[2] * v[2][0]) / s, enters});
       }
+  };
+  std::vector<uint64_t> offset(T.size() + 1, 0);
+  tbb::parallel_for(size_t(0), T.size(), [&](size_t f) {
+    uint64_t n = 0;
+    scan(f, [&](const Crossing&) { ++n; });
+    offset[f + 1] = n;
   });
-  // Counting sort by row, then each row by x: the result does not depend on the order of
-  // the threads' lists.
+  for (size_t f = 0; f < T.size(); ++f) offset[f + 1] += offset[f];
+  std::vector<Crossing> all(offset.back());
+  tbb::parallel_for(size_t(0), T.size(), [&](size_t f) {
+    uint64_t at = offset[f];
+    scan(f, [&](const Crossing& c) { all[at++] = c; });
+  });
+  assemble(all, fill, 0.0);
+}
+
+SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<float>& N, double surfel, double h,
+                           double margin, const std::vector<uint32_t>* only) {
+  if (P.empty() || N.size() != P.size()) throw std::invalid_argument("SolidColumns: oriented points needed");
+  setUp(P, h, margin, only);
+  // Each point is a disk of radius `surfel` in its tangent plane; a row crosses it where the
+  // row meets the plane within the disk. Grazing disks count too: near a silhouette a row's two
+  // crossings both graze, and dropping one of them would fill the row to infinity.
+  auto scan = [&](size_t i, auto&& emit) {
+    const double* p = &P[3 * i];
+    const double n[3] = {N[3 * i], N[3 * i + 1], N[3 * i + 2]};
+    if (!(std::fabs(n[0]) > 1e-6)) return;
+    const long jlo = long(std::ceil((p[1] - surfel - y0_) / h_ - 0.5)), jhi = long(std::floor((p[1] + surfel - y0_) / h_ - 0.5));
+    const long klo = long(std::ceil((p[2] - surfel - z0_) / h_ - 0.5)), khi = long(std::floor((p[2] + surfel - z0_) / h_ - 0.5));
+    for (long j = std::max(jlo, 0L); j <= jhi && j < long(ny_); ++j)
+      for (long k = std::max(klo, 0L); k <= khi && k < long(nz_); ++k) {
+        if (!wanted_[size_t(j) / kTile * tz_ + size_t(k) / kTile]) continue;
+        const double dy = y0_ + (double(j) + 0.5) * h_ - p[1], dz = z0_ + (double(k) + 0.5) * h_ - p[2];
+        const double dx = -(n[1] * dy + n[2] * dz) / n[0];
+        if (dx * dx + dy * dy + dz * dz > surfel * surfel) continue;
+        emit(Crossing{uint64_t(j) * nz_ + uint64_t(k), p[0] + dx, n[0] < 0, float(dx * dx + dy * dy + dz * dz)});
+      }
+  };
+  const size_t n = P.size() / 3;
+  std::vector<uint64_t> offset(n + 1, 0);
+  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    uint64_t c = 0;
+    scan(i, [&](const Crossing&) { ++c; });
+    offset[i + 1] = c;
+  });
+  for (size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
+  std::vector<Crossing> all(offset.back());
+  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    uint64_t at = offset[i];
+    scan(i, [&](const Crossing& c) { all[at++] = c; });
+  });
+  // Overlapping disks of one sheet cross a row at nearly the same x with the same direction:
+  // runs closer than 4 radii become one crossing, that of the disk whose centre is nearest (a
+  // disk leaves a curved surface by d^2 / 2R at distance d from its centre; the mean of the run
+  // put the sheet ~rho^2/4R outside, 3% of H on a sphere at r = R/5).
+  assemble(all, Fill::Oriented, 4 * surfel);
+}
+
+void SolidColumns::assemble(const std::vector<Crossing>& all, Fill fill, double mergeWithin) {
+  const double h = h_;
+  // Counting sort by row, then each row by x.
   const size_t rows = ny_ * nz_;
   std::vector<uint64_t> count(rows + 1, 0);
-  for (const auto& part : found)
-    for (const auto& c : part) ++count[c.row + 1];
+  for (const auto& c : all) ++count[c.row + 1];
   for (size_t r = 0; r < rows; ++r) count[r + 1] += count[r];
-  std::vector<std::pair<double, bool>> sorted(count.back());
+  struct Sorted {
+    double x;
+    bool enters;
+    float centre;
+    bool operator<(const Sorted& o) const { return x < o.x; }
+  };
+  std::vector<Sorted> sorted(count.back());
   {
     std::vector<uint64_t> fill(count.begin(), count.end() - 1);
-    for (const auto& part : found)
-      for (const auto& c : part) sorted[fill[c.row]++] = {c.x, c.enters};
+    for (const auto& c : all) sorted[fill[c.row]++] = {c.x, c.enters, c.centre};
   }
   tbb::parallel_for(size_t(0), rows, [&](size_t r) {
     if (count[r + 1] - count[r] > 1) std::sort(sorted.begin() + long(count[r]), sorted.begin() + long(count[r + 1]));
@@ -119,7 +179,7 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
                             std::to_string(count[r + 1] - count[r]) + " times (odd): the mesh does not bound a solid");
     start_ = count;
     x_.resize(sorted.size());
-    for (size_t i = 0; i < sorted.size(); ++i) x_[i] = sorted[i].first;
+    for (size_t i = 0; i < sorted.size(); ++i) x_[i] = sorted[i].x;
     return;
   }
   // Fill::Oriented: intervals from the crossings' directions; +-kFar stands for "beyond the
@@ -132,7 +192,7 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
   std::vector<int8_t> farInside(rows, -1);
   std::vector<uint64_t> queue;
   for (size_t r = 0; r < rows; ++r)
-    if (count[r + 1] > count[r]) farInside[r] = !sorted[count[r]].second, queue.push_back(r);
+    if (count[r + 1] > count[r]) farInside[r] = !sorted[count[r]].enters, queue.push_back(r);
   for (size_t head = 0; head < queue.size(); ++head) {
     const uint64_t r = queue[head];
     const size_t j = r / nz_, k = r % nz_;
@@ -145,12 +205,23 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
     bool inside = farInside[r] == 1;
     if (inside) x_.push_back(-kFar);
     for (uint64_t i = b0; i < b1; ++i) {
-      const bool enters = sorted[i].second;
+      const bool enters = sorted[i].enters;
+      if (mergeWithin > 0) {  // a run of one direction within mergeWithin: its nearest disk
+        uint64_t e = i + 1, best = i;
+        while (e < b1 && sorted[e].enters == enters && sorted[e].x - sorted[e - 1].x < mergeWithin) {
+          if (sorted[e].centre < sorted[best].centre) best = e;
+          ++e;
+        }
+        if (enters != inside) x_.push_back(sorted[best].x), inside = enters;
+        else undefined_[r] = 1;
+        i = e - 1;
+        continue;
+      }
       if (enters == inside) {  // two entries or two exits in a row
         undefined_[r] = 1;
         continue;
       }
-      x_.push_back(sorted[i].first);
+      x_.push_back(sorted[i].x);
       inside = enters;
     }
     if (inside) x_.push_back(kFar);

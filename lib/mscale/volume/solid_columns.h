@@ -45,6 +45,10 @@ class SolidColumns {
   /// their memory and time. ballMoments is then valid only for balls around those vertices.
   SolidColumns(const std::vector<double>& positions, const std::vector<std::array<uint32_t, 3>>& triangles, double h,
                double margin, const std::vector<uint32_t>* only = nullptr, Fill fill = Fill::Parity);
+  /// An oriented point cloud (normals pointing out of the solid): each point a disk of radius
+  /// `surfel` in its tangent plane, crossings of one sheet merged, then Fill::Oriented.
+  SolidColumns(const std::vector<double>& positions, const std::vector<float>& normals, double surfel, double h,
+               double margin, const std::vector<uint32_t>* only = nullptr);
   static constexpr size_t kTile = 8;
 
   double spacing() const { return h_; }
@@ -60,8 +64,17 @@ class SolidColumns {
   bool rowDefined(size_t j, size_t k) const { return undefined_.empty() || !undefined_[j * nz_ + k]; }
 
  private:
-  double h_, y0_, z0_;
-  size_t ny_, nz_;
+  struct Crossing {
+    uint64_t row;
+    double x;
+    bool enters;      // the surface's normal has n_x < 0
+    float centre = 0;  // point clouds: distance from the disk's centre (the merge keeps the nearest)
+  };
+  void setUp(const std::vector<double>& positions, double h, double margin, const std::vector<uint32_t>* only);
+  void assemble(const std::vector<Crossing>& crossings, Fill fill, double mergeWithin);
+  double h_ = 0, y0_ = 0, z0_ = 0;
+  size_t ny_ = 0, nz_ = 0, tz_ = 0;
+  std::vector<uint8_t> wanted_;  // tiles of kTile x kTile rows that some ball reaches
   std::vector<uint64_t> start_;  // CSR over rows j * nz + k
   std::vector<double> x_;
   std::vector<uint8_t> undefined_;  // Fill::Oriented: per row
