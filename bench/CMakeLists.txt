@@ -26,3 +26,8 @@ target_link_libraries(igss_repeatability PRIVATE mscale)
 
 add_executable(igss_face_matching igss_face_matching.cpp)
 target_link_libraries(igss_face_matching PRIVATE mscale)
+
+add_executable(bench_curvature bench_curvature.cpp)
+target_include_directories(bench_curvature SYSTEM PRIVATE ${PCL_INCLUDE})
+target_link_libraries(bench_curvature PRIVATE mscale benchmark::benchmark pcl_features pcl_search pcl_kdtree pcl_common)
+target_compile_definitions(bench_curvature PRIVATE MSCALE_DATA_DIR="${MSCALE_DATA_DIR}")

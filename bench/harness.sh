@@ -19,16 +19,20 @@ echo "== Google Benchmark: normals, mscale against PCL NormalEstimationOMP (1M p
 echo "== Google Benchmark: GLS sweep against separate fits; APSS projection against PCL MovingLeastSquares"
 "$BUILD/bench/bench_gls" --benchmark_out="$OUT/bench_gls.json" --benchmark_out_format=json | tee "$OUT/bench_gls.txt"
 "$BUILD/bench/bench_equalizer" --benchmark_out="$OUT/bench_equalizer.json" --benchmark_out_format=json | tee "$OUT/bench_equalizer.txt"
+echo "== Google Benchmark: integral-invariant curvature on igea against PCL PrincipalCurvaturesEstimation"
+"$BUILD/bench/bench_curvature" --benchmark_out="$OUT/bench_curvature.json" --benchmark_out_format=json | tee "$OUT/bench_curvature.txt"
 python3 - "$OUT" "$CSV" <<'PY'
 import json, sys
 out, csv = sys.argv[1], sys.argv[2]
 rows = []
-for name in ("bench_io", "bench_normals", "bench_gls", "bench_equalizer"):
+for name in ("bench_io", "bench_normals", "bench_gls", "bench_equalizer", "bench_curvature"):
     for b in json.load(open(f"{out}/{name}.json"))["benchmarks"]:
         if "bytes_per_second" in b:
             rows.append((b["name"], b["bytes_per_second"] / 1e6, "MB/s", name))
         if "points_per_s" in b:
             rows.append((b["name"], b["points_per_s"], "points/s", name))
+        if "vertices_per_s" in b:
+            rows.append((b["name"], b["real_time"] / 1e3, "s", name))
         if "updates_per_s" in b:
             rows.append((b["name"], 1e3 / b["updates_per_s"], "ms/update", name))
 with open(csv, "a") as f:
