@@ -2,6 +2,8 @@
 // refusal of an open mesh (bun_zipper has holes) and of bad radii.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "mscale/io/hdf5_store.h"
 #include "mscale/io/scan_reader.h"
 #include "support/test_support.h"
@@ -60,6 +62,16 @@ TEST(CurvatureCli, RefusesCloudsNonManifoldMeshesAndBadRadii) {
   r = test::runMscale("curvature " + dir + "/nm.off -o " + dir + "/o.h5");
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("nm.off"), std::string::npos) << r.err;
+  // Empty, and every vertex at one place (no extent to normalise by).
+  test::writeText(dir + "/empty.off", "OFF\n0 0 0\n");
+  r = test::runMscale("curvature " + dir + "/empty.off -o " + dir + "/o.h5");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("empty.off"), std::string::npos) << r.err;
+  test::writeText(dir + "/point.off", "OFF\n4 4 0\n1 1 1\n1 1 1\n1 1 1\n1 1 1\n3 0 1 2\n3 0 3 1\n3 1 3 2\n3 2 3 0\n");
+  r = test::runMscale("curvature " + dir + "/point.off -o " + dir + "/o.h5");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("point.off"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/o.h5"));
   r = test::runMscale("curvature " + path + " -o " + dir + "/b.h5 --radii 0.1,x");
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("'x'"), std::string::npos) << r.err;
