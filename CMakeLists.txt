@@ -23,6 +23,9 @@ if(MSCALE_SANITIZE)
 endif()
 
 find_package(TBB CONFIG REQUIRED)
+# OpenVDB ships a Find module only; its folder also has a FindTBB.cmake, hence after TBB (DESIGN §10).
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
@@ -82,6 +85,7 @@ mscale_module(ricci mscale_mesh TBB::tbb metis)
 mscale_module(igss mscale_ricci)
 mscale_module(simplify mscale_mesh)
 mscale_module(volume mscale_mesh mscale_io mscale_spatial TBB::tbb)
+target_link_libraries(mscale_volume PRIVATE OpenVDB::openvdb)
 mscale_module(salient mscale_volume TBB::tbb)
 
 add_library(mscale INTERFACE)

@@ -28,6 +28,7 @@ int cmdCurvature(int argc, char** argv) {
       .value("radii", "LIST", "comma-separated ball radii", "0.03,0.1")
       .flag("absolute", "radii in the input's length unit instead of the unit box")
       .value("voxels-per-radius", "N", "lattice rows per radius (spacing r / N)", "32")
+      .value("engine", "NAME", "columns (exact rows) or vdb (OpenVDB level set, voxel sums: a slow cross-check)", "columns")
       .value("threads", "N", "worker threads (0: all cores)", "0")
       .flag("quiet", "no progress line");
   if (!o.parse(argc, argv)) return 0;
@@ -57,6 +58,9 @@ int cmdCurvature(int argc, char** argv) {
       if (r > 2) throw UsageError("--radii: " + std::to_string(r) + " is larger than the unit box (use --absolute?)");
   opt.voxelsPerRadius = o.getDouble("voxels-per-radius");
   if (!(opt.voxelsPerRadius >= 2 && opt.voxelsPerRadius <= 256)) throw UsageError("--voxels-per-radius must be in [2, 256]");
+  const std::string engine = o.get("engine");
+  if (engine != "columns" && engine != "vdb") throw UsageError("--engine must be columns or vdb");
+  opt.engine = engine == "vdb" ? volume::CurvatureOptions::Engine::OpenVdb : volume::CurvatureOptions::Engine::Columns;
   const long long threads = o.getInt("threads");
   if (threads < 0) throw UsageError("--threads must be >= 0");
   std::unique_ptr<tbb::global_control> limit;
@@ -74,7 +78,7 @@ int cmdCurvature(int argc, char** argv) {
   io::StoreInfo info;
   info.command = o.commandLine();
   info.config = "radii = [" + list + "]\nabsolute = " + (o.on("absolute") ? "true" : "false") +
-                "\nvoxels_per_radius = " + std::to_string(opt.voxelsPerRadius) + "\n";
+                "\nvoxels_per_radius = " + std::to_string(opt.voxelsPerRadius) + "\nengine = \"" + engine + "\"\n";
   info.input = input;
   info.pointCount = mesh.size();
   volume::writeCurvatureStore(output, info, mesh, field);

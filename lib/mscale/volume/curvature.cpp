@@ -17,6 +17,7 @@
 #include "mscale/mesh/surface_mesh.h"
 #include "mscale/spatial/kd_tree.h"
 #include "mscale/spatial/spacing.h"
+#include "mscale/volume/vdb_solid.h"
 
 namespace mscale::volume {
 
@@ -180,6 +181,23 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
       });
     }
     size_t crossings = 0;
+    if (o.engine == CurvatureOptions::Engine::OpenVdb) {
+      if (fill != Fill::Parity) throw InputError(name, "--engine vdb needs a closed mesh");
+      const VdbSolid solid(P, in.faces, r / o.voxelsPerRadius);
+      tbb::parallel_for(size_t(0), V, [&](size_t v) {
+        auto& e = out.estimates[v * R + ri];
+        if (isolated(v)) {
+          e.status = CurvatureStatus::EmptyBall;
+          return;
+        }
+        e = curvatureFromMoments(solid.ballMoments({P[3 * v], P[3 * v + 1], P[3 * v + 2]}, r), r);
+      });
+      out.radii.push_back(r);
+      out.crossings.push_back(0);
+      out.seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      if (onRadius) onRadius(ri + 1);
+      continue;
+    }
     for (int a = 0; a < 3; ++a) {
       const std::vector<double>& Q = rotated[size_t(a)];
       const SolidColumns solid = [&] {

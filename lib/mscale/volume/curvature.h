@@ -20,6 +20,9 @@ struct CurvatureOptions {
   /// k1, k2 is 10.5%, 2.5%, 0.63% of 1/R at 8, 16, 32 (tests/volume: about h^2); 32 keeps
   /// every vertex within 2%.
   double voxelsPerRadius = 32;
+  /// Columns (default), or OpenVDB's level set with voxel sums (closed meshes only; O((r/h)^3)
+  /// per ball: a cross-check, see vdb_solid.h).
+  enum class Engine { Columns, OpenVdb } engine = Engine::Columns;
 };
 
 struct CurvatureField {
