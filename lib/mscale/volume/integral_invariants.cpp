@@ -8,16 +8,18 @@
 namespace mscale::volume {
 
 namespace {
-/// Integrals of 1, x, x^2 over the inside part of the chord [-w, w] of one row (x relative to p).
+/// Over the inside part of the chord [-w, w] of one row (x relative to p): L = sum (b - a),
+/// D2 = sum (b^2 - a^2), D3 = sum (b^3 - a^3); the integrals of 1, x, x^2 are L, D2/2, D3/3,
+/// divided once per ball (a division per interval was a fifth of the time).
 struct Chord {
-  double L = 0, S1 = 0, S2 = 0;
+  double L = 0, D2 = 0, D3 = 0;
 };
 inline Chord clipChord(const double* begin, const double* end, double px, double w) {
   Chord c;
   for (const double* x = begin; x != end; x += 2) {
     const double a = std::max(x[0] - px, -w), b = std::min(x[1] - px, w);
     if (b <= a) continue;
-    c.L += b - a, c.S1 += (b * b - a * a) / 2, c.S2 += (b * b * b - a * a * a) / 3;
+    c.L += b - a, c.D2 += b * b - a * a, c.D3 += b * b * b - a * a * a;
   }
   return c;
 }
@@ -32,31 +34,33 @@ BallMoments ballMoments(const SolidColumns& s, const std::array<double, 3>& p, d
   const long klo = std::max(0L, long(std::ceil((p[2] - reach - s.z0()) / h - 0.5)));
   const long khi = std::min(long(s.nz()) - 1, long(std::floor((p[2] + reach - s.z0()) / h - 0.5)));
   double V = 0, X = 0, Y = 0, Z = 0, XX = 0, YY = 0, ZZ = 0, XY = 0, XZ = 0, YZ = 0;
-  auto add = [&](const Chord& c, double dy, double dz, double weight, double cellVariance) {
-    V += weight * c.L, X += weight * c.S1, Y += weight * dy * c.L, Z += weight * dz * c.L;
-    XX += weight * c.S2, YY += weight * (dy * dy + cellVariance) * c.L, ZZ += weight * (dz * dz + cellVariance) * c.L;
-    XY += weight * dy * c.S1, XZ += weight * dz * c.S1, YZ += weight * dy * dz * c.L;
-  };
+  const double cell = h * h / 12;  // a row stands for an h x h cell: its own spread in y and z
   for (long j = jlo; j <= jhi; ++j) {
     const double dy = s.y0() + (double(j) + 0.5) * h - p[1];
     // The rows of this j inside the disk: |dz| < sqrt(r^2 - dy^2).
     const double zr = std::sqrt(std::max(0.0, r * r - dy * dy));
     const long k0 = std::max(klo, long(std::ceil((p[2] - zr - s.z0()) / h - 0.5)));
     const long k1 = std::min(khi, long(std::floor((p[2] + zr - s.z0()) / h - 0.5)));
+    // Sums over this j's rows of L, D2, D3, dz L, dz^2 L, dz D2 (dy is the same for all).
+    double L = 0, D2 = 0, D3 = 0, zL = 0, zzL = 0, zD2 = 0;
     for (long k = k0; k <= k1; ++k) {
-      const double* begin = s.rowBegin(size_t(j), size_t(k));
-      const double* end = s.rowEnd(size_t(j), size_t(k));
       const double dz = s.z0() + (double(k) + 0.5) * h - p[2];
       const double w2 = r * r - dy * dy - dz * dz;
-      if (w2 > 0 && !s.rowDefined(size_t(j), size_t(k))) ++m.undefinedRows;
-      if (begin == end) continue;
-      if (w2 > 0) add(clipChord(begin, end, p[0], std::sqrt(w2)), dy, dz, 1.0, h * h / 12);
+      if (!(w2 > 0)) continue;
+      const SolidColumns::Row row = s.row(size_t(j), size_t(k));
+      if (!row.defined) ++m.undefinedRows;
+      if (row.begin == row.end) continue;
+      const Chord c = clipChord(row.begin, row.end, p[0], std::sqrt(w2));
+      L += c.L, D2 += c.D2, D3 += c.D3, zL += dz * c.L, zzL += dz * dz * c.L, zD2 += dz * c.D2;
     }
+    V += L, X += D2, Y += dy * L, Z += zL;
+    XX += D3, YY += (dy * dy + cell) * L, ZZ += zzL + cell * L;
+    XY += dy * D2, XZ += zD2, YZ += dy * zL;
   }
   const double a = h * h;
   m.volume = a * V;
-  m.first = {a * X, a * Y, a * Z};
-  m.second = {a * XX, a * YY, a * ZZ, a * XY, a * XZ, a * YZ};
+  m.first = {a * X / 2, a * Y, a * Z};
+  m.second = {a * XX / 3, a * YY, a * ZZ, a * XY / 2, a * XZ / 2, a * YZ};
   return m;
 }
 

@@ -1,6 +1,7 @@
 #include "mscale/volume/solid_columns.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -47,23 +48,51 @@ void SolidColumns::setUp(const std::vector<double>& P, double h, double margin, 
   // Tiles of rows that some ball of `only` reaches.
   const size_t ty = (ny_ + kTile - 1) / kTile, tz = (nz_ + kTile - 1) / kTile;
   tz_ = tz;
-  wanted_.assign(ty * tz, only ? 0 : 1);
+  std::vector<uint8_t> wanted(ty * tz, only ? 0 : 1);
   if (only)
     for (uint32_t v : *only) {
       const double y = P[3 * size_t(v) + 1], z = P[3 * size_t(v) + 2];
       const long j0 = std::max(0L, long((y - margin - y0_) / h) - 1), j1 = std::min(long(ny_) - 1, long((y + margin - y0_) / h) + 1);
       const long k0 = std::max(0L, long((z - margin - z0_) / h) - 1), k1 = std::min(long(nz_) - 1, long((z + margin - z0_) / h) + 1);
       for (long a = j0 / long(kTile); a <= j1 / long(kTile); ++a)
-        for (long b = k0 / long(kTile); b <= k1 / long(kTile); ++b) wanted_[size_t(a) * tz + size_t(b)] = 1;
+        for (long b = k0 / long(kTile); b <= k1 / long(kTile); ++b) wanted[size_t(a) * tz + size_t(b)] = 1;
     }
+  tileOf_.assign(ty * tz, -1);
+  for (size_t t = 0; t < ty * tz; ++t)
+    if (wanted[t]) tileOf_[t] = int64_t(tiles_.size()), tiles_.push_back({uint32_t(t / tz), uint32_t(t % tz)});
+}
+
+namespace {
+constexpr size_t kTileRows = SolidColumns::kTile * SolidColumns::kTile;
+}
+
+/// Two passes over the sources (faces or points): count each row's crossings (atomic
+/// counters), then write them straight into their row's bucket. The order inside a bucket
+/// depends on the threads, so assemble() sorts each row by (x, direction, distance): the result
+/// does not.
+template <class Scan>
+void SolidColumns::gather(size_t sources, Scan scan) {
+  const size_t rows = tiles_.size() * kTileRows;
+  std::vector<std::atomic<uint32_t>> count(rows);
+  for (auto& c : count) c.store(0, std::memory_order_relaxed);
+  tbb::parallel_for(size_t(0), sources, [&](size_t i) {
+    scan(i, [&](uint64_t id, const Crossing&) { count[id].fetch_add(1, std::memory_order_relaxed); });
+  });
+  start_.assign(rows + 1, 0);
+  for (size_t r = 0; r < rows; ++r) start_[r + 1] = start_[r] + count[r].load(std::memory_order_relaxed);
+  for (size_t r = 0; r < rows; ++r) count[r].store(0, std::memory_order_relaxed);
+  crossings_.resize(start_[rows]);
+  tbb::parallel_for(size_t(0), sources, [&](size_t i) {
+    scan(i, [&](uint64_t id, const Crossing& c) {
+      crossings_[start_[id] + count[id].fetch_add(1, std::memory_order_relaxed)] = c;
+    });
+  });
 }
 
 SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::array<uint32_t, 3>>& T, double h,
                            double margin, const std::vector<uint32_t>* only, Fill fill) {
   if (P.empty() || T.empty()) throw std::invalid_argument("SolidColumns: an empty mesh bounds no solid");
   setUp(P, h, margin, only);
-  // Two passes over the faces, counting then writing each face's crossings at its offset: no
-  // per-thread lists to grow and merge, and the array's order is the faces' order.
   auto scan = [&](size_t f, auto&& emit) {
     const double* v[3] = {&P[3 * T[f][0]], &P[3 * T[f][1]], &P[3 * T[f][2]]};
     const double area2 = (v[1][1] - v[0][1]) * (v[2][2] - v[0][2]) - (v[1][2] - v[0][2]) * (v[2][1] - v[0][1]);
@@ -76,7 +105,9 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
     const long klo = long(std::ceil((zlo - z0_) / h - 0.5)), khi = long(std::floor((zhi - z0_) / h - 0.5));
     for (long j = std::max(jlo, 0L); j <= jhi && j < long(ny_); ++j)
       for (long k = std::max(klo, 0L); k <= khi && k < long(nz_); ++k) {
-        if (!wanted_[size_t(j) / kTile * tz_ + size_t(k) / kTile]) continue;
+        const int64_t tile = tileOf_[size_t(j) / kTile * tz_ + size_t(k) / kTile];
+        if (tile < 0) continue;
+        const uint64_t id = uint64_t(tile) * kTileRows + (size_t(j) % kTile) * kTile + size_t(k) % kTile;
         const double y = y0_ + (double(j) + 0.5) * h, z = z0_ + (double(k) + 0.5) * h;
         double w[3];
         bool inside = true;
@@ -89,22 +120,11 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
         }
         if (!inside) continue;
         const double s = w[0] + w[1] + w[2];
-        emit(Crossing{uint64_t(j) * nz_ + uint64_t(k), (w[0] * v[0][0] + w[1] * v[1][0] + w[2] * v[2][0]) / s, enters});
+        emit(id, Crossing{(w[0] * v[0][0] + w[1] * v[1][0] + w[2] * v[2][0]) / s, enters, 0.0f});
       }
   };
-  std::vector<uint64_t> offset(T.size() + 1, 0);
-  tbb::parallel_for(size_t(0), T.size(), [&](size_t f) {
-    uint64_t n = 0;
-    scan(f, [&](const Crossing&) { ++n; });
-    offset[f + 1] = n;
-  });
-  for (size_t f = 0; f < T.size(); ++f) offset[f + 1] += offset[f];
-  std::vector<Crossing> all(offset.back());
-  tbb::parallel_for(size_t(0), T.size(), [&](size_t f) {
-    uint64_t at = offset[f];
-    scan(f, [&](const Crossing& c) { all[at++] = c; });
-  });
-  assemble(all, fill, 0.0);
+  gather(T.size(), scan);
+  assemble(fill, 0.0);
 }
 
 SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<float>& N, double surfel, double h,
@@ -122,64 +142,46 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<float
     const long klo = long(std::ceil((p[2] - surfel - z0_) / h_ - 0.5)), khi = long(std::floor((p[2] + surfel - z0_) / h_ - 0.5));
     for (long j = std::max(jlo, 0L); j <= jhi && j < long(ny_); ++j)
       for (long k = std::max(klo, 0L); k <= khi && k < long(nz_); ++k) {
-        if (!wanted_[size_t(j) / kTile * tz_ + size_t(k) / kTile]) continue;
+        const int64_t tile = tileOf_[size_t(j) / kTile * tz_ + size_t(k) / kTile];
+        if (tile < 0) continue;
+        const uint64_t id = uint64_t(tile) * kTileRows + (size_t(j) % kTile) * kTile + size_t(k) % kTile;
         const double dy = y0_ + (double(j) + 0.5) * h_ - p[1], dz = z0_ + (double(k) + 0.5) * h_ - p[2];
         const double dx = -(n[1] * dy + n[2] * dz) / n[0];
         if (dx * dx + dy * dy + dz * dz > surfel * surfel) continue;
-        emit(Crossing{uint64_t(j) * nz_ + uint64_t(k), p[0] + dx, n[0] < 0, float(dx * dx + dy * dy + dz * dz)});
+        emit(id, Crossing{p[0] + dx, n[0] < 0, float(dx * dx + dy * dy + dz * dz)});
       }
   };
-  const size_t n = P.size() / 3;
-  std::vector<uint64_t> offset(n + 1, 0);
-  tbb::parallel_for(size_t(0), n, [&](size_t i) {
-    uint64_t c = 0;
-    scan(i, [&](const Crossing&) { ++c; });
-    offset[i + 1] = c;
-  });
-  for (size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
-  std::vector<Crossing> all(offset.back());
-  tbb::parallel_for(size_t(0), n, [&](size_t i) {
-    uint64_t at = offset[i];
-    scan(i, [&](const Crossing& c) { all[at++] = c; });
-  });
+  gather(P.size() / 3, scan);
   // Overlapping disks of one sheet cross a row at nearly the same x with the same direction:
   // runs closer than 4 radii become one crossing, that of the disk whose centre is nearest (a
   // disk leaves a curved surface by d^2 / 2R at distance d from its centre; the mean of the run
   // put the sheet ~rho^2/4R outside, 3% of H on a sphere at r = R/5).
-  assemble(all, Fill::Oriented, 4 * surfel);
+  assemble(Fill::Oriented, 4 * surfel);
 }
 
-void SolidColumns::assemble(const std::vector<Crossing>& all, Fill fill, double mergeWithin) {
+void SolidColumns::assemble(Fill fill, double mergeWithin) {
   const double h = h_;
-  // Counting sort by row, then each row by x.
-  const size_t rows = ny_ * nz_;
-  std::vector<uint64_t> count(rows + 1, 0);
-  for (const auto& c : all) ++count[c.row + 1];
-  for (size_t r = 0; r < rows; ++r) count[r + 1] += count[r];
-  struct Sorted {
-    double x;
-    bool enters;
-    float centre;
-    bool operator<(const Sorted& o) const { return x < o.x; }
+  const size_t rows = tiles_.size() * kTileRows;
+  // Row id -> lattice (j, k).
+  auto jk = [&](uint64_t id) {
+    const auto& t = tiles_[id / kTileRows];
+    const size_t in = id % kTileRows;
+    return std::array<size_t, 2>{size_t(t[0]) * kTile + in / kTile, size_t(t[1]) * kTile + in % kTile};
   };
-  std::vector<Sorted> sorted(count.back());
-  {
-    std::vector<uint64_t> fill(count.begin(), count.end() - 1);
-    for (const auto& c : all) sorted[fill[c.row]++] = {c.x, c.enters, c.centre};
-  }
+  std::vector<Crossing>& sorted = crossings_;
+  const std::vector<uint64_t> count = start_;  // row r's crossings: [count[r], count[r + 1])
   tbb::parallel_for(size_t(0), rows, [&](size_t r) {
     if (count[r + 1] - count[r] > 1) std::sort(sorted.begin() + long(count[r]), sorted.begin() + long(count[r + 1]));
   });
-  start_.assign(rows + 1, 0);
   if (fill == Fill::Parity) {
     for (size_t r = 0; r < rows; ++r)
       if ((count[r + 1] - count[r]) % 2 != 0)
-        throw NotWatertight("row y = " + std::to_string(y0_ + (double(r / nz_) + 0.5) * h) +
-                            ", z = " + std::to_string(z0_ + (double(r % nz_) + 0.5) * h) + " crosses the surface " +
+        throw NotWatertight("row y = " + std::to_string(y0_ + (double(jk(r)[0]) + 0.5) * h) +
+                            ", z = " + std::to_string(z0_ + (double(jk(r)[1]) + 0.5) * h) + " crosses the surface " +
                             std::to_string(count[r + 1] - count[r]) + " times (odd): the mesh does not bound a solid");
-    start_ = count;
     x_.resize(sorted.size());
     for (size_t i = 0; i < sorted.size(); ++i) x_[i] = sorted[i].x;
+    std::vector<Crossing>().swap(crossings_);
     return;
   }
   // Fill::Oriented: intervals from the crossings' directions; +-kFar stands for "beyond the
@@ -195,10 +197,15 @@ void SolidColumns::assemble(const std::vector<Crossing>& all, Fill fill, double 
     if (count[r + 1] > count[r]) farInside[r] = !sorted[count[r]].enters, queue.push_back(r);
   for (size_t head = 0; head < queue.size(); ++head) {
     const uint64_t r = queue[head];
-    const size_t j = r / nz_, k = r % nz_;
-    const uint64_t next[4] = {j > 0 ? r - nz_ : r, j + 1 < ny_ ? r + nz_ : r, k > 0 ? r - 1 : r, k + 1 < nz_ ? r + 1 : r};
-    for (uint64_t n : next)
+    const auto [j, k] = jk(r);
+    const long nj[4] = {long(j) - 1, long(j) + 1, long(j), long(j)}, nk[4] = {long(k), long(k), long(k) - 1, long(k) + 1};
+    for (int q = 0; q < 4; ++q) {  // neighbours within stored tiles
+      if (nj[q] < 0 || nk[q] < 0 || nj[q] >= long(ny_) || nk[q] >= long(nz_)) continue;
+      const int64_t t = tileOf_[size_t(nj[q]) / kTile * tz_ + size_t(nk[q]) / kTile];
+      if (t < 0) continue;
+      const uint64_t n = uint64_t(t) * kTileRows + (size_t(nj[q]) % kTile) * kTile + size_t(nk[q]) % kTile;
       if (farInside[n] < 0) farInside[n] = farInside[r], queue.push_back(n);
+    }
   }
   for (size_t r = 0; r < rows; ++r) {
     const uint64_t b0 = count[r], b1 = count[r + 1];

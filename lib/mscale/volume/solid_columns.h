@@ -57,25 +57,42 @@ class SolidColumns {
   double z0() const { return z0_; }
   size_t ny() const { return ny_; }
   size_t nz() const { return nz_; }
-  /// The inside intervals of row (j, k) as [x_0, x_1, x_2, x_3, ...]: inside on [x_0, x_1], ...
-  const double* rowBegin(size_t j, size_t k) const { return &x_[start_[j * nz_ + k]]; }
-  const double* rowEnd(size_t j, size_t k) const { return &x_[start_[j * nz_ + k + 1]]; }
+  /// The inside intervals of row (j, k) as [x_0, x_1, x_2, x_3, ...]: inside on [x_0, x_1], ...;
+  /// empty for rows outside the tiles that balls reach.
+  struct Row {
+    const double* begin;
+    const double* end;
+    bool defined;
+  };
+  Row row(size_t j, size_t k) const {
+    const int64_t t = tileOf_[(j / kTile) * tz_ + k / kTile];
+    if (t < 0) return {nullptr, nullptr, true};
+    const uint64_t id = uint64_t(t) * kTile * kTile + (j % kTile) * kTile + k % kTile;
+    return {x_.data() + start_[id], x_.data() + start_[id + 1], undefined_.empty() || !undefined_[id]};
+  }
   size_t crossingCount() const { return x_.size(); }
-  bool rowDefined(size_t j, size_t k) const { return undefined_.empty() || !undefined_[j * nz_ + k]; }
 
  private:
   struct Crossing {
-    uint64_t row;
     double x;
-    bool enters;      // the surface's normal has n_x < 0
-    float centre = 0;  // point clouds: distance from the disk's centre (the merge keeps the nearest)
+    bool enters;   // the surface's normal has n_x < 0
+    float centre;  // point clouds: squared distance from the disk's centre (the merge keeps the nearest)
+    bool operator<(const Crossing& o) const {
+      return x != o.x ? x < o.x : (enters != o.enters ? enters < o.enters : centre < o.centre);
+    }
   };
   void setUp(const std::vector<double>& positions, double h, double margin, const std::vector<uint32_t>* only);
-  void assemble(const std::vector<Crossing>& crossings, Fill fill, double mergeWithin);
+  template <class Scan>
+  void gather(size_t sources, Scan scan);
+  void assemble(Fill fill, double mergeWithin);
+  std::vector<Crossing> crossings_;  // while building: per row, from gather() to assemble()
   double h_ = 0, y0_ = 0, z0_ = 0;
   size_t ny_ = 0, nz_ = 0, tz_ = 0;
-  std::vector<uint8_t> wanted_;  // tiles of kTile x kTile rows that some ball reaches
-  std::vector<uint64_t> start_;  // CSR over rows j * nz + k
+  // Rows are stored by tile (only the tiles some ball reaches): row (j, k) of tile t has the
+  // id t * kTile^2 + (j % kTile) kTile + k % kTile; memory follows the surface, not the box.
+  std::vector<int64_t> tileOf_;              // per tile of the lattice: its index, or -1
+  std::vector<std::array<uint32_t, 2>> tiles_;  // per stored tile: (j, k) / kTile
+  std::vector<uint64_t> start_;  // CSR over row ids
   std::vector<double> x_;
   std::vector<uint8_t> undefined_;  // Fill::Oriented: per row
 };
