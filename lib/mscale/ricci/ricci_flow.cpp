@@ -1,5 +1,6 @@
 #include "mscale/ricci/ricci_flow.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -94,9 +95,11 @@ StepReport RicciFlow::step(double dt) {
       // (I + dt L) du = dt rhs, divided by dt: (I / dt + L) du = rhs. Start: the explicit step.
       for (size_t v = 0; v < V; ++v) system->diagonal[v] = L->diagonal[v] + 1 / dt;
       const SolveReport s = solver_ ? solver_->solve(*system, free_, rhs, du, 1e-12)
-                                    : solveConjugateGradient(*system, free_, rhs, du, 1e-12, 10 * V + 100);
+                                    : solveConjugateGradient(*system, free_, rhs, du, 1e-12, std::min<size_t>(10 * V + 100, kMaxCgIterations));
       rep.cgIterations += s.iterations;
-      if (!s.converged) continue;
+      // On badly shaped metrics (a noisy armadillo at t = 0.58) CG can stall above 1e-12 for
+      // every step size; an implicit step solved to 1e-6 is still a sound step, not a reason to fail.
+      if (!s.converged && !(s.relativeResidual <= kAcceptedResidual)) continue;
     }
     for (size_t v = 0; v < V; ++v) u[v] = u_[v] + du[v];
     if (!tryMetric(u, rep.halvings >= kDegenerateHalvings)) continue;

@@ -47,6 +47,13 @@ class RicciFlow {
   /// value or an implicit system that is not positive definite halves dt up to 40 times.
   StepReport step(double dt);
   static constexpr size_t kDegenerateHalvings = 6;
+  /// A linearly implicit step whose CG solve stalls above its 1e-12 target is still taken when
+  /// its relative residual is at most this.
+  static constexpr double kAcceptedResidual = 1e-6;
+  /// CG iterations per implicit solve. Clean scans need tens (igea: 11 per step); on a noisy
+  /// mesh (armadillo with 7.5% noise) the system is badly conditioned and 10 V + 100 iterations
+  /// made one step take minutes; past this the step is halved instead.
+  static constexpr size_t kMaxCgIterations = 2000;
 
   /// Newton's method on the Ricci energy to the converged metric: L_FF du = (K_hat - K)_F,
   /// with the step halved until the metric is valid and max |K_hat - K| decreases. Stops at
