@@ -3,8 +3,9 @@
 // ball radius; a keypoint of the clean mesh repeats when the noisy mesh has a keypoint within
 // its support radius (geodesic, on the clean metric) at a saved scale at most one step away.
 // "chance": the same test against the noisy keypoints moved to random interior vertices.
-// Usage: igss_repeatability MESH [DT [STEPS [TOL]]] (defaults: those of `mscale igss`; TOL, the
-// tolerance as a fraction of the support radius, 1). Prints a table.
+// Usage: igss_repeatability MESH [DT [STEPS [TOL [LEVELS]]]] (defaults: those of `mscale igss`;
+// TOL, the tolerance as a fraction of the support radius, 1; LEVELS, noise in % of the bounding
+// radius, "0,5,7.5,10"). Prints a table.
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -50,6 +51,15 @@ int main(int argc, char** argv) {
   if (argc > 2) o.dt = std::stod(argv[2]);
   if (argc > 3) o.steps = size_t(std::stoul(argv[3]));
   const double tolerance = argc > 4 ? std::stod(argv[4]) : 1.0;  // fraction of the support radius
+  std::vector<double> levels = {0.0, 0.05, 0.075, 0.10};         // the seed's (Fig. 4 and 5)
+  if (argc > 5) {
+    levels.clear();
+    for (std::string list = argv[5]; !list.empty();) {
+      const size_t comma = list.find(',');
+      levels.push_back(std::stod(list.substr(0, comma)) / 100);
+      list = comma == std::string::npos ? "" : list.substr(comma + 1);
+    }
+  }
   const double tBig = 0.25 * o.dt * double(o.steps), tHuge = 0.5 * o.dt * double(o.steps);
   const auto l0 = mesh::edgeLengths(m, p.positions);
   const auto clean = igss::detectKeypoints(m, igss::buildScaleSpace(m, l0, o));
@@ -59,7 +69,7 @@ int main(int argc, char** argv) {
               radius, clean.size(), tolerance);
   std::printf("dt %g, %zu steps; noise %%R | keypoints | repeated all | repeated t >= %g | repeated t >= %g | chance (all)\n", o.dt,
               o.steps, tBig, tHuge);
-  for (double level : {0.0, 0.05, 0.075, 0.10}) {
+  for (double level : levels) {
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> U(-1, 1);
     std::vector<double> xyz = p.positions;
