@@ -81,7 +81,7 @@ void SolidColumns::gather(size_t sources, Scan scan) {
   start_.assign(rows + 1, 0);
   for (size_t r = 0; r < rows; ++r) start_[r + 1] = start_[r] + count[r].load(std::memory_order_relaxed);
   for (size_t r = 0; r < rows; ++r) count[r].store(0, std::memory_order_relaxed);
-  crossings_.resize(start_[rows]);
+  crossings_.reset(new Crossing[start_[rows]]);
   tbb::parallel_for(size_t(0), sources, [&](size_t i) {
     scan(i, [&](uint64_t id, const Crossing& c) {
       crossings_[start_[id] + count[id].fetch_add(1, std::memory_order_relaxed)] = c;
@@ -168,10 +168,10 @@ void SolidColumns::assemble(Fill fill, double mergeWithin) {
     const size_t in = id % kTileRows;
     return std::array<size_t, 2>{size_t(t[0]) * kTile + in / kTile, size_t(t[1]) * kTile + in % kTile};
   };
-  std::vector<Crossing>& sorted = crossings_;
+  Crossing* sorted = crossings_.get();
   const std::vector<uint64_t> count = start_;  // row r's crossings: [count[r], count[r + 1])
   tbb::parallel_for(size_t(0), rows, [&](size_t r) {
-    if (count[r + 1] - count[r] > 1) std::sort(sorted.begin() + long(count[r]), sorted.begin() + long(count[r + 1]));
+    if (count[r + 1] - count[r] > 1) std::sort(sorted + count[r], sorted + count[r + 1]);
   });
   if (fill == Fill::Parity) {
     for (size_t r = 0; r < rows; ++r)
@@ -179,9 +179,9 @@ void SolidColumns::assemble(Fill fill, double mergeWithin) {
         throw NotWatertight("row y = " + std::to_string(y0_ + (double(jk(r)[0]) + 0.5) * h) +
                             ", z = " + std::to_string(z0_ + (double(jk(r)[1]) + 0.5) * h) + " crosses the surface " +
                             std::to_string(count[r + 1] - count[r]) + " times (odd): the mesh does not bound a solid");
-    x_.resize(sorted.size());
-    for (size_t i = 0; i < sorted.size(); ++i) x_[i] = sorted[i].x;
-    std::vector<Crossing>().swap(crossings_);
+    x_.resize(count[rows]);
+    for (size_t i = 0; i < count[rows]; ++i) x_[i] = sorted[i].x;
+    crossings_.reset();
     return;
   }
   // Fill::Oriented: intervals from the crossings' directions; +-kFar stands for "beyond the
@@ -234,6 +234,7 @@ void SolidColumns::assemble(Fill fill, double mergeWithin) {
     if (inside) x_.push_back(kFar);
     start_[r + 1] = x_.size();
   }
+  crossings_.reset();
 }
 
 }  // namespace mscale::volume

@@ -9,6 +9,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -85,7 +86,9 @@ class SolidColumns {
   template <class Scan>
   void gather(size_t sources, Scan scan);
   void assemble(Fill fill, double mergeWithin);
-  std::vector<Crossing> crossings_;  // while building: per row, from gather() to assemble()
+  // While building: per row, from gather() to assemble(). Not a vector: every slot is written
+  // by gather(), and value-initialising 15M of them was 5% of the time.
+  std::unique_ptr<Crossing[]> crossings_;
   double h_ = 0, y0_ = 0, z0_ = 0;
   size_t ny_ = 0, nz_ = 0, tz_ = 0;
   // Rows are stored by tile (only the tiles some ball reaches): row (j, k) of tile t has the
