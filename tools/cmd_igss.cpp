@@ -15,6 +15,14 @@
 
 namespace mscale::cli {
 
+namespace {
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+}  // namespace
+
 int cmdIgss(int argc, char** argv) {
   Options o("igss", "MESH -o OUT.h5 [--steps N] [--dt D] [--save-every S] [--partitions P]",
             "Intrinsic geometric scale space (seed 000): the circle-packing metric of the mesh (bounded\n"
@@ -32,6 +40,8 @@ int cmdIgss(int argc, char** argv) {
       .value("partitions", "P", "partitioned parallel flow over P METIS parts (1: sequential solver)", "1")
       .value("scheme", "NAME", "implicit (linearly implicit Euler) or explicit (Algorithm 1 as printed)", "implicit")
       .value("min-t", "T", "keypoints below this flow time are noise (seed 000 §4.2)", "0.005")
+      .value("min-response", "R", "keypoints with |t Laplacian(K)| at or below R are dropped (feature strength, §3.2)",
+             "1e-9")
       .value("threads", "N", "worker threads (0: all cores)", "0")
       .flag("quiet", "no progress line");
   if (!o.parse(argc, argv)) return 0;
@@ -39,7 +49,7 @@ int cmdIgss(int argc, char** argv) {
   igss::IgssOptions opt;
   const long long steps = o.getInt("steps"), save = o.getInt("save-every"), parts = o.getInt("partitions");
   const long long threads = o.getInt("threads");
-  const double dt = o.getDouble("dt"), minT = o.getDouble("min-t");
+  const double dt = o.getDouble("dt"), minT = o.getDouble("min-t"), minResponse = o.getDouble("min-response");
   if (steps < 2) throw UsageError("--steps must be >= 2");
   if (save < 1 || save > steps) throw UsageError("--save-every must be in [1, --steps]");
   if (steps / save < 2) throw UsageError("--steps / --save-every must be >= 2: keypoints need a saved scale on either side");
@@ -47,6 +57,7 @@ int cmdIgss(int argc, char** argv) {
   if (parts < 1 || parts > 1024) throw UsageError("--partitions must be in [1, 1024]");
   if (threads < 0) throw UsageError("--threads must be >= 0");
   if (!(minT >= 0)) throw UsageError("--min-t must be >= 0");
+  if (!(minResponse >= 0)) throw UsageError("--min-response must be >= 0");
   const std::string scheme = o.get("scheme");
   if (scheme != "implicit" && scheme != "explicit") throw UsageError("--scheme must be implicit or explicit");
   opt.flow.steps = size_t(steps);
@@ -55,6 +66,7 @@ int cmdIgss(int argc, char** argv) {
   opt.flow.partitions = size_t(parts);
   opt.flow.scheme = scheme == "implicit" ? ricci::TimeScheme::LinearlyImplicit : ricci::TimeScheme::Explicit;
   opt.keypoints.minT = minT;
+  opt.keypoints.minResponse = minResponse;
   opt.quiet = o.on("quiet");
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
@@ -66,7 +78,7 @@ int cmdIgss(int argc, char** argv) {
   info.command = o.commandLine();
   info.config = "steps = " + std::to_string(steps) + "\ndt = " + std::to_string(dt) + "\nsave_every = " +
                 std::to_string(save) + "\npartitions = " + std::to_string(parts) + "\nscheme = \"" + scheme +
-                "\"\nmin_t = " + std::to_string(minT) + "\n";
+                "\"\nmin_t = " + std::to_string(minT) + "\nmin_response = " + number(minResponse) + "\n";
   info.input = input;
   info.pointCount = mesh.size();
   igss::writeIgssStore(output, info, mesh, run);

@@ -179,6 +179,21 @@ TEST(IgssCli, WritesTheStoreAndExportsSaliencyAndKeypoints) {
   ASSERT_EQ(test::runMscale("export " + dir + "/n.h5 -o " + dir + "/c.ply --field curvature --scale 3").exitCode, 0);
 }
 
+TEST(IgssCli, MinResponseDropsWeakKeypoints) {
+  MSCALE_REQUIRE_DATA(path, "faces/neutral.ply");
+  const std::string dir = test::tempDir("igss-minresponse");
+  ASSERT_EQ(test::runMscale("igss " + path + " -o " + dir + "/a.h5 --steps 40 --save-every 4 --quiet").exitCode, 0);
+  ASSERT_EQ(test::runMscale("igss " + path + " -o " + dir + "/b.h5 --steps 40 --save-every 4 --min-response 0.01 --quiet").exitCode, 0);
+  io::StoreReader a(dir + "/a.h5"), b(dir + "/b.h5");
+  const auto ra = a.readDouble("/igss/keypoints/response"), rb = b.readDouble("/igss/keypoints/response");
+  size_t strong = 0;
+  for (double x : ra) strong += std::fabs(x) > 0.01;
+  EXPECT_EQ(rb.size(), strong);  // exactly the keypoints of the first run that pass
+  EXPECT_LT(rb.size(), ra.size());
+  for (double x : rb) EXPECT_GT(std::fabs(x), 0.01);
+  EXPECT_EQ(test::runMscale("igss " + path + " -o " + dir + "/c.h5 --min-response -1").exitCode, 2);
+}
+
 TEST(IgssCli, BadMeshesGetClearErrors) {
   const std::string dir = test::tempDir("igss-bad");
   // A point cloud (no faces).
