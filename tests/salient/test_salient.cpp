@@ -226,9 +226,11 @@ TEST(SalientCli, WritesEveryOutputOnGargoyle) {
 
 TEST(SalientCli, RefusesAPointCloud) {
   const std::string dir = test::tempDir("salient-bad");
-  test::writeText(dir + "/pts.xyz", "0 0 0\n1 0 0\n0 1 0\n");
+  // With normals too: curvature would work, descriptors would not.
+  test::writeText(dir + "/pts.xyz", "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n");
   const auto r = test::runMscale("salient " + dir + "/pts.xyz -o " + dir + "/out");
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("no faces"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("pts.xyz"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/out/salient.json"));
 }

@@ -19,6 +19,10 @@
 namespace mscale::salient {
 
 SalientRun runSalient(const PointSet& in, const std::string& name, const SalientOptions& o) {
+  // Before the curvature: descriptors grow along mesh edges, so a cloud would give no feature.
+  if (in.faces.empty())
+    throw InputError(name, "no faces: salient features need a triangle mesh (descriptors grow along its edges); "
+                           "`mscale curvature` takes oriented point clouds");
   SalientRun run;
   Progress progress("salient curvature", o.curvature.radii.size(), "radii", o.quiet);
   size_t reported = 0;
