@@ -1,6 +1,8 @@
 // mscale salient MESH -o OUTDIR [--radii ...]: multi-scale salient features, their
 // classification and the best viewpoints (seed 001 §3-§4).
 #include <cstdio>
+
+#include <malloc.h>
 #include <memory>
 
 #include <tbb/global_control.h>
@@ -13,6 +15,15 @@
 #include "options.h"
 
 namespace mscale::cli {
+
+namespace {
+/// The column solids of each radius and axis allocate and free ~100 MB buffers in turn; glibc
+/// would map and unmap each (page faults were 15% of the time on igea at r = 0.03). Keep them.
+void keepLargeAllocations() {
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
+}  // namespace
 
 namespace {
 std::vector<double> parseRadii(const std::string& list) {
@@ -38,6 +49,7 @@ std::vector<double> parseRadii(const std::string& list) {
 }  // namespace
 
 int cmdSalient(int argc, char** argv) {
+  keepLargeAllocations();
   Options o("salient", "MESH -o OUTDIR [--radii r1,r2,...] [--config salient.toml]",
             "Multi-scale salient features (seed 001): integral-invariant curvature at each radius (unit box unless\n"
             "--absolute), local surface descriptors grown by the osculating-paraboloid test (Eq. 1), salient\n"
