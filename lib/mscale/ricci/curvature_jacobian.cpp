@@ -12,6 +12,10 @@ std::array<double, 3> powerCentreWeights(const std::array<double, 3>& a, const s
   const double c = a[2], b = a[1];
   const double x2 = (b * b + c * c - a[0] * a[0]) / (2 * c);
   const double y2 = std::sqrt(std::max(0.0, b * b - x2 * x2));
+  // A face that passes the triangle inequality but is flat to rounding (y2 = 0) has no power
+  // centre: like a face on the degenerate-angle extension it contributes nothing (the division
+  // below made NaNs that stopped a noisy armadillo's flow at t = 0.58).
+  if (!(y2 > 0)) return {0, 0, 0};
   // Equal power: 2 o.(v1 - v0) = |v1|^2 - g1^2 + g0^2, and the same for v2.
   const double ox = (c * c + g[0] * g[0] - g[1] * g[1]) / (2 * c);
   const double oy = (b * b + g[0] * g[0] - g[2] * g[2] - 2 * ox * x2) / (2 * y2);
@@ -26,6 +30,8 @@ std::array<double, 3> powerCentreWeights(const std::array<double, 3>& a, const s
     const double h = (dx * (oy - p[1]) - dy * (ox - p[0])) / a[k];
     w[size_t(k)] = h / a[k];
   }
+  for (double x : w)
+    if (!std::isfinite(x)) return {0, 0, 0};
   return w;
 }
 
