@@ -46,24 +46,8 @@ int cmdCurvature(int argc, char** argv) {
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("mscale curvature: -o OUT.h5 is required");
   volume::CurvatureOptions opt;
-  opt.radii.clear();
+  opt.radii = o.getPositiveList("radii");
   const std::string list = o.get("radii");
-  for (size_t a = 0; a < list.size();) {
-    size_t b = list.find(',', a);
-    if (b == std::string::npos) b = list.size();
-    const std::string item = list.substr(a, b - a);
-    size_t used = 0;
-    double r = 0;
-    try {
-      r = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || !(r > 0)) throw UsageError("--radii: '" + item + "' is not a positive number");
-    opt.radii.push_back(r);
-    a = b + 1;
-  }
-  if (opt.radii.empty()) throw UsageError("--radii: at least one radius");
   opt.normalisedRadii = !o.on("absolute");
   if (opt.normalisedRadii)
     for (double r : opt.radii)

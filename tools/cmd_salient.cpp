@@ -25,28 +25,6 @@ void keepLargeAllocations() {
 }
 }  // namespace
 
-namespace {
-std::vector<double> parseRadii(const std::string& list) {
-  std::vector<double> radii;
-  for (size_t a = 0; a < list.size();) {
-    size_t b = list.find(',', a);
-    if (b == std::string::npos) b = list.size();
-    const std::string item = list.substr(a, b - a);
-    size_t used = 0;
-    double r = 0;
-    try {
-      r = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || !(r > 0)) throw UsageError("--radii: '" + item + "' is not a positive number");
-    radii.push_back(r);
-    a = b + 1;
-  }
-  if (radii.empty()) throw UsageError("--radii: at least one radius");
-  return radii;
-}
-}  // namespace
 
 int cmdSalient(int argc, char** argv) {
   keepLargeAllocations();
@@ -102,7 +80,7 @@ int cmdSalient(int argc, char** argv) {
     throw UsageError("view_resolution and render_resolution must be in [16, 4096]");
   if (!(opt.curvature.voxelsPerRadius >= 2 && opt.curvature.voxelsPerRadius <= 256))
     throw UsageError("voxels_per_radius must be in [2, 256]");
-  opt.curvature.radii = parseRadii(o.get("radii"));
+  opt.curvature.radii = o.getPositiveList("radii");
   opt.curvature.normalisedRadii = !o.on("absolute");
   const std::string curv = o.get("curvature");
   if (curv != "gaussian" && curv != "principal") throw UsageError("--curvature must be gaussian or principal");

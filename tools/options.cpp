@@ -129,4 +129,26 @@ long long Options::getInt(const std::string& n) const {
   return d;
 }
 
+std::vector<double> Options::getPositiveList(const std::string& name) const {
+  const std::string list = get(name);
+  std::vector<double> out;
+  for (size_t a = 0; a <= list.size();) {
+    size_t b = list.find(',', a);
+    if (b == std::string::npos) b = list.size();
+    const std::string item = list.substr(a, b - a);
+    size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size() || !(x > 0) || !std::isfinite(x))
+      throw UsageError("--" + name + ": '" + item + "' is not a positive number");
+    out.push_back(x);
+    a = b + 1;
+  }
+  return out;
+}
+
 }  // namespace mscale::cli

@@ -30,6 +30,9 @@ class Options {
   std::string get(const std::string& name) const;
   double getDouble(const std::string& name) const;
   long long getInt(const std::string& name) const;
+  /// A comma-separated list of positive numbers ("--radii 0.03,0.1"); UsageError naming the
+  /// option and the bad item otherwise.
+  std::vector<double> getPositiveList(const std::string& name) const;
   bool on(const std::string& name) const { return has(name); }
   std::string commandLine() const { return commandLine_; }
   void printHelp() const;
