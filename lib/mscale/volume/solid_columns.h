@@ -1,6 +1,7 @@
-// The solid bounded by a closed triangle mesh, sampled as columns: on a lattice of rows
-// parallel to x (spacing h in y and z), each row holds the exact intervals of x where the row
-// is inside the solid, from its crossings with the triangles (scanline voxelisation).
+// The solid bounded by a triangle mesh (closed, or open and oriented) or by an oriented point
+// cloud, sampled as columns: on a lattice of rows parallel to x (spacing h in y and z), each
+// row holds the exact intervals of x where the row is inside the solid, from its crossings
+// with the surface (scanline voxelisation).
 //
 // Why columns instead of voxels: the ball integrals of integral invariants (REFERENCE §c) then
 // need one closed-form integral per row and interval instead of one term per voxel, the solid
@@ -28,15 +29,16 @@ enum class Fill {
   /// Oriented open mesh: the solid lies on the side the face normals point away from; a row
   /// enters it where it crosses a face whose normal has n_x < 0 and leaves where n_x > 0, and
   /// is inside before its first crossing when that one leaves; a row without a crossing is in
-  /// the state its nearest crossed row has far from the sheet. Rows with two entries (or exits) in a row (a second sheet, a fold) are undefined:
-  /// rowDefined() says so.
+  /// the state its nearest crossed row has far from the sheet. Rows with two entries (or exits)
+  /// in a row (a second sheet, a fold) are undefined: Row::defined says so.
   Oriented,
 };
 
 class SolidColumns {
  public:
   /// positions: 3V coordinates (already in the frame the caller works in: centred, scaled);
-  /// triangles: the faces of a closed, consistently oriented or not, manifold mesh. Rows cover
+  /// triangles: the faces of a closed manifold mesh (Fill::Parity, any orientation) or of an
+  /// oriented one (Fill::Oriented). Rows cover
   /// the mesh's bounding box grown by `margin` in y and z. Crossings exactly on a shared edge or
   /// vertex are claimed by exactly one triangle (top-left rule on edges in a canonical order),
   /// so a closed mesh gives an even count on every row. Throws NotWatertight naming the row.
