@@ -28,11 +28,8 @@ const PointSet& mesh() {
 }
 
 double unitScale() {
-  double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = mesh().positions[size_t(k)];
-  for (size_t i = 0; i < mesh().positions.size(); ++i)
-    lo[i % 3] = std::min(lo[i % 3], mesh().positions[i]), hi[i % 3] = std::max(hi[i % 3], mesh().positions[i]);
-  return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) / 2;
+  const Bounds3 b = mesh().bounds();
+  return std::max({b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2]}) / 2;
 }
 
 const double kRadii[2] = {0.03, 0.1};

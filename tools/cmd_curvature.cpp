@@ -1,8 +1,6 @@
 // mscale curvature MESH -o OUT.h5 [--radii r1,r2,...]: integral-invariant principal curvatures
 // of a closed mesh at several radii (seed 001 §3.1).
 #include <cstdio>
-
-#include <malloc.h>
 #include <memory>
 
 #include <tbb/global_control.h>
@@ -17,14 +15,6 @@
 
 namespace mscale::cli {
 
-namespace {
-/// The column solids of each radius and axis allocate and free ~100 MB buffers in turn; glibc
-/// would map and unmap each (page faults were 15% of the time on igea at r = 0.03). Keep them.
-void keepLargeAllocations() {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-}
-}  // namespace
 
 int cmdCurvature(int argc, char** argv) {
   keepLargeAllocations();

@@ -1,8 +1,6 @@
 // mscale salient MESH -o OUTDIR [--radii ...]: multi-scale salient features, their
 // classification and the best viewpoints (seed 001 §3-§4).
 #include <cstdio>
-
-#include <malloc.h>
 #include <memory>
 
 #include <tbb/global_control.h>
@@ -16,14 +14,6 @@
 
 namespace mscale::cli {
 
-namespace {
-/// The column solids of each radius and axis allocate and free ~100 MB buffers in turn; glibc
-/// would map and unmap each (page faults were 15% of the time on igea at r = 0.03). Keep them.
-void keepLargeAllocations() {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-}
-}  // namespace
 
 
 int cmdSalient(int argc, char** argv) {

@@ -2,6 +2,8 @@
 
 #include <cctype>
 #include <cmath>
+
+#include <malloc.h>
 #include <cstdio>
 #include <cstdlib>
 
@@ -149,6 +151,11 @@ std::vector<double> Options::getPositiveList(const std::string& name) const {
     a = b + 1;
   }
   return out;
+}
+
+void keepLargeAllocations() {
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
 }  // namespace mscale::cli

@@ -8,6 +8,11 @@
 
 namespace mscale::cli {
 
+/// For the subcommands whose column solids allocate and free ~100 MB buffers per radius and
+/// axis (curvature, salient): keeps glibc from unmapping and mapping each one again (page
+/// faults were 15% of the time on igea at r = 0.03).
+void keepLargeAllocations();
+
 class Options {
  public:
   Options(std::string command, std::string synopsis, std::string description);

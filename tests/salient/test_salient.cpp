@@ -204,8 +204,7 @@ TEST(SalientFeatures, TheBumpsOfABumpySphereAreItsSalientFeatures) {
         }
       EXPECT_TRUE(found) << "bump at axis " << axis << " side " << side;
     }
-  // Symmetry: the six bumps are one shape, so their spin images are close and the features fall
-  // into few classes; the best view sees some saliency.
+  // The best view sees some of the salient bumps.
   EXPECT_GT(s.views.score[s.views.order.front()], 0);
 }
 

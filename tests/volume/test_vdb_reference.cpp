@@ -37,11 +37,9 @@ TEST(VdbReference, ColumnsAgreeWithVoxelsOnGargoyle) {
   const auto f = volume::integralInvariantCurvature(g, path, o);
   const double r = f.radii[0];
   // The same centred frame as the columns (the bounding-box centre at the origin).
-  double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = g.positions[size_t(k)];
-  for (size_t i = 0; i < g.positions.size(); ++i) lo[i % 3] = std::min(lo[i % 3], g.positions[i]), hi[i % 3] = std::max(hi[i % 3], g.positions[i]);
+  const auto c = g.bounds().center();
   std::vector<double> P(g.positions.size());
-  for (size_t i = 0; i < P.size(); ++i) P[i] = g.positions[i] - (lo[i % 3] + hi[i % 3]) / 2;
+  for (size_t i = 0; i < P.size(); ++i) P[i] = g.positions[i] - c[i % 3];
   const volume::VdbSolid solid(P, g.faces, r / 24);
   double dV = 0, dH = 0, dK = 0, scale = 0;
   size_t n = 0;

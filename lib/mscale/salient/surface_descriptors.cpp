@@ -36,20 +36,6 @@ std::vector<SurfaceDescriptor> growDescriptors(const mesh::SurfaceMesh& m, const
                                                const std::vector<volume::CurvatureEstimate>& est, double r,
                                                const DescriptorOptions& o) {
   const size_t V = m.vertexCount();
-  // Vertex adjacency (CSR) with edge lengths.
-  std::vector<uint32_t> start(V + 1, 0), nb;
-  for (size_t e = 0; e < m.edgeCount(); ++e)
-    for (uint32_t v : m.edge(e)) ++start[v + 1];
-  for (size_t v = 0; v < V; ++v) start[v + 1] += start[v];
-  nb.resize(start[V]);
-  {
-    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (size_t e = 0; e < m.edgeCount(); ++e) {
-      const auto& ij = m.edge(e);
-      nb[fill[ij[0]]++] = ij[1];
-      nb[fill[ij[1]]++] = ij[0];
-    }
-  }
   const std::vector<double> area = vertexAreas(m, P);
   const std::vector<double> curv = curvatureFunction(est, o.curvature);
   double maxK = 0, meanArea = 0;
@@ -102,8 +88,8 @@ std::vector<SurfaceDescriptor> growDescriptors(const mesh::SurfaceMesh& m, const
       d.vertices.push_back(q);
       d.area += area[q];
       covered[q] = 1;
-      for (uint32_t k = start[q]; k < start[q + 1]; ++k) {
-        const uint32_t n = nb[k];
+      for (uint32_t e : m.vertexEdges(q)) {
+        const uint32_t n = m.opposite(e, q);
         const double* y = &P[3 * size_t(n)];
         const double dn = dq + std::hypot(y[0] - x[0], y[1] - x[1], y[2] - x[2]);
         if (dn < dist[n]) {

@@ -108,11 +108,7 @@ std::vector<uint8_t> visibleVertices(const PointSet& mesh, const Camera& cam, do
 }
 
 std::pair<std::array<double, 3>, double> boundingBall(const PointSet& mesh) {
-  double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = mesh.positions[size_t(k)];
-  for (size_t i = 0; i < mesh.positions.size(); ++i)
-    lo[i % 3] = std::min(lo[i % 3], mesh.positions[i]), hi[i % 3] = std::max(hi[i % 3], mesh.positions[i]);
-  const std::array<double, 3> c = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+  const std::array<double, 3> c = mesh.bounds().center();
   double r = 0;
   for (size_t v = 0; v < mesh.size(); ++v) {
     const double* p = &mesh.positions[3 * v];

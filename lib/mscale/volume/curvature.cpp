@@ -39,10 +39,10 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
   const Fill fill = !cloud && m->boundaryLoops().empty() ? Fill::Parity : Fill::Oriented;
   auto isolated = [&](size_t v) { return !cloud && m->isIsolated(v); };
   // Centred frame: the bounding-box centre at the origin (UTM-sized coordinates lose no digits).
-  double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = in.positions[size_t(k)];
-  for (size_t i = 0; i < 3 * V; ++i) lo[i % 3] = std::min(lo[i % 3], in.positions[i]), hi[i % 3] = std::max(hi[i % 3], in.positions[i]);
-  const double c[3] = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+  const Bounds3 box = in.bounds();
+  const auto c = box.center();
+  const auto& lo = box.min;
+  const auto& hi = box.max;
   std::vector<double> P(3 * V);
   for (size_t i = 0; i < 3 * V; ++i) P[i] = in.positions[i] - c[i % 3];
   CurvatureField out;
