@@ -7,55 +7,58 @@
 
 namespace mscale::volume {
 
-namespace {
-/// Over the inside part of the chord [-w, w] of one row (x relative to p): L = sum (b - a),
-/// D2 = sum (b^2 - a^2), D3 = sum (b^3 - a^3); the integrals of 1, x, x^2 are L, D2/2, D3/3,
-/// divided once per ball (a division per interval was a fifth of the time).
-struct Chord {
-  double L = 0, D2 = 0, D3 = 0;
-};
-inline Chord clipChord(const double* begin, const double* end, double px, double w) {
-  Chord c;
-  for (const double* x = begin; x != end; x += 2) {
-    const double a = std::max(x[0] - px, -w), b = std::min(x[1] - px, w);
-    if (b <= a) continue;
-    c.L += b - a, c.D2 += b * b - a * a, c.D3 += b * b * b - a * a * a;
-  }
-  return c;
-}
-}  // namespace
-
+__attribute__((target_clones("avx2", "default")))
 BallMoments ballMoments(const SolidColumns& s, const std::array<double, 3>& p, double r) {
+  constexpr size_t W = SolidColumns::kTile;
   BallMoments m;
   const double h = s.spacing();
-  const double reach = r;  // rows with |y_j - p_y| < r
-  const long jlo = std::max(0L, long(std::ceil((p[1] - reach - s.y0()) / h - 0.5)));
-  const long jhi = std::min(long(s.ny()) - 1, long(std::floor((p[1] + reach - s.y0()) / h - 0.5)));
-  const long klo = std::max(0L, long(std::ceil((p[2] - reach - s.z0()) / h - 0.5)));
-  const long khi = std::min(long(s.nz()) - 1, long(std::floor((p[2] + reach - s.z0()) / h - 0.5)));
+  const long jlo = std::max(0L, long(std::ceil((p[1] - r - s.y0()) / h - 0.5)));
+  const long jhi = std::min(long(s.ny()) - 1, long(std::floor((p[1] + r - s.y0()) / h - 0.5)));
   double V = 0, X = 0, Y = 0, Z = 0, XX = 0, YY = 0, ZZ = 0, XY = 0, XZ = 0, YZ = 0;
   const double cell = h * h / 12;  // a row stands for an h x h cell: its own spread in y and z
   for (long j = jlo; j <= jhi; ++j) {
     const double dy = s.y0() + (double(j) + 0.5) * h - p[1];
-    // The rows of this j inside the disk: |dz| < sqrt(r^2 - dy^2).
-    const double zr = std::sqrt(std::max(0.0, r * r - dy * dy));
-    const long k0 = std::max(klo, long(std::ceil((p[2] - zr - s.z0()) / h - 0.5)));
-    const long k1 = std::min(khi, long(std::floor((p[2] + zr - s.z0()) / h - 0.5)));
-    // Sums over this j's rows of L, D2, D3, dz L, dz^2 L, dz D2 (dy is the same for all).
-    double L = 0, D2 = 0, D3 = 0, zL = 0, zzL = 0, zD2 = 0;
-    for (long k = k0; k <= k1; ++k) {
-      const double dz = s.z0() + (double(k) + 0.5) * h - p[2];
-      const double w2 = r * r - dy * dy - dz * dz;
-      if (!(w2 > 0)) continue;
-      const SolidColumns::Row row = s.row(size_t(j), size_t(k));
-      if (!row.defined) ++m.undefinedRows;
-      if (row.begin == row.end) continue;
-      const Chord c = clipChord(row.begin, row.end, p[0], std::sqrt(w2));
-      L += c.L, D2 += c.D2, D3 += c.D3, zL += dz * c.L, zzL += dz * dz * c.L, zD2 += dz * c.D2;
+    const double rr = r * r - dy * dy;
+    // The rows of this j inside the disk: |dz| < sqrt(r^2 - dy^2), read by whole tiles: a row
+    // outside the disk gets w = 0, whose clipped chord is empty (adds exact zeros).
+    const double zr = std::sqrt(std::max(0.0, rr));
+    const long k0 = std::max(0L, long(std::ceil((p[2] - zr - s.z0()) / h - 0.5)));
+    const long k1 = std::min(long(s.nz()) - 1, long(std::floor((p[2] + zr - s.z0()) / h - 0.5)));
+    // Per lane (k % W), over this j's rows: L, D2, D3, dz L, dz^2 L, dz D2 (dy is common).
+    double L[W] = {}, D2[W] = {}, D3[W] = {}, zL[W] = {}, zzL[W] = {}, zD2[W] = {};
+    for (long kt = k0 / long(W); k0 <= k1 && kt <= k1 / long(W); ++kt) {
+      SolidColumns::TileRow t;
+      if (!s.tileRow(size_t(j), size_t(kt), t)) continue;
+      double dz[W], w[W];
+      for (size_t i = 0; i < W; ++i) {
+        dz[i] = s.z0() + (double(size_t(kt) * W + i) + 0.5) * h - p[2];
+        w[i] = std::sqrt(std::max(rr - dz[i] * dz[i], 0.0));
+      }
+      // The chord [-w, w] (x relative to p) clipped to [lo, hi]: an empty clip gives b = a.
+      for (size_t i = 0; i < W; ++i) {
+        const double a = std::max(t.lo[i] - p[0], -w[i]);
+        const double b = std::max(std::min(t.hi[i] - p[0], w[i]), a);
+        const double l = b - a, d2 = b * b - a * a, d3 = b * b * b - a * a * a;
+        L[i] += l, D2[i] += d2, D3[i] += d3, zL[i] += dz[i] * l, zzL[i] += dz[i] * dz[i] * l, zD2[i] += dz[i] * d2;
+      }
+      if (!(t.more | t.undefined)) continue;
+      for (size_t i = 0; i < W; ++i) {
+        if (!(w[i] > 0)) continue;
+        if ((t.undefined >> i) & 1) ++m.undefinedRows;
+        if (!((t.more >> i) & 1)) continue;
+        const auto [begin, end] = s.moreIntervals(size_t(j), size_t(kt) * W + i);
+        for (const double* x = begin; x != end; x += 2) {
+          const double a = std::max(x[0] - p[0], -w[i]), b = std::max(std::min(x[1] - p[0], w[i]), a);
+          const double l = b - a, d2 = b * b - a * a, d3 = b * b * b - a * a * a;
+          L[i] += l, D2[i] += d2, D3[i] += d3, zL[i] += dz[i] * l, zzL[i] += dz[i] * dz[i] * l, zD2[i] += dz[i] * d2;
+        }
+      }
     }
-    V += L, X += D2, Y += dy * L, Z += zL;
-    XX += D3, YY += (dy * dy + cell) * L, ZZ += zzL + cell * L;
-    XY += dy * D2, XZ += zD2, YZ += dy * zL;
+    double l = 0, d2 = 0, d3 = 0, zl = 0, zzl = 0, zd2 = 0;
+    for (size_t i = 0; i < W; ++i) l += L[i], d2 += D2[i], d3 += D3[i], zl += zL[i], zzl += zzL[i], zd2 += zD2[i];
+    V += l, X += d2, Y += dy * l, Z += zl;
+    XX += d3, YY += (dy * dy + cell) * l, ZZ += zzl + cell * l;
+    XY += dy * d2, XZ += zd2, YZ += dy * zl;
   }
   const double a = h * h;
   m.volume = a * V;

@@ -179,9 +179,10 @@ void SolidColumns::assemble(Fill fill, double mergeWithin) {
         throw NotWatertight("row y = " + std::to_string(y0_ + (double(jk(r)[0]) + 0.5) * h) +
                             ", z = " + std::to_string(z0_ + (double(jk(r)[1]) + 0.5) * h) + " crosses the surface " +
                             std::to_string(count[r + 1] - count[r]) + " times (odd): the mesh does not bound a solid");
-    x_.resize(count[rows]);
-    for (size_t i = 0; i < count[rows]; ++i) x_[i] = sorted[i].x;
+    std::vector<double> x(count[rows]);
+    for (size_t i = 0; i < count[rows]; ++i) x[i] = sorted[i].x;
     crossings_.reset();
+    store(x, {});
     return;
   }
   // Fill::Oriented: intervals from the crossings' directions; +-kFar stands for "beyond the
@@ -190,7 +191,8 @@ void SolidColumns::assemble(Fill fill, double mergeWithin) {
   // convex sheet, inside next to a concave one (a multi-source breadth-first pass over the
   // lattice of rows, in a fixed order).
   constexpr double kFar = 1e300;
-  undefined_.assign(rows, 0);
+  std::vector<double> x;
+  std::vector<uint8_t> undefinedRow(rows, 0);
   std::vector<int8_t> farInside(rows, -1);
   std::vector<uint64_t> queue;
   for (size_t r = 0; r < rows; ++r)
@@ -210,7 +212,7 @@ void SolidColumns::assemble(Fill fill, double mergeWithin) {
   for (size_t r = 0; r < rows; ++r) {
     const uint64_t b0 = count[r], b1 = count[r + 1];
     bool inside = farInside[r] == 1;
-    if (inside) x_.push_back(-kFar);
+    if (inside) x.push_back(-kFar);
     for (uint64_t i = b0; i < b1; ++i) {
       const bool enters = sorted[i].enters;
       if (mergeWithin > 0) {  // a run of one direction within mergeWithin: its nearest disk
@@ -219,22 +221,59 @@ void SolidColumns::assemble(Fill fill, double mergeWithin) {
           if (sorted[e].centre < sorted[best].centre) best = e;
           ++e;
         }
-        if (enters != inside) x_.push_back(sorted[best].x), inside = enters;
-        else undefined_[r] = 1;
+        if (enters != inside) x.push_back(sorted[best].x), inside = enters;
+        else undefinedRow[r] = 1;
         i = e - 1;
         continue;
       }
       if (enters == inside) {  // two entries or two exits in a row
-        undefined_[r] = 1;
+        undefinedRow[r] = 1;
         continue;
       }
-      x_.push_back(sorted[i].x);
+      x.push_back(sorted[i].x);
       inside = enters;
     }
-    if (inside) x_.push_back(kFar);
-    start_[r + 1] = x_.size();
+    if (inside) x.push_back(kFar);
+    start_[r + 1] = x.size();
   }
   crossings_.reset();
+  store(x, undefinedRow);
+}
+
+/// From the CSR (start_, x) to the first interval per row plus the rare further ones.
+void SolidColumns::store(const std::vector<double>& x, const std::vector<uint8_t>& undefinedRows) {
+  const size_t rows = tiles_.size() * kTileRows;
+  crossingCount_ = x.size();
+  lo_.assign(rows, 0.0);
+  hi_.assign(rows, 0.0);
+  more_.assign(tiles_.size(), 0);
+  undefined_.assign(tiles_.size(), 0);
+  tbb::parallel_for(size_t(0), tiles_.size(), [&](size_t t) {
+    for (size_t i = 0; i < kTileRows; ++i) {
+      const size_t r = t * kTileRows + i;
+      if (start_[r + 1] - start_[r] >= 2) lo_[r] = x[start_[r]], hi_[r] = x[start_[r] + 1];
+      if (start_[r + 1] - start_[r] > 2) more_[t] |= uint64_t(1) << i;
+      if (!undefinedRows.empty() && undefinedRows[r]) undefined_[t] |= uint64_t(1) << i;
+    }
+  });
+  moreStart_.assign(1, 0);
+  for (size_t r = 0; r < rows; ++r)
+    if (start_[r + 1] - start_[r] > 2) {
+      moreRow_.push_back(r);
+      moreX_.insert(moreX_.end(), x.begin() + long(start_[r] + 2), x.begin() + long(start_[r + 1]));
+      moreStart_.push_back(moreX_.size());
+    }
+  start_ = {};
+}
+
+std::pair<const double*, const double*> SolidColumns::moreIntervals(size_t j, size_t k) const {
+  const int64_t t = tileOf_[(j / kTile) * tz_ + k / kTile];
+  if (t < 0) return {nullptr, nullptr};
+  const uint64_t id = uint64_t(t) * kTileRows + (j % kTile) * kTile + k % kTile;
+  const auto it = std::lower_bound(moreRow_.begin(), moreRow_.end(), id);
+  if (it == moreRow_.end() || *it != id) return {nullptr, nullptr};
+  const size_t i = size_t(it - moreRow_.begin());
+  return {moreX_.data() + moreStart_[i], moreX_.data() + moreStart_[i + 1]};
 }
 
 }  // namespace mscale::volume

@@ -13,6 +13,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mscale::volume {
@@ -60,20 +61,28 @@ class SolidColumns {
   double z0() const { return z0_; }
   size_t ny() const { return ny_; }
   size_t nz() const { return nz_; }
-  /// The inside intervals of row (j, k) as [x_0, x_1, x_2, x_3, ...]: inside on [x_0, x_1], ...;
-  /// empty for rows outside the tiles that balls reach.
-  struct Row {
-    const double* begin;
-    const double* end;
-    bool defined;
+  /// Eight rows of one j that share a tile, (j, 8 kt + i) for i < 8: their first inside
+  /// intervals [lo[i], hi[i]] (lo == hi: the row is outside), bit i of `more` when the row has
+  /// further intervals (moreIntervals), bit i of `undefined` when the solid is undefined on it
+  /// (Fill::Oriented). The eight are contiguous so that the ball integrals read them as vectors.
+  struct TileRow {
+    const double* lo;
+    const double* hi;
+    uint8_t more, undefined;
   };
-  Row row(size_t j, size_t k) const {
-    const int64_t t = tileOf_[(j / kTile) * tz_ + k / kTile];
-    if (t < 0) return {nullptr, nullptr, true};
-    const uint64_t id = uint64_t(t) * kTile * kTile + (j % kTile) * kTile + k % kTile;
-    return {x_.data() + start_[id], x_.data() + start_[id + 1], undefined_.empty() || !undefined_[id]};
+  /// false (and all rows outside) when no ball reaches the tile of rows (j, 8 kt .. 8 kt + 7).
+  bool tileRow(size_t j, size_t kt, TileRow& out) const {
+    const int64_t t = tileOf_[(j / kTile) * tz_ + kt];
+    if (t < 0) return false;
+    const uint64_t id = uint64_t(t) * kTile * kTile + (j % kTile) * kTile;
+    const unsigned shift = unsigned(j % kTile) * kTile;
+    out = {lo_.data() + id, hi_.data() + id, uint8_t(more_[size_t(t)] >> shift), uint8_t(undefined_[size_t(t)] >> shift)};
+    return true;
   }
-  size_t crossingCount() const { return x_.size(); }
+  /// Row (j, k)'s inside intervals after the first, as [x_0, x_1, x_2, x_3, ...]: inside on
+  /// [x_0, x_1], ...; empty unless its `more` bit is set.
+  std::pair<const double*, const double*> moreIntervals(size_t j, size_t k) const;
+  size_t crossingCount() const { return crossingCount_; }
 
  private:
   struct Crossing {
@@ -97,9 +106,16 @@ class SolidColumns {
   // id t * kTile^2 + (j % kTile) kTile + k % kTile; memory follows the surface, not the box.
   std::vector<int64_t> tileOf_;              // per tile of the lattice: its index, or -1
   std::vector<std::array<uint32_t, 2>> tiles_;  // per stored tile: (j, k) / kTile
-  std::vector<uint64_t> start_;  // CSR over row ids
-  std::vector<double> x_;
-  std::vector<uint8_t> undefined_;  // Fill::Oriented: per row
+  std::vector<uint64_t> start_;  // while building: CSR of the crossings over row ids
+  size_t crossingCount_ = 0;
+  // The solid, per row id: the first inside interval, and per stored tile the rows (bit
+  // (j % kTile) kTile + k % kTile) that have more intervals or are undefined. Most rows of a
+  // closed mesh cross it twice: one interval, read without indirection.
+  std::vector<double> lo_, hi_;
+  std::vector<uint64_t> more_, undefined_;
+  std::vector<uint64_t> moreRow_, moreStart_;  // the rows with more intervals (ascending ids), CSR
+  std::vector<double> moreX_;
+  void store(const std::vector<double>& x, const std::vector<uint8_t>& undefinedRows);
 };
 
 }  // namespace mscale::volume
