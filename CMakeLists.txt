@@ -13,7 +13,8 @@ endif()
 # changes Eigen's alignment against Debian's prebuilt PCL and Ceres.
 add_link_options(-fuse-ld=lld)
 # No FMA contraction anywhere: the AVX2 and baseline builds of a kernel must round alike.
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
+# -fno-math-errno: nothing reads errno after math calls, and with it sqrt vectorises.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off -fno-math-errno)
 
 option(MSCALE_SANITIZE "Build core, io and their tests with ASan and UBSan only" OFF)
 option(MSCALE_BENCH "Build the benchmarks" ON)

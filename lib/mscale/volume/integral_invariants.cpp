@@ -29,13 +29,14 @@ BallMoments ballMoments(const SolidColumns& s, const std::array<double, 3>& p, d
     for (long kt = k0 / long(W); k0 <= k1 && kt <= k1 / long(W); ++kt) {
       SolidColumns::TileRow t;
       if (!s.tileRow(size_t(j), size_t(kt), t)) continue;
+      // k = 8 kt + i, as a double in a form that vectorises (sums of small integers are exact).
+      static constexpr double lane[W] = {0, 1, 2, 3, 4, 5, 6, 7};
+      const double k8 = double(kt) * double(W);
       double dz[W], w[W];
-      for (size_t i = 0; i < W; ++i) {
-        dz[i] = s.z0() + (double(size_t(kt) * W + i) + 0.5) * h - p[2];
-        w[i] = std::sqrt(std::max(rr - dz[i] * dz[i], 0.0));
-      }
       // The chord [-w, w] (x relative to p) clipped to [lo, hi]: an empty clip gives b = a.
       for (size_t i = 0; i < W; ++i) {
+        dz[i] = s.z0() + (k8 + lane[i] + 0.5) * h - p[2];
+        w[i] = std::sqrt(std::max(rr - dz[i] * dz[i], 0.0));
         const double a = std::max(t.lo[i] - p[0], -w[i]);
         const double b = std::max(std::min(t.hi[i] - p[0], w[i]), a);
         const double l = b - a, d2 = b * b - a * a, d3 = b * b * b - a * a * a;
