@@ -55,6 +55,48 @@ TEST(ColumnSolid, VolumeOfAClosedMeshIsItsEnclosedVolume) {
   for (double x : m.first) EXPECT_NEAR(x, 0, 1e-5);
 }
 
+TEST(ColumnSolid, RowsThroughTwoSolidsKeepBothIntervals) {
+  // Two spheres on the x axis: rows through both cross four times, so their second interval
+  // lives outside the inline (lo, hi) pair. A ball around one sphere must see that one only.
+  const PointSet one = lathe::sphere(1.0, 96);
+  PointSet two;
+  for (double cx : {-1.5, 1.5}) {
+    const uint32_t base = uint32_t(two.size());
+    for (size_t i = 0; i < one.positions.size(); ++i) two.positions.push_back(one.positions[i] + (i % 3 == 0 ? cx : 0.0));
+    for (const auto& t : one.faces) two.faces.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  double exact = 0;
+  for (const auto& t : one.faces) {
+    const double* a = &one.positions[3 * t[0]];
+    const double* b = &one.positions[3 * t[1]];
+    const double* c = &one.positions[3 * t[2]];
+    exact += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+  }
+  exact = std::fabs(exact);
+  const volume::SolidColumns s(two.positions, two.faces, 0.01, 0.0);
+  EXPECT_NEAR(volume::ballMoments(s, {0, 0, 0}, 10.0).volume, 2 * exact, 4e-4 * exact);
+  for (double cx : {-1.5, 1.5}) {  // radius 1.2: all of its own sphere, none of the other (2 away)
+    const auto m = volume::ballMoments(s, {cx, 0, 0}, 1.2);
+    EXPECT_NEAR(m.volume, exact, 2e-4 * exact);
+    EXPECT_NEAR(m.first[0], 0, 1e-4);
+  }
+}
+
+TEST(ColumnSolid, OddCrossingsAreNotWatertight) {
+  PointSet open = lathe::sphere(1.0, 32);  // without its x > 0 half: the rows (along x) cross once
+  std::vector<Triangle> kept;
+  for (const auto& t : open.faces)
+    if (open.positions[3 * t[0]] + open.positions[3 * t[1]] + open.positions[3 * t[2]] < 0) kept.push_back(t);
+  open.faces = kept;
+  try {
+    const volume::SolidColumns s(open.positions, open.faces, 0.01, 0.0);
+    FAIL() << "an open mesh bounded a solid by parity";
+  } catch (const volume::NotWatertight& e) {
+    EXPECT_NE(std::string(e.what()).find("(odd)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("row y = "), std::string::npos) << e.what();
+  }
+}
+
 TEST(IntegralInvariants, SphereAtAFifthOfItsRadius) {
   const double R = 1.0;
   const PointSet p = lathe::sphere(R, 256);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 namespace mscale::volume {
@@ -89,6 +91,81 @@ void SolidColumns::gather(size_t sources, Scan scan) {
   });
 }
 
+/// Closed meshes in one pass: a row's first two crossings go straight to (lo, hi), the few
+/// beyond (1 to 5% of the rows on igea) to per-thread lists. Which crossings land inline
+/// depends on the threads; every row with more than two is re-sorted as a whole, so the
+/// result does not.
+template <class Scan>
+void SolidColumns::gatherPairs(size_t sources, Scan scan) {
+  const size_t rows = tiles_.size() * kTileRows;
+  std::vector<std::atomic<uint32_t>> count(rows);
+  for (auto& c : count) c.store(0, std::memory_order_relaxed);
+  lo_.assign(rows, 0.0);  // a row without crossings: the empty interval [0, 0]
+  hi_.assign(rows, 0.0);
+  using Spill = std::vector<std::pair<uint64_t, double>>;
+  tbb::enumerable_thread_specific<Spill> spills;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, sources), [&](const tbb::blocked_range<size_t>& range) {
+    Spill& spill = spills.local();
+    for (size_t i = range.begin(); i != range.end(); ++i)
+      scan(i, [&](uint64_t id, const Crossing& c) {
+        const uint32_t n = count[id].fetch_add(1, std::memory_order_relaxed);
+        if (n == 0) lo_[id] = c.x;
+        else if (n == 1) hi_[id] = c.x;
+        else spill.push_back({id, c.x});
+      });
+  });
+  crossingCount_ = 0;
+  for (size_t r = 0; r < rows; ++r) {
+    const uint32_t n = count[r].load(std::memory_order_relaxed);
+    crossingCount_ += n;
+    if (n % 2 != 0) throw NotWatertight(rowName(r) + " crosses the surface " + std::to_string(n) +
+                                        " times (odd): the mesh does not bound a solid");
+  }
+  tbb::parallel_for(size_t(0), rows, [&](size_t r) {
+    if (hi_[r] < lo_[r]) std::swap(lo_[r], hi_[r]);
+  });
+  Spill extra;
+  for (const Spill& s : spills) extra.insert(extra.end(), s.begin(), s.end());
+  // Equal x are equal bits but for the sign of zero: -0 goes first, so any arrival order sorts alike.
+  auto before = [](double a, double b) { return a != b ? a < b : std::signbit(a) > std::signbit(b); };
+  std::sort(extra.begin(), extra.end(),
+            [&](const auto& a, const auto& b) { return a.first != b.first ? a.first < b.first : before(a.second, b.second); });
+  more_.assign(tiles_.size(), 0);
+  undefined_.assign(tiles_.size(), 0);
+  moreStart_.assign(1, 0);
+  std::vector<double> x;
+  for (size_t e = 0; e < extra.size();) {
+    const uint64_t r = extra[e].first;
+    x.assign({lo_[r], hi_[r]});
+    for (; e < extra.size() && extra[e].first == r; ++e) x.push_back(extra[e].second);
+    std::sort(x.begin(), x.end(), before);
+    lo_[r] = x[0], hi_[r] = x[1];
+    moreRow_.push_back(r);
+    moreX_.insert(moreX_.end(), x.begin() + 2, x.end());
+    moreStart_.push_back(moreX_.size());
+    more_[r / kTileRows] |= uint64_t(1) << (r % kTileRows);
+  }
+  indexMore();
+}
+
+std::string SolidColumns::rowName(uint64_t id) const {
+  const auto& t = tiles_[id / kTileRows];
+  const size_t in = id % kTileRows;
+  const size_t j = size_t(t[0]) * kTile + in / kTile, k = size_t(t[1]) * kTile + in % kTile;
+  return "row y = " + std::to_string(y0_ + (double(j) + 0.5) * h_) + ", z = " + std::to_string(z0_ + (double(k) + 0.5) * h_);
+}
+
+/// Per tile, where its rows with more intervals start in moreRow_ (ascending ids): a row's
+/// entry is that start plus the number of flagged rows before it in the tile.
+void SolidColumns::indexMore() {
+  moreTileStart_.assign(tiles_.size(), 0);
+  size_t i = 0;
+  for (size_t t = 0; t < tiles_.size(); ++t) {
+    moreTileStart_[t] = uint32_t(i);
+    i += size_t(__builtin_popcountll(more_[t]));
+  }
+}
+
 SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::array<uint32_t, 3>>& T, double h,
                            double margin, const std::vector<uint32_t>* only, Fill fill) {
   if (P.empty() || T.empty()) throw std::invalid_argument("SolidColumns: an empty mesh bounds no solid");
@@ -123,8 +200,12 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
         emit(id, Crossing{(w[0] * v[0][0] + w[1] * v[1][0] + w[2] * v[2][0]) / s, enters, 0.0f});
       }
   };
-  gather(T.size(), scan);
-  assemble(fill, 0.0);
+  if (fill == Fill::Parity) {
+    gatherPairs(T.size(), scan);
+  } else {
+    gather(T.size(), scan);
+    assemble(0.0);
+  }
 }
 
 SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<float>& N, double surfel, double h,
@@ -156,11 +237,10 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<float
   // runs closer than 4 radii become one crossing, that of the disk whose centre is nearest (a
   // disk leaves a curved surface by d^2 / 2R at distance d from its centre; the mean of the run
   // put the sheet ~rho^2/4R outside, 3% of H on a sphere at r = R/5).
-  assemble(Fill::Oriented, 4 * surfel);
+  assemble(4 * surfel);
 }
 
-void SolidColumns::assemble(Fill fill, double mergeWithin) {
-  const double h = h_;
+void SolidColumns::assemble(double mergeWithin) {
   const size_t rows = tiles_.size() * kTileRows;
   // Row id -> lattice (j, k).
   auto jk = [&](uint64_t id) {
@@ -173,19 +253,7 @@ void SolidColumns::assemble(Fill fill, double mergeWithin) {
   tbb::parallel_for(size_t(0), rows, [&](size_t r) {
     if (count[r + 1] - count[r] > 1) std::sort(sorted + count[r], sorted + count[r + 1]);
   });
-  if (fill == Fill::Parity) {
-    for (size_t r = 0; r < rows; ++r)
-      if ((count[r + 1] - count[r]) % 2 != 0)
-        throw NotWatertight("row y = " + std::to_string(y0_ + (double(jk(r)[0]) + 0.5) * h) +
-                            ", z = " + std::to_string(z0_ + (double(jk(r)[1]) + 0.5) * h) + " crosses the surface " +
-                            std::to_string(count[r + 1] - count[r]) + " times (odd): the mesh does not bound a solid");
-    std::vector<double> x(count[rows]);
-    for (size_t i = 0; i < count[rows]; ++i) x[i] = sorted[i].x;
-    crossings_.reset();
-    store(x, {});
-    return;
-  }
-  // Fill::Oriented: intervals from the crossings' directions; +-kFar stands for "beyond the
+  // Intervals from the crossings' directions; +-kFar stands for "beyond the
   // row's crossings" (the ball's chord clips it). A row without crossings takes the state its
   // nearest crossed row has far from its crossings (before the first one): outside next to a
   // convex sheet, inside next to a concave one (a multi-source breadth-first pass over the
@@ -263,16 +331,17 @@ void SolidColumns::store(const std::vector<double>& x, const std::vector<uint8_t
       moreX_.insert(moreX_.end(), x.begin() + long(start_[r] + 2), x.begin() + long(start_[r + 1]));
       moreStart_.push_back(moreX_.size());
     }
-  start_ = {};
+  std::vector<uint64_t>().swap(start_);
+  indexMore();
 }
 
 std::pair<const double*, const double*> SolidColumns::moreIntervals(size_t j, size_t k) const {
   const int64_t t = tileOf_[(j / kTile) * tz_ + k / kTile];
   if (t < 0) return {nullptr, nullptr};
-  const uint64_t id = uint64_t(t) * kTileRows + (j % kTile) * kTile + k % kTile;
-  const auto it = std::lower_bound(moreRow_.begin(), moreRow_.end(), id);
-  if (it == moreRow_.end() || *it != id) return {nullptr, nullptr};
-  const size_t i = size_t(it - moreRow_.begin());
+  const unsigned bit = unsigned((j % kTile) * kTile + k % kTile);
+  const uint64_t flags = more_[size_t(t)];
+  if (!((flags >> bit) & 1)) return {nullptr, nullptr};
+  const size_t i = moreTileStart_[size_t(t)] + size_t(__builtin_popcountll(flags & ((uint64_t(1) << bit) - 1)));
   return {moreX_.data() + moreStart_[i], moreX_.data() + moreStart_[i + 1]};
 }
 

@@ -31,7 +31,7 @@ enum class Fill {
   /// enters it where it crosses a face whose normal has n_x < 0 and leaves where n_x > 0, and
   /// is inside before its first crossing when that one leaves; a row without a crossing is in
   /// the state its nearest crossed row has far from the sheet. Rows with two entries (or exits)
-  /// in a row (a second sheet, a fold) are undefined: Row::defined says so.
+  /// in a row (a second sheet, a fold) are undefined: TileRow::undefined says so.
   Oriented,
 };
 
@@ -39,8 +39,8 @@ class SolidColumns {
  public:
   /// positions: 3V coordinates (already in the frame the caller works in: centred, scaled);
   /// triangles: the faces of a closed manifold mesh (Fill::Parity, any orientation) or of an
-  /// oriented one (Fill::Oriented). Rows cover
-  /// the mesh's bounding box grown by `margin` in y and z. Crossings exactly on a shared edge or
+  /// oriented one (Fill::Oriented). Rows cover the mesh's bounding box grown by `margin` in y
+  /// and z. Crossings exactly on a shared edge or
   /// vertex are claimed by exactly one triangle (top-left rule on edges in a canonical order),
   /// so a closed mesh gives an even count on every row. Throws NotWatertight naming the row.
   ///
@@ -94,11 +94,20 @@ class SolidColumns {
     }
   };
   void setUp(const std::vector<double>& positions, double h, double margin, const std::vector<uint32_t>* only);
+  // Two ways to build. Fill::Parity: gatherPairs() writes the crossings straight into (lo, hi)
+  // in one pass over the faces. Fill::Oriented needs each row's crossings with their
+  // directions: gather() buckets them by row (crossings_, start_), assemble() turns them into
+  // intervals and store() into the per-row layout.
+  template <class Scan>
+  void gatherPairs(size_t sources, Scan scan);
   template <class Scan>
   void gather(size_t sources, Scan scan);
-  void assemble(Fill fill, double mergeWithin);
-  // While building: per row, from gather() to assemble(). Not a vector: every slot is written
-  // by gather(), and value-initialising 15M of them was 5% of the time.
+  void assemble(double mergeWithin);
+  void store(const std::vector<double>& x, const std::vector<uint8_t>& undefinedRows);
+  void indexMore();
+  std::string rowName(uint64_t id) const;
+  // Not a vector: every slot is written by gather(), and value-initialising 15M of them was 5%
+  // of the time.
   std::unique_ptr<Crossing[]> crossings_;
   double h_ = 0, y0_ = 0, z0_ = 0;
   size_t ny_ = 0, nz_ = 0, tz_ = 0;
@@ -106,7 +115,7 @@ class SolidColumns {
   // id t * kTile^2 + (j % kTile) kTile + k % kTile; memory follows the surface, not the box.
   std::vector<int64_t> tileOf_;              // per tile of the lattice: its index, or -1
   std::vector<std::array<uint32_t, 2>> tiles_;  // per stored tile: (j, k) / kTile
-  std::vector<uint64_t> start_;  // while building: CSR of the crossings over row ids
+  std::vector<uint64_t> start_;  // gather() to store(): CSR of the crossings over row ids
   size_t crossingCount_ = 0;
   // The solid, per row id: the first inside interval, and per stored tile the rows (bit
   // (j % kTile) kTile + k % kTile) that have more intervals or are undefined. Most rows of a
@@ -114,8 +123,8 @@ class SolidColumns {
   std::vector<double> lo_, hi_;
   std::vector<uint64_t> more_, undefined_;
   std::vector<uint64_t> moreRow_, moreStart_;  // the rows with more intervals (ascending ids), CSR
+  std::vector<uint32_t> moreTileStart_;        // per stored tile: its first entry in moreRow_
   std::vector<double> moreX_;
-  void store(const std::vector<double>& x, const std::vector<uint8_t>& undefinedRows);
 };
 
 }  // namespace mscale::volume
