@@ -22,6 +22,8 @@ struct BallMoments {
 /// Per row of the lattice inside the ball: the chord [p_x - w, p_x + w], w^2 = r^2 - dy^2 - dz^2,
 /// clipped against the row's inside intervals and integrated in closed form (1, x, x^2); the
 /// row stands for a cell of h x h in (y, z), whose own spread adds h^2/12 to the yy and zz terms.
+/// Rows are read eight at a time (SolidColumns::TileRow); those outside the disk get w = 0 and
+/// add exact zeros, so the sums are those of the rows inside.
 BallMoments ballMoments(const SolidColumns& solid, const std::array<double, 3>& p, double r);
 
 enum class CurvatureStatus : uint8_t {
