@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mscale/core/error.h"
+#include "mscale/core/huge_pages.h"
 #include "mscale/core/json_writer.h"
 #include "mscale/core/scalar_type.h"
 #include "mscale/core/units.h"
@@ -57,4 +58,23 @@ TEST(Errors, ExitCodes) {
   EXPECT_EQ(UsageError("p").exitCode(), 2);
   EXPECT_EQ(IoError("f", "p").exitCode(), 1);
   EXPECT_STREQ(InputError("scan.ply", "vertex 3: bad").what(), "scan.ply: vertex 3: bad");
+}
+
+TEST(HugeVector, LargeArraysAreAlignedAndHoldTheirValues) {
+  // 24 MB (mapped on a 2 MB boundary, trimmed at both ends) and 8 kB (from malloc); growing
+  // moves the large one to a new mapping.
+  HugeVector<double> big(3 << 20), small(1024);
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(big.data()) % (2u << 20), 0u);
+  for (size_t i = 0; i < big.size(); ++i) big[i] = double(i);
+  for (size_t i = 0; i < small.size(); ++i) small[i] = double(i);
+  big.resize(big.size() + (5 << 20), -1.0);
+  double sum = 0;
+  for (size_t i = 0; i < size_t(3 << 20); ++i) sum += big[i];
+  const double n = double(3 << 20);
+  EXPECT_EQ(sum, n * (n - 1) / 2);  // exact: every partial sum is an integer below 2^53
+  EXPECT_EQ(big.back(), -1.0);
+  EXPECT_EQ(small[1023], 1023.0);
+  HugeVector<double>().swap(big);  // unmapped: a second array maps again
+  HugeVector<double> again(3 << 20, 2.0);
+  EXPECT_EQ(again[12345], 2.0);
 }

@@ -98,7 +98,7 @@ void SolidColumns::gather(size_t sources, Scan scan) {
 template <class Scan>
 void SolidColumns::gatherPairs(size_t sources, Scan scan) {
   const size_t rows = tiles_.size() * kTileRows;
-  std::vector<std::atomic<uint32_t>> count(rows);
+  HugeVector<std::atomic<uint32_t>> count(rows);
   for (auto& c : count) c.store(0, std::memory_order_relaxed);
   lo_.assign(rows, 0.0);  // a row without crossings: the empty interval [0, 0]
   hi_.assign(rows, 0.0);

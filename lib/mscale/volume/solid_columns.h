@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include "mscale/core/huge_pages.h"
+
 namespace mscale::volume {
 
 /// A row of the lattice had an odd number of crossings: the mesh does not bound a solid there.
@@ -119,8 +121,9 @@ class SolidColumns {
   size_t crossingCount_ = 0;
   // The solid, per row id: the first inside interval, and per stored tile the rows (bit
   // (j % kTile) kTile + k % kTile) that have more intervals or are undefined. Most rows of a
-  // closed mesh cross it twice: one interval, read without indirection.
-  std::vector<double> lo_, hi_;
+  // closed mesh cross it twice: one interval, read without indirection. Huge pages: the first
+  // touch of these arrays was a sixth of a radius's time on igea (page faults on a VM).
+  HugeVector<double> lo_, hi_;
   std::vector<uint64_t> more_, undefined_;
   std::vector<uint64_t> moreRow_, moreStart_;  // the rows with more intervals (ascending ids), CSR
   std::vector<uint32_t> moreTileStart_;        // per stored tile: its first entry in moreRow_
