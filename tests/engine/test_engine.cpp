@@ -40,8 +40,8 @@ TEST(TileGrid, HaloTilesAreExactlyTheTilesWithinReach) {
             d2 += d * d;
           }
           const bool listed = std::find(halo.begin(), halo.end(), idx) != halo.end();
-          if (d2 < r * r * 0.999999) EXPECT_TRUE(listed) << "tile " << idx << " within reach not listed";
-          if (d2 > r * r * 1.000001) EXPECT_FALSE(listed) << "tile " << idx << " out of reach listed";
+          if (d2 < r * r * 0.999999) { EXPECT_TRUE(listed) << "tile " << idx << " within reach not listed"; }
+          if (d2 > r * r * 1.000001) { EXPECT_FALSE(listed) << "tile " << idx << " out of reach listed"; }
         }
   }
 }

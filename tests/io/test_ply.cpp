@@ -37,7 +37,7 @@ void expectSame(const PointSet& a, const PointSet& b) {
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(0, std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * 8));
   ASSERT_EQ(a.normals.size(), b.normals.size());
-  if (!a.normals.empty()) EXPECT_EQ(0, std::memcmp(a.normals.data(), b.normals.data(), a.normals.size() * 4));
+  if (!a.normals.empty()) { EXPECT_EQ(0, std::memcmp(a.normals.data(), b.normals.data(), a.normals.size() * 4)); }
   ASSERT_EQ(a.attributes.size(), b.attributes.size());
   for (size_t k = 0; k < a.attributes.size(); ++k) {
     EXPECT_EQ(a.attributes[k].name, b.attributes[k].name);

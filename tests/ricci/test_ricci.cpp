@@ -119,7 +119,7 @@ TEST(RicciFlow, GaussBonnetHoldsAndBoundaryRadiiStayFixedOnTheFaceMesh) {
       ASSERT_NEAR(sum(flow.curvature()), 2 * M_PI * double(m.eulerCharacteristic()), 1e-8) << flow.time();
     }
     for (size_t v = 0; v < m.vertexCount(); ++v)  // boundary radii stay fixed (adiabatic boundary)
-      if (m.isBoundaryVertex(v)) ASSERT_EQ(flow.u()[v], std::log(metric.gamma[v])) << v;
+      if (m.isBoundaryVertex(v)) { ASSERT_EQ(flow.u()[v], std::log(metric.gamma[v])) << v; }
     EXPECT_GT(flow.halvings(), 0u);
     EXPECT_GE(degenerate, 1u);
     // The flow diffuses curvature: its largest magnitude on the interior falls.
@@ -151,7 +151,7 @@ TEST(RicciFlow, FlatDiskStaysFlat) {
   for (size_t e = 0; e < l0.size(); ++e) worst = std::max(worst, std::fabs(flow.lengths()[e] - l0[e]) / l0[e]);
   EXPECT_LT(worst, 1e-10);
   for (size_t v = 0; v < m.vertexCount(); ++v)
-    if (!m.isBoundaryVertex(v)) EXPECT_NEAR(flow.curvature()[v], 0.0, 1e-10);
+    if (!m.isBoundaryVertex(v)) { EXPECT_NEAR(flow.curvature()[v], 0.0, 1e-10); }
 }
 
 TEST(RicciFlow, ClosedGenusZeroMeshReachesItsTarget) {

@@ -143,8 +143,8 @@ TEST(Viewpoints, EachCubeFaceIsSeenFromItsOwnSide) {
       for (size_t v = 0; v < c.size(); ++v) {
         const double* x = &c.positions[3 * v];
         const double other = std::max(std::fabs(x[(axis + 1) % 3]), std::fabs(x[(axis + 2) % 3]));
-        if (x[axis] == side) EXPECT_TRUE(vis[v]) << axis << side << " vertex " << v;
-        if (x[axis] == -side && other < 0.99) EXPECT_FALSE(vis[v]) << axis << side << " vertex " << v;
+        if (x[axis] == side) { EXPECT_TRUE(vis[v]) << axis << side << " vertex " << v; }
+        if (x[axis] == -side && other < 0.99) { EXPECT_FALSE(vis[v]) << axis << side << " vertex " << v; }
       }
     }
 }

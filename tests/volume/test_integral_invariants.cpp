@@ -37,21 +37,25 @@ std::array<double, 3> worst(const PointSet& p, const volume::CurvatureField& f, 
   }
   return w;
 }
-}  // namespace
-
-TEST(ColumnSolid, VolumeOfAClosedMeshIsItsEnclosedVolume) {
-  // A sphere mesh's enclosed volume is known exactly from its triangles (divergence theorem).
-  const PointSet p = lathe::sphere(1.0, 96);
-  double exact = 0;
+/// A closed mesh's enclosed volume, exactly from its triangles (divergence theorem).
+double enclosedVolume(const PointSet& p) {
+  double v = 0;
   for (const auto& t : p.faces) {
     const double* a = &p.positions[3 * t[0]];
     const double* b = &p.positions[3 * t[1]];
     const double* c = &p.positions[3 * t[2]];
-    exact += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+    v += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
   }
+  return std::fabs(v);
+}
+}  // namespace
+
+TEST(ColumnSolid, VolumeOfAClosedMeshIsItsEnclosedVolume) {
+  const PointSet p = lathe::sphere(1.0, 96);
+  const double exact = enclosedVolume(p);
   const volume::SolidColumns s(p.positions, p.faces, 0.01, 0.0);
   const auto m = volume::ballMoments(s, {0, 0, 0}, 10.0);  // a ball holding the whole solid
-  EXPECT_NEAR(m.volume, std::fabs(exact), 2e-4 * std::fabs(exact));
+  EXPECT_NEAR(m.volume, exact, 2e-4 * exact);
   for (double x : m.first) EXPECT_NEAR(x, 0, 1e-5);
 }
 
@@ -65,14 +69,7 @@ TEST(ColumnSolid, RowsThroughTwoSolidsKeepBothIntervals) {
     for (size_t i = 0; i < one.positions.size(); ++i) two.positions.push_back(one.positions[i] + (i % 3 == 0 ? cx : 0.0));
     for (const auto& t : one.faces) two.faces.push_back({t[0] + base, t[1] + base, t[2] + base});
   }
-  double exact = 0;
-  for (const auto& t : one.faces) {
-    const double* a = &one.positions[3 * t[0]];
-    const double* b = &one.positions[3 * t[1]];
-    const double* c = &one.positions[3 * t[2]];
-    exact += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
-  }
-  exact = std::fabs(exact);
+  const double exact = enclosedVolume(one);
   const volume::SolidColumns s(two.positions, two.faces, 0.01, 0.0);
   EXPECT_NEAR(volume::ballMoments(s, {0, 0, 0}, 10.0).volume, 2 * exact, 4e-4 * exact);
   for (double cx : {-1.5, 1.5}) {  // radius 1.2: all of its own sphere, none of the other (2 away)
@@ -137,7 +134,7 @@ TEST(IntegralInvariants, CylinderHasOneCurvedDirection) {
   EXPECT_LT(w[0], 0.02);
   EXPECT_LT(w[1], 0.02);
   for (size_t v = 0; v < p.size(); ++v)
-    if (middle(&p.positions[3 * v])) EXPECT_GT(std::fabs(f.estimates[v].dir2[2]), 0.99);  // k2 along the axis
+    if (middle(&p.positions[3 * v])) { EXPECT_GT(std::fabs(f.estimates[v].dir2[2]), 0.99); }  // k2 along the axis
 }
 
 TEST(IntegralInvariants, TorusConvexOutsideSaddleInside) {
@@ -158,7 +155,7 @@ TEST(IntegralInvariants, TorusConvexOutsideSaddleInside) {
   EXPECT_LT(inner[0], 0.04 / a);
   EXPECT_LT(inner[1], 0.04 / a);
   for (size_t v = 0; v < p.size(); ++v)
-    if (ring(R - a)(&p.positions[3 * v])) EXPECT_LT(f.estimates[v].gaussian, 0);  // a saddle
+    if (ring(R - a)(&p.positions[3 * v])) { EXPECT_LT(f.estimates[v].gaussian, 0); }  // a saddle
 }
 
 TEST(IntegralInvariants, IndependentOfTheTessellation) {
