@@ -40,6 +40,31 @@ with open(csv, "a") as f:
         f.write(f"{n},{v:.6g},{u},{src}\n")
 PY
 
+# Curvature growth (issue 6's figures): the compute time `mscale curvature` prints per radius.
+DATA=${MSCALE_DATA:-$(cd "$(dirname "$0")/../../shared/data" && pwd)}
+echo "== integral-invariant curvature: growth with the radius (igea) and with the mesh size (r = 0.05)"
+curvature() {  # label, mesh, radii
+  "$BUILD/mscale" curvature "$DATA/meshes/$2" -o "$OUT/curvature.h5" --radii "$3" --threads 2 2>&1 |
+    sed -n 's/^ *r = [0-9.e-]* (\([0-9.]*\) in the unit box): \([0-9.]*\) s, \([0-9]*\) crossings/\1 \2 \3/p' |
+    while read -r r secs crossings; do
+      echo "$1 r = $r: $secs s, $crossings crossings"
+      echo "curvature_${1}_r${r}_seconds,$secs,s,\"mscale curvature $2 --radii $3 --threads 2\"" >> "$CSV"
+    done
+}
+curvature igea_alone igea_tristrips.ply 0.03  # the goal: at most 2 s per radius
+curvature igea_alone igea_tristrips.ply 0.1
+curvature igea igea_tristrips.ply 0.02,0.03,0.05,0.1,0.2
+for m in gargoyle_10k.off horse.ply armadillo_50k.obj; do curvature "${m%%.*}" "$m" 0.05; done
+for m in armadillo_50k.obj igea_tristrips.ply; do
+  /usr/bin/time -f "%e %M" -o "$OUT/time_salient.txt" "$BUILD/mscale" salient "$DATA/meshes/$m" -o "$OUT/salient_${m%%.*}" \
+    --threads 2 --quiet
+  read -r secs kb < "$OUT/time_salient.txt"
+  echo "salient ${m%%.*}: ${secs} s wall, peak RSS $((kb / 1024)) MB"
+  echo "salient_${m%%.*}_wall,$secs,s,mscale salient $m --threads 2" >> "$CSV"
+  echo "salient_${m%%.*}_peak_rss,$((kb / 1024)),MB,mscale salient $m --threads 2" >> "$CSV"
+done
+rm -rf "$OUT/curvature.h5" "$OUT"/salient_*
+
 N=20000000
 [ "$QUICK" = "--quick" ] && N=2000000
 echo "== streaming $N points through normals with --memory 1G (peak RSS) against one in-core tile"
