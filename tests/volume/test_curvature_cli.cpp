@@ -75,4 +75,9 @@ TEST(CurvatureCli, RefusesCloudsNonManifoldMeshesAndBadRadii) {
   r = test::runMscale("curvature " + path + " -o " + dir + "/b.h5 --radii 0.1,x");
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("'x'"), std::string::npos) << r.err;
+  // A radius whose lattice could not be held: refused before any work, no output.
+  r = test::runMscale("curvature " + path + " -o " + dir + "/b.h5 --radii 0.1,0.0001");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("radius 0.0001 (unit box) needs a lattice of"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/b.h5"));
 }

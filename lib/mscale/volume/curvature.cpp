@@ -5,6 +5,7 @@
 #include <chrono>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <unordered_map>
 
@@ -208,12 +209,27 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
     for (size_t v = 0; v < V; ++v)
       if (edge[v]) boundary.push_back({uint32_t(v), uint32_t(v)});
   }
+  // Every radius's lattices must fit: refused before any work.
+  for (double ru : o.radii) {
+    const double r = ru * (o.normalisedRadii ? out.unitScale : 1.0);
+    if (!(r > 0) || !std::isfinite(r)) throw std::invalid_argument("integralInvariantCurvature: radii must be positive");
+    const double h = cloud ? std::max(r / o.voxelsPerRadius, spacing / 2) : r / o.voxelsPerRadius;
+    for (int a = 0; a < 3; ++a) {
+      const auto [ny, nz] = SolidColumns::latticeSize(hi[(a + 1) % 3] - lo[(a + 1) % 3], hi[(a + 2) % 3] - lo[(a + 2) % 3], h, r);
+      if (double(ny) * double(nz) > SolidColumns::kMaxRows) {
+        char what[256];
+        std::snprintf(what, sizeof what,
+                      "radius %g%s needs a lattice of %zu x %zu rows at spacing r / %g, more than 4e8: use a larger "
+                      "radius or fewer voxels per radius", ru, o.normalisedRadii ? " (unit box)" : "", ny, nz, o.voxelsPerRadius);
+        throw UsageError(what);
+      }
+    }
+  }
   std::array<std::vector<uint32_t>, 3> verticesOf;
   for (size_t v = 0; v < V; ++v)
     if (!isolated(v)) verticesOf[axisOf[v]].push_back(uint32_t(v));
   for (size_t ri = 0; ri < R; ++ri) {
     const double r = o.radii[ri] * (o.normalisedRadii ? out.unitScale : 1.0);
-    if (!(r > 0) || !std::isfinite(r)) throw std::invalid_argument("integralInvariantCurvature: radii must be positive");
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<uint8_t> reachesBoundary = nearBoundary(P, boundary, r);
     size_t crossings = 0;

@@ -41,9 +41,9 @@ void SolidColumns::setUp(const std::vector<double>& P, double h, double margin, 
   hi[0] = hi[1] = hi[2] = -lo[0];
   for (size_t i = 0; i < P.size(); ++i) lo[i % 3] = std::min(lo[i % 3], P[i]), hi[i % 3] = std::max(hi[i % 3], P[i]);
   y0_ = lo[1] - margin - h, z0_ = lo[2] - margin - h;
-  ny_ = size_t(std::ceil((hi[1] + margin + h - y0_) / h)) + 1;
-  nz_ = size_t(std::ceil((hi[2] + margin + h - z0_) / h)) + 1;
-  if (double(ny_) * double(nz_) > 4e8)
+  const auto [ny, nz] = latticeSize(hi[1] - lo[1], hi[2] - lo[2], h, margin);
+  ny_ = ny, nz_ = nz;
+  if (double(ny_) * double(nz_) > kMaxRows)
     throw std::invalid_argument("SolidColumns: " + std::to_string(ny_) + " x " + std::to_string(nz_) +
                                 " rows: the spacing is too small for this model");
 

@@ -9,6 +9,7 @@
 // The quadrature is the midpoint rule in (y, z) with cells of area h^2.
 #pragma once
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -56,6 +57,12 @@ class SolidColumns {
   SolidColumns(const std::vector<double>& positions, const std::vector<float>& normals, double surfel, double h,
                double margin, const std::vector<uint32_t>* only = nullptr);
   static constexpr size_t kTile = 8;
+  /// The most rows a lattice may have (its per-tile index costs 8 bytes per 64 rows).
+  static constexpr double kMaxRows = 4e8;
+  /// The rows (ny, nz) of a lattice of spacing h over a box of extents (y, z) grown by margin.
+  static std::array<size_t, 2> latticeSize(double extentY, double extentZ, double h, double margin) {
+    return {size_t(std::ceil((extentY + 2 * margin + 2 * h) / h)) + 1, size_t(std::ceil((extentZ + 2 * margin + 2 * h) / h)) + 1};
+  }
 
   double spacing() const { return h_; }
   /// Row (j, k) runs along x at y = y0 + (j + 1/2) h, z = z0 + (k + 1/2) h.
