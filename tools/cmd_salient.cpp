@@ -92,7 +92,8 @@ int cmdSalient(int argc, char** argv) {
   info.input = input;
   info.pointCount = mesh.size();
   salient::writeSalientOutputs(dir, info, mesh, run, opt);
-  if (!opt.quiet)
+  if (!opt.quiet) {
+    std::printf("salient: visibility from %zu viewpoints %.2f s\n", opt.viewpoints, run.visibilitySeconds);
     for (size_t s = 0; s < run.scales.size(); ++s) {
       const auto& r = run.scales[s];
       std::printf("salient r = %.5g: curvature %.2f s, features %.2f s; %zu descriptors, %zu features, %zu salient, %zu classes, "
@@ -100,6 +101,7 @@ int cmdSalient(int argc, char** argv) {
                   r.radius, run.curvature.seconds[s], r.seconds, r.descriptors.size(), r.features.size(), r.salient.size(),
                   r.classes.k, r.views.order.front());
     }
+  }
   return 0;
 }
 

@@ -34,6 +34,9 @@ SalientRun runSalient(const PointSet& in, const std::string& name, const Salient
   const mesh::SurfaceMesh m(in.size(), in.faces, name, mesh::SurfaceMesh::Isolated::Ignore);
   const std::vector<double> area = vertexAreas(m, in.positions);
   const size_t V = in.size(), R = run.curvature.radii.size();
+  const auto tv = std::chrono::steady_clock::now();
+  const ViewVisibility visibility = viewVisibility(in, o.viewpoints, o.viewResolution);
+  run.visibilitySeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
   for (size_t ri = 0; ri < R; ++ri) {
     const auto t0 = std::chrono::steady_clock::now();
     ScaleResult s;
@@ -67,7 +70,7 @@ SalientRun runSalient(const PointSet& in, const std::string& name, const Salient
     s.embedding = classicalMds(s.distance, S);
     s.classes = kMeansPham(s.embedding, o.kMax);
     s.saliency = vertexSaliency(V, s.features);
-    s.views = rankViewpoints(in, s.saliency, o.viewpoints, o.viewResolution);
+    s.views = rankViewpoints(visibility, s.saliency);
     s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     run.scales.push_back(std::move(s));
   }
@@ -135,7 +138,8 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
   const size_t V = mesh.size();
   const auto [centre, radius] = boundingBall(mesh);
   JsonWriter summary;
-  summary.beginObject().key("input").value(info.input).key("vertices").value(V).key("scales").beginArray();
+  summary.beginObject().key("input").value(info.input).key("vertices").value(V);
+  summary.key("visibility_seconds").value(run.visibilitySeconds).key("scales").beginArray();
   for (size_t si = 0; si < run.scales.size(); ++si) {
     const ScaleResult& s = run.scales[si];
     const std::string tag = "_s" + std::to_string(si);

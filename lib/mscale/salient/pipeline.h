@@ -35,11 +35,12 @@ struct ScaleResult {
   Clustering classes;                // of `embedding`
   std::vector<double> saliency;      // per vertex, S(F) / Size(F)
   ViewRanking views;
-  double seconds = 0;                // descriptors to viewpoints (curvature not included)
+  double seconds = 0;                // descriptors to the view ranking (curvature, visibility not included)
 };
 
 struct SalientRun {
   volume::CurvatureField curvature;
+  double visibilitySeconds = 0;  // which vertices each view sees: once, for every scale
   std::vector<ScaleResult> scales;
 };
 

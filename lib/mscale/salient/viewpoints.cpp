@@ -117,13 +117,24 @@ std::pair<std::array<double, 3>, double> boundingBall(const PointSet& mesh) {
   return {c, r * 1.02};
 }
 
-ViewRanking rankViewpoints(const PointSet& mesh, const std::vector<double>& sal, size_t n, int resolution) {
-  ViewRanking out;
+ViewVisibility viewVisibility(const PointSet& mesh, size_t n, int resolution) {
+  ViewVisibility out;
   out.directions = fibonacciSphere(n);
-  out.score.assign(n, 0.0);
+  out.visible.resize(n);
   const auto [c, r] = boundingBall(mesh);
+  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    out.visible[i] = visibleVertices(mesh, Camera(c, r, out.directions[i], resolution));
+  });
+  return out;
+}
+
+ViewRanking rankViewpoints(const ViewVisibility& views, const std::vector<double>& sal) {
+  ViewRanking out;
+  const size_t n = views.directions.size();
+  out.directions = views.directions;
+  out.score.assign(n, 0.0);
   tbb::parallel_for(size_t(0), n, [&](size_t i) {  // each view's sum in vertex order: thread-count independent
-    const auto vis = visibleVertices(mesh, Camera(c, r, out.directions[i], resolution));
+    const auto& vis = views.visible[i];
     double s = 0;
     for (size_t v = 0; v < vis.size(); ++v)
       if (vis[v]) s += sal[v];

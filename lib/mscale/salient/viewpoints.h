@@ -34,14 +34,21 @@ std::vector<double> depthBuffer(const PointSet& mesh, const Camera& camera);
 /// its pixel (the depth-buffer test of the seed's OpenGL implementation).
 std::vector<uint8_t> visibleVertices(const PointSet& mesh, const Camera& camera, double tolerance = 2.0);
 
+/// The vertices each of n views (fibonacciSphere(n), looking at boundingBall) sees. It does
+/// not depend on the scale: the pipeline computes it once for all radii.
+struct ViewVisibility {
+  std::vector<std::array<double, 3>> directions;
+  std::vector<std::vector<uint8_t>> visible;  // [view][vertex]
+};
+ViewVisibility viewVisibility(const PointSet& mesh, size_t viewpoints = 128, int resolution = 256);
+
 struct ViewRanking {
   std::vector<std::array<double, 3>> directions;
   std::vector<double> score;  // sum of the saliency of the visible vertices
   std::vector<uint32_t> order;  // views by decreasing score (ties: lower index)
 };
 
-ViewRanking rankViewpoints(const PointSet& mesh, const std::vector<double>& vertexSaliency, size_t viewpoints = 128,
-                           int resolution = 256);
+ViewRanking rankViewpoints(const ViewVisibility& views, const std::vector<double>& vertexSaliency);
 
 /// An RGB image of the mesh from `camera`: flat Lambert shading (light from the eye) of each
 /// face's mean vertex colour (3 bytes per vertex); background white.
