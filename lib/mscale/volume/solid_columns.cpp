@@ -8,6 +8,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 namespace mscale::volume {
 
@@ -128,8 +129,9 @@ void SolidColumns::gatherPairs(size_t sources, Scan scan) {
   for (const Spill& s : spills) extra.insert(extra.end(), s.begin(), s.end());
   // Equal x are equal bits but for the sign of zero: -0 goes first, so any arrival order sorts alike.
   auto before = [](double a, double b) { return a != b ? a < b : std::signbit(a) > std::signbit(b); };
-  std::sort(extra.begin(), extra.end(),
-            [&](const auto& a, const auto& b) { return a.first != b.first ? a.first < b.first : before(a.second, b.second); });
+  // A total order (no two distinct entries compare equal), so the parallel sort is deterministic.
+  tbb::parallel_sort(extra.begin(), extra.end(),
+                     [&](const auto& a, const auto& b) { return a.first != b.first ? a.first < b.first : before(a.second, b.second); });
   more_.assign(tiles_.size(), 0);
   undefined_.assign(tiles_.size(), 0);
   moreStart_.assign(1, 0);
