@@ -14,24 +14,30 @@ namespace mscale::volume {
 
 namespace {
 
-/// Edge function of the directed edge a -> b at point (y, z) in the (y, z) plane, computed from
-/// the endpoints in a canonical (lexicographic) order and negated when a -> b runs the other
-/// way: the two triangles sharing an edge get exactly opposite values, so the top-left rule
-/// below gives a crossing on a shared edge to exactly one of them.
-double edgeFunction(const double* a, const double* b, double y, double z, bool& reversed) {
-  reversed = (a[1] > b[1]) || (a[1] == b[1] && a[2] > b[2]);
-  const double* p = reversed ? b : a;
-  const double* q = reversed ? a : b;
-  const double e = (q[1] - p[1]) * (z - p[2]) - (q[2] - p[2]) * (y - p[1]);
-  return reversed ? -e : e;
-}
-
-/// Top-left rule for a counter-clockwise triangle in (y, z): a point on an edge belongs to it
-/// when the edge points "down" (dz < 0), or is horizontal and points in -y.
-bool ownsEdge(const double* a, const double* b) {
-  const double dy = b[1] - a[1], dz = b[2] - a[2];
-  return dz < 0 || (dz == 0 && dy < 0);
-}
+/// The edge function of the directed edge a -> b in the (y, z) plane, evaluated from the
+/// endpoints in a canonical (lexicographic) order and negated when a -> b runs the other way:
+/// the two triangles sharing an edge get exactly opposite values at every point, so the
+/// top-left rule below gives a crossing on a shared edge to exactly one of them. The order is
+/// settled once per triangle; value() is the same expression for both triangles.
+struct EdgeFunction {
+  const double* p;
+  const double* q;
+  bool reversed;
+  bool owns;  // the top-left rule's claim on points exactly on the edge
+  EdgeFunction(const double* a, const double* b) {
+    reversed = (a[1] > b[1]) || (a[1] == b[1] && a[2] > b[2]);
+    p = reversed ? b : a;
+    q = reversed ? a : b;
+    // Top-left rule for a counter-clockwise triangle in (y, z): a point on an edge belongs to
+    // it when the edge points "down" (dz < 0), or is horizontal and points in -y.
+    const double dy = b[1] - a[1], dz = b[2] - a[2];
+    owns = dz < 0 || (dz == 0 && dy < 0);
+  }
+  double value(double y, double z) const {
+    const double e = (q[1] - p[1]) * (z - p[2]) - (q[2] - p[2]) * (y - p[1]);
+    return reversed ? -e : e;
+  }
+};
 }  // namespace
 
 void SolidColumns::setUp(const std::vector<double>& P, double h, double margin, const std::vector<uint32_t>* only) {
@@ -182,6 +188,7 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
     const double zlo = std::min({v[0][2], v[1][2], v[2][2]}), zhi = std::max({v[0][2], v[1][2], v[2][2]});
     const long jlo = long(std::ceil((ylo - y0_) / h - 0.5)), jhi = long(std::floor((yhi - y0_) / h - 0.5));
     const long klo = long(std::ceil((zlo - z0_) / h - 0.5)), khi = long(std::floor((zhi - z0_) / h - 0.5));
+    const EdgeFunction edge[3] = {{v[1], v[2]}, {v[2], v[0]}, {v[0], v[1]}};  // edge e faces vertex e
     for (long j = std::max(jlo, 0L); j <= jhi && j < long(ny_); ++j)
       for (long k = std::max(klo, 0L); k <= khi && k < long(nz_); ++k) {
         const int64_t tile = tileOf_[size_t(j) / kTile * tz_ + size_t(k) / kTile];
@@ -191,11 +198,8 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
         double w[3];
         bool inside = true;
         for (int e = 0; e < 3 && inside; ++e) {
-          const double* a = v[(e + 1) % 3];
-          const double* b = v[(e + 2) % 3];
-          bool reversed;
-          w[e] = edgeFunction(a, b, y, z, reversed);
-          inside = w[e] > 0 || (w[e] == 0 && ownsEdge(a, b));
+          w[e] = edge[e].value(y, z);
+          inside = w[e] > 0 || (w[e] == 0 && edge[e].owns);
         }
         if (!inside) continue;
         const double s = w[0] + w[1] + w[2];
