@@ -2,7 +2,9 @@
 # ./run demo: the main job on an embedded default scan. Synthesizes a 1M-point golf ball
 # (jittered, with noise), estimates normals through the streaming engine into HDF5 and PLY,
 # analyzes it at 30 scales (seed 002 §3-§4.2), finds the pertinent scales of a region (§4.3),
-# edits the ball with an equalizer (§5), and prints what was produced.
+# edits the ball with an equalizer (§5); then, when ../shared/data is there, the curvature and
+# salient features of armadillo_50k (seed 001) and the Ricci-flow scale space of a face (seed
+# 000); and prints what was produced.
 # Usage: demo.sh MSCALE_BINARY OUTDIR
 set -euo pipefail
 MSCALE=$1
@@ -36,6 +38,21 @@ done
 "$MSCALE" edit "$OUT/analysis.h5" --bands "$OUT/scales.json" --gains "$GAINS" -o "$OUT/after.ply"
 echo "== a local edit: the same gains inside the cap only, fading out over 0.1"
 "$MSCALE" edit "$OUT/analysis.h5" --bands "$OUT/scales.json" --gains "$GAINS" --roi "$ROI" --falloff 0.1 -o "$OUT/after_local.ply"
+# Seeds 001 and 000 on real meshes, when the shared data sits beside the project.
+DATA=$(cd "$(dirname "$0")/../../shared/data" 2>/dev/null && pwd || true)
+if [ -n "$DATA" ] && [ -f "$DATA/meshes/armadillo_50k.obj" ]; then
+  echo "== integral-invariant curvature (seed 001 §3.1) of armadillo_50k at radii 0.03 and 0.1 of the unit box"
+  "$MSCALE" curvature "$DATA/meshes/armadillo_50k.obj" -o "$OUT/curvature.h5"
+  "$MSCALE" export "$OUT/curvature.h5" -o "$OUT/curvature_r0.03.ply" --field k1,k2,mean,gaussian --scale 0
+  echo "== salient features, their classes and the best viewpoints (seed 001 §3.2-§4.2)"
+  "$MSCALE" salient "$DATA/meshes/armadillo_50k.obj" -o "$OUT/salient"
+  echo "== intrinsic geometric scale space by Ricci flow (seed 000) of a face scan, and its saliency"
+  "$MSCALE" igss "$DATA/faces/neutral.ply" -o "$OUT/igss.h5"
+  "$MSCALE" export "$OUT/igss.h5" -o "$OUT/igss_saliency.ply" --field saliency
+  "$MSCALE" export "$OUT/igss.h5" -o "$OUT/igss_keypoints.ply" --field keypoints
+else
+  echo "== (../shared/data not found: the curvature, salient and igss steps are skipped)"
+fi
 echo "== produced:"
 ls -l "$OUT"
 echo "HDF5 layout of $OUT/normals.h5: /points/position (N x 3 float64), /points/normal (N x 3 float32),"
@@ -44,3 +61,8 @@ echo "$OUT/analysis.h5 adds /scales/t, /multiscale/{base,displacement}, /gls/{ta
 echo "variation_l15.ply holds nu, kappa and beta at scale 15 as scalar fields; level_10.ply the points of level P^10."
 echo "scales.json/.svg/.png: the pertinent scales of the cap; before.ply / after.ply / after_local.ply: the equalizer edit"
 echo "(scalar fields edit_weight and edit_offset)."
+if [ -n "$DATA" ] && [ -f "$OUT/curvature.h5" ]; then
+  echo "curvature.h5: /curvature/{radii,k1,k2,mean,gaussian,dir1,dir2,normal,status}; curvature_r0.03.ply the mesh with k1, k2,"
+  echo "mean and gaussian at r = 0.03; salient/: features_s.json, embedding_s.svg, classes_s.ply, viewpoints_s.{json,ply},"
+  echo "view_s.png per radius s and salient.json; igss.h5 the flow's curvature, keypoints and saliency (see README)."
+fi
