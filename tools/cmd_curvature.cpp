@@ -15,7 +15,6 @@
 
 namespace mscale::cli {
 
-
 int cmdCurvature(int argc, char** argv) {
   keepLargeAllocations();
   Options o("curvature", "MESH -o OUT.h5 [--radii r1,r2,...] [--absolute]",
@@ -38,10 +37,7 @@ int cmdCurvature(int argc, char** argv) {
   volume::CurvatureOptions opt;
   opt.radii = o.getPositiveList("radii");
   const std::string list = o.get("radii");
-  opt.normalisedRadii = !o.on("absolute");
-  if (opt.normalisedRadii)
-    for (double r : opt.radii)
-      if (r > 2) throw UsageError("--radii: " + std::to_string(r) + " is larger than the unit box (use --absolute?)");
+  opt.normalisedRadii = !o.on("absolute");  // radii past the unit box: refused by the library
   opt.voxelsPerRadius = o.getDouble("voxels-per-radius");
   if (!(opt.voxelsPerRadius >= 2 && opt.voxelsPerRadius <= 256)) throw UsageError("--voxels-per-radius must be in [2, 256]");
   const std::string engine = o.get("engine");

@@ -198,21 +198,14 @@ TEST(IgssCli, BadMeshesGetClearErrors) {
   const std::string dir = test::tempDir("igss-bad");
   // A point cloud (no faces).
   test::writeText(dir + "/pts.xyz", "0 0 0\n1 0 0\n0 1 0\n");
-  auto r = test::runMscale("igss " + dir + "/pts.xyz -o " + dir + "/o.h5");
-  EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("no faces"), std::string::npos) << r.err;
+  test::expectRefused("igss " + dir + "/pts.xyz -o " + dir + "/o.h5", "no faces");
   // An edge shared by three faces.
   test::writeText(dir + "/nm.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n");
-  r = test::runMscale("igss " + dir + "/nm.off -o " + dir + "/o.h5");
-  EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("nm.off"), std::string::npos) << r.err;
+  test::expectRefused("igss " + dir + "/nm.off -o " + dir + "/o.h5", "nm.off");
   // Collinear vertices: a face of zero area.
   test::writeText(dir + "/flat.off", "OFF\n4 3 0\n0 0 0\n1 0 0\n2 0 0\n0 1 0\n3 0 1 3\n3 1 2 3\n3 0 2 1\n");
-  r = test::runMscale("igss " + dir + "/flat.off -o " + dir + "/o.h5");
-  EXPECT_EQ(r.exitCode, 2) << r.err;
+  test::expectRefused("igss " + dir + "/flat.off -o " + dir + "/o.h5", "flat.off");
   EXPECT_FALSE(test::fileExists(dir + "/o.h5"));
   // Impossible options are refused up front.
-  r = test::runMscale("igss " + dir + "/flat.off -o " + dir + "/o.h5 --steps 10 --save-every 6");
-  EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("save-every"), std::string::npos) << r.err;
+  test::expectRefused("igss " + dir + "/flat.off -o " + dir + "/o.h5 --steps 10 --save-every 6", "save-every");
 }

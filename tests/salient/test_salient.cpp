@@ -231,5 +231,9 @@ TEST(SalientCli, RefusesAPointCloud) {
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("no faces"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("pts.xyz"), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(dir + "/out/salient.json"));
+  EXPECT_FALSE(test::fileExists(dir + "/out/salient.json"));
+  // A ball past the unit box is refused by the curvature, as in `mscale curvature`.
+  test::writeText(dir + "/tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  test::expectRefused("salient " + dir + "/tet.off -o " + dir + "/out --radii 0.03,3", "radius 3 is larger than the unit box");
+  EXPECT_FALSE(test::fileExists(dir + "/out/salient.json"));
 }

@@ -1,5 +1,7 @@
 #include "support/test_support.h"
 
+#include <gtest/gtest.h>
+
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -93,6 +95,12 @@ std::array<double, 2> waveAmplitudes(const std::vector<double>& xyz, double lamb
   double x[5];
   for (int u = 0; u < 5; ++u) x[u] = b[u] / M[u][u];
   return {std::hypot(x[1], x[2]), std::hypot(x[3], x[4])};
+}
+
+void expectRefused(const std::string& args, const std::string& needle) {
+  const RunResult r = runMscale(args);
+  EXPECT_EQ(r.exitCode, 2) << "mscale " << args << "\n" << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << "mscale " << args << ": no '" << needle << "' in\n" << r.err;
 }
 
 }  // namespace mscale::test

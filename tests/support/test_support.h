@@ -17,6 +17,9 @@ struct RunResult {
   std::string out, err;
 };
 RunResult runMscale(const std::string& args);
+/// Runs mscale with `args` and expects a refusal: exit code 2 and `needle` in stderr (a gtest
+/// failure naming both otherwise).
+void expectRefused(const std::string& args, const std::string& needle);
 std::string readText(const std::string& path);
 void writeText(const std::string& path, const std::string& text);
 bool fileExists(const std::string& path);

@@ -2,8 +2,6 @@
 // refusal of an open mesh (bun_zipper has holes) and of bad radii.
 #include <gtest/gtest.h>
 
-#include <filesystem>
-
 #include "mscale/io/hdf5_store.h"
 #include "mscale/io/scan_reader.h"
 #include "support/test_support.h"
@@ -55,29 +53,21 @@ TEST(CurvatureCli, RefusesCloudsNonManifoldMeshesAndBadRadii) {
   MSCALE_REQUIRE_DATA(path, "meshes/bun_zipper.ply");
   const std::string dir = test::tempDir("curvature-bad");
   test::writeText(dir + "/pts.xyz", "0 0 0\n1 0 0\n0 1 0\n");
-  auto r = test::runMscale("curvature " + dir + "/pts.xyz -o " + dir + "/o.h5");
-  EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("no faces"), std::string::npos) << r.err;
+  test::expectRefused("curvature " + dir + "/pts.xyz -o " + dir + "/o.h5", "no faces");
   test::writeText(dir + "/nm.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n");
-  r = test::runMscale("curvature " + dir + "/nm.off -o " + dir + "/o.h5");
-  EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("nm.off"), std::string::npos) << r.err;
+  test::expectRefused("curvature " + dir + "/nm.off -o " + dir + "/o.h5", "nm.off");
   // Empty, and every vertex at one place (no extent to normalise by).
   test::writeText(dir + "/empty.off", "OFF\n0 0 0\n");
-  r = test::runMscale("curvature " + dir + "/empty.off -o " + dir + "/o.h5");
-  EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("empty.off"), std::string::npos) << r.err;
+  test::expectRefused("curvature " + dir + "/empty.off -o " + dir + "/o.h5", "empty.off");
   test::writeText(dir + "/point.off", "OFF\n4 4 0\n1 1 1\n1 1 1\n1 1 1\n1 1 1\n3 0 1 2\n3 0 3 1\n3 1 3 2\n3 2 3 0\n");
-  r = test::runMscale("curvature " + dir + "/point.off -o " + dir + "/o.h5");
-  EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("point.off"), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(dir + "/o.h5"));
-  r = test::runMscale("curvature " + path + " -o " + dir + "/b.h5 --radii 0.1,x");
-  EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("'x'"), std::string::npos) << r.err;
-  // A radius whose lattice could not be held: refused before any work, no output.
-  r = test::runMscale("curvature " + path + " -o " + dir + "/b.h5 --radii 0.1,0.0001");
-  EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("radius 0.0001 (unit box) needs a lattice of"), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(dir + "/b.h5"));
+  test::expectRefused("curvature " + dir + "/point.off -o " + dir + "/o.h5", "point.off");
+  EXPECT_FALSE(test::fileExists(dir + "/o.h5"));
+  test::expectRefused("curvature " + path + " -o " + dir + "/b.h5 --radii 0.1,x", "'x'");
+  // Refused before any work, no output: a ball past the unit box, a lattice that could not be
+  // held, the OpenVDB engine on an open mesh.
+  test::expectRefused("curvature " + path + " -o " + dir + "/b.h5 --radii 0.1,3", "radius 3 is larger than the unit box");
+  test::expectRefused("curvature " + path + " -o " + dir + "/b.h5 --radii 0.1,0.0001",
+                      "radius 0.0001 (unit box) needs a lattice of");
+  test::expectRefused("curvature " + path + " -o " + dir + "/b.h5 --engine vdb", "--engine vdb needs a closed mesh");
+  EXPECT_FALSE(test::fileExists(dir + "/b.h5"));
 }

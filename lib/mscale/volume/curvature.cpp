@@ -209,15 +209,26 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
     for (size_t v = 0; v < V; ++v)
       if (edge[v]) boundary.push_back({uint32_t(v), uint32_t(v)});
   }
-  // Every radius's lattices must fit: refused before any work.
+  // Refused before any work: an engine the mesh cannot use, a radius past the unit box, a
+  // lattice too large to hold.
+  const bool vdb = o.engine == CurvatureOptions::Engine::OpenVdb;
+  if (vdb && fill != Fill::Parity) throw InputError(name, "--engine vdb needs a closed mesh");
+  // A cloud's rows are no closer than half the spacing: finer rows only resample the same disks.
+  auto rowSpacing = [&](double r) { return cloud ? std::max(r / o.voxelsPerRadius, spacing / 2) : r / o.voxelsPerRadius; };
+  std::vector<double> radii;  // absolute
   for (double ru : o.radii) {
+    if (!(ru > 0) || !std::isfinite(ru)) throw std::invalid_argument("integralInvariantCurvature: radii must be positive");
+    char what[256];
+    if (o.normalisedRadii && ru > 2) {
+      std::snprintf(what, sizeof what, "radius %g is larger than the unit box (radii in the input's units: --absolute)", ru);
+      throw UsageError(what);
+    }
     const double r = ru * (o.normalisedRadii ? out.unitScale : 1.0);
-    if (!(r > 0) || !std::isfinite(r)) throw std::invalid_argument("integralInvariantCurvature: radii must be positive");
-    const double h = cloud ? std::max(r / o.voxelsPerRadius, spacing / 2) : r / o.voxelsPerRadius;
-    for (int a = 0; a < 3; ++a) {
-      const auto [ny, nz] = SolidColumns::latticeSize(hi[(a + 1) % 3] - lo[(a + 1) % 3], hi[(a + 2) % 3] - lo[(a + 2) % 3], h, r);
+    radii.push_back(r);
+    for (int a = 0; a < 3 && !vdb; ++a) {
+      const auto [ny, nz] =
+          SolidColumns::latticeSize(hi[(a + 1) % 3] - lo[(a + 1) % 3], hi[(a + 2) % 3] - lo[(a + 2) % 3], rowSpacing(r), r);
       if (double(ny) * double(nz) > SolidColumns::kMaxRows) {
-        char what[256];
         std::snprintf(what, sizeof what,
                       "radius %g%s needs a lattice of %zu x %zu rows at spacing r / %g, more than 4e8: use a larger "
                       "radius or fewer voxels per radius", ru, o.normalisedRadii ? " (unit box)" : "", ny, nz, o.voxelsPerRadius);
@@ -229,12 +240,11 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
   for (size_t v = 0; v < V; ++v)
     if (!isolated(v)) verticesOf[axisOf[v]].push_back(uint32_t(v));
   for (size_t ri = 0; ri < R; ++ri) {
-    const double r = o.radii[ri] * (o.normalisedRadii ? out.unitScale : 1.0);
+    const double r = radii[ri];
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<uint8_t> reachesBoundary = nearBoundary(P, boundary, r);
     size_t crossings = 0;
-    if (o.engine == CurvatureOptions::Engine::OpenVdb) {
-      if (fill != Fill::Parity) throw InputError(name, "--engine vdb needs a closed mesh");
+    if (vdb) {
       const VdbSolid solid(P, in.faces, r / o.voxelsPerRadius);
       tbb::parallel_for(size_t(0), V, [&](size_t v) {
         auto& e = out.estimates[v * R + ri];
@@ -244,34 +254,35 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
         }
         e = curvatureFromMoments(solid.ballMoments({P[3 * v], P[3 * v + 1], P[3 * v + 2]}, r), r);
       });
-    }
-    for (int a = 0; a < 3 && o.engine == CurvatureOptions::Engine::Columns; ++a) {
-      const std::vector<double>& Q = rotated[size_t(a)];
-      const SolidColumns solid = [&] {
-        try {
-          if (!cloud) return SolidColumns(Q, in.faces, r / o.voxelsPerRadius, r, &verticesOf[size_t(a)], fill);
-          // A cloud: disks of twice the spacing (they overlap, so a sheet has no gaps), and rows no
-          // closer than half the spacing (finer rows only resample the same disks).
-          std::vector<float> nq(3 * V);
-          for (size_t v = 0; v < V; ++v)
-            for (int k = 0; k < 3; ++k) nq[3 * v + size_t(k)] = in.normals[3 * v + size_t((a + k) % 3)];
-          return SolidColumns(Q, nq, 2 * spacing, std::max(r / o.voxelsPerRadius, spacing / 2), r, &verticesOf[size_t(a)]);
-        } catch (const NotWatertight& e) {
-          throw InputError(name, e.what());
-        }
-      }();
-      crossings += solid.crossingCount();
-      tbb::parallel_for(size_t(0), V, [&](size_t v) {
-        if (axisOf[v] != a) return;
-        if (isolated(v)) {
-          out.estimates[v * R + ri].status = CurvatureStatus::EmptyBall;
-          return;
-        }
-        const BallMoments mo = unrotate(ballMoments(solid, {Q[3 * v], Q[3 * v + 1], Q[3 * v + 2]}, r), a);
-        auto& e = out.estimates[v * R + ri];
-        e = curvatureFromMoments(mo, r);
-        if (e.status == CurvatureStatus::Ok && (mo.undefinedRows > 0 || reachesBoundary[v])) e.status = CurvatureStatus::Unreliable;
-      });
+    } else {
+      for (int a = 0; a < 3; ++a) {
+        const std::vector<double>& Q = rotated[size_t(a)];
+        const SolidColumns solid = [&] {
+          try {
+            if (!cloud) return SolidColumns(Q, in.faces, rowSpacing(r), r, &verticesOf[size_t(a)], fill);
+            // A cloud: disks of twice the spacing (they overlap, so a sheet has no gaps).
+            std::vector<float> nq(3 * V);
+            for (size_t v = 0; v < V; ++v)
+              for (int k = 0; k < 3; ++k) nq[3 * v + size_t(k)] = in.normals[3 * v + size_t((a + k) % 3)];
+            return SolidColumns(Q, nq, 2 * spacing, rowSpacing(r), r, &verticesOf[size_t(a)]);
+          } catch (const NotWatertight& e) {
+            throw InputError(name, e.what());
+          }
+        }();
+        crossings += solid.crossingCount();
+        tbb::parallel_for(size_t(0), V, [&](size_t v) {
+          if (axisOf[v] != a) return;
+          if (isolated(v)) {
+            out.estimates[v * R + ri].status = CurvatureStatus::EmptyBall;
+            return;
+          }
+          const BallMoments mo = unrotate(ballMoments(solid, {Q[3 * v], Q[3 * v + 1], Q[3 * v + 2]}, r), a);
+          auto& e = out.estimates[v * R + ri];
+          e = curvatureFromMoments(mo, r);
+          if (e.status == CurvatureStatus::Ok && (mo.undefinedRows > 0 || reachesBoundary[v]))
+            e.status = CurvatureStatus::Unreliable;
+        });
+      }
     }
     out.radii.push_back(r);
     out.crossings.push_back(crossings);
