@@ -14,8 +14,6 @@
 
 namespace mscale::cli {
 
-
-
 int cmdSalient(int argc, char** argv) {
   keepLargeAllocations();
   Options o("salient", "MESH -o OUTDIR [--radii r1,r2,...] [--config salient.toml]",

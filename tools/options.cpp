@@ -2,10 +2,10 @@
 
 #include <cctype>
 #include <cmath>
-
-#include <malloc.h>
 #include <cstdio>
 #include <cstdlib>
+
+#include <malloc.h>
 
 #include "mscale/core/error.h"
 
