@@ -38,6 +38,8 @@ struct CurvatureField {
 /// consistently oriented (mesh::SurfaceMesh's checks). A closed mesh bounds its solid; an open
 /// one bounds the side its normals point away from (Fill::Oriented), and a vertex whose ball
 /// reaches past the mesh's boundary gets CurvatureStatus::Unreliable (values still computed).
+/// Before any work: UsageError for a unit-box radius above 2 or a lattice of more than
+/// SolidColumns::kMaxRows rows; InputError for Engine::OpenVdb on an open mesh or a cloud.
 /// `onRadius(done)` reports progress. Results do not depend on the thread count: each vertex's
 /// moments are summed by one task in a fixed row order.
 CurvatureField integralInvariantCurvature(const PointSet& mesh, const std::string& name, const CurvatureOptions& options,
