@@ -1,4 +1,5 @@
-// Pertinence (seed 002 Eq. 5, typo fixed): against a literal transcription of the formula.
+// Pertinence (seed 002 Eq. 5, typo fixed): against a literal transcription of the formula, whose
+// third factor runs over the minima strictly inside the pair's interval, and a hand-computed case.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,7 +24,8 @@ std::vector<double> literal(const std::vector<double>& v, double hV, double HV) 
     for (size_t j = i + 1; j < L; ++j) {
       if (!isMax(j)) continue;
       double prod = 1;
-      for (size_t k = i + 1; k < j; ++k) prod *= 1 - phi(v[k] / hV);
+      for (size_t k = i + 1; k < j; ++k)
+        if (isMin(k)) prod *= 1 - phi(v[k] / hV);
       beta[i] += (std::min(HV, v[j]) - v[i]) * phi(v[i] / hV) * prod;
     }
   }
@@ -58,4 +60,21 @@ TEST(Pertinence, HandComputedCase) {
   EXPECT_NEAR(beta[1], 1.95 * p025, 1e-15);
   EXPECT_EQ(beta[2], 0.0);
   EXPECT_EQ(beta[0], 0.0);
+}
+
+TEST(Pertinence, ThirdFactorCountsOnlyTheMinimaInsideTheInterval) {
+  // Increasing scales: v = (0.4, 0.1, 0.06, 0.12, 0.04, 0.15, 1.5).
+  // Minima: level 2 (0.06) and level 4 (0.04); level 1 falls on to level 2, so it is no minimum.
+  // Maxima: level 3 (0.12) and level 6 (1.5, the largest scale). Level 5 (0.15) is neither, and
+  // 1 - phi(0.15 / 0.2) = 0.81 would change both pairs that span it if it were counted.
+  //   beta_2 = (0.12 - 0.06) phi(0.3) + (1.5 - 0.06) phi(0.3) (1 - phi(0.2))   [minimum 4 inside]
+  //   beta_4 = (1.5 - 0.04) phi(0.2)                                            [nothing inside]
+  const double phi03 = (0.09 - 1) * (0.09 - 1), phi02 = (0.04 - 1) * (0.04 - 1);
+  const double inc[7] = {0.4, 0.1, 0.06, 0.12, 0.04, 0.15, 1.5};
+  double store[7], beta[7];
+  for (int i = 0; i < 7; ++i) store[6 - i] = inc[i];
+  pertinence(store, 7, PertinenceParams{}, beta);
+  EXPECT_NEAR(beta[6 - 2], 0.06 * phi03 + 1.44 * phi03 * (1 - phi02), 1e-15);
+  EXPECT_NEAR(beta[6 - 4], 1.46 * phi02, 1e-15);
+  for (int i : {0, 1, 3, 5, 6}) EXPECT_EQ(beta[6 - i], 0.0) << "level " << i << " is no minimum";
 }

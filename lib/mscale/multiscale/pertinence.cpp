@@ -35,11 +35,11 @@ void pertinence(const double* nuStore, size_t L, const PertinenceParams& p, doub
   for (size_t i = 0; i < L; ++i) {
     if (!isMin(i)) continue;
     const double strength = phi(v[i] / p.hV);
-    double between = 1.0;  // prod over i < k < j of (1 - phi(v_k / h_V))
+    double between = 1.0;  // prod over the minima t_k, i < k < j, of (1 - phi(v_k / h_V))
     double sum = 0;
     for (size_t j = i + 1; j < L; ++j) {
       if (isMax(j)) sum += (std::min(p.HV, v[j]) - v[i]) * strength * between;
-      between *= finite(j) ? 1.0 - phi(v[j] / p.hV) : 1.0;
+      if (isMin(j)) between *= 1.0 - phi(v[j] / p.hV);
     }
     beta[i] = sum;
   }
