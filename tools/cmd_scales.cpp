@@ -15,7 +15,9 @@ void printScales(const multiscale::Analysis& a, const multiscale::RegionScales& 
                a.points(), a.t.size(), a.t.front(), a.t.back());
   if (r.maxMatchDistance > 0) std::fprintf(out, "  selection matched to input points within %.6g\n", r.maxMatchDistance);
   if (c.k == 0) {
-    std::fprintf(out, "  no pertinence in the region (beta = 0 at every level): k = 0, one band\n");
+    double mass = 0;
+    for (double b : r.beta) mass += b;
+    std::fprintf(out, "  no pertinent structure in the region (beta sums to %.3g, at most 1e-9 per point): k = 0, one band\n", mass);
     return;
   }
   std::fprintf(out, "  k = %d pertinent scale%s:", c.k, c.k > 1 ? "s" : "");

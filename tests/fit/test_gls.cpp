@@ -230,3 +230,31 @@ TEST(Gls, SphereFitDependsOnThePointSetOnly) {
   EXPECT_NEAR(a.kappa, ref.kappa, 1e-9 * std::fabs(ref.kappa) + 1e-9);
   EXPECT_NEAR(a.tau, ref.tau, 1e-12);
 }
+
+TEST(Gls, CoincidentPointsGiveAnUndefinedFit) {
+  // Seven copies of one point: no spread, so no sphere (Ponca: UNDEFINED). The per-scale fit,
+  // the sweep and the projection's fit all say so instead of a "stable" tau = kappa = nu = 0.
+  Cloud c;
+  for (int i = 0; i < 7; ++i) {
+    c.xyz.insert(c.xyz.end(), {1.0, 2.0, 3.0});
+    c.n.insert(c.n.end(), {0, 0, 1});
+  }
+  const double q[3] = {1.0, 2.0, 3.0}, nearby[3] = {1.01, 2.0, 3.0};
+  for (const double* at : {q, nearby}) {
+    const GlsSample g = fit::glsFit(c.xyz.data(), c.n.data(), at, within(c, at, 0.5), 0.5);
+    EXPECT_EQ(g.neighbours, 7u);
+    EXPECT_EQ(g.status, fit::FitStatus::Undefined);
+  }
+  const fit::ScaleSweep sweep(fit::logScales(0.05, 0.5, 4));
+  std::vector<GlsSample> out;
+  sweep.compute(c.xyz.data(), c.n.data(), q, within(c, q, 0.5), out);
+  for (const auto& g : out) EXPECT_EQ(g.status, fit::FitStatus::Undefined);
+  fit::LocalPoints local;
+  fit::gatherLocal(c.xyz.data(), c.n.data(), q, within(c, q, 0.5), local);
+  const double origin[3] = {0, 0, 0};
+  EXPECT_EQ(fit::sphereFitLocal(local, local.size(), origin, 0.5).status, fit::FitStatus::Undefined);
+  // One point off the copies gives spread again: 8 neighbours, a defined fit.
+  c.xyz.insert(c.xyz.end(), {1.02, 2.0, 3.0});
+  c.n.insert(c.n.end(), {0, 0, 1});
+  EXPECT_NE(fit::glsFit(c.xyz.data(), c.n.data(), q, within(c, q, 0.5), 0.5).status, fit::FitStatus::Undefined);
+}

@@ -24,15 +24,19 @@ GlsSample glsFromSums(const FitSums& s, const FitSums& ds, double t, uint32_t ne
   const double PN = dot(s.p, s.n), PP = dot(s.p, s.p);
   const double num = s.pn - PN / W;
   const double den = s.pp - PP / W;
-  const bool plane = !(std::fabs(den) > 1e-12 * std::max(s.pp, PP / W));
+  // den = sum w |p - P/W|^2 is the weighted spread of the neighbourhood: zero only when every
+  // neighbour sits at one position (duplicated points), where no sphere, plane or normal
+  // variation is measured. Ponca reports such a fit undefined; so do we, rather than a
+  // "stable" fit with tau = kappa = nu = 0.
+  if (!(std::fabs(den) > 1e-12 * std::max(s.pp, PP / W))) return g;
   AlgebraicSphere u;
-  u.uq = plane ? 0.0 : 0.5 * num / den;
+  u.uq = 0.5 * num / den;
   for (int k = 0; k < 3; ++k) u.ul[size_t(k)] = (s.n[size_t(k)] - 2 * u.uq * s.p[size_t(k)]) / W;
   u.uc = -(dot(u.ul, s.p) + u.uq * s.pp) / W;
   // Derivatives of the raw fit (REFERENCE §b).
   const double dnum = ds.pn - (W * (dot(s.n, ds.p) + dot(s.p, ds.n)) - dW * PN) / (W * W);
   const double dden = ds.pp - (2 * W * dot(s.p, ds.p) - dW * PP) / (W * W);
-  const double duq = plane ? 0.0 : 0.5 * (den * dnum - num * dden) / (den * den);
+  const double duq = 0.5 * (den * dnum - num * dden) / (den * den);
   Vec3 dul;
   for (int k = 0; k < 3; ++k)
     dul[size_t(k)] = (ds.n[size_t(k)] - u.ul[size_t(k)] * dW - 2 * (u.uq * ds.p[size_t(k)] + duq * s.p[size_t(k)])) / W;

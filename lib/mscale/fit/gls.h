@@ -37,9 +37,9 @@ struct FitSums {
 ///   uc = -(ul.P + uq Spp)/W,
 /// then Pratt-normalised descriptors tau = uc/rho, eta = ul/|ul|, kappa = 2 uq/rho and, from
 /// the derivative sums dS (the same sums with dw/dt in place of w), their t-derivatives
-/// (REFERENCE §b). A plane is fitted (uq = 0) when den <= 1e-12 max(Spp, P.P/W): the
-/// neighbourhood has no spread to measure curvature from.
-/// Status: Undefined with fewer than 3 weighted neighbours or a vanishing gradient,
+/// (REFERENCE §b).
+/// Status: Undefined with fewer than 3 weighted neighbours, a vanishing gradient, or no spread
+/// (den <= 1e-12 max(Spp, P.P/W): every neighbour at one position, as Ponca reports it);
 /// Unstable with fewer than 6 (Ponca's thresholds), else Stable.
 GlsSample glsFromSums(const FitSums& s, const FitSums& ds, double t, uint32_t neighbours);
 

@@ -58,7 +58,9 @@ RegionScales regionScales(const Analysis& a, const Region& roi, const ScaleClust
   if (res.members.empty()) throw UsageError("--roi " + roi.describe() + ": the region holds no point of " + a.path);
   const auto t0 = std::chrono::steady_clock::now();
   out.beta = accumulatePertinence(a.path, res.members, a.t.size());
-  out.clusters = findPertinentScales(a.t, out.beta, params);
+  ScaleClusterParams p = params;
+  p.negligibleMass = std::max(p.negligibleMass, 1e-9 * double(out.regionPoints));
+  out.clusters = findPertinentScales(a.t, out.beta, p);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

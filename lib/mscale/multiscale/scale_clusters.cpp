@@ -110,7 +110,7 @@ ScaleClusters findPertinentScales(const std::vector<double>& scales, const std::
   int positive = 0;
   for (size_t l = 0; l < L; ++l) w[l] = std::max(0.0, beta[l]), mass += w[l], positive += w[l] > 0;
   r.cluster.assign(L, 0);
-  if (!(mass > 0)) {
+  if (!(mass > p.negligibleMass)) {
     r.k = 0;
     r.bands = bandsOf(scales, {});
     return r;
@@ -139,8 +139,10 @@ ScaleClusters findPertinentScales(const std::vector<double>& scales, const std::
     const double uniformRatio = double(k - 1) * double(k - 1) / (double(k) * double(k));
     r.pham.push_back(a / uniformRatio);
   }
+  int kSearch = 1;
+  while (kSearch < kMax && r.s[size_t(kSearch)] > p.degenerate * r.s[0]) ++kSearch;
   int k = 1;
-  for (int j = 2; j <= kMax; ++j)
+  for (int j = 2; j <= kSearch; ++j)
     if (r.alpha[size_t(j - 1)] < (k == 1 ? std::numeric_limits<double>::infinity() : r.alpha[size_t(k - 1)])) k = j;
   if (k > 1 && !(r.pham[size_t(k - 1)] < p.noStructure)) k = 1;
   r.k = k;

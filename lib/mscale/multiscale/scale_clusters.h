@@ -33,6 +33,14 @@ struct ScaleClusterParams {
   /// fine features crowd together near 0 and merge (three plane waves at ratios of 3 give
   /// k = 2 linear, k = 3 logarithmic). Centres are then weighted geometric means.
   bool logAxis = true;
+  /// Total beta at or below which the region has no pertinent structure (k = 0). Pertinence is
+  /// dimensionless and a pair weighs at most H_V, so regionScales sets 1e-9 per region point:
+  /// a noiseless sphere, whose nu is rounding noise, sums to about 1e-17 per point.
+  double negligibleMass = 0;
+  /// s_k at or below degenerate x s_1 is no distortion left to reduce: every weighted level is
+  /// (to rounding) a centre of its own, and alpha_k = s_k / s_{k-1} measures rounding, not
+  /// structure. k is searched only up to the last k with s_k above it.
+  double degenerate = 1e-9;
 };
 
 /// Eq. 6 to 8 over the scales t (on the axis of params.logAxis) (decreasing, /scales/t) and the accumulated pertinence beta_l.
@@ -45,7 +53,11 @@ struct ScaleClusterParams {
 /// decides it: for structureless 1-D data alpha_k is ((k-1)/k)^2 (uniform weights; Pham's
 /// recursion with N_d = 1 gives the same 1/4 at k = 2), and when the chosen alpha_k is not
 /// below 0.85 times that, splitting the scale axis gains no more than on a featureless
-/// distribution: k = 1. k = 0 when beta is zero everywhere.
+/// distribution: k = 1. k = 0 when beta is zero everywhere or its mass is negligible.
+/// The search stops before a degenerate distortion (s_k <= degenerate x s_1), which comes
+/// at the latest when k reaches the number of weighted levels: so a region with two tight
+/// groups of levels and five weighted levels in all gets k = 2 rather than the trivial k = 5
+/// (alpha = 0), and two weighted levels alone give k = 1 (no distortion to compare with).
 ScaleClusters findPertinentScales(const std::vector<double>& t, const std::vector<double>& beta,
                                   const ScaleClusterParams& params = {});
 
