@@ -30,6 +30,7 @@ find_package(OpenVDB REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
+include(GoogleTest)
 find_package(Threads REQUIRED)
 
 enable_testing()
@@ -57,8 +58,10 @@ function(mscale_test module)
   target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES})
   target_compile_definitions(test_${module} PRIVATE
     MSCALE_DATA_DIR="${MSCALE_DATA_DIR}" MSCALE_BINARY="$<TARGET_FILE:mscale_cli>" MSCALE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  add_test(NAME ${module} COMMAND test_${module} --gtest_brief=1)
-  set_tests_properties(${module} PROPERTIES TIMEOUT 1800)
+  # One ctest entry per GoogleTest case, so that a case that needs ../shared/data and calls
+  # GTEST_SKIP is reported as skipped by ctest, not hidden inside a passing executable.
+  gtest_discover_tests(test_${module} TEST_PREFIX "${module}." EXTRA_ARGS --gtest_brief=1
+                       DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 1200)
 endfunction()
 
 if(MSCALE_SANITIZE)

@@ -31,3 +31,7 @@ add_executable(bench_curvature bench_curvature.cpp)
 target_include_directories(bench_curvature SYSTEM PRIVATE ${PCL_INCLUDE})
 target_link_libraries(bench_curvature PRIVATE mscale benchmark::benchmark pcl_features pcl_search pcl_kdtree pcl_common)
 target_compile_definitions(bench_curvature PRIVATE MSCALE_DATA_DIR="${MSCALE_DATA_DIR}")
+
+# The coarse-scale subsampling of analyze against --exact, level by level (README figures).
+add_executable(subsample_error subsample_error.cpp)
+target_link_libraries(subsample_error PRIVATE mscale TBB::tbb)

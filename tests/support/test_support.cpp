@@ -39,7 +39,10 @@ std::string tempDir(const std::string& tag) {
 }
 
 std::string dataFile(const std::string& rel) {
-  const std::string p = std::string(MSCALE_DATA_DIR) + "/" + rel;
+  // The environment overrides the configured folder: MSCALE_DATA_DIR=/nowhere ctest shows
+  // which cases skip on a machine without the data.
+  const char* env = std::getenv("MSCALE_DATA_DIR");
+  const std::string p = std::string(env && *env ? env : MSCALE_DATA_DIR) + "/" + rel;
   return fileExists(p) ? p : "";
 }
 

@@ -8,7 +8,7 @@ namespace mscale::test {
 
 /// A fresh empty directory under /tmp, removed at exit of the test process.
 std::string tempDir(const std::string& tag);
-/// Path of a file under ../shared/data, or "" when the data folder is absent.
+/// Path of a file under ../shared/data (or $MSCALE_DATA_DIR), or "" when it is absent.
 std::string dataFile(const std::string& relative);
 /// Runs the built mscale binary with `args` (a shell-quoted string); returns the exit code and
 /// captures stdout and stderr.

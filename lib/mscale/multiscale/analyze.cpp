@@ -101,9 +101,9 @@ engine::StageNeeds AnalyzeStage::needs() const { return {engine::StageNeeds::Kin
 
 std::string AnalyzeStage::signature() const {
   char b[256];
-  // "v2": the pertinence and projection rules of 2026-12-12; a journal of an older build is
+  // "v3": the pertinence rule of 2026-12-14 (Eq. 5 over minima); a journal of an older build is
   // not resumed into a new one.
-  std::snprintf(b, sizeof b, "v2 L=%zu tmin=%.17g tmax=%.17g hV=%.17g HV=%.17g tol=%.17g iter=%u sub=%.17g accel=%d",
+  std::snprintf(b, sizeof b, "v3 L=%zu tmin=%.17g tmax=%.17g hV=%.17g HV=%.17g tol=%.17g iter=%u sub=%.17g accel=%d",
                 t_.size(), t_.back(), t_.front(), p_.pertinence.hV, p_.pertinence.HV, p_.projection.tolerance,
                 p_.projection.maxIterations, p_.projectionMinNeighbours, int(p_.projection.accelerate));
   return b;
