@@ -22,6 +22,7 @@ namespace {
 struct Levels {
   std::vector<double> t, base, position;
   std::vector<float> disp;
+  std::vector<uint8_t> status;
   size_t n = 0, L = 0;
 };
 
@@ -32,6 +33,7 @@ Levels load(const std::string& path) {
   v.base = r.readDouble("/multiscale/base");
   v.disp = r.readFloat("/multiscale/displacement");
   v.position = r.readDouble("/points/position");
+  v.status = r.readUInt8("/gls/status");
   v.L = v.t.size();
   v.n = v.base.size() / 3;
   return v;
@@ -72,12 +74,21 @@ int main(int argc, char** argv) {
   // Per sampled point and level: the error |P^l_a - P^l_b| / t_l and the border flag.
   std::vector<float> err(sample.size() * L);
   std::vector<uint8_t> border(sample.size() * L);
+  // Whether either run's projection hit the iteration cap, left the support or lost its fit at
+  // this level or a finer one (P^l depends on them): an ill-posed projection (thin parts such as
+  // the bunny's ears at coarse scales), not a subsampling error.
+  std::vector<uint8_t> capped(sample.size() * L);
   tbb::parallel_for(size_t(0), sample.size(), [&](size_t s) {
     const size_t i = sample[s];
     std::vector<spatial::Neighbor> nb;
     tree.radiusUnsorted(&a.position[3 * i], a.t[0], nb);
     std::vector<double> d2(nb.size());
     double pa[3], pb[3];
+    bool bad = false;
+    for (size_t l = L; l-- > 0;) {
+      bad = bad || ((a.status[i * L + l] | b.status[i * L + l]) & (4 | 8 | 16));
+      capped[s * L + l] = bad;
+    }
     for (int k = 0; k < 3; ++k) pa[k] = a.base[3 * i + size_t(k)], pb[k] = b.base[3 * i + size_t(k)];
     for (size_t l = 0; l < L; ++l) {
       double e2 = 0;
@@ -98,12 +109,26 @@ int main(int argc, char** argv) {
     }
   });
   std::printf("levels P^l, %zu of %zu points, %zu levels (t %.4g .. %.4g)\n", sample.size(), n, L, a.t.front(), a.t.back());
-  Stats all[2];
+  // Fallbacks to all points (status bit 32) in the first file.
+  {
+    io::StoreReader r(argv[1]);
+    const auto status = r.readUInt8("/gls/status");
+    size_t all = 0;
+    for (uint8_t v : status) all += (v & 32) != 0;
+    std::printf("projections on all points instead of the subsample (status 32): %zu of %zu (%.2f%%)\n", all,
+                status.size(), 100.0 * double(all) / double(status.size()));
+  }
+  // Statistics over the levels where the two files differ: the subsampled ones.
+  Stats all[2], converged[2];
   for (size_t l = 0; l < L; ++l) {
+    float differ = 0;
+    for (size_t s = 0; s < sample.size(); ++s) differ = std::max(differ, err[s * L + l]);
+    if (!(differ > 1e-6f)) continue;  // not subsampled: the same up to rounding
     Stats lv[2];
     for (size_t s = 0; s < sample.size(); ++s) {
       lv[border[s * L + l]].e.push_back(err[s * L + l]);
       all[border[s * L + l]].e.push_back(err[s * L + l]);
+      if (!capped[s * L + l]) converged[border[s * L + l]].e.push_back(err[s * L + l]);
     }
     double worst = 0;
     for (auto& x : lv[0].e) worst = std::max(worst, x);
@@ -111,7 +136,11 @@ int main(int argc, char** argv) {
     for (auto& x : lv[1].e) worstB = std::max(worstB, x);
     std::printf("  level %2zu t %.4g: interior max %.2e t, border (%zu) max %.2e t\n", l, a.t[l], worst, lv[1].e.size(), worstB);
   }
+  std::printf("over the levels that differ:\n");
   all[0].print("interior");
   all[1].print("border");
+  std::printf("the same where both projections converged (no status 4, 8, 16 at or below the level):\n");
+  converged[0].print("interior");
+  converged[1].print("border");
   return 0;
 }
