@@ -31,6 +31,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
 
 enable_testing()
 set(MSCALE_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Real data for tests (../shared/data)")
@@ -80,17 +81,21 @@ mscale_module(fit mscale_engine mscale_spatial TBB::tbb)
 # changes no rounding.
 target_compile_options(mscale_fit PRIVATE -fno-trapping-math)
 mscale_module(synth mscale_io)
-mscale_module(multiscale mscale_fit mscale_engine TBB::tbb)
+# Figures: cairo stays private to plot (no cairo type in a public header).
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+mscale_module(plot mscale_io)
+target_link_libraries(mscale_plot PRIVATE PkgConfig::CAIRO)
+mscale_module(multiscale mscale_fit mscale_engine mscale_plot TBB::tbb)
 mscale_module(mesh mscale_core TBB::tbb)
 mscale_module(ricci mscale_mesh TBB::tbb metis)
 mscale_module(igss mscale_ricci)
 mscale_module(simplify mscale_mesh)
 mscale_module(volume mscale_mesh mscale_io mscale_spatial TBB::tbb)
 target_link_libraries(mscale_volume PRIVATE OpenVDB::openvdb)
-mscale_module(salient mscale_volume TBB::tbb)
+mscale_module(salient mscale_volume mscale_plot TBB::tbb)
 
 add_library(mscale INTERFACE)
-target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth mscale_multiscale
+target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth mscale_plot mscale_multiscale
                       mscale_mesh mscale_ricci mscale_igss mscale_simplify mscale_volume mscale_salient)
 
 # --- the CLI: build/mscale ---
@@ -100,19 +105,25 @@ target_link_libraries(mscale_cli PRIVATE mscale)
 set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # --- tests: one executable per module ---
+# Reading figures back (PNG through cairo, SVG through libxml2) for the tests that write them.
+pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
+add_library(mscale_test_figures STATIC ${CMAKE_SOURCE_DIR}/tests/support/figure_check.cpp)
+target_include_directories(mscale_test_figures PUBLIC ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(mscale_test_figures PRIVATE PkgConfig::CAIRO PkgConfig::LIBXML2)
 mscale_test(core mscale)
 mscale_test(io mscale)
 mscale_test(spatial mscale)
 mscale_test(engine mscale)
 mscale_test(fit mscale)
 mscale_test(synth mscale)
-mscale_test(multiscale mscale)
+mscale_test(plot mscale_plot mscale_test_figures)
+mscale_test(multiscale mscale mscale_test_figures)
 mscale_test(mesh mscale)
 mscale_test(ricci mscale)
 mscale_test(igss mscale)
 mscale_test(simplify mscale)
 mscale_test(volume mscale)
-mscale_test(salient mscale)
+mscale_test(salient mscale mscale_test_figures)
 
 # --- benchmarks ---
 if(MSCALE_BENCH)

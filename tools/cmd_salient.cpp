@@ -22,8 +22,13 @@ int cmdSalient(int argc, char** argv) {
             "features as graded clusters of descriptors (concave ones suppressed; the grade is this project's, see\n"
             "configs/salient.toml), spin images of the salient features, classical MDS to 2-D and k-means with\n"
             "Pham's f(K), and viewpoints ranked by visible saliency. Writes OUTDIR/curvature.h5, salient.json and,\n"
-            "per radius index s, features_s.json, embedding_s.svg, classes_s.ply, viewpoints_s.json,\n"
-            "viewpoints_s.ply and view_s.png.");
+            "per radius index s, features_s.json, embedding_s.svg (the 2-D embedding with axes and a legend),\n"
+            "classes_s.ply, viewpoints_s.json, viewpoints_s.ply and view_s.png (the best view, upright by --up,\n"
+            "with a legend of the classes and a caption giving the radius and the viewpoint).\n"
+            "--up auto: the coordinate axis nearest the surface's major principal axis when that axis is clearly\n"
+            "the long one (variance >= 1.5x the next, within 30 degrees of the coordinate axis: a standing figure),\n"
+            "else +y (the convention of the Stanford, Cyberware and AIM@SHAPE scans and of OBJ); always the +\n"
+            "direction, as mass does not tell (the armadillo's surface centroid lies above its box centre).");
   o.positional("MESH", "a closed triangle mesh (PLY, OBJ, OFF)")
       .value("output", "OUTDIR", "output folder (-o)")
       .value("radii", "LIST", "comma-separated ball radii", "0.03,0.1")
@@ -32,6 +37,7 @@ int cmdSalient(int argc, char** argv) {
       .value("curvature", "NAME", "descriptor curvature function: gaussian (|k1 k2|) or principal (max |k|, for CAD)",
              "gaussian")
       .value("viewpoints", "N", "viewpoints on the sphere", "128")
+      .value("up", "AXIS", "up in the rendered views: x, y, z, -x, -y, -z or auto (see above)", "auto")
       .value("threads", "N", "worker threads (0: all cores)", "0")
       .flag("quiet", "no progress line");
   if (!o.parse(argc, argv)) return 0;
@@ -78,6 +84,7 @@ int cmdSalient(int argc, char** argv) {
   if (views < 1 || views > 100000) throw UsageError("--viewpoints must be in [1, 100000]");
   if (threads < 0) throw UsageError("--threads must be >= 0");
   opt.viewpoints = size_t(views);
+  opt.up = salient::parseUpAxis(o.get("up"));
   opt.quiet = o.on("quiet");
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));

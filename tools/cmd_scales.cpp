@@ -1,10 +1,11 @@
-// mscale scales OUT.h5 [--roi ROI] [--json FILE] [--plot FILE.svg|.png]: pertinent scales of a
+// mscale scales OUT.h5 [--roi ROI] [--json FILE] [--plot FILE.png|.svg|.pdf]: pertinent scales of a
 // region of an analyze output (seed 002 §4.3).
 #include <cstdio>
 
 #include "commands.h"
 #include "mscale/core/error.h"
 #include "mscale/multiscale/pertinent_scales.h"
+#include "mscale/plot/figure.h"
 #include "options.h"
 
 namespace mscale::cli {
@@ -45,7 +46,7 @@ multiscale::ScaleClusterParams clusterParams(const Options& o) {
 }
 
 int cmdScales(int argc, char** argv) {
-  Options o("scales", "FILE.h5 [--roi ROI] [--json FILE] [--plot FILE.svg|.png]",
+  Options o("scales", "FILE.h5 [--roi ROI] [--json FILE] [--plot FILE.png|.svg|.pdf]",
             "Pertinent scales of a region (seed 002 §4.3): the pertinence beta of the region's points summed\n"
             "per level (Eq. 6), weighted k-means++ on the scale axis for k = 1..k_max (Eq. 7), and k chosen\n"
             "by the smallest alpha_k = s_k / s_{k-1} (k = 1 when no k beats a structureless distribution by\n"
@@ -56,12 +57,19 @@ int cmdScales(int argc, char** argv) {
   o.positional("FILE", "an `mscale analyze` output")
       .value("roi", "ROI", "region of interest (default: the whole cloud)")
       .value("json", "FILE", "write the result as JSON")
-      .value("plot", "FILE", "write the figure (beta_l with clusters, alpha_k) as .svg or .png")
+      .value("plot", "FILE", "write the figure (beta and median nu against t, bands, scales; alpha_k) as .png, .svg or .pdf")
       .value("k-max", "K", "largest number of scales searched (seed 002: 7)", "7")
       .value("seed", "S", "k-means++ seed: the same seed, the same result", "1")
       .flag("quiet", "print nothing");
   if (!o.parse(argc, argv)) return 0;
   const auto params = clusterParams(o);
+  if (o.has("plot")) {  // a bad extension is refused before any work
+    try {
+      plot::figureFormat(o.get("plot"));
+    } catch (const UsageError& e) {
+      throw UsageError(std::string("--plot ") + e.what());
+    }
+  }
   const auto roi = multiscale::Region::parse(o.has("roi") ? o.get("roi") : "");
   const auto a = multiscale::openAnalysis(o.get("FILE"));
   const auto r = multiscale::regionScales(a, roi, params);

@@ -5,12 +5,12 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "mscale/core/error.h"
 #include "mscale/core/json_writer.h"
 #include "mscale/io/hdf5_store.h"
-#include "mscale/io/png_writer.h"
-#include "mscale/io/scan_writer.h"
+#include "mscale/plot/figure.h"
 
 namespace mscale::multiscale {
 
@@ -24,6 +24,7 @@ Analysis openAnalysis(const std::string& path) {
   a.path = path;
   a.t = r.readDouble("/scales/t");
   a.spacing = r.hasAttribute("/scales/t", "spacing") ? r.doubleAttribute("/scales/t", "spacing") : 0.0;
+  if (r.hasAttribute("/scales/t", "units")) a.units = r.stringAttribute("/scales/t", "units");
   a.positions = r.readDouble("/points/position");
   const auto dims = r.dims("/pertinence/beta");
   if (dims.size() != 2 || dims[0] != a.points() || dims[1] != a.t.size())
@@ -31,22 +32,92 @@ Analysis openAnalysis(const std::string& path) {
   return a;
 }
 
-std::vector<double> accumulatePertinence(const std::string& path, const std::vector<uint32_t>& members, size_t L) {
-  io::StoreReader r(path);
-  const uint64_t n = r.dims("/pertinence/beta")[0];
-  std::vector<double> beta(L, 0.0);
+namespace {
+/// Calls visit(member index m, row) for each member's row of an N x L float dataset, reading
+/// only the 65536-row blocks that hold members (members sorted).
+template <class Visit>
+void forMemberRows(const io::StoreReader& r, const char* dataset, const std::vector<uint32_t>& members, size_t L,
+                   Visit visit) {
+  const uint64_t n = r.dims(dataset)[0];
   constexpr uint64_t kBlock = 1 << 16;
   size_t m = 0;
   while (m < members.size()) {
     const uint64_t row0 = members[m] / kBlock * kBlock, rows = std::min(kBlock, n - row0);
-    const auto block = r.readFloat("/pertinence/beta", row0, rows);
-    for (; m < members.size() && members[m] < row0 + rows; ++m) {
-      const float* b = &block[(members[m] - row0) * L];
-      for (size_t l = 0; l < L; ++l)
-        if (std::isfinite(b[l])) beta[l] += double(b[l]);
+    const auto block = r.readFloat(dataset, row0, rows);
+    for (; m < members.size() && members[m] < row0 + rows; ++m) visit(m, &block[(members[m] - row0) * L]);
+  }
+}
+
+/// An unsigned key in the order of the floats (negative ones bit-flipped), for histograms.
+uint32_t orderKey(float v) {
+  uint32_t u;
+  std::memcpy(&u, &v, 4);
+  return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+}
+}  // namespace
+
+std::vector<double> accumulatePertinence(const std::string& path, const std::vector<uint32_t>& members, size_t L) {
+  io::StoreReader r(path);
+  std::vector<double> beta(L, 0.0);
+  forMemberRows(r, "/pertinence/beta", members, L, [&](size_t, const float* b) {
+    for (size_t l = 0; l < L; ++l)
+      if (std::isfinite(b[l])) beta[l] += double(b[l]);
+  });
+  return beta;
+}
+
+std::vector<double> medianVariation(const std::string& path, const std::vector<uint32_t>& members, size_t L) {
+  io::StoreReader r(path);
+  const char* ds = "/gls/variation";
+  if (!r.has(ds)) throw InputError(path, "no /gls/variation: not an `mscale analyze` output");
+  const auto dims = r.dims(ds);
+  if (dims.size() != 2 || dims[1] != L) throw InputError(path, "/gls/variation is not N x L");
+  // Exact medians in bounded memory: pass 1 counts the values per level in 65536 bins of the
+  // top 16 bits of their order key; pass 2 keeps only the values in the bins of the middle ranks.
+  constexpr size_t kBins = 1 << 16;
+  std::vector<uint32_t> hist(L * kBins, 0);
+  std::vector<uint64_t> finite(L, 0);
+  forMemberRows(r, ds, members, L, [&](size_t, const float* v) {
+    for (size_t l = 0; l < L; ++l)
+      if (std::isfinite(v[l])) ++hist[l * kBins + (orderKey(v[l]) >> 16)], ++finite[l];
+  });
+  std::vector<uint32_t> bin1(L, 0), bin2(L, 0);
+  std::vector<uint64_t> below(L, 0);
+  for (size_t l = 0; l < L; ++l) {
+    if (finite[l] == 0) continue;
+    const uint64_t k1 = (finite[l] - 1) / 2, k2 = finite[l] / 2;
+    uint64_t cum = 0;
+    bool found1 = false;
+    for (uint32_t b = 0; b < kBins; ++b) {
+      const uint64_t next = cum + hist[l * kBins + b];
+      if (!found1 && k1 < next) bin1[l] = b, below[l] = cum, found1 = true;
+      if (k2 < next) {
+        bin2[l] = b;
+        break;
+      }
+      cum = next;
     }
   }
-  return beta;
+  hist.clear();
+  hist.shrink_to_fit();
+  std::vector<std::vector<float>> middle(L);
+  forMemberRows(r, ds, members, L, [&](size_t, const float* v) {
+    for (size_t l = 0; l < L; ++l) {
+      if (!std::isfinite(v[l])) continue;
+      const uint32_t b = orderKey(v[l]) >> 16;
+      if (b == bin1[l] || b == bin2[l]) middle[l].push_back(v[l]);
+    }
+  });
+  // Bins between bin1 and bin2 are empty (the two ranks are adjacent), so rank k sits at
+  // k - below in the sorted values of the two bins.
+  std::vector<double> out(L, NAN);
+  for (size_t l = 0; l < L; ++l) {
+    if (finite[l] == 0) continue;
+    std::sort(middle[l].begin(), middle[l].end());
+    const uint64_t k1 = (finite[l] - 1) / 2, k2 = finite[l] / 2;
+    out[l] = 0.5 * (double(middle[l][k1 - below[l]]) + double(middle[l][k2 - below[l]]));
+  }
+  return out;
 }
 
 RegionScales regionScales(const Analysis& a, const Region& roi, const ScaleClusterParams& params) {
@@ -56,8 +127,9 @@ RegionScales regionScales(const Analysis& a, const Region& roi, const ScaleClust
   out.regionPoints = res.members.size();
   out.maxMatchDistance = res.maxMatchDistance;
   if (res.members.empty()) throw UsageError("--roi " + roi.describe() + ": the region holds no point of " + a.path);
+  out.members = res.members;
   const auto t0 = std::chrono::steady_clock::now();
-  out.beta = accumulatePertinence(a.path, res.members, a.t.size());
+  out.beta = accumulatePertinence(a.path, out.members, a.t.size());
   out.clusters = findPertinentScales(a.t, out.beta, params);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
@@ -161,128 +233,125 @@ std::vector<LevelRange> readBandsJson(const std::string& path) {
   return bands;
 }
 
+
 namespace {
 
-const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
-
-/// Both panels as rectangles and polylines in a [0,1] x [0,1] box each, drawn by an SVG or a
-/// raster back end, so the two formats show the same figure.
-struct Figure {
-  struct Rect {
-    double x0, y0, x1, y1;  // figure pixels
-    const char* colour;
-  };
-  std::vector<Rect> rects;
-  struct Text {
-    double x, y;
-    std::string s;
-    bool middle;
-  };
-  std::vector<Text> texts;
-  int width = 720, height = 560;
-};
-
-Figure buildFigure(const Analysis& a, const RegionScales& r) {
-  Figure f;
-  const ScaleClusters& c = r.clusters;
-  const size_t L = a.t.size();
-  // Panel 1: beta_l against log t (levels are log-spaced), bars coloured by cluster.
-  const double px0 = 70, px1 = 690, py0 = 40, py1 = 280;
-  double bmax = 0;
-  for (double b : r.beta) bmax = std::max(bmax, b);
-  if (!(bmax > 0)) bmax = 1;
-  const double lt0 = std::log(a.t.back()), lt1 = std::log(a.t.front());
-  auto xOf = [&](double t) { return px0 + (lt1 > lt0 ? (std::log(t) - lt0) / (lt1 - lt0) : 0.5) * (px1 - px0); };
-  const double barW = (px1 - px0) / double(std::max<size_t>(L, 1)) * 0.8;
-  f.rects.push_back({px0, py1, px1, py1 + 1, "#000000"});
-  f.rects.push_back({px0, py0, px0 + 1, py1, "#000000"});
-  for (size_t l = 0; l < L; ++l) {
-    const double x = xOf(a.t[l]), h = r.beta[l] / bmax * (py1 - py0);
-    const char* col = c.k > 0 ? kColours[size_t(c.cluster[l]) % 8] : "#888888";
-    f.rects.push_back({x - barW / 2, py1 - h, x + barW / 2, py1, col});
-  }
-  for (size_t j = 0; j < c.centres.size(); ++j) {
-    const double x = xOf(c.centres[j]);
-    f.rects.push_back({x - 1, py0, x + 1, py1, "#000000"});
-    char b[64];
-    std::snprintf(b, sizeof b, "c%zu", j + 1);
-    f.texts.push_back({x, py0 - 6, b, true});
-  }
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "beta_l over %zu scales (log axis %.3g .. %.3g), region: %zu points", L, a.t.back(),
-                a.t.front(), r.regionPoints);
-  f.texts.push_back({px0, 22, buf, false});
-  // Panel 2: alpha_k for k = 1..k_max.
-  const double qx0 = 70, qx1 = 690, qy0 = 340, qy1 = 520;
-  f.rects.push_back({qx0, qy1, qx1, qy1 + 1, "#000000"});
-  f.rects.push_back({qx0, qy0, qx0 + 1, qy1, "#000000"});
-  const size_t K = c.alpha.size();
-  for (size_t k = 0; k < K; ++k) {
-    const double x = qx0 + (double(k) + 0.5) / double(std::max<size_t>(K, 1)) * (qx1 - qx0);
-    const double h = std::min(1.0, std::max(0.0, c.alpha[k])) * (qy1 - qy0);
-    f.rects.push_back({x - 18, qy1 - h, x + 18, qy1, int(k + 1) == c.k ? "#d62728" : "#7f7f7f"});
-    std::snprintf(buf, sizeof buf, "%zu", k + 1);
-    f.texts.push_back({x, qy1 + 16, buf, true});
-  }
-  std::snprintf(buf, sizeof buf, "alpha_k = s_k / s_(k-1) (axis 0..1); chosen k = %d", c.k);
-  f.texts.push_back({qx0, qy0 - 14, buf, false});
-  return f;
+/// Level l's cell on the log t axis: halfway (geometrically) to its neighbours; the end
+/// levels mirror their one neighbour.
+std::pair<double, double> cellOf(const std::vector<double>& t, size_t l) {
+  const size_t L = t.size();
+  if (L == 1) return {t[0] / 1.2, t[0] * 1.2};
+  const double up = l > 0 ? std::sqrt(t[l - 1] * t[l]) : t[0] * std::sqrt(t[0] / t[1]);
+  const double down = l + 1 < L ? std::sqrt(t[l] * t[l + 1]) : t[L - 1] * std::sqrt(t[L - 1] / t[L - 2]);
+  return {down, up};
 }
 
-void writeSvg(const std::string& path, const Figure& f) {
-  std::string s;
-  char b[256];
-  std::snprintf(b, sizeof b,
-                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n"
-                "<rect width=\"100%%\" height=\"100%%\" fill=\"#ffffff\"/>\n",
-                f.width, f.height, f.width, f.height);
-  s += b;
-  for (const auto& r : f.rects) {
-    std::snprintf(b, sizeof b, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"%s\"/>\n", r.x0, r.y0,
-                  r.x1 - r.x0, r.y1 - r.y0, r.colour);
-    s += b;
-  }
-  for (const auto& t : f.texts) {
-    std::snprintf(b, sizeof b, "<text x=\"%.2f\" y=\"%.2f\" font-family=\"sans-serif\" font-size=\"13\"%s>", t.x, t.y,
-                  t.middle ? " text-anchor=\"middle\"" : "");
-    for (char ch : t.s) s += ch == '<' ? "&lt;" : ch == '>' ? "&gt;" : ch == '&' ? "&amp;" : std::string(1, ch);
-    s += "</text>\n";
-  }
-  s += "</svg>\n";
-  io::AtomicFile out(path);
-  FILE* fp = std::fopen(out.tempPath().c_str(), "wb");
-  if (!fp || std::fwrite(s.data(), 1, s.size(), fp) != s.size() || std::fclose(fp) != 0)
-    throw IoError(path, "cannot write the figure");
-  out.commit();
+std::string baseName(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-void writePngFigure(const std::string& path, const Figure& f) {
-  std::vector<uint8_t> rgb(size_t(f.width) * size_t(f.height) * 3, 255);
-  for (const auto& r : f.rects) {
-    unsigned col = 0;
-    std::sscanf(r.colour + 1, "%x", &col);
-    const int x0 = std::max(0, int(std::floor(r.x0))), x1 = std::min(f.width, int(std::ceil(r.x1)));
-    const int y0 = std::max(0, int(std::floor(r.y0))), y1 = std::min(f.height, int(std::ceil(r.y1)));
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x) {
-        uint8_t* p = &rgb[(size_t(y) * size_t(f.width) + size_t(x)) * 3];
-        p[0] = uint8_t(col >> 16), p[1] = uint8_t(col >> 8), p[2] = uint8_t(col);
-      }
-  }
-  // Text is left to the SVG; the raster shows the bars, the centres and the chosen k in red.
-  io::writePng(path, f.width, f.height, rgb);
+double finiteMax(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v)
+    if (std::isfinite(x)) m = std::max(m, x);
+  return m;
 }
 
 }  // namespace
 
 void writeScalesFigure(const std::string& path, const Analysis& a, const RegionScales& r) {
-  const auto dot = path.find_last_of('.');
-  std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
-  for (auto& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-  const Figure f = buildFigure(a, r);
-  if (ext == "svg") writeSvg(path, f);
-  else if (ext == "png") writePngFigure(path, f);
-  else throw UsageError("--plot " + path + ": the figure is written as .svg or .png");
+  plot::figureFormat(path);  // refuse a bad extension before reading nu
+  const ScaleClusters& c = r.clusters;
+  const size_t L = a.t.size();
+  if (L == 0) throw InputError(a.path, "no scales");
+  const std::vector<double> nu = medianVariation(a.path, r.members, L);
+  const std::string region = r.region == "the whole cloud" ? "the whole cloud" : "ROI " + r.region;
+  plot::Figure fig(880, 690, "Pertinent scales of " + region + " in " + baseName(a.path) + ": k = " + std::to_string(c.k));
+  using plot::Font;
+  using plot::HAlign;
+  using plot::VAlign;
+  fig.text(80, 24, fig.title(), Font{14, {}, true, HAlign::Left, VAlign::Baseline, 0});
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%zu points, %zu levels; β summed over the region (seed 002 Eq. 6), median ν (Eq. 4) of its points",
+                r.regionPoints, L);
+  fig.text(80, 42, buf, Font{10.5, plot::hex(0x404040), false, HAlign::Left, VAlign::Baseline, 0});
+
+  // The legend row above the main panel.
+  std::vector<plot::LegendEntry> legend;
+  const plot::Colour grey = plot::hex(0x9a9a9a), bandShade = plot::hex(0xe9e9e9), edge = plot::hex(0x8a8a8a);
+  for (int j = 0; j < c.k; ++j)
+    legend.push_back({plot::LegendEntry::Kind::Patch, "βₗ, cluster of c" + std::to_string(j + 1), plot::categorical(size_t(j)), {{}, 0, {}}});
+  if (c.k == 0) legend.push_back({plot::LegendEntry::Kind::Patch, "βₗ", grey, {{}, 0, {}}});
+  legend.push_back({plot::LegendEntry::Kind::Marker, "median ν (right axis)", plot::hex(0x000000), {plot::hex(0x000000), 1.4, {}}});
+  legend.push_back({plot::LegendEntry::Kind::Line, "pertinent scale cⱼ", {}, {plot::hex(0x333333), 1.2, {5, 3}}});
+  legend.push_back({plot::LegendEntry::Kind::Patch, "band bⱼ (alternate shading, grey edges)", bandShade, {edge, 0.8, {}}});
+  fig.legend(80, 52, legend, Font{9.5, {}, false, HAlign::Left, VAlign::Baseline, 0}, 4);
+
+  // Main panel: beta and median nu against t.
+  const double x0 = 80, x1 = 780;
+  const double tLo = cellOf(a.t, L - 1).first, tHi = cellOf(a.t, 0).second;
+  const double bmax = finiteMax(r.beta), numax = finiteMax(nu);
+  plot::Axis xt{tLo, tHi, plot::Scale::Log, "scale t (" + a.units + ", log axis)", {}};
+  // Headroom above the tallest bar for the band names and, below them, the scales' labels.
+  plot::Axis yb{0, bmax > 0 ? 1.45 * bmax : 1, plot::Scale::Linear, "pertinence βₗ", {}};
+  plot::Axes& main = fig.axes({x0, 136, x1, 420}, xt, yb);
+  main.setRight({0, numax > 0 ? 1.45 * numax : 1, plot::Scale::Linear, "median ν", {}});
+  if (a.spacing > 0) main.setTop("t / spacing (spacing s = " + plot::formatNumber(a.spacing, 3) + " " + a.units + ")", 1 / a.spacing);
+  for (size_t b = 0; b < c.bands.size(); ++b) {
+    const LevelRange& band = c.bands[b];
+    if (band.empty()) continue;
+    const double lo = cellOf(a.t, size_t(band.last)).first, hi = cellOf(a.t, size_t(band.first)).second;
+    if (b % 2 == 0) main.xSpan(lo, hi, bandShade);
+    const double mid = std::sqrt(lo * hi);
+    main.text(mid, yb.hi, "b" + std::to_string(b), Font{10, plot::hex(0x555555), true, HAlign::Centre, VAlign::Top, 0}, 0, 4);
+  }
+  for (size_t l = 0; l < L; ++l) {
+    const auto [lo, hi] = cellOf(a.t, l);
+    const double w = std::log(hi / lo);
+    const plot::Colour col = c.k > 0 && l < c.cluster.size() ? plot::categorical(size_t(c.cluster[l])) : grey;
+    if (r.beta[l] > 0) main.rect(lo * std::exp(0.12 * w), hi * std::exp(-0.12 * w), 0, r.beta[l], plot::withAlpha(col, 0.85));
+  }
+  // Band edges: between the last level of one band and the first of the next.
+  for (size_t b = 0; b + 1 < c.bands.size(); ++b)
+    if (!c.bands[b].empty()) main.vline(cellOf(a.t, size_t(c.bands[b].last)).first, {edge, 0.8, {}});
+  main.line(a.t, nu, {plot::hex(0x000000), 1.4, {}}, plot::YSide::Right);
+  main.markers(a.t, nu, plot::Marker::Circle, 4, plot::hex(0x000000), {{}, 0, {}}, plot::YSide::Right);
+  for (size_t j = 0; j < c.centres.size(); ++j) {
+    const plot::Colour col = plot::categorical(j);
+    main.vline(c.centres[j], {col, 1.4, {5, 3}});
+    main.text(c.centres[j], yb.hi, "c" + std::to_string(j + 1) + " = " + plot::formatNumber(c.centres[j], 3),
+              Font{10, col, true, HAlign::Right, VAlign::Top, 90}, 2, 22);
+  }
+
+  // Lower panel: alpha_k against k (seed 002 Fig. 6, bottom row).
+  const size_t K = c.alpha.size();
+  if (K > 0) {
+    plot::Axis xk{0.5, double(K) + 0.5, plot::Scale::Linear, "number of scales k", {}};
+    for (size_t k = 1; k <= K; ++k) xk.ticks.push_back({double(k), std::to_string(k)});
+    double amax = 1;
+    for (double v : c.alpha)
+      if (std::isfinite(v)) amax = std::max(amax, v);
+    plot::Axes& low = fig.axes({x0, 505, x1, 645}, xk, {0, 1.15 * amax, plot::Scale::Linear, "αₖ = sₖ / sₖ₋₁", {}});
+    std::vector<double> ks, threshold;
+    for (size_t k = 1; k <= K; ++k) ks.push_back(double(k));
+    for (size_t k = 1; k <= K; ++k) threshold.push_back(k == 1 ? NAN : 0.85 * std::pow(double(k - 1) / double(k), 2));
+    low.line(ks, threshold, {plot::hex(0x888888), 1.2, {4, 3}});
+    low.line(ks, c.alpha, {plot::hex(0x1f77b4), 1.5, {}});
+    low.markers(ks, c.alpha, plot::Marker::Circle, 6, plot::hex(0x1f77b4));
+    if (c.k >= 1 && size_t(c.k) <= K) {
+      low.markers({double(c.k)}, {c.alpha[size_t(c.k) - 1]}, plot::Marker::Circle, 11, plot::hex(0xd62728, 0.9));
+      low.text(double(c.k), c.alpha[size_t(c.k) - 1], "chosen k = " + std::to_string(c.k),
+               Font{10, plot::hex(0xd62728), true, HAlign::Left, VAlign::Bottom, 0}, 8, -4);
+    }
+    const std::vector<plot::LegendEntry> lowLegend = {
+        {plot::LegendEntry::Kind::Marker, "αₖ (seed 002 Eq. 7)", plot::hex(0x1f77b4), {plot::hex(0x1f77b4), 1.5, {}}},
+        {plot::LegendEntry::Kind::Line, "no structure: 0.85 ((k−1)/k)²", {}, {plot::hex(0x888888), 1.2, {4, 3}}}};
+    const Font lf{9.5, {}, false, HAlign::Left, VAlign::Baseline, 0};
+    const plot::Rect box = fig.legendBox(0, 0, lowLegend, lf, 2);
+    fig.legend(x1 - box.width(), 505 - 6 - box.height(), lowLegend, lf, 2);
+  }
+  fig.save(path);
 }
 
 }  // namespace mscale::multiscale

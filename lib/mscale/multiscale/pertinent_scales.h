@@ -13,6 +13,7 @@ struct Analysis {
   std::string path;
   std::vector<double> t;          // /scales/t
   double spacing = 0;             // the spacing analyze estimated (/scales/t attribute)
+  std::string units = "input units";  // /scales/t's units attribute
   std::vector<double> positions;  // /points/position, N x 3
   size_t points() const { return positions.size() / 3; }
 };
@@ -22,6 +23,7 @@ struct RegionScales {
   std::string region;
   size_t regionPoints = 0;
   double maxMatchDistance = 0;  // ply regions
+  std::vector<uint32_t> members;  // the region's point indices, sorted
   std::vector<double> beta;     // Eq. 6: beta_l summed over the region, per level
   ScaleClusters clusters;
   double seconds = 0;           // accumulation and clustering, without reading the file
@@ -29,6 +31,12 @@ struct RegionScales {
 
 /// Eq. 6 over the region's members (sorted), reading /pertinence/beta in row blocks.
 std::vector<double> accumulatePertinence(const std::string& path, const std::vector<uint32_t>& members, size_t levels);
+
+/// The median of the geometric variation nu (/gls/variation) over the members (sorted) at each
+/// level, NaN values left out (NaN where a level has none); the mean of the two middle values
+/// for an even count. Exact, in memory bounded by the levels, not the members: two passes of
+/// row blocks. InputError when the file has no N x L /gls/variation.
+std::vector<double> medianVariation(const std::string& path, const std::vector<uint32_t>& members, size_t levels);
 
 RegionScales regionScales(const Analysis& a, const Region& roi, const ScaleClusterParams& params);
 
@@ -41,8 +49,12 @@ std::string scalesJson(const Analysis& a, const RegionScales& r);
 /// [first, last] pairs or nulls). InputError naming the file otherwise.
 std::vector<LevelRange> readBandsJson(const std::string& path);
 
-/// Figure like seed 002 Figure 6: beta_l over the scales coloured by cluster with the centres
-/// marked, and alpha_k against k. SVG (.svg) or PNG (.png) by the extension.
+/// The figure of seed 002 Fig. 4 to 6: beta_l against t on a log axis (t / spacing on top),
+/// bars coloured by cluster, the region's median nu on a right axis, the bands b_0..b_k shaded
+/// with their edges, each pertinent scale c_j marked and labelled, a title naming the region
+/// and k; below, alpha_k against k with Pham's no-structure threshold and the chosen k. PNG,
+/// SVG or PDF by the extension (plot::Figure::save); UsageError for another one, checked before
+/// the median nu is read.
 void writeScalesFigure(const std::string& path, const Analysis& a, const RegionScales& r);
 
 }  // namespace mscale::multiscale

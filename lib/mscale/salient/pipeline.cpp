@@ -11,9 +11,9 @@
 #include "mscale/core/error.h"
 #include "mscale/core/json_writer.h"
 #include "mscale/core/progress.h"
-#include "mscale/io/png_writer.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/mesh/surface_mesh.h"
+#include "mscale/plot/figure.h"
 #include "mscale/volume/curvature_store.h"
 
 namespace mscale::salient {
@@ -24,6 +24,14 @@ SalientRun runSalient(const PointSet& in, const std::string& name, const Salient
     throw InputError(name, "no faces: salient features need a triangle mesh (descriptors grow along its edges); "
                            "`mscale curvature` takes oriented point clouds");
   SalientRun run;
+  if (o.up) {
+    run.up = *o.up;
+    run.upRule = "--up";
+  } else {
+    const AutoUp a = autoUpAxis(in);
+    run.up = a.up;
+    run.upRule = a.fromPrincipalAxis ? "auto: major principal axis" : "auto: +y convention";
+  }
   Progress progress("salient curvature", o.curvature.radii.size(), "radii", o.quiet);
   size_t reported = 0;
   run.curvature = volume::integralInvariantCurvature(in, name, o.curvature, [&](size_t done) {
@@ -77,9 +85,16 @@ SalientRun runSalient(const PointSet& in, const std::string& name, const Salient
   return run;
 }
 
+std::array<uint8_t, 3> classColour(size_t c) {
+  static const uint8_t palette[10][3] = {{228, 26, 28}, {55, 126, 184}, {77, 175, 74},  {152, 78, 163}, {255, 127, 0},
+                                         {255, 215, 0}, {166, 86, 40},  {247, 129, 191}, {0, 206, 209}, {128, 128, 0}};
+  const uint8_t* p = palette[c % 10];
+  return {p[0], p[1], p[2]};
+}
+
 namespace {
-const uint8_t kPalette[10][3] = {{228, 26, 28},  {55, 126, 184}, {77, 175, 74},  {152, 78, 163}, {255, 127, 0},
-                                 {255, 215, 0},  {166, 86, 40},  {247, 129, 191}, {0, 206, 209}, {128, 128, 0}};
+
+plot::Colour colourOf(const std::array<uint8_t, 3>& c) { return {c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1}; }
 
 void writeText(const std::string& path, const std::string& text) {
   io::AtomicFile f(path);
@@ -104,31 +119,120 @@ void writePly(const std::string& path, const PointSet& p, const std::string& com
   atomic.commit();
 }
 
-/// A scatter plot of the embedding, one colour per class, feature index as a label.
-std::string scatterSvg(const ScaleResult& s) {
-  double lo[2] = {0, 0}, hi[2] = {0, 0};
-  for (const auto& x : s.embedding)
-    for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], x[size_t(k)]), hi[k] = std::max(hi[k], x[size_t(k)]);
-  const double span = std::max({hi[0] - lo[0], hi[1] - lo[1], 1e-12});
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"520\" height=\"560\" font-family=\"sans-serif\">\n"
-                    "<rect width=\"520\" height=\"560\" fill=\"white\"/>\n";
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "<text x=\"10\" y=\"20\" font-size=\"14\">salient features, r = %.4g: classical MDS of 1 - R(spin images), %zu "
-                "classes</text>\n",
-                s.radius, s.classes.k);
-  svg += buf;
-  for (size_t i = 0; i < s.embedding.size(); ++i) {
-    const double x = 30 + 460 * (s.embedding[i][0] - lo[0]) / span, y = 530 - 460 * (s.embedding[i][1] - lo[1]) / span;
-    const auto* c = kPalette[s.classes.label[i] % 10];
-    std::snprintf(buf, sizeof buf,
-                  "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"6\" fill=\"rgb(%d,%d,%d)\"/><text x=\"%.1f\" y=\"%.1f\" "
-                  "font-size=\"10\">%zu</text>\n",
-                  x, y, c[0], c[1], c[2], x + 7, y - 7, size_t(s.salient[i]));
-    svg += buf;
-  }
-  return svg + "</svg>\n";
+std::string radiusText(const ScaleResult& s, const SalientOptions& o, size_t si) {
+  std::string t = "r = " + plot::formatNumber(s.radius, 4);
+  if (o.curvature.normalisedRadii && si < o.curvature.radii.size())
+    t += " (" + plot::formatNumber(o.curvature.radii[si], 4) + " of the unit box)";
+  return t;
 }
+
+/// "1 class", "3 classes", "2 features".
+std::string countOf(size_t n, const std::string& one) {
+  const bool es = !one.empty() && one.back() == 's';
+  return std::to_string(n) + " " + one + (n == 1 ? "" : es ? "es" : "s");
+}
+
+/// Features per class among the salient ones.
+std::vector<size_t> classSizes(const ScaleResult& s) {
+  std::vector<size_t> n(s.classes.k, 0);
+  for (uint32_t l : s.classes.label)
+    if (l < n.size()) ++n[l];
+  return n;
+}
+
+/// The embedding (seed 001 Fig. 8): MDS coordinates on equal axes, one colour per class, a
+/// legend, the feature indices of features_s.json beside the points when they stay legible.
+void writeEmbeddingFigure(const std::string& path, const ScaleResult& s, const SalientOptions& o, size_t si) {
+  const size_t S = s.embedding.size();
+  plot::Figure fig(640, 600, "Embedding of the salient features at " + radiusText(s, o, si));
+  const plot::Font sub{10, plot::hex(0x404040), false, plot::HAlign::Left, plot::VAlign::Baseline, 0};
+  fig.text(16, 20, fig.title(), plot::Font{12.5, {}, true, plot::HAlign::Left, plot::VAlign::Baseline, 0});
+  fig.text(16, 36, "classical MDS of 1 − R (R: correlation of spin images); " + countOf(S, "salient feature") + " in " +
+                       countOf(s.classes.k, "class") + " (k-means, K by Pham's f(K))",
+           sub);
+  if (S <= 40) fig.text(16, 50, "numbers: the feature's index in features_s" + std::to_string(si) + ".json", sub);
+  // Equal scales on both axes: MDS distances are the spin-image distances.
+  double lo[2] = {0, 0}, hi[2] = {0, 0};
+  for (size_t i = 0; i < S; ++i)
+    for (int k = 0; k < 2; ++k) {
+      lo[k] = i == 0 ? s.embedding[i][size_t(k)] : std::min(lo[k], s.embedding[i][size_t(k)]);
+      hi[k] = i == 0 ? s.embedding[i][size_t(k)] : std::max(hi[k], s.embedding[i][size_t(k)]);
+    }
+  const plot::Rect box{70, 64, 440, 540};
+  double span[2] = {hi[0] - lo[0], hi[1] - lo[1]};
+  const double unitPerPoint = std::max({span[0] / box.width(), span[1] / box.height(), 1e-12}) * 1.12;
+  const double half[2] = {0.5 * unitPerPoint * box.width(), 0.5 * unitPerPoint * box.height()};
+  const double mid[2] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])};
+  plot::Axes& ax = fig.axes(box, {mid[0] - half[0], mid[0] + half[0], plot::Scale::Linear, "MDS coordinate 1", {}},
+                            {mid[1] - half[1], mid[1] + half[1], plot::Scale::Linear, "MDS coordinate 2", {}});
+  const auto sizes = classSizes(s);
+  for (size_t c = 0; c < s.classes.k; ++c) {
+    std::vector<double> x, y;
+    for (size_t i = 0; i < S; ++i)
+      if (s.classes.label[i] == c) x.push_back(s.embedding[i][0]), y.push_back(s.embedding[i][1]);
+    ax.markers(x, y, plot::Marker::Circle, 9, colourOf(classColour(c)), {plot::hex(0x000000, 0.6), 0.6, {}});
+  }
+  if (S <= 40)
+    for (size_t i = 0; i < S; ++i)
+      ax.text(s.embedding[i][0], s.embedding[i][1], std::to_string(s.salient[i]),
+              plot::Font{8.5, plot::hex(0x333333), false, plot::HAlign::Left, plot::VAlign::Bottom, 0}, 5, -3);
+  std::vector<plot::LegendEntry> legend;
+  for (size_t c = 0; c < s.classes.k; ++c)
+    legend.push_back({plot::LegendEntry::Kind::Marker, "class " + std::to_string(c) + " (" + countOf(sizes[c], "feature") + ")",
+                      colourOf(classColour(c)), {{}, 0, {}}});
+  fig.legend(box.x1 + 16, box.y0, legend, plot::Font{10, {}, false, plot::HAlign::Left, plot::VAlign::Baseline, 0});
+  fig.save(path);
+}
+
+/// The best view (seed 001 Fig. 10): the render, a legend of the classes and of "no feature",
+/// a caption with the radius, the viewpoint and the up axis.
+void writeViewFigure(const std::string& path, const PointSet& mesh, const ScaleResult& s, const SalientRun& run,
+                     const SalientOptions& o, size_t si, const std::vector<double>& vertexClass) {
+  const size_t V = mesh.size();
+  std::vector<uint8_t> rgb(3 * V);
+  for (size_t v = 0; v < V; ++v) {
+    const auto c = vertexClass[v] >= 0 ? classColour(size_t(vertexClass[v])) : kNoFeatureColour;
+    for (int k = 0; k < 3; ++k) rgb[3 * v + size_t(k)] = c[size_t(k)];
+  }
+  const auto [centre, radius] = boundingBall(mesh);
+  const uint32_t best = s.views.order.front();
+  const auto& d = s.views.directions[best];
+  const Camera cam(centre, radius, d, o.renderResolution, run.up.vector());
+  const int R = o.renderResolution;
+  plot::Figure fig(R + kViewLegendWidth, kViewTitleHeight + R + kViewCaptionHeight,
+                   "Best view of the salient features at " + radiusText(s, o, si));
+  const plot::Font title{12, {}, true, plot::HAlign::Left, plot::VAlign::Baseline, 0};
+  const plot::Font small{10, plot::hex(0x303030), false, plot::HAlign::Left, plot::VAlign::Baseline, 0};
+  fig.text(10, 23, fig.title(), title);
+  fig.image(R, R, renderView(mesh, rgb, cam), {0, double(kViewTitleHeight), double(R), double(kViewTitleHeight + R)});
+  // The legend: as many classes as fit, then "no feature".
+  const auto sizes = classSizes(s);
+  const plot::Font lf{10, {}, false, plot::HAlign::Left, plot::VAlign::Baseline, 0};
+  const size_t rows = size_t(std::max(2.0, std::floor((R - 12) / (1.5 * lf.size))));
+  std::vector<plot::LegendEntry> legend;
+  const size_t shown = std::min(s.classes.k, rows - 1 - (s.classes.k > rows - 1 ? 1 : 0));
+  for (size_t c = 0; c < shown; ++c)
+    legend.push_back({plot::LegendEntry::Kind::Patch, "class " + std::to_string(c) + " (" + countOf(sizes[c], "feature") + ")",
+                      colourOf(classColour(c)), {plot::hex(0x000000, 0.5), 0.5, {}}});
+  if (shown < s.classes.k)
+    legend.push_back({plot::LegendEntry::Kind::Patch, "… " + std::to_string(s.classes.k - shown) + " more classes",
+                      plot::hex(0xffffff), {plot::hex(0x000000, 0.5), 0.5, {}}});
+  legend.push_back({plot::LegendEntry::Kind::Patch, "no feature", colourOf(kNoFeatureColour), {plot::hex(0x000000, 0.5), 0.5, {}}});
+  fig.legend(R + 8, kViewTitleHeight + 4, legend, lf);
+  // The caption, two lines under the render.
+  const double y0 = kViewTitleHeight + R;
+  fig.text(10, y0 + 18,
+           radiusText(s, o, si) + "; " + countOf(s.salient.size(), "salient feature") + " in " + countOf(s.classes.k, "class") +
+               "; coloured by class",
+           small);
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "viewpoint %u of %zu (best visible saliency %s), direction (%.3f, %.3f, %.3f); up %s (%s)",
+                best, s.views.directions.size(), plot::formatNumber(s.views.score[best], 4).c_str(), d[0], d[1], d[2],
+                run.up.name().c_str(), run.upRule.c_str());
+  fig.text(10, y0 + 36, buf, small);
+  fig.save(path);
+}
+
 }  // namespace
 
 void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, const PointSet& mesh, const SalientRun& run,
@@ -169,7 +273,7 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
     }
     j.endArray().endObject();
     writeText(dir + "/features" + tag + ".json", j.str() + "\n");
-    writeText(dir + "/embedding" + tag + ".svg", scatterSvg(s));
+    writeEmbeddingFigure(dir + "/embedding" + tag + ".svg", s, o, si);
 
     PointSet cls;
     cls.positions = mesh.positions;
@@ -198,12 +302,7 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
     sphere.attributes.push_back({"score", ScalarType::Float32, score});
     writePly(dir + "/viewpoints" + tag + ".ply", sphere, "mscale salient: viewpoints with their visible saliency");
 
-    std::vector<uint8_t> rgb(3 * V, 190);
-    for (size_t v = 0; v < V; ++v)
-      if (vertexClass[v] >= 0)
-        for (int k = 0; k < 3; ++k) rgb[3 * v + size_t(k)] = kPalette[size_t(vertexClass[v]) % 10][k];
-    const Camera cam(centre, radius, s.views.directions[s.views.order.front()], o.renderResolution);
-    io::writePng(dir + "/view" + tag + ".png", o.renderResolution, o.renderResolution, renderView(mesh, rgb, cam));
+    writeViewFigure(dir + "/view" + tag + ".png", mesh, s, run, o, si, vertexClass);
 
     summary.beginObject().key("radius").value(s.radius).key("descriptors").value(s.descriptors.size());
     summary.key("features").value(s.features.size()).key("salient").value(s.salient.size()).key("classes").value(s.classes.k);

@@ -1,6 +1,8 @@
 // `mscale salient` (seed 001 §3-§4): curvature at each radius, descriptors, salient features,
 // their classification (spin images, MDS, k-means) and the best viewpoints; and its outputs.
 #pragma once
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,7 +23,8 @@ struct SalientOptions {
   size_t kMax = 8;             // classes tried by Pham's f(K)
   size_t viewpoints = 128;     // on the Fibonacci sphere
   int viewResolution = 256;    // depth buffer for visibility
-  int renderResolution = 512;  // PNG of the best view
+  int renderResolution = 512;  // the rendered model in view_s.png, pixels square
+  std::optional<UpAxis> up;    // the views' up; nullopt: autoUpAxis
   bool quiet = false;
 };
 
@@ -40,6 +43,8 @@ struct ScaleResult {
 
 struct SalientRun {
   volume::CurvatureField curvature;
+  UpAxis up;           // of the rendered views
+  std::string upRule;  // how it was chosen, for captions: "--up", "auto: major principal axis", "auto: +y convention"
   double visibilitySeconds = 0;  // which vertices each view sees: once, for every scale
   std::vector<ScaleResult> scales;
 };
@@ -48,11 +53,20 @@ struct SalientRun {
 SalientRun runSalient(const PointSet& mesh, const std::string& name, const SalientOptions& options);
 
 /// OUTDIR/curvature.h5 (DESIGN §4 /curvature/*), and per radius index s:
-/// features_s.json (features, classes, the 2-D embedding, Pham's f(K)), embedding_s.svg,
-/// classes_s.ply (the mesh with per-vertex `class`, -1 outside salient features, and
-/// `saliency`), viewpoints_s.json (the ranking), viewpoints_s.ply (the viewpoints with their
-/// score), view_s.png (the model from the best view, salient features coloured by class).
+/// features_s.json (features, classes, the 2-D embedding, Pham's f(K)), embedding_s.svg (the
+/// embedding with axes and a legend of the classes), classes_s.ply (the mesh with per-vertex
+/// `class`, -1 outside salient features, and `saliency`), viewpoints_s.json (the ranking),
+/// viewpoints_s.ply (the viewpoints with their score), view_s.png (the model from the best
+/// view, upright by run.up, salient features coloured by class, a legend of the classes and "no
+/// feature", a caption with the radius and the viewpoint; kViewLegendWidth + R wide and
+/// kViewTitleHeight + R + kViewCaptionHeight high for R = render_resolution).
 void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, const PointSet& mesh, const SalientRun& run,
                          const SalientOptions& options);
+constexpr int kViewLegendWidth = 210, kViewTitleHeight = 36, kViewCaptionHeight = 48;
+
+/// The colour of salient class c in the views and their legends (ten, repeating), and that of
+/// vertices in no salient feature.
+std::array<uint8_t, 3> classColour(size_t c);
+constexpr std::array<uint8_t, 3> kNoFeatureColour = {190, 190, 190};
 
 }  // namespace mscale::salient

@@ -5,7 +5,10 @@
 #include <limits>
 #include <numeric>
 
+#include <Eigen/Dense>
 #include <tbb/parallel_for.h>
+
+#include "mscale/core/error.h"
 
 namespace mscale::salient {
 
@@ -29,11 +32,68 @@ std::array<double, 3> unit(std::array<double, 3> a) {
 }
 }  // namespace
 
-Camera::Camera(const std::array<double, 3>& c, double r, const std::array<double, 3>& d, int res)
+std::array<double, 3> UpAxis::vector() const {
+  std::array<double, 3> v = {0, 0, 0};
+  v[size_t(axis)] = double(sign);
+  return v;
+}
+
+std::string UpAxis::name() const { return std::string(sign > 0 ? "+" : "-") + "xyz"[axis]; }
+
+std::optional<UpAxis> parseUpAxis(const std::string& spec) {
+  if (spec == "auto") return std::nullopt;
+  std::string s = spec;
+  int sign = 1;
+  if (!s.empty() && (s[0] == '+' || s[0] == '-')) sign = s[0] == '-' ? -1 : 1, s.erase(0, 1);
+  if (s.size() == 1 && s[0] >= 'x' && s[0] <= 'z') return UpAxis{s[0] - 'x', sign};
+  throw UsageError("--up " + spec + ": expected x, y, z (optionally signed, e.g. -z) or auto");
+}
+
+AutoUp autoUpAxis(const PointSet& mesh) {
+  // Second moments of the surface about its area centroid, each triangle's area shared by its
+  // three vertices.
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double area = 0;
+  std::vector<double> w(mesh.size(), 0.0);
+  for (const auto& f : mesh.faces) {
+    const Eigen::Vector3d a(mesh.position(f[0])), b(mesh.position(f[1])), d(mesh.position(f[2]));
+    const double A = 0.5 * (b - a).cross(d - a).norm();
+    for (int k = 0; k < 3; ++k) w[f[size_t(k)]] += A / 3;
+    area += A;
+  }
+  AutoUp out;
+  if (!(area > 0)) return out;
+  for (size_t v = 0; v < mesh.size(); ++v) c += w[v] * Eigen::Vector3d(mesh.position(v));
+  c /= area;
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  for (size_t v = 0; v < mesh.size(); ++v) {
+    const Eigen::Vector3d q = Eigen::Vector3d(mesh.position(v)) - c;
+    M += w[v] * q * q.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(M / area);
+  const Eigen::Vector3d major = es.eigenvectors().col(2);
+  int axis = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::fabs(major[k]) > std::fabs(major[axis])) axis = k;
+  if (es.eigenvalues()[2] >= 1.5 * es.eigenvalues()[1] && std::fabs(major[axis]) >= std::cos(30 * M_PI / 180)) {
+    out.up = {axis, 1};
+    out.fromPrincipalAxis = true;
+  }
+  return out;
+}
+
+Camera::Camera(const std::array<double, 3>& c, double r, const std::array<double, 3>& d, int res,
+               const std::array<double, 3>& upHint)
     : centre(c), radius(r), resolution(res) {
   forward = unit({-d[0], -d[1], -d[2]});
-  const std::array<double, 3> worldUp = std::fabs(forward[2]) > 0.99 ? std::array<double, 3>{0, 1, 0}
-                                                                      : std::array<double, 3>{0, 0, 1};
+  std::array<double, 3> worldUp = unit(upHint);
+  if (std::fabs(forward[0] * worldUp[0] + forward[1] * worldUp[1] + forward[2] * worldUp[2]) > 0.99) {
+    size_t axis = 0;
+    for (size_t k = 1; k < 3; ++k)
+      if (std::fabs(worldUp[k]) > std::fabs(worldUp[axis])) axis = k;
+    worldUp = {0, 0, 0};
+    worldUp[(axis + 2) % 3] = 1;
+  }
   right = unit(cross(forward, worldUp));
   up = cross(right, forward);
 }

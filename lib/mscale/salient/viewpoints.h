@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <array>
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "mscale/core/point_set.h"
@@ -15,14 +17,42 @@ namespace mscale::salient {
 /// the sphere with nearly equal areas per point). Deterministic.
 std::vector<std::array<double, 3>> fibonacciSphere(size_t n);
 
+/// The up direction of rendered views: a signed coordinate axis (mscale salient --up).
+struct UpAxis {
+  int axis = 1;  // 0 x, 1 y, 2 z
+  int sign = 1;  // +1 or -1
+  std::array<double, 3> vector() const;
+  std::string name() const;  // "+y", "-z"
+};
+
+/// --up: "x", "y", "z" (optionally signed, "-y") or "auto" (returns nullopt: autoUpAxis decides).
+/// UsageError naming the choices otherwise.
+std::optional<UpAxis> parseUpAxis(const std::string& spec);
+
+/// The up axis of a model that does not say: the coordinate axis nearest to the major
+/// principal axis of its surface (area-weighted second moments), pointing to +, when that axis
+/// is clearly the long one (its variance at least 1.5 times the next, and within 30 degrees of
+/// the coordinate axis): standing figures (armadillo, gargoyle) are taller than wide. Otherwise
+/// +y, the convention of the repositories the scans come from (Stanford, Cyberware, AIM@SHAPE)
+/// and of OBJ. The sign is + because a mass rule fails on real figures: the armadillo's surface
+/// centroid lies above its bounding-box centre (head and arms outweigh the legs).
+struct AutoUp {
+  UpAxis up;
+  bool fromPrincipalAxis = false;  // false: the +y fallback
+};
+AutoUp autoUpAxis(const PointSet& mesh);
+
 /// The camera of a view from direction d (unit, from the model's centre towards the eye):
 /// orthographic (a view from far away), looking at the bounding ball (centre, radius), the
-/// image's up the world z axis projected (y when d is near z).
+/// image's up the world direction `up` projected; seen along `up` itself (within 8 degrees),
+/// the next axis back (z -> y -> x -> z) is projected instead. Visibility uses the default
+/// (z, then y), which only turns the depth buffer's pixel grid.
 struct Camera {
   std::array<double, 3> centre, right, up, forward;  // forward = -d
   double radius;
   int resolution;
-  Camera(const std::array<double, 3>& centre, double radius, const std::array<double, 3>& d, int resolution);
+  Camera(const std::array<double, 3>& centre, double radius, const std::array<double, 3>& d, int resolution,
+         const std::array<double, 3>& worldUp = {0, 0, 1});
   /// Pixel coordinates (x right, y down) and depth along forward.
   std::array<double, 3> project(const double* p) const;
 };

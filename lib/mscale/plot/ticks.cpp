@@ -1,0 +1,109 @@
+#include "mscale/plot/ticks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace mscale::plot {
+
+namespace {
+
+/// Heckbert's nice number: 1, 2, 5 or 10 times a power of ten, rounded or at least x.
+double nice(double x, bool round) {
+  const double e = std::floor(std::log10(x)), f = x / std::pow(10.0, e);
+  double n;
+  if (round) n = f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10;
+  else n = f <= 1 ? 1 : f <= 2 ? 2 : f <= 5 ? 5 : 10;
+  return n * std::pow(10.0, e);
+}
+
+/// "1.2e+04" -> "1.2e4", "3e-05" -> "3e-5": the exponent without its padding.
+std::string tidyExponent(std::string s) {
+  const size_t e = s.find('e');
+  if (e == std::string::npos) return s;
+  std::string mant = s.substr(0, e), exp = s.substr(e + 1);
+  const bool neg = !exp.empty() && exp[0] == '-';
+  if (!exp.empty() && (exp[0] == '+' || exp[0] == '-')) exp.erase(0, 1);
+  while (exp.size() > 1 && exp[0] == '0') exp.erase(0, 1);
+  return mant + "e" + (neg ? "-" : "") + exp;
+}
+
+std::vector<Tick> linearTicks(double lo, double hi, int target, Scale labelsOn) {
+  const double step = nice((hi - lo) / std::max(1, target - 1), true);
+  std::vector<Tick> out;
+  const double eps = 1e-9 * step;
+  for (double k = std::ceil((lo - eps) / step);; k += 1) {
+    const double v = k * step;
+    if (v > hi + eps) break;
+    if (labelsOn == Scale::Log && v <= 0) continue;
+    out.push_back({v, formatTick(v, step)});
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string formatNumber(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return tidyExponent(b);
+}
+
+std::string formatTick(double v, double step) {
+  if (std::fabs(v) < 1e-9 * std::fabs(step)) v = 0;  // not "-0.0" from rounding
+  const double a = std::fabs(v);
+  const double st = std::fabs(step);
+  if (a == 0 && (st < 1e-4 || st >= 1e6)) return "0";  // neighbours in e-notation
+  if (a > 0 && (a < 1e-4 || a >= 1e6)) {
+    // Enough mantissa digits to tell neighbours apart: the step's digit position in v's decade.
+    const int digits = std::max(1, int(std::floor(std::log10(a)) - std::floor(std::log10(st) + 1e-9)) + 1);
+    return formatNumber(v, std::min(digits, 15));
+  }
+  const int decimals = std::max(0, int(std::ceil(-std::log10(st) - 1e-9)));
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", std::min(decimals, 15), v);
+  return b;
+}
+
+std::vector<Tick> niceTicks(double lo, double hi, Scale scale, int target) {
+  if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi)) throw std::invalid_argument("niceTicks: empty or non-finite range");
+  if (scale == Scale::Linear) return linearTicks(lo, hi, target, Scale::Linear);
+  if (!(lo > 0)) throw std::invalid_argument("niceTicks: a log axis needs lo > 0");
+  const double llo = std::log10(lo), lhi = std::log10(hi), decades = lhi - llo;
+  const double eps = 1e-9;
+  // Multiples m x 10^e inside the range; `labelled` decides which of them carry a label.
+  auto multiples = [&](auto labelled) {
+    std::vector<Tick> out;
+    for (int e = int(std::floor(llo)) - 1; e <= int(std::ceil(lhi)); ++e)
+      for (int m = 1; m <= 9; ++m) {
+        const double v = m * std::pow(10.0, e);
+        if (v < lo * (1 - eps) || v > hi * (1 + eps)) continue;
+        out.push_back({v, labelled(m, e) ? formatTick(v, std::pow(10.0, e)) : std::string()});
+      }
+    return out;
+  };
+  auto labelCount = [](const std::vector<Tick>& t) {
+    int n = 0;
+    for (const auto& x : t) n += !x.label.empty();
+    return n;
+  };
+  if (decades >= 2) {
+    // Every n-th decade labelled so that about `target` labels show.
+    const int every = std::max(1, int(std::ceil(decades / std::max(1, target))));
+    auto t = multiples([&](int m, int e) { return m == 1 && e % every == 0; });
+    if (every > 1)  // minor ticks at 2..9 would crowd a wide axis: keep decades only
+      t.erase(std::remove_if(t.begin(), t.end(), [](const Tick& x) {
+                return std::fabs(x.value / std::pow(10.0, std::floor(std::log10(x.value) + 1e-12)) - 1) > 1e-9;
+              }),
+              t.end());
+    return t;
+  }
+  auto t = multiples([](int m, int) { return m == 1 || m == 2 || m == 5; });
+  if (labelCount(t) >= 2) return t;
+  t = multiples([](int, int) { return true; });
+  if (labelCount(t) >= 2) return t;
+  return linearTicks(lo, hi, target, Scale::Log);
+}
+
+}  // namespace mscale::plot
