@@ -25,10 +25,9 @@ int cmdSalient(int argc, char** argv) {
             "per radius index s, features_s.json, embedding_s.svg (the 2-D embedding with axes and a legend),\n"
             "classes_s.ply, viewpoints_s.json, viewpoints_s.ply and view_s.png (the best view, upright by --up,\n"
             "with a legend of the classes and a caption giving the radius and the viewpoint).\n"
-            "--up auto: the coordinate axis nearest the surface's major principal axis when that axis is clearly\n"
-            "the long one (variance >= 1.5x the next, within 30 degrees of the coordinate axis: a standing figure),\n"
-            "else +y (the convention of the Stanford, Cyberware and AIM@SHAPE scans and of OBJ); always the +\n"
-            "direction, as mass does not tell (the armadillo's surface centroid lies above its box centre).");
+            "--up auto: +y (the convention of the Stanford, Cyberware and AIM@SHAPE scans and of OBJ) unless the\n"
+            "model clearly stands on another side: its support there (the hull of the lowest 2% of its height,\n"
+            "under which its centroid lies) more than 3 times the support under +y, e.g. the z-up Cyberware horse.");
   o.positional("MESH", "a closed triangle mesh (PLY, OBJ, OFF)")
       .value("output", "OUTDIR", "output folder (-o)")
       .value("radii", "LIST", "comma-separated ball radii", "0.03,0.1")

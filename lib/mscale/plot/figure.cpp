@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include "mscale/core/error.h"
@@ -548,9 +550,10 @@ void Figure::save(const std::string& path) const {
   }
   io::AtomicFile out(path);
   FILE* f = std::fopen(out.tempPath().c_str(), "wb");
-  const bool ok = f && std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  if (f && std::fclose(f) != 0) throw IoError(path, "cannot write the figure");
-  if (!ok) throw IoError(path, "cannot write the figure");
+  bool ok = f && std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  const int err = errno;
+  if (f) ok = std::fclose(f) == 0 && ok;
+  if (!ok) throw IoError(path, std::string("cannot write the figure: ") + std::strerror(f ? errno : err));
   out.commit();
 }
 

@@ -3,19 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace mscale::plot {
 
 namespace {
 
-/// Heckbert's nice number: 1, 2, 5 or 10 times a power of ten, rounded or at least x.
-double nice(double x, bool round) {
+/// Heckbert's nice number: 1, 2, 5 or 10 times a power of ten, nearest to x.
+double nice(double x) {
   const double e = std::floor(std::log10(x)), f = x / std::pow(10.0, e);
-  double n;
-  if (round) n = f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10;
-  else n = f <= 1 ? 1 : f <= 2 ? 2 : f <= 5 ? 5 : 10;
-  return n * std::pow(10.0, e);
+  return (f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10) * std::pow(10.0, e);
 }
 
 /// "1.2e+04" -> "1.2e4", "3e-05" -> "3e-5": the exponent without its padding.
@@ -30,7 +28,17 @@ std::string tidyExponent(std::string s) {
 }
 
 std::vector<Tick> linearTicks(double lo, double hi, int target, Scale labelsOn) {
-  const double step = nice((hi - lo) / std::max(1, target - 1), true);
+  // The 1, 2 or 5 x 10^k step whose tick count is nearest the target (ties: the larger step).
+  const double raw = (hi - lo) / std::max(1, target - 1);
+  double step = nice(raw);
+  long best = -1;
+  for (int e = int(std::floor(std::log10(raw))) - 1; e <= int(std::floor(std::log10(raw))) + 1; ++e)
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double st = m * std::pow(10.0, e);
+      const long n = long(std::floor(hi / st + 1e-9) - std::ceil(lo / st - 1e-9)) + 1;
+      const long miss = std::labs(n - target);
+      if (best < 0 || miss < best || (miss == best && st > step)) best = miss, step = st;
+    }
   std::vector<Tick> out;
   const double eps = 1e-9 * step;
   for (double k = std::ceil((lo - eps) / step);; k += 1) {

@@ -14,7 +14,7 @@ struct Tick {
 };
 
 /// Ticks inside [lo, hi] (lo < hi; both > 0 on a log axis), about `target` of them labelled.
-/// Linear: multiples of the nice step, (hi - lo) / (target - 1) rounded to 1, 2 or 5 x 10^k. Log: labelled decades with minor ticks at 2..9 x 10^k
+/// Linear: multiples of the step of 1, 2 or 5 x 10^k that gives the count nearest `target`. Log: labelled decades with minor ticks at 2..9 x 10^k
 /// when the axis spans two decades or more; below, 1, 2, 5 x 10^k labelled (then every integer
 /// multiple) so that at least two labels show; an axis narrower than that falls back to linear
 /// steps. Throws std::invalid_argument for an empty or non-finite range.

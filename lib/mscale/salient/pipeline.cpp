@@ -30,7 +30,7 @@ SalientRun runSalient(const PointSet& in, const std::string& name, const Salient
   } else {
     const AutoUp a = autoUpAxis(in);
     run.up = a.up;
-    run.upRule = a.fromPrincipalAxis ? "auto: major principal axis" : "auto: +y convention";
+    run.upRule = a.convention ? "auto: the +y convention" : "auto: the side it stands on";
   }
   Progress progress("salient curvature", o.curvature.radii.size(), "radii", o.quiet);
   size_t reported = 0;

@@ -44,7 +44,7 @@ struct ScaleResult {
 struct SalientRun {
   volume::CurvatureField curvature;
   UpAxis up;           // of the rendered views
-  std::string upRule;  // how it was chosen, for captions: "--up", "auto: major principal axis", "auto: +y convention"
+  std::string upRule;  // how it was chosen, for captions: "--up", "auto: the +y convention", "auto: the side it stands on"
   double visibilitySeconds = 0;  // which vertices each view sees: once, for every scale
   std::vector<ScaleResult> scales;
 };

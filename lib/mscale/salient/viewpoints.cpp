@@ -5,7 +5,6 @@
 #include <limits>
 #include <numeric>
 
-#include <Eigen/Dense>
 #include <tbb/parallel_for.h>
 
 #include "mscale/core/error.h"
@@ -49,36 +48,102 @@ std::optional<UpAxis> parseUpAxis(const std::string& spec) {
   throw UsageError("--up " + spec + ": expected x, y, z (optionally signed, e.g. -z) or auto");
 }
 
+namespace {
+using Point2 = std::array<double, 2>;
+
+double turn(const Point2& o, const Point2& a, const Point2& b) {
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+/// Andrew's monotone chain, counter-clockwise, collinear points dropped.
+std::vector<Point2> convexHull(std::vector<Point2> p) {
+  std::sort(p.begin(), p.end());
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  std::vector<Point2> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && turn(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, lower = k + 1; i > 0; --i) {
+    while (k >= lower && turn(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+double polygonArea(const std::vector<Point2>& h) {
+  double a = 0;
+  for (size_t i = 0; i < h.size(); ++i) a += h[i][0] * h[(i + 1) % h.size()][1] - h[(i + 1) % h.size()][0] * h[i][1];
+  return std::fabs(a) / 2;
+}
+
+bool insideConvex(const std::vector<Point2>& h, const Point2& c) {
+  if (h.size() < 3) return false;
+  for (size_t i = 0; i < h.size(); ++i)
+    if (turn(h[i], h[(i + 1) % h.size()], c) < 0) return false;
+  return true;
+}
+}  // namespace
+
 AutoUp autoUpAxis(const PointSet& mesh) {
-  // Second moments of the surface about its area centroid, each triangle's area shared by its
-  // three vertices.
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  double area = 0;
-  std::vector<double> w(mesh.size(), 0.0);
-  for (const auto& f : mesh.faces) {
-    const Eigen::Vector3d a(mesh.position(f[0])), b(mesh.position(f[1])), d(mesh.position(f[2]));
-    const double A = 0.5 * (b - a).cross(d - a).norm();
-    for (int k = 0; k < 3; ++k) w[f[size_t(k)]] += A / 3;
-    area += A;
-  }
   AutoUp out;
-  if (!(area > 0)) return out;
-  for (size_t v = 0; v < mesh.size(); ++v) c += w[v] * Eigen::Vector3d(mesh.position(v));
-  c /= area;
-  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-  for (size_t v = 0; v < mesh.size(); ++v) {
-    const Eigen::Vector3d q = Eigen::Vector3d(mesh.position(v)) - c;
-    M += w[v] * q * q.transpose();
+  const size_t V = mesh.size();
+  if (V == 0) return out;
+  const Bounds3 b = mesh.bounds();
+  const std::array<double, 3> bc = b.center();
+  // The solid's centroid (tetrahedra from the box centre: the sign of the orientation cancels);
+  // the vertex mean when the mesh encloses no volume.
+  double vol6 = 0, c[3] = {0, 0, 0};
+  for (const auto& f : mesh.faces) {
+    double q[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) q[i][k] = mesh.position(f[size_t(i)])[k] - bc[size_t(k)];
+    const double v6 = q[0][0] * (q[1][1] * q[2][2] - q[1][2] * q[2][1]) - q[0][1] * (q[1][0] * q[2][2] - q[1][2] * q[2][0]) +
+                      q[0][2] * (q[1][0] * q[2][1] - q[1][1] * q[2][0]);
+    vol6 += v6;
+    for (int k = 0; k < 3; ++k) c[k] += v6 * (q[0][k] + q[1][k] + q[2][k]) / 4;
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(M / area);
-  const Eigen::Vector3d major = es.eigenvectors().col(2);
-  int axis = 0;
-  for (int k = 1; k < 3; ++k)
-    if (std::fabs(major[k]) > std::fabs(major[axis])) axis = k;
-  if (es.eigenvalues()[2] >= 1.5 * es.eigenvalues()[1] && std::fabs(major[axis]) >= std::cos(30 * M_PI / 180)) {
-    out.up = {axis, 1};
-    out.fromPrincipalAxis = true;
+  const double ext[3] = {b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2]};
+  if (std::fabs(vol6) > 1e-12 * 6 * ext[0] * ext[1] * ext[2]) {
+    for (int k = 0; k < 3; ++k) c[k] /= vol6;
+  } else {
+    for (int k = 0; k < 3; ++k) c[k] = 0;
+    for (size_t v = 0; v < V; ++v)
+      for (int k = 0; k < 3; ++k) c[k] += (mesh.position(v)[k] - bc[size_t(k)]) / double(V);
   }
+  struct Side {
+    double support;
+    bool stable;
+  };
+  auto side = [&](int axis, int sign) -> Side {
+    const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+    if (!(ext[axis] > 0) || !(ext[u] > 0) || !(ext[w] > 0)) return {0, false};
+    std::vector<Point2> bottom;
+    for (size_t v = 0; v < V; ++v) {
+      const double* p = mesh.position(v);
+      const double height = sign > 0 ? p[axis] - b.min[size_t(axis)] : b.max[size_t(axis)] - p[axis];
+      if (height <= 0.02 * ext[axis]) bottom.push_back({p[u] - bc[size_t(u)], p[w] - bc[size_t(w)]});
+    }
+    const auto hull = convexHull(std::move(bottom));
+    return {polygonArea(hull) / (ext[u] * ext[w]), insideConvex(hull, {c[u], c[w]})};
+  };
+  out.supportY = side(1, 1).support;
+  out.support = out.supportY;
+  double best = 3 * out.supportY;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign : {1, -1}) {
+      if (axis == 1 && sign == 1) continue;
+      const Side s = side(axis, sign);
+      if (s.stable && s.support > best) {
+        best = s.support;
+        out.up = {axis, sign};
+        out.support = s.support;
+        out.convention = false;
+      }
+    }
   return out;
 }
 

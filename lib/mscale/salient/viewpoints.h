@@ -29,16 +29,23 @@ struct UpAxis {
 /// UsageError naming the choices otherwise.
 std::optional<UpAxis> parseUpAxis(const std::string& spec);
 
-/// The up axis of a model that does not say: the coordinate axis nearest to the major
-/// principal axis of its surface (area-weighted second moments), pointing to +, when that axis
-/// is clearly the long one (its variance at least 1.5 times the next, and within 30 degrees of
-/// the coordinate axis): standing figures (armadillo, gargoyle) are taller than wide. Otherwise
-/// +y, the convention of the repositories the scans come from (Stanford, Cyberware, AIM@SHAPE)
-/// and of OBJ. The sign is + because a mass rule fails on real figures: the armadillo's surface
-/// centroid lies above its bounding-box centre (head and arms outweigh the legs).
+/// The up axis of a model that does not say. +y, the convention of the repositories the scans
+/// come from (Stanford, Cyberware, AIM@SHAPE) and of OBJ, unless the model clearly stands on
+/// another side: the support of a signed axis u is the convex hull of the vertices within 2% of
+/// the extent of the lowest along u, projected on the other two axes, as a fraction of the
+/// bounding box's cross-section; a side is "stable" when the solid's centroid projects inside
+/// its support. Auto picks the stable side of largest support if that is more than 3 times the
+/// support under +y, else +y. Measured on the shared data (support: +y against the best other
+/// stable side): armadillo 0.20 (+y is the best), bunny 0.36 (best), gargoyle 0.29 against
+/// +z 0.48 (its flat back: kept +y), igea 0.05 against 0.04, horse 0.013 against +z 0.34 (the
+/// Cyberware horse is z-up: +z), fandisk 0.05 against -z 0.68 (lies on its flat face). The
+/// major principal axis would stand the horse on its nose and does not tell the sign (the
+/// armadillo's centroid is above its box centre: heavier head and arms).
 struct AutoUp {
   UpAxis up;
-  bool fromPrincipalAxis = false;  // false: the +y fallback
+  double support = 0;       // of the chosen side
+  double supportY = 0;      // under +y
+  bool convention = true;   // +y kept
 };
 AutoUp autoUpAxis(const PointSet& mesh);
 
