@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <random>
 
 #include "mscale/core/error.h"
 #include "mscale/io/hdf5_store.h"
@@ -20,8 +21,10 @@
 #include "mscale/multiscale/projection.h"
 #include "mscale/multiscale/region.h"
 #include "mscale/multiscale/scale_clusters.h"
+#include "mscale/plot/figure.h"
 #include "mscale/spatial/kd_tree.h"
 #include "mscale/synth/shapes.h"
+#include "support/figure_check.h"
 #include "support/test_support.h"
 
 using namespace mscale;
@@ -252,6 +255,56 @@ TEST(PertinentScales, PlaneWavesGiveOneScalePerWaveInTheRatioOfTheWavelengths) {
   }
 }
 
+TEST(PertinentScales, MedianVariationIsTheMedianOfTheMembersRows) {
+  // 150000 rows cross two 65536-row blocks. Level 0: spread values with ties; 1: a NaN every
+  // third row and negatives; 2: NaN only; 3: two values far apart, so that for an even count
+  // the middle ranks fall in different histogram bins.
+  const auto dir = test::tempDir("median");
+  const uint64_t n = 150000, L = 4;
+  std::vector<float> nu(n * L);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> U(0, 1000);
+  for (uint64_t i = 0; i < n; ++i) {
+    nu[i * L + 0] = i % 5 == 0 ? 7.0f : U(rng);
+    nu[i * L + 1] = i % 3 == 0 ? NAN : U(rng) - 300;
+    nu[i * L + 2] = NAN;
+    nu[i * L + 3] = (i * 7919) % 2 == 0 ? 1.0f : 1000.0f;
+  }
+  {
+    io::StoreWriter w(dir + "/v.h5", io::StoreInfo{"test", "", "", n});
+    w.createDataset("/gls/variation", io::H5Type::Float32, {n, L}, "nu");
+    w.writeRows("/gls/variation", 0, n, nu.data());
+    w.commit();
+  }
+  auto brute = [&](const std::vector<uint32_t>& m, size_t l) {
+    std::vector<double> v;
+    for (uint32_t i : m)
+      if (std::isfinite(nu[i * L + l])) v.push_back(nu[i * L + l]);
+    if (v.empty()) return double(NAN);
+    std::sort(v.begin(), v.end());
+    return 0.5 * (v[(v.size() - 1) / 2] + v[v.size() / 2]);
+  };
+  std::vector<uint32_t> all(n), sevenths, one = {70001}, secondBlock;
+  for (uint32_t i = 0; i < n; ++i) all[i] = i;
+  for (uint32_t i = 3; i < n; i += 7) sevenths.push_back(i);
+  for (uint32_t i = 65536; i < 131072; i += 2) secondBlock.push_back(i);
+  for (const auto* m : {&all, &sevenths, &one, &secondBlock}) {
+    const auto med = medianVariation(dir + "/v.h5", *m, L);
+    ASSERT_EQ(med.size(), L);
+    for (size_t l = 0; l < L; ++l) {
+      const double want = brute(*m, l);
+      if (std::isnan(want)) EXPECT_TRUE(std::isnan(med[l])) << m->size() << " level " << l;
+      else EXPECT_EQ(med[l], want) << m->size() << " members, level " << l;
+    }
+  }
+  EXPECT_EQ(medianVariation(dir + "/v.h5", all, L)[3], 500.5);  // 75000 ones, 75000 thousands
+  {
+    io::StoreWriter w(dir + "/none.h5", io::StoreInfo{"test", "", "", n});
+    w.commit();
+  }
+  EXPECT_THROW(medianVariation(dir + "/none.h5", all, L), InputError);
+}
+
 TEST(PertinentScales, GolfBallHasAScaleAtTheDimpleRadius) {
   const auto dir = test::tempDir("scales");
   synth::ShapeParams p;
@@ -276,8 +329,50 @@ TEST(PertinentScales, GolfBallHasAScaleAtTheDimpleRadius) {
     EXPECT_NE(text.find(key), std::string::npos) << key;
   EXPECT_NE(text.find("\"k\": " + std::to_string(r.clusters.k)), std::string::npos);
   EXPECT_EQ(readBandsJson(dir + "/g.json").size(), r.clusters.bands.size());
+  // The figure (880 x 690): the SVG parses as XML; its title names the region and k; the
+  // labels of the scales (as this test prints them), the bands, the axes and the chosen k are
+  // among the texts it draws, each drawn (one glyph per character), none in a missing glyph.
+  const auto svg = test::readSvg(dir + "/g.svg");
+  ASSERT_TRUE(svg.error.empty()) << svg.error;
+  EXPECT_EQ(svg.root, "svg");
+  EXPECT_EQ(svg.width, 880);
+  EXPECT_EQ(svg.height, 690);
+  const std::string title = "Pertinent scales of the whole cloud in g.h5: k = " + std::to_string(r.clusters.k);
+  EXPECT_EQ(svg.title, title);
+  const auto a = openAnalysis(dir + "/g.h5");
+  char top[128];
+  std::snprintf(top, sizeof top, "t / spacing (spacing s = %.3g input units)", a.spacing);
+  std::vector<std::string> expected = {title, "scale t (input units, log axis)", top, "pertinence βₗ", "median ν",
+                                       "median ν (right axis)", "number of scales k", "αₖ = sₖ / sₖ₋₁",
+                                       "chosen k = " + std::to_string(r.clusters.k)};
+  for (size_t j = 0; j < r.clusters.centres.size(); ++j) {
+    char c[64];
+    std::snprintf(c, sizeof c, "c%zu = %.3g", j + 1, r.clusters.centres[j]);
+    expected.push_back(c);
+  }
+  for (size_t b = 0; b < r.clusters.bands.size(); ++b)
+    if (!r.clusters.bands[b].empty()) expected.push_back("b" + std::to_string(b));
+  for (const auto& l : expected) EXPECT_NE(std::find(svg.desc.begin(), svg.desc.end(), l), svg.desc.end()) << l;
+  size_t points = 0;
+  for (const auto& l : svg.desc) {
+    points += test::codePoints(l);
+    EXPECT_EQ(plot::missingGlyphs(l), 0u) << l;
+  }
+  EXPECT_EQ(svg.glyphUses, points);
+  // The same drawing as PNG and PDF: the size, and a PNG that is not one colour.
   EXPECT_EQ(test::runMscale("scales '" + dir + "/g.h5' --plot '" + dir + "/g.png' --quiet").exitCode, 0);
-  EXPECT_EQ(test::runMscale("scales '" + dir + "/g.h5' --plot '" + dir + "/g.gif' --quiet").exitCode, 2);
+  const auto png = test::readPng(dir + "/g.png");
+  ASSERT_TRUE(png.error.empty()) << png.error;
+  EXPECT_EQ(png.width, 880);
+  EXPECT_EQ(png.height, 690);
+  EXPECT_FALSE(png.uniform());
+  EXPECT_EQ(test::runMscale("scales '" + dir + "/g.h5' --plot '" + dir + "/g.pdf' --quiet").exitCode, 0);
+  const auto pdf = test::readPdf(dir + "/g.pdf");
+  ASSERT_TRUE(pdf.error.empty()) << pdf.error;
+  EXPECT_EQ(pdf.width, 880);
+  EXPECT_EQ(pdf.height, 690);
+  test::expectRefused("scales '" + dir + "/g.h5' --plot '" + dir + "/g.gif' --quiet", "--plot " + dir + "/g.gif: a figure is written as .png, .svg or .pdf");
+  EXPECT_FALSE(test::fileExists(dir + "/g.gif"));
   EXPECT_EQ(test::runMscale("scales '" + dir + "/g.h5' --roi sphere:9,9,9,0.1 --quiet").exitCode, 2);
 }
 

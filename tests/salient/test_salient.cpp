@@ -1,6 +1,7 @@
 // seed 001 §3.2-§4.2: spin images against their analytic forms, MDS recovering a planar
 // configuration, k-means with Pham's K on separated blobs, visibility on a cube, descriptors
-// and salient features on a sphere with bumps (where they must be, deterministic), the CLI.
+// and salient features on a sphere with bumps (where they must be, deterministic), the up axis of
+// the views and upright renders of a cone, the CLI and its figures read back.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +12,10 @@
 
 #include "../volume/lathe.h"
 #include "mscale/io/scan_reader.h"
+#include "mscale/core/error.h"
+#include "mscale/plot/figure.h"
 #include "mscale/salient/pipeline.h"
+#include "support/figure_check.h"
 #include "support/test_support.h"
 
 using namespace mscale;
@@ -208,6 +212,142 @@ TEST(SalientFeatures, TheBumpsOfABumpySphereAreItsSalientFeatures) {
   EXPECT_GT(s.views.score[s.views.order.front()], 0);
 }
 
+namespace {
+/// A closed cone about z: base disk of radius r at z = 0 (concentric rings), apex at z = h.
+PointSet cone(double r, double h, size_t n = 64) {
+  std::vector<std::array<double, 2>> prof = {{0, 0}};
+  for (int i = 1; i <= 4; ++i) prof.push_back({r * i / 4.0, 0});
+  for (int i = 1; i < 24; ++i) prof.push_back({r * (1 - i / 24.0), h * i / 24.0});
+  prof.push_back({0, h});
+  return lathe::sweep(prof, n, false);
+}
+
+/// Each vertex's coordinates permuted and signed: out[k] = sign[k] * in[axis[k]].
+PointSet remap(PointSet p, std::array<int, 3> axis, std::array<int, 3> sign) {
+  for (size_t v = 0; v < p.size(); ++v) {
+    const std::array<double, 3> x = {p.positions[3 * v], p.positions[3 * v + 1], p.positions[3 * v + 2]};
+    for (int k = 0; k < 3; ++k) p.positions[3 * v + size_t(k)] = sign[size_t(k)] * x[size_t(axis[size_t(k)])];
+  }
+  return p;
+}
+
+/// Rows of a render covered by the model, and the covered width of a row.
+struct Silhouette {
+  int top = -1, bottom = -1;
+  std::vector<int> width;
+};
+Silhouette silhouette(const std::vector<uint8_t>& rgb, int R) {
+  Silhouette s;
+  s.width.assign(size_t(R), 0);
+  for (int y = 0; y < R; ++y)
+    for (int x = 0; x < R; ++x) {
+      const uint8_t* p = &rgb[3 * (size_t(y) * size_t(R) + size_t(x))];
+      if (p[0] == 255 && p[1] == 255 && p[2] == 255) continue;
+      ++s.width[size_t(y)];
+      if (s.top < 0) s.top = y;
+      s.bottom = y;
+    }
+  return s;
+}
+}  // namespace
+
+TEST(UpAxis, ParsesSignedAxesAndRefusesOthers) {
+  EXPECT_FALSE(salient::parseUpAxis("auto").has_value());
+  const auto x = salient::parseUpAxis("x"), mz = salient::parseUpAxis("-z"), py = salient::parseUpAxis("+y");
+  ASSERT_TRUE(x && mz && py);
+  EXPECT_EQ(x->axis, 0);
+  EXPECT_EQ(x->sign, 1);
+  EXPECT_EQ(mz->axis, 2);
+  EXPECT_EQ(mz->sign, -1);
+  EXPECT_EQ(py->name(), "+y");
+  EXPECT_EQ(mz->vector(), (std::array<double, 3>{0, 0, -1}));
+  for (const char* bad : {"", "w", "xy", "--x", "Z", "up"}) {
+    try {
+      salient::parseUpAxis(bad);
+      ADD_FAILURE() << bad;
+    } catch (const UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find("expected x, y, z"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(UpAxis, AutoStandsAModelOnItsBaseElsePlusY) {
+  // A cone standing on its base: the base is the support, whatever the long axis.
+  const PointSet tall = cone(1, 3), wide = cone(3, 1);
+  for (const PointSet* c : {&tall, &wide}) {
+    const auto a = salient::autoUpAxis(*c);
+    EXPECT_EQ(a.up.name(), "+z");
+    EXPECT_FALSE(a.convention);
+    EXPECT_NEAR(a.support, M_PI / 4, 0.01);  // the base disk in its bounding square
+  }
+  // Upside down (apex at -z), and laid along x.
+  EXPECT_EQ(salient::autoUpAxis(remap(tall, {0, 1, 2}, {1, -1, -1})).up.name(), "-z");
+  EXPECT_EQ(salient::autoUpAxis(remap(tall, {2, 1, 0}, {1, 1, 1})).up.name(), "+x");
+  // No side to stand on (a sphere) or all alike (a cube): the +y convention.
+  const auto s = salient::autoUpAxis(lathe::sphere(1, 64));
+  EXPECT_EQ(s.up.name(), "+y");
+  EXPECT_TRUE(s.convention);
+  const auto c = salient::autoUpAxis(cube(4));
+  EXPECT_EQ(c.up.name(), "+y");
+  EXPECT_NEAR(c.supportY, 1.0, 1e-12);
+  // A translation by 5e6 changes nothing.
+  PointSet far = tall;
+  for (double& v : far.positions) v += 5e6;
+  EXPECT_EQ(salient::autoUpAxis(far).up.name(), "+z");
+}
+
+TEST(UpAxis, ArmadilloIsYUpAndTheHorseZUp) {
+  MSCALE_REQUIRE_DATA(armadillo, "meshes/armadillo_50k.obj");
+  MSCALE_REQUIRE_DATA(horse, "meshes/horse.ply");
+  // Measured 2026-12-14: supports +y 0.204 (armadillo's best); horse +y 0.013, +z 0.336.
+  const auto a = salient::autoUpAxis(io::readScan(armadillo));
+  EXPECT_EQ(a.up.name(), "+y");
+  EXPECT_NEAR(a.supportY, 0.204, 0.01);
+  const auto h = salient::autoUpAxis(io::readScan(horse));
+  EXPECT_EQ(h.up.name(), "+z");
+  EXPECT_NEAR(h.support, 0.336, 0.01);
+}
+
+TEST(Viewpoints, RendersAreUprightByTheUpAxis) {
+  const PointSet c = cone(1, 3);
+  const auto [centre, radius] = salient::boundingBall(c);
+  const std::vector<uint8_t> grey(3 * c.size(), 128);
+  const int R = 200;
+  // From the side: the apex (narrow) at the top for +z, at the bottom for -z.
+  const std::array<double, 3> d = {0.9, 0.3, 0.3};
+  for (int sign : {1, -1}) {
+    const salient::Camera cam(centre, radius, d, R, {0, 0, double(sign)});
+    const auto s = silhouette(salient::renderView(c, grey, cam), R);
+    ASSERT_GT(s.bottom - s.top, R / 2);
+    const int h = s.bottom - s.top;
+    const int upper = s.width[size_t(s.top + h / 6)], lower = s.width[size_t(s.bottom - h / 6)];
+    if (sign > 0) {
+      EXPECT_LT(upper, lower / 2) << "apex not on top";
+    } else {
+      EXPECT_LT(lower, upper / 2) << "apex not at the bottom";
+    }
+  }
+  // Looking straight along the up axis: the next axis back (z -> y) is up, the frame orthonormal.
+  const salient::Camera top(centre, radius, {0, 0, 1}, R, {0, 0, 1});
+  EXPECT_NEAR(top.up[1], 1.0, 1e-12);
+  EXPECT_NEAR(top.up[0] * top.forward[0] + top.up[1] * top.forward[1] + top.up[2] * top.forward[2], 0.0, 1e-12);
+  EXPECT_NEAR(std::hypot(top.right[0], top.right[1], top.right[2]), 1.0, 1e-12);
+}
+
+namespace {
+/// The value after `"key": ` in a features JSON.
+double jsonNumber(const std::string& text, const std::string& key) {
+  const size_t at = text.find("\"" + key + "\": ");
+  if (at == std::string::npos) return NAN;
+  return std::atof(text.c_str() + at + key.size() + 4);
+}
+size_t occurrences(const std::string& text, const std::string& needle) {
+  size_t n = 0;
+  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
+}
+}  // namespace
+
 TEST(SalientCli, WritesEveryOutputOnGargoyle) {
   MSCALE_REQUIRE_DATA(path, "meshes/gargoyle_10k.off");
   const std::string dir = test::tempDir("salient");
@@ -221,6 +361,53 @@ TEST(SalientCli, WritesEveryOutputOnGargoyle) {
   ASSERT_NE(c.attribute("class"), nullptr);
   const PointSet v = io::readScan(dir + "/out/viewpoints_s0.ply");
   EXPECT_EQ(v.size(), 32u);
+  for (int si = 0; si < 2; ++si) {
+    const std::string tag = "_s" + std::to_string(si);
+    const std::string features = test::readText(dir + "/out/features" + tag + ".json");
+    const size_t k = size_t(jsonNumber(features, "classes"));
+    ASSERT_GE(k, 1u);
+    // The view: render_resolution 512 plus the legend column, the title and the caption.
+    const auto png = test::readPng(dir + "/out/view" + tag + ".png");
+    ASSERT_TRUE(png.error.empty()) << png.error;
+    EXPECT_EQ(png.width, 512 + salient::kViewLegendWidth);
+    EXPECT_EQ(png.height, salient::kViewTitleHeight + 512 + salient::kViewCaptionHeight);
+    EXPECT_FALSE(png.uniform());
+    // The legend's patches are flat: each class colour and "no feature" appear exactly.
+    for (size_t c = 0; c < std::min<size_t>(k, 10); ++c) {
+      const auto col = salient::classColour(c);
+      EXPECT_GT(png.count((uint32_t(col[0]) << 16) | (uint32_t(col[1]) << 8) | col[2]), 20u) << "class " << c;
+    }
+    const auto none = salient::kNoFeatureColour;
+    EXPECT_GT(png.count((uint32_t(none[0]) << 16) | (uint32_t(none[1]) << 8) | none[2]), 20u);
+    // The embedding: well-formed XML, the title with the radius, the axes, a legend entry per
+    // class with its count of features_s.json, every label drawn.
+    const auto svg = test::readSvg(dir + "/out/embedding" + tag + ".svg");
+    ASSERT_TRUE(svg.error.empty()) << svg.error;
+    EXPECT_EQ(svg.root, "svg");
+    char title[160];
+    std::snprintf(title, sizeof title, "Embedding of the salient features at r = %.4g (%s of the unit box)",
+                  jsonNumber(features, "radius"), si == 0 ? "0.03" : "0.1");
+    EXPECT_EQ(svg.title, title);
+    std::vector<std::string> expected = {title, "MDS coordinate 1", "MDS coordinate 2"};
+    for (size_t c = 0; c < k; ++c) {
+      const size_t n = occurrences(features, "\"class\": " + std::to_string(c) + ",");
+      expected.push_back("class " + std::to_string(c) + " (" + std::to_string(n) + (n == 1 ? " feature)" : " features)"));
+    }
+    for (const auto& l : expected) EXPECT_NE(std::find(svg.desc.begin(), svg.desc.end(), l), svg.desc.end()) << l;
+    size_t points = 0;
+    for (const auto& l : svg.desc) {
+      points += test::codePoints(l);
+      EXPECT_EQ(plot::missingGlyphs(l), 0u) << l;
+    }
+    EXPECT_EQ(svg.glyphUses, points);
+  }
+}
+
+TEST(SalientCli, RefusesABadUpAxisBeforeAnyWork) {
+  const std::string dir = test::tempDir("salient-up");
+  test::writeText(dir + "/tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  test::expectRefused("salient " + dir + "/tet.off -o " + dir + "/out --up w", "--up w: expected x, y, z");
+  EXPECT_FALSE(test::fileExists(dir + "/out"));
 }
 
 TEST(SalientCli, RefusesAPointCloud) {

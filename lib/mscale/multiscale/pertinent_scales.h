@@ -52,7 +52,8 @@ std::vector<LevelRange> readBandsJson(const std::string& path);
 /// The figure of seed 002 Fig. 4 to 6: beta_l against t on a log axis (t / spacing on top),
 /// bars coloured by cluster, the region's median nu on a right axis, the bands b_0..b_k shaded
 /// with their edges, each pertinent scale c_j marked and labelled, a title naming the region
-/// and k; below, alpha_k against k with Pham's no-structure threshold and the chosen k. PNG,
+/// and k; below, alpha_k against k with Pham's no-structure threshold and the chosen k. 880 x
+/// 690 (points; PNG pixels). PNG,
 /// SVG or PDF by the extension (plot::Figure::save); UsageError for another one, checked before
 /// the median nu is read.
 void writeScalesFigure(const std::string& path, const Analysis& a, const RegionScales& r);
