@@ -273,8 +273,8 @@ void writeScalesFigure(const std::string& path, const Analysis& a, const RegionS
   using plot::VAlign;
   fig.text(80, 24, fig.title(), Font{14, {}, true, HAlign::Left, VAlign::Baseline, 0});
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%zu points, %zu levels; β summed over the region (seed 002 Eq. 6), median ν (Eq. 4) of its points",
-                r.regionPoints, L);
+  std::snprintf(buf, sizeof buf, "%zu point%s, %zu levels; β summed over the region (seed 002 Eq. 6), median ν (Eq. 4) of its points",
+                r.regionPoints, r.regionPoints == 1 ? "" : "s", L);
   fig.text(80, 42, buf, Font{10.5, plot::hex(0x404040), false, HAlign::Left, VAlign::Baseline, 0});
 
   // The legend row above the main panel.
@@ -321,7 +321,7 @@ void writeScalesFigure(const std::string& path, const Analysis& a, const RegionS
     const plot::Colour col = plot::categorical(j);
     main.vline(c.centres[j], {col, 1.4, {5, 3}});
     main.text(c.centres[j], yb.hi, "c" + std::to_string(j + 1) + " = " + plot::formatNumber(c.centres[j], 3),
-              Font{10, col, true, HAlign::Right, VAlign::Top, 90}, 2, 22);
+              Font{10, col, true, HAlign::Right, VAlign::Top, 90, plot::hex(0xffffff, 0.7)}, 3, 22);
   }
 
   // Lower panel: alpha_k against k (seed 002 Fig. 6, bottom row).
@@ -341,8 +341,11 @@ void writeScalesFigure(const std::string& path, const Analysis& a, const RegionS
     low.markers(ks, c.alpha, plot::Marker::Circle, 6, plot::hex(0x1f77b4));
     if (c.k >= 1 && size_t(c.k) <= K) {
       low.markers({double(c.k)}, {c.alpha[size_t(c.k) - 1]}, plot::Marker::Circle, 11, plot::hex(0xd62728, 0.9));
+      // Beside the marker, on the side with room.
+      const bool left = 2 * size_t(c.k) > K + 1;
       low.text(double(c.k), c.alpha[size_t(c.k) - 1], "chosen k = " + std::to_string(c.k),
-               Font{10, plot::hex(0xd62728), true, HAlign::Left, VAlign::Bottom, 0}, 8, -4);
+               Font{10, plot::hex(0xd62728), true, left ? HAlign::Right : HAlign::Left, VAlign::Bottom, 0, plot::hex(0xffffff, 0.85)},
+               left ? -8 : 8, -6);
     }
     const std::vector<plot::LegendEntry> lowLegend = {
         {plot::LegendEntry::Kind::Marker, "αₖ (seed 002 Eq. 7)", plot::hex(0x1f77b4), {plot::hex(0x1f77b4), 1.5, {}}},
@@ -350,6 +353,9 @@ void writeScalesFigure(const std::string& path, const Analysis& a, const RegionS
     const Font lf{9.5, {}, false, HAlign::Left, VAlign::Baseline, 0};
     const plot::Rect box = fig.legendBox(0, 0, lowLegend, lf, 2);
     fig.legend(x1 - box.width(), 505 - 6 - box.height(), lowLegend, lf, 2);
+  } else {
+    fig.text((x0 + x1) / 2, 560, "β = 0 at every level: nothing to cluster (k = 0)",
+             Font{11, plot::hex(0x555555), false, HAlign::Centre, VAlign::Middle, 0});
   }
   fig.save(path);
 }

@@ -108,6 +108,11 @@ void drawText(cairo_t* cr, const Item& it, std::vector<std::string>* labels) {
   cairo_save(cr);
   cairo_translate(cr, it.x, it.y);
   cairo_rotate(cr, -it.font.angle * M_PI / 180);
+  if (it.font.background.a > 0) {
+    setColour(cr, it.font.background);
+    cairo_rectangle(cr, dx - 2, dy - fe.ascent - 1, e.x_advance + 4, fe.ascent + fe.descent + 2);
+    cairo_fill(cr);
+  }
   cairo_move_to(cr, dx, dy);
   setColour(cr, it.font.colour);
   cairo_show_text(cr, it.text.c_str());

@@ -37,6 +37,7 @@ struct Font {
   HAlign h = HAlign::Left;
   VAlign v = VAlign::Baseline;
   double angle = 0;  // degrees, counter-clockwise, about the anchor
+  Colour background{1, 1, 1, 0};  // a box behind the text keeps it legible over lines; a = 0: none
 };
 
 struct Rect {
