@@ -361,6 +361,9 @@ TEST(SalientCli, WritesEveryOutputOnGargoyle) {
   ASSERT_NE(c.attribute("class"), nullptr);
   const PointSet v = io::readScan(dir + "/out/viewpoints_s0.ply");
   EXPECT_EQ(v.size(), 32u);
+  // Gargoyle stands on its base (+y), though its flat back is a larger support (+z).
+  const std::string summary = test::readText(dir + "/out/salient.json");
+  EXPECT_NE(summary.find("\"up\": \"+y\", \"up_rule\": \"auto: the +y convention\""), std::string::npos) << summary;
   for (int si = 0; si < 2; ++si) {
     const std::string tag = "_s" + std::to_string(si);
     const std::string features = test::readText(dir + "/out/features" + tag + ".json");

@@ -140,7 +140,7 @@ std::vector<size_t> classSizes(const ScaleResult& s) {
   return n;
 }
 
-/// The embedding (seed 001 Fig. 8): MDS coordinates on equal axes, one colour per class, a
+/// The embedding (seed 001 Fig. 6b): MDS coordinates on equal axes, one colour per class, a
 /// legend, the feature indices of features_s.json beside the points when they stay legible.
 void writeEmbeddingFigure(const std::string& path, const ScaleResult& s, const SalientOptions& o, size_t si) {
   const size_t S = s.embedding.size();
@@ -184,7 +184,7 @@ void writeEmbeddingFigure(const std::string& path, const ScaleResult& s, const S
   fig.save(path);
 }
 
-/// The best view (seed 001 Fig. 10): the render, a legend of the classes and of "no feature",
+/// The best view (seed 001 Fig. 9): the render, a legend of the classes and of "no feature",
 /// a caption with the radius, the viewpoint and the up axis.
 void writeViewFigure(const std::string& path, const PointSet& mesh, const ScaleResult& s, const SalientRun& run,
                      const SalientOptions& o, size_t si, const std::vector<double>& vertexClass) {
@@ -226,7 +226,7 @@ void writeViewFigure(const std::string& path, const PointSet& mesh, const ScaleR
                "; coloured by class",
            small);
   char buf[256];
-  std::snprintf(buf, sizeof buf, "viewpoint %u of %zu (best visible saliency %s), direction (%.3f, %.3f, %.3f); up %s (%s)",
+  std::snprintf(buf, sizeof buf, "viewpoint %u of %zu (visible saliency %s, the highest), direction (%.3f, %.3f, %.3f); up %s (%s)",
                 best, s.views.directions.size(), plot::formatNumber(s.views.score[best], 4).c_str(), d[0], d[1], d[2],
                 run.up.name().c_str(), run.upRule.c_str());
   fig.text(10, y0 + 36, buf, small);
@@ -243,6 +243,7 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
   const auto [centre, radius] = boundingBall(mesh);
   JsonWriter summary;
   summary.beginObject().key("input").value(info.input).key("vertices").value(V);
+  summary.key("up").value(run.up.name()).key("up_rule").value(run.upRule);
   summary.key("visibility_seconds").value(run.visibilitySeconds).key("scales").beginArray();
   for (size_t si = 0; si < run.scales.size(); ++si) {
     const ScaleResult& s = run.scales[si];

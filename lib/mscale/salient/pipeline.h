@@ -52,7 +52,8 @@ struct SalientRun {
 /// Throws InputError for a mesh that bounds no solid (see integralInvariantCurvature).
 SalientRun runSalient(const PointSet& mesh, const std::string& name, const SalientOptions& options);
 
-/// OUTDIR/curvature.h5 (DESIGN §4 /curvature/*), and per radius index s:
+/// OUTDIR/curvature.h5 (DESIGN §4 /curvature/*), salient.json (a summary per radius, and `up`,
+/// `up_rule`: the views' up axis and how it was chosen), and per radius index s:
 /// features_s.json (features, classes, the 2-D embedding, Pham's f(K)), embedding_s.svg (the
 /// embedding with axes and a legend of the classes), classes_s.ply (the mesh with per-vertex
 /// `class`, -1 outside salient features, and `saliency`), viewpoints_s.json (the ranking),
