@@ -7,6 +7,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "mscale/core/error.h"
+
 namespace mscale::salient {
 
 std::vector<std::array<double, 3>> fibonacciSphere(size_t n) {
@@ -29,11 +31,134 @@ std::array<double, 3> unit(std::array<double, 3> a) {
 }
 }  // namespace
 
-Camera::Camera(const std::array<double, 3>& c, double r, const std::array<double, 3>& d, int res)
+std::array<double, 3> UpAxis::vector() const {
+  std::array<double, 3> v = {0, 0, 0};
+  v[size_t(axis)] = double(sign);
+  return v;
+}
+
+std::string UpAxis::name() const { return std::string(sign > 0 ? "+" : "-") + "xyz"[axis]; }
+
+std::optional<UpAxis> parseUpAxis(const std::string& spec) {
+  if (spec == "auto") return std::nullopt;
+  std::string s = spec;
+  int sign = 1;
+  if (!s.empty() && (s[0] == '+' || s[0] == '-')) sign = s[0] == '-' ? -1 : 1, s.erase(0, 1);
+  if (s.size() == 1 && s[0] >= 'x' && s[0] <= 'z') return UpAxis{s[0] - 'x', sign};
+  throw UsageError("--up " + spec + ": expected x, y, z (optionally signed, e.g. -z) or auto");
+}
+
+namespace {
+using Point2 = std::array<double, 2>;
+
+double turn(const Point2& o, const Point2& a, const Point2& b) {
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+/// Andrew's monotone chain, counter-clockwise, collinear points dropped.
+std::vector<Point2> convexHull(std::vector<Point2> p) {
+  std::sort(p.begin(), p.end());
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  std::vector<Point2> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && turn(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, lower = k + 1; i > 0; --i) {
+    while (k >= lower && turn(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+double polygonArea(const std::vector<Point2>& h) {
+  double a = 0;
+  for (size_t i = 0; i < h.size(); ++i) a += h[i][0] * h[(i + 1) % h.size()][1] - h[(i + 1) % h.size()][0] * h[i][1];
+  return std::fabs(a) / 2;
+}
+
+bool insideConvex(const std::vector<Point2>& h, const Point2& c) {
+  if (h.size() < 3) return false;
+  for (size_t i = 0; i < h.size(); ++i)
+    if (turn(h[i], h[(i + 1) % h.size()], c) < 0) return false;
+  return true;
+}
+}  // namespace
+
+AutoUp autoUpAxis(const PointSet& mesh) {
+  AutoUp out;
+  const size_t V = mesh.size();
+  if (V == 0) return out;
+  const Bounds3 b = mesh.bounds();
+  const std::array<double, 3> bc = b.center();
+  // The solid's centroid (tetrahedra from the box centre: the sign of the orientation cancels);
+  // the vertex mean when the mesh encloses no volume.
+  double vol6 = 0, c[3] = {0, 0, 0};
+  for (const auto& f : mesh.faces) {
+    double q[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) q[i][k] = mesh.position(f[size_t(i)])[k] - bc[size_t(k)];
+    const double v6 = q[0][0] * (q[1][1] * q[2][2] - q[1][2] * q[2][1]) - q[0][1] * (q[1][0] * q[2][2] - q[1][2] * q[2][0]) +
+                      q[0][2] * (q[1][0] * q[2][1] - q[1][1] * q[2][0]);
+    vol6 += v6;
+    for (int k = 0; k < 3; ++k) c[k] += v6 * (q[0][k] + q[1][k] + q[2][k]) / 4;
+  }
+  const double ext[3] = {b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2]};
+  if (std::fabs(vol6) > 1e-12 * 6 * ext[0] * ext[1] * ext[2]) {
+    for (int k = 0; k < 3; ++k) c[k] /= vol6;
+  } else {
+    for (int k = 0; k < 3; ++k) c[k] = 0;
+    for (size_t v = 0; v < V; ++v)
+      for (int k = 0; k < 3; ++k) c[k] += (mesh.position(v)[k] - bc[size_t(k)]) / double(V);
+  }
+  struct Side {
+    double support;
+    bool stable;
+  };
+  auto side = [&](int axis, int sign) -> Side {
+    const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+    if (!(ext[axis] > 0) || !(ext[u] > 0) || !(ext[w] > 0)) return {0, false};
+    std::vector<Point2> bottom;
+    for (size_t v = 0; v < V; ++v) {
+      const double* p = mesh.position(v);
+      const double height = sign > 0 ? p[axis] - b.min[size_t(axis)] : b.max[size_t(axis)] - p[axis];
+      if (height <= 0.02 * ext[axis]) bottom.push_back({p[u] - bc[size_t(u)], p[w] - bc[size_t(w)]});
+    }
+    const auto hull = convexHull(std::move(bottom));
+    return {polygonArea(hull) / (ext[u] * ext[w]), insideConvex(hull, {c[u], c[w]})};
+  };
+  out.supportY = side(1, 1).support;
+  out.support = out.supportY;
+  double best = 3 * out.supportY;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign : {1, -1}) {
+      if (axis == 1 && sign == 1) continue;
+      const Side s = side(axis, sign);
+      if (s.stable && s.support > best) {
+        best = s.support;
+        out.up = {axis, sign};
+        out.support = s.support;
+        out.convention = false;
+      }
+    }
+  return out;
+}
+
+Camera::Camera(const std::array<double, 3>& c, double r, const std::array<double, 3>& d, int res,
+               const std::array<double, 3>& upHint)
     : centre(c), radius(r), resolution(res) {
   forward = unit({-d[0], -d[1], -d[2]});
-  const std::array<double, 3> worldUp = std::fabs(forward[2]) > 0.99 ? std::array<double, 3>{0, 1, 0}
-                                                                      : std::array<double, 3>{0, 0, 1};
+  std::array<double, 3> worldUp = unit(upHint);
+  if (std::fabs(forward[0] * worldUp[0] + forward[1] * worldUp[1] + forward[2] * worldUp[2]) > 0.99) {
+    size_t axis = 0;
+    for (size_t k = 1; k < 3; ++k)
+      if (std::fabs(worldUp[k]) > std::fabs(worldUp[axis])) axis = k;
+    worldUp = {0, 0, 0};
+    worldUp[(axis + 2) % 3] = 1;
+  }
   right = unit(cross(forward, worldUp));
   up = cross(right, forward);
 }
