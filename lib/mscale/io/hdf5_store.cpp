@@ -17,6 +17,39 @@
 #include "mscale/core/error.h"
 
 namespace mscale::io {
+
+H5Type h5TypeOf(ScalarType t) {
+  switch (t) {
+    case ScalarType::Int8: return H5Type::Int8;
+    case ScalarType::UInt8: return H5Type::UInt8;
+    case ScalarType::Int16: return H5Type::Int16;
+    case ScalarType::UInt16: return H5Type::UInt16;
+    case ScalarType::Int32: return H5Type::Int32;
+    case ScalarType::UInt32: return H5Type::UInt32;
+    case ScalarType::Int64: return H5Type::Int64;
+    case ScalarType::UInt64: return H5Type::UInt64;
+    case ScalarType::Float32: return H5Type::Float32;
+    case ScalarType::Float64: return H5Type::Float64;
+  }
+  return H5Type::Float64;
+}
+
+ScalarType scalarTypeOf(H5Type t) {
+  switch (t) {
+    case H5Type::Int8: return ScalarType::Int8;
+    case H5Type::UInt8: return ScalarType::UInt8;
+    case H5Type::Int16: return ScalarType::Int16;
+    case H5Type::UInt16: return ScalarType::UInt16;
+    case H5Type::Int32: return ScalarType::Int32;
+    case H5Type::UInt32: return ScalarType::UInt32;
+    case H5Type::Int64: return ScalarType::Int64;
+    case H5Type::UInt64: return ScalarType::UInt64;
+    case H5Type::Float32: return ScalarType::Float32;
+    case H5Type::Float64: return ScalarType::Float64;
+  }
+  return ScalarType::Float64;
+}
+
 namespace {
 
 hid_t fileType(H5Type t) {
@@ -26,6 +59,11 @@ hid_t fileType(H5Type t) {
     case H5Type::UInt8: return H5T_STD_U8LE;
     case H5Type::Int64: return H5T_STD_I64LE;
     case H5Type::UInt64: return H5T_STD_U64LE;
+    case H5Type::Int8: return H5T_STD_I8LE;
+    case H5Type::Int16: return H5T_STD_I16LE;
+    case H5Type::UInt16: return H5T_STD_U16LE;
+    case H5Type::Int32: return H5T_STD_I32LE;
+    case H5Type::UInt32: return H5T_STD_U32LE;
   }
   return H5T_IEEE_F64LE;
 }
@@ -46,14 +84,17 @@ void ensureGroups(hid_t file, const std::string& name) {
   }
 }
 
+/// Variable-length UTF-8: h5py returns str (not bytes) only for variable-length strings, and
+/// h5dump prints non-ASCII text ("§") only when the character set says UTF-8.
 void writeStringAttr(hid_t obj, const std::string& name, const std::string& value, const std::string& file) {
   hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, std::max<size_t>(1, value.size()));
-  H5Tset_strpad(type, H5T_STR_NULLTERM);
+  H5Tset_size(type, H5T_VARIABLE);
+  H5Tset_cset(type, H5T_CSET_UTF8);
   hid_t space = H5Screate(H5S_SCALAR);
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
   hid_t a = H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
-  const herr_t r = a < 0 ? -1 : H5Awrite(a, type, value.empty() ? "" : value.c_str());
+  const char* text = value.c_str();
+  const herr_t r = a < 0 ? -1 : H5Awrite(a, type, &text);
   if (a >= 0) H5Aclose(a);
   H5Sclose(space);
   H5Tclose(type);
@@ -71,14 +112,7 @@ void writeScalarAttr(hid_t obj, const std::string& name, hid_t ftype, hid_t mtyp
   if (r < 0) throw IoError(file, "cannot write HDF5 attribute " + name);
 }
 
-size_t typeSize(H5Type t) {
-  switch (t) {
-    case H5Type::Float64: case H5Type::Int64: case H5Type::UInt64: return 8;
-    case H5Type::Float32: return 4;
-    case H5Type::UInt8: return 1;
-  }
-  return 8;
-}
+size_t typeSize(H5Type t) { return scalarSize(scalarTypeOf(t)); }
 
 /// One compressed chunk on its way to the file: filled by a worker task, written by the
 /// writer thread in chunk order (so that the file's layout, hence its bytes, is the same
@@ -261,6 +295,23 @@ void StoreWriter::writeRows(const std::string& name, uint64_t row0, uint64_t row
   }
 }
 
+void StoreWriter::createGroup(const std::string& name, const std::string& description) {
+  ensureGroups(impl_->file, name);
+  if (H5Lexists(impl_->file, name.c_str(), H5P_DEFAULT) > 0) throw IoError(impl_->path, "group " + name + " exists");
+  hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  hid_t g = H5Gcreate2(impl_->file, name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  if (g < 0) throw IoError(impl_->path, "cannot create HDF5 group " + name);
+  try {
+    writeStringAttr(g, "description", description, impl_->path);
+  } catch (...) {
+    H5Gclose(g);
+    throw;
+  }
+  H5Gclose(g);
+}
+
 void StoreWriter::setStringAttribute(const std::string& object, const std::string& name, const std::string& value) {
   writeStringAttr(impl_->object(object), name, value, impl_->path);
 }
@@ -366,6 +417,53 @@ std::vector<uint64_t> StoreReader::dims(const std::string& name) const {
   return {dims.begin(), dims.end()};
 }
 
+H5Type StoreReader::type(const std::string& name) const {
+  hid_t d = impl_->open(name);
+  hid_t t = H5Dget_type(d);
+  const H5T_class_t cls = H5Tget_class(t);
+  const size_t size = H5Tget_size(t);
+  const H5T_sign_t sign = cls == H5T_INTEGER ? H5Tget_sign(t) : H5T_SGN_NONE;
+  H5Tclose(t);
+  H5Dclose(d);
+  if (cls == H5T_FLOAT && size == 4) return H5Type::Float32;
+  if (cls == H5T_FLOAT && size == 8) return H5Type::Float64;
+  if (cls == H5T_INTEGER) {
+    const bool s = sign == H5T_SGN_2;
+    switch (size) {
+      case 1: return s ? H5Type::Int8 : H5Type::UInt8;
+      case 2: return s ? H5Type::Int16 : H5Type::UInt16;
+      case 4: return s ? H5Type::Int32 : H5Type::UInt32;
+      case 8: return s ? H5Type::Int64 : H5Type::UInt64;
+      default: break;
+    }
+  }
+  throw InputError(impl_->path, name + ": not a numeric dataset of 1 to 8 bytes");
+}
+
+std::vector<std::string> StoreReader::members(const std::string& group) const {
+  hid_t g = H5Gopen2(impl_->file, group.c_str(), H5P_DEFAULT);
+  if (g < 0) throw InputError(impl_->path, "no group " + group);
+  H5G_info_t info;
+  std::vector<std::string> names;
+  if (H5Gget_info(g, &info) >= 0) {
+    hid_t gcpl = H5Gget_create_plist(g);
+    unsigned flags = 0;
+    H5Pget_link_creation_order(gcpl, &flags);
+    H5Pclose(gcpl);
+    const H5_index_t index = (flags & H5P_CRT_ORDER_INDEXED) ? H5_INDEX_CRT_ORDER : H5_INDEX_NAME;
+    for (hsize_t i = 0; i < info.nlinks; ++i) {
+      const ssize_t len = H5Lget_name_by_idx(g, ".", index, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+      if (len < 0) continue;
+      std::string n(size_t(len) + 1, '\0');
+      H5Lget_name_by_idx(g, ".", index, H5_ITER_INC, i, n.data(), n.size(), H5P_DEFAULT);
+      n.resize(size_t(len));
+      names.push_back(n);
+    }
+  }
+  H5Gclose(g);
+  return names;
+}
+
 std::vector<double> StoreReader::readDouble(const std::string& n, uint64_t r0, uint64_t r) const {
   return impl_->read<double>(n, r0, r, H5T_NATIVE_DOUBLE);
 }
@@ -384,15 +482,29 @@ std::string StoreReader::stringAttribute(const std::string& object, const std::s
   hid_t a = H5Aopen_by_name(impl_->file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
   if (a < 0) throw InputError(impl_->path, "no attribute " + object + ":" + name);
   hid_t t = H5Aget_type(a);
-  const size_t n = H5Tget_size(t);
-  std::string s(n, '\0');
-  hid_t mt = H5Tcopy(H5T_C_S1);
-  H5Tset_size(mt, n);
-  H5Aread(a, mt, s.data());
-  H5Tclose(mt);
+  std::string s;
+  herr_t r = -1;
+  if (H5Tget_class(t) == H5T_STRING) {
+    hid_t mt = H5Tcopy(H5T_C_S1);
+    H5Tset_cset(mt, H5Tget_cset(t));
+    if (H5Tis_variable_str(t) > 0) {  // what mscale writes
+      H5Tset_size(mt, H5T_VARIABLE);
+      char* text = nullptr;
+      r = H5Aread(a, mt, &text);
+      if (r >= 0 && text) s = text;
+      if (text) H5free_memory(text);
+    } else {  // fixed-length: files of earlier versions, other writers
+      const size_t n = H5Tget_size(t);
+      s.assign(n + 1, '\0');
+      H5Tset_size(mt, n + 1);
+      r = H5Aread(a, mt, s.data());
+      s.resize(std::strlen(s.c_str()));
+    }
+    H5Tclose(mt);
+  }
   H5Tclose(t);
   H5Aclose(a);
-  s.resize(std::strlen(s.c_str()));
+  if (r < 0) throw InputError(impl_->path, "attribute " + object + ":" + name + " is not a readable string");
   return s;
 }
 

@@ -6,9 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "mscale/core/scalar_type.h"
+
 namespace mscale::io {
 
-enum class H5Type { Float64, Float32, UInt8, Int64, UInt64 };
+enum class H5Type { Float64, Float32, UInt8, Int64, UInt64, Int8, Int16, UInt16, Int32, UInt32 };
+
+/// The HDF5 type that stores a scan's scalar type unchanged (uint8 red stays uint8), and back.
+H5Type h5TypeOf(ScalarType t);
+ScalarType scalarTypeOf(H5Type t);
 
 /// Root attributes every mscale HDF5 file carries (DESIGN §4).
 struct StoreInfo {
@@ -33,6 +39,10 @@ class StoreWriter {
                      const std::string& description, const std::string& units = "");
   /// Writes rows [row0, row0 + rows) from a dense row-major buffer of the dataset's type.
   void writeRows(const std::string& name, uint64_t row0, uint64_t rows, const void* data);
+  /// A group whose members keep the order they were created in (readers list them in that
+  /// order), with a `description` attribute.
+  void createGroup(const std::string& name, const std::string& description);
+  /// Strings are variable-length UTF-8 (H5T_CSET_UTF8): h5py reads them as str.
   void setStringAttribute(const std::string& object, const std::string& name, const std::string& value);
   void setIntAttribute(const std::string& object, const std::string& name, int64_t value);
   void setDoubleAttribute(const std::string& object, const std::string& name, double value);
@@ -51,10 +61,15 @@ class StoreReader {
   ~StoreReader();
   bool has(const std::string& name) const;
   std::vector<uint64_t> dims(const std::string& name) const;
+  /// The stored type of a dataset; InputError for a type mscale does not write (compound, ...).
+  H5Type type(const std::string& name) const;
+  /// Names of the members of a group, in creation order when the group tracks it, else by name.
+  std::vector<std::string> members(const std::string& group) const;
   /// Reads rows [row0, row0 + rows) converted to double (or all rows with rows = UINT64_MAX).
   std::vector<double> readDouble(const std::string& name, uint64_t row0 = 0, uint64_t rows = UINT64_MAX) const;
   std::vector<float> readFloat(const std::string& name, uint64_t row0 = 0, uint64_t rows = UINT64_MAX) const;
   std::vector<uint8_t> readUInt8(const std::string& name, uint64_t row0 = 0, uint64_t rows = UINT64_MAX) const;
+  /// Reads fixed-length and variable-length string attributes alike.
   std::string stringAttribute(const std::string& object, const std::string& name) const;
   int64_t intAttribute(const std::string& object, const std::string& name) const;
   double doubleAttribute(const std::string& object, const std::string& name) const;
