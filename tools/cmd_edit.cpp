@@ -5,35 +5,15 @@
 #include "commands.h"
 #include "mscale/core/error.h"
 #include "mscale/core/units.h"
-#include "mscale/io/hdf5_store.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/multiscale/edit.h"
+#include "mscale/multiscale/edit_output.h"
 #include "options.h"
 
 namespace mscale::cli {
 
 void printScales(const multiscale::Analysis& a, const multiscale::RegionScales& r, FILE* out);
 multiscale::ScaleClusterParams clusterParams(const Options& o);
-
-namespace {
-void writeEditStore(const std::string& path, const multiscale::Analysis& a, const multiscale::EditResult& e,
-                    const std::string& command, const std::string& config) {
-  const uint64_t n = a.points();
-  io::StoreWriter w(path, io::StoreInfo{command, config, a.path, n});
-  w.createDataset("/points/position", io::H5Type::Float64, {n, 3}, "edited positions (seed 002 Eq. 3)", "input units");
-  w.writeRows("/points/position", 0, n, e.positions.data());
-  if (!e.normals.empty()) {
-    w.createDataset("/points/normal", io::H5Type::Float32, {n, 3}, "PCA normals of the edited surface");
-    w.writeRows("/points/normal", 0, n, e.normals.data());
-  }
-  w.createDataset("/edit/weight", io::H5Type::Float32, {n}, "strength of the edit: 1 inside the region, 0 beyond the falloff");
-  w.writeRows("/edit/weight", 0, n, e.weight.data());
-  w.createDataset("/edit/offset", io::H5Type::Float32, {n}, "distance of each edited point from its input position",
-                  "input units");
-  w.writeRows("/edit/offset", 0, n, e.offset.data());
-  w.commit();
-}
-}  // namespace
 
 int cmdEdit(int argc, char** argv) {
   Options o("edit", "FILE.h5 (--gains g0,...,gk | --levels a0,...,aL-1) [--roi ROI [--falloff W]] -o OUT.ply",
@@ -43,8 +23,10 @@ int cmdEdit(int argc, char** argv) {
             "cloud), or the ones of --bands FILE.json (its --json output); --levels sets every a_l directly.\n"
             "With --roi the edit applies inside the region and fades smoothly to nothing within --falloff\n"
             "outside it (default: the coarsest scale t_0). The edited points get recomputed normals.\n"
-            "Writes a PLY with nx ny nz and the scalar fields edit_weight and edit_offset; --h5 also writes\n"
-            "an HDF5 store.");
+            "Writes a PLY with nx ny nz, the scalar fields edit_weight and edit_offset, the input's own per-point\n"
+            "attributes (colours, intensity, confidence, ...) and, when the analysed input was a mesh, its faces;\n"
+            "header comments record the command, the gains with each band's levels and t, and the region.\n"
+            "--h5 also writes an HDF5 store (/points/attributes/NAME, /mesh/faces).");
   o.positional("FILE", "an `mscale analyze` output")
       .value("output", "OUT.ply", "output PLY (-o)")
       .value("gains", "G", "one gain per band, coarsest first (1 = unchanged, 0 = remove, 2 = double)")
@@ -58,16 +40,16 @@ int cmdEdit(int argc, char** argv) {
       .flag("no-normals", "do not recompute normals")
       .flag("quiet", "print nothing");
   if (!o.parse(argc, argv)) return 0;
-  if (!o.has("output")) throw UsageError("mscale edit: -o OUT.ply is required");
-  if (o.has("gains") == o.has("levels")) throw UsageError("mscale edit: give exactly one of --gains and --levels");
-  if (o.has("levels") && o.has("bands")) throw UsageError("mscale edit: --levels sets every level; --bands does not apply");
-  if (o.has("falloff") && !o.has("roi")) throw UsageError("mscale edit: --falloff needs --roi");
+  if (!o.has("output")) throw UsageError("-o OUT.ply is required");
+  if (o.has("gains") == o.has("levels")) throw UsageError("give exactly one of --gains and --levels");
+  if (o.has("levels") && o.has("bands")) throw UsageError("--levels sets every level; --bands does not apply");
+  if (o.has("falloff") && !o.has("roi")) throw UsageError("--falloff needs --roi");
   io::checkWritable(o.get("output"));
   const auto a = multiscale::openAnalysis(o.get("FILE"));
   multiscale::EditRequest q;
   q.region = multiscale::Region::parse(o.has("roi") ? o.get("roi") : "");
   q.falloff = o.has("falloff") ? o.getDouble("falloff") : a.t.front();
-  if (!(q.falloff >= 0)) throw UsageError("mscale edit: --falloff must be >= 0");
+  if (!(q.falloff >= 0)) throw UsageError("--falloff must be >= 0");
   q.normals = !o.on("no-normals");
   if (o.has("levels")) {
     q.gains = parseDoubleList(o.get("levels"), "--levels", a.t.size());
@@ -83,38 +65,8 @@ int cmdEdit(int argc, char** argv) {
     }
   }
   const auto e = multiscale::editSurface(a, q);
-  // The PLY: edited positions, normals, and the two scalar fields.
-  PointSet pts;
-  pts.positions = e.positions;
-  pts.normals = e.normals;
-  io::ScanLayout layout;
-  layout.points = a.points();
-  layout.normals = !e.normals.empty();
-  layout.comments = {"mscale edit of " + a.path};
-  for (const auto& [name, v] : {std::pair<const char*, const std::vector<float>*>{"edit_weight", &e.weight},
-                                {"edit_offset", &e.offset}}) {
-    Attribute att;
-    att.name = name;
-    att.type = ScalarType::Float32;
-    att.values.assign(v->begin(), v->end());
-    layout.attributes.emplace_back(att.name, att.type);
-    pts.attributes.push_back(std::move(att));
-  }
-  io::AtomicFile atomic(o.get("output"));
-  auto w = io::createPlyWriter(atomic.tempPath(), layout);
-  w->write(pts);
-  w->close();
-  atomic.commit();
-  if (o.has("h5")) {
-    std::string config = "[edit]\ngains = [";
-    for (size_t b = 0; b < q.gains.size(); ++b) {
-      char g[32];
-      std::snprintf(g, sizeof g, "%s%.17g", b ? ", " : "", q.gains[b]);
-      config += g;
-    }
-    config += "]\n";
-    writeEditStore(o.get("h5"), a, e, o.commandLine(), config);
-  }
+  multiscale::writeEditPly(o.get("output"), a, q, e, o.commandLine());
+  if (o.has("h5")) multiscale::writeEditStore(o.get("h5"), a, q, e, o.commandLine());
   if (!o.on("quiet"))
     std::printf("edit: %zu points (%zu in %s), %zu bands -> %s (equalizer pass %.1f ms)\n", a.points(), e.regionPoints,
                 q.region.describe().c_str(), q.bands.size(), o.get("output").c_str(), 1e3 * e.applySeconds);

@@ -101,7 +101,12 @@ struct Job::Impl {
       : input(std::move(in)), opt(std::move(o)), work(opt.workDir) {
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threadCount(opt.threads));
   }
-  size_t pointBytes() const { return hasNormals ? 36 : 24; }
+  /// The input's per-point attributes ride in the work copy of the points, in their own types,
+  /// after the position and normal, so that forEachChunk hands them to the writer in input order.
+  std::vector<std::pair<std::string, ScalarType>> attributes;
+  size_t attributeBytes = 0;
+  std::vector<Triangle> faces;
+  size_t pointBytes() const { return (hasNormals ? 36 : 24) + attributeBytes; }
 };
 
 Job::Job(std::string input, EngineOptions options) : impl_(new Impl(std::move(input), std::move(options))) {
@@ -126,6 +131,9 @@ const ScanSummary& Job::scan() {
   summary_.input = impl_->input;
   summary_.header = reader->header();
   impl_->hasNormals = summary_.header.hasNormals;
+  impl_->attributes = summary_.header.attributes;
+  impl_->attributeBytes = 0;
+  for (const auto& a : impl_->attributes) impl_->attributeBytes += scalarSize(a.second);
   std::error_code ec;
   std::filesystem::create_directories(impl_->work.path(), ec);
   const std::string pointsPath = impl_->work.file("points.scan");
@@ -146,6 +154,11 @@ const ScanSummary& Job::scan() {
       unsigned char* r = buf.data() + i * impl_->pointBytes();
       std::memcpy(r, chunk.position(i), 24);
       if (impl_->hasNormals) std::memcpy(r + 24, chunk.normal(i), 12);
+      unsigned char* at = r + (impl_->hasNormals ? 36 : 24);
+      for (size_t a = 0; a < impl_->attributes.size(); ++a) {
+        storeScalar(at, impl_->attributes[a].second, chunk.attributes[a].values[i]);
+        at += scalarSize(impl_->attributes[a].second);
+      }
     }
     if (std::fwrite(buf.data(), 1, buf.size(), out) != buf.size()) throw IoError(pointsPath, "write failed (disk full?)");
     summary_.points += n;
@@ -155,7 +168,8 @@ const ScanSummary& Job::scan() {
   if (std::fflush(out) != 0) throw IoError(pointsPath, "write failed (disk full?)");
   // The rest of the file (faces, other elements) is read too: a broken tail must fail the
   // run, not slip through into an output that looks complete.
-  summary_.faces = reader->readFaces().size();
+  impl_->faces = reader->readFaces();
+  summary_.faces = impl_->faces.size();
   summary_.nanDropped = reader->nanDropped();
   if (summary_.points == 0) throw InputError(impl_->input, "no points");
   summary_.spacing = sampler.spacing();
@@ -424,9 +438,21 @@ void Job::forEachChunk(size_t chunkPoints,
     chunk.positions.resize(3 * n);
     chunk.ids.resize(n);
     chunk.normals.resize(m.hasNormals ? 3 * n : 0);
+    chunk.attributes.resize(m.attributes.size());
+    for (size_t a = 0; a < m.attributes.size(); ++a) {
+      chunk.attributes[a].name = m.attributes[a].first;
+      chunk.attributes[a].type = m.attributes[a].second;
+      chunk.attributes[a].values.resize(n);
+    }
     for (size_t j = 0; j < n; ++j) {
-      std::memcpy(&chunk.positions[3 * j], buf.data() + j * m.pointBytes(), 24);
-      if (m.hasNormals) std::memcpy(&chunk.normals[3 * j], buf.data() + j * m.pointBytes() + 24, 12);
+      const unsigned char* r = buf.data() + j * m.pointBytes();
+      std::memcpy(&chunk.positions[3 * j], r, 24);
+      if (m.hasNormals) std::memcpy(&chunk.normals[3 * j], r + 24, 12);
+      const unsigned char* at = r + (m.hasNormals ? 36 : 24);
+      for (size_t a = 0; a < m.attributes.size(); ++a) {
+        chunk.attributes[a].values[j] = loadScalar(at, m.attributes[a].second, false);
+        at += scalarSize(m.attributes[a].second);
+      }
       chunk.ids[j] = i + j;
     }
     if (results) {
@@ -436,6 +462,8 @@ void Job::forEachChunk(size_t chunkPoints,
     fn(chunk, results ? rec.data() : nullptr);
   }
 }
+
+const std::vector<Triangle>& Job::faces() const { return impl_->faces; }
 
 void Job::finish() {
   impl_->work.remove();

@@ -42,10 +42,13 @@ class Job {
   /// Passes 2 and 3: bins points into tiles with halos of the stage's support and computes
   /// every tile not already in the journal. Refuses whole-object stages.
   void run(const TileStage& stage);
-  /// Streams points (positions, normals if the input had them, ids) in input order, with the
-  /// stage's records for those points (null when run() was not called).
+  /// Streams points (positions, normals if the input had them, the input's attributes, ids) in
+  /// input order, with the stage's records for those points (null when run() was not called).
   void forEachChunk(size_t chunkPoints,
                     const std::function<void(const PointSet& points, const unsigned char* records)>& fn) const;
+  /// The input's triangles (empty for a point cloud), read and validated by scan(): mesh
+  /// outputs write them back.
+  const std::vector<Triangle>& faces() const;
   /// Removes the work folder (call after the output has been committed).
   void finish();
   const RunStats& stats() const { return stats_; }

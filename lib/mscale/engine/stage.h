@@ -25,7 +25,7 @@ struct ScanSummary {
   io::ScanHeader header;
   uint64_t points = 0;
   uint64_t nanDropped = 0;
-  uint64_t faces = 0;  // triangles after the points (meshes); validated, not kept
+  uint64_t faces = 0;  // triangles after the points (meshes); validated, kept by the Job
   Bounds3 bounds;
   double spacing = 0;  // spatial::SpacingSampler estimate
 };

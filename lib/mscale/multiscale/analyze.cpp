@@ -10,14 +10,15 @@
 #include "mscale/core/error.h"
 #include "mscale/io/hdf5_store.h"
 #include "mscale/io/scan_writer.h"
+#include "mscale/io/store_attributes.h"
 #include "mscale/spatial/radius_block.h"
 
 namespace mscale::multiscale {
 
 void AnalyzeStage::configure(const engine::ScanSummary& s) {
   const double tmin = p_.scaleMin.resolve(s.spacing), tmax = p_.scaleMax.resolve(s.spacing);
-  if (!(tmin > 0) || !(tmax > tmin)) throw UsageError("analyze: need 0 < --scale-min < --scale-max");
-  if (p_.scales < 2 || p_.scales > 200) throw UsageError("analyze: --scales must be between 2 and 200");
+  if (!(tmin > 0) || !(tmax > tmin)) throw UsageError("need 0 < --scale-min < --scale-max");
+  if (p_.scales < 2 || p_.scales > 200) throw UsageError("--scales must be between 2 and 200");
   t_ = fit::logScales(tmin, tmax, p_.scales);
   sweep_ = std::make_unique<const fit::ScaleSweep>(t_);
   // The projections may drift from their start point; fits near the drifted point must still
@@ -190,12 +191,21 @@ namespace {
 
 class AnalyzeOutput {
  public:
+  /// `columns`: the input's attributes (after a normals pass, its normal_status goes to
+  /// /points/normal_status instead: it is this run's, not the input's).
   AnalyzeOutput(const std::string& path, uint64_t n, const std::vector<double>& t, double spacing,
-                const std::string& input, const std::string& command, const std::string& config)
-      : store_(path, io::StoreInfo{command, config, input, n}), n_(n), L_(t.size()) {
+                const std::string& input, const std::string& command, const std::string& config,
+                const io::AttributeColumns& columns, bool normalStatus, const std::vector<Triangle>& faces)
+      : store_(path, io::StoreInfo{command, config, input, n}), n_(n), L_(t.size()), columns_(columns),
+        normalStatus_(normalStatus) {
     const uint64_t L = L_;
     store_.createDataset("/points/position", io::H5Type::Float64, {n, 3}, "input positions", "input units");
     store_.createDataset("/points/normal", io::H5Type::Float32, {n, 3}, "unit normals, given or estimated");
+    if (normalStatus_)
+      store_.createDataset("/points/normal_status", io::H5Type::UInt8, {n},
+                           "status of the estimated normal: 0 stable, 1 unstable (fewer neighbours than asked), 2 undefined");
+    io::createAttributeDatasets(store_, columns_, n, input);
+    io::writeMeshFaces(store_, faces, "input mesh triangles (indices of /points rows)");
     store_.createDataset("/scales/t", io::H5Type::Float64, {L},
                          "scales t_l, index 0 = coarsest, strictly decreasing (seed 002 §3)", "input units");
     store_.writeRows("/scales/t", 0, L, t.data());
@@ -247,6 +257,12 @@ class AnalyzeOutput {
     }
     store_.writeRows("/points/position", row_, n, pts.positions.data());
     store_.writeRows("/points/normal", row_, n, pts.normals.data());
+    if (normalStatus_) {
+      const Attribute* a = pts.attribute("normal_status");
+      normalStatusRows_.assign(a->values.begin(), a->values.end());
+      store_.writeRows("/points/normal_status", row_, n, normalStatusRows_.data());
+    }
+    io::writeAttributeRows(store_, columns_, row_, n, pts.attributes);
     store_.writeRows("/multiscale/base", row_, n, base_.data());
     store_.writeRows("/multiscale/displacement", row_, n, disp_.data());
     store_.writeRows("/gls/tau", row_, n, tau_.data());
@@ -263,10 +279,12 @@ class AnalyzeOutput {
  private:
   io::StoreWriter store_;
   uint64_t n_, L_;
+  io::AttributeColumns columns_;
+  bool normalStatus_;
   uint64_t row_ = 0;
   std::vector<double> base_;
   std::vector<float> disp_, eta_, tau_, kappa_, nu_, beta_;
-  std::vector<uint8_t> status_;
+  std::vector<uint8_t> status_, normalStatusRows_;
 };
 
 }  // namespace
@@ -309,7 +327,14 @@ AnalyzeReport runAnalyze(const std::string& input, const std::string& output, co
                 params.projectionMinNeighbours, s.spacing);
   job.run(stage);
   rep.engine = job.stats();
-  AnalyzeOutput out(output, s.points, stage.scales(), s.spacing, input, commandLine, config);
+  io::AttributeColumns columns;
+  bool normalStatus = false;
+  for (const auto& a : s.header.attributes) {
+    if (rep.normalsEstimated && a.first == "normal_status") normalStatus = true;
+    else columns.push_back(a);
+  }
+  AnalyzeOutput out(output, s.points, stage.scales(), s.spacing, input, commandLine, config, columns, normalStatus,
+                    job.faces());
   const size_t recBytes = stage.recordBytes();
   job.forEachChunk(1 << 14, [&](const PointSet& pts, const unsigned char* rec) { out.write(pts, rec, recBytes, rep); });
   out.commit();

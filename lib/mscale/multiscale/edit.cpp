@@ -20,11 +20,11 @@ std::vector<LevelRange> levelBands(size_t levels) {
 EditResult editSurface(const Analysis& a, const EditRequest& q) {
   const size_t n = a.points(), L = a.t.size();
   if (q.gains.size() != q.bands.size())
-    throw UsageError("edit: " + std::to_string(q.gains.size()) + " gains for " + std::to_string(q.bands.size()) +
+    throw UsageError("" + std::to_string(q.gains.size()) + " gains for " + std::to_string(q.bands.size()) +
                      " bands (give one gain per band b_0..b_" + std::to_string(q.bands.size() - 1) + ")");
   for (const auto& b : q.bands)
     if (!b.empty() && (b.first < 0 || size_t(b.last) >= L))
-      throw UsageError("edit: a band reaches beyond the " + std::to_string(L) + " levels of " + a.path);
+      throw UsageError("a band reaches beyond the " + std::to_string(L) + " levels of " + a.path);
   io::StoreReader r(a.path);
   const auto disp = r.readFloat("/multiscale/displacement");
   if (disp.size() != n * L * 3) throw InputError(a.path, "/multiscale/displacement is not N x L x 3");
