@@ -6,7 +6,9 @@
 #include "commands.h"
 #include "mscale/core/error.h"
 #include "mscale/io/hdf5_store.h"
+#include "mscale/io/scale_label.h"
 #include "mscale/io/scan_writer.h"
+#include "mscale/io/store_attributes.h"
 #include "options.h"
 
 namespace mscale::cli {
@@ -16,7 +18,7 @@ namespace {
 /// /gls/tau, ...; a name starting with '/' is a dataset path.
 std::string datasetOf(const io::StoreReader& r, const std::string& file, const std::string& field) {
   if (!field.empty() && field[0] == '/') return field;
-  for (const char* group : {"/points/", "/gls/", "/pertinence/", "/multiscale/", "/curvature/", "/igss/"}) {
+  for (const char* group : {"/points/", "/gls/", "/pertinence/", "/multiscale/", "/curvature/", "/igss/", "/points/attributes/"}) {
     const std::string d = group + field;
     if (r.has(d)) return d;
   }
@@ -26,13 +28,13 @@ std::string datasetOf(const io::StoreReader& r, const std::string& file, const s
 /// The keypoints of an `mscale igss` output as a point set with radius, response, t and
 /// scale_index properties (CloudCompare can draw each as a sphere of its radius).
 int exportKeypoints(const io::StoreReader& r, const std::string& file, const std::vector<double>& vertices,
-                    const std::string& output) {
+                    const std::string& output, const std::string& command) {
   if (!r.has("/igss/keypoints/vertex")) throw InputError(file, "no /igss/keypoints: not an `mscale igss` output");
   const auto vertex = r.readDouble("/igss/keypoints/vertex");
   PointSet out;
   io::ScanLayout layout;
   layout.points = vertex.size();
-  layout.comments = {"mscale keypoints of " + file};
+  layout.comments = {"mscale keypoints of " + file, "command: " + command};
   for (double v : vertex) {
     const size_t i = size_t(v);
     if (3 * i + 2 >= vertices.size()) throw InputError(file, "keypoint vertex " + std::to_string(i) + " out of range");
@@ -41,7 +43,7 @@ int exportKeypoints(const io::StoreReader& r, const std::string& file, const std
   for (const char* name : {"radius", "response", "t", "scale_index", "vertex"}) {
     Attribute a;
     a.name = name;
-    a.type = ScalarType::Float64;
+    a.type = std::string(name) == "scale_index" || std::string(name) == "vertex" ? ScalarType::Int32 : ScalarType::Float64;
     a.values = r.readDouble(std::string("/igss/keypoints/") + name);
     layout.attributes.emplace_back(a.name, a.type);
     out.attributes.push_back(std::move(a));
@@ -53,15 +55,36 @@ int exportKeypoints(const io::StoreReader& r, const std::string& file, const std
   atomic.commit();
   return 0;
 }
+/// The PLY type of an exported dataset: integers (indices, status bytes) stay integers, as
+/// 32 bits at most (PLY has no 64-bit type); everything else is float, as CloudCompare keeps it.
+ScalarType propertyType(io::H5Type t) {
+  switch (t) {
+    case io::H5Type::Float32: case io::H5Type::Float64: return ScalarType::Float32;
+    case io::H5Type::Int64: return ScalarType::Int32;
+    case io::H5Type::UInt64: return ScalarType::UInt32;
+    default: return scalarTypeOf(t);
+  }
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
 }  // namespace
 
 int cmdExport(int argc, char** argv) {
   Options o("export", "FILE.h5 -o OUT.ply --field NAME[,NAME...] [--scale l]",
             "Writes the points of an mscale HDF5 file as a binary PLY with the chosen per-point fields as\n"
-            "float properties. Fields of shape N x L need --scale l (0 = coarsest); N x 3 fields become\n"
-            "three properties NAME_x, NAME_y, NAME_z (normals become nx ny nz). --field level --scale l\n"
-            "writes the points of decomposition level l (P^l, seed 002 Eq. 3) of an analyze output.\n"
-            "Short names: normal, normal_status, tau, kappa, eta, variation, status, beta, displacement.\n"
+            "properties (float; integer datasets such as status bytes keep an integer type). Fields of shape\n"
+            "N x L need --scale l (0 = coarsest) and are named by the scale's value: beta_t0.0123 (t of\n"
+            "/scales/t), k1_r0.03 (the radius as given to `mscale curvature`: unit box or input units).\n"
+            "N x 3 fields become three properties NAME_x, NAME_y, NAME_z (normals become nx ny nz).\n"
+            "--field level --scale l writes the points of decomposition level l (P^l, seed 002 Eq. 3) of an\n"
+            "analyze output. The input's own attributes (/points/attributes: colours, intensity, ...) and,\n"
+            "for a mesh, its faces are always written; header comments give the command and each field's t\n"
+            "or radius. Short names: normal, normal_status, tau, kappa, eta, variation, status, beta,\n"
+            "displacement, and the input's attribute names.\n"
             "Of an `mscale igss` output: --field saliency (on the mesh, with its faces), --field curvature\n"
             "--scale s (saved step s), --field keypoints (the keypoints as points with radius, response, t).");
   o.positional("FILE", "an mscale .h5 file")
@@ -69,7 +92,7 @@ int cmdExport(int argc, char** argv) {
       .value("field", "NAMES", "comma-separated fields (default: normal if present)")
       .value("scale", "L", "scale index for N x L fields");
   if (!o.parse(argc, argv)) return 0;
-  if (!o.has("output")) throw UsageError("mscale export: -o OUT.ply is required");
+  if (!o.has("output")) throw UsageError("-o OUT.ply is required");
   const std::string file = o.get("FILE");
   io::StoreReader r(file);
   if (!r.hasAttribute("/", "complete") || r.intAttribute("/", "complete") != 1)
@@ -91,30 +114,28 @@ int cmdExport(int argc, char** argv) {
   out.positions = pos;
   io::ScanLayout layout;
   layout.points = n;
-  layout.comments = {"mscale export of " + file};
+  layout.comments = {"mscale export of " + file, "command: " + o.commandLine()};
+  if (r.hasAttribute("/", "input")) layout.comments.push_back("input: " + r.stringAttribute("/", "input"));
   if (std::find(fields.begin(), fields.end(), "keypoints") != fields.end()) {
-    if (fields.size() != 1) throw UsageError("mscale export: --field keypoints is written alone (a point set of its own)");
-    return exportKeypoints(r, file, pos, o.get("output"));
+    if (fields.size() != 1) throw UsageError("--field keypoints is written alone (a point set of its own)");
+    return exportKeypoints(r, file, pos, o.get("output"), o.commandLine());
   }
-  if (isMesh) {  // the saliency or curvature on the surface, for MeshLab
-    const auto f = r.readDouble("/mesh/faces");
-    out.faces.resize(f.size() / 3);
-    for (size_t i = 0; i < out.faces.size(); ++i)
-      out.faces[i] = {uint32_t(f[3 * i]), uint32_t(f[3 * i + 1]), uint32_t(f[3 * i + 2])};
-    layout.faces = out.faces.size();
-  }
+  // The mesh of an igss or curvature output, or the faces an analysed mesh kept.
+  out.faces = io::readMeshFaces(r, file, n);
+  layout.faces = out.faces.size();
+  auto addProperty = [&](Attribute a) {
+    layout.attributes.emplace_back(a.name, a.type);
+    out.attributes.push_back(std::move(a));
+  };
   for (const auto& f : fields) {
     if (f == "curvature" && r.has("/igss/curvature")) {  // S x V: one saved step
       const auto dims = r.dims("/igss/curvature");
-      if (!o.has("scale")) throw UsageError("mscale export: /igss/curvature has " + std::to_string(dims[0]) + " saved steps; give --scale");
+      if (!o.has("scale")) throw UsageError("/igss/curvature has " + std::to_string(dims[0]) + " saved steps; give --scale");
       const long long l = o.getInt("scale");
-      if (l < 0 || uint64_t(l) >= dims[0]) throw UsageError("mscale export: --scale must be in [0, " + std::to_string(dims[0] - 1) + "]");
-      Attribute a;
-      a.name = "curvature_s" + std::to_string(l);
-      a.type = ScalarType::Float32;
-      a.values = r.readDouble("/igss/curvature", uint64_t(l), 1);
-      layout.attributes.emplace_back(a.name, a.type);
-      out.attributes.push_back(std::move(a));
+      if (l < 0 || uint64_t(l) >= dims[0]) throw UsageError("--scale must be in [0, " + std::to_string(dims[0] - 1) + "]");
+      const io::ScaleLabel label = io::scaleLabel(r, "/igss/curvature", uint64_t(l));
+      addProperty({"curvature" + label.suffix, ScalarType::Float32, r.readDouble("/igss/curvature", uint64_t(l), 1)});
+      layout.comments.push_back("curvature" + label.suffix + ": /igss/curvature " + label.where);
       continue;
     }
     if (f == "level") {
@@ -123,9 +144,9 @@ int cmdExport(int argc, char** argv) {
       if (!r.has("/multiscale/base")) throw InputError(file, "no /multiscale/base: not an analyze output");
       const auto dims = r.dims("/multiscale/displacement");
       const uint64_t L = dims.size() == 3 ? dims[1] : 0;
-      if (!o.has("scale")) throw UsageError("mscale export: --field level needs --scale l (0 = coarsest, L = input)");
+      if (!o.has("scale")) throw UsageError("--field level needs --scale l (0 = coarsest, L = input)");
       const long long l = o.getInt("scale");
-      if (l < 0 || uint64_t(l) > L) throw UsageError("mscale export: --scale must be in [0, " + std::to_string(L) + "]");
+      if (l < 0 || uint64_t(l) > L) throw UsageError("--scale must be in [0, " + std::to_string(L) + "]");
       const auto base = r.readDouble("/multiscale/base");
       const auto disp = r.readFloat("/multiscale/displacement");
       for (uint64_t i = 0; i < n; ++i)
@@ -134,10 +155,14 @@ int cmdExport(int argc, char** argv) {
           for (uint64_t m = 0; m < uint64_t(l); ++m) v += double(disp[(i * L + m) * 3 + uint64_t(k)]);
           out.positions[3 * i + uint64_t(k)] = v;
         }
-      layout.comments.push_back("level " + std::to_string(l) + " of " + std::to_string(L));
+      const std::string level = "level: P^" + std::to_string(l) + " of P^0..P^" + std::to_string(L);
+      layout.comments.push_back(uint64_t(l) == L ? level + ", the input points"
+                                                 : level + ", the projection onto S(t_" + std::to_string(l) + ") " +
+                                                       io::scaleLabel(r, "/scales/t", uint64_t(l)).where);
       continue;
     }
     const std::string d = datasetOf(r, file, f);
+    if (d.rfind("/points/attributes/", 0) == 0) continue;  // written below with all the others
     const auto dims = r.dims(d);
     if (dims.empty() || dims[0] != n) throw InputError(file, d + " is not a per-point dataset");
     const auto v = r.readDouble(d);
@@ -151,29 +176,36 @@ int cmdExport(int argc, char** argv) {
     if (dims.size() >= 2) cols = dims[1];
     if (dims.size() == 3) inner = dims[2];
     const bool scaled = dims.size() == 3 || (dims.size() == 2 && dims[1] != 3);
+    io::ScaleLabel label;
     if (scaled) {
-      if (!o.has("scale")) throw UsageError("mscale export: " + d + " has " + std::to_string(cols) + " scales; give --scale");
+      if (!o.has("scale")) throw UsageError(d + " has " + std::to_string(cols) + " scales; give --scale");
       const long long l = o.getInt("scale");
-      if (l < 0 || uint64_t(l) >= cols) throw UsageError("mscale export: --scale must be in [0, " + std::to_string(cols - 1) + "]");
+      if (l < 0 || uint64_t(l) >= cols) throw UsageError("--scale must be in [0, " + std::to_string(cols - 1) + "]");
       pick = uint64_t(l);
+      label = io::scaleLabel(r, d, pick);
     }
     const uint64_t comps = scaled ? inner : cols;
     const uint64_t stride = dims.size() == 1 ? 1 : (dims.size() == 2 ? cols : cols * inner);
+    const ScalarType type = propertyType(r.type(d));
+    std::vector<std::string> names;
     for (uint64_t c = 0; c < comps; ++c) {
       Attribute a;
-      a.name = base + (comps == 3 ? std::string("_") + "xyz"[c] : comps > 1 ? "_" + std::to_string(c) : "");
-      if (scaled) a.name += "_l" + std::to_string(pick);
-      a.type = ScalarType::Float32;
+      a.name = base + (comps == 3 ? std::string("_") + "xyz"[c] : comps > 1 ? "_" + std::to_string(c) : "") + label.suffix;
+      a.type = type;
       a.values.resize(n);
       for (uint64_t i = 0; i < n; ++i) a.values[i] = v[i * stride + (scaled ? pick * inner : 0) + c];
-      layout.attributes.emplace_back(a.name, a.type);
-      out.attributes.push_back(std::move(a));
+      names.push_back(a.name);
+      addProperty(std::move(a));
     }
+    if (scaled) layout.comments.push_back(joined(names) + ": " + d + " " + label.where);
   }
+  // The input's own attributes, under their names and types, unless a field took the name.
+  for (auto& a : io::readAttributes(r, file, n))
+    if (!out.attribute(a.name)) addProperty(std::move(a));
   io::AtomicFile atomic(o.get("output"));
   auto w = io::createPlyWriter(atomic.tempPath(), layout);
   w->write(out);
-  if (isMesh) w->writeFaces(out.faces);
+  w->writeFaces(out.faces);
   w->close();
   atomic.commit();
   return 0;

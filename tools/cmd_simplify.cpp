@@ -27,9 +27,9 @@ int cmdSimplify(int argc, char** argv) {
       .flag("plain", "plain QSlim (no saliency)")
       .flag("quiet", "print nothing");
   if (!o.parse(argc, argv)) return 0;
-  if (!o.has("output")) throw UsageError("mscale simplify: -o OUT.ply is required");
-  if (!o.has("faces")) throw UsageError("mscale simplify: --faces F is required");
-  if (o.has("saliency") == o.on("plain")) throw UsageError("mscale simplify: give exactly one of --saliency FILE and --plain");
+  if (!o.has("output")) throw UsageError("-o OUT.ply is required");
+  if (!o.has("faces")) throw UsageError("--faces F is required");
+  if (o.has("saliency") == o.on("plain")) throw UsageError("give exactly one of --saliency FILE and --plain");
   const long long F = o.getInt("faces");
   if (F < 4) throw UsageError("--faces must be >= 4");
   const double lambda = o.getDouble("lambda");
@@ -49,7 +49,8 @@ int cmdSimplify(int argc, char** argv) {
   io::ScanLayout layout;
   layout.points = out.size();
   layout.faces = out.faces.size();
-  layout.comments = {"mscale simplify of " + input + (o.has("saliency") ? " weighted by " + o.get("saliency") : "")};
+  layout.comments = {"mscale simplify of " + input + (o.has("saliency") ? " weighted by " + o.get("saliency") : ""),
+                     "command: " + o.commandLine()};
   io::AtomicFile atomic(output);
   auto w = io::createPlyWriter(atomic.tempPath(), layout);
   w->write(out);

@@ -62,7 +62,11 @@ class PlyWriter final : public ScanWriter {
     std::string h = "ply\nformat ";
     h += e == PlyEncoding::Ascii ? "ascii" : e == PlyEncoding::BinaryBigEndian ? "binary_big_endian" : "binary_little_endian";
     h += " 1.0\ncomment written by mscale " MSCALE_VERSION "\n";
-    for (const auto& c : l.comments) h += "comment " + c + "\n";
+    for (std::string c : l.comments) {  // a line break in a comment would end the header line
+      std::replace(c.begin(), c.end(), '\n', ' ');
+      std::replace(c.begin(), c.end(), '\r', ' ');
+      h += "comment " + c + "\n";
+    }
     h += "element vertex " + std::to_string(l.points) + "\n";
     for (const char* n : {"x", "y", "z"}) h += std::string("property ") + plyTypeName(pos) + " " + n + "\n";
     if (l.normals)
@@ -389,7 +393,10 @@ std::unique_ptr<ScanWriter> createScanWriter(const std::string& path, const Scan
     const double zero[3] = {0, 0, 0};
     return createLasWriter(path, layout, 0, zero, 1e-4);
   }
-  throw UsageError(path + ": cannot write format '." + e + "' (use .ply, .pcd, .las or .xyz)");
+  if (e.empty())
+    throw UsageError(path + ": the file name has no extension, and mscale chooses the output format by it: name the "
+                            "file .ply, .pcd, .las or .xyz");
+  throw UsageError(path + ": cannot write format '." + e + "': mscale writes .ply, .pcd, .las or .xyz");
 }
 
 void writeScan(const std::string& path, const PointSet& points) {

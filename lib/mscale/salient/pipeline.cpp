@@ -90,11 +90,11 @@ void writeText(const std::string& path, const std::string& text) {
   f.commit();
 }
 
-void writePly(const std::string& path, const PointSet& p, const std::string& comment) {
+void writePly(const std::string& path, const PointSet& p, const std::vector<std::string>& comments) {
   io::ScanLayout layout;
   layout.points = p.size();
   layout.faces = p.faces.size();
-  layout.comments = {comment};
+  layout.comments = comments;
   for (const auto& a : p.attributes) layout.attributes.emplace_back(a.name, a.type);
   io::AtomicFile atomic(path);
   auto w = io::createPlyWriter(atomic.tempPath(), layout);
@@ -174,10 +174,13 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
     PointSet cls;
     cls.positions = mesh.positions;
     cls.faces = mesh.faces;
-    cls.attributes.push_back({"class", ScalarType::Float32, vertexClass});
+    cls.attributes.push_back({"class", ScalarType::Int32, vertexClass});
     cls.attributes.push_back({"saliency", ScalarType::Float32, s.saliency});
-    writePly(dir + "/classes" + tag + ".ply", cls, "mscale salient: class of the salient feature (-1: none), r = " +
-                                                        std::to_string(s.radius));
+    char radiusNote[128];
+    std::snprintf(radiusNote, sizeof radiusNote, "radius: %.9g (input units), radius index %zu of %zu", s.radius, si,
+                  run.scales.size());
+    writePly(dir + "/classes" + tag + ".ply", cls,
+             {"mscale salient: class of the salient feature (-1: none)", "command: " + info.command, radiusNote});
 
     JsonWriter vj;
     vj.beginObject().key("radius").value(s.radius).key("best").value(s.views.order.front()).key("ranking").beginArray();
@@ -196,7 +199,8 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
     vj.endArray().endObject();
     writeText(dir + "/viewpoints" + tag + ".json", vj.str() + "\n");
     sphere.attributes.push_back({"score", ScalarType::Float32, score});
-    writePly(dir + "/viewpoints" + tag + ".ply", sphere, "mscale salient: viewpoints with their visible saliency");
+    writePly(dir + "/viewpoints" + tag + ".ply", sphere,
+             {"mscale salient: viewpoints with their visible saliency", "command: " + info.command, radiusNote});
 
     std::vector<uint8_t> rgb(3 * V, 190);
     for (size_t v = 0; v < V; ++v)

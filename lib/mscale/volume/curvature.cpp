@@ -185,6 +185,7 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
   CurvatureField out;
   out.unitScale = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) / 2;
   if (!(out.unitScale > 0)) throw InputError(name, "all vertices coincide");
+  out.normalisedRadii = o.normalisedRadii;
   const size_t R = o.radii.size();
   out.vertices = V;
   out.estimates.resize(V * R);

@@ -28,6 +28,7 @@ struct CurvatureOptions {
 struct CurvatureField {
   std::vector<double> radii;  // absolute (input units)
   double unitScale = 1;       // input length per unit-box length: r_abs = r_unit * unitScale
+  bool normalisedRadii = true;  // the radii were given in the unit box (CurvatureOptions)
   size_t vertices = 0;
   std::vector<CurvatureEstimate> estimates;  // [v * radii.size() + r], curvatures in 1 / input unit
   std::vector<double> seconds;               // per radius: lattice and balls

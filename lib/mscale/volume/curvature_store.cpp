@@ -17,6 +17,8 @@ void writeCurvatureStore(const std::string& path, const io::StoreInfo& info, con
   w.createDataset("/curvature/radii", H5Type::Float64, {R}, "integral-invariant ball radii", "input length unit");
   w.writeRows("/curvature/radii", 0, R, f.radii.data());
   w.setDoubleAttribute("/curvature/radii", "unit_box_scale", f.unitScale);
+  // How the user gave the radii, so that exported fields are named by the radius they asked for.
+  w.setStringAttribute("/curvature/radii", "given_in", f.normalisedRadii ? "unit box" : "input units");
   struct Scalar {
     const char* name;
     const char* description;
