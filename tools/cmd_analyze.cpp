@@ -23,7 +23,7 @@ multiscale::ScaleBound parseBound(const std::string& text, const char* what) {
   char* end = nullptr;
   b.value = std::strtod(v.c_str(), &end);
   if (v.empty() || *end != '\0' || !(b.value > 0) || !std::isfinite(b.value))
-    throw UsageError(std::string("mscale analyze: ") + what + " '" + text +
+    throw UsageError(std::string(what) + " '" + text +
                      "' must be a positive length or a multiple of the spacing such as 2x");
   return b;
 }
@@ -45,9 +45,9 @@ int cmdAnalyze(int argc, char** argv) {
       .flag("exact", "project on all points at every scale (no subsampling at coarse scales)")
       .engineFlags();
   if (!o.parse(argc, argv)) return 0;
-  if (!o.has("output")) throw UsageError("mscale analyze: -o OUT.h5 is required");
+  if (!o.has("output")) throw UsageError("-o OUT.h5 is required");
   const std::string out = o.get("output");
-  if (out.size() < 3 || out.substr(out.size() - 3) != ".h5") throw UsageError("mscale analyze: the output must be a .h5 file");
+  if (out.size() < 3 || out.substr(out.size() - 3) != ".h5") throw UsageError("the output must be a .h5 file");
   Config cfg;
   if (o.has("config"))
     cfg = Config::load(o.get("config"), "analyze",
@@ -55,7 +55,7 @@ int cmdAnalyze(int argc, char** argv) {
                        "projection_min_neighbours,k_max");
   multiscale::AnalyzeParams p;
   const double L = o.given("scales") ? o.getDouble("scales") : cfg.number("scales").value_or(o.getDouble("scales"));
-  if (L < 2 || L > 200 || L != std::floor(L)) throw UsageError("mscale analyze: --scales must be an integer in [2, 200]");
+  if (L < 2 || L > 200 || L != std::floor(L)) throw UsageError("--scales must be an integer in [2, 200]");
   p.scales = size_t(L);
   p.scaleMin = parseBound(o.given("scale-min") ? o.get("scale-min") : cfg.text("scale_min").value_or(o.get("scale-min")), "--scale-min");
   p.scaleMax = parseBound(o.given("scale-max") ? o.get("scale-max") : cfg.text("scale_max").value_or(o.get("scale-max")), "--scale-max");
@@ -65,10 +65,10 @@ int cmdAnalyze(int argc, char** argv) {
   p.projection.maxIterations = unsigned(cfg.number("projection_max_iterations").value_or(p.projection.maxIterations));
   p.projectionMinNeighbours = cfg.number("projection_min_neighbours").value_or(p.projectionMinNeighbours);
   if (o.on("exact")) p.projectionMinNeighbours = 0;
-  if (p.projectionMinNeighbours < 0) throw UsageError("mscale analyze: projection_min_neighbours must be >= 0");
-  if (!(p.pertinence.hV > 0) || !(p.pertinence.HV > p.pertinence.hV)) throw UsageError("mscale analyze: need 0 < h_v < H_v");
+  if (p.projectionMinNeighbours < 0) throw UsageError("projection_min_neighbours must be >= 0");
+  if (!(p.pertinence.hV > 0) || !(p.pertinence.HV > p.pertinence.hV)) throw UsageError("need 0 < h_v < H_v");
   if (!(p.projection.tolerance > 0) || p.projection.maxIterations < 1)
-    throw UsageError("mscale analyze: projection_tolerance must be > 0 and projection_max_iterations >= 1");
+    throw UsageError("projection_tolerance must be > 0 and projection_max_iterations >= 1");
   const auto rep = multiscale::runAnalyze(o.get("IN"), out, p, engineOptions(o, out), o.commandLine());
   if (!o.on("quiet")) {
     const uint64_t total = rep.points * rep.scales.size();

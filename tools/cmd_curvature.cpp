@@ -1,5 +1,5 @@
-// mscale curvature MESH -o OUT.h5 [--radii r1,r2,...]: integral-invariant principal curvatures
-// of a closed mesh at several radii (seed 001 §3.1).
+// mscale curvature IN -o OUT.h5 [--radii r1,r2,...]: integral-invariant principal curvatures
+// of a mesh (closed or open) or an oriented point cloud at several radii (seed 001 §3.1).
 #include <cstdio>
 #include <memory>
 
@@ -17,14 +17,19 @@ namespace mscale::cli {
 
 int cmdCurvature(int argc, char** argv) {
   keepLargeAllocations();
-  Options o("curvature", "MESH -o OUT.h5 [--radii r1,r2,...] [--absolute]",
-            "Integral invariants (seed 001 §3.1): for each vertex of a closed mesh and each radius r, the volume\n"
-            "and covariance of the ball B_r(vertex) intersected with the solid give k1 >= k2, their directions,\n"
+  Options o("curvature", "IN -o OUT.h5 [--radii r1,r2,...] [--absolute]",
+            "Integral invariants (seed 001 §3.1): for each vertex (or point) and each radius r, the volume and\n"
+            "covariance of the ball B_r(vertex) intersected with the solid give k1 >= k2, their directions,\n"
             "the outward normal (covariance), the mean curvature (volume) and the Gaussian curvature k1 k2.\n"
+            "IN is one of: a closed triangle mesh (the solid it bounds); an open mesh, manifold and consistently\n"
+            "oriented (the solid on the side its normals point away from; balls reaching past its boundary get\n"
+            "status 3, unreliable); an oriented point cloud, normals pointing out of the solid (`mscale normals`\n"
+            "estimates them; a sheet of oriented disks, its boundary flagged like a mesh's). Meshes: PLY, OBJ, OFF;\n"
+            "clouds: any format mscale reads. --engine vdb takes closed meshes only.\n"
             "Radii are in the unit box (the model's largest bounding-box side spans [-1, 1], seed 001 §4.3)\n"
             "unless --absolute. Curvatures are in 1 / (input length unit). `mscale export OUT.h5 -o C.ply\n"
             "--field k1,k2,mean --scale r` writes the mesh with the curvatures at radius index r.");
-  o.positional("MESH", "a closed triangle mesh (PLY, OBJ, OFF)")
+  o.positional("IN", "a closed or open triangle mesh (PLY, OBJ, OFF), or an oriented point cloud")
       .value("output", "OUT", "output .h5 (-o)")
       .value("radii", "LIST", "comma-separated ball radii", "0.03,0.1")
       .flag("absolute", "radii in the input's length unit instead of the unit box")
@@ -33,7 +38,7 @@ int cmdCurvature(int argc, char** argv) {
       .value("threads", "N", "worker threads (0: all cores)", "0")
       .flag("quiet", "no progress line");
   if (!o.parse(argc, argv)) return 0;
-  if (!o.has("output")) throw UsageError("mscale curvature: -o OUT.h5 is required");
+  if (!o.has("output")) throw UsageError("-o OUT.h5 is required");
   volume::CurvatureOptions opt;
   opt.radii = o.getPositiveList("radii");
   const std::string list = o.get("radii");
@@ -47,7 +52,7 @@ int cmdCurvature(int argc, char** argv) {
   if (threads < 0) throw UsageError("--threads must be >= 0");
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
-  const std::string input = o.get("MESH"), output = o.get("output");
+  const std::string input = o.get("IN"), output = o.get("output");
   io::checkWritable(output);
   const PointSet mesh = io::readScan(input);
   Progress progress("curvature", opt.radii.size(), "radii", o.on("quiet"));

@@ -45,7 +45,7 @@ int cmdIgss(int argc, char** argv) {
       .value("threads", "N", "worker threads (0: all cores)", "0")
       .flag("quiet", "no progress line");
   if (!o.parse(argc, argv)) return 0;
-  if (!o.has("output")) throw UsageError("mscale igss: -o OUT.h5 is required");
+  if (!o.has("output")) throw UsageError("-o OUT.h5 is required");
   igss::IgssOptions opt;
   const long long steps = o.getInt("steps"), save = o.getInt("save-every"), parts = o.getInt("partitions");
   const long long threads = o.getInt("threads");

@@ -31,7 +31,7 @@ int cmdNormals(int argc, char** argv) {
       .flag("recompute", "recompute normals the input already has")
       .engineFlags();
   if (!o.parse(argc, argv)) return 0;
-  if (!o.has("output")) throw UsageError("mscale normals: -o OUT is required");
+  if (!o.has("output")) throw UsageError("-o OUT is required");
   // Values: a flag the user gave, else the --config file's [normals] table, else the default.
   Config cfg;
   if (o.has("config"))
@@ -44,19 +44,19 @@ int cmdNormals(int argc, char** argv) {
   };
   fit::NormalParams p;
   const double k = *number("k", "k");
-  if (k < 3 || k > 1000 || k != std::floor(k)) throw UsageError("mscale normals: k must be an integer between 3 and 1000");
+  if (k < 3 || k > 1000 || k != std::floor(k)) throw UsageError("k must be an integer between 3 and 1000");
   p.k = unsigned(k);
   if (auto r = number("radius", "radius"); r && *r != 0) {
-    if (!(*r > 0)) throw UsageError("mscale normals: --radius must be > 0");
+    if (!(*r > 0)) throw UsageError("--radius must be > 0");
     p.radius = *r;
   }
   if (auto r = number("max-radius", "max_radius"); r && *r != 0) {
-    if (p.radius > 0) throw UsageError("mscale normals: --radius and --max-radius exclude each other");
-    if (!(*r > 0)) throw UsageError("mscale normals: --max-radius must be > 0");
+    if (p.radius > 0) throw UsageError("--radius and --max-radius exclude each other");
+    if (!(*r > 0)) throw UsageError("--max-radius must be > 0");
     p.maxRadius = *r;
   }
   if (auto s = cfg.number("max_radius_spacings")) {
-    if (!(*s > 0)) throw UsageError("mscale normals: max_radius_spacings must be > 0");
+    if (!(*s > 0)) throw UsageError("max_radius_spacings must be > 0");
     p.maxRadiusSpacings = *s;
   }
   if (o.has("viewpoint")) {
@@ -64,7 +64,7 @@ int cmdNormals(int argc, char** argv) {
     p.viewpoint = std::array<double, 3>{v[0], v[1], v[2]};
   }
   p.cellSpacings = *number("orient-cell", "orient_cell");
-  if (p.cellSpacings < 0) throw UsageError("mscale normals: --orient-cell must be >= 0");
+  if (p.cellSpacings < 0) throw UsageError("--orient-cell must be >= 0");
   p.recompute = o.on("recompute") || cfg.boolean("recompute").value_or(false);
   const std::string out = o.get("output");
   const auto rep = fit::runNormals(o.get("IN"), out, p, engineOptions(o, out), o.commandLine());

@@ -23,8 +23,11 @@ int cmdSalient(int argc, char** argv) {
             "configs/salient.toml), spin images of the salient features, classical MDS to 2-D and k-means with\n"
             "Pham's f(K), and viewpoints ranked by visible saliency. Writes OUTDIR/curvature.h5, salient.json and,\n"
             "per radius index s, features_s.json, embedding_s.svg, classes_s.ply, viewpoints_s.json,\n"
-            "viewpoints_s.ply and view_s.png.");
-  o.positional("MESH", "a closed triangle mesh (PLY, OBJ, OFF)")
+            "viewpoints_s.ply and view_s.png.\n"
+            "MESH is a triangle mesh (PLY, OBJ, OFF), closed or open (manifold and consistently oriented; near an\n"
+            "open mesh's boundary the curvature is flagged unreliable). Point clouds are refused: descriptors\n"
+            "grow along mesh edges (`mscale curvature` takes oriented clouds).");
+  o.positional("MESH", "a closed or open triangle mesh (PLY, OBJ, OFF); not a point cloud")
       .value("output", "OUTDIR", "output folder (-o)")
       .value("radii", "LIST", "comma-separated ball radii", "0.03,0.1")
       .flag("absolute", "radii in the input's length unit instead of the unit box")
@@ -35,7 +38,7 @@ int cmdSalient(int argc, char** argv) {
       .value("threads", "N", "worker threads (0: all cores)", "0")
       .flag("quiet", "no progress line");
   if (!o.parse(argc, argv)) return 0;
-  if (!o.has("output")) throw UsageError("mscale salient: -o OUTDIR is required");
+  if (!o.has("output")) throw UsageError("-o OUTDIR is required");
   salient::SalientOptions opt;
   Config cfg;
   if (o.has("config"))

@@ -1,4 +1,6 @@
 // mscale synth SHAPE -n N -o FILE: deterministic synthetic scans with a JSON truth sidecar.
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 
 #include "commands.h"
@@ -13,7 +15,8 @@ int cmdSynth(int argc, char** argv) {
   Options o("synth", "SHAPE -n N -o FILE [options]",
             "Writes N samples of SHAPE (plane-waves, sphere, torus, golfball, bumpy-sphere) with exact\n"
             "normals to FILE (.ply .pcd .las .xyz), and the ground truth to FILE.json. Sample i is a pure\n"
-            "function of (parameters, seed, i): any N, chunking or thread count gives the same points.");
+            "function of (parameters, seed, i): any N, chunking or thread count gives the same points.\n"
+            "LAS has no normal field: a .las FILE has the points without their normals (says so on stderr).");
   o.positional("SHAPE", "plane-waves | sphere | torus | golfball | bumpy-sphere")
       .value("points", "N", "number of points (-n)", "100000")
       .value("output", "FILE", "output file (-o)")
@@ -33,18 +36,18 @@ int cmdSynth(int argc, char** argv) {
       .value("bump-frequency", "F", "bumpy-sphere: bump frequency", "6")
       .flag("quiet", "no progress output");
   if (!o.parse(argc, argv)) return 0;
-  if (!o.has("output")) throw UsageError("mscale synth: -o FILE is required");
+  if (!o.has("output")) throw UsageError("-o FILE is required");
   synth::ShapeParams p;
   p.shape = o.get("SHAPE");
   const long long n = o.getInt("points");
-  if (n <= 0) throw UsageError("mscale synth: -n must be positive");
+  if (n <= 0) throw UsageError("-n must be positive");
   p.points = uint64_t(n);
   p.noise = o.getDouble("noise");
   p.seed = uint64_t(o.getInt("seed"));
   const std::string sampling = o.get("sampling");
   if (sampling == "uniform") p.sampling = synth::Sampling::Uniform;
   else if (sampling == "jittered") p.sampling = synth::Sampling::Jittered;
-  else throw UsageError("mscale synth: --sampling must be uniform or jittered");
+  else throw UsageError("--sampling must be uniform or jittered");
   const auto off = parseDoubleList(o.get("offset"), "--offset", 3);
   p.offset = {off[0], off[1], off[2]};
   p.radius = o.getDouble("radius");
@@ -57,7 +60,13 @@ int cmdSynth(int argc, char** argv) {
   p.dimpleDepth = o.getDouble("dimple-depth");
   p.bumpAmplitude = o.getDouble("bump-amplitude");
   p.bumpFrequency = o.getDouble("bump-frequency");
-  synth::writeSynthetic(p, o.get("output"), o.on("quiet"));
+  const std::string out = o.get("output");
+  std::string ext = out.substr(std::min(out.size(), out.find_last_of('.') + 1));
+  for (char& ch : ext) ch = char(std::tolower((unsigned char)ch));
+  if (ext == "las")  // a loss the user did not ask for: said even with --quiet
+    std::fprintf(stderr, "synth: %s: LAS has no normal field, so the exact normals are dropped; write .ply or "
+                         ".pcd to keep them\n", out.c_str());
+  synth::writeSynthetic(p, out, o.on("quiet"));
   if (!o.on("quiet"))
     std::fprintf(stderr, "wrote %llu points of %s to %s (truth in %s.json)\n", (unsigned long long)p.points,
                  p.shape.c_str(), o.get("output").c_str(), o.get("output").c_str());

@@ -29,7 +29,7 @@ const Command kCommands[] = {
     {"edit", mscale::cli::cmdEdit, "equalizer editing of surface features, global or local (seed 002 §5)"},
     {"igss", mscale::cli::cmdIgss, "intrinsic geometric scale space of a mesh by Ricci flow: keypoints, saliency (seed 000)"},
     {"simplify", mscale::cli::cmdSimplify, "saliency-guided QSlim simplification of a mesh (seed 000 §4.1)"},
-    {"curvature", mscale::cli::cmdCurvature, "integral-invariant principal curvatures of a closed mesh at several radii (seed 001)"},
+    {"curvature", mscale::cli::cmdCurvature, "integral-invariant principal curvatures of a mesh or an oriented cloud at several radii (seed 001)"},
     {"salient", mscale::cli::cmdSalient, "multi-scale salient features, classification, viewpoints (seed 001)"},
     {"export", mscale::cli::cmdExport, "per-point fields of an mscale HDF5 file as PLY properties"},
 #endif

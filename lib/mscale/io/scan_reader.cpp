@@ -81,8 +81,14 @@ std::unique_ptr<ScanReader> openScan(const std::string& path) {
   if (ext == "obj") return openObj(path);
   if (ext == "off") return openOff(path);
   if (ext == "conf") return openConf(path);
-  throw InputError(path, "unknown format '." + ext +
-                             "' (supported: .ply .pcd .las .xyz .pts .txt .asc .obj .off, and scanalyze .conf)");
+  static const char* kReadable = ".ply, .pcd, .las, .xyz, .pts, .txt, .asc, .obj, .off or a scanalyze .conf";
+  if (ext.empty())
+    throw InputError(path, std::string("the file name has no extension, and mscale tells a scan's format by it: name "
+                                       "the file ") + kReadable);
+  if (ext == "h5" || ext == "hdf5")
+    throw InputError(path, "an HDF5 file, not a scan: mscale's HDF5 outputs are read by `mscale scales`, `edit` and "
+                           "`export`; a scan is " + std::string(kReadable));
+  throw InputError(path, "unknown format '." + ext + "': mscale reads " + kReadable);
 }
 
 PointSet readScan(const std::string& path, ScanHeader* header, uint64_t* nanDropped) {

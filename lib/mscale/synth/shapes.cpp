@@ -81,21 +81,21 @@ double torusMinorAngle(double u, double R, double r) {
 void validate(const ShapeParams& p) {
   const std::string& s = p.shape;
   if (s != "plane-waves" && s != "sphere" && s != "torus" && s != "golfball" && s != "bumpy-sphere")
-    throw UsageError("synth: unknown shape '" + s + "' (plane-waves, sphere, torus, golfball, bumpy-sphere)");
-  if (p.points == 0) throw UsageError("synth: -n must be at least 1");
-  if (!(p.noise >= 0)) throw UsageError("synth: --noise must be >= 0");
-  if (!(p.radius > 0)) throw UsageError("synth: --radius must be > 0");
+    throw UsageError("unknown shape '" + s + "' (plane-waves, sphere, torus, golfball, bumpy-sphere)");
+  if (p.points == 0) throw UsageError("-n must be at least 1");
+  if (!(p.noise >= 0)) throw UsageError("--noise must be >= 0");
+  if (!(p.radius > 0)) throw UsageError("--radius must be > 0");
   if (s == "torus" && !(p.minorRadius > 0 && p.minorRadius < p.radius))
-    throw UsageError("synth: torus needs 0 < --minor-radius < --radius");
+    throw UsageError("torus needs 0 < --minor-radius < --radius");
   if (s == "plane-waves") {
     if (p.wavelengths.size() != p.amplitudes.size() || p.wavelengths.empty())
-      throw UsageError("synth: plane-waves needs as many --amplitudes as --wavelengths");
+      throw UsageError("plane-waves needs as many --amplitudes as --wavelengths");
     for (double l : p.wavelengths)
-      if (!(l > 0)) throw UsageError("synth: wavelengths must be > 0");
-    if (!(p.size > 0)) throw UsageError("synth: --size must be > 0");
+      if (!(l > 0)) throw UsageError("wavelengths must be > 0");
+    if (!(p.size > 0)) throw UsageError("--size must be > 0");
   }
   if (s == "golfball" && (p.dimples == 0 || !(p.dimpleRadius > 0) || !(p.dimpleDepth >= 0)))
-    throw UsageError("synth: golfball needs --dimples > 0, --dimple-radius > 0, --dimple-depth >= 0");
+    throw UsageError("golfball needs --dimples > 0, --dimple-radius > 0, --dimple-depth >= 0");
 }
 
 std::vector<std::array<double, 3>> dimpleCentres(const ShapeParams& p) {
@@ -120,7 +120,7 @@ Sample radialSampleAt(const ShapeParams& p, const std::array<double, 3>& w) {
                          a * f * sx * sy * std::cos(f * w[2])};
     return radial(r, g, w);
   }
-  if (shape != "golfball") throw UsageError("synth: '" + shape + "' is not a radial shape");
+  if (shape != "golfball") throw UsageError("'" + shape + "' is not a radial shape");
   static thread_local std::vector<std::array<double, 3>> centres;
   if (centres.size() != p.dimples) centres = dimpleCentres(p);
   const double R = p.radius, rd = p.dimpleRadius, cosLimit = std::cos(std::min(kPi, rd / R));
@@ -239,6 +239,9 @@ void writeSynthetic(const ShapeParams& p, const std::string& path, bool quiet) {
     if (ext == "ply") w = io::createPlyWriter(file.tempPath(), layout);
     else if (ext == "pcd") w = io::createPcdWriter(file.tempPath(), layout);
     else if (ext == "xyz" || ext == "pts" || ext == "txt") w = io::createXyzWriter(file.tempPath(), layout);
+    else if (path.find_last_of('.') == std::string::npos || path.find_last_of('.') < path.find_last_of('/') + 1)
+      throw UsageError(path + ": the file name has no extension, and synth chooses the format by it: name the file "
+                              ".ply, .pcd, .las or .xyz");
     else throw UsageError(path + ": synth writes .ply, .pcd, .las or .xyz");
   }
   const uint64_t chunk = 1 << 16;
