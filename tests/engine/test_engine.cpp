@@ -179,3 +179,63 @@ TEST(Engine, TileSizeFollowsTheMemoryBudget) {
   EXPECT_EQ(tiles(1ull << 30), 1u);
   EXPECT_GT(tiles(8ull << 20), 4u);
 }
+
+TEST(Engine, ChunksCarryTheInputsAttributesAndTheJobKeepsItsFaces) {
+  const auto dir = test::tempDir("engine");
+  // A grid mesh with attributes of several on-disk types.
+  const int side = 60;
+  PointSet p;
+  p.attributes = {{"red", ScalarType::UInt8, {}}, {"intensity", ScalarType::UInt16, {}},
+                  {"confidence", ScalarType::Float32, {}}, {"scan", ScalarType::Int32, {}}};
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      const int i = y * side + x;
+      p.positions.insert(p.positions.end(), {x * 0.01, y * 0.01, 0.002 * std::sin(x * 0.7)});
+      p.attributes[0].values.push_back(i % 256);
+      p.attributes[1].values.push_back(i * 17 % 65536);
+      p.attributes[2].values.push_back(double(float(i * 0.001)));
+      p.attributes[3].values.push_back(-i);
+    }
+  for (int y = 0; y + 1 < side; ++y)
+    for (int x = 0; x + 1 < side; ++x) {
+      const uint32_t a = uint32_t(y * side + x);
+      p.faces.push_back({a, a + 1, a + uint32_t(side)});
+      p.faces.push_back({a + 1, a + uint32_t(side) + 1, a + uint32_t(side)});
+    }
+  io::writeScan(dir + "/m.ply", p);
+  PointSet bare;  // the same positions, nothing else
+  bare.positions = p.positions;
+  io::writeScan(dir + "/bare.ply", bare);
+  for (uint64_t tilePoints : {300u, 1u << 30}) {
+    engine::EngineOptions o;
+    o.threads = 2;
+    o.tilePoints = tilePoints;
+    o.quiet = true;
+    o.workDir = dir + "/w";
+    engine::Job job(dir + "/m.ply", o);
+    job.scan();
+    NeighbourhoodDigest stage(0.04);  // as runDigest
+    job.run(stage);
+    EXPECT_EQ(job.faces(), p.faces);
+    std::vector<Attribute> got(p.attributes.size());
+    std::vector<unsigned char> records;
+    job.forEachChunk(777, [&](const PointSet& c, const unsigned char* rec) {
+      ASSERT_EQ(c.attributes.size(), p.attributes.size());
+      for (size_t a = 0; a < got.size(); ++a) {
+        got[a].name = c.attributes[a].name;
+        got[a].type = c.attributes[a].type;
+        got[a].values.insert(got[a].values.end(), c.attributes[a].values.begin(), c.attributes[a].values.end());
+      }
+      records.insert(records.end(), rec, rec + c.size() * 24);
+    });
+    job.finish();
+    for (size_t a = 0; a < got.size(); ++a) {
+      EXPECT_EQ(got[a].name, p.attributes[a].name);
+      EXPECT_EQ(got[a].type, p.attributes[a].type);
+      EXPECT_EQ(got[a].values, p.attributes[a].values) << p.attributes[a].name << ", tile points " << tilePoints;
+    }
+    // Attributes ride along; they change no record.
+    const auto bareRun = runDigest(dir + "/bare.ply", dir + "/w1", tilePoints, 2);
+    EXPECT_TRUE(records == bareRun);
+  }
+}

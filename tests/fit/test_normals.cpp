@@ -318,3 +318,74 @@ TEST(Normals, ExportToPlyAndInfoJson) {
                           "\"has_normals\": true", "\"nan_dropped\": 0", "\"spacing\": "})
     EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
 }
+
+namespace {
+/// The number after "KEY = " in a TOML text; NaN when absent.
+double tomlNumber(const std::string& text, const std::string& key) {
+  const size_t at = text.find(key + " = ");
+  return at == std::string::npos ? NAN : std::strtod(text.c_str() + at + key.size() + 3, nullptr);
+}
+}  // namespace
+
+TEST(Normals, KeepTheInputsAttributesAndFacesInPlyAndHdf5) {
+  const auto dir = test::tempDir("normals");
+  PointSet in = test::attributedSheet(40, 0.01);
+  // An input attribute named like the one normals writes is replaced, not doubled.
+  in.attributes.push_back({"normal_status", ScalarType::UInt16, std::vector<double>(in.size(), 9.0)});
+  io::writeScan(dir + "/m.ply", in);
+  auto r = test::runMscale("normals '" + dir + "/m.ply' -o '" + dir + "/n.ply' --tile-points 500 --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  io::ScanHeader h;
+  const PointSet out = io::readScan(dir + "/n.ply", &h);
+  EXPECT_EQ(out.positions, in.positions);
+  EXPECT_EQ(out.faces, in.faces);
+  ASSERT_EQ(out.attributes.size(), in.attributes.size());
+  EXPECT_EQ(out.attributes[0].name, "normal_status");
+  EXPECT_EQ(out.attributes[0].type, ScalarType::UInt8);
+  for (double s : out.attributes[0].values) EXPECT_LE(s, 2.0);
+  for (size_t a = 0; a + 1 < in.attributes.size(); ++a) {
+    const Attribute& got = out.attributes[a + 1];
+    EXPECT_EQ(got.name, in.attributes[a].name);
+    EXPECT_EQ(got.type, in.attributes[a].type) << got.name;
+    EXPECT_EQ(got.values, in.attributes[a].values) << got.name;
+  }
+  bool command = false;
+  for (const auto& c : h.comments) command = command || c.rfind("command: mscale normals ", 0) == 0;
+  EXPECT_TRUE(command) << "the PLY header records the command";
+
+  r = test::runMscale("normals '" + dir + "/m.ply' -o '" + dir + "/n.h5' --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  io::StoreReader s(dir + "/n.h5");
+  EXPECT_FALSE(s.has("/points/attributes/normal_status"));
+  EXPECT_EQ(s.members("/points/attributes"),
+            (std::vector<std::string>{"red", "green", "blue", "intensity", "classification", "confidence"}));
+  EXPECT_EQ(s.type("/points/attributes/red"), io::H5Type::UInt8);
+  EXPECT_EQ(s.type("/points/attributes/intensity"), io::H5Type::UInt16);
+  EXPECT_EQ(s.type("/points/attributes/confidence"), io::H5Type::Float32);
+  for (size_t a = 0; a + 1 < in.attributes.size(); ++a)
+    EXPECT_EQ(s.readDouble("/points/attributes/" + in.attributes[a].name), in.attributes[a].values) << in.attributes[a].name;
+  const auto f = s.readDouble("/mesh/faces");
+  ASSERT_EQ(f.size(), 3 * in.faces.size());
+  for (size_t i = 0; i < in.faces.size(); ++i)
+    for (size_t k = 0; k < 3; ++k) EXPECT_EQ(f[3 * i + k], double(in.faces[i][k]));
+}
+
+TEST(Normals, TheConfigEchoGivesTheMaxRadiusActuallyUsed) {
+  const auto dir = test::tempDir("normals");
+  const std::string in = makeScan(dir, "p.ply", shape("sphere", 4000));
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/a.h5' --recompute --quiet").exitCode, 0);
+  const std::string config = io::StoreReader(dir + "/a.h5").stringAttribute("/", "config");
+  const double used = tomlNumber(config, "max_radius"), spacing = tomlNumber(config, "# spacing (estimated)");
+  ASSERT_TRUE(spacing > 0) << config;
+  EXPECT_NEAR(used, 10 * spacing, 1e-12 * used) << "0 = 10 x spacing, echoed as the value used:\n" << config;
+  // Rerun with the echo and with that radius given: the same normals.
+  test::writeText(dir + "/eff.toml", config);
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/b.h5' --recompute --quiet --config '" + dir + "/eff.toml'").exitCode, 0);
+  EXPECT_EQ(readNormals(dir + "/b.h5").n, readNormals(dir + "/a.h5").n);
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/c.h5' --recompute --quiet --max-radius 0.05").exitCode, 0);
+  EXPECT_EQ(tomlNumber(io::StoreReader(dir + "/c.h5").stringAttribute("/", "config"), "max_radius"), 0.05);
+  ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/d.h5' --recompute --quiet --radius 0.1").exitCode, 0);
+  const std::string radius = io::StoreReader(dir + "/d.h5").stringAttribute("/", "config");
+  EXPECT_EQ(tomlNumber(radius, "max_radius"), 0.0) << "radius mode uses no max_radius:\n" << radius;
+  EXPECT_EQ(tomlNumber(radius, "radius"), 0.1);
+}

@@ -52,7 +52,11 @@ std::vector<BadCase> corpus() {
   std::vector<BadCase> c;
   c.push_back({"empty", "empty.ply", "", "empty file"});
   c.push_back({"missing", "missing.ply", "<none>", "cannot open"});
-  c.push_back({"unknown_format", "a.foo", "hello", "unknown format"});
+  c.push_back({"unknown_format", "a.foo", "hello", "unknown format '.foo': mscale reads .ply, .pcd, .las"});
+  c.push_back({"no_extension", "scan", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+               "property float z\nend_header\n0 0 0\n", "the file name has no extension, and mscale tells a scan's "
+               "format by it: name the file .ply, .pcd, .las"});
+  c.push_back({"hdf5_as_scan", "store.h5", "\x89HDF\r\n\x1a\n", "an HDF5 file, not a scan"});
   c.push_back({"laz_extension", "a.laz", "LASF", "LAZ"});
   {
     std::string h = lasHeader(0x80 | 3, 0, 34);

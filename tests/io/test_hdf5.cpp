@@ -66,3 +66,140 @@ TEST(Hdf5Store, UncommittedFilesVanishAndOrderIsEnforced) {
   test::writeText(dir + "/fake.h5", "not hdf5");
   EXPECT_THROW(io::StoreReader(dir + "/fake.h5"), InputError);
 }
+
+#include <hdf5.h>
+
+#include "mscale/io/store_attributes.h"
+
+namespace {
+/// The character set and variable-length flag of a string attribute, read with HDF5 itself.
+std::pair<H5T_cset_t, bool> stringKind(const std::string& file, const char* object, const char* name) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t a = H5Aopen_by_name(f, object, name, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t t = H5Aget_type(a);
+  const std::pair<H5T_cset_t, bool> k = {H5Tget_cset(t), H5Tis_variable_str(t) > 0};
+  H5Tclose(t);
+  H5Aclose(a);
+  H5Fclose(f);
+  return k;
+}
+}  // namespace
+
+TEST(Hdf5Store, StringAttributesAreVariableLengthUtf8AndOldFixedOnesStillRead) {
+  const auto dir = test::tempDir("h5");
+  const std::string text = "pertinence beta (seed 002 §4.2), ½ µm";
+  {
+    io::StoreWriter w(dir + "/u.h5", {"mscale test §", "[x]\n", "scan é.ply", 2});
+    w.createDataset("/points/beta", io::H5Type::Float32, {2}, text, "µm");
+    const float v[2] = {1, 2};
+    w.writeRows("/points/beta", 0, 2, v);
+    w.commit();
+  }
+  for (const auto& [object, name] : std::vector<std::pair<const char*, const char*>>{
+           {"/", "command"}, {"/", "config"}, {"/", "input"}, {"/", "format"}, {"/points/beta", "description"}, {"/points/beta", "units"}}) {
+    const auto kind = stringKind(dir + "/u.h5", object, name);
+    EXPECT_EQ(kind.first, H5T_CSET_UTF8) << object << ":" << name;
+    EXPECT_TRUE(kind.second) << object << ":" << name << " is variable-length (h5py reads str)";
+  }
+  io::StoreReader r(dir + "/u.h5");
+  EXPECT_EQ(r.stringAttribute("/points/beta", "description"), text);
+  EXPECT_EQ(r.stringAttribute("/points/beta", "units"), "µm");
+  EXPECT_EQ(r.stringAttribute("/", "input"), "scan é.ply");
+  EXPECT_EQ(r.stringAttribute("/", "command"), "mscale test §");
+
+  // A fixed-length ASCII attribute, as files of earlier versions have.
+  hid_t f = H5Fcreate((dir + "/old.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, 6);
+  hid_t s = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(f, "format", t, s, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, t, "mscale");
+  H5Aclose(a), H5Sclose(s), H5Tclose(t), H5Fclose(f);
+  EXPECT_EQ(io::StoreReader(dir + "/old.h5").stringAttribute("/", "format"), "mscale");
+}
+
+TEST(Hdf5Store, EveryScanTypeIsStoredAsItselfAndGroupsKeepCreationOrder) {
+  const auto dir = test::tempDir("h5");
+  const ScalarType types[] = {ScalarType::Int8,  ScalarType::UInt8,  ScalarType::Int16,  ScalarType::UInt16, ScalarType::Int32,
+                              ScalarType::UInt32, ScalarType::Int64, ScalarType::UInt64, ScalarType::Float32, ScalarType::Float64};
+  const std::vector<double> values = {-3, 0, 7, 100, 120};
+  {
+    io::StoreWriter w(dir + "/t.h5", {"c", "", "in", 5});
+    w.createGroup("/columns", "in creation order");
+    for (ScalarType st : types) {
+      const std::string d = std::string("/columns/z_") + plyTypeName(st);  // creation order differs from name order
+      w.createDataset(d, io::h5TypeOf(st), {5}, "column");
+      std::vector<unsigned char> buf(5 * scalarSize(st));
+      for (size_t i = 0; i < 5; ++i) {
+        const bool unsignedType = st == ScalarType::UInt8 || st == ScalarType::UInt16 || st == ScalarType::UInt32 || st == ScalarType::UInt64;
+        storeScalar(&buf[i * scalarSize(st)], st, unsignedType ? std::fabs(values[i]) : values[i]);
+      }
+      w.writeRows(d, 0, 5, buf.data());
+    }
+    w.commit();
+  }
+  io::StoreReader r(dir + "/t.h5");
+  std::vector<std::string> expected;
+  for (ScalarType st : types) expected.push_back(std::string("z_") + plyTypeName(st));
+  EXPECT_EQ(r.members("/columns"), expected);
+  EXPECT_EQ(r.stringAttribute("/columns", "description"), "in creation order");
+  for (ScalarType st : types) {
+    const std::string d = std::string("/columns/z_") + plyTypeName(st);
+    EXPECT_EQ(r.type(d), io::h5TypeOf(st)) << d;
+    EXPECT_EQ(io::scalarTypeOf(r.type(d)), st) << d;
+    EXPECT_EQ(r.readDouble(d)[2], 7.0) << d;
+  }
+  EXPECT_THROW(r.members("/nothing"), InputError);
+}
+
+TEST(StoreAttributes, ColumnsRoundTripInChunksAndFacesAreChecked) {
+  const auto dir = test::tempDir("h5");
+  const uint64_t n = 1000;
+  std::vector<Attribute> in = {{"red", ScalarType::UInt8, {}},
+                               {"intensity", ScalarType::UInt16, {}},
+                               {"confidence", ScalarType::Float32, {}},
+                               {"a/b", ScalarType::Int32, {}}};
+  for (uint64_t i = 0; i < n; ++i) {
+    in[0].values.push_back(double(i % 256));
+    in[1].values.push_back(double(i * 61 % 65536));
+    in[2].values.push_back(double(float(0.001 * double(i))));
+    in[3].values.push_back(-double(i));
+  }
+  const std::vector<Triangle> faces = {{0, 1, 2}, {2, 1, 999}};
+  io::AttributeColumns columns;
+  for (const auto& a : in) columns.emplace_back(a.name, a.type);
+  {
+    io::StoreWriter w(dir + "/a.h5", {"c", "", "in.ply", n});
+    io::createAttributeDatasets(w, columns, n, "in.ply");
+    for (uint64_t r0 = 0; r0 < n; r0 += 300) {  // in chunks, as the writers of a streamed run do
+      const uint64_t rows = std::min<uint64_t>(300, n - r0);
+      std::vector<Attribute> part = in;
+      for (auto& a : part) a.values = std::vector<double>(a.values.begin() + long(r0), a.values.begin() + long(r0 + rows));
+      io::writeAttributeRows(w, columns, r0, rows, part);
+    }
+    io::writeMeshFaces(w, faces, "triangles");
+    w.commit();
+  }
+  io::StoreReader r(dir + "/a.h5");
+  EXPECT_TRUE(r.has("/points/attributes/red"));
+  EXPECT_TRUE(r.has("/points/attributes/a_b"));  // '/' cannot be in an HDF5 name
+  EXPECT_EQ(r.type("/points/attributes/red"), io::H5Type::UInt8);
+  EXPECT_EQ(r.type("/points/attributes/intensity"), io::H5Type::UInt16);
+  EXPECT_NE(r.stringAttribute("/points/attributes/red", "description").find("uchar"), std::string::npos);
+  const auto back = io::readAttributes(r, dir + "/a.h5", n);
+  ASSERT_EQ(back.size(), 4u);
+  for (size_t a = 0; a < 3; ++a) {
+    EXPECT_EQ(back[a].name, in[a].name);
+    EXPECT_EQ(back[a].type, in[a].type);
+    EXPECT_EQ(back[a].values, in[a].values) << in[a].name;
+  }
+  EXPECT_EQ(back[3].values, in[3].values);
+  EXPECT_EQ(io::readMeshFaces(r, dir + "/a.h5", n), faces);
+  try {
+    io::readMeshFaces(r, dir + "/a.h5", 999);
+    FAIL() << "a face index past the vertices must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/mesh/faces row 1: vertex index 999"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(io::readAttributes(r, dir + "/a.h5", n + 1), InputError);
+}

@@ -185,7 +185,10 @@ TEST(Analyze, ExportLevelsAndFieldsConfigAndErrors) {
   r = test::runMscale("export '" + dir + "/a.h5' -o '" + dir + "/l0.ply' --field level,kappa,beta --scale 0");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   r = test::runMscale("info --json '" + dir + "/l0.ply'");
-  EXPECT_NE(r.out.find("\"attributes\": [\"kappa_l0\", \"beta_l0\"]"), std::string::npos) << r.out;
+  char t0[32];  // fields are named by their scale's value (t_0), not its index
+  std::snprintf(t0, sizeof t0, "%.4g", a.t[0]);
+  EXPECT_NE(r.out.find("\"attributes\": [\"kappa_t" + std::string(t0) + "\", \"beta_t" + t0 + "\"]"), std::string::npos)
+      << r.out;
   r = test::runMscale("export '" + dir + "/a.h5' -o '" + dir + "/x.ply' --field kappa");
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("give --scale"), std::string::npos) << r.err;

@@ -216,9 +216,17 @@ TEST(SalientCli, WritesEveryOutputOnGargoyle) {
   for (const char* f : {"curvature.h5", "salient.json", "features_s0.json", "features_s1.json", "embedding_s0.svg",
                         "classes_s1.ply", "viewpoints_s0.json", "viewpoints_s0.ply", "view_s0.png", "view_s1.png"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + f)) << f;
-  const PointSet c = io::readScan(dir + "/out/classes_s0.ply");
+  io::ScanHeader h;
+  const PointSet c = io::readScan(dir + "/out/classes_s0.ply", &h);
   EXPECT_EQ(c.size(), 10002u);
   ASSERT_NE(c.attribute("class"), nullptr);
+  EXPECT_EQ(c.attribute("class")->type, ScalarType::Int32) << "a class index is an integer";
+  bool command = false, radius = false;
+  for (const auto& line : h.comments) {
+    command = command || line.rfind("command: mscale salient ", 0) == 0;
+    radius = radius || line.rfind("radius: ", 0) == 0;
+  }
+  EXPECT_TRUE(command && radius) << "the header gives the command and the radius";
   const PointSet v = io::readScan(dir + "/out/viewpoints_s0.ply");
   EXPECT_EQ(v.size(), 32u);
 }

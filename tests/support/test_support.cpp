@@ -103,4 +103,31 @@ void expectRefused(const std::string& args, const std::string& needle) {
   EXPECT_NE(r.err.find(needle), std::string::npos) << "mscale " << args << ": no '" << needle << "' in\n" << r.err;
 }
 
+PointSet attributedSheet(int side, double h) {
+  PointSet p;
+  p.attributes = {{"red", ScalarType::UInt8, {}},       {"green", ScalarType::UInt8, {}},
+                  {"blue", ScalarType::UInt8, {}},      {"intensity", ScalarType::UInt16, {}},
+                  {"classification", ScalarType::UInt8, {}}, {"confidence", ScalarType::Float32, {}}};
+  const double L = side * h;
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      const int i = y * side + x;
+      const double px = x * h, py = y * h;
+      p.positions.insert(p.positions.end(), {px, py, 0.02 * L * std::sin(2 * M_PI * px / (0.25 * L)) +
+                                                         0.004 * L * std::sin(2 * M_PI * py / (0.05 * L))});
+      const double v[6] = {double(i % 256), double(i * 7 % 256), double(255 - i % 256), double(i * 131 % 65536),
+                           double(i % 7), double(float(0.5 + 0.5 * std::sin(0.01 * i)))};
+      for (int a = 0; a < 6; ++a) p.attributes[size_t(a)].values.push_back(v[a]);
+    }
+  for (int y = 0; y + 1 < side; ++y)
+    for (int x = 0; x + 1 < side; ++x) {
+      const uint32_t a = uint32_t(y * side + x), s = uint32_t(side);
+      p.faces.push_back({a, a + 1, a + s});
+      p.faces.push_back({a + 1, a + s + 1, a + s});
+    }
+  p.ids.resize(p.size());
+  for (size_t i = 0; i < p.ids.size(); ++i) p.ids[i] = i;
+  return p;
+}
+
 }  // namespace mscale::test

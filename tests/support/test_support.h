@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "mscale/core/point_set.h"
+
 namespace mscale::test {
 
 /// A fresh empty directory under /tmp, removed at exit of the test process.
@@ -29,6 +31,11 @@ bool fileExists(const std::string& path);
 /// decomposition and editing tests.
 std::array<double, 2> waveAmplitudes(const std::vector<double>& xyz, double lambda1, double lambda2, double lo,
                                      double hi);
+
+/// A side x side grid mesh (pitch h) on two plane waves, with the per-point attributes a scan
+/// brings: red, green, blue (uchar), intensity (ushort), classification (uchar), confidence
+/// (float), each a different function of the point index. No normals.
+PointSet attributedSheet(int side, double h);
 
 }  // namespace mscale::test
 

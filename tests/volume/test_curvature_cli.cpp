@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "mscale/io/hdf5_store.h"
+#include "lathe.h"
 #include "mscale/io/scan_reader.h"
+#include "mscale/io/scan_writer.h"
 #include "support/test_support.h"
 
 using namespace mscale;
@@ -31,7 +33,31 @@ TEST(CurvatureCli, WritesTheStoreAndExportsToPly) {
   const PointSet p = io::readScan(dir + "/f.ply");
   EXPECT_EQ(p.size(), 6475u);
   EXPECT_EQ(p.faces.size(), 12946u);
-  ASSERT_NE(p.attribute("k1_l1"), nullptr);
+  ASSERT_NE(p.attribute("k1_r0.1"), nullptr) << "named by the radius as given (unit box)";
+}
+
+TEST(CurvatureCli, ExportNamesFieldsByTheRadiusAsGivenAndKeepsStatusAnInteger) {
+  const std::string dir = test::tempDir("curvature-export");
+  io::writeScan(dir + "/s.ply", lathe::sphere(2.0, 48));
+  auto r = test::runMscale("curvature " + dir + "/s.ply -o " + dir + "/u.h5 --radii 0.25,0.5 --voxels-per-radius 8 --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  r = test::runMscale("export " + dir + "/u.h5 -o " + dir + "/u.ply --field k1,status --scale 1");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  io::ScanHeader h;
+  const PointSet u = io::readScan(dir + "/u.ply", &h);
+  ASSERT_NE(u.attribute("k1_r0.5"), nullptr);
+  ASSERT_NE(u.attribute("status_r0.5"), nullptr);
+  EXPECT_EQ(u.attribute("status_r0.5")->type, ScalarType::UInt8);
+  const auto k1 = io::StoreReader(dir + "/u.h5").readDouble("/curvature/k1");
+  for (size_t v = 0; v < u.size(); v += 50) EXPECT_EQ(u.attribute("k1_r0.5")->values[v], k1[2 * v + 1]);
+  bool comment = false;
+  for (const auto& c : h.comments) comment = comment || c.rfind("k1_r0.5: /curvature/k1 at radius 0.5 (unit box; 1 input units), radius index 1 of 2", 0) == 0;
+  EXPECT_TRUE(comment) << "the header says which radius";
+  // Absolute radii keep their own values in the names.
+  r = test::runMscale("curvature " + dir + "/s.ply -o " + dir + "/a.h5 --radii 0.4 --absolute --voxels-per-radius 8 --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  ASSERT_EQ(test::runMscale("export " + dir + "/a.h5 -o " + dir + "/a.ply --field mean --scale 0").exitCode, 0);
+  EXPECT_NE(io::readScan(dir + "/a.ply").attribute("mean_r0.4"), nullptr);
 }
 
 TEST(CurvatureCli, OpenMeshesFlagBallsPastTheBoundary) {
