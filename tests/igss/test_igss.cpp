@@ -176,7 +176,17 @@ TEST(IgssCli, WritesTheStoreAndExportsSaliencyAndKeypoints) {
   const PointSet kp = io::readScan(dir + "/k.ply");
   EXPECT_EQ(kp.size(), K);
   ASSERT_NE(kp.attribute("radius"), nullptr);
+  for (const char* index : {"vertex", "scale_index"}) {  // indices are integers
+    ASSERT_NE(kp.attribute(index), nullptr) << index;
+    EXPECT_EQ(kp.attribute(index)->type, ScalarType::Int32) << index;
+  }
+  EXPECT_EQ(kp.attribute("vertex")->values, s.readDouble("/igss/keypoints/vertex"));
   ASSERT_EQ(test::runMscale("export " + dir + "/n.h5 -o " + dir + "/c.ply --field curvature --scale 3").exitCode, 0);
+  char name[64];  // named by the saved step's flow time
+  std::snprintf(name, sizeof name, "curvature_t%.4g", s.readDouble("/igss/t")[3]);
+  const PointSet cp = io::readScan(dir + "/c.ply");
+  ASSERT_NE(cp.attribute(name), nullptr) << name;
+  EXPECT_EQ(cp.attribute(name)->values.size(), 7118u);
 }
 
 TEST(IgssCli, MinResponseDropsWeakKeypoints) {
