@@ -76,9 +76,10 @@ int cmdIgss(int argc, char** argv) {
   const igss::IgssRun run = igss::runIgss(mesh, input, opt);
   io::StoreInfo info;
   info.command = o.commandLine();
-  info.config = "steps = " + std::to_string(steps) + "\ndt = " + std::to_string(dt) + "\nsave_every = " +
+  // number(), not std::to_string: "%f" would echo dt = 1e-7 as 0.000000.
+  info.config = "steps = " + std::to_string(steps) + "\ndt = " + number(dt) + "\nsave_every = " +
                 std::to_string(save) + "\npartitions = " + std::to_string(parts) + "\nscheme = \"" + scheme +
-                "\"\nmin_t = " + std::to_string(minT) + "\nmin_response = " + number(minResponse) + "\n";
+                "\"\nmin_t = " + number(minT) + "\nmin_response = " + number(minResponse) + "\n";
   info.input = input;
   info.pointCount = mesh.size();
   igss::writeIgssStore(output, info, mesh, run);

@@ -89,7 +89,23 @@ int cmdSalient(int argc, char** argv) {
   const auto run = salient::runSalient(mesh, input, opt);
   io::StoreInfo info;
   info.command = o.commandLine();
-  info.config = "radii = [" + o.get("radii") + "]\ncurvature = \"" + curv + "\"\n";
+  // Every value used, the [salient] keys after the flags, so that the text is a valid --config.
+  auto g = [](double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  info.config = "radii = [" + o.get("radii") + "]\nabsolute = " + (o.on("absolute") ? "true" : "false") +
+                "\ncurvature = \"" + curv + "\"\nviewpoints = " + std::to_string(views) + "\n\n[salient]\n" +
+                "w_curvature = " + g(opt.features.wCurvature) + "\nw_variance = " + g(opt.features.wVariance) +
+                "\nw_size = " + g(opt.features.wSize) + "\nsize_radii = " + g(opt.features.sizeRadii) +
+                "\nmin_gain = " + g(opt.features.minGain) + "\nconcave_factor = " + g(opt.features.concaveFactor) +
+                "\ntop_fraction = " + g(opt.features.topFraction) + "\nmax_salient = " + std::to_string(opt.features.maxSalient) +
+                "\nmin_grade = " + g(opt.features.minGrade) + "\nthreshold_ratio = " + g(opt.descriptors.thresholdRatio) +
+                "\nmax_extent_radii = " + g(opt.descriptors.maxExtentRadii) + "\nspin_width = " + std::to_string(opt.spin.width) +
+                "\nk_max = " + std::to_string(opt.kMax) + "\nvoxels_per_radius = " + g(opt.curvature.voxelsPerRadius) +
+                "\nview_resolution = " + std::to_string(opt.viewResolution) +
+                "\nrender_resolution = " + std::to_string(opt.renderResolution) + "\n";
   info.input = input;
   info.pointCount = mesh.size();
   salient::writeSalientOutputs(dir, info, mesh, run, opt);

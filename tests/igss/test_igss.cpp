@@ -193,8 +193,11 @@ TEST(IgssCli, MinResponseDropsWeakKeypoints) {
   MSCALE_REQUIRE_DATA(path, "faces/neutral.ply");
   const std::string dir = test::tempDir("igss-minresponse");
   ASSERT_EQ(test::runMscale("igss " + path + " -o " + dir + "/a.h5 --steps 40 --save-every 4 --quiet").exitCode, 0);
-  ASSERT_EQ(test::runMscale("igss " + path + " -o " + dir + "/b.h5 --steps 40 --save-every 4 --min-response 0.01 --quiet").exitCode, 0);
+  // --min-t 1e-7 is below every saved t: it drops nothing, and its echo keeps its digits.
+  ASSERT_EQ(test::runMscale("igss " + path + " -o " + dir + "/b.h5 --steps 40 --save-every 4 --min-response 0.01 --min-t 1e-7 --quiet").exitCode, 0);
   io::StoreReader a(dir + "/a.h5"), b(dir + "/b.h5");
+  const std::string config = b.stringAttribute("/", "config");
+  EXPECT_NE(config.find("\nmin_t = 9.9999999999999995e-08\n"), std::string::npos) << config;
   const auto ra = a.readDouble("/igss/keypoints/response"), rb = b.readDouble("/igss/keypoints/response");
   size_t strong = 0;
   for (double x : ra) strong += std::fabs(x) > 0.01;
