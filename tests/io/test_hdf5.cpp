@@ -185,7 +185,7 @@ TEST(StoreAttributes, ColumnsRoundTripInChunksAndFacesAreChecked) {
   EXPECT_TRUE(r.has("/points/attributes/a_b"));  // '/' cannot be in an HDF5 name
   EXPECT_EQ(r.type("/points/attributes/red"), io::H5Type::UInt8);
   EXPECT_EQ(r.type("/points/attributes/intensity"), io::H5Type::UInt16);
-  EXPECT_NE(r.stringAttribute("/points/attributes/red", "description").find("uchar"), std::string::npos);
+  EXPECT_EQ(r.stringAttribute("/points/attributes/red", "description"), "per-point attribute 'red' of in.ply, uint8 as on input");
   const auto back = io::readAttributes(r, dir + "/a.h5", n);
   ASSERT_EQ(back.size(), 4u);
   for (size_t a = 0; a < 3; ++a) {

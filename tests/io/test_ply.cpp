@@ -131,3 +131,26 @@ TEST(PlyReader, ChunkedReadingGivesTheSamePointsAsWhole) {
   EXPECT_EQ(chunks, 28u);
   EXPECT_EQ(all.positions, p.positions);
 }
+
+TEST(PlyWriter, SixtyFourBitIntegersBecomeDoubleAndCommentsStayOnTheirLine) {
+  const auto dir = test::tempDir("ply");
+  PointSet p;
+  p.positions = {0, 0, 0, 1, 2, 3};
+  p.attributes = {{"gps_id", ScalarType::Int64, {-5, 9007199254740992.0}}, {"red", ScalarType::UInt8, {7, 255}}};
+  io::ScanLayout l;
+  l.points = 2;
+  for (const auto& a : p.attributes) l.attributes.emplace_back(a.name, a.type);
+  l.comments = {"command: mscale edit a.h5\nend_header\r", "second"};
+  auto w = io::createPlyWriter(dir + "/a.ply", l);
+  w->write(p);
+  w->close();
+  io::ScanHeader h;
+  const PointSet q = io::readScan(dir + "/a.ply", &h);
+  ASSERT_NE(q.attribute("gps_id"), nullptr);
+  EXPECT_EQ(q.attribute("gps_id")->type, ScalarType::Float64) << "PLY has no int64";
+  EXPECT_EQ(q.attribute("gps_id")->values, p.attributes[0].values);
+  EXPECT_EQ(q.attribute("red")->type, ScalarType::UInt8);
+  EXPECT_EQ(q.attribute("red")->values, p.attributes[1].values);
+  std::vector<std::string> expected = {"written by mscale " MSCALE_VERSION, "command: mscale edit a.h5 end_header ", "second"};
+  EXPECT_EQ(h.comments, expected);
+}

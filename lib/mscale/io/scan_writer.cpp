@@ -55,10 +55,17 @@ std::string fmtDouble(double v) {
 }
 
 // ------------------------------------------------------------------------------------- PLY
+/// PLY has no 64-bit integer type (readers, mscale's too, refuse "int64"): such attributes (a
+/// PCD's 8-byte I or U fields) are written as double, exact up to 2^53.
+ScalarType plyStorable(ScalarType t) {
+  return t == ScalarType::Int64 || t == ScalarType::UInt64 ? ScalarType::Float64 : t;
+}
+
 class PlyWriter final : public ScanWriter {
  public:
   PlyWriter(const std::string& path, const ScanLayout& l, PlyEncoding e, ScalarType pos)
       : file_(path), layout_(l), enc_(e), pos_(pos) {
+    for (auto& a : layout_.attributes) a.second = plyStorable(a.second);
     std::string h = "ply\nformat ";
     h += e == PlyEncoding::Ascii ? "ascii" : e == PlyEncoding::BinaryBigEndian ? "binary_big_endian" : "binary_little_endian";
     h += " 1.0\ncomment written by mscale " MSCALE_VERSION "\n";
@@ -71,7 +78,7 @@ class PlyWriter final : public ScanWriter {
     for (const char* n : {"x", "y", "z"}) h += std::string("property ") + plyTypeName(pos) + " " + n + "\n";
     if (l.normals)
       for (const char* n : {"nx", "ny", "nz"}) h += std::string("property float ") + n + "\n";
-    for (const auto& a : l.attributes) h += std::string("property ") + plyTypeName(a.second) + " " + a.first + "\n";
+    for (const auto& a : layout_.attributes) h += std::string("property ") + plyTypeName(a.second) + " " + a.first + "\n";
     if (l.faces) h += "element face " + std::to_string(l.faces) + "\nproperty list uchar int vertex_indices\n";
     h += "end_header\n";
     file_.put(h);
