@@ -45,7 +45,7 @@ int cmdIgss(int argc, char** argv) {
       .value("threads", "N", "worker threads (0: all cores)", "0")
       .flag("quiet", "no progress line");
   if (!o.parse(argc, argv)) return 0;
-  if (!o.has("output")) throw UsageError("mscale igss: -o OUT.h5 is required");
+  if (!o.has("output")) throw UsageError("-o OUT.h5 is required");
   igss::IgssOptions opt;
   const long long steps = o.getInt("steps"), save = o.getInt("save-every"), parts = o.getInt("partitions");
   const long long threads = o.getInt("threads");
@@ -76,9 +76,10 @@ int cmdIgss(int argc, char** argv) {
   const igss::IgssRun run = igss::runIgss(mesh, input, opt);
   io::StoreInfo info;
   info.command = o.commandLine();
-  info.config = "steps = " + std::to_string(steps) + "\ndt = " + std::to_string(dt) + "\nsave_every = " +
+  // number(), not std::to_string: "%f" would echo dt = 1e-7 as 0.000000.
+  info.config = "steps = " + std::to_string(steps) + "\ndt = " + number(dt) + "\nsave_every = " +
                 std::to_string(save) + "\npartitions = " + std::to_string(parts) + "\nscheme = \"" + scheme +
-                "\"\nmin_t = " + std::to_string(minT) + "\nmin_response = " + number(minResponse) + "\n";
+                "\"\nmin_t = " + number(minT) + "\nmin_response = " + number(minResponse) + "\n";
   info.input = input;
   info.pointCount = mesh.size();
   igss::writeIgssStore(output, info, mesh, run);

@@ -25,10 +25,13 @@ int cmdSalient(int argc, char** argv) {
             "per radius index s, features_s.json, embedding_s.svg (the 2-D embedding with axes and a legend),\n"
             "classes_s.ply, viewpoints_s.json, viewpoints_s.ply and view_s.png (the best view, upright by --up,\n"
             "with a legend of the classes and a caption giving the radius and the viewpoint).\n"
+            "MESH is a triangle mesh (PLY, OBJ, OFF), closed or open (manifold and consistently oriented; near an\n"
+            "open mesh's boundary the curvature is flagged unreliable). Point clouds are refused: descriptors\n"
+            "grow along mesh edges (`mscale curvature` takes oriented clouds).\n"
             "--up auto: +y (the convention of the Stanford, Cyberware and AIM@SHAPE scans and of OBJ) unless the\n"
             "model clearly stands on another side: its support there (the hull of the lowest 2% of its height,\n"
             "under which its centroid lies) more than 3 times the support under +y, e.g. the z-up Cyberware horse.");
-  o.positional("MESH", "a closed triangle mesh (PLY, OBJ, OFF)")
+  o.positional("MESH", "a closed or open triangle mesh (PLY, OBJ, OFF); not a point cloud")
       .value("output", "OUTDIR", "output folder (-o)")
       .value("radii", "LIST", "comma-separated ball radii", "0.03,0.1")
       .flag("absolute", "radii in the input's length unit instead of the unit box")
@@ -40,7 +43,7 @@ int cmdSalient(int argc, char** argv) {
       .value("threads", "N", "worker threads (0: all cores)", "0")
       .flag("quiet", "no progress line");
   if (!o.parse(argc, argv)) return 0;
-  if (!o.has("output")) throw UsageError("mscale salient: -o OUTDIR is required");
+  if (!o.has("output")) throw UsageError("-o OUTDIR is required");
   salient::SalientOptions opt;
   Config cfg;
   if (o.has("config"))
@@ -92,7 +95,23 @@ int cmdSalient(int argc, char** argv) {
   const auto run = salient::runSalient(mesh, input, opt);
   io::StoreInfo info;
   info.command = o.commandLine();
-  info.config = "radii = [" + o.get("radii") + "]\ncurvature = \"" + curv + "\"\n";
+  // Every value used, the [salient] keys after the flags, so that the text is a valid --config.
+  auto g = [](double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  info.config = "radii = [" + o.get("radii") + "]\nabsolute = " + (o.on("absolute") ? "true" : "false") +
+                "\ncurvature = \"" + curv + "\"\nviewpoints = " + std::to_string(views) + "\n\n[salient]\n" +
+                "w_curvature = " + g(opt.features.wCurvature) + "\nw_variance = " + g(opt.features.wVariance) +
+                "\nw_size = " + g(opt.features.wSize) + "\nsize_radii = " + g(opt.features.sizeRadii) +
+                "\nmin_gain = " + g(opt.features.minGain) + "\nconcave_factor = " + g(opt.features.concaveFactor) +
+                "\ntop_fraction = " + g(opt.features.topFraction) + "\nmax_salient = " + std::to_string(opt.features.maxSalient) +
+                "\nmin_grade = " + g(opt.features.minGrade) + "\nthreshold_ratio = " + g(opt.descriptors.thresholdRatio) +
+                "\nmax_extent_radii = " + g(opt.descriptors.maxExtentRadii) + "\nspin_width = " + std::to_string(opt.spin.width) +
+                "\nk_max = " + std::to_string(opt.kMax) + "\nvoxels_per_radius = " + g(opt.curvature.voxelsPerRadius) +
+                "\nview_resolution = " + std::to_string(opt.viewResolution) +
+                "\nrender_resolution = " + std::to_string(opt.renderResolution) + "\n";
   info.input = input;
   info.pointCount = mesh.size();
   salient::writeSalientOutputs(dir, info, mesh, run, opt);

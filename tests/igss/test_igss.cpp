@@ -176,15 +176,28 @@ TEST(IgssCli, WritesTheStoreAndExportsSaliencyAndKeypoints) {
   const PointSet kp = io::readScan(dir + "/k.ply");
   EXPECT_EQ(kp.size(), K);
   ASSERT_NE(kp.attribute("radius"), nullptr);
+  for (const char* index : {"vertex", "scale_index"}) {  // indices are integers
+    ASSERT_NE(kp.attribute(index), nullptr) << index;
+    EXPECT_EQ(kp.attribute(index)->type, ScalarType::Int32) << index;
+  }
+  EXPECT_EQ(kp.attribute("vertex")->values, s.readDouble("/igss/keypoints/vertex"));
   ASSERT_EQ(test::runMscale("export " + dir + "/n.h5 -o " + dir + "/c.ply --field curvature --scale 3").exitCode, 0);
+  char name[64];  // named by the saved step's flow time
+  std::snprintf(name, sizeof name, "curvature_t%.4g", s.readDouble("/igss/t")[3]);
+  const PointSet cp = io::readScan(dir + "/c.ply");
+  ASSERT_NE(cp.attribute(name), nullptr) << name;
+  EXPECT_EQ(cp.attribute(name)->values.size(), 7118u);
 }
 
 TEST(IgssCli, MinResponseDropsWeakKeypoints) {
   MSCALE_REQUIRE_DATA(path, "faces/neutral.ply");
   const std::string dir = test::tempDir("igss-minresponse");
   ASSERT_EQ(test::runMscale("igss " + path + " -o " + dir + "/a.h5 --steps 40 --save-every 4 --quiet").exitCode, 0);
-  ASSERT_EQ(test::runMscale("igss " + path + " -o " + dir + "/b.h5 --steps 40 --save-every 4 --min-response 0.01 --quiet").exitCode, 0);
+  // --min-t 1e-7 is below every saved t: it drops nothing, and its echo keeps its digits.
+  ASSERT_EQ(test::runMscale("igss " + path + " -o " + dir + "/b.h5 --steps 40 --save-every 4 --min-response 0.01 --min-t 1e-7 --quiet").exitCode, 0);
   io::StoreReader a(dir + "/a.h5"), b(dir + "/b.h5");
+  const std::string config = b.stringAttribute("/", "config");
+  EXPECT_NE(config.find("\nmin_t = 9.9999999999999995e-08\n"), std::string::npos) << config;
   const auto ra = a.readDouble("/igss/keypoints/response"), rb = b.readDouble("/igss/keypoints/response");
   size_t strong = 0;
   for (double x : ra) strong += std::fabs(x) > 0.01;
