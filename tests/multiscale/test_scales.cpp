@@ -420,7 +420,6 @@ TEST(PertinentScales, GolfBallHasAScaleAtTheDimpleRadius) {
   EXPECT_EQ(svg.height, 690);
   const std::string title = "Pertinent scales of the whole cloud in g.h5: k = " + std::to_string(r.clusters.k);
   EXPECT_EQ(svg.title, title);
-  const auto a = openAnalysis(dir + "/g.h5");
   char top[128];
   std::snprintf(top, sizeof top, "t / spacing (spacing s = %.3g input units)", a.spacing);
   std::vector<std::string> expected = {title, "scale t (input units, log axis)", top, "pertinence βₗ", "median ν",
