@@ -42,7 +42,7 @@ int cmdAnalyze(int argc, char** argv) {
       .value("scales", "L", "number of scales", "30")
       .value("scale-min", "X", "smallest scale: a length, or a multiple of the spacing (2x)", "2x")
       .value("scale-max", "Y", "largest scale: a length, or a multiple of the spacing (30x)", "30x")
-      .flag("exact", "project on all points at every scale (no subsampling at coarse scales)")
+      .flag("exact", "project on all points at every scale (the default; overrides projection_min_neighbours of --config)")
       .engineFlags();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT.h5 is required");

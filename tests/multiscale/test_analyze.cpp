@@ -249,12 +249,13 @@ TEST(Analyze, RealTerrestrialScanCropRunsWithoutNan) {
 }
 
 TEST(Analyze, SubsampledProjectionsAgainstTheExactProcedure) {
-  // The coarse-scale speed-up (projection_min_neighbours) changes results; this is its error.
+  // The opt-in coarse-scale speed-up (projection_min_neighbours) changes results; this is its error.
   const auto dir = test::tempDir("analyze");
   const synth::ShapeParams p = twoWaves(synth::Sampling::Jittered);
   const std::string in = makeScan(dir, "w.ply", p);
   const std::string args = " --scales 8 --scale-min 2x --scale-max 30x --quiet";
-  ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + dir + "/sub.h5'" + args).exitCode, 0);
+  test::writeText(dir + "/fast.toml", "[analyze]\nprojection_min_neighbours = 256\n");
+  ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + dir + "/sub.h5' --config '" + dir + "/fast.toml'" + args).exitCode, 0);
   ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + dir + "/exact.h5' --exact" + args).exitCode, 0);
   const Analysis s = load(dir + "/sub.h5"), e = load(dir + "/exact.h5");
   double worst = 0, mean = 0;
@@ -287,7 +288,8 @@ TEST(Analyze, SubsampledRunsAreBitwiseIndependentOfTiles) {
   p.points = 6000;
   p.sampling = synth::Sampling::Jittered;
   const std::string in = makeScan(dir, "b.ply", p);
-  const std::string args = " --scales 4 --scale-max 30x --quiet";  // coarse scales use subsamples
+  test::writeText(dir + "/fast.toml", "[analyze]\nprojection_min_neighbours = 256\n");
+  const std::string args = " --scales 4 --scale-max 30x --quiet --config '" + dir + "/fast.toml'";  // coarse scales use subsamples
   ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + dir + "/ref.h5'" + args + " --threads 1").exitCode, 0);
   ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + dir + "/t.h5'" + args + " --tile-points 700 --threads 2").exitCode, 0);
   const Analysis a = load(dir + "/ref.h5"), b = load(dir + "/t.h5");

@@ -57,30 +57,6 @@ int subsampleLevel(uint64_t id) {
   return j;
 }
 
-/// The subsample layer a projection at scale t reads, from the layer `chosen` by the average
-/// density. A subsampled fit can differ from the fit on all points where the subsample is
-/// thin (the density there is below the average the layer was chosen by), one-sided (a
-/// border) or where the surface is ill-defined at that scale (vegetation, overlapping sheets):
-/// this is checked directly at the centre q. The fit on all points within t of q is the GLS
-/// sweep's (`full`); the subsample's own fit at q is made from the first `count` entries of
-/// `pts`. When q projects onto the two spheres more than 2e-3 t apart, or the
-/// subsample holds fewer than minNeighbours points, the projection reads all points (layer 0).
-/// Both fits are in fixed point over point sets, so the choice does not depend on tiles or
-/// threads.
-constexpr double kAgreement = 2e-3;
-int projectionLayer(int chosen, const fit::GlsSample& full, const fit::LocalPoints& pts, size_t count, double t,
-                    double minNeighbours) {
-  if (chosen == 0) return 0;
-  if (double(count) < minNeighbours || full.status == fit::FitStatus::Undefined) return 0;
-  const double origin[3] = {0, 0, 0};
-  const fit::GlsSample sub = fit::sphereFitLocal(pts, count, origin, t);
-  if (sub.status == fit::FitStatus::Undefined) return 0;
-  fit::Vec3 a{0, 0, 0}, b{0, 0, 0};
-  if (!full.sphere.project(a) || !sub.sphere.project(b)) return 0;
-  const double d2 = (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
-  return d2 > (kAgreement * t) * (kAgreement * t) ? 0 : chosen;
-}
-
 /// The points a tile's fits read, on subsample layers j = 0 (all points) to 4: positions,
 /// unit normals and a tree per layer (layer 0 uses the tile's tree and positions).
 struct TileLayers {
@@ -187,10 +163,7 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size
     std::fill(disp.begin(), disp.end(), 0.0f);
     for (size_t l = L; l-- > 0;) {
       double y[3];
-      const int chosen = level_[l];
-      const int layer = projectionLayer(chosen, gls[l], local[chosen], ringEnd[chosen][l], t_[l], p_.projectionMinNeighbours);
-      flags[l] = projectOntoSurface(source[layer], x, t_[l], proj, y);
-      if (layer != chosen) flags[l] |= kAllPoints;
+      flags[l] = projectOntoSurface(source[level_[l]], x, t_[l], proj, y);
       if (flags[l] & (kLeftSupport | kNoFit)) continue;  // P^l = P^{l+1}: D^l = 0
       for (int k = 0; k < 3; ++k) {
         disp[3 * l + size_t(k)] = float(x[k] - y[k]);

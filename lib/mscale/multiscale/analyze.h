@@ -27,21 +27,20 @@ struct AnalyzeParams {
   ScaleBound scaleMax{30, true};      // ... to 30x
   PertinenceParams pertinence;
   ProjectionParams projection;
-  /// Decomposition speed-up: the projection at scale t fits on a deterministic subsample of
-  /// the points (kept when a hash of the id is 0 modulo 4^j), with the largest j <= 4 that
-  /// still leaves about this many neighbours within t (pi t^2 / spacing^2 / 4^j). 0 = exact.
-  /// Checked per point and scale: where the subsample holds fewer points within t, or its fit
-  /// at the point disagrees with the fit on all points by more than 2e-3 t (a border, a thin
-  /// patch, an ill-defined surface), the projection reads all points (status bit 32).
-  double projectionMinNeighbours = 256;
+  /// Opt-in decomposition speed-up (0, the default, is the exact procedure): the projection
+  /// at scale t fits on a deterministic subsample of the points (kept when a hash of the id is
+  /// 0 modulo 4^j), with the largest j <= 4 that still leaves about this many neighbours within
+  /// t (pi t^2 / spacing^2 / 4^j). It changes the coarse levels by more than 1e-2 t at the 99th
+  /// percentile on real scans (README, "Speed-up at coarse scales"), and a per-point check
+  /// against the fit on all points, which bounds that, cost more than the exact procedure.
+  double projectionMinNeighbours = 0;
   fit::NormalParams normals;          // for inputs without normals
 };
 
 /// Per point and scale status bits in /gls/status: bits 0-1 the GLS fit status (0 stable,
 /// 1 unstable, 2 undefined); 4 projection did not converge within the iteration cap; 8 the
 /// projection left the support the engine provides (level kept equal to the finer one);
-/// 16 no fit possible during the projection (same); 32 the coarse-scale subsample was thin
-/// or disagreed with the fit on all points there, so the projection read all points.
+/// 16 no fit possible during the projection (same).
 class AnalyzeStage final : public engine::TileStage {
  public:
   explicit AnalyzeStage(AnalyzeParams p) : p_(std::move(p)) {}

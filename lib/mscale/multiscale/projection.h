@@ -26,7 +26,6 @@ enum ProjectionFlags : uint8_t {
   kNotConverged = 4,  // the iteration cap was hit
   kLeftSupport = 8,   // the point wandered out of the neighbourhood the engine provides
   kNoFit = 16,        // no valid fit at some iterate (too few neighbours)
-  kAllPoints = 32,    // analyze: the coarse-scale subsample was thin or disagreed here, all points used
 };
 
 /// Where a projection's fits find their points, all in the frame of a centre q. The points
