@@ -109,15 +109,6 @@ int main(int argc, char** argv) {
     }
   });
   std::printf("levels P^l, %zu of %zu points, %zu levels (t %.4g .. %.4g)\n", sample.size(), n, L, a.t.front(), a.t.back());
-  // Fallbacks to all points (status bit 32) in the first file.
-  {
-    io::StoreReader r(argv[1]);
-    const auto status = r.readUInt8("/gls/status");
-    size_t all = 0;
-    for (uint8_t v : status) all += (v & 32) != 0;
-    std::printf("projections on all points instead of the subsample (status 32): %zu of %zu (%.2f%%)\n", all,
-                status.size(), 100.0 * double(all) / double(status.size()));
-  }
   // Statistics over the levels where the two files differ: the subsampled ones.
   Stats all[2], converged[2];
   for (size_t l = 0; l < L; ++l) {

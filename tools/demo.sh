@@ -25,8 +25,8 @@ echo "== pertinent scales (seed 002 §4.3) of a region: a cap of radius 0.35 aro
 ROI="sphere:0,0,1,0.35"
 "$MSCALE" scales "$OUT/analysis.h5" --roi "$ROI" --json "$OUT/scales.json" --plot "$OUT/scales.svg"
 "$MSCALE" scales "$OUT/analysis.h5" --roi "$ROI" --plot "$OUT/scales.png" --quiet
-echo "== equalizer edit (seed 002 §5) of the whole ball with those bands: the finest band (noise) removed,"
-echo "   the next one (the dimples' edges) boosted 2x"
+echo "== equalizer edit (seed 002 §5) of the whole ball with those bands: the finest band removed,"
+echo "   the next coarser one boosted 2x"
 K=$(sed -n 's/^{"k": \([0-9]*\).*/\1/p' "$OUT/scales.json")
 GAINS=""
 for ((b = 0; b <= K; b++)); do
