@@ -32,7 +32,7 @@ multiscale::ScaleBound parseBound(const std::string& text, const char* what) {
 int cmdAnalyze(int argc, char** argv) {
   Options o("analyze", "IN -o OUT.h5 [options]",
             "Multi-scale analysis of a point cloud (seed 002 §3-§4.2): APSS/GLS fits at L scales spread\n"
-            "logarithmically between --scale-min and --scale-max (one pass per point, DESIGN §7), the\n"
+            "logarithmically between --scale-min and --scale-max (one pass over each point's neighbours), the\n"
             "geometric variation nu, the pertinence beta, and the decomposition into displacement levels\n"
             "by iterated projection. Inputs without normals get them from the normals stage first.\n"
             "Writes /points/*, /scales/t, /multiscale/{base,displacement}, /gls/{tau,eta,kappa,variation,\n"

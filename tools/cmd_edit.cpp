@@ -44,6 +44,8 @@ int cmdEdit(int argc, char** argv) {
   if (o.has("gains") == o.has("levels")) throw UsageError("give exactly one of --gains and --levels");
   if (o.has("levels") && o.has("bands")) throw UsageError("--levels sets every level; --bands does not apply");
   if (o.has("falloff") && !o.has("roi")) throw UsageError("--falloff needs --roi");
+  requireExtension("-o", o.get("output"), ".ply", "PLY");
+  if (o.has("h5")) requireExtension("--h5", o.get("h5"), ".h5", "an HDF5 store");
   io::checkWritable(o.get("output"));
   const auto a = multiscale::openAnalysis(o.get("FILE"));
   multiscale::EditRequest q;

@@ -35,6 +35,11 @@ int exportKeypoints(const io::StoreReader& r, const std::string& file, const std
   io::ScanLayout layout;
   layout.points = vertex.size();
   layout.comments = {"mscale keypoints of " + file, "command: " + command};
+  if (r.hasAttribute("/", "input")) layout.comments.push_back("input: " + r.stringAttribute("/", "input"));
+  for (const char* name : {"radius", "response", "t", "scale_index", "vertex"}) {
+    const std::string d = std::string("/igss/keypoints/") + name;
+    if (r.hasAttribute(d, "description")) layout.comments.push_back(std::string(name) + ": " + r.stringAttribute(d, "description"));
+  }
   for (double v : vertex) {
     const size_t i = size_t(v);
     if (3 * i + 2 >= vertices.size()) throw InputError(file, "keypoint vertex " + std::to_string(i) + " out of range");
@@ -93,6 +98,7 @@ int cmdExport(int argc, char** argv) {
       .value("scale", "L", "scale index for N x L fields");
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT.ply is required");
+  requireExtension("-o", o.get("output"), ".ply", "PLY");
   const std::string file = o.get("FILE");
   io::StoreReader r(file);
   if (!r.hasAttribute("/", "complete") || r.intAttribute("/", "complete") != 1)
@@ -198,6 +204,7 @@ int cmdExport(int argc, char** argv) {
       addProperty(std::move(a));
     }
     if (scaled) layout.comments.push_back(joined(names) + ": " + d + " " + label.where);
+    else if (r.hasAttribute(d, "description")) layout.comments.push_back(joined(names) + ": " + d + ", " + r.stringAttribute(d, "description"));
   }
   // The input's own attributes, under their names and types, unless a field took the name.
   for (auto& a : io::readAttributes(r, file, n))

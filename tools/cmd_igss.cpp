@@ -71,6 +71,7 @@ int cmdIgss(int argc, char** argv) {
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
   const std::string input = o.get("MESH"), output = o.get("output");
+  requireExtension("-o", output, ".h5", "an HDF5 store");
   io::checkWritable(output);
   const PointSet mesh = io::readScan(input);
   const igss::IgssRun run = igss::runIgss(mesh, input, opt);

@@ -10,6 +10,7 @@
 #include "mscale/core/error.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/salient/pipeline.h"
+#include "mscale/salient/surface_descriptors.h"
 #include "options.h"
 
 namespace mscale::cli {
@@ -107,7 +108,7 @@ int cmdSalient(int argc, char** argv) {
                 "\nw_size = " + g(opt.features.wSize) + "\nsize_radii = " + g(opt.features.sizeRadii) +
                 "\nmin_gain = " + g(opt.features.minGain) + "\nconcave_factor = " + g(opt.features.concaveFactor) +
                 "\ntop_fraction = " + g(opt.features.topFraction) + "\nmax_salient = " + std::to_string(opt.features.maxSalient) +
-                "\nmin_grade = " + g(opt.features.minGrade) + "\nthreshold_ratio = " + g(opt.descriptors.thresholdRatio) +
+                "\nmin_grade = " + g(opt.features.minGrade) + "\nthreshold_ratio = " + g(salient::thresholdRatioFor(opt.descriptors, mesh.faces.size())) +
                 "\nmax_extent_radii = " + g(opt.descriptors.maxExtentRadii) + "\nspin_width = " + std::to_string(opt.spin.width) +
                 "\nk_max = " + std::to_string(opt.kMax) + "\nvoxels_per_radius = " + g(opt.curvature.voxelsPerRadius) +
                 "\nview_resolution = " + std::to_string(opt.viewResolution) +

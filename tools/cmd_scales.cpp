@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "mscale/core/error.h"
+#include "mscale/io/scan_writer.h"
 #include "mscale/multiscale/pertinent_scales.h"
 #include "mscale/plot/figure.h"
 #include "options.h"
@@ -77,9 +78,12 @@ int cmdScales(int argc, char** argv) {
   const auto r = multiscale::regionScales(a, roi, params);
   if (o.has("json")) {
     const std::string text = multiscale::scalesJson(a, r);
-    FILE* f = std::fopen(o.get("json").c_str(), "wb");
-    if (!f || std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fclose(f) != 0)
-      throw IoError(o.get("json"), "cannot write the JSON");
+    io::AtomicFile atomic(o.get("json"));  // a killed run leaves no half JSON under the name
+    FILE* f = std::fopen(atomic.tempPath().c_str(), "wb");
+    bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    if (f && std::fclose(f) != 0) ok = false;
+    if (!ok) throw IoError(o.get("json"), "cannot write the JSON");
+    atomic.commit();
   }
   if (o.has("plot")) multiscale::writeScalesFigure(o.get("plot"), a, r);
   if (!o.on("quiet")) printScales(a, r, stdout);

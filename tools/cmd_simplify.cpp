@@ -35,6 +35,7 @@ int cmdSimplify(int argc, char** argv) {
   const double lambda = o.getDouble("lambda");
   if (!(lambda >= 0)) throw UsageError("--lambda must be >= 0");
   const std::string input = o.get("MESH"), output = o.get("output");
+  requireExtension("-o", output, ".ply", "a PLY mesh");
   io::checkWritable(output);
   const PointSet p = io::readScan(input);
   if (p.faces.empty()) throw InputError(input, "no faces: `mscale simplify` needs a triangle mesh");

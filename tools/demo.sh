@@ -3,8 +3,8 @@
 # (jittered, with noise), estimates normals through the streaming engine into HDF5 and PLY,
 # analyzes it at 30 scales (seed 002 §3-§4.2), finds the pertinent scales of a region (§4.3),
 # edits the ball with an equalizer (§5); then, when ../shared/data is there, the curvature and
-# salient features of armadillo_50k (seed 001) and the Ricci-flow scale space of a face (seed
-# 000); and prints what was produced.
+# salient features of armadillo_50k (seed 001), the Ricci-flow scale space of a face and its
+# saliency-guided simplification (seed 000); and prints what was produced.
 # Usage: demo.sh MSCALE_BINARY OUTDIR
 set -euo pipefail
 MSCALE=$1
@@ -39,7 +39,7 @@ done
 echo "== a local edit: the same gains inside the cap only, fading out over 0.1"
 "$MSCALE" edit "$OUT/analysis.h5" --bands "$OUT/scales.json" --gains "$GAINS" --roi "$ROI" --falloff 0.1 -o "$OUT/after_local.ply"
 # Seeds 001 and 000 on real meshes, when the shared data sits beside the project.
-DATA=$(cd "$(dirname "$0")/../../shared/data" 2>/dev/null && pwd || true)
+DATA=$(cd "${MSCALE_DATA_DIR:-$(dirname "$0")/../../shared/data}" 2>/dev/null && pwd || true)
 if [ -n "$DATA" ] && [ -f "$DATA/meshes/armadillo_50k.obj" ]; then
   echo "== integral-invariant curvature (seed 001 §3.1) of armadillo_50k at radii 0.03 and 0.1 of the unit box"
   "$MSCALE" curvature "$DATA/meshes/armadillo_50k.obj" -o "$OUT/curvature.h5"
@@ -50,8 +50,11 @@ if [ -n "$DATA" ] && [ -f "$DATA/meshes/armadillo_50k.obj" ]; then
   "$MSCALE" igss "$DATA/faces/neutral.ply" -o "$OUT/igss.h5"
   "$MSCALE" export "$OUT/igss.h5" -o "$OUT/igss_saliency.ply" --field saliency
   "$MSCALE" export "$OUT/igss.h5" -o "$OUT/igss_keypoints.ply" --field keypoints
+  echo "== saliency-guided simplification (seed 000 §4.1) of the face to 3,000 triangles, and plain QSlim"
+  "$MSCALE" simplify "$DATA/faces/neutral.ply" --faces 3000 --saliency "$OUT/igss.h5" -o "$OUT/simplified_salient.ply"
+  "$MSCALE" simplify "$DATA/faces/neutral.ply" --faces 3000 --plain -o "$OUT/simplified_plain.ply"
 else
-  echo "== (../shared/data not found: the curvature, salient and igss steps are skipped)"
+  echo "== (../shared/data or \$MSCALE_DATA_DIR not found: the curvature, salient, igss and simplify steps are skipped)"
 fi
 echo "== produced:"
 ls -l "$OUT"
@@ -64,5 +67,6 @@ echo "(scalar fields edit_weight and edit_offset)."
 if [ -n "$DATA" ] && [ -f "$OUT/curvature.h5" ]; then
   echo "curvature.h5: /curvature/{radii,k1,k2,mean,gaussian,dir1,dir2,normal,status}; curvature_r0.03.ply the mesh with k1, k2,"
   echo "mean and gaussian at r = 0.03; salient/: features_s.json, embedding_s.svg, classes_s.ply, viewpoints_s.{json,ply},"
-  echo "view_s.png per radius s and salient.json; igss.h5 the flow's curvature, keypoints and saliency (see README)."
+  echo "view_s.png per radius s and salient.json; igss.h5 the flow's curvature, keypoints and saliency (see README);"
+  echo "simplified_salient.ply and simplified_plain.ply the face at 3,000 triangles with and without the saliency weights."
 fi

@@ -158,4 +158,12 @@ void keepLargeAllocations() {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
+void requireExtension(const std::string& option, const std::string& path, const std::string& extension,
+                      const std::string& format) {
+  std::string tail = path.size() >= extension.size() ? path.substr(path.size() - extension.size()) : "";
+  for (auto& c : tail) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (tail != extension)
+    throw UsageError(option + " " + path + ": this writes " + format + "; give a name ending in " + extension);
+}
+
 }  // namespace mscale::cli

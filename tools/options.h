@@ -13,6 +13,11 @@ namespace mscale::cli {
 /// faults were 15% of the time on igea at r = 0.03).
 void keepLargeAllocations();
 
+/// Refuses (UsageError, exit 2) an output name that does not end in `extension` (".ply",
+/// ".h5"; any case): a subcommand that writes one format must not put it under another's name.
+void requireExtension(const std::string& option, const std::string& path, const std::string& extension,
+                      const std::string& format);
+
 class Options {
  public:
   Options(std::string command, std::string synopsis, std::string description);

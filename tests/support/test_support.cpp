@@ -38,11 +38,15 @@ std::string tempDir(const std::string& tag) {
   return d;
 }
 
-std::string dataFile(const std::string& rel) {
+std::string dataFolder() {
   // The environment overrides the configured folder: MSCALE_DATA_DIR=/nowhere ctest shows
   // which cases skip on a machine without the data.
   const char* env = std::getenv("MSCALE_DATA_DIR");
-  const std::string p = std::string(env && *env ? env : MSCALE_DATA_DIR) + "/" + rel;
+  return env && *env ? env : MSCALE_DATA_DIR;
+}
+
+std::string dataFile(const std::string& rel) {
+  const std::string p = dataFolder() + "/" + rel;
   return fileExists(p) ? p : "";
 }
 

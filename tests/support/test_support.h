@@ -12,6 +12,8 @@ namespace mscale::test {
 std::string tempDir(const std::string& tag);
 /// Path of a file under ../shared/data (or $MSCALE_DATA_DIR), or "" when it is absent.
 std::string dataFile(const std::string& relative);
+/// The folder dataFile looks in: $MSCALE_DATA_DIR, else the configured ../shared/data.
+std::string dataFolder();
 /// Runs the built mscale binary with `args` (a shell-quoted string); returns the exit code and
 /// captures stdout and stderr.
 struct RunResult {
@@ -41,4 +43,4 @@ PointSet attributedSheet(int side, double h);
 
 #define MSCALE_REQUIRE_DATA(var, rel)                                                  \
   const std::string var = mscale::test::dataFile(rel);                                 \
-  if (var.empty()) GTEST_SKIP() << "../shared/data/" << rel << " is absent; skipping"
+  if (var.empty()) GTEST_SKIP() << mscale::test::dataFolder() << "/" << rel << " is absent; skipping"

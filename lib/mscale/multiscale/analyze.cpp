@@ -179,8 +179,11 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size
     unsigned char* s = r + 24;
     for (size_t l = 0; l < L; ++l, s += kPerScaleBytes) {
       const fit::GlsSample& g = gls[l];
-      const float v[10] = {float(g.tau), float(g.kappa), float(g.eta[0]), float(g.eta[1]), float(g.eta[2]),
-                           float(g.nu), float(beta[l]), disp[3 * l], disp[3 * l + 1], disp[3 * l + 2]};
+      // An undefined fit has no descriptors: NaN, as a reader (h5py, CloudCompare) expects, not 0.
+      const bool none = g.status == fit::FitStatus::Undefined;
+      auto value = [none](double x) { return none ? NAN : float(x); };
+      const float v[10] = {value(g.tau), value(g.kappa), value(g.eta[0]), value(g.eta[1]), value(g.eta[2]),
+                           value(g.nu), float(beta[l]), disp[3 * l], disp[3 * l + 1], disp[3 * l + 2]};
       std::memcpy(s, v, 40);
       s[40] = uint8_t(uint8_t(g.status) | flags[l]);
     }
@@ -214,10 +217,10 @@ class AnalyzeOutput {
     store_.createDataset("/multiscale/displacement", io::H5Type::Float32, {n, L, 3},
                          "D^l = P^{l+1} - P^l with P^L the input; P(a) = P^0 + sum a_l D^l (seed 002 Eq. 3)",
                          "input units");
-    store_.createDataset("/gls/tau", io::H5Type::Float32, {n, L}, "GLS offset tau at (p_i, t_l)", "input units");
-    store_.createDataset("/gls/kappa", io::H5Type::Float32, {n, L}, "GLS curvature kappa at (p_i, t_l)", "1/input units");
-    store_.createDataset("/gls/eta", io::H5Type::Float32, {n, L, 3}, "GLS unit normal eta at (p_i, t_l)");
-    store_.createDataset("/gls/variation", io::H5Type::Float32, {n, L}, "geometric variation nu (seed 002 Eq. 4)");
+    store_.createDataset("/gls/tau", io::H5Type::Float32, {n, L}, "GLS offset tau at (p_i, t_l); NaN where the fit is undefined", "input units");
+    store_.createDataset("/gls/kappa", io::H5Type::Float32, {n, L}, "GLS curvature kappa at (p_i, t_l); NaN where the fit is undefined", "1/input units");
+    store_.createDataset("/gls/eta", io::H5Type::Float32, {n, L, 3}, "GLS unit normal eta at (p_i, t_l); NaN where the fit is undefined");
+    store_.createDataset("/gls/variation", io::H5Type::Float32, {n, L}, "geometric variation nu (seed 002 Eq. 4); NaN where the fit is undefined");
     store_.createDataset("/gls/status", io::H5Type::UInt8, {n, L},
                          "bits 0-1: fit status (0 stable, 1 unstable, 2 undefined); 4: projection not converged; "
                          "8: projection left the support; 16: no fit during the projection");

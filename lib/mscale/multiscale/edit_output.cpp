@@ -55,6 +55,8 @@ std::vector<std::string> editComments(const Analysis& a, const EditRequest& q, c
   for (size_t b = 0; b < q.bands.size(); ++b)
     c.push_back("band b" + std::to_string(b) + ": gain " + number(q.gains[b]) + ", " + bandText(q.bands[b], a.t));
   c.push_back("roi: " + q.region.describe());
+  c.push_back("edit_weight: strength of the edit, 1 inside the region, 0 beyond the falloff");
+  c.push_back("edit_offset: distance of each point from its input position (input units)");
   if (q.region.kind() != Region::Kind::Whole) c.push_back("falloff: " + number(q.falloff, "%.17g"));
   return c;
 }

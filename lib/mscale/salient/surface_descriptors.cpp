@@ -46,7 +46,7 @@ std::vector<SurfaceDescriptor> growDescriptors(const mesh::SurfaceMesh& m, const
     meanArea += area[v], ++used;
   }
   meanArea /= double(std::max<size_t>(used, 1));
-  const double ratio = o.thresholdRatio >= 0 ? o.thresholdRatio : (m.faceCount() < 100000 ? 0.3 : 1.0);
+  const double ratio = thresholdRatioFor(o, m.faceCount());
   const double threshold = ratio * maxK * meanArea;
   const double maxExtent = o.maxExtentRadii * r;
 

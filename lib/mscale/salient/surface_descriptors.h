@@ -29,6 +29,12 @@ struct DescriptorOptions {
   bool signedError = false;
 };
 
+/// The threshold ratio used for a mesh of `faces` triangles: thresholdRatio, or the seed's
+/// rule (0.3 below 100k faces, 1.0 from there on) when it is < 0.
+inline double thresholdRatioFor(const DescriptorOptions& o, size_t faces) {
+  return o.thresholdRatio >= 0 ? o.thresholdRatio : (faces < 100000 ? 0.3 : 1.0);
+}
+
 struct SurfaceDescriptor {
   uint32_t centre;                 // the vertex it grew from
   double value;                    // Curv(centre): the descriptor's representative curvature
