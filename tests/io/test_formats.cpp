@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include "mscale/io/lzf.h"
@@ -186,4 +187,58 @@ TEST(OffReader, VariantsAndComments) {
   EXPECT_TRUE(h.hasNormals);
   EXPECT_EQ(p.attribute("green")->values, (std::vector<double>{0, 255, 0}));
   EXPECT_EQ(p.faces.size(), 1u);
+}
+
+namespace {
+const char* kIdentity = " 0 0 0 0 0 0 1\n";
+void writeTriangle(const std::string& path) {
+  test::writeText(path, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                        "property float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n");
+}
+}  // namespace
+
+TEST(ConfReader, ConfListingItselfIsRefusedWithTheChain) {
+  // Issue 14: this recursed without bound (exit 139 after 30 s and 4.8 GB).
+  const auto dir = test::tempDir("conf");
+  test::writeText(dir + "/c.conf", std::string("bmesh c.conf") + kIdentity);
+  test::expectRefused("info '" + dir + "/c.conf'", dir + "/c.conf: line 1: lists " + dir + "/c.conf, which is "
+                      "already being read: " + dir + "/c.conf -> " + dir + "/c.conf (a cycle)");
+}
+
+TEST(ConfReader, ConfsListingEachOtherAreRefusedWithTheChain) {
+  const auto dir = test::tempDir("conf");
+  writeTriangle(dir + "/t.ply");
+  test::writeText(dir + "/a.conf", std::string("bmesh t.ply") + kIdentity + "bmesh b.conf" + kIdentity);
+  test::writeText(dir + "/b.conf", std::string("bmesh a.conf") + kIdentity);
+  test::expectRefused("info '" + dir + "/a.conf'", dir + "/a.conf -> " + dir + "/b.conf -> " + dir + "/a.conf (a cycle)");
+}
+
+TEST(ConfReader, CycleThroughASymlinkOrAnotherSpellingIsFound) {
+  // Files are compared by device and inode, so no spelling of the path escapes the check.
+  const auto dir = test::tempDir("conf");
+  std::filesystem::create_directory(dir + "/sub");
+  test::writeText(dir + "/a.conf", std::string("bmesh ./sub/../sub/link.conf") + kIdentity);
+  std::filesystem::create_symlink("../a.conf", dir + "/sub/link.conf");
+  test::expectRefused("info '" + dir + "/a.conf'", "(a cycle)");
+  test::writeText(dir + "/b.conf", std::string("bmesh ./b.conf") + kIdentity);
+  test::expectRefused("info '" + dir + "/b.conf'", "(a cycle)");
+}
+
+TEST(ConfReader, NestingUpToTheLimitReadsAndDeeperIsRefused) {
+  const size_t kDocumentedLimit = 8;  // README "Formats read"
+  const auto dir = test::tempDir("conf");
+  writeTriangle(dir + "/t.ply");
+  // n0.conf lists n1.conf ... lists n{k}.conf, which lists t.ply and, 0.5 away in x, t.ply again.
+  const auto chain = [&](size_t depth) {
+    for (size_t i = 0; i + 1 < depth; ++i)
+      test::writeText(dir + "/n" + std::to_string(i) + ".conf", "bmesh n" + std::to_string(i + 1) + ".conf" + kIdentity);
+    test::writeText(dir + "/n" + std::to_string(depth - 1) + ".conf",
+                    std::string("bmesh t.ply") + kIdentity + "bmesh t.ply 0.5 0 0 0 0 0 1\n");
+  };
+  chain(kDocumentedLimit);
+  auto r = test::runMscale("info --json '" + dir + "/n0.conf'");
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("\"points\": 6"), std::string::npos) << r.out;
+  chain(kDocumentedLimit + 1);
+  test::expectRefused("info '" + dir + "/n0.conf'", ".conf files nest deeper than 8: " + dir + "/n0.conf -> ");
 }

@@ -58,7 +58,7 @@ void validateFaces(const std::string& path, const std::vector<Triangle>& faces, 
                                    " out of range (" + std::to_string(vertexCount) + " vertices)");
 }
 
-static std::string lowerExtension(const std::string& path) {
+std::string lowerExtension(const std::string& path) {
   const size_t slash = path.find_last_of('/');
   const size_t dot = path.find_last_of('.');
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
