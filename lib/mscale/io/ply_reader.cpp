@@ -106,6 +106,11 @@ class PlyReader final : public ScanReader {
         else if (w[1] == "binary_little_endian") format_ = PlyFormat::BinaryLE;
         else if (w[1] == "binary_big_endian") format_ = PlyFormat::BinaryBE;
         else fail(where + "unknown PLY format '" + w[1] + "'");
+        // 1.0 is the only PLY version there is: another number is a format this reader does not know.
+        double version;
+        if (w.size() < 3) fail(where + "format line without a version (expected 'format " + w[1] + " 1.0')");
+        if (!parseDouble(w[2], version) || version != 1.0)
+          fail(where + "unknown PLY version '" + w[2] + "' (this reader knows 1.0)");
         header_.variant = w[1];
         sawFormat = true;
       } else if (w[0] == "element") {
@@ -127,6 +132,14 @@ class PlyReader final : public ScanReader {
           if (p.countType == ScalarType::Float32 || p.countType == ScalarType::Float64)
             fail(where + "list count type must be an integer type");
           p.name = w[4];
+          // Vertex indices must be declared as integers: a float list would be read as its values
+          // truncated (0.5 as vertex 0), a wrong header passing for a mesh. Refused even when every
+          // value happens to be integral, since the header itself is wrong.
+          const std::string& el = elements_.back().name;
+          if ((el == "face" || el == "tristrips") && isIndexList(p) &&
+              (p.type == ScalarType::Float32 || p.type == ScalarType::Float64))
+            fail(where + el + " property '" + p.name + "' is a list of " + plyTypeName(p.type) +
+                 ": vertex indices need an integer type (e.g. 'property list uchar int " + p.name + "')");
         } else if (w.size() == 3) {
           if (!parsePlyType(w[1], p.type)) fail(where + "unknown property type '" + w[1] + "'");
           p.name = w[2];
@@ -257,6 +270,7 @@ class PlyReader final : public ScanReader {
       fail(recordName(el, r) + ": list length " + std::to_string(int64_t(c)) + " exceeds what is left of the file");
   }
 
+  static bool isIndexList(const PlyProperty& p) { return p.name == "vertex_indices" || p.name == "vertex_index"; }
   static bool hasLists(const PlyElement& el) {
     return std::any_of(el.props.begin(), el.props.end(), [](const PlyProperty& p) { return p.isList; });
   }
@@ -278,8 +292,7 @@ class PlyReader final : public ScanReader {
     int listProp = -1;
     if (isFace || isStrip)
       for (size_t i = 0; i < el.props.size(); ++i)
-        if (el.props[i].isList && (el.props[i].name == "vertex_indices" || el.props[i].name == "vertex_index"))
-          listProp = int(i);
+        if (el.props[i].isList && isIndexList(el.props[i])) listProp = int(i);
     if ((isFace || isStrip) && listProp < 0) fail(el.name + " element has no vertex_indices list");
     if (!hasLists(el) && format_ != PlyFormat::Ascii) {
       if (!src_.skipBytes(recordSize(el) * el.count)) fail("truncated in element '" + el.name + "'");
@@ -300,7 +313,9 @@ class PlyReader final : public ScanReader {
         idx.clear();
         for (uint64_t j = 0; j < n; ++j) {
           const double v = readScalar(p.type, recordName(el, r));
-          if (keep) idx.push_back(int64_t(v));
+          // A value beyond int64 (a uint64 or an ASCII 1e30) is kept as "huge" rather than
+          // converted, which is undefined; checkIndex then names it.
+          if (keep) idx.push_back(std::fabs(v) < 9.0e18 ? int64_t(v) : INT64_MAX);
         }
         if (!keep) continue;
         if (isFace) addPolygon(idx, el, r);
