@@ -82,6 +82,12 @@ std::vector<BadCase> corpus() {
   c.push_back({"ply_float_strip_indices", "a.ply", plyHeader("ascii", 3, "element tristrips 1\nproperty list int float vertex_indices\n") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "tristrips property 'vertex_indices' is a list of float"});
   c.push_back({"ply_fractional_face_index", "a.ply", plyHeader("ascii", 3, "element face 1\nproperty list uchar int vertex_indices\n") + "0 0 0\n1 0 0\n0 1 0\n3 0 0.5 2\n", "face 0: '0.5' is not an integer"});
   c.push_back({"ply_huge_face_index", "a.ply", plyHeader("ascii", 3, "element face 1\nproperty list uchar int vertex_indices\n") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 1e30\n", "face 0: negative or huge vertex index"});
+  // Issue 14: records after the last element (a count too small) were dropped silently.
+  c.push_back({"ply_binary_count_understated", "a.ply", plyHeader("binary_little_endian", 2) + binFloats({0, 0, 0, 1, 1, 1, 2, 2, 2}), "12 bytes after the last element (the header announces 2 vertex records)"});
+  c.push_back({"ply_binary_bytes_after_faces", "a.ply", plyHeader("binary_little_endian", 3, "element face 1\nproperty list uchar int vertex_indices\n") + binFloats({0, 0, 0, 1, 0, 0, 0, 1, 0}) + std::string("\x03\0\0\0\0\1\0\0\0\2\0\0\0", 13) + std::string("\x03", 1), "1 bytes after the last element (the header announces 3 vertex and 1 face records)"});
+  c.push_back({"ply_binary_two_newlines_after_body", "a.ply", plyHeader("binary_little_endian", 1) + binFloats({0, 0, 0}) + "\n\n", "2 bytes after the last element"});
+  c.push_back({"ply_ascii_count_understated", "a.ply", plyHeader("ascii", 2) + "0 0 0\n1 1 1\n2 2 2\n", "text after the last element at line 10 ('2'; the header announces 2 vertex records)"});
+  c.push_back({"ply_ascii_text_after_faces", "a.ply", plyHeader("ascii", 3, "element face 1\nproperty list uchar int vertex_indices\n") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n\n3 0 2 1\n", "text after the last element at line 15"});
   c.push_back({"ply_inf_coordinate", "a.ply", plyHeader("ascii", 2) + "0 0 0\ninf 1 1\n", "infinite coordinate"});
   c.push_back({"ply_nan_in_mesh", "a.ply", plyHeader("ascii", 3, "element face 1\nproperty list uchar int vertex_indices\n") + "0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "NaN coordinate in a mesh"});
   c.push_back({"ply_integer_property_with_fraction", "a.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty uchar c\nend_header\n0 0 0 1.5\n", "is not an integer"});

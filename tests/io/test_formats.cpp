@@ -242,3 +242,11 @@ TEST(ConfReader, NestingUpToTheLimitReadsAndDeeperIsRefused) {
   chain(kDocumentedLimit + 1);
   test::expectRefused("info '" + dir + "/n0.conf'", ".conf files nest deeper than 8: " + dir + "/n0.conf -> ");
 }
+
+TEST(ConfReader, AListedPlyWithRecordsAfterItsLastElementIsRefused) {
+  const auto dir = test::tempDir("conf");
+  test::writeText(dir + "/t.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                                  "property float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n");
+  test::writeText(dir + "/a.conf", std::string("bmesh t.ply") + kIdentity);
+  test::expectRefused("info '" + dir + "/a.conf'", dir + "/t.ply: text after the last element at line 10");
+}

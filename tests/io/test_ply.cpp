@@ -115,6 +115,21 @@ TEST(PlyReader, TriangleStripsWithRestarts) {
   EXPECT_EQ(p.faces, expect);
 }
 
+TEST(PlyReader, OneLineEndAfterABinaryBodyAndBlankLinesAfterAnAsciiOneAreTolerated) {
+  // The rule of issue 14: what follows the last element must not be able to hold records.
+  const auto dir = test::tempDir("ply");
+  const std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+                             "property float y\nproperty float z\nend_header\n";
+  const std::string body(12, '\0');
+  for (const std::string tail : {"", "\n", "\r\n"}) {
+    test::writeText(dir + "/b.ply", header + body + tail);
+    EXPECT_EQ(io::readScan(dir + "/b.ply").size(), 1u);
+  }
+  test::writeText(dir + "/a.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                                  "property float z\nend_header\n0 0 0\n1 1 1\n\n \t\r\n\n");
+  EXPECT_EQ(io::readScan(dir + "/a.ply").size(), 2u);
+}
+
 TEST(PlyReader, ChunkedReadingGivesTheSamePointsAsWhole) {
   const auto dir = test::tempDir("ply");
   PointSet p = sampleCloud(1000, false);

@@ -80,6 +80,9 @@ class ConfReader final : public ScanReader {
       if (!reader_) reader_ = openMember(poses_[current_]);
       const size_t got = reader_->read(part_, maxRecords);
       if (got == 0) {
+        // The scan's faces are not kept, but its tail is read like a lone scan's: a broken one
+        // (e.g. records after a PLY's last element) must fail here too.
+        reader_->readFaces();
         reader_.reset();
         ++current_;
         continue;

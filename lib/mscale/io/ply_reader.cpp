@@ -69,6 +69,7 @@ class PlyReader final : public ScanReader {
       for (; vertexDone_ < el.count; ++vertexDone_) readScalarRecord(el, vertexDone_, values);
     }
     for (size_t e = size_t(vertexIndex_ + 1); e < elements_.size(); ++e) consumeElement(e);
+    checkNothingAfterBody();
     const uint64_t nv = vertexIndex_ >= 0 ? elements_[size_t(vertexIndex_)].count : 0;
     validateFaces(path_, faces_, nv);
     return std::move(faces_);
@@ -322,6 +323,38 @@ class PlyReader final : public ScanReader {
         else addStrips(idx, el, r);
       }
     }
+  }
+
+  /// The body must end where the header says it does. Records after the last element mean a
+  /// count that is too small (a writer that lied, a file cut and re-joined) or appended data;
+  /// reading on silently would drop them. ASCII: only whitespace may follow. Binary: nothing, or
+  /// one line ending ("\n" or "\r\n"), which some writers put after the body as after the header;
+  /// anything else, even a byte, is refused with the count, since a record can be a single byte.
+  void checkNothingAfterBody() {
+    if (format_ == PlyFormat::Ascii) {
+      std::string_view tok;
+      if (tokens_.next(tok))
+        fail("text after the last element at line " + std::to_string(tokens_.line()) + " ('" +
+             std::string(tok.substr(0, 20)) + "'; the header announces " + announcedCounts() + ")");
+      return;
+    }
+    const uint64_t extra = src_.fileSize() - src_.offset();
+    if (extra == 0) return;
+    const unsigned char* p = extra <= 2 ? src_.peek(size_t(extra)) : nullptr;
+    const bool lineEnd = p && ((extra == 1 && p[0] == '\n') || (extra == 2 && p[0] == '\r' && p[1] == '\n'));
+    if (!lineEnd)
+      fail(std::to_string(extra) + " bytes after the last element (the header announces " + announcedCounts() +
+           "): a count is wrong or data was appended");
+  }
+
+  /// "35947 vertex and 69451 face records", for messages.
+  std::string announcedCounts() const {
+    std::string s;
+    for (size_t e = 0; e < elements_.size(); ++e) {
+      if (e > 0) s += e + 1 == elements_.size() ? " and " : ", ";
+      s += std::to_string(elements_[e].count) + " " + elements_[e].name;
+    }
+    return s + " records";
   }
 
   void checkIndex(int64_t v, const PlyElement& el, uint64_t r) const {
