@@ -69,7 +69,14 @@ int cmdAnalyze(int argc, char** argv) {
   if (!(p.pertinence.hV > 0) || !(p.pertinence.HV > p.pertinence.hV)) throw UsageError("need 0 < h_v < H_v");
   if (!(p.projection.tolerance > 0) || p.projection.maxIterations < 1)
     throw UsageError("projection_tolerance must be > 0 and projection_max_iterations >= 1");
-  const auto rep = multiscale::runAnalyze(o.get("IN"), out, p, engineOptions(o, out), o.commandLine());
+  // Bounds of one kind compare now; a length against a multiple of the spacing waits for the
+  // spacing (runAnalyze then removes a normals pass it made for nothing).
+  if (p.scaleMin.spacings == p.scaleMax.spacings && !(p.scaleMin.value < p.scaleMax.value))
+    throw UsageError("need 0 < --scale-min < --scale-max (got " + std::string(p.scaleMin.spacings ? "multiples of the spacing " : "") +
+                     std::to_string(p.scaleMin.value) + " and " + std::to_string(p.scaleMax.value) + ")");
+  const auto eopt = engineOptions(o, out);
+  const auto claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")});
+  const auto rep = multiscale::runAnalyze(o.get("IN"), out, p, eopt, o.commandLine());
   if (!o.on("quiet")) {
     const uint64_t total = rep.points * rep.scales.size();
     std::fprintf(stderr,

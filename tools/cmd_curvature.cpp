@@ -54,7 +54,7 @@ int cmdCurvature(int argc, char** argv) {
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
   const std::string input = o.get("IN"), output = o.get("output");
   requireExtension("-o", output, ".h5", "an HDF5 store");
-  io::checkWritable(output);
+  const auto claim = claimOutputs({{"-o", output}}, {input});
   const PointSet mesh = io::readScan(input);
   Progress progress("curvature", opt.radii.size(), "radii", o.on("quiet"));
   size_t reported = 0;

@@ -46,7 +46,9 @@ int cmdEdit(int argc, char** argv) {
   if (o.has("falloff") && !o.has("roi")) throw UsageError("--falloff needs --roi");
   requireExtension("-o", o.get("output"), ".ply", "PLY");
   if (o.has("h5")) requireExtension("--h5", o.get("h5"), ".h5", "an HDF5 store");
-  io::checkWritable(o.get("output"));
+  std::vector<std::pair<std::string, std::string>> outputs{{"-o", o.get("output")}};
+  if (o.has("h5")) outputs.emplace_back("--h5", o.get("h5"));
+  const auto claim = claimOutputs(outputs, {o.get("FILE"), o.get("bands"), regionFile(o.get("roi"))});
   const auto a = multiscale::openAnalysis(o.get("FILE"));
   multiscale::EditRequest q;
   q.region = multiscale::Region::parse(o.has("roi") ? o.get("roi") : "");

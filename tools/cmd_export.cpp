@@ -100,6 +100,7 @@ int cmdExport(int argc, char** argv) {
   if (!o.has("output")) throw UsageError("-o OUT.ply is required");
   requireExtension("-o", o.get("output"), ".ply", "PLY");
   const std::string file = o.get("FILE");
+  const auto claim = claimOutputs({{"-o", o.get("output")}}, {file});
   io::StoreReader r(file);
   if (!r.hasAttribute("/", "complete") || r.intAttribute("/", "complete") != 1)
     throw InputError(file, "the file is not marked complete (an interrupted run?)");

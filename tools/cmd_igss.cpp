@@ -72,7 +72,7 @@ int cmdIgss(int argc, char** argv) {
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
   const std::string input = o.get("MESH"), output = o.get("output");
   requireExtension("-o", output, ".h5", "an HDF5 store");
-  io::checkWritable(output);
+  const auto claim = claimOutputs({{"-o", output}}, {input});
   const PointSet mesh = io::readScan(input);
   const igss::IgssRun run = igss::runIgss(mesh, input, opt);
   io::StoreInfo info;

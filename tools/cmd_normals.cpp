@@ -25,7 +25,7 @@ int cmdNormals(int argc, char** argv) {
       .value("output", "OUT", "output .h5 or .ply (-o)")
       .value("k", "K", "neighbours per point", "16")
       .value("radius", "R", "use all neighbours within R instead of k nearest")
-      .value("max-radius", "R", "k-NN: neighbours farther than R are not used (default 10 x spacing)")
+      .value("max-radius", "R", "k-NN: neighbours farther than R > 0 are not used (default: omit it for 10 x spacing)")
       .value("viewpoint", "X,Y,Z", "orient normals toward this point")
       .value("orient-cell", "C", "MST orientation cell, in multiples of the spacing (0: no orientation)", "4")
       .flag("recompute", "recompute normals the input already has")
@@ -50,9 +50,13 @@ int cmdNormals(int argc, char** argv) {
     if (!(*r > 0)) throw UsageError("--radius must be > 0");
     p.radius = *r;
   }
+  // On the command line R must be > 0 (omitting it gives the default); in a --config file
+  // max_radius = 0 means max_radius_spacings x spacing, as configs/normals.toml documents.
+  if (o.given("max-radius") && !(o.getDouble("max-radius") > 0))
+    throw UsageError("--max-radius " + o.get("max-radius") + ": must be > 0 (omit it for the default, 10 x the spacing)");
   if (auto r = number("max-radius", "max_radius"); r && *r != 0) {
     if (p.radius > 0) throw UsageError("--radius and --max-radius exclude each other");
-    if (!(*r > 0)) throw UsageError("--max-radius must be > 0");
+    if (!(*r > 0)) throw UsageError("max_radius must be >= 0 (0: max_radius_spacings x the spacing)");
     p.maxRadius = *r;
   }
   if (auto s = cfg.number("max_radius_spacings")) {
@@ -67,7 +71,9 @@ int cmdNormals(int argc, char** argv) {
   if (p.cellSpacings < 0) throw UsageError("--orient-cell must be >= 0");
   p.recompute = o.on("recompute") || cfg.boolean("recompute").value_or(false);
   const std::string out = o.get("output");
-  const auto rep = fit::runNormals(o.get("IN"), out, p, engineOptions(o, out), o.commandLine());
+  const auto eopt = engineOptions(o, out);
+  const auto claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")});
+  const auto rep = fit::runNormals(o.get("IN"), out, p, eopt, o.commandLine());
   if (!o.on("quiet")) {
     std::fprintf(stderr,
                  "normals: %llu points -> %s\n  spacing %.6g, support %.6g, orientation %s (%zu cells, %zu components)\n"

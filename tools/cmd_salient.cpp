@@ -1,6 +1,7 @@
 // mscale salient MESH -o OUTDIR [--radii ...]: multi-scale salient features, their
 // classification and the best viewpoints (seed 001 §3-§4).
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include <tbb/global_control.h>
@@ -92,6 +93,20 @@ int cmdSalient(int argc, char** argv) {
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
   const std::string input = o.get("MESH"), dir = o.get("output");
+  // The output folder: not a file, none of its files an input, locked against a second run.
+  std::unique_ptr<io::OutputLock> lock;
+  {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+      throw UsageError("-o " + dir + ": not a folder (salient writes a folder of files)");
+    if (!fs::exists(dir, ec) && !fs::create_directories(dir, ec))
+      throw IoError(dir, "cannot create the output folder: " + ec.message());
+    io::checkWritable(dir + "/salient.json");
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      io::refuseInputAsOutput("-o " + dir + ": its file", e.path().string(), {input, o.get("config")});
+    lock = std::make_unique<io::OutputLock>(dir + "/salient");
+  }
   const PointSet mesh = io::readScan(input);
   const auto run = salient::runSalient(mesh, input, opt);
   io::StoreInfo info;

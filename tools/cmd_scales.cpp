@@ -73,6 +73,10 @@ int cmdScales(int argc, char** argv) {
       throw UsageError(std::string("--plot ") + e.what());
     }
   }
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (o.has("json")) outputs.emplace_back("--json", o.get("json"));
+  if (o.has("plot")) outputs.emplace_back("--plot", o.get("plot"));
+  const auto claim = claimOutputs(outputs, {o.get("FILE"), regionFile(o.get("roi"))});
   const auto roi = multiscale::Region::parse(o.has("roi") ? o.get("roi") : "");
   const auto a = multiscale::openAnalysis(o.get("FILE"));
   const auto r = multiscale::regionScales(a, roi, params);

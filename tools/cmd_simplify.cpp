@@ -36,7 +36,7 @@ int cmdSimplify(int argc, char** argv) {
   if (!(lambda >= 0)) throw UsageError("--lambda must be >= 0");
   const std::string input = o.get("MESH"), output = o.get("output");
   requireExtension("-o", output, ".ply", "a PLY mesh");
-  io::checkWritable(output);
+  const auto claim = claimOutputs({{"-o", output}}, {input, o.get("saliency")});
   const PointSet p = io::readScan(input);
   if (p.faces.empty()) throw InputError(input, "no faces: `mscale simplify` needs a triangle mesh");
   const mesh::SurfaceMesh m(p.size(), p.faces, input, mesh::SurfaceMesh::Isolated::Ignore);

@@ -166,4 +166,20 @@ void requireExtension(const std::string& option, const std::string& path, const 
     throw UsageError(option + " " + path + ": this writes " + format + "; give a name ending in " + extension);
 }
 
+OutputClaim claimOutputs(const std::vector<std::pair<std::string, std::string>>& outputs,
+                         const std::vector<std::string>& inputs) {
+  for (const auto& out : outputs) {
+    io::checkWritable(out.second);
+    io::refuseInputAsOutput(out.first, out.second, inputs);
+  }
+  OutputClaim claim;
+  for (const auto& out : outputs) claim.locks.push_back(std::make_unique<io::OutputLock>(out.second));
+  return claim;
+}
+
+std::string regionFile(const std::string& roi) {
+  if (roi.rfind("ids:", 0) == 0 || roi.rfind("ply:", 0) == 0) return roi.substr(4);
+  return "";
+}
+
 }  // namespace mscale::cli

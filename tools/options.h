@@ -3,8 +3,12 @@
 // options and missing values with a UsageError (exit 2), and --help prints the usage.
 #pragma once
 #include <map>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "mscale/io/scan_writer.h"
 
 namespace mscale::cli {
 
@@ -17,6 +21,18 @@ void keepLargeAllocations();
 /// ".h5"; any case): a subcommand that writes one format must not put it under another's name.
 void requireExtension(const std::string& option, const std::string& path, const std::string& extension,
                       const std::string& format);
+
+/// What a subcommand writes, claimed before any work (DESIGN §5): for each (option, path) of
+/// `outputs`, its folder exists and is writable and it is not a folder (io::checkWritable), it
+/// is not the same file as any of `inputs` (io::refuseInputAsOutput), and it is locked against
+/// a second run on the same output (io::OutputLock). Keep the result alive while writing.
+struct OutputClaim {
+  std::vector<std::unique_ptr<io::OutputLock>> locks;
+};
+OutputClaim claimOutputs(const std::vector<std::pair<std::string, std::string>>& outputs,
+                         const std::vector<std::string>& inputs);
+/// The file a region names (ids:FILE, ply:FILE), to list among the inputs; "" otherwise.
+std::string regionFile(const std::string& roi);
 
 class Options {
  public:

@@ -94,7 +94,11 @@ struct Job::Impl {
   size_t recordBytes = 0;
   bool ran = false;
   bool keepWork = false;  // once tiles are computed, the folder is what --resume needs
+  bool opened = false;    // the work folder is this run's (started afresh or resumed)
   bool finished = false;
+  /// The scan's copy of the points, beside the work folder until run() has opened it: a
+  /// refused --resume must leave the folder exactly as it was.
+  std::string scanPath() const { return opt.workDir + ".points.tmp"; }
   std::unique_ptr<tbb::global_control> threads;
 
   Impl(std::string in, EngineOptions o)
@@ -116,7 +120,9 @@ Job::Job(std::string input, EngineOptions options) : impl_(new Impl(std::move(in
 Job::~Job() {
   // A run that failed before computing anything leaves nothing to resume: clean up. One that
   // failed later keeps its journal for --resume (a SIGKILL skips this, harmlessly).
-  if (!impl_->finished && !impl_->keepWork) impl_->work.remove();
+  // A refused --resume never opened the folder: it stays as it was, for the right --resume.
+  ::unlink(impl_->scanPath().c_str());
+  if (!impl_->finished && impl_->opened && !impl_->keepWork) impl_->work.remove();
 }
 
 static double secondsSince(std::chrono::steady_clock::time_point t0) {
@@ -126,7 +132,7 @@ static double secondsSince(std::chrono::steady_clock::time_point t0) {
 const ScanSummary& Job::scan() {
   const auto t0 = std::chrono::steady_clock::now();
   // The work folder is opened (and, without --resume, emptied) by run(); the scan writes its
-  // copy of the points into a private file name first.
+  // copy of the points beside it first, so that it touches nothing a --resume needs.
   auto reader = io::openScan(impl_->input);
   summary_.input = impl_->input;
   summary_.header = reader->header();
@@ -134,9 +140,7 @@ const ScanSummary& Job::scan() {
   impl_->attributes = summary_.header.attributes;
   impl_->attributeBytes = 0;
   for (const auto& a : impl_->attributes) impl_->attributeBytes += scalarSize(a.second);
-  std::error_code ec;
-  std::filesystem::create_directories(impl_->work.path(), ec);
-  const std::string pointsPath = impl_->work.file("points.scan");
+  const std::string pointsPath = impl_->scanPath();
   FILE* out = std::fopen(pointsPath.c_str(), "wb");
   if (!out) throw IoError(pointsPath, std::string("cannot create: ") + std::strerror(errno));
   std::unique_ptr<FILE, int (*)(FILE*)> guard(out, std::fclose);
@@ -198,7 +202,7 @@ void Job::run(const TileStage& stage) {
     tilePoints = std::max<uint64_t>(4096, m.opt.memoryBytes / 2 / (tokens * (kBytesPerTilePoint + m.recordBytes)));
 
   // Occupancy at fine resolution decides the tile edge (power-of-two multiple of a fine cell).
-  const std::string pointsScan = m.work.file("points.scan");
+  const std::string pointsScan = m.scanPath();
   OccupancyCounter occ(summary_.bounds);
   {
     RawFile pf(pointsScan, O_RDONLY);
@@ -227,12 +231,14 @@ void Job::run(const TileStage& stage) {
                 "tile_edge %.17g\npoints %llu\n",
                 m.input.c_str(), fileIdentity(m.input).c_str(), stage.name().c_str(), stage.signature().c_str(),
                 m.recordBytes, (unsigned long long)tilePoints, grid.edge, (unsigned long long)summary_.points);
-  // The scan's copy of the points survives the restart of the folder.
-  const std::string keep = m.work.path() + ".points.tmp";
-  if (std::rename(pointsScan.c_str(), keep.c_str()) != 0) throw IoError(pointsScan, "cannot move the scanned points");
+  // A refused --resume throws here, before anything in the folder changed; the destructor
+  // removes the scan's copy.
   const std::set<uint64_t> done = m.work.open(manifest, m.opt.resume, m.opt.quiet);
-  if (std::rename(keep.c_str(), m.work.file("points.bin").c_str()) != 0)
-    throw IoError(keep, "cannot move the scanned points");
+  m.opened = true;
+  // A resumed journal is kept whatever happens next: the right --resume still continues.
+  if (!done.empty()) m.keepWork = true;
+  if (std::rename(pointsScan.c_str(), m.work.file("points.bin").c_str()) != 0)
+    throw IoError(pointsScan, "cannot move the scanned points");
 
   RawFile results(m.work.file("results.bin"), O_RDWR | O_CREAT);
   if (done.empty()) results.truncate(0);
@@ -424,8 +430,7 @@ void Job::run(const TileStage& stage) {
 void Job::forEachChunk(size_t chunkPoints,
                        const std::function<void(const PointSet&, const unsigned char*)>& fn) const {
   const Impl& m = *impl_;
-  const bool scanned = std::filesystem::exists(m.work.file("points.bin"));
-  RawFile pf(scanned ? m.work.file("points.bin") : m.work.file("points.scan"), O_RDONLY);
+  RawFile pf(m.opened ? m.work.file("points.bin") : m.scanPath(), O_RDONLY);
   std::unique_ptr<RawFile> results;
   if (m.ran) results = std::make_unique<RawFile>(m.work.file("results.bin"), O_RDONLY);
   PointSet chunk;

@@ -175,6 +175,7 @@ NormalReport runNormals(const std::string& input, const std::string& output, con
                         const engine::EngineOptions& eopt, const std::string& commandLine) {
   if (params.radius < 0 || (params.radius == 0 && params.k < 3))
     throw UsageError("need k >= 3 or a positive --radius");
+  if (params.maxRadius < 0) throw UsageError("max_radius must be >= 0 (0: max_radius_spacings x the spacing)");
   if (params.radius > 0 && params.maxRadius > 0) throw UsageError("--radius and --max-radius exclude each other");
   io::checkWritable(output);
   engine::Job job(input, eopt);

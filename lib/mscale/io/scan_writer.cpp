@@ -1,10 +1,14 @@
 #include "mscale/io/scan_writer.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 
@@ -419,10 +423,70 @@ void writeScan(const std::string& path, const PointSet& points) {
 }
 
 void checkWritable(const std::string& path) {
+  struct stat st;
+  if (!path.empty() && ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw UsageError(path + ": the output is a folder; give a file name");
+  if (path.empty() || path.back() == '/') throw UsageError("'" + path + "': the output needs a file name");
   const size_t slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
     throw IoError(path, "cannot write the output: folder '" + dir + "': " + std::strerror(errno));
+}
+
+void refuseInputAsOutput(const std::string& option, const std::string& path, const std::vector<std::string>& inputs) {
+  struct stat out;
+  if (::stat(path.c_str(), &out) != 0) return;  // not there yet: it cannot be an input
+  for (const auto& in : inputs) {
+    struct stat st;
+    if (in.empty() || ::stat(in.c_str(), &st) != 0) continue;
+    if (st.st_dev == out.st_dev && st.st_ino == out.st_ino)
+      throw UsageError(option + " " + path + " is the same file as the input " + in +
+                       ": writing it would destroy the input; give another output name");
+  }
+}
+
+OutputLock::OutputLock(const std::string& output) : path_(output + ".lock") {
+  // Locks and reads back until the locked file is the one under the name: a holder that
+  // releases unlinks the file, and a run that opened it just before must not lock a ghost.
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw IoError(path_, std::string("cannot create the lock file: ") + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      char buf[32] = {0};
+      const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+      ::close(fd_);
+      fd_ = -1;
+      if (err != EWOULDBLOCK) throw IoError(path_, std::string("cannot lock: ") + std::strerror(err));
+      const long pid = n > 0 ? std::strtol(buf, nullptr, 10) : 0;
+      throw UsageError(output + ": another mscale run" + (pid > 0 ? " (pid " + std::to_string(pid) + ")" : "") +
+                       " is writing this output (lock " + path_ +
+                       "); this run stopped before touching anything, nothing was damaged: wait for it or give "
+                       "another output name");
+    }
+    struct stat held, named;
+    if (::fstat(fd_, &held) == 0 && ::stat(path_.c_str(), &named) == 0 && held.st_dev == named.st_dev &&
+        held.st_ino == named.st_ino)
+      break;
+    ::close(fd_);
+    fd_ = -1;
+  }
+  if (fd_ < 0) throw IoError(path_, "cannot lock (the lock file keeps changing)");
+  const std::string pid = std::to_string(long(::getpid())) + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != ssize_t(pid.size())) {
+    const int err = errno;
+    ::unlink(path_.c_str());
+    ::close(fd_);
+    fd_ = -1;
+    errno = err;
+    throw IoError(path_, std::string("cannot write the lock file: ") + std::strerror(errno));
+  }
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ < 0) return;
+  ::unlink(path_.c_str());  // while still locked: the next run creates a fresh file
+  ::close(fd_);
 }
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), temp_(path_ + ".part") {}

@@ -52,9 +52,29 @@ std::unique_ptr<ScanWriter> createScanWriter(const std::string& path, const Scan
 /// Writes a whole PointSet (points, normals, attributes, faces) by extension.
 void writeScan(const std::string& path, const PointSet& points);
 
-/// Throws IoError (exit 1) naming `path` when its folder does not exist or is not writable:
-/// checked before a long run starts, not after it.
+/// Throws IoError (exit 1) naming `path` when its folder does not exist or is not writable,
+/// and UsageError (exit 2) when `path` is a folder: checked before a long run starts, not after it.
 void checkWritable(const std::string& path);
+
+/// Throws UsageError (exit 2) naming both when the output `path` (given as `option`) is the
+/// same file as one of `inputs`: compared by device and inode, so symlinks, hard links and
+/// "./" spellings count. An output that does not exist yet cannot be an input.
+void refuseInputAsOutput(const std::string& option, const std::string& path, const std::vector<std::string>& inputs);
+
+/// An exclusive lock on "<output>.lock" held while a run writes `output`: a second run on the
+/// same output is refused (UsageError, exit 2) with the holder's pid, before it touches anything.
+/// The lock file holds the pid of its holder and is removed when the lock is released.
+class OutputLock {
+ public:
+  explicit OutputLock(const std::string& output);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
 
 /// A file written under "<path>.part" and renamed to `path` by commit(); removed if never
 /// committed. Nothing that looks complete is ever left by a failed run.

@@ -1,5 +1,7 @@
 #include "mscale/multiscale/analyze.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -297,12 +299,21 @@ AnalyzeReport runAnalyze(const std::string& input, const std::string& output, co
   io::checkWritable(output);
   AnalyzeReport rep;
   std::string source = input;
+  const std::string withNormals = output + ".normals.ply";
+  bool madeNormals = false;
   {
     // Inputs without normals get them from the normals stage first (kept for --resume).
     auto reader = io::openScan(input);
     if (!reader->header().hasNormals) {
-      const std::string withNormals = output + ".normals.ply";
-      if (!(eopt.resume && std::filesystem::exists(withNormals))) {
+      const bool resumeNormals = eopt.resume && std::filesystem::exists(withNormals);
+      struct stat in{}, nr{};
+      if (resumeNormals && ::stat(input.c_str(), &in) == 0 && ::stat(withNormals.c_str(), &nr) == 0 &&
+          (in.st_mtim.tv_sec > nr.st_mtim.tv_sec ||
+           (in.st_mtim.tv_sec == nr.st_mtim.tv_sec && in.st_mtim.tv_nsec > nr.st_mtim.tv_nsec)))
+        throw UsageError("--resume: " + input + " changed after the normals pass " + withNormals +
+                         " of the interrupted run; rerun without --resume to start afresh (nothing was removed)");
+      if (!resumeNormals) {
+        madeNormals = true;
         engine::EngineOptions n = eopt;
         n.workDir = withNormals + ".work";
         fit::NormalParams np = params.normals;
@@ -316,7 +327,14 @@ AnalyzeReport runAnalyze(const std::string& input, const std::string& output, co
   engine::Job job(source, eopt);
   const engine::ScanSummary& s = job.scan();
   AnalyzeStage stage(params);
-  stage.configure(s);
+  try {
+    stage.configure(s);
+  } catch (const UsageError&) {
+    // Scale bounds of two kinds (a length, a multiple of the spacing) compare only now: a
+    // normals pass made for a refused run must not stay behind looking complete.
+    if (madeNormals) std::filesystem::remove(withNormals);
+    throw;
+  }
   rep.points = s.points;
   rep.spacing = s.spacing;
   rep.scales = stage.scales();
