@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include <tbb/global_control.h>
 
@@ -94,14 +95,29 @@ int cmdSalient(int argc, char** argv) {
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
   const std::string input = o.get("MESH"), dir = o.get("output");
   // The output folder: not a file, none of its files an input, locked against a second run.
+  // A folder made here and still empty when the run fails is removed again (declared before
+  // the lock, so that it goes after the lock file).
+  struct MadeFolders {
+    std::vector<std::filesystem::path> paths;  // deepest first
+    ~MadeFolders() {
+      std::error_code ec;
+      for (const auto& p : paths)
+        if (std::filesystem::is_empty(p, ec)) std::filesystem::remove(p, ec);
+    }
+  } made;
   std::unique_ptr<io::OutputLock> lock;
   {
     namespace fs = std::filesystem;
     std::error_code ec;
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
       throw UsageError("-o " + dir + ": not a folder (salient writes a folder of files)");
-    if (!fs::exists(dir, ec) && !fs::create_directories(dir, ec))
-      throw IoError(dir, "cannot create the output folder: " + ec.message());
+    if (!fs::exists(dir, ec)) {
+      for (fs::path p = fs::path(dir).lexically_normal(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+        made.paths.push_back(p);
+        if (p == p.parent_path()) break;
+      }
+      if (!fs::create_directories(dir, ec)) throw IoError(dir, "cannot create the output folder: " + ec.message());
+    }
     io::checkWritable(dir + "/salient.json");
     for (const auto& e : fs::directory_iterator(dir, ec))
       io::refuseInputAsOutput("-o " + dir + ": its file", e.path().string(), {input, o.get("config")});

@@ -103,6 +103,10 @@ TEST(Refusals, AnOutputThatIsAnInputIsRefusedBeforeAnyWork) {
   fs::create_directories(dir + "/sal");
   fs::create_symlink(m, dir + "/sal/curvature.h5");
   test::expectRefused("salient " + q(m) + " -o " + q(dir + "/sal") + " --quiet", "the input " + m);
+  EXPECT_FALSE(test::fileExists(dir + "/sal/salient.lock"));
+  // A refused salient run removes the folders it made for its output.
+  test::expectRefused("salient " + q(dir + "/none.ply") + " -o " + q(dir + "/new/sub") + " --quiet", "none.ply");
+  EXPECT_FALSE(test::fileExists(dir + "/new"));
   EXPECT_EQ(test::readText(m), mesh);
 }
 
@@ -170,6 +174,23 @@ TEST(Refusals, ScaleBoundsAreCheckedBeforeTheNormalsPass) {
   EXPECT_FALSE(test::fileExists(out + ".normals.ply.work"));
   EXPECT_FALSE(test::fileExists(out));
   EXPECT_FALSE(test::fileExists(out + ".work"));
+}
+
+TEST(Refusals, AResumeAfterTheInputChangedPastTheNormalsPassIsRefused) {
+  const auto dir = test::tempDir("refuse-normals-resume");
+  const std::string g = grid(dir), out = dir + "/a.h5", normals = out + ".normals.ply";
+  // The normals pass of an interrupted analyze, then an edit of the input (a newer time stamp).
+  ASSERT_EQ(test::runMscale("normals " + q(g) + " -o " + q(normals) + " --recompute --quiet").exitCode, 0);
+  const std::string before = test::readText(normals);
+  struct stat st;
+  ASSERT_EQ(::stat(normals.c_str(), &st), 0);
+  struct timespec later = st.st_mtim;
+  later.tv_sec += 10;
+  const struct timespec times[2] = {later, later};
+  ASSERT_EQ(::utimensat(AT_FDCWD, g.c_str(), times, 0), 0);
+  test::expectRefused("analyze " + q(g) + " -o " + q(out) + " --resume --quiet", "changed after the normals pass");
+  EXPECT_EQ(test::readText(normals), before);
+  EXPECT_FALSE(test::fileExists(out));
 }
 
 TEST(Refusals, EveryOutputIsCheckedBeforeAnyWork) {
