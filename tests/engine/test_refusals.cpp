@@ -242,3 +242,33 @@ TEST(Refusals, ASecondRunOnTheSameOutputNamesTheHolder) {
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_FALSE(test::fileExists(out + ".lock"));
 }
+
+TEST(Refusals, TwoRealRunsOnOneOutputTheSecondIsRefusedAndTheFirstCompletes) {
+  const auto dir = test::tempDir("refuse-lock2");
+  const std::string s = sphere(dir, 60000), out = dir + "/a.h5";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(MSCALE_BINARY, MSCALE_BINARY, "analyze", s.c_str(), "-o", out.c_str(), "--quiet", "--tile-points", "300",
+          "--threads", "1", "--scale-max", "4x", (char*)nullptr);
+    _exit(127);
+  }
+  // Wait until the first run holds the lock and has journaled a tile.
+  bool busy = false;
+  for (int t = 0; t < 60000 && !busy; ++t) {
+    busy = test::fileExists(out + ".lock") && test::fileExists(out + ".work/journal");
+    int st;
+    if (!busy && waitpid(pid, &st, WNOHANG) == pid) break;
+    if (!busy) usleep(1000);
+  }
+  ASSERT_TRUE(busy) << "the first run finished before the second could start";
+  const auto r = test::runMscale("analyze " + q(s) + " -o " + q(out) + " --quiet --scale-max 4x");
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_NE(r.err.find("another mscale run (pid " + std::to_string(pid) + ")"), std::string::npos) << r.err;
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "the first run was disturbed";
+  EXPECT_TRUE(test::fileExists(out));
+  EXPECT_FALSE(test::fileExists(out + ".work"));
+  EXPECT_FALSE(test::fileExists(out + ".lock"));
+}
