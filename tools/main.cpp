@@ -41,7 +41,7 @@ void usage(FILE* out) {
   std::fprintf(out, "\nexit codes: 0 success, 1 failure while running, 2 bad usage or bad input\n");
 }
 
-void onSignal(int) { mscale::requestInterrupt(); }
+void onSignal(int signal) { mscale::requestInterrupt(signal); }
 
 }  // namespace
 
@@ -59,12 +59,25 @@ int main(int argc, char** argv) {
     std::printf("mscale %s\n", MSCALE_VERSION);
     return 0;
   }
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
   for (const auto& c : kCommands) {
     if (cmd != c.name) continue;
+    // Only the subcommands whose long loops call checkInterrupt() take the signals over (they
+    // stop within a second with 128 + signal); the others keep the default action, so a signal
+    // still ends them at once instead of being noted and ignored until they finish.
+    const std::string name = c.name;
+    if (name == "normals" || name == "analyze" || name == "igss" || name == "synth") {
+      std::signal(SIGINT, onSignal);
+      std::signal(SIGTERM, onSignal);
+    }
     try {
       return c.run(argc - 2, argv + 2);
+    } catch (const mscale::Interrupted& e) {
+      // The streamed subcommands keep their journal (OUT.work): say how to continue.
+      const bool resumable = name == "normals" || name == "analyze";
+      std::fprintf(stderr, "mscale %s: %s%s\n", c.name, e.what(),
+                   resumable ? "; the finished tiles are kept: run the same command with --resume to continue"
+                             : "; run the command again to start afresh");
+      return e.exitCode();
     } catch (const mscale::Error& e) {
       std::fprintf(stderr, "mscale %s: error: %s\n", c.name, e.what());
       return e.exitCode();

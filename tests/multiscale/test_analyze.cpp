@@ -2,6 +2,13 @@
 // bitwise independence of tiles and threads.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+
 #include <cmath>
 #include <cstring>
 
@@ -336,4 +343,62 @@ TEST(Analyze, PlaneWavesVariationTransitionsSitAtTheWavelengths) {
   EXPECT_GT(med[a.L - 1], 10 * lowAfter) << "the coarse wave's transition is under way at 0.75 lambda2";
   EXPECT_GT(med[a.L - 1], med[a.L - 3]) << "and rising";
   EXPECT_GT(trough, peak);
+}
+
+TEST(Analyze, SigintAndSigtermStopWithinASecondAndResumeToTheSameBits) {
+  // A signal stops a streamed run within one range of points: exit 128 + signal, the message
+  // says how to continue, no output under the final name, and --resume completes to the bits
+  // of an uninterrupted run.
+  const auto dir = test::tempDir("analyze");
+  synth::ShapeParams p;
+  p.shape = "bumpy-sphere";
+  p.points = 80000;
+  p.sampling = synth::Sampling::Jittered;
+  const std::string in = makeScan(dir, "b.ply", p);
+  const std::string args = " --scales 10 --quiet --tile-points 2000 --threads 1";
+  ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + dir + "/full.h5'" + args).exitCode, 0);
+  const Analysis ref = load(dir + "/full.h5");
+  for (int sig : {SIGINT, SIGTERM}) {
+    const std::string out = dir + "/part" + std::to_string(sig) + ".h5", err = out + ".err";
+    const pid_t pid = fork();
+    if (pid == 0) {
+      if (!freopen(err.c_str(), "w", stderr)) _exit(126);
+      execl(MSCALE_BINARY, MSCALE_BINARY, "analyze", in.c_str(), "-o", out.c_str(), "--scales", "10", "--quiet",
+            "--tile-points", "2000", "--threads", "1", (char*)nullptr);
+      _exit(127);
+    }
+    bool sent = false;
+    auto t0 = std::chrono::steady_clock::now();
+    for (int t = 0; t < 60000 && !sent; ++t) {  // once a tile is journaled
+      std::ifstream j(out + ".work/journal");
+      size_t lines = 0;
+      for (std::string l; std::getline(j, l);) ++lines;
+      if (lines >= 1) {
+        t0 = std::chrono::steady_clock::now();
+        kill(pid, sig);
+        sent = true;
+      }
+      int st;
+      if (!sent && waitpid(pid, &st, WNOHANG) == pid) break;
+      usleep(1000);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_TRUE(sent) << "the run finished before the signal";
+    ASSERT_TRUE(WIFEXITED(status)) << "the signal must be handled, not kill the process";
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+    EXPECT_LT(seconds, 1.0);
+    const std::string message = test::readText(err);
+    EXPECT_NE(message.find(sig == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM"), std::string::npos) << message;
+    EXPECT_NE(message.find("--resume"), std::string::npos) << message;
+    EXPECT_FALSE(test::fileExists(out));
+    const auto r = test::runMscale("analyze '" + in + "' -o '" + out + "'" + args + " --resume");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const Analysis got = load(out);
+    EXPECT_EQ(got.base, ref.base);
+    ASSERT_EQ(got.disp.size(), ref.disp.size());
+    EXPECT_EQ(0, std::memcmp(got.disp.data(), ref.disp.data(), 4 * got.disp.size()));
+    EXPECT_EQ(got.status, ref.status);
+  }
 }

@@ -43,10 +43,19 @@ class NumericalError : public Error {
   explicit NumericalError(const std::string& problem) : Error(problem, 1) {}
 };
 
-/// Thrown by an Interrupter when a long operation is cancelled (e.g. SIGINT).
+/// Thrown by checkInterrupt() when a long operation is cancelled. After a signal the exit code
+/// is the shell's 128 + signal (130 for SIGINT, 143 for SIGTERM), so scripts can tell a stop
+/// from a failure.
 class Interrupted : public Error {
  public:
-  Interrupted() : Error("interrupted", 1) {}
+  explicit Interrupted(int signal = 0)
+      : Error(signal == 2 ? "interrupted by SIGINT" : signal == 15 ? "interrupted by SIGTERM" : "interrupted",
+              signal > 0 ? 128 + signal : 1),
+        signal_(signal) {}
+  int signal() const { return signal_; }
+
+ private:
+  int signal_;
 };
 
 }  // namespace mscale

@@ -10,12 +10,16 @@ namespace mscale {
 
 namespace {
 std::atomic<bool> g_interrupt{false};
+std::atomic<int> g_signal{0};  // lock-free: set from a signal handler
 }
 
-void requestInterrupt() { g_interrupt.store(true); }
+void requestInterrupt(int signal) {
+  g_signal.store(signal);
+  g_interrupt.store(true);
+}
 bool interruptRequested() { return g_interrupt.load(std::memory_order_relaxed); }
 void checkInterrupt() {
-  if (interruptRequested()) throw Interrupted();
+  if (interruptRequested()) throw Interrupted(g_signal.load());
 }
 
 Progress::Progress(std::string label, uint64_t total, std::string unit, bool quiet)

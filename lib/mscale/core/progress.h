@@ -30,7 +30,8 @@ class Progress {
 
 /// Long operations call `checkInterrupt()` between units of work; it throws `Interrupted`
 /// after `requestInterrupt()` (the CLI calls it from its SIGINT/SIGTERM handler).
-void requestInterrupt();
+/// `signal` (0: none, e.g. a test) sets the exit code of the Interrupted that follows.
+void requestInterrupt(int signal = 0);
 void checkInterrupt();
 bool interruptRequested();
 

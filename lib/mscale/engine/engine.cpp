@@ -395,6 +395,10 @@ void Job::run(const TileStage& stage) {
                                                  // split into ranges cannot change any bit.
                                                  tbb::parallel_for(tbb::blocked_range<size_t>(0, job->owned, 256),
                                                                    [&](const tbb::blocked_range<size_t>& r) {
+                                                                     // A signal stops a tile within one range (256
+                                                                     // points at most): the unfinished tile is not
+                                                                     // journaled, so --resume recomputes it.
+                                                                     checkInterrupt();
                                                                      stage.computeRange(view, r.begin(), r.end(),
                                                                                         job->records.data() + r.begin() * recBytes);
                                                                    });
