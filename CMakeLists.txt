@@ -112,7 +112,7 @@ set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DI
 pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 add_library(mscale_test_figures STATIC ${CMAKE_SOURCE_DIR}/tests/support/figure_check.cpp)
 target_include_directories(mscale_test_figures PUBLIC ${CMAKE_SOURCE_DIR}/tests)
-target_link_libraries(mscale_test_figures PRIVATE PkgConfig::CAIRO PkgConfig::LIBXML2)
+target_link_libraries(mscale_test_figures PRIVATE PkgConfig::CAIRO PkgConfig::LIBXML2 mscale_plot GTest::gtest)
 mscale_test(core mscale)
 mscale_test(io mscale)
 mscale_test(spatial mscale)

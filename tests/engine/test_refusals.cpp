@@ -114,28 +114,10 @@ TEST(Refusals, ARefusedResumeKeepsTheJournalAndLeavesNoTempFile) {
   const auto dir = test::tempDir("refuse-resume");
   const std::string in = sphere(dir, 60000);
   const std::string out = dir + "/a.h5", work = out + ".work";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl(MSCALE_BINARY, MSCALE_BINARY, "analyze", in.c_str(), "-o", out.c_str(), "--quiet", "--tile-points", "300",
-          "--threads", "1", "--scale-max", "4x", (char*)nullptr);
-    _exit(127);
-  }
-  bool killed = false;
-  for (int t = 0; t < 60000 && !killed; ++t) {
-    std::ifstream j(work + "/journal");
-    size_t lines = 0;
-    for (std::string l; std::getline(j, l);) ++lines;
-    if (lines >= 2) {
-      kill(pid, SIGKILL);
-      killed = true;
-    }
-    int st;
-    if (!killed && waitpid(pid, &st, WNOHANG) == pid) break;
-    usleep(1000);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(killed) << "the run finished before it could be killed";
+  const auto run = test::signalOnceJournaled({"analyze", in, "-o", out, "--quiet", "--tile-points", "300", "--threads", "1",
+                                              "--scale-max", "4x"},
+                                             work + "/journal", 2, SIGKILL);
+  ASSERT_TRUE(run.sent) << "the run finished before it could be killed";
   ASSERT_FALSE(test::fileExists(out));
   // A SIGKILL may leave the scan's copy beside the folder; the refused resume must not add one.
   ::unlink((work + ".points.tmp").c_str());

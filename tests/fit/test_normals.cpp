@@ -138,30 +138,12 @@ TEST(Normals, ResumeAfterSigkillEqualsAnUninterruptedRun) {
   const std::string args = " --recompute --quiet --tile-points 4000 --threads 1";
   ASSERT_EQ(test::runMscale("normals '" + in + "' -o '" + dir + "/full.h5'" + args).exitCode, 0);
   const std::string out = dir + "/part.h5";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl(MSCALE_BINARY, MSCALE_BINARY, "normals", in.c_str(), "-o", out.c_str(), "--recompute", "--quiet",
-          "--tile-points", "4000", "--threads", "1", (char*)nullptr);
-    _exit(127);
-  }
   // Kill it once a few tiles are journaled.
-  bool killed = false;
-  for (int t = 0; t < 20000 && !killed; ++t) {
-    std::ifstream j(out + ".work/journal");
-    size_t lines = 0;
-    for (std::string l; std::getline(j, l);) ++lines;
-    if (lines >= 5) {
-      kill(pid, SIGKILL);
-      killed = true;
-    }
-    int st;
-    if (!killed && waitpid(pid, &st, WNOHANG) == pid) break;
-    usleep(1000);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(killed) << "the run finished before it could be killed";
-  ASSERT_TRUE(WIFSIGNALED(status));
+  const auto run = test::signalOnceJournaled({"normals", in, "-o", out, "--recompute", "--quiet", "--tile-points", "4000",
+                                              "--threads", "1"},
+                                             out + ".work/journal", 5, SIGKILL);
+  ASSERT_TRUE(run.sent) << "the run finished before it could be killed";
+  ASSERT_TRUE(WIFSIGNALED(run.status));
   EXPECT_FALSE(test::fileExists(out)) << "a killed run must not leave a complete-looking output";
   const auto r = test::runMscale("normals '" + in + "' -o '" + out + "'" + " --recompute --tile-points 4000 --threads 1 --resume");
   ASSERT_EQ(r.exitCode, 0) << r.err;

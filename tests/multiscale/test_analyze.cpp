@@ -4,10 +4,6 @@
 
 #include <signal.h>
 #include <sys/wait.h>
-#include <unistd.h>
-
-#include <chrono>
-#include <fstream>
 
 #include <cmath>
 #include <cstring>
@@ -360,35 +356,13 @@ TEST(Analyze, SigintAndSigtermStopWithinASecondAndResumeToTheSameBits) {
   const Analysis ref = load(dir + "/full.h5");
   for (int sig : {SIGINT, SIGTERM}) {
     const std::string out = dir + "/part" + std::to_string(sig) + ".h5", err = out + ".err";
-    const pid_t pid = fork();
-    if (pid == 0) {
-      if (!freopen(err.c_str(), "w", stderr)) _exit(126);
-      execl(MSCALE_BINARY, MSCALE_BINARY, "analyze", in.c_str(), "-o", out.c_str(), "--scales", "10", "--quiet",
-            "--tile-points", "2000", "--threads", "1", (char*)nullptr);
-      _exit(127);
-    }
-    bool sent = false;
-    auto t0 = std::chrono::steady_clock::now();
-    for (int t = 0; t < 60000 && !sent; ++t) {  // once a tile is journaled
-      std::ifstream j(out + ".work/journal");
-      size_t lines = 0;
-      for (std::string l; std::getline(j, l);) ++lines;
-      if (lines >= 1) {
-        t0 = std::chrono::steady_clock::now();
-        kill(pid, sig);
-        sent = true;
-      }
-      int st;
-      if (!sent && waitpid(pid, &st, WNOHANG) == pid) break;
-      usleep(1000);
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ASSERT_TRUE(sent) << "the run finished before the signal";
-    ASSERT_TRUE(WIFEXITED(status)) << "the signal must be handled, not kill the process";
-    EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
-    EXPECT_LT(seconds, 1.0);
+    const auto run = test::signalOnceJournaled({"analyze", in, "-o", out, "--scales", "10", "--quiet", "--tile-points",
+                                                "2000", "--threads", "1"},
+                                               out + ".work/journal", 1, sig, err);  // once a tile is journaled
+    ASSERT_TRUE(run.sent) << "the run finished before the signal";
+    ASSERT_TRUE(WIFEXITED(run.status)) << "the signal must be handled, not kill the process";
+    EXPECT_EQ(WEXITSTATUS(run.status), 128 + sig);
+    EXPECT_LT(run.secondsToExit, 1.0);
     const std::string message = test::readText(err);
     EXPECT_NE(message.find(sig == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM"), std::string::npos) << message;
     EXPECT_NE(message.find("--resume"), std::string::npos) << message;

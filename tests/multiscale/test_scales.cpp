@@ -432,13 +432,7 @@ TEST(PertinentScales, GolfBallHasAScaleAtTheDimpleRadius) {
   }
   for (size_t b = 0; b < r.clusters.bands.size(); ++b)
     if (!r.clusters.bands[b].empty()) expected.push_back("b" + std::to_string(b));
-  for (const auto& l : expected) EXPECT_NE(std::find(svg.desc.begin(), svg.desc.end(), l), svg.desc.end()) << l;
-  size_t points = 0;
-  for (const auto& l : svg.desc) {
-    points += test::codePoints(l);
-    EXPECT_EQ(plot::missingGlyphs(l), 0u) << l;
-  }
-  EXPECT_EQ(svg.glyphUses, points);
+  test::expectLabelsDrawn(svg, expected);
   // The same drawing as PNG and PDF: the size, and a PNG that is not one colour.
   EXPECT_EQ(test::runMscale("scales '" + dir + "/g.h5' --plot '" + dir + "/g.png' --quiet").exitCode, 0);
   const auto png = test::readPng(dir + "/g.png");

@@ -404,13 +404,7 @@ TEST(SalientCli, WritesEveryOutputOnGargoyle) {
       const size_t n = occurrences(features, "\"class\": " + std::to_string(c) + ",");
       expected.push_back("class " + std::to_string(c) + " (" + std::to_string(n) + (n == 1 ? " feature)" : " features)"));
     }
-    for (const auto& l : expected) EXPECT_NE(std::find(svg.desc.begin(), svg.desc.end(), l), svg.desc.end()) << l;
-    size_t points = 0;
-    for (const auto& l : svg.desc) {
-      points += test::codePoints(l);
-      EXPECT_EQ(plot::missingGlyphs(l), 0u) << l;
-    }
-    EXPECT_EQ(svg.glyphUses, points);
+    test::expectLabelsDrawn(svg, expected);
   }
 }
 

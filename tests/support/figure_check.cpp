@@ -1,5 +1,7 @@
 #include "support/figure_check.h"
 
+#include <gtest/gtest.h>
+
 #include <cairo.h>
 #include <libxml/parser.h>
 #include <libxml/tree.h>
@@ -10,6 +12,8 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+
+#include "mscale/plot/figure.h"
 
 namespace mscale::test {
 
@@ -119,6 +123,16 @@ Pdf readPdf(const std::string& path) {
 
 size_t codePoints(const std::string& utf8) {
   return size_t(std::count_if(utf8.begin(), utf8.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xc0) != 0x80; }));
+}
+
+void expectLabelsDrawn(const Svg& svg, const std::vector<std::string>& expected) {
+  for (const auto& l : expected) EXPECT_NE(std::find(svg.desc.begin(), svg.desc.end(), l), svg.desc.end()) << l;
+  size_t points = 0;
+  for (const auto& l : svg.desc) {
+    points += codePoints(l);
+    EXPECT_EQ(plot::missingGlyphs(l), 0u) << l;
+  }
+  EXPECT_EQ(svg.glyphUses, points);
 }
 
 }  // namespace mscale::test

@@ -38,4 +38,9 @@ Pdf readPdf(const std::string& path);
 /// Unicode code points in a UTF-8 string (cairo draws one glyph per code point).
 size_t codePoints(const std::string& utf8);
 
+/// GoogleTest expectations on a figure's labels: each of `expected` is among the texts it
+/// lists, none of its texts falls back to the missing-glyph box, and it draws exactly one glyph
+/// per character of its texts (a label listed but not drawn, or drawn but not listed, fails).
+void expectLabelsDrawn(const Svg& svg, const std::vector<std::string>& expected);
+
 }  // namespace mscale::test

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -102,6 +104,36 @@ std::array<double, 2> waveAmplitudes(const std::vector<double>& xyz, double lamb
   double x[5];
   for (int u = 0; u < 5; ++u) x[u] = b[u] / M[u][u];
   return {std::hypot(x[1], x[2]), std::hypot(x[3], x[4])};
+}
+
+SignalledRun signalOnceJournaled(const std::vector<std::string>& args, const std::string& journal, size_t lines,
+                                 int signal, const std::string& errPath) {
+  std::vector<char*> argv{const_cast<char*>(MSCALE_BINARY)};
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!errPath.empty() && !freopen(errPath.c_str(), "w", stderr)) _exit(126);
+    execv(MSCALE_BINARY, argv.data());
+    _exit(127);
+  }
+  SignalledRun r;
+  auto sentAt = std::chrono::steady_clock::now();
+  for (int t = 0; t < 60000 && !r.sent; ++t) {  // polled every millisecond, at most a minute
+    std::ifstream j(journal);
+    size_t n = 0;
+    for (std::string l; std::getline(j, l);) ++n;
+    if (n >= lines) {
+      sentAt = std::chrono::steady_clock::now();
+      kill(pid, signal);
+      r.sent = true;
+    }
+    if (!r.sent && waitpid(pid, &r.status, WNOHANG) == pid) return r;
+    usleep(1000);
+  }
+  waitpid(pid, &r.status, 0);
+  r.secondsToExit = std::chrono::duration<double>(std::chrono::steady_clock::now() - sentAt).count();
+  return r;
 }
 
 void expectRefused(const std::string& args, const std::string& needle) {

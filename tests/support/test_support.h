@@ -34,6 +34,18 @@ bool fileExists(const std::string& path);
 std::array<double, 2> waveAmplitudes(const std::vector<double>& xyz, double lambda1, double lambda2, double lo,
                                      double hi);
 
+/// mscale run in the background with `args` and sent `signal` once `journal` holds at least
+/// `lines` lines (that many tiles journaled); stderr goes to `errPath` when given. `sent` is
+/// false when the run finished first; `status` is its waitpid status; `secondsToExit` is the
+/// time from the signal to the end of the process.
+struct SignalledRun {
+  bool sent = false;
+  int status = 0;
+  double secondsToExit = 0;
+};
+SignalledRun signalOnceJournaled(const std::vector<std::string>& args, const std::string& journal, size_t lines,
+                                 int signal, const std::string& errPath = "");
+
 /// A side x side grid mesh (pitch h) on two plane waves, with the per-point attributes a scan
 /// brings: red, green, blue (uchar), intensity (ushort), classification (uchar), confidence
 /// (float), each a different function of the point index. No normals.
