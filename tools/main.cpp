@@ -13,21 +13,30 @@
 
 namespace {
 
+/// How a subcommand meets SIGINT and SIGTERM.
+enum class Signals {
+  Default,    // never calls checkInterrupt(): the default action ends it at once
+  Checked,    // calls checkInterrupt() in its long loops: it stops with 128 + signal
+  Resumable,  // Checked, and its journal (OUT.work) lets --resume continue
+};
+
 struct Command {
   const char* name;
   int (*run)(int, char**);
   const char* summary;
+  Signals signals = Signals::Default;
 };
 
 const Command kCommands[] = {
     {"info", mscale::cli::cmdInfo, "format, counts, bounds, attributes, spacing estimate"},
 #ifndef MSCALE_IO_ONLY
-    {"synth", mscale::cli::cmdSynth, "deterministic synthetic scans with known ground truth"},
-    {"normals", mscale::cli::cmdNormals, "normal estimation and orientation through the streaming engine"},
-    {"analyze", mscale::cli::cmdAnalyze, "GLS multi-scale analysis and decomposition (seed 002 §3-§4.2)"},
+    {"synth", mscale::cli::cmdSynth, "deterministic synthetic scans with known ground truth", Signals::Checked},
+    {"normals", mscale::cli::cmdNormals, "normal estimation and orientation through the streaming engine", Signals::Resumable},
+    {"analyze", mscale::cli::cmdAnalyze, "GLS multi-scale analysis and decomposition (seed 002 §3-§4.2)", Signals::Resumable},
     {"scales", mscale::cli::cmdScales, "pertinent scales of a region of an analyze output (seed 002 §4.3)"},
     {"edit", mscale::cli::cmdEdit, "equalizer editing of surface features, global or local (seed 002 §5)"},
-    {"igss", mscale::cli::cmdIgss, "intrinsic geometric scale space of a mesh by Ricci flow: keypoints, saliency (seed 000)"},
+    {"igss", mscale::cli::cmdIgss, "intrinsic geometric scale space of a mesh by Ricci flow: keypoints, saliency (seed 000)",
+     Signals::Checked},
     {"simplify", mscale::cli::cmdSimplify, "saliency-guided QSlim simplification of a mesh (seed 000 §4.1)"},
     {"curvature", mscale::cli::cmdCurvature, "integral-invariant principal curvatures of a mesh or an oriented cloud at several radii (seed 001)"},
     {"salient", mscale::cli::cmdSalient, "multi-scale salient features, classification, viewpoints (seed 001)"},
@@ -61,22 +70,20 @@ int main(int argc, char** argv) {
   }
   for (const auto& c : kCommands) {
     if (cmd != c.name) continue;
-    // Only the subcommands whose long loops call checkInterrupt() take the signals over (they
-    // stop within a second with 128 + signal); the others keep the default action, so a signal
-    // still ends them at once instead of being noted and ignored until they finish.
-    const std::string name = c.name;
-    if (name == "normals" || name == "analyze" || name == "igss" || name == "synth") {
+    // Only the subcommands whose long loops call checkInterrupt() take the signals over; the
+    // others keep the default action, so a signal still ends them at once instead of being
+    // noted and ignored until they finish.
+    if (c.signals != Signals::Default) {
       std::signal(SIGINT, onSignal);
       std::signal(SIGTERM, onSignal);
     }
     try {
       return c.run(argc - 2, argv + 2);
     } catch (const mscale::Interrupted& e) {
-      // The streamed subcommands keep their journal (OUT.work): say how to continue.
-      const bool resumable = name == "normals" || name == "analyze";
       std::fprintf(stderr, "mscale %s: %s%s\n", c.name, e.what(),
-                   resumable ? "; the finished tiles are kept: run the same command with --resume to continue"
-                             : "; run the command again to start afresh");
+                   c.signals == Signals::Resumable
+                       ? "; the finished tiles are kept: run the same command with --resume to continue"
+                       : "; run the command again to start afresh");
       return e.exitCode();
     } catch (const mscale::Error& e) {
       std::fprintf(stderr, "mscale %s: error: %s\n", c.name, e.what());
