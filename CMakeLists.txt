@@ -16,7 +16,9 @@ add_link_options(-fuse-ld=lld)
 # -fno-math-errno: nothing reads errno after math calls, and with it sqrt vectorises.
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off -fno-math-errno)
 
-option(MSCALE_SANITIZE "Build core, io and their tests with ASan and UBSan only" OFF)
+# The sanitizer build (./run test, ./run fuzz) is built with clang-14: every module and its
+# tests under ASan and UBSan, and, with clang, the libFuzzer targets of tests/fuzz.
+option(MSCALE_SANITIZE "Build everything with ASan and UBSan, and the fuzz targets (clang)" OFF)
 option(MSCALE_BENCH "Build the benchmarks" ON)
 if(MSCALE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -65,18 +67,6 @@ function(mscale_test module)
                        DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 1200)
 endfunction()
 
-if(MSCALE_SANITIZE)
-  # The sanitizer build covers the parsers: core, io, the CLI (for exit codes) and io tests.
-  mscale_module(spatial mscale_core)
-  add_executable(mscale_cli tools/main.cpp tools/options.cpp tools/cmd_info.cpp)
-  target_compile_definitions(mscale_cli PRIVATE MSCALE_IO_ONLY=1)
-  target_link_libraries(mscale_cli PRIVATE mscale_io mscale_spatial)
-  set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-  mscale_test(io mscale_io mscale_spatial)
-  target_compile_definitions(test_io PRIVATE MSCALE_IO_ONLY=1)
-  return()
-endif()
-
 mscale_module(spatial mscale_core)
 mscale_module(engine mscale_io mscale_spatial TBB::tbb)
 mscale_module(fit mscale_engine mscale_spatial TBB::tbb)
@@ -102,9 +92,13 @@ target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial msca
                       mscale_mesh mscale_ricci mscale_igss mscale_simplify mscale_volume mscale_salient)
 
 # --- the CLI: build/mscale ---
+# The subcommands are an object library so that the fuzz targets call them as main() does.
 file(GLOB tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
-add_executable(mscale_cli ${tool_srcs})
-target_link_libraries(mscale_cli PRIVATE mscale)
+list(REMOVE_ITEM tool_srcs ${CMAKE_SOURCE_DIR}/tools/main.cpp)
+add_library(mscale_tools OBJECT ${tool_srcs})
+target_link_libraries(mscale_tools PUBLIC mscale)
+add_executable(mscale_cli tools/main.cpp)
+target_link_libraries(mscale_cli PRIVATE mscale_tools)
 set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # --- tests: one executable per module ---
@@ -127,6 +121,11 @@ mscale_test(igss mscale)
 mscale_test(simplify mscale)
 mscale_test(volume mscale)
 mscale_test(salient mscale mscale_test_figures)
+
+# --- fuzz targets (tests/fuzz): built with the sanitizer build when the compiler is clang ---
+if(MSCALE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_subdirectory(tests/fuzz)
+endif()
 
 # --- benchmarks ---
 if(MSCALE_BENCH)

@@ -13,22 +13,6 @@
 
 namespace mscale::cli {
 
-namespace {
-/// "2x" = 2 times the spacing; "0.01" = absolute units.
-multiscale::ScaleBound parseBound(const std::string& text, const char* what) {
-  multiscale::ScaleBound b;
-  std::string v = text;
-  b.spacings = !v.empty() && (v.back() == 'x' || v.back() == 'X');
-  if (b.spacings) v.pop_back();
-  char* end = nullptr;
-  b.value = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !(b.value > 0) || !std::isfinite(b.value))
-    throw UsageError(std::string(what) + " '" + text +
-                     "' must be a positive length or a multiple of the spacing such as 2x");
-  return b;
-}
-}  // namespace
-
 int cmdAnalyze(int argc, char** argv) {
   Options o("analyze", "IN -o OUT.h5 [options]",
             "Multi-scale analysis of a point cloud (seed 002 §3-§4.2): APSS/GLS fits at L scales spread\n"
@@ -57,8 +41,8 @@ int cmdAnalyze(int argc, char** argv) {
   const double L = o.given("scales") ? o.getDouble("scales") : cfg.number("scales").value_or(o.getDouble("scales"));
   if (L < 2 || L > 200 || L != std::floor(L)) throw UsageError("--scales must be an integer in [2, 200]");
   p.scales = size_t(L);
-  p.scaleMin = parseBound(o.given("scale-min") ? o.get("scale-min") : cfg.text("scale_min").value_or(o.get("scale-min")), "--scale-min");
-  p.scaleMax = parseBound(o.given("scale-max") ? o.get("scale-max") : cfg.text("scale_max").value_or(o.get("scale-max")), "--scale-max");
+  p.scaleMin = multiscale::ScaleBound::parse(o.given("scale-min") ? o.get("scale-min") : cfg.text("scale_min").value_or(o.get("scale-min")), "--scale-min");
+  p.scaleMax = multiscale::ScaleBound::parse(o.given("scale-max") ? o.get("scale-max") : cfg.text("scale_max").value_or(o.get("scale-max")), "--scale-max");
   p.pertinence.hV = cfg.number("h_v").value_or(p.pertinence.hV);
   p.pertinence.HV = cfg.number("H_v").value_or(p.pertinence.HV);
   p.projection.tolerance = cfg.number("projection_tolerance").value_or(p.projection.tolerance);

@@ -29,7 +29,6 @@ struct Command {
 
 const Command kCommands[] = {
     {"info", mscale::cli::cmdInfo, "format, counts, bounds, attributes, spacing estimate"},
-#ifndef MSCALE_IO_ONLY
     {"synth", mscale::cli::cmdSynth, "deterministic synthetic scans with known ground truth", Signals::Checked},
     {"normals", mscale::cli::cmdNormals, "normal estimation and orientation through the streaming engine", Signals::Resumable},
     {"analyze", mscale::cli::cmdAnalyze, "GLS multi-scale analysis and decomposition (seed 002 §3-§4.2)", Signals::Resumable},
@@ -41,7 +40,6 @@ const Command kCommands[] = {
     {"curvature", mscale::cli::cmdCurvature, "integral-invariant principal curvatures of a mesh or an oriented cloud at several radii (seed 001)"},
     {"salient", mscale::cli::cmdSalient, "multi-scale salient features, classification, viewpoints (seed 001)"},
     {"export", mscale::cli::cmdExport, "per-point fields of an mscale HDF5 file as PLY properties"},
-#endif
 };
 
 void usage(FILE* out) {

@@ -128,7 +128,6 @@ TEST_P(BadInput, InfoRefusesWithExitCode2AndAClearMessage) {
   EXPECT_NE(r.err.find(path), std::string::npos) << "message does not name the file: " << r.err;
   EXPECT_NE(r.err.find(bc.message), std::string::npos) << "expected '" << bc.message << "' in: " << r.err;
   EXPECT_EQ(r.err.find("Sanitizer"), std::string::npos) << r.err;
-#ifndef MSCALE_IO_ONLY
   // Through the engine too: same refusal, and nothing left behind that looks like output.
   const std::string out = dir + "/out.h5";
   const auto n = test::runMscale("normals '" + path + "' -o '" + out + "' --quiet");
@@ -137,7 +136,6 @@ TEST_P(BadInput, InfoRefusesWithExitCode2AndAClearMessage) {
   EXPECT_FALSE(test::fileExists(out));
   EXPECT_FALSE(test::fileExists(out + ".part"));
   EXPECT_FALSE(test::fileExists(out + ".work")) << "a run that computed nothing leaves no work folder";
-#endif
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(corpus()),
@@ -176,7 +174,6 @@ TEST(BadInput, UsageErrors) {
   EXPECT_NE(r.out.find("usage: mscale info"), std::string::npos);
 }
 
-#ifndef MSCALE_IO_ONLY
 TEST(BadInput, NormalsOnBadInputLeavesNoOutput) {
   const auto dir = test::tempDir("bad");
   test::writeText(dir + "/t.ply", plyHeader("ascii", 3) + "0 0 0\n1 1 1\n");
@@ -208,4 +205,3 @@ TEST(BadInput, BadOptionCombinationsAreRefusedUpFront) {
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_FALSE(test::fileExists(dir + "/o.h5"));
 }
-#endif

@@ -6,7 +6,6 @@
 
 using namespace mscale;
 
-#ifndef MSCALE_IO_ONLY
 TEST(Messages, OnePrefixPerError) {
   const auto dir = test::tempDir("messages");
   test::writeText(dir + "/t.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
@@ -57,4 +56,3 @@ TEST(Messages, CurvatureAndSalientHelpSayWhatTheyAccept) {
   for (const char* t : {"closed or open", "Point clouds are refused"})
     EXPECT_NE(s.out.find(t), std::string::npos) << t << " in\n" << s.out;
 }
-#endif

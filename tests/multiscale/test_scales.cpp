@@ -170,6 +170,15 @@ TEST(Region, IdsAndSelectionFiles) {
     f << "100\n";
   }
   EXPECT_THROW(Region::parse("ids:" + dir + "/far.txt").resolve(xyz.data(), 100), InputError);
+  // Found by tests/fuzz/fuzz_option_parsers: an index past 2^64 threw std::out_of_range (exit 1,
+  // "stoull") instead of naming the file and line.
+  test::writeText(dir + "/huge.txt", "5\n184467440737095516160\n");
+  try {
+    Region::parse("ids:" + dir + "/huge.txt").resolve(xyz.data(), 100);
+    FAIL() << "an index past 2^64 must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2: index 184467440737095516160 is out of range"), std::string::npos) << e.what();
+  }
   // A PLY selection (as CloudCompare saves it): points near input points 10 and 11.
   PointSet sel;
   sel.positions = {10.01, 0.0, 0.0, 10.8, 0.1, 0.0};

@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <fstream>
 #include <sstream>
 
 #include "mscale/core/error.h"
@@ -13,6 +14,53 @@ struct Config::Impl {
   std::string path;
 };
 
+namespace {
+/// The text handed to toml++, made ASCII. toml++ 3.3.0 (Debian 12's) reaches
+/// __builtin_unreachable() on some non-ASCII code points where it tests for whitespace, e.g.
+/// U+00A7 after a line-ending backslash (tomlplusplus issues #190 and #295, fixed upstream by
+/// PR #305): undefined behaviour on a hostile file, found by tests/fuzz/fuzz_config. Every key
+/// and value of mscale's tables is ASCII, so non-ASCII bytes in comments become spaces (lines
+/// and columns keep their numbers) and one anywhere else is refused, naming its line.
+std::string asciiForToml(std::string text, const std::string& path) {
+  enum class In { Code, Comment, Basic, Literal, MultiBasic, MultiLiteral } in = In::Code;
+  size_t line = 1;
+  auto triple = [&](size_t i, char q) { return text.compare(i, 3, std::string(3, q)) == 0; };
+  // An escape skips the next character unless it is a line end or non-ASCII (checked next).
+  auto escapes = [&](size_t i) { return i + 1 < text.size() && text[i + 1] != '\n' && text[i + 1] > 0; };
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      if (in != In::MultiBasic && in != In::MultiLiteral) in = In::Code;  // an open string is toml++'s error
+      continue;
+    }
+    if (static_cast<unsigned char>(c) >= 0x80) {
+      if (in != In::Comment)
+        throw InputError(path, "line " + std::to_string(line) +
+                                   ": a non-ASCII character outside a comment (mscale's configuration keys and values are ASCII)");
+      text[i] = ' ';
+      continue;
+    }
+    if (in == In::Code) {
+      if (c == '#') in = In::Comment;
+      if (c == '"') in = triple(i, '"') ? In::MultiBasic : In::Basic;
+      if (c == '\'') in = triple(i, '\'') ? In::MultiLiteral : In::Literal;
+      if (in == In::MultiBasic || in == In::MultiLiteral) i += 2;
+    } else if (in == In::Basic || in == In::MultiBasic || in == In::Literal || in == In::MultiLiteral) {
+      const bool multi = in == In::MultiBasic || in == In::MultiLiteral;
+      const char quote = in == In::Basic || in == In::MultiBasic ? '"' : '\'';
+      if (quote == '"' && c == '\\' && escapes(i)) {
+        ++i;
+      } else if (c == quote && (!multi || triple(i, quote))) {
+        if (multi) i += 2;
+        in = In::Code;
+      }
+    }
+  }
+  return text;
+}
+}  // namespace
+
 Config::Config() : impl_(new Impl) {}
 Config::~Config() = default;
 Config::Config(Config&&) noexcept = default;
@@ -22,8 +70,13 @@ Config Config::load(const std::string& path, const std::string& table, const std
   Config c;
   c.impl_->path = path;
   toml::table all;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open the configuration");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string ascii = asciiForToml(text.str(), path);
   try {
-    all = toml::parse_file(path);
+    all = toml::parse(ascii, path);
   } catch (const toml::parse_error& e) {
     std::ostringstream msg;
     msg << "line " << e.source().begin.line << ": " << e.description();
@@ -41,21 +94,22 @@ Config Config::load(const std::string& path, const std::string& table, const std
 std::optional<double> Config::number(const std::string& key) const {
   const auto node = impl_->table[key];
   if (!node) return std::nullopt;
-  if (auto v = node.value<double>()) return *v;
+  if (node.is_number()) return node.value<double>();
   throw InputError(impl_->path, "'" + key + "' must be a number");
 }
 
 std::optional<bool> Config::boolean(const std::string& key) const {
   const auto node = impl_->table[key];
   if (!node) return std::nullopt;
-  if (auto v = node.value<bool>()) return *v;
+  // value<bool>() would take 12 as true: only a TOML boolean is one.
+  if (node.is_boolean()) return node.value<bool>();
   throw InputError(impl_->path, "'" + key + "' must be true or false");
 }
 
 std::optional<std::string> Config::text(const std::string& key) const {
   const auto node = impl_->table[key];
   if (!node) return std::nullopt;
-  if (auto v = node.value<std::string>()) return *v;
+  if (node.is_string()) return node.value<std::string>();
   throw InputError(impl_->path, "'" + key + "' must be a string");
 }
 

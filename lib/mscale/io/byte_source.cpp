@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -24,7 +25,9 @@ ByteSource::ByteSource(const std::string& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "rb");
   if (!file_) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
   size_ = uint64_t(st.st_size);
-  buf_.resize(kBufferSize);
+  // No more than the file: opening a small file must not clear a megabyte (the fuzz targets
+  // open thousands per second; .conf lists and OBJ/OFF probes open files twice).
+  buf_.resize(size_t(std::min<uint64_t>(kBufferSize, size_ + 1)));
 }
 
 ByteSource::~ByteSource() {

@@ -46,7 +46,9 @@ void createAttributeDatasets(StoreWriter& w, const AttributeColumns& columns, ui
 void writeAttributeRows(StoreWriter& w, const AttributeColumns& columns, uint64_t row0, uint64_t rows,
                         const std::vector<Attribute>& values) {
   std::vector<unsigned char> buf;
-  for (const auto& [name, type] : columns) {
+  for (const auto& column : columns) {
+    const std::string& name = column.first;
+    const ScalarType type = column.second;
     const auto a = std::find_if(values.begin(), values.end(), [&](const Attribute& v) { return v.name == name; });
     if (a == values.end() || a->values.size() != rows)
       throw IoError(w.path(), "no values of attribute '" + name + "' to write");

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <filesystem>
@@ -16,6 +17,18 @@
 #include "mscale/spatial/radius_block.h"
 
 namespace mscale::multiscale {
+
+ScaleBound ScaleBound::parse(const std::string& text, const std::string& what) {
+  ScaleBound b;
+  std::string v = text;
+  b.spacings = !v.empty() && (v.back() == 'x' || v.back() == 'X');
+  if (b.spacings) v.pop_back();
+  char* end = nullptr;
+  b.value = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(b.value > 0) || !std::isfinite(b.value))
+    throw UsageError(what + " '" + text + "' must be a positive length or a multiple of the spacing such as 2x");
+  return b;
+}
 
 void AnalyzeStage::configure(const engine::ScanSummary& s) {
   const double tmin = p_.scaleMin.resolve(s.spacing), tmax = p_.scaleMax.resolve(s.spacing);

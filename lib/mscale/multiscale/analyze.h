@@ -19,6 +19,8 @@ struct ScaleBound {
   double value = 0;
   bool spacings = true;
   double resolve(double spacing) const { return spacings ? value * spacing : value; }
+  /// "2x" = 2 times the spacing, "0.01" = absolute units; UsageError naming `what` otherwise.
+  static ScaleBound parse(const std::string& text, const std::string& what);
 };
 
 struct AnalyzeParams {

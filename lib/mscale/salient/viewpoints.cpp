@@ -246,7 +246,9 @@ ViewVisibility viewVisibility(const PointSet& mesh, size_t n, int resolution) {
   ViewVisibility out;
   out.directions = fibonacciSphere(n);
   out.visible.resize(n);
-  const auto [c, r] = boundingBall(mesh);
+  const auto ball = boundingBall(mesh);
+  const auto c = ball.first;
+  const double r = ball.second;
   tbb::parallel_for(size_t(0), n, [&](size_t i) {
     out.visible[i] = visibleVertices(mesh, Camera(c, r, out.directions[i], resolution));
   });
