@@ -23,6 +23,7 @@ Analysis openAnalysis(const std::string& path) {
   Analysis a;
   a.path = path;
   a.t = r.readDouble("/scales/t");
+  if (a.t.empty()) throw InputError(path, "/scales/t is empty: no levels");
   a.spacing = r.hasAttribute("/scales/t", "spacing") ? r.doubleAttribute("/scales/t", "spacing") : 0.0;
   if (r.hasAttribute("/scales/t", "units")) a.units = r.stringAttribute("/scales/t", "units");
   a.positions = r.readDouble("/points/position");
