@@ -94,9 +94,10 @@ int cmdSalient(int argc, char** argv) {
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
   const std::string input = o.get("MESH"), dir = o.get("output");
-  // The output folder: not a file, none of its files an input, locked against a second run.
-  // A folder made here and still empty when the run fails is removed again (declared before
-  // the lock, so that it goes after the lock file).
+  // The output folder: not a file, none of its files an input, locked against a second run
+  // (OUTDIR.lock beside it). It is built as OUTDIR.part and appears only when complete
+  // (writeSalientOutputs); the folders above it are made now, and removed again when still
+  // empty after a failed run (declared before the lock, so that they go after the lock file).
   struct MadeFolders {
     std::vector<std::filesystem::path> paths;  // deepest first
     ~MadeFolders() {
@@ -111,17 +112,23 @@ int cmdSalient(int argc, char** argv) {
     std::error_code ec;
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
       throw UsageError("-o " + dir + ": not a folder (salient writes a folder of files)");
-    if (!fs::exists(dir, ec)) {
-      for (fs::path p = fs::path(dir).lexically_normal(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    const fs::path parent = fs::path(dir).lexically_normal().parent_path();
+    if (!parent.empty() && !fs::exists(parent, ec)) {
+      for (fs::path p = parent; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
         made.paths.push_back(p);
         if (p == p.parent_path()) break;
       }
-      if (!fs::create_directories(dir, ec)) throw IoError(dir, "cannot create the output folder: " + ec.message());
+      if (!fs::create_directories(parent, ec)) throw IoError(dir, "cannot create the output's folder: " + ec.message());
     }
-    io::checkWritable(dir + "/salient.json");
-    for (const auto& e : fs::directory_iterator(dir, ec))
-      io::refuseInputAsOutput("-o " + dir + ": its file", e.path().string(), {input, o.get("config")});
-    lock = std::make_unique<io::OutputLock>(dir + "/salient");
+    std::string base = dir;  // "out/" and "out" name one folder
+    while (base.size() > 1 && base.back() == '/') base.pop_back();
+    io::checkWritable(base + ".lock");  // the folder beside which OUTDIR.part and OUTDIR.lock go
+    if (fs::is_directory(dir, ec)) {
+      io::checkWritable(dir + "/salient.json");
+      for (const auto& e : fs::directory_iterator(dir, ec))
+        io::refuseInputAsOutput("-o " + dir + ": its file", e.path().string(), {input, o.get("config")});
+    }
+    lock = std::make_unique<io::OutputLock>(base);
   }
   const PointSet mesh = io::readScan(input);
   const auto run = salient::runSalient(mesh, input, opt);

@@ -81,13 +81,7 @@ int cmdScales(int argc, char** argv) {
   const auto a = multiscale::openAnalysis(o.get("FILE"));
   const auto r = multiscale::regionScales(a, roi, params);
   if (o.has("json")) {
-    const std::string text = multiscale::scalesJson(a, r);
-    io::AtomicFile atomic(o.get("json"));  // a killed run leaves no half JSON under the name
-    FILE* f = std::fopen(atomic.tempPath().c_str(), "wb");
-    bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    if (f && std::fclose(f) != 0) ok = false;
-    if (!ok) throw IoError(o.get("json"), "cannot write the JSON");
-    atomic.commit();
+    io::writeTextFile(o.get("json"), multiscale::scalesJson(a, r));  // no half JSON under the name
   }
   if (o.has("plot")) multiscale::writeScalesFigure(o.get("plot"), a, r);
   if (!o.on("quiet")) printScales(a, r, stdout);

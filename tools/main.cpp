@@ -10,12 +10,14 @@
 #include "commands.h"
 #include "mscale/core/error.h"
 #include "mscale/core/progress.h"
+#include "mscale/core/signal_cleanup.h"
 
 namespace {
 
 /// How a subcommand meets SIGINT and SIGTERM.
 enum class Signals {
-  Default,    // never calls checkInterrupt(): the default action ends it at once
+  Default,    // never calls checkInterrupt(): the default action ends it at once, after the
+              // handler of removeTempPathsOnSignals removed its OUT.part and OUT.lock
   Checked,    // calls checkInterrupt() in its long loops: it stops with 128 + signal
   Resumable,  // Checked, and its journal (OUT.work) lets --resume continue
 };
@@ -76,6 +78,8 @@ int main(int argc, char** argv) {
     if (c.signals != Signals::Default) {
       std::signal(SIGINT, onSignal);
       std::signal(SIGTERM, onSignal);
+    } else {
+      mscale::removeTempPathsOnSignals();
     }
     try {
       return c.run(argc - 2, argv + 2);

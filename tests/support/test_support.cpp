@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -124,6 +125,60 @@ SignalledRun signalOnceJournaled(const std::vector<std::string>& args, const std
     size_t n = 0;
     for (std::string l; std::getline(j, l);) ++n;
     if (n >= lines) {
+      sentAt = std::chrono::steady_clock::now();
+      kill(pid, signal);
+      r.sent = true;
+    }
+    if (!r.sent && waitpid(pid, &r.status, WNOHANG) == pid) return r;
+    usleep(1000);
+  }
+  waitpid(pid, &r.status, 0);
+  r.secondsToExit = std::chrono::duration<double>(std::chrono::steady_clock::now() - sentAt).count();
+  return r;
+}
+
+namespace {
+/// Forks and execs mscale with `args`; `child` runs in the child first.
+template <class Child>
+pid_t spawnMscale(const std::vector<std::string>& args, const std::string& errPath, Child child) {
+  std::vector<char*> argv{const_cast<char*>(MSCALE_BINARY)};
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!errPath.empty() && !freopen(errPath.c_str(), "w", stderr)) _exit(126);
+    if (!freopen("/dev/null", "w", stdout)) _exit(126);
+    child();
+    execv(MSCALE_BINARY, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+}  // namespace
+
+RunResult runMscaleWithFileLimit(const std::vector<std::string>& args, uint64_t bytes) {
+  const std::string err = tempDir("run") + "/err";
+  const pid_t pid = spawnMscale(args, err, [bytes] {
+    signal(SIGXFSZ, SIG_IGN);  // ignored dispositions survive exec
+    const rlimit lim{rlim_t(bytes), rlim_t(bytes)};
+    if (setrlimit(RLIMIT_FSIZE, &lim) != 0) _exit(125);
+  });
+  int status = 0;
+  waitpid(pid, &status, 0);
+  RunResult r;
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.err = readText(err);
+  return r;
+}
+
+SignalledRun signalOnceExists(const std::vector<std::string>& args, const std::string& path, double delay, int signal,
+                              const std::string& errPath) {
+  const pid_t pid = spawnMscale(args, errPath, [] {});
+  SignalledRun r;
+  auto sentAt = std::chrono::steady_clock::now();
+  for (int t = 0; t < 120000 && !r.sent; ++t) {  // polled every millisecond, at most two minutes
+    if (fileExists(path)) {
+      usleep(useconds_t(delay * 1e6));
       sentAt = std::chrono::steady_clock::now();
       kill(pid, signal);
       r.sent = true;

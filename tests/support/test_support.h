@@ -46,6 +46,15 @@ struct SignalledRun {
 SignalledRun signalOnceJournaled(const std::vector<std::string>& args, const std::string& journal, size_t lines,
                                  int signal, const std::string& errPath = "");
 
+/// mscale run with `args` under a file size limit of `bytes` (RLIMIT_FSIZE) and SIGXFSZ
+/// ignored, so that a write past the limit fails with EFBIG as on a full disk.
+RunResult runMscaleWithFileLimit(const std::vector<std::string>& args, uint64_t bytes);
+
+/// mscale run in the background with `args` and sent `signal` `delay` seconds after `path`
+/// appears (a file or folder the run makes); as signalOnceJournaled otherwise.
+SignalledRun signalOnceExists(const std::vector<std::string>& args, const std::string& path, double delay, int signal,
+                              const std::string& errPath = "");
+
 /// A side x side grid mesh (pitch h) on two plane waves, with the per-point attributes a scan
 /// brings: red, green, blue (uchar), intensity (ushort), classification (uchar), confidence
 /// (float), each a different function of the point index. No normals.

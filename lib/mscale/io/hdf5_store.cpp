@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "mscale/core/error.h"
+#include "mscale/core/signal_cleanup.h"
 
 namespace mscale::io {
 
@@ -68,9 +69,16 @@ hid_t fileType(H5Type t) {
   return H5T_IEEE_F64LE;
 }
 
-/// HDF5 prints its own error stack by default; mscale reports errors itself.
+/// HDF5 prints its own error stack by default; mscale reports errors itself. And HDF5's own
+/// exit handler is not installed: after a write failed (disk full, a file size limit) H5Fclose
+/// fails and leaves the file open, and that handler then crashed closing it again at exit
+/// (SIGSEGV instead of exit 1). The output is unlinked anyway; every file mscale keeps was
+/// closed and checked explicitly (StoreWriter::commit), so there is nothing for it to do.
 struct SilenceHdf5 {
-  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  SilenceHdf5() {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const SilenceHdf5 g_silence;
 
@@ -111,6 +119,10 @@ void writeScalarAttr(hid_t obj, const std::string& name, hid_t ftype, hid_t mtyp
   H5Sclose(space);
   if (r < 0) throw IoError(file, "cannot write HDF5 attribute " + name);
 }
+
+/// What the system said about the failed HDF5 call (its drivers keep errno), e.g. "File too
+/// large" under a file size limit, "No space left on device".
+std::string systemReason() { return errno ? std::strerror(errno) : "I/O error (disk full?)"; }
 
 size_t typeSize(H5Type t) { return scalarSize(scalarTypeOf(t)); }
 
@@ -166,6 +178,7 @@ struct StoreWriter::Impl {
   };
   std::map<std::string, Dataset> datasets;
   bool committed = false;
+  int cleanup = -1;  // registerTempPath handle of `temp`
   // Compression runs in worker tasks; at most kInFlight chunks wait, which bounds memory.
   static constexpr size_t kInFlight = 8;
   tbb::task_group tasks;
@@ -204,8 +217,9 @@ struct StoreWriter::Impl {
         tasks.wait();
       }
       if (c.failed) throw IoError(path, "compression failed");
+      errno = 0;
       if (H5Dwrite_chunk(c.dataset, H5P_DEFAULT, 0, c.offset, c.bytes.size(), c.bytes.data()) < 0)
-        throw IoError(path, "cannot write to the HDF5 output (disk full?)");
+        throw IoError(path, "cannot write to the HDF5 output " + temp + ": " + systemReason());
       queue.pop_front();
     }
   }
@@ -225,19 +239,29 @@ StoreWriter::StoreWriter(const std::string& path, const StoreInfo& info) : impl_
   impl_->temp = path + ".part";
   impl_->file = H5Fcreate(impl_->temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (impl_->file < 0) throw IoError(path, std::string("cannot create HDF5 output (") + impl_->temp + "): " + std::strerror(errno));
-  writeStringAttr(impl_->file, "format", "mscale", path);
-  writeScalarAttr<int64_t>(impl_->file, "format_version", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, path);
-  writeStringAttr(impl_->file, "mscale_version", MSCALE_VERSION, path);
-  writeStringAttr(impl_->file, "command", info.command, path);
-  writeStringAttr(impl_->file, "config", info.config, path);
-  writeStringAttr(impl_->file, "input", info.input, path);
-  writeScalarAttr<uint64_t>(impl_->file, "point_count", H5T_STD_U64LE, H5T_NATIVE_UINT64, info.pointCount, path);
-  writeScalarAttr<int64_t>(impl_->file, "complete", H5T_STD_I64LE, H5T_NATIVE_INT64, 0, path);
+  impl_->cleanup = registerTempPath(impl_->temp);
+  // A constructor that throws runs no destructor: the partial file goes here.
+  try {
+    writeStringAttr(impl_->file, "format", "mscale", path);
+    writeScalarAttr<int64_t>(impl_->file, "format_version", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, path);
+    writeStringAttr(impl_->file, "mscale_version", MSCALE_VERSION, path);
+    writeStringAttr(impl_->file, "command", info.command, path);
+    writeStringAttr(impl_->file, "config", info.config, path);
+    writeStringAttr(impl_->file, "input", info.input, path);
+    writeScalarAttr<uint64_t>(impl_->file, "point_count", H5T_STD_U64LE, H5T_NATIVE_UINT64, info.pointCount, path);
+    writeScalarAttr<int64_t>(impl_->file, "complete", H5T_STD_I64LE, H5T_NATIVE_INT64, 0, path);
+  } catch (...) {
+    impl_->closeAll();
+    ::unlink(impl_->temp.c_str());
+    unregisterTempPath(impl_->cleanup);
+    throw;
+  }
 }
 
 StoreWriter::~StoreWriter() {
   impl_->closeAll();
   if (!impl_->committed) ::unlink(impl_->temp.c_str());
+  unregisterTempPath(impl_->cleanup);
 }
 
 const std::string& StoreWriter::path() const { return impl_->path; }
@@ -338,12 +362,15 @@ void StoreWriter::commit() {
   setIntAttribute("/", "complete", 1);
   for (auto& d : impl_->datasets) H5Dclose(d.second.id);
   impl_->datasets.clear();
+  errno = 0;
   const herr_t r = H5Fclose(impl_->file);
   impl_->file = -1;
-  if (r < 0) throw IoError(impl_->path, "closing the HDF5 output failed (disk full?)");
+  if (r < 0) throw IoError(impl_->path, "closing the HDF5 output " + impl_->temp + " failed: " + systemReason());
   if (std::rename(impl_->temp.c_str(), impl_->path.c_str()) != 0)
     throw IoError(impl_->path, std::string("cannot rename the finished output into place: ") + std::strerror(errno));
   impl_->committed = true;
+  unregisterTempPath(impl_->cleanup);
+  impl_->cleanup = -1;
 }
 
 // ------------------------------------------------------------------------------- reader

@@ -10,13 +10,23 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <map>
 
 #include "mscale/core/error.h"
+#include "mscale/core/signal_cleanup.h"
 #include "mscale/io/lzf.h"
 
 namespace mscale::io {
 namespace {
+
+/// The name an error about the file at `path` gives: an AtomicFile's "OUT.part" is reported as
+/// the output OUT the user named, with the temporary name in the message.
+std::string reportedName(const std::string& path) {
+  const std::string tail = ".part";
+  const bool temp = path.size() > tail.size() && path.compare(path.size() - tail.size(), tail.size(), tail) == 0;
+  return temp ? path.substr(0, path.size() - tail.size()) : path;
+}
 
 class File {
  public:
@@ -29,15 +39,26 @@ class File {
     if (f_) std::fclose(f_);
   }
   void put(const void* p, size_t n) {
-    if (n && std::fwrite(p, 1, n, f_) != n) throw IoError(path_, std::string("write failed: ") + std::strerror(errno));
+    if (n && std::fwrite(p, 1, n, f_) != n) fail(errno);
   }
   void put(const std::string& s) { put(s.data(), s.size()); }
+  /// Flushes and closes, and fails if either did: fclose writes what is still buffered, and
+  /// a file system may report ENOSPC or EFBIG only then.
   void close() {
     if (!f_) return;
-    const bool bad = std::fflush(f_) != 0 || std::ferror(f_);
-    std::fclose(f_);
+    errno = 0;
+    bool bad = std::fflush(f_) != 0 || std::ferror(f_);
+    int err = errno;
+    if (std::fclose(f_) != 0 && !bad) {
+      bad = true;
+      err = errno;
+    }
     f_ = nullptr;
-    if (bad) throw IoError(path_, std::string("write failed: ") + std::strerror(errno));
+    if (bad) fail(err);
+  }
+  [[noreturn]] void fail(int err) const {
+    const std::string what = err ? std::strerror(err) : "I/O error";
+    throw IoError(reportedName(path_), (reportedName(path_) == path_ ? "write failed: " : "write failed (" + path_ + "): ") + what);
   }
   FILE* raw() { return f_; }
   const std::string& path() const { return path_; }
@@ -326,7 +347,8 @@ class LasWriter final : public ScanWriter {
     // Bounds go in the header (max x, min x, max y, ...), written last.
     double b[6] = {bounds_.max[0], bounds_.min[0], bounds_.max[1], bounds_.min[1], bounds_.max[2], bounds_.min[2]};
     if (bounds_.empty()) std::fill(b, b + 6, 0.0);
-    std::fflush(file_.raw());
+    // fseek flushes the buffer: a write that fails there is a write failure, not a seek one.
+    if (std::fflush(file_.raw()) != 0) file_.fail(errno);
     if (std::fseek(file_.raw(), 179, SEEK_SET) != 0) throw IoError(file_.path(), "seek failed");
     file_.put(b, sizeof b);
     file_.close();
@@ -481,24 +503,79 @@ OutputLock::OutputLock(const std::string& output) : path_(output + ".lock") {
     errno = err;
     throw IoError(path_, std::string("cannot write the lock file: ") + std::strerror(errno));
   }
+  cleanup_ = registerTempPath(path_);
 }
 
 OutputLock::~OutputLock() {
+  unregisterTempPath(cleanup_);
   if (fd_ < 0) return;
   ::unlink(path_.c_str());  // while still locked: the next run creates a fresh file
   ::close(fd_);
 }
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), temp_(path_ + ".part") {}
+AtomicFile::AtomicFile(std::string path)
+    : path_(std::move(path)), temp_(path_ + ".part"), cleanup_(registerTempPath(temp_)) {}
 
 AtomicFile::~AtomicFile() {
   if (!committed_) ::unlink(temp_.c_str());
+  unregisterTempPath(cleanup_);
 }
 
 void AtomicFile::commit() {
   if (std::rename(temp_.c_str(), path_.c_str()) != 0)
     throw IoError(path_, std::string("cannot rename the finished output into place: ") + std::strerror(errno));
   committed_ = true;
+  unregisterTempPath(cleanup_);
+  cleanup_ = -1;
+}
+
+void writeTextFile(const std::string& path, const std::string& text) {
+  AtomicFile atomic(path);
+  File f(atomic.tempPath());
+  f.put(text);
+  f.close();
+  atomic.commit();
+}
+
+namespace {
+void removeFolderOfFiles(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+}
+}  // namespace
+
+StagedFolder::StagedFolder(std::string path) : path_(std::move(path)) {
+  while (path_.size() > 1 && path_.back() == '/') path_.pop_back();
+  temp_ = path_ + ".part";
+  removeFolderOfFiles(temp_);
+  std::error_code ec;
+  if (!std::filesystem::create_directory(temp_, ec))
+    throw IoError(path_, "cannot create the folder " + temp_ + " to build the output in: " + ec.message());
+  cleanup_ = registerTempPath(temp_, true);
+}
+
+StagedFolder::~StagedFolder() {
+  if (!committed_) removeFolderOfFiles(temp_);
+  unregisterTempPath(cleanup_);
+}
+
+void StagedFolder::commit() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path_, ec)) {
+    if (std::rename(temp_.c_str(), path_.c_str()) != 0)
+      throw IoError(path_, std::string("cannot rename the finished folder into place: ") + std::strerror(errno));
+  } else {
+    for (const auto& e : fs::directory_iterator(temp_)) {
+      const std::string to = path_ + "/" + e.path().filename().string();
+      if (std::rename(e.path().c_str(), to.c_str()) != 0)
+        throw IoError(to, std::string("cannot rename the finished output into place: ") + std::strerror(errno));
+    }
+    ::rmdir(temp_.c_str());
+  }
+  committed_ = true;
+  unregisterTempPath(cleanup_);
+  cleanup_ = -1;
 }
 
 }  // namespace mscale::io

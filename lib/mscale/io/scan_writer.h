@@ -74,14 +74,18 @@ class OutputLock {
  private:
   std::string path_;
   int fd_ = -1;
+  int cleanup_ = -1;  // registerTempPath handle: a signal removes the lock file too
 };
 
 /// A file written under "<path>.part" and renamed to `path` by commit(); removed if never
-/// committed. Nothing that looks complete is ever left by a failed run.
+/// committed, also when SIGINT or SIGTERM ends a subcommand that keeps their default action
+/// (registerTempPath). Nothing that looks complete is ever left by a failed run.
 class AtomicFile {
  public:
   explicit AtomicFile(std::string path);
   ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
   const std::string& tempPath() const { return temp_; }
   const std::string& path() const { return path_; }
   void commit();
@@ -89,6 +93,31 @@ class AtomicFile {
  private:
   std::string path_, temp_;
   bool committed_ = false;
+  int cleanup_ = -1;
+};
+
+/// Writes `text` to `path` through an AtomicFile, every write and the close checked: IoError
+/// naming `path` (exit 1) when one fails, and nothing under the name.
+void writeTextFile(const std::string& path, const std::string& text);
+
+/// A folder of outputs built under "<path>.part" beside `path` and moved into place by
+/// commit(): a new folder appears under its name only when complete; into an existing folder
+/// each file is renamed, whole, over its old version (other files in it are left alone).
+/// Removed with its files if never committed, and by a signal as AtomicFile. A stale
+/// "<path>.part" of a killed run is removed first (the caller holds the output's lock).
+class StagedFolder {
+ public:
+  explicit StagedFolder(std::string path);
+  ~StagedFolder();
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+  const std::string& tempPath() const { return temp_; }
+  void commit();
+
+ private:
+  std::string path_, temp_;
+  bool committed_ = false;
+  int cleanup_ = -1;
 };
 
 }  // namespace mscale::io

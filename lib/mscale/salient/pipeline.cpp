@@ -96,14 +96,7 @@ namespace {
 
 plot::Colour colourOf(const std::array<uint8_t, 3>& c) { return {c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1}; }
 
-void writeText(const std::string& path, const std::string& text) {
-  io::AtomicFile f(path);
-  std::ofstream out(f.tempPath(), std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw IoError(path, "cannot write");
-  f.commit();
-}
+void writeText(const std::string& path, const std::string& text) { io::writeTextFile(path, text); }
 
 void writePly(const std::string& path, const PointSet& p, const std::vector<std::string>& comments) {
   io::ScanLayout layout;
@@ -237,8 +230,11 @@ void writeViewFigure(const std::string& path, const PointSet& mesh, const ScaleR
 
 void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, const PointSet& mesh, const SalientRun& run,
                          const SalientOptions& o) {
-  std::filesystem::create_directories(dir);
-  volume::writeCurvatureStore(dir + "/curvature.h5", info, mesh, run.curvature);
+  // Built beside `dir` and moved into place at the end: a killed or failed run leaves no
+  // folder of some files under the output's name.
+  io::StagedFolder staged(dir);
+  const std::string& out = staged.tempPath();
+  volume::writeCurvatureStore(out + "/curvature.h5", info, mesh, run.curvature);
   const size_t V = mesh.size();
   const auto [centre, radius] = boundingBall(mesh);
   JsonWriter summary;
@@ -273,8 +269,8 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
       j.endObject();
     }
     j.endArray().endObject();
-    writeText(dir + "/features" + tag + ".json", j.str() + "\n");
-    writeEmbeddingFigure(dir + "/embedding" + tag + ".svg", s, o, si);
+    writeText(out + "/features" + tag + ".json", j.str() + "\n");
+    writeEmbeddingFigure(out + "/embedding" + tag + ".svg", s, o, si);
 
     PointSet cls;
     cls.positions = mesh.positions;
@@ -284,7 +280,7 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
     char radiusNote[128];
     std::snprintf(radiusNote, sizeof radiusNote, "radius: %.9g (input units), radius index %zu of %zu", s.radius, si,
                   run.scales.size());
-    writePly(dir + "/classes" + tag + ".ply", cls,
+    writePly(out + "/classes" + tag + ".ply", cls,
              {"mscale salient: class of the salient feature (-1: none)", "command: " + info.command, radiusNote});
 
     JsonWriter vj;
@@ -302,12 +298,12 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
       score.push_back(s.views.score[i]);
     }
     vj.endArray().endObject();
-    writeText(dir + "/viewpoints" + tag + ".json", vj.str() + "\n");
+    writeText(out + "/viewpoints" + tag + ".json", vj.str() + "\n");
     sphere.attributes.push_back({"score", ScalarType::Float32, score});
-    writePly(dir + "/viewpoints" + tag + ".ply", sphere,
+    writePly(out + "/viewpoints" + tag + ".ply", sphere,
              {"mscale salient: viewpoints with their visible saliency", "command: " + info.command, radiusNote});
 
-    writeViewFigure(dir + "/view" + tag + ".png", mesh, s, run, o, si, vertexClass);
+    writeViewFigure(out + "/view" + tag + ".png", mesh, s, run, o, si, vertexClass);
 
     summary.beginObject().key("radius").value(s.radius).key("descriptors").value(s.descriptors.size());
     summary.key("features").value(s.features.size()).key("salient").value(s.salient.size()).key("classes").value(s.classes.k);
@@ -315,7 +311,8 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
     summary.value(run.curvature.seconds[si]).endObject();
   }
   summary.endArray().endObject();
-  writeText(dir + "/salient.json", summary.str() + "\n");
+  writeText(out + "/salient.json", summary.str() + "\n");
+  staged.commit();
 }
 
 }  // namespace mscale::salient

@@ -264,13 +264,7 @@ void writeSynthetic(const ShapeParams& p, const std::string& path, bool quiet) {
   }
   w->close();
   progress.finish();
-  {
-    const std::string truth = path + ".json";
-    std::ofstream t(truth + ".part");
-    t << truthJson(p) << "\n";
-    t.close();
-    if (!t || std::rename((truth + ".part").c_str(), truth.c_str()) != 0) throw IoError(truth, "cannot write the truth file");
-  }
+  io::writeTextFile(path + ".json", truthJson(p) + "\n");
   file.commit();
 }
 
