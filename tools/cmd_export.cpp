@@ -102,10 +102,12 @@ int cmdExport(int argc, char** argv) {
   const std::string file = o.get("FILE");
   const auto claim = claimOutputs({{"-o", o.get("output")}}, {file});
   io::StoreReader r(file);
-  if (!r.hasAttribute("/", "complete") || r.intAttribute("/", "complete") != 1)
-    throw InputError(file, "the file is not marked complete (an interrupted run?)");
+  r.requireComplete("an mscale .h5 file");
   const bool isMesh = !r.has("/points/position") && r.has("/mesh/vertices");
-  const auto pos = r.readDouble(isMesh ? "/mesh/vertices" : "/points/position");
+  const std::string where = isMesh ? "/mesh/vertices" : "/points/position";
+  r.require(where, {io::StoreReader::kAny, 3}, true);
+  const auto pos = r.readDouble(where);
+  io::requireFinite(file, where, pos, 3);
   const uint64_t n = pos.size() / 3;
   std::vector<std::string> fields;
   {
@@ -149,13 +151,15 @@ int cmdExport(int argc, char** argv) {
       // P^l = P^0 + sum_{m < l} D^m (seed 002 Eq. 3): the points of level l replace x y z;
       // l = L is the input.
       if (!r.has("/multiscale/base")) throw InputError(file, "no /multiscale/base: not an analyze output");
-      const auto dims = r.dims("/multiscale/displacement");
-      const uint64_t L = dims.size() == 3 ? dims[1] : 0;
+      r.require("/multiscale/base", {n, 3}, true);
+      const uint64_t L = r.require("/multiscale/displacement", {n, io::StoreReader::kAny, 3}, true)[1];
       if (!o.has("scale")) throw UsageError("--field level needs --scale l (0 = coarsest, L = input)");
       const long long l = o.getInt("scale");
       if (l < 0 || uint64_t(l) > L) throw UsageError("--scale must be in [0, " + std::to_string(L) + "]");
       const auto base = r.readDouble("/multiscale/base");
       const auto disp = r.readFloat("/multiscale/displacement");
+      io::requireFinite(file, "/multiscale/base", base, 3);
+      io::requireFinite(file, "/multiscale/displacement", disp, 3 * L);
       for (uint64_t i = 0; i < n; ++i)
         for (int k = 0; k < 3; ++k) {
           double v = base[3 * i + uint64_t(k)];

@@ -6,6 +6,7 @@
 #include <libdeflate.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cerrno>
 #include <atomic>
 #include <cstring>
@@ -424,6 +425,45 @@ StoreReader::StoreReader(const std::string& path) : impl_(new Impl) {
 
 StoreReader::~StoreReader() {
   if (impl_->file >= 0) H5Fclose(impl_->file);
+}
+
+const std::string& StoreReader::path() const { return impl_->path; }
+
+void StoreReader::requireComplete(const std::string& expected) const {
+  const bool ours = hasAttribute("/", "format") && stringAttribute("/", "format") == "mscale";
+  if (!ours)
+    throw InputError(impl_->path, "not an mscale store (no root attribute format = \"mscale\": an HDF5 file of another "
+                                  "program?); expected " + expected);
+  if (!hasAttribute("/", "complete") || intAttribute("/", "complete") != 1)
+    throw InputError(impl_->path, "the store is incomplete (no root attribute complete = 1: an interrupted or failed "
+                                  "run?); run the command that writes it again");
+}
+
+namespace {
+std::string shapeText(const std::vector<uint64_t>& dims) {
+  if (dims.empty()) return "a scalar";
+  std::string s;
+  for (size_t k = 0; k < dims.size(); ++k)
+    s += (k ? " x " : "") + (dims[k] == StoreReader::kAny ? std::string("any") : std::to_string(dims[k]));
+  return s;
+}
+}  // namespace
+
+std::vector<uint64_t> StoreReader::require(const std::string& name, const std::vector<uint64_t>& shape, bool floating) const {
+  if (!has(name)) throw InputError(impl_->path, "no dataset " + name + " (a store of another kind, or damaged)");
+  const auto d = dims(name);  // InputError when `name` is a group
+  bool fits = d.size() == shape.size();
+  for (size_t k = 0; fits && k < d.size(); ++k) fits = shape[k] == kAny || shape[k] == d[k];
+  if (!fits) throw InputError(impl_->path, name + " is " + shapeText(d) + ", expected " + shapeText(shape));
+  const H5Type t = type(name);  // InputError for compound, string, ... types
+  if (floating && t != H5Type::Float32 && t != H5Type::Float64)
+    throw InputError(impl_->path, name + " holds integers, expected floating-point values");
+  return d;
+}
+
+void throwNotFinite(const std::string& file, const std::string& name, size_t row, double value) {
+  throw InputError(file, name + ": " + (std::isnan(value) ? "NaN" : "an infinite value") + " in row " + std::to_string(row) +
+                             " (every value of this dataset must be a number)");
 }
 
 bool StoreReader::has(const std::string& name) const {

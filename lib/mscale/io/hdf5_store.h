@@ -57,8 +57,21 @@ class StoreWriter {
 /// Reads a store (or any HDF5 file) for tools and tests.
 class StoreReader {
  public:
+  /// InputError (exit 2) naming the file when it cannot be read or is not an HDF5 file.
   explicit StoreReader(const std::string& path);
   ~StoreReader();
+  const std::string& path() const;
+
+  /// Any extent, in a shape given to require().
+  static constexpr uint64_t kAny = UINT64_MAX;
+  /// Refuses (InputError naming the file) what is not a whole mscale store: an HDF5 file of
+  /// another program (no root attribute format = "mscale") or one an interrupted or failed run
+  /// left (no `complete` = 1). `expected` says what the caller reads, e.g. "an `mscale analyze` output".
+  void requireComplete(const std::string& expected) const;
+  /// Refuses (InputError naming the file and the dataset) a dataset that is missing, has not the
+  /// extents of `shape` (kAny: any; the rank must match) or, with `floating`, is not of a
+  /// floating-point type. Returns its extents.
+  std::vector<uint64_t> require(const std::string& name, const std::vector<uint64_t>& shape, bool floating) const;
   bool has(const std::string& name) const;
   std::vector<uint64_t> dims(const std::string& name) const;
   /// The stored type of a dataset; InputError for a type mscale does not write (compound, ...).
@@ -79,5 +92,16 @@ class StoreReader {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// Refuses (InputError naming the file, the dataset and the row) NaN or infinite values in
+/// `values`, rows of `width` values of dataset `name`: for the datasets whose every value must
+/// be a number (positions, scales, displacements), unlike the GLS fields where NaN marks an
+/// undefined fit.
+[[noreturn]] void throwNotFinite(const std::string& file, const std::string& name, size_t row, double value);
+template <class T>
+void requireFinite(const std::string& file, const std::string& name, const std::vector<T>& values, size_t width) {
+  for (size_t i = 0; i < values.size(); ++i)
+    if (!(values[i] - values[i] == 0)) throwNotFinite(file, name, i / width, double(values[i]));
+}
 
 }  // namespace mscale::io

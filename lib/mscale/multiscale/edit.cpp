@@ -26,8 +26,9 @@ EditResult editSurface(const Analysis& a, const EditRequest& q) {
     if (!b.empty() && (b.first < 0 || size_t(b.last) >= L))
       throw UsageError("a band reaches beyond the " + std::to_string(L) + " levels of " + a.path);
   io::StoreReader r(a.path);
-  const auto disp = r.readFloat("/multiscale/displacement");
+  const auto disp = r.readFloat("/multiscale/displacement");  // its shape was checked by openAnalysis
   if (disp.size() != n * L * 3) throw InputError(a.path, "/multiscale/displacement is not N x L x 3");
+  io::requireFinite(a.path, "/multiscale/displacement", disp, L * 3);
   std::vector<LevelRange> bands;
   std::vector<double> gains;
   for (size_t b = 0; b < q.bands.size(); ++b)  // empty bands steer no level
@@ -64,6 +65,7 @@ EditResult editSurface(const Analysis& a, const EditRequest& q) {
     const double spacing = spatial::spacingOfPoints(pts.positions.data(), n, n > 200000 ? 0.1 : 1.0);
     auto res = fit::estimateNormals(pts, np, spacing, box);
     const auto inputNormals = r.readFloat("/points/normal");
+    io::requireFinite(a.path, "/points/normal", inputNormals, 3);
     for (size_t i = 0; i < n; ++i) {
       const float* m = &inputNormals[3 * i];
       float* v = &res.normals[3 * i];

@@ -15,20 +15,30 @@
 namespace mscale::multiscale {
 
 Analysis openAnalysis(const std::string& path) {
+  // Every dataset scales and edit read is checked here, before any work: shapes and types
+  // from the metadata; the values of the scales and positions, read whole anyway, for NaN.
   io::StoreReader r(path);
-  if (!r.hasAttribute("/", "complete") || r.intAttribute("/", "complete") != 1)
-    throw InputError(path, "the file is not marked complete (an interrupted run?)");
-  for (const char* d : {"/scales/t", "/points/position", "/pertinence/beta", "/multiscale/displacement"})
-    if (!r.has(d)) throw InputError(path, std::string("no ") + d + ": not an `mscale analyze` output");
+  r.requireComplete("an `mscale analyze` output");
+  constexpr uint64_t any = io::StoreReader::kAny;
+  const uint64_t L = r.require("/scales/t", {any}, true)[0];
+  const uint64_t n = r.require("/points/position", {any, 3}, true)[0];
+  if (L < 2) throw InputError(path, "/scales/t holds " + std::to_string(L) + " scale(s), expected at least 2");
+  if (n == 0) throw InputError(path, "/points/position holds no points");
+  r.require("/points/normal", {n, 3}, true);
+  r.require("/pertinence/beta", {n, L}, true);
+  r.require("/multiscale/displacement", {n, L, 3}, true);
   Analysis a;
   a.path = path;
   a.t = r.readDouble("/scales/t");
+  io::requireFinite(path, "/scales/t", a.t, 1);
+  for (size_t l = 0; l < a.t.size(); ++l)
+    if (!(a.t[l] > 0) || (l > 0 && !(a.t[l] < a.t[l - 1])))
+      throw InputError(path, "/scales/t: scale " + std::to_string(l) + " (" + std::to_string(a.t[l]) +
+                                 ") breaks the order of an analysis: positive, strictly decreasing from the coarsest");
   a.spacing = r.hasAttribute("/scales/t", "spacing") ? r.doubleAttribute("/scales/t", "spacing") : 0.0;
   if (r.hasAttribute("/scales/t", "units")) a.units = r.stringAttribute("/scales/t", "units");
   a.positions = r.readDouble("/points/position");
-  const auto dims = r.dims("/pertinence/beta");
-  if (dims.size() != 2 || dims[0] != a.points() || dims[1] != a.t.size())
-    throw InputError(path, "/pertinence/beta is not N x L");
+  io::requireFinite(path, "/points/position", a.positions, 3);
   return a;
 }
 
