@@ -206,6 +206,32 @@ TEST(Refusals, MaxRadiusZeroAndMemoryBeyondTheMachine) {
   EXPECT_FALSE(test::fileExists(out + ".work"));
 }
 
+TEST(Refusals, AConfigWithoutTheSubcommandsTableIsRefusedByEverySubcommand) {
+  // One rule for normals, analyze and salient: the file must have the subcommand's table.
+  // Before, each ran on its defaults (analyze given salient.toml ran a default analysis).
+  const auto dir = test::tempDir("refuse-config");
+  const std::string s = sphere(dir, 2000), m = octahedron(dir);
+  const std::string salientToml = std::string(MSCALE_SOURCE_DIR) + "/configs/salient.toml";
+  const std::string analyzeToml = std::string(MSCALE_SOURCE_DIR) + "/configs/analyze.toml";
+  test::writeText(dir + "/typo.toml", "[normal]\nk = 8\n");
+  test::writeText(dir + "/flat.toml", "k = 8\n");
+  test::expectRefused("normals " + q(s) + " -o " + q(dir + "/n.h5") + " --quiet --config " + q(dir + "/typo.toml"),
+                      dir + "/typo.toml: no [normals] table, so it sets nothing for `mscale normals` (its tables: [normal])");
+  test::expectRefused("normals " + q(s) + " -o " + q(dir + "/n.h5") + " --quiet --config " + q(dir + "/flat.toml"),
+                      dir + "/flat.toml: no [normals] table");
+  test::expectRefused("analyze " + q(s) + " -o " + q(dir + "/a.h5") + " --quiet --config " + q(salientToml),
+                      "no [analyze] table, so it sets nothing for `mscale analyze` (its tables: [salient])");
+  test::expectRefused("salient " + q(m) + " -o " + q(dir + "/sal") + " --quiet --config " + q(analyzeToml),
+                      "no [salient] table, so it sets nothing for `mscale salient` (its tables: [analyze])");
+  for (const char* out : {"/n.h5", "/a.h5", "/sal"}) {
+    EXPECT_FALSE(test::fileExists(dir + out)) << out;
+    EXPECT_FALSE(test::fileExists(dir + out + ".work")) << out;
+  }
+  // The subcommand's own shipped file is accepted, an empty table too.
+  test::writeText(dir + "/empty.toml", "[normals]\n");
+  EXPECT_EQ(test::runMscale("normals " + q(s) + " -o " + q(dir + "/n.h5") + " --quiet --config " + q(dir + "/empty.toml")).exitCode, 0);
+}
+
 TEST(Refusals, ASecondRunOnTheSameOutputNamesTheHolder) {
   const auto dir = test::tempDir("refuse-lock");
   const std::string s = sphere(dir, 2000), out = dir + "/n.h5";

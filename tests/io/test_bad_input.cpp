@@ -81,7 +81,13 @@ std::vector<BadCase> corpus() {
   c.push_back({"ply_float_face_indices_binary", "a.ply", plyHeader("binary_little_endian", 3, "element face 1\nproperty list uchar double vertex_indices\n") + binFloats({0, 0, 0, 1, 0, 0, 0, 1, 0}) + std::string("\x03", 1) + std::string(24, '\0'), "is a list of double: vertex indices need an integer type"});
   c.push_back({"ply_float_strip_indices", "a.ply", plyHeader("ascii", 3, "element tristrips 1\nproperty list int float vertex_indices\n") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "tristrips property 'vertex_indices' is a list of float"});
   c.push_back({"ply_fractional_face_index", "a.ply", plyHeader("ascii", 3, "element face 1\nproperty list uchar int vertex_indices\n") + "0 0 0\n1 0 0\n0 1 0\n3 0 0.5 2\n", "face 0: '0.5' is not an integer"});
-  c.push_back({"ply_huge_face_index", "a.ply", plyHeader("ascii", 3, "element face 1\nproperty list uchar int vertex_indices\n") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 1e30\n", "face 0: negative or huge vertex index"});
+  c.push_back({"ply_huge_face_index", "a.ply", plyHeader("ascii", 3, "element face 1\nproperty list uchar int vertex_indices\n") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 1e30\n", "face 0: '1e30' is out of the range of PLY type int"});
+  // Issue 14: ASCII integers beyond their declared type were stored wrapped in any binary copy.
+  c.push_back({"ply_ascii_uchar_300", "a.ply", plyHeader("ascii", 2, "property uchar red\n") + "0 0 0 10\n1 1 1 300\n", "vertex 1: '300' is out of the range of PLY type uchar (0 to 255; line 10)"});
+  c.push_back({"ply_ascii_int_1e12", "a.ply", plyHeader("ascii", 1, "property int c\n") + "0 0 0 1e12\n", "vertex 0: '1e12' is out of the range of PLY type int (-2147483648 to 2147483647; line 9)"});
+  c.push_back({"ply_ascii_uint_negative", "a.ply", plyHeader("ascii", 1, "property uint c\n") + "0 0 0 -2\n", "vertex 0: '-2' is out of the range of PLY type uint (0 to 4294967295; line 9)"});
+  c.push_back({"ply_ascii_char_128", "a.ply", plyHeader("ascii", 1, "property char c\n") + "0 0 0 128\n", "'128' is out of the range of PLY type char (-128 to 127; line 9)"});
+  c.push_back({"ply_ascii_list_count_300", "a.ply", plyHeader("ascii", 3, "element face 1\nproperty list uchar int vertex_indices\n") + "0 0 0\n1 0 0\n0 1 0\n300 0 1 2\n", "face 0: '300' is out of the range of PLY type uchar (0 to 255; line 13)"});
   // Issue 14: records after the last element (a count too small) were dropped silently.
   c.push_back({"ply_binary_count_understated", "a.ply", plyHeader("binary_little_endian", 2) + binFloats({0, 0, 0, 1, 1, 1, 2, 2, 2}), "12 bytes after the last element (the header announces 2 vertex records)"});
   c.push_back({"ply_binary_bytes_after_faces", "a.ply", plyHeader("binary_little_endian", 3, "element face 1\nproperty list uchar int vertex_indices\n") + binFloats({0, 0, 0, 1, 0, 0, 0, 1, 0}) + std::string("\x03\0\0\0\0\1\0\0\0\2\0\0\0", 13) + std::string("\x03", 1), "1 bytes after the last element (the header announces 3 vertex and 1 face records)"});
@@ -91,6 +97,14 @@ std::vector<BadCase> corpus() {
   c.push_back({"ply_inf_coordinate", "a.ply", plyHeader("ascii", 2) + "0 0 0\ninf 1 1\n", "infinite coordinate"});
   c.push_back({"ply_nan_in_mesh", "a.ply", plyHeader("ascii", 3, "element face 1\nproperty list uchar int vertex_indices\n") + "0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "NaN coordinate in a mesh"});
   c.push_back({"ply_integer_property_with_fraction", "a.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty uchar c\nend_header\n0 0 0 1.5\n", "is not an integer"});
+  // Issue 14: the PLY rule for data after the announced records, for PCD, LAS and OFF too.
+  const std::string pcd2 = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n";
+  c.push_back({"pcd_ascii_count_understated", "a.pcd", pcd2 + "DATA ascii\n0 0 0\n1 1 1\n2 2 2\n", "text after the last point at line 11 ('2'; the header announces POINTS 2)"});
+  c.push_back({"pcd_binary_bytes_after_body", "a.pcd", pcd2 + "DATA binary\n" + binFloats({0, 0, 0, 1, 1, 1, 2, 2, 2}), "12 bytes after the last point (the header announces POINTS 2): a count is wrong or data was appended"});
+  c.push_back({"pcd_binary_two_newlines_after_body", "a.pcd", pcd2 + "DATA binary\n" + binFloats({0, 0, 0, 1, 1, 1}) + "\n\n", "2 bytes after the last point"});
+  c.push_back({"las_bytes_after_points", "a.las", lasHeader(0, 2, 20) + std::string(40, '\0') + "xyz", "3 bytes after the last point record (the header announces 2 points of 20 bytes"});
+  c.push_back({"off_text_after_faces", "a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n", "text after the last face at line 7 ('3'; the header announces 3 vertices and 1 faces)"});
+  c.push_back({"off_vertex_count_understated", "a.off", "OFF\n2 0 0\n0 0 0\n1 0 0\n0 1 0\n", "text after the last face at line 5"});
   c.push_back({"pcd_no_data", "a.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n", "no DATA line"});
   c.push_back({"pcd_points_mismatch", "a.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 0\n", "is not WIDTH x HEIGHT"});
   c.push_back({"pcd_truncated_binary", "a.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA binary\n" + binFloats({0, 0, 0, 1}), "truncated"});
@@ -142,6 +156,39 @@ TEST_P(BadInput, InfoRefusesWithExitCode2AndAClearMessage) {
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(corpus()),
                          [](const ::testing::TestParamInfo<BadCase>& i) { return std::string(i.param.name); });
+
+TEST(BadInput, WhatMayFollowTheAnnouncedRecordsIsTolerated) {
+  // The other side of the trailing-data rule: one line ending after a binary PCD body, blank
+  // lines and comments after an ASCII PCD or OFF body, integers at the ends of their type's
+  // range, and a LAS 1.4 file whose header announces extended VLRs right after the points.
+  const auto dir = test::tempDir("tolerated");
+  const std::string pcd2 = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n";
+  std::string las = lasHeader(0, 2, 20);
+  las.resize(375, '\0');
+  las[25] = 4;
+  const uint16_t hs = 375;
+  const uint32_t off = 375, evlrs = 1;
+  const uint64_t evlrStart = 375 + 40, ext = 2;
+  std::memcpy(&las[94], &hs, 2);
+  std::memcpy(&las[96], &off, 4);
+  std::memcpy(&las[235], &evlrStart, 8);
+  std::memcpy(&las[243], &evlrs, 4);
+  std::memcpy(&las[247], &ext, 8);
+  las += std::string(40, '\0') + std::string(60, 'e');  // two points, then a 60-byte EVLR
+  const std::pair<const char*, std::string> ok[] = {
+      {"a.pcd", pcd2 + "DATA binary\n" + binFloats({0, 0, 0, 1, 1, 1}) + "\n"},
+      {"b.pcd", pcd2 + "DATA ascii\n0 0 0\n1 1 1\n\n\n"},
+      {"c.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n# end\n\n"},
+      {"d.ply", plyHeader("ascii", 2, "property uchar red\nproperty char c\nproperty uint u\n") + "0 0 0 255 -128 4294967295\n1 1 1 0 127 0\n"},
+      {"e.las", las},
+  };
+  for (const auto& [name, content] : ok) {
+    const std::string path = dir + "/" + name;
+    test::writeText(path, content);
+    const auto r = test::runMscale("info '" + path + "'");
+    EXPECT_EQ(r.exitCode, 0) << name << ": " << r.err;
+  }
+}
 
 TEST(BadInput, DuplicatesAndHugeCoordinatesAreData) {
   // Not errors: duplicate points and coordinates near 1e7 load exactly.

@@ -29,7 +29,19 @@ Config Config::load(const std::string& path, const std::string& table, const std
     msg << "line " << e.source().begin.line << ": " << e.description();
     throw InputError(path, msg.str());
   }
-  if (const toml::table* t = all[table].as_table()) c.impl_->table = *t;
+  // A file without the subcommand's table sets nothing for it: most likely another
+  // subcommand's file (salient.toml given to analyze) or a misspelt table. Refused, as an
+  // unknown key is, rather than run on the defaults the user meant to change.
+  const toml::table* t = all[table].as_table();
+  if (!t) {
+    std::string present;
+    for (const auto& [k, v] : all)
+      if (v.is_table()) present += (present.empty() ? "" : ", ") + std::string("[") + std::string(k.str()) + "]";
+    throw InputError(path, "no [" + table + "] table, so it sets nothing for `mscale " + table + "`" +
+                               (present.empty() ? std::string() : " (its tables: " + present + ")") +
+                               "; configs/" + table + ".toml lists every key of [" + table + "]");
+  }
+  c.impl_->table = *t;
   const std::string list = "," + known + ",";
   for (const auto& [k, v] : c.impl_->table) {
     if (list.find("," + std::string(k.str()) + ",") == std::string::npos)

@@ -16,7 +16,8 @@ class Config {
   Config(Config&&) noexcept;
   Config& operator=(Config&&) noexcept;
   /// Parses `path`; keeps table `table`; throws InputError naming the file and line on a
-  /// syntax error, a key not in `known` (comma-separated) or a value of the wrong type.
+  /// syntax error, a file without table `table`, a key of it not in `known` (comma-separated)
+  /// or a value of the wrong type. The same rule for every subcommand that takes --config.
   static Config load(const std::string& path, const std::string& table, const std::string& known);
   std::optional<double> number(const std::string& key) const;
   std::optional<bool> boolean(const std::string& key) const;

@@ -46,6 +46,23 @@ class LasReader final : public ScanReader {
  private:
   [[noreturn]] void fail(const std::string& what) const { throw InputError(path_, what); }
 
+  /// The rule of the PLY reader: the body ends where the header says, here at the end of the
+  /// last point record, unless the header announces what follows: LAS 1.3 waveform data or
+  /// LAS 1.4 extended VLRs starting there. Anything else (a count that is too small, appended
+  /// data, which reading on would drop) is refused with the count, checked before any point.
+  void checkNothingAfterPoints(const unsigned char* h, size_t avail, int minor, uint16_t headerSize, uint64_t end,
+                               uint64_t count) const {
+    const uint64_t size = src_.fileSize();
+    if (size <= end) return;
+    const uint64_t waveform = minor >= 3 && headerSize >= 235 && avail >= 235 ? get<uint64_t>(h + 227) : 0;
+    const uint64_t evlr = minor >= 4 && headerSize >= 375 && avail >= 247 ? get<uint64_t>(h + 235) : 0;
+    const uint32_t evlrs = minor >= 4 && headerSize >= 375 && avail >= 247 ? get<uint32_t>(h + 243) : 0;
+    if (waveform == end || (evlrs > 0 && evlr == end)) return;
+    fail(std::to_string(size - end) + " bytes after the last point record (the header announces " + std::to_string(count) +
+         " points of " + std::to_string(recordLength_) + " bytes, and no waveform data or extended VLRs after them): a count "
+         "is wrong or data was appended");
+  }
+
   void parseHeader() {
     unsigned char h[375] = {0};
     const size_t avail = size_t(std::min<uint64_t>(src_.fileSize(), sizeof(h)));
@@ -82,6 +99,7 @@ class LasReader final : public ScanReader {
       fail("truncated: the header announces " + std::to_string(count) + " points of " + std::to_string(recordLength_) +
            " bytes after offset " + std::to_string(dataOffset) + ", the file has " + std::to_string(src_.fileSize()) +
            " bytes");
+    checkNothingAfterPoints(h, avail, minor, headerSize, dataOffset + uint64_t(recordLength_) * count, count);
     header_.format = "las";
     header_.variant = std::to_string(major) + "." + std::to_string(minor) + " point format " + std::to_string(format_);
     header_.records = count;

@@ -42,6 +42,7 @@ class PcdReader final : public ScanReader {
       store(chunk, base + r);
     }
     done_ += n;
+    if (done_ == header_.records) checkNothingAfterBody();
     recordIndex_ += n;
     return n;
   }
@@ -197,6 +198,29 @@ class PcdReader final : public ScanReader {
       fail("truncated: " + std::to_string(header_.records) + " records of " + std::to_string(recordSize_) +
            " bytes announced, the body has " + std::to_string(src_.fileSize() - src_.offset()) + " bytes");
     if (data_ == "binary_compressed") loadCompressed();
+  }
+
+  /// The rule of the PLY reader: the body ends where the header says. ASCII: only whitespace
+  /// may follow the last point; binary: nothing, or one line ending. More means a count that
+  /// is too small (POINTS, WIDTH x HEIGHT) or appended data, which reading on would drop.
+  /// binary_compressed is exempt: its block gives its own size, and PCL sizes the file with
+  /// slack after it (3.9 kB in both PCL files of the sample data).
+  void checkNothingAfterBody() {
+    if (data_ == "binary_compressed") return;
+    if (data_ == "ascii") {
+      std::string_view tok;
+      if (tokens_.next(tok))
+        fail("text after the last point at line " + std::to_string(tokens_.line()) + " ('" +
+             std::string(tok.substr(0, 20)) + "'; the header announces POINTS " + std::to_string(header_.records) + ")");
+      return;
+    }
+    const uint64_t extra = src_.fileSize() - src_.offset();
+    if (extra == 0) return;
+    const unsigned char* p = extra <= 2 ? src_.peek(size_t(extra)) : nullptr;
+    const bool lineEnd = p && ((extra == 1 && p[0] == '\n') || (extra == 2 && p[0] == '\r' && p[1] == '\n'));
+    if (!lineEnd)
+      fail(std::to_string(extra) + " bytes after the last point (the header announces POINTS " +
+           std::to_string(header_.records) + "): a count is wrong or data was appended");
   }
 
   void loadCompressed() {

@@ -222,9 +222,35 @@ class PlyReader final : public ScanReader {
     if (!parseDouble(tok, v))
       fail(what + " (line " + std::to_string(tokens_.line()) + "): '" + std::string(tok) +
            "' is not a number");
-    if (t != ScalarType::Float32 && t != ScalarType::Float64 && v != std::floor(v))
-      fail(what + ": '" + std::string(tok) + "' is not an integer for a " + plyTypeName(t) + " property");
+    if (t == ScalarType::Float32 || t == ScalarType::Float64) return v;
+    const std::string at = what + ": '" + std::string(tok) + "'", line = "line " + std::to_string(tokens_.line());
+    if (v != std::floor(v)) fail(at + " is not an integer for a " + plyTypeName(t) + " property (" + line + ")");
+    // A value the declared type cannot hold would be stored wrapped or clamped in a binary
+    // copy of the file, and a count or index of that type would lie: refused, as binary cannot.
+    const auto [lo, hi] = integerRange(t);
+    if (v < lo || v > hi)
+      fail(at + " is out of the range of PLY type " + plyTypeName(t) + " (" + formatInteger(lo) + " to " +
+           formatInteger(hi) + "; " + line + ")");
     return v;
+  }
+
+  static std::pair<double, double> integerRange(ScalarType t) {
+    switch (t) {
+      case ScalarType::Int8: return {-128.0, 127.0};
+      case ScalarType::UInt8: return {0.0, 255.0};
+      case ScalarType::Int16: return {-32768.0, 32767.0};
+      case ScalarType::UInt16: return {0.0, 65535.0};
+      case ScalarType::Int32: return {-2147483648.0, 2147483647.0};
+      case ScalarType::UInt32: return {0.0, 4294967295.0};
+      case ScalarType::Int64: return {-9223372036854775808.0, 9223372036854775807.0};
+      case ScalarType::UInt64: return {0.0, 18446744073709551615.0};
+      default: return {-INFINITY, INFINITY};
+    }
+  }
+  static std::string formatInteger(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.0f", v);
+    return b;
   }
 
   double readScalar(ScalarType t, const std::string& what) {

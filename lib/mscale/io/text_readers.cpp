@@ -309,6 +309,12 @@ class OffReader final : public InMemoryReader {
         data_.faces.push_back({uint32_t(idx[0]), uint32_t(idx[k]), uint32_t(idx[k + 1])});
       while (t < lines.size() && lines[t] == line) ++t;  // optional face colour
     }
+    // The rule of the PLY reader: only whitespace (and, in OFF, comments) may follow the last
+    // face; more means a count that is too small or appended data, which reading on would drop.
+    if (t < tokens.size())
+      throw InputError(path_, "text after the last face at " + where(t).substr(0, where(t).size() - 2) + " ('" +
+                                  tokens[t].substr(0, 20) + "'; the header announces " + std::to_string(nv) +
+                                  " vertices and " + std::to_string(nf) + " faces)");
     if (color)
       for (auto& a : rgb) {
         header_.attributes.emplace_back(a.name, a.type);
