@@ -143,6 +143,7 @@ const ScanSummary& Job::scan() {
   const std::string pointsPath = impl_->scanPath();
   FILE* out = std::fopen(pointsPath.c_str(), "wb");
   if (!out) throw IoError(pointsPath, std::string("cannot create: ") + std::strerror(errno));
+  // Closed explicitly below, where its result is checked; this only closes it on a throw.
   std::unique_ptr<FILE, int (*)(FILE*)> guard(out, std::fclose);
   PointSet chunk;
   spatial::SpacingSampler sampler;
@@ -164,12 +165,14 @@ const ScanSummary& Job::scan() {
         at += scalarSize(impl_->attributes[a].second);
       }
     }
-    if (std::fwrite(buf.data(), 1, buf.size(), out) != buf.size()) throw IoError(pointsPath, "write failed (disk full?)");
+    if (std::fwrite(buf.data(), 1, buf.size(), out) != buf.size())
+      throw IoError(pointsPath, std::string("write failed: ") + std::strerror(errno));
     summary_.points += n;
     progress.add(n);
   }
   progress.finish();
-  if (std::fflush(out) != 0) throw IoError(pointsPath, "write failed (disk full?)");
+  if (std::fflush(out) != 0) throw IoError(pointsPath, std::string("write failed: ") + std::strerror(errno));
+  if (std::fclose(guard.release()) != 0) throw IoError(pointsPath, std::string("write failed: ") + std::strerror(errno));
   // The rest of the file (faces, other elements) is read too: a broken tail must fail the
   // run, not slip through into an output that looks complete.
   impl_->faces = reader->readFaces();

@@ -50,6 +50,7 @@ std::set<uint64_t> WorkDir::open(const std::string& manifest, bool resume, bool 
       throw IoError(path_, "cannot create the work folder: " + ec.message());
     std::ofstream m(file("manifest"));
     m << manifest;
+    m.close();  // the close writes the buffer: a full disk shows only here
     if (!m) throw IoError(file("manifest"), "cannot write");
   }
   journalFd_ = ::open(file("journal").c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);

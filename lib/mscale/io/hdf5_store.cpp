@@ -361,10 +361,12 @@ void StoreWriter::commit() {
   impl_->tasks.wait();
   impl_->drain(0);
   setIntAttribute("/", "complete", 1);
-  for (auto& d : impl_->datasets) H5Dclose(d.second.id);
-  impl_->datasets.clear();
   errno = 0;
-  const herr_t r = H5Fclose(impl_->file);
+  herr_t r = 0;
+  for (auto& d : impl_->datasets)  // closing a dataset may write its metadata
+    if (H5Dclose(d.second.id) < 0) r = -1;
+  impl_->datasets.clear();
+  if (H5Fclose(impl_->file) < 0) r = -1;
   impl_->file = -1;
   if (r < 0) throw IoError(impl_->path, "closing the HDF5 output " + impl_->temp + " failed: " + systemReason());
   if (std::rename(impl_->temp.c_str(), impl_->path.c_str()) != 0)
