@@ -121,6 +121,10 @@ TEST(Faults, NormalsOutputPastAFileSizeLimitFailsWithExit1AndResumesToTheSameBit
     EXPECT_EQ(r.err.find(".work/"), std::string::npos) << "a work file failed, not the output: " << r.err;
     expectNothingLeft(out);
     ASSERT_TRUE(test::fileExists(out + ".work/journal")) << "the finished tiles are kept";
+  EXPECT_NE(r.err.find("the finished tiles are kept in " + out + ".work"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("the finished tiles are kept in " + out + ".work"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
     const auto resumed = test::runMscaleWithFileLimit(args(out, true), 1ull << 40);
     ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
     if (ext == ".ply") EXPECT_EQ(plyBody(out), plyBody(ref));
@@ -158,6 +162,8 @@ TEST(Faults, AnalyzeOutputPastAFileSizeLimitFailsWithExit1AndResumesToTheSameBit
   EXPECT_EQ(r.err.find(".work/"), std::string::npos) << "a work file failed, not the output: " << r.err;
   expectNothingLeft(out);
   ASSERT_TRUE(test::fileExists(out + ".work/journal")) << "the finished tiles are kept";
+  EXPECT_NE(r.err.find("the finished tiles are kept in " + out + ".work"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
   const auto resumed = test::runMscaleWithFileLimit(args(out, true), 1ull << 40);
   ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
   expectSameDatasets(out, ref);

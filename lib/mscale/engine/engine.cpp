@@ -477,6 +477,16 @@ void Job::forEachChunk(size_t chunkPoints,
 
 const std::vector<Triangle>& Job::faces() const { return impl_->faces; }
 
+const std::string& Job::workDir() const { return impl_->opt.workDir; }
+
+bool Job::keepsTiles() const { return impl_->opened && impl_->keepWork && !impl_->finished; }
+
+[[noreturn]] void rethrowKeepingTiles(const Job& job, const IoError& e) {
+  if (!job.keepsTiles()) throw e;
+  throw IoError("", std::string(e.what()) + "; the finished tiles are kept in " + job.workDir() +
+                        ": free the space (or lift the limit) and run the same command with --resume to continue");
+}
+
 void Job::finish() {
   impl_->work.remove();
   impl_->finished = true;

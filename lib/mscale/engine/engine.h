@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "mscale/core/error.h"
 #include "mscale/engine/stage.h"
 
 namespace mscale::engine {
@@ -51,6 +52,10 @@ class Job {
   const std::vector<Triangle>& faces() const;
   /// Removes the work folder (call after the output has been committed).
   void finish();
+  /// True when this job's work folder holds computed tiles and stays if the run fails now:
+  /// a failure after this point can say that --resume continues.
+  bool keepsTiles() const;
+  const std::string& workDir() const;
   const RunStats& stats() const { return stats_; }
   const ScanSummary& summary() const { return summary_; }
 
@@ -60,6 +65,10 @@ class Job {
   ScanSummary summary_;
   RunStats stats_;
 };
+
+/// Rethrows `e` (a write of the output that failed), saying, when the job keeps its tiles,
+/// that they are kept and --resume continues the run.
+[[noreturn]] void rethrowKeepingTiles(const Job& job, const IoError& e);
 
 /// Parses --threads: 0 or empty means all cores.
 unsigned threadCount(unsigned requested);

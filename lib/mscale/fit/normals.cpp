@@ -206,65 +206,70 @@ NormalReport runNormals(const std::string& input, const std::string& output, con
   else
     std::snprintf(method, sizeof method, "normals: PCA of the %u nearest within max_radius %.9g (spacing %.9g)", p.k,
                   stage.support(), s.spacing);
-  NormalsOutput out(output, s, job.faces(), commandLine, configText, {method});
-  const bool keep = s.header.hasNormals && !p.recompute;
   auto writeStart = std::chrono::steady_clock::now();
-  const size_t chunk = 1 << 16;
-  std::vector<float> normals;
-  std::vector<uint8_t> status;
-  if (keep) {
-    rep.orientation = "input";
-    job.forEachChunk(chunk, [&](const PointSet& pts, const unsigned char*) {
-      status.assign(pts.size(), uint8_t(FitStatus::Stable));
-      out.write(pts, pts.normals, status);
-      rep.kept += pts.size();
-    });
-  } else {
-    job.run(stage);
-    rep.engine = job.stats();
-    auto unpack = [&](const PointSet& pts, const unsigned char* rec) {
-      normals.resize(3 * pts.size());
-      status.resize(pts.size());
-      for (size_t i = 0; i < pts.size(); ++i) {
-        NormalRecord r;
-        std::memcpy(&r, rec + i * sizeof r, sizeof r);
-        std::memcpy(&normals[3 * i], r.normal, 12);
-        status[i] = r.status;
+  // A failed write (disk full, a size limit) after tiles were computed keeps them: say so.
+  try {
+    NormalsOutput out(output, s, job.faces(), commandLine, configText, {method});
+    const bool keep = s.header.hasNormals && !p.recompute;
+    const size_t chunk = 1 << 16;
+    std::vector<float> normals;
+    std::vector<uint8_t> status;
+    if (keep) {
+      rep.orientation = "input";
+      job.forEachChunk(chunk, [&](const PointSet& pts, const unsigned char*) {
+        status.assign(pts.size(), uint8_t(FitStatus::Stable));
+        out.write(pts, pts.normals, status);
+        rep.kept += pts.size();
+      });
+    } else {
+      job.run(stage);
+      rep.engine = job.stats();
+      auto unpack = [&](const PointSet& pts, const unsigned char* rec) {
+        normals.resize(3 * pts.size());
+        status.resize(pts.size());
+        for (size_t i = 0; i < pts.size(); ++i) {
+          NormalRecord r;
+          std::memcpy(&r, rec + i * sizeof r, sizeof r);
+          std::memcpy(&normals[3 * i], r.normal, 12);
+          status[i] = r.status;
+        }
+      };
+      std::unique_ptr<CellOrienter> orient;
+      const auto t0 = std::chrono::steady_clock::now();
+      if (wantsMst(p)) {
+        rep.orientation = "mst";
+        orient = std::make_unique<CellOrienter>(s.bounds.min, p.cellSpacings * s.spacing);
+        job.forEachChunk(chunk, [&](const PointSet& pts, const unsigned char* rec) {
+          unpack(pts, rec);
+          orient->add(pts.positions.data(), normals.data(), pts.size());
+        });
+        orient->solve();
+        rep.orientationCells = orient->cells();
+        rep.orientationComponents = orient->components();
+      } else {
+        rep.orientation = p.viewpoint ? "viewpoint" : "none";
       }
-    };
-    std::unique_ptr<CellOrienter> orient;
-    const auto t0 = std::chrono::steady_clock::now();
-    if (wantsMst(p)) {
-      rep.orientation = "mst";
-      orient = std::make_unique<CellOrienter>(s.bounds.min, p.cellSpacings * s.spacing);
+      const auto t1 = std::chrono::steady_clock::now();
+      rep.orientSeconds = std::chrono::duration<double>(t1 - t0).count();
+      writeStart = t1;
       job.forEachChunk(chunk, [&](const PointSet& pts, const unsigned char* rec) {
         unpack(pts, rec);
-        orient->add(pts.positions.data(), normals.data(), pts.size());
-      });
-      orient->solve();
-      rep.orientationCells = orient->cells();
-      rep.orientationComponents = orient->components();
-    } else {
-      rep.orientation = p.viewpoint ? "viewpoint" : "none";
-    }
-    const auto t1 = std::chrono::steady_clock::now();
-    rep.orientSeconds = std::chrono::duration<double>(t1 - t0).count();
-    writeStart = t1;
-    job.forEachChunk(chunk, [&](const PointSet& pts, const unsigned char* rec) {
-      unpack(pts, rec);
-      for (size_t i = 0; i < pts.size(); ++i) {
-        if (orient) {
-          const float sg = orient->sign(pts.position(i), &normals[3 * i]);
-          for (int k = 0; k < 3; ++k) normals[3 * i + size_t(k)] *= sg;
+        for (size_t i = 0; i < pts.size(); ++i) {
+          if (orient) {
+            const float sg = orient->sign(pts.position(i), &normals[3 * i]);
+            for (int k = 0; k < 3; ++k) normals[3 * i + size_t(k)] *= sg;
+          }
+          if (status[i] == 0) ++rep.stable;
+          else if (status[i] == 1) ++rep.unstable;
+          else ++rep.undefined;
         }
-        if (status[i] == 0) ++rep.stable;
-        else if (status[i] == 1) ++rep.unstable;
-        else ++rep.undefined;
-      }
-      out.write(pts, normals, status);
-    });
+        out.write(pts, normals, status);
+      });
+    }
+    out.commit();
+  } catch (const IoError& e) {
+    engine::rethrowKeepingTiles(job, e);
   }
-  out.commit();
   job.finish();
   rep.writeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - writeStart).count();
   return rep;

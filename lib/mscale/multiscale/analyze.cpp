@@ -354,11 +354,15 @@ AnalyzeReport runAnalyze(const std::string& input, const std::string& output, co
     if (rep.normalsEstimated && a.first == "normal_status") normalStatus = true;
     else columns.push_back(a);
   }
-  AnalyzeOutput out(output, s.points, stage.scales(), s.spacing, input, commandLine, config, columns, normalStatus,
-                    job.faces());
-  const size_t recBytes = stage.recordBytes();
-  job.forEachChunk(1 << 14, [&](const PointSet& pts, const unsigned char* rec) { out.write(pts, rec, recBytes, rep); });
-  out.commit();
+  try {
+    AnalyzeOutput out(output, s.points, stage.scales(), s.spacing, input, commandLine, config, columns, normalStatus,
+                      job.faces());
+    const size_t recBytes = stage.recordBytes();
+    job.forEachChunk(1 << 14, [&](const PointSet& pts, const unsigned char* rec) { out.write(pts, rec, recBytes, rep); });
+    out.commit();
+  } catch (const IoError& e) {
+    engine::rethrowKeepingTiles(job, e);  // disk full or a size limit: --resume only writes again
+  }
   job.finish();
   if (rep.normalsEstimated) std::filesystem::remove(output + ".normals.ply");
   return rep;
