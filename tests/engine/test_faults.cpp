@@ -244,4 +244,12 @@ TEST(Faults, TheSalientFolderAppearsOnlyWhenCompleteAndASignalLeavesNothing) {
   EXPECT_TRUE(test::fileExists(out + "/classes_s0.ply"));
   EXPECT_FALSE(test::fileExists(out + ".part"));
   EXPECT_FALSE(test::fileExists(out + ".lock"));
+  // Into an existing folder: each file replaced whole, a file of the user's left alone.
+  test::writeText(out + "/notes.txt", "mine");
+  test::writeText(out + "/salient.json", "old");
+  const auto again = test::runMscale("salient '" + mesh + "' -o '" + out + "' --radii 0.05 --viewpoints 16 --quiet");
+  ASSERT_EQ(again.exitCode, 0) << again.err;
+  EXPECT_EQ(test::readText(out + "/notes.txt"), "mine");
+  EXPECT_NE(test::readText(out + "/salient.json"), "old");
+  EXPECT_FALSE(test::fileExists(out + ".part"));
 }
