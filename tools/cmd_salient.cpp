@@ -112,7 +112,9 @@ int cmdSalient(int argc, char** argv) {
     std::error_code ec;
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
       throw UsageError("-o " + dir + ": not a folder (salient writes a folder of files)");
-    const fs::path parent = fs::path(dir).lexically_normal().parent_path();
+    std::string base = dir;  // "out/" and "out" name one folder
+    while (base.size() > 1 && base.back() == '/') base.pop_back();
+    const fs::path parent = fs::path(base).lexically_normal().parent_path();
     if (!parent.empty() && !fs::exists(parent, ec)) {
       for (fs::path p = parent; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
         made.paths.push_back(p);
@@ -120,8 +122,6 @@ int cmdSalient(int argc, char** argv) {
       }
       if (!fs::create_directories(parent, ec)) throw IoError(dir, "cannot create the output's folder: " + ec.message());
     }
-    std::string base = dir;  // "out/" and "out" name one folder
-    while (base.size() > 1 && base.back() == '/') base.pop_back();
     io::checkWritable(base + ".lock");  // the folder beside which OUTDIR.part and OUTDIR.lock go
     if (fs::is_directory(dir, ec)) {
       io::checkWritable(dir + "/salient.json");

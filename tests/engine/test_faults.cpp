@@ -228,8 +228,9 @@ TEST(Faults, TheSalientFolderAppearsOnlyWhenCompleteAndASignalLeavesNothing) {
   MSCALE_REQUIRE_DATA(mesh, "meshes/fandisk.obj");
   const auto dir = test::tempDir("faults-salient");
   const std::string out = dir + "/sal";
-  // Signalled once its first file is written into the folder being built, OUTDIR.part.
-  const auto run = test::signalOnceExists({"salient", mesh, "-o", out, "--radii", "0.05,0.1", "--viewpoints", "16", "--quiet"},
+  // Signalled once its first file is written into the folder being built, OUTDIR.part (named
+  // with a trailing slash: the same folder).
+  const auto run = test::signalOnceExists({"salient", mesh, "-o", out + "/", "--radii", "0.05,0.1", "--viewpoints", "16", "--quiet"},
                                           out + ".part/curvature.h5", 0.0, SIGTERM);
   ASSERT_TRUE(run.sent) << "the run finished before the signal";
   ASSERT_TRUE(WIFSIGNALED(run.status)) << "exit " << WEXITSTATUS(run.status);
