@@ -204,6 +204,35 @@ TEST(Faults, WholeObjectOutputsPastAFileSizeLimitFailWithExit1AndLeaveNothing) {
   expectNothingLeft(fig);
 }
 
+TEST(Faults, ADiskFullAtTheCloseIsAnErrorNamingTheOutput) {
+  // OUT.part made a link to /dev/full: every write fails with ENOSPC. Outputs smaller than
+  // the writers' 1 MB buffer reach the disk only at the flush and close, whose failure must be
+  // an error too (a PLY of export, the JSON of scales; HDF5 fails at its first write).
+  const auto dir = test::tempDir("faults-enospc");
+  synth::ShapeParams sp;
+  sp.shape = "sphere";
+  sp.points = 3000;
+  synth::writeSynthetic(sp, dir + "/s.ply", true);
+  const std::string in = dir + "/s.ply", a = dir + "/a.h5";
+  ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + a + "' --scales 4 --quiet").exitCode, 0);
+  const std::string ply = dir + "/e.ply", json = dir + "/s.json", curv = dir + "/c.h5";
+  const std::pair<std::string, std::vector<std::string>> runs[] = {
+      {ply, {"export", a, "-o", ply, "--field", "beta", "--scale", "1"}},
+      {json, {"scales", a, "--json", json, "--quiet"}},
+      {curv, {"curvature", in, "-o", curv, "--radii", "0.2", "--quiet"}},
+  };
+  for (const auto& [out, args] : runs) {
+    fs::create_symlink("/dev/full", out + ".part");
+    const auto r = test::runMscaleWithFileLimit(args, 1ull << 40);
+    EXPECT_EQ(r.exitCode, 1) << args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(out + ":"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+    EXPECT_FALSE(test::fileExists(out)) << out;
+    EXPECT_FALSE(fs::is_symlink(out + ".part")) << out << ".part is left";
+    EXPECT_FALSE(test::fileExists(out + ".lock")) << out;
+  }
+}
+
 TEST(Faults, ASignalEndingAWholeObjectRunLeavesNoOutputNoTempAndNoLock) {
   // curvature keeps the default action of SIGINT and SIGTERM (it ends at once, status of the
   // signal, as the shell's 130 and 143); its OUT.part and OUT.lock are removed first.

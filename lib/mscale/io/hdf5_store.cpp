@@ -239,7 +239,11 @@ StoreWriter::StoreWriter(const std::string& path, const StoreInfo& info) : impl_
   impl_->path = path;
   impl_->temp = path + ".part";
   impl_->file = H5Fcreate(impl_->temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (impl_->file < 0) throw IoError(path, std::string("cannot create HDF5 output (") + impl_->temp + "): " + std::strerror(errno));
+  if (impl_->file < 0) {
+    const int err = errno;
+    ::unlink(impl_->temp.c_str());  // HDF5 may have created it before its first write failed
+    throw IoError(path, std::string("cannot create HDF5 output (") + impl_->temp + "): " + std::strerror(err));
+  }
   impl_->cleanup = registerTempPath(impl_->temp);
   // A constructor that throws runs no destructor: the partial file goes here.
   try {
