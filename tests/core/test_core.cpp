@@ -18,6 +18,10 @@ TEST(Units, ByteSizes) {
   EXPECT_THROW(parseByteSize("12Q", "m"), UsageError);
   EXPECT_THROW(parseByteSize("-1G", "m"), UsageError);
   EXPECT_THROW(parseByteSize("G", "m"), UsageError);
+  // 2^64 bytes and beyond (fuzz_option_parsers: the conversion to uint64 was undefined).
+  EXPECT_THROW(parseByteSize("16777216T", "m"), UsageError);
+  EXPECT_THROW(parseByteSize("1e30G", "m"), UsageError);
+  EXPECT_EQ(parseByteSize("16777215T", "m"), 16777215ull << 40);
 }
 
 TEST(Units, DoubleLists) {

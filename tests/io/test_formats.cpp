@@ -163,7 +163,9 @@ TEST(ObjReader, AllFaceFormsAndNegativeIndices) {
   const auto dir = test::tempDir("obj");
   test::writeText(dir + "/a.obj",
                   "# cube corner\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n"
-                  "f 1 2 3\nf 1/1 3/1 4/1\nf 1//1 2//1 3//1\nf 1/1/1 3/1/1 4/1/1\nf -4 -3 -2 -1\n");
+                  "f 1 2 3\nf 1/1 3/1 4/1\nf 1//1 2//1 3//1\nf 1/1/1 3/1/1 4/1/1\nf -4 -3 -2 -1\n"
+                  // Lines of separators only are blank (fuzz_scan_readers: they read words[0] of none).
+                  "\v\n,;\n");
   io::ScanHeader h;
   const PointSet p = io::readScan(dir + "/a.obj", &h);
   ASSERT_EQ(p.size(), 4u);

@@ -22,6 +22,8 @@ uint64_t parseByteSize(const std::string& text, const std::string& what) {
   else if (suffix == "G" || suffix == "g") mult = 1024.0 * 1024 * 1024;
   else if (suffix == "T" || suffix == "t") mult = 1024.0 * 1024 * 1024 * 1024;
   else throw UsageError(what + ": '" + text + "' has an unknown unit (use K, M, G or T)");
+  // 2^64 bytes and more do not fit the count (and converting them would be undefined).
+  if (!(v * mult < 18446744073709551616.0)) throw UsageError(what + ": '" + text + "' is larger than 16 EiB");
   return uint64_t(v * mult);
 }
 

@@ -1,6 +1,8 @@
 #include "mscale/io/store_attributes.h"
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 
 #include "mscale/core/error.h"
 
@@ -92,9 +94,13 @@ std::vector<Triangle> readMeshFaces(const StoreReader& r, const std::string& pat
   for (size_t f = 0; f < faces.size(); ++f)
     for (size_t k = 0; k < 3; ++k) {
       const double i = v[3 * f + k];
-      if (!(i >= 0 && i < double(vertices)))
-        throw InputError(path, "/mesh/faces row " + std::to_string(f) + ": vertex index " + std::to_string(int64_t(i)) +
-                                   " out of range (" + std::to_string(vertices) + " vertices)");
+      if (!(i >= 0 && i < double(vertices) && i == std::floor(i))) {
+        // Printed as a double: inf, NaN or 1e19 have no int64 value.
+        std::ostringstream index;
+        index << i;
+        throw InputError(path, "/mesh/faces row " + std::to_string(f) + ": vertex index " + index.str() +
+                                   " is not one of the " + std::to_string(vertices) + " vertices");
+      }
       faces[f][k] = uint32_t(i);
     }
   return faces;

@@ -138,6 +138,7 @@ class ObjReader final : public InMemoryReader {
         continue;
       }
       auto w = splitWords(line);
+      if (w.empty()) continue;  // separators only (a vertical tab, commas): a blank line
       const std::string where = "line " + std::to_string(lineNo) + ": ";
       auto num = [&](size_t i) {
         double d;
