@@ -2,6 +2,8 @@
 // and thread count; a whole-object stage is refused.
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -135,6 +137,45 @@ TEST(Engine, RecordsAreBitwiseIndependentOfTilesAndThreads) {
       EXPECT_TRUE(got == reference) << "tile points " << tp << ", threads " << th;
     }
   EXPECT_FALSE(test::fileExists(dir + "/w")) << "finish() removes the work folder";
+}
+
+namespace {
+/// Fails on the first range of the given tile's points; the other tiles compute.
+class FailingStage final : public engine::TileStage {
+ public:
+  std::string name() const override { return "failing"; }
+  engine::StageNeeds needs() const override { return {engine::StageNeeds::Kind::Neighbourhood, 0.04}; }
+  size_t recordBytes() const override { return 8; }
+  std::string signature() const override { return "failing"; }
+  void computeRange(const engine::TileView& t, size_t b, size_t e, unsigned char* out) const override {
+    if (++ranges_ == 5) throw NumericalError("a failing range");
+    std::memset(out, 0, (e - b) * 8);
+  }
+
+ private:
+  mutable std::atomic<int> ranges_{0};
+};
+}  // namespace
+
+TEST(Engine, AFailedTileStopsTheRunAndFreesTheTilesInFlight) {
+  // An error (or a signal) inside one tile cancels the pipeline with other tiles in flight. The
+  // sanitizer build's LeakSanitizer fails this executable if their points and records are not
+  // freed (each interrupted analyze leaked about 5 MB per tile in flight).
+  const auto dir = test::tempDir("engine");
+  PointSet p;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 20000; ++i) p.positions.insert(p.positions.end(), {u(rng), u(rng), 0.1 * u(rng)});
+  io::writeScan(dir + "/c.ply", p);
+  engine::EngineOptions o;
+  o.threads = 2;
+  o.tilePoints = 1000;
+  o.quiet = true;
+  o.workDir = dir + "/w";
+  engine::Job job(dir + "/c.ply", o);
+  job.scan();
+  FailingStage stage;
+  EXPECT_THROW(job.run(stage), NumericalError);
 }
 
 TEST(Engine, RefusesWholeObjectStages) {

@@ -314,11 +314,16 @@ void Job::run(const TileStage& stage) {
     else pending.push_back(t);
   }
   struct TileJob {
+    size_t slot;  // index in `inFlight`
     size_t tile;
     PointSet points;
     size_t owned = 0;
     std::vector<unsigned char> records;
   };
+  // The jobs between the first and the last filter are owned here, not by the pipeline: when a
+  // signal or an error cancels it, TBB drops the items in flight, and they must still be freed
+  // (LeakSanitizer found each interrupted run leaving a tile's points and records behind).
+  std::vector<std::unique_ptr<TileJob>> inFlight(pending.size());
   RawFile spill(m.work.file("spill.bin"), O_RDONLY);
   m.keepWork = true;
   stats_.tileSeconds = secondsSince(t0);
@@ -340,7 +345,9 @@ void Job::run(const TileStage& stage) {
                                            fc.stop();
                                            return nullptr;
                                          }
-                                         auto* job = new TileJob;
+                                         inFlight[next] = std::make_unique<TileJob>();
+                                         TileJob* job = inFlight[next].get();
+                                         job->slot = next;
                                          job->tile = pending[next++];
                                          std::vector<SpillRecord> recs(tileCount[job->tile]);
                                          size_t at = 0;
@@ -408,7 +415,7 @@ void Job::run(const TileStage& stage) {
                                                  return job;
                                                }) &
           tbb::make_filter<TileJob*, void>(tbb::filter_mode::serial_in_order, [&](TileJob* job) {
-            std::unique_ptr<TileJob> own(job);
+            const std::unique_ptr<TileJob> own = std::move(inFlight[job->slot]);
             // Records by id, then runs of consecutive ids with one pwrite each.
             const auto& ids = job->points.ids;
             std::vector<uint32_t> byId(job->owned);
