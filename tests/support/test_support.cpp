@@ -107,36 +107,6 @@ std::array<double, 2> waveAmplitudes(const std::vector<double>& xyz, double lamb
   return {std::hypot(x[1], x[2]), std::hypot(x[3], x[4])};
 }
 
-SignalledRun signalOnceJournaled(const std::vector<std::string>& args, const std::string& journal, size_t lines,
-                                 int signal, const std::string& errPath) {
-  std::vector<char*> argv{const_cast<char*>(MSCALE_BINARY)};
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (!errPath.empty() && !freopen(errPath.c_str(), "w", stderr)) _exit(126);
-    execv(MSCALE_BINARY, argv.data());
-    _exit(127);
-  }
-  SignalledRun r;
-  auto sentAt = std::chrono::steady_clock::now();
-  for (int t = 0; t < 60000 && !r.sent; ++t) {  // polled every millisecond, at most a minute
-    std::ifstream j(journal);
-    size_t n = 0;
-    for (std::string l; std::getline(j, l);) ++n;
-    if (n >= lines) {
-      sentAt = std::chrono::steady_clock::now();
-      kill(pid, signal);
-      r.sent = true;
-    }
-    if (!r.sent && waitpid(pid, &r.status, WNOHANG) == pid) return r;
-    usleep(1000);
-  }
-  waitpid(pid, &r.status, 0);
-  r.secondsToExit = std::chrono::duration<double>(std::chrono::steady_clock::now() - sentAt).count();
-  return r;
-}
-
 namespace {
 /// Forks and execs mscale with `args`; `child` runs in the child first.
 template <class Child>
@@ -171,13 +141,15 @@ RunResult runMscaleWithFileLimit(const std::vector<std::string>& args, uint64_t 
   return r;
 }
 
-SignalledRun signalOnceExists(const std::vector<std::string>& args, const std::string& path, double delay, int signal,
-                              const std::string& errPath) {
-  const pid_t pid = spawnMscale(args, errPath, [] {});
+namespace {
+/// Polls `ready` every millisecond for at most `limitMs`; once it holds, waits `delay` seconds,
+/// sends `signal` to `pid` and times the exit. Returns unsent if the run ended first.
+template <class Ready>
+SignalledRun signalWhen(pid_t pid, Ready ready, double delay, int signal, int limitMs) {
   SignalledRun r;
   auto sentAt = std::chrono::steady_clock::now();
-  for (int t = 0; t < 120000 && !r.sent; ++t) {  // polled every millisecond, at most two minutes
-    if (fileExists(path)) {
+  for (int t = 0; t < limitMs && !r.sent; ++t) {
+    if (ready()) {
       usleep(useconds_t(delay * 1e6));
       sentAt = std::chrono::steady_clock::now();
       kill(pid, signal);
@@ -189,6 +161,25 @@ SignalledRun signalOnceExists(const std::vector<std::string>& args, const std::s
   waitpid(pid, &r.status, 0);
   r.secondsToExit = std::chrono::duration<double>(std::chrono::steady_clock::now() - sentAt).count();
   return r;
+}
+}  // namespace
+
+SignalledRun signalOnceJournaled(const std::vector<std::string>& args, const std::string& journal, size_t lines,
+                                 int signal, const std::string& errPath) {
+  const pid_t pid = spawnMscale(args, errPath, [] {});
+  auto journaled = [&] {
+    std::ifstream j(journal);
+    size_t n = 0;
+    for (std::string l; std::getline(j, l);) ++n;
+    return n >= lines;
+  };
+  return signalWhen(pid, journaled, 0.0, signal, 60000);  // at most a minute
+}
+
+SignalledRun signalOnceExists(const std::vector<std::string>& args, const std::string& path, double delay, int signal,
+                              const std::string& errPath) {
+  const pid_t pid = spawnMscale(args, errPath, [] {});
+  return signalWhen(pid, [&] { return fileExists(path); }, delay, signal, 120000);  // at most two minutes
 }
 
 void expectRefused(const std::string& args, const std::string& needle) {

@@ -51,6 +51,13 @@ bool ByteSource::fill(size_t need) {
   return true;
 }
 
+uint64_t ByteSource::bytesPastBody() {
+  const uint64_t extra = size_ - offset_;
+  const unsigned char* p = extra <= 2 && extra > 0 ? peek(size_t(extra)) : nullptr;
+  const bool lineEnd = p && ((extra == 1 && p[0] == '\n') || (extra == 2 && p[0] == '\r' && p[1] == '\n'));
+  return lineEnd ? 0 : extra;
+}
+
 bool ByteSource::read(void* dst, size_t n) {
   if (!fill(n)) return false;
   std::memcpy(dst, buf_.data() + pos_, n);

@@ -29,6 +29,9 @@ class ByteSource {
   /// One line without its terminator ("\n", "\r\n" or "\r"); false at end of file.
   bool readLine(std::string& line);
   bool atEnd();
+  /// Bytes left after the offset, except one final line ending ("\n" or "\r\n") that writers
+  /// put after a binary body: what the binary readers refuse as data past the announced records.
+  uint64_t bytesPastBody();
   void seek(uint64_t offset);
 
  private:

@@ -364,11 +364,8 @@ class PlyReader final : public ScanReader {
              std::string(tok.substr(0, 20)) + "'; the header announces " + announcedCounts() + ")");
       return;
     }
-    const uint64_t extra = src_.fileSize() - src_.offset();
-    if (extra == 0) return;
-    const unsigned char* p = extra <= 2 ? src_.peek(size_t(extra)) : nullptr;
-    const bool lineEnd = p && ((extra == 1 && p[0] == '\n') || (extra == 2 && p[0] == '\r' && p[1] == '\n'));
-    if (!lineEnd)
+    const uint64_t extra = src_.bytesPastBody();
+    if (extra > 0)
       fail(std::to_string(extra) + " bytes after the last element (the header announces " + announcedCounts() +
            "): a count is wrong or data was appended");
   }
