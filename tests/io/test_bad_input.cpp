@@ -122,6 +122,16 @@ std::vector<BadCase> corpus() {
   c.push_back({"obj_face_out_of_range", "a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "out of range"});
   c.push_back({"obj_bad_vertex", "a.obj", "v 0 0\n", "a vertex needs x y z"});
   c.push_back({"off_negative_count", "a.off", "OFF\n-3 1 0\n", "negative vertex count"});
+  // Found by fuzz_scan_readers: a face size of 2e10 was allocated (160 GB) before the file was
+  // found to end; two 'vertex' elements mixed their columns and read past a record.
+  c.push_back({"off_face_size_past_the_file", "a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n20020748890 0 1 2\n",
+               "truncated: face 0 announces 20020748890 vertices, the file holds 3 more numbers"});
+  c.push_back({"ply_vertex_element_twice", "a.ply",
+               plyHeader("ascii", 1, "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty float w\n") +
+                   "0 0 0\n1 0 0 2\n", "element 'vertex' declared twice"});
+  c.push_back({"ply_property_twice", "a.ply",
+               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+               "property float x\nend_header\n0 0 0 1\n", "property 'x' of element 'vertex' declared twice"});
   c.push_back({"off_truncated", "a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", "truncated"});
   c.push_back({"off_face_out_of_range", "a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "out of range"});
   c.push_back({"off_unknown_variant", "a.off", "4OFF\n", "unsupported OFF variant"});

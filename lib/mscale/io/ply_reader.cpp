@@ -119,6 +119,10 @@ class PlyReader final : public ScanReader {
         int64_t c;
         if (!parseInt64(w[2], c)) fail(where + "element count '" + w[2] + "' is not an integer");
         if (c < 0) fail(where + "negative element count " + w[2]);
+        // Each element is declared once: a second 'vertex' would mix the columns of two
+        // record layouts (fuzz_scan_readers: it read past the record's values).
+        for (const auto& other : elements_)
+          if (other.name == w[1]) fail(where + "element '" + w[1] + "' declared twice");
         PlyElement el;
         el.name = w[1];
         el.count = uint64_t(c);
@@ -147,6 +151,9 @@ class PlyReader final : public ScanReader {
         } else {
           fail(where + "malformed property line '" + line + "'");
         }
+        for (const auto& other : elements_.back().props)
+          if (other.name == p.name)
+            fail(where + "property '" + p.name + "' of element '" + elements_.back().name + "' declared twice");
         elements_.back().props.push_back(p);
       } else if (w[0] == "end_header") {
         sawEnd = true;

@@ -299,6 +299,10 @@ class OffReader final : public InMemoryReader {
       const uint64_t line = t < lines.size() ? lines[t] : 0;
       const int64_t n = integer(("face " + std::to_string(f) + " size").c_str());
       if (n < 3) throw InputError(path_, "face " + std::to_string(f) + ": a face needs at least 3 vertices");
+      // Checked before allocating: a size of 2e10 must be a truncation, not 160 GB (fuzz_scan_readers).
+      if (uint64_t(n) > tokens.size() - t)
+        throw InputError(path_, "truncated: face " + std::to_string(f) + " announces " + std::to_string(n) +
+                                    " vertices, the file holds " + std::to_string(tokens.size() - t) + " more numbers");
       std::vector<int64_t> idx(static_cast<size_t>(n));
       for (auto& i : idx) {
         i = integer(("face " + std::to_string(f) + " index").c_str());
