@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """A mutation campaign over real files, through the CLI (issue 14, "Done when").
 
-Each mutant is a real file of ../shared/data, cut to its first 256 KB, then changed one way:
-truncated at a random byte, 1 to 16 random bits flipped, or its header spliced onto the body of
-another file of the same format. Every mutant goes through `mscale info` and `mscale normals`;
+Each mutant is a real file of ../shared/data (whole up to 4.5 MB, else its first 4.5 MB), changed
+one way: 1 to 16 random bits flipped in the body or in the header, truncated at a random byte, or
+its header spliced onto the body of another file of the same format. Every mutant goes through `mscale info` and `mscale normals`;
 the mesh formats also through `curvature`, `igss` and `simplify`, the cheapest settings each.
 
 A run passes when it exits 0, 1 or 2 within the time limit and prints no sanitizer report. Exit 2
@@ -23,7 +23,7 @@ import time
 
 FORMATS = {".ply", ".pcd", ".las", ".obj", ".off", ".xyz", ".pts"}
 MESHES = {".ply", ".obj", ".off"}
-HEAD = 256 * 1024
+HEAD = 4608 * 1024
 
 
 def header_length(data, ext):
@@ -42,19 +42,21 @@ def header_length(data, ext):
 
 
 def mutate(rng, data, ext, others):
-    kind = rng.choice(["truncate", "flip", "splice"])
+    """One mutant. Flips in the body keep the header valid, so that the run reaches the kernels
+    with NaN, huge or duplicated coordinates and broken faces; flips in the header change counts,
+    types and encodings; truncations and splices give bodies their header does not describe."""
+    kind = rng.choices(["body", "header", "truncate", "splice"], weights=[5, 2, 2, 1])[0]
+    h = header_length(data, ext)
     if kind == "splice" and others:
         donor = rng.choice(others)
-        return kind, donor[: header_length(donor, ext)] + data[header_length(data, ext):]
-    if kind == "truncate" or len(data) == 0:
+        return kind, donor[: header_length(donor, ext)] + data[h:]
+    if kind in ("truncate", "splice") or len(data) <= h:
         return "truncate", data[: rng.randrange(len(data) + 1)]
     b = bytearray(data)
-    # Half of the flips land in the header, where they change counts, types and encodings.
-    h = header_length(data, ext)
+    lo, hi = (h, len(b)) if kind == "body" else (0, max(h, 1))
     for _ in range(rng.randint(1, 16)):
-        i = rng.randrange(h) if rng.random() < 0.5 and h > 0 else rng.randrange(len(b))
-        b[i] ^= 1 << rng.randrange(8)
-    return "flip", bytes(b)
+        b[rng.randrange(lo, hi)] ^= 1 << rng.randrange(8)
+    return kind + " flips", bytes(b)
 
 
 def commands(mscale, path, ext, work):
