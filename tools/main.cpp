@@ -74,8 +74,8 @@ int main(int argc, char** argv) {
     // others keep the default action, so a signal still ends them at once instead of being
     // noted and ignored until they finish.
     if (c.signals != Signals::Default) {
-      std::signal(SIGINT, onSignal);
-      std::signal(SIGTERM, onSignal);
+      for (int sig : {SIGINT, SIGTERM})
+        if (std::signal(sig, onSignal) == SIG_IGN) std::signal(sig, SIG_IGN);  // an ignored signal stays ignored
     } else {
       mscale::removeTempPathsOnSignals();
     }

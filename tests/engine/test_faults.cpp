@@ -121,8 +121,6 @@ TEST(Faults, NormalsOutputPastAFileSizeLimitFailsWithExit1AndResumesToTheSameBit
     EXPECT_EQ(r.err.find(".work/"), std::string::npos) << "a work file failed, not the output: " << r.err;
     expectNothingLeft(out);
     ASSERT_TRUE(test::fileExists(out + ".work/journal")) << "the finished tiles are kept";
-  EXPECT_NE(r.err.find("the finished tiles are kept in " + out + ".work"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("the finished tiles are kept in " + out + ".work"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
     const auto resumed = test::runMscaleWithFileLimit(args(out, true), 1ull << 40);

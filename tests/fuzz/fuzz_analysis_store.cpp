@@ -9,7 +9,8 @@
 // byte of a real store fails its checksums before mscale sees a dataset. What mscale owns is
 // what it does with a well-formed file that is not the store it expects.
 //
-// Oracle: the subcommand returns, or throws mscale::Error; anything else is a finding.
+// Oracle: the subcommand returns, or throws mscale::Error (InputError, exit 2, for a store it
+// refuses); anything else is a finding.
 #include <fuzzer/FuzzedDataProvider.h>
 #include <hdf5.h>
 
@@ -117,10 +118,24 @@ void setAttribute(hid_t obj, const char* name, hid_t type, const void* value) {
   H5Sclose(space);
 }
 
+void setStringAttribute(hid_t obj, const char* name, const std::string& value) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size() + 1);
+  setAttribute(obj, name, type, value.c_str());
+  H5Tclose(type);
+}
+
 void writeStore(const std::string& path, FuzzedDataProvider& p) {
   const uint64_t n = p.ConsumeIntegralInRange<uint64_t>(0, 12), levels = p.ConsumeIntegralInRange<uint64_t>(0, 6);
   const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   for (const auto& s : kLayout) writeDataset(file, p, s, n, levels);
+  // The root attribute that says the file is mscale's: mostly right, so that the datasets'
+  // checks are reached; sometimes missing or another program's.
+  switch (p.ConsumeIntegralInRange<int>(0, 7)) {
+    case 0: break;
+    case 1: setStringAttribute(file, "format", "netcdf"); break;
+    default: setStringAttribute(file, "format", "mscale"); break;
+  }
   switch (p.ConsumeIntegralInRange<int>(0, 5)) {
     case 0: break;  // no `complete`: an interrupted run
     case 1: { const int64_t zero = 0; setAttribute(file, "complete", H5T_NATIVE_INT64, &zero); break; }

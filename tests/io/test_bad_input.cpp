@@ -101,6 +101,10 @@ std::vector<BadCase> corpus() {
   const std::string pcd2 = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n";
   c.push_back({"pcd_ascii_count_understated", "a.pcd", pcd2 + "DATA ascii\n0 0 0\n1 1 1\n2 2 2\n", "text after the last point at line 11 ('2'; the header announces POINTS 2)"});
   c.push_back({"pcd_binary_bytes_after_body", "a.pcd", pcd2 + "DATA binary\n" + binFloats({0, 0, 0, 1, 1, 1, 2, 2, 2}), "12 bytes after the last point (the header announces POINTS 2): a count is wrong or data was appended"});
+  c.push_back({"pcd_zero_points_then_data", "a.pcd",
+               "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+               "POINTS 0\nDATA binary\n" + binFloats({0, 0, 0}),
+               "12 bytes after the last point (the header announces POINTS 0)"});
   c.push_back({"pcd_binary_two_newlines_after_body", "a.pcd", pcd2 + "DATA binary\n" + binFloats({0, 0, 0, 1, 1, 1}) + "\n\n", "2 bytes after the last point"});
   c.push_back({"las_bytes_after_points", "a.las", lasHeader(0, 2, 20) + std::string(40, '\0') + "xyz", "3 bytes after the last point record (the header announces 2 points of 20 bytes"});
   c.push_back({"off_text_after_faces", "a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n", "text after the last face at line 7 ('3'; the header announces 3 vertices and 1 faces)"});

@@ -172,6 +172,8 @@ TEST(Region, IdsAndSelectionFiles) {
   EXPECT_THROW(Region::parse("ids:" + dir + "/far.txt").resolve(xyz.data(), 100), InputError);
   // Found by tests/fuzz/fuzz_option_parsers: an index past 2^64 threw std::out_of_range (exit 1,
   // "stoull") instead of naming the file and line.
+  test::writeText(dir + "/zeros.txt", "0000000000000000000000005\n");  // leading zeros are not digits of size
+  EXPECT_EQ(Region::parse("ids:" + dir + "/zeros.txt").resolve(xyz.data(), 100).members, (std::vector<uint32_t>{5}));
   test::writeText(dir + "/huge.txt", "5\n184467440737095516160\n");
   try {
     Region::parse("ids:" + dir + "/huge.txt").resolve(xyz.data(), 100);

@@ -26,7 +26,7 @@ std::string asciiForToml(std::string text, const std::string& path) {
   size_t line = 1;
   auto triple = [&](size_t i, char q) { return text.compare(i, 3, std::string(3, q)) == 0; };
   // An escape skips the next character unless it is a line end or non-ASCII (checked next).
-  auto escapes = [&](size_t i) { return i + 1 < text.size() && text[i + 1] != '\n' && text[i + 1] > 0; };
+  auto escapes = [&](size_t i) { return i + 1 < text.size() && text[i + 1] != '\n' && static_cast<unsigned char>(text[i + 1]) < 0x80; };
   for (size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (c == '\n') {

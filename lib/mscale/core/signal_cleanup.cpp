@@ -17,10 +17,11 @@ namespace {
 constexpr int kSlots = 64;
 constexpr size_t kPathMax = 4096;
 struct Slot {
-  std::atomic<int> state{0};  // 0 free, 1 being filled, 2 a file, 3 a folder
+  std::atomic<int> state{0};  // 0 free, 1 being filled, else kFile, kFolder or kLock
   char path[kPathMax];
 };
 Slot g_slots[kSlots];
+constexpr int kFile = 2, kFolder = 3, kLock = 4;
 
 /// The entries of a folder the run made (flat: salient writes no subfolders), then the folder.
 void removeFolder(const char* path) {
@@ -46,11 +47,14 @@ void removeFolder(const char* path) {
 
 void onSignal(int sig) {
   const int saved = errno;
+  // Outputs first, locks after (see TempKind).
   for (auto& s : g_slots) {
     const int st = s.state.load(std::memory_order_acquire);
-    if (st == 2) ::unlink(s.path);
-    else if (st == 3) removeFolder(s.path);
+    if (st == kFile) ::unlink(s.path);
+    else if (st == kFolder) removeFolder(s.path);
   }
+  for (auto& s : g_slots)
+    if (s.state.load(std::memory_order_acquire) == kLock) ::unlink(s.path);
   errno = saved;
   // SA_RESETHAND restored the default action and SA_NODEFER leaves the signal unblocked: it
   // ends the process now, with the status of the signal.
@@ -59,13 +63,14 @@ void onSignal(int sig) {
 
 }  // namespace
 
-int registerTempPath(const std::string& path, bool folder) {
+int registerTempPath(const std::string& path, TempKind kind) {
   if (path.size() >= kPathMax) return -1;
   for (int i = 0; i < kSlots; ++i) {
     int expected = 0;
     if (!g_slots[i].state.compare_exchange_strong(expected, 1)) continue;
     std::memcpy(g_slots[i].path, path.c_str(), path.size() + 1);
-    g_slots[i].state.store(folder ? 3 : 2, std::memory_order_release);
+    g_slots[i].state.store(kind == TempKind::Folder ? kFolder : kind == TempKind::Lock ? kLock : kFile,
+                           std::memory_order_release);
     return i;
   }
   return -1;
@@ -80,7 +85,11 @@ void removeTempPathsOnSignals() {
   sa.sa_handler = onSignal;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = SA_RESETHAND | SA_NODEFER;
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &sa, nullptr);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;  // nohup stays nohup
+    ::sigaction(sig, &sa, nullptr);
+  }
 }
 
 }  // namespace mscale

@@ -95,7 +95,8 @@ class LasReader final : public ScanReader {
       if (!(scale_[k] != 0) || !std::isfinite(scale_[k]) || !std::isfinite(offset_[k]))
         fail("corrupt LAS header: scale or offset is zero or not finite");
     }
-    if (dataOffset + uint64_t(recordLength_) * count > src_.fileSize())
+    // Divided, not multiplied: a LAS 1.4 count of 2^49 times 32768 bytes wraps to 0.
+    if (dataOffset > src_.fileSize() || (recordLength_ > 0 && count > (src_.fileSize() - dataOffset) / recordLength_))
       fail("truncated: the header announces " + std::to_string(count) + " points of " + std::to_string(recordLength_) +
            " bytes after offset " + std::to_string(dataOffset) + ", the file has " + std::to_string(src_.fileSize()) +
            " bytes");

@@ -25,7 +25,10 @@ enum class Target { X, Y, Z, NX, NY, NZ, Rgb, Attribute, Skip };
 
 class PcdReader final : public ScanReader {
  public:
-  explicit PcdReader(const std::string& path) : ScanReader(path), src_(path), tokens_(src_) { parseHeader(); }
+  explicit PcdReader(const std::string& path) : ScanReader(path), src_(path), tokens_(src_) {
+    parseHeader();
+    if (header_.records == 0) checkNothingAfterBody();  // readRecords never reaches its check then
+  }
 
   size_t readRecords(PointSet& chunk, size_t maxRecords) override {
     if (done_ >= header_.records) return 0;
@@ -42,7 +45,7 @@ class PcdReader final : public ScanReader {
       store(chunk, base + r);
     }
     done_ += n;
-    if (done_ == header_.records) checkNothingAfterBody();
+    if (done_ == header_.records) checkNothingAfterBody();  // POINTS 0: checked when the header is read
     recordIndex_ += n;
     return n;
   }

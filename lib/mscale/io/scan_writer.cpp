@@ -503,7 +503,7 @@ OutputLock::OutputLock(const std::string& output) : path_(output + ".lock") {
     errno = err;
     throw IoError(path_, std::string("cannot write the lock file: ") + std::strerror(errno));
   }
-  cleanup_ = registerTempPath(path_);
+  cleanup_ = registerTempPath(path_, TempKind::Lock);
 }
 
 OutputLock::~OutputLock() {
@@ -551,7 +551,7 @@ StagedFolder::StagedFolder(std::string path) : path_(std::move(path)) {
   std::error_code ec;
   if (!std::filesystem::create_directory(temp_, ec))
     throw IoError(path_, "cannot create the folder " + temp_ + " to build the output in: " + ec.message());
-  cleanup_ = registerTempPath(temp_, true);
+  cleanup_ = registerTempPath(temp_, TempKind::Folder);
 }
 
 StagedFolder::~StagedFolder() {

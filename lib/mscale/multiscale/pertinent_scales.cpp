@@ -30,7 +30,6 @@ Analysis openAnalysis(const std::string& path) {
   Analysis a;
   a.path = path;
   a.t = r.readDouble("/scales/t");
-  if (a.t.empty()) throw InputError(path, "/scales/t is empty: no levels");
   io::requireFinite(path, "/scales/t", a.t, 1);
   for (size_t l = 0; l < a.t.size(); ++l)
     if (!(a.t[l] > 0) || (l > 0 && !(a.t[l] < a.t[l - 1])))

@@ -69,8 +69,10 @@ std::vector<uint32_t> readIds(const std::string& file, size_t n) {
     const std::string tok = line.substr(a, b - a + 1);
     if (tok.find_first_not_of("0123456789") != std::string::npos)
       throw InputError(file, "line " + std::to_string(lineNo) + ": '" + tok + "' is not a point index");
-    // Twenty digits may not fit 64 bits; any index with more digits than n is out of range.
-    const unsigned long long v = tok.size() > std::to_string(n).size() ? ULLONG_MAX : std::stoull(tok);
+    // Twenty digits may not fit 64 bits; an index with more digits than n (leading zeros aside)
+    // is out of range.
+    const size_t digits = tok.size() - std::min(tok.find_first_not_of('0'), tok.size() - 1);
+    const unsigned long long v = digits > std::to_string(n).size() ? ULLONG_MAX : std::stoull(tok);
     if (v >= n)
       throw InputError(file, "line " + std::to_string(lineNo) + ": index " + tok + " is out of range (the cloud has " +
                                  std::to_string(n) + " points)");
