@@ -203,3 +203,28 @@ TEST(StoreAttributes, ColumnsRoundTripInChunksAndFacesAreChecked) {
   }
   EXPECT_THROW(io::readAttributes(r, dir + "/a.h5", n + 1), InputError);
 }
+
+TEST(StoreAttributes, FaceIndicesThatAreNotVertexNumbersAreRefused) {
+  // fuzz_analysis_store: inf and 1e19 went through int64 for the message (undefined), and a
+  // /mesh/faces of doubles with 1.5 was read as vertex 1.
+  const auto dir = test::tempDir("faces");
+  const double bad[] = {INFINITY, 1e19, 1.5, -1.0, NAN};
+  for (size_t b = 0; b < 5; ++b) {
+    const std::string path = dir + "/f" + std::to_string(b) + ".h5";
+    {
+      io::StoreWriter w(path, {"c", "", "in.ply", 3});
+      w.createDataset("/mesh/faces", io::H5Type::Float64, {1, 3}, "faces");
+      const double row[3] = {0, bad[b], 2};
+      w.writeRows("/mesh/faces", 0, 1, row);
+      w.commit();
+    }
+    io::StoreReader r(path);
+    try {
+      io::readMeshFaces(r, path, 3);
+      FAIL() << bad[b] << " must be refused";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("/mesh/faces row 0: vertex index "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("is not one of the 3 vertices"), std::string::npos) << e.what();
+    }
+  }
+}
