@@ -92,6 +92,25 @@ void expectNothingLeft(const std::string& out) {
   EXPECT_FALSE(test::fileExists(out + ".lock")) << out << ".lock";
 }
 
+/// Runs `args(out, false)` under a file size limit of `limit` bytes: it must fail with exit 1
+/// naming `out` (not a work file) with "File too large", leave nothing at `out` and keep the
+/// journal; `args(out, true)` without the limit must then complete (the caller compares it with
+/// an uninterrupted run).
+template <class Args>
+void expectFailureKeepsTilesAndResumes(const Args& args, const std::string& out, uint64_t limit) {
+  const auto r = test::runMscaleWithFileLimit(args(out, false), limit);
+  EXPECT_EQ(r.exitCode, 1) << r.err;  // .h5 was 139: HDF5's exit handler crashed on the failed file
+  EXPECT_NE(r.err.find(out + ":"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(".work/"), std::string::npos) << "a work file failed, not the output: " << r.err;
+  expectNothingLeft(out);
+  ASSERT_TRUE(test::fileExists(out + ".work/journal")) << "the finished tiles are kept";
+  EXPECT_NE(r.err.find("the finished tiles are kept in " + out + ".work"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+  const auto resumed = test::runMscaleWithFileLimit(args(out, true), 1ull << 40);
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
+}
+
 }  // namespace
 
 TEST(Faults, NormalsOutputPastAFileSizeLimitFailsWithExit1AndResumesToTheSameBits) {
@@ -114,17 +133,8 @@ TEST(Faults, NormalsOutputPastAFileSizeLimitFailsWithExit1AndResumesToTheSameBit
     const uint64_t limit = fileSize(ref) * 9 / 10;
     ASSERT_GT(limit, 2900000u);
     const std::string out = dir + "/out" + ext;
-    const auto r = test::runMscaleWithFileLimit(args(out, false), limit);
-    EXPECT_EQ(r.exitCode, 1) << r.err;  // .h5 was 139: HDF5's exit handler crashed on the failed file
-    EXPECT_NE(r.err.find(out + ":"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
-    EXPECT_EQ(r.err.find(".work/"), std::string::npos) << "a work file failed, not the output: " << r.err;
-    expectNothingLeft(out);
-    ASSERT_TRUE(test::fileExists(out + ".work/journal")) << "the finished tiles are kept";
-    EXPECT_NE(r.err.find("the finished tiles are kept in " + out + ".work"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
-    const auto resumed = test::runMscaleWithFileLimit(args(out, true), 1ull << 40);
-    ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
+    expectFailureKeepsTilesAndResumes(args, out, limit);
+    if (HasFatalFailure()) return;
     if (ext == ".ply") EXPECT_EQ(plyBody(out), plyBody(ref));
     else expectSameDatasets(out, ref);
     EXPECT_FALSE(test::fileExists(out + ".work"));
@@ -153,17 +163,8 @@ TEST(Faults, AnalyzeOutputPastAFileSizeLimitFailsWithExit1AndResumesToTheSameBit
   const uint64_t limit = fileSize(ref) * 9 / 10;
   ASSERT_GT(limit, 4400000u);
   const std::string out = dir + "/out.h5";
-  const auto r = test::runMscaleWithFileLimit(args(out, false), limit);
-  EXPECT_EQ(r.exitCode, 1) << r.err;  // was 139: HDF5's exit handler crashed on the failed file
-  EXPECT_NE(r.err.find(out + ":"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find(".work/"), std::string::npos) << "a work file failed, not the output: " << r.err;
-  expectNothingLeft(out);
-  ASSERT_TRUE(test::fileExists(out + ".work/journal")) << "the finished tiles are kept";
-  EXPECT_NE(r.err.find("the finished tiles are kept in " + out + ".work"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
-  const auto resumed = test::runMscaleWithFileLimit(args(out, true), 1ull << 40);
-  ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
+  expectFailureKeepsTilesAndResumes(args, out, limit);
+  if (HasFatalFailure()) return;
   expectSameDatasets(out, ref);
   EXPECT_EQ(io::StoreReader(out).intAttribute("/", "complete"), 1);
 }
