@@ -101,6 +101,13 @@ add_executable(mscale_cli tools/main.cpp)
 target_link_libraries(mscale_cli PRIVATE mscale_tools)
 set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# --- the Python package (python/): not under the sanitizers, which a Python process would
+# need preloaded ---
+option(MSCALE_PYTHON "Build the Python package mscale (pybind11)" ON)
+if(MSCALE_PYTHON AND NOT MSCALE_SANITIZE)
+  add_subdirectory(python)
+endif()
+
 # --- tests: one executable per module ---
 # Reading figures back (PNG through cairo, SVG through libxml2) for the tests that write them.
 pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)

@@ -1,11 +1,6 @@
 #include "engine_options.h"
 
-#include <unistd.h>
-
-#include <cstdio>
-
 #include "mscale/core/error.h"
-#include "mscale/core/units.h"
 
 namespace mscale::cli {
 
@@ -16,16 +11,7 @@ engine::EngineOptions engineOptions(const Options& o, const std::string& output)
     if (t < 0 || t > 1024) throw UsageError("--threads must be between 0 and 1024");
     e.threads = unsigned(t);
   }
-  e.memoryBytes = parseByteSize(o.get("memory"), "--memory");
-  if (e.memoryBytes < (64ull << 20)) throw UsageError("--memory must be at least 64M");
-  const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGESIZE);
-  if (pages > 0 && pageSize > 0 && e.memoryBytes > uint64_t(pages) * uint64_t(pageSize)) {
-    const double gib = double(uint64_t(pages) * uint64_t(pageSize)) / double(1ull << 30);
-    char text[64];
-    std::snprintf(text, sizeof text, "%.1fG", gib);
-    throw UsageError("--memory " + o.get("memory") + " is more than this machine's physical memory (" + text +
-                     "); give at most that");
-  }
+  e.memoryBytes = engine::parseMemoryBudget(o.get("memory"), "--memory");
   if (o.has("tile-points")) {
     const long long t = o.getInt("tile-points");
     if (t < 16) throw UsageError("--tile-points must be at least 16");

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <string>
 
@@ -23,10 +24,18 @@ class Progress {
   uint64_t total_;
   std::atomic<uint64_t> done_{0};
   bool enabled_;
+  bool observed_ = false;  // a ProgressObserver was set when this Progress began
   bool finished_ = false;
   std::mutex mutex_;
   std::chrono::steady_clock::time_point start_, last_;
 };
+
+/// A library caller's view of progress (the Python callback): called with each Progress's
+/// label, done and total (0: unknown) at most 5 times per second and once when it finishes,
+/// from whichever thread advanced it, whatever the terminal. Null (the default) to stop.
+/// Process-wide, like the interrupt flag: one embedding caller at a time.
+using ProgressObserver = std::function<void(const std::string& label, uint64_t done, uint64_t total)>;
+void setProgressObserver(ProgressObserver observer);
 
 /// Long operations call `checkInterrupt()` between units of work; it throws `Interrupted`
 /// after `requestInterrupt()` (the CLI calls it from its SIGINT/SIGTERM handler).
@@ -34,5 +43,7 @@ class Progress {
 void requestInterrupt(int signal = 0);
 void checkInterrupt();
 bool interruptRequested();
+/// Withdraws a request, once its Interrupted was handled (a library caller's next run).
+void clearInterrupt();
 
 }  // namespace mscale

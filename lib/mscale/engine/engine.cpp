@@ -19,8 +19,10 @@
 
 #include "mscale/core/error.h"
 #include "mscale/core/progress.h"
+#include "mscale/core/units.h"
 #include "mscale/engine/tile_grid.h"
 #include "mscale/engine/work_dir.h"
+#include "mscale/io/memory_reader.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/spatial/spacing.h"
 
@@ -88,6 +90,7 @@ struct Block {
 
 struct Job::Impl {
   std::string input;
+  const PointSet* memory = nullptr;  // a library caller's points instead of the file `input`
   EngineOptions opt;
   WorkDir work;
   bool hasNormals = false;
@@ -117,6 +120,11 @@ Job::Job(std::string input, EngineOptions options) : impl_(new Impl(std::move(in
   if (impl_->opt.workDir.empty()) throw UsageError("engine: no work folder given");
 }
 
+Job::Job(const PointSet& points, std::string name, EngineOptions options) : Job(std::move(name), std::move(options)) {
+  if (impl_->opt.resume) throw UsageError(impl_->input + ": a run over points in memory cannot be resumed");
+  impl_->memory = &points;
+}
+
 Job::~Job() {
   // A run that failed before computing anything leaves nothing to resume: clean up. One that
   // failed later keeps its journal for --resume (a SIGKILL skips this, harmlessly).
@@ -133,7 +141,7 @@ const ScanSummary& Job::scan() {
   const auto t0 = std::chrono::steady_clock::now();
   // The work folder is opened (and, without --resume, emptied) by run(); the scan writes its
   // copy of the points beside it first, so that it touches nothing a --resume needs.
-  auto reader = io::openScan(impl_->input);
+  auto reader = impl_->memory ? io::readMemory(*impl_->memory, impl_->input) : io::openScan(impl_->input);
   summary_.input = impl_->input;
   summary_.header = reader->header();
   impl_->hasNormals = summary_.header.hasNormals;
@@ -232,7 +240,7 @@ void Job::run(const TileStage& stage) {
   std::snprintf(manifest, sizeof manifest,
                 "mscale-engine 1\ninput %s\nidentity %s\nstage %s\nsignature %s\nrecord %zu\ntile_points %llu\n"
                 "tile_edge %.17g\npoints %llu\n",
-                m.input.c_str(), fileIdentity(m.input).c_str(), stage.name().c_str(), stage.signature().c_str(),
+                m.input.c_str(), m.memory ? "memory" : fileIdentity(m.input).c_str(), stage.name().c_str(), stage.signature().c_str(),
                 m.recordBytes, (unsigned long long)tilePoints, grid.edge, (unsigned long long)summary_.points);
   // A refused --resume throws here, before anything in the folder changed; the destructor
   // removes the scan's copy.
@@ -492,6 +500,19 @@ bool Job::keepsTiles() const { return impl_->opened && impl_->keepWork && !impl_
   if (!job.keepsTiles()) throw e;
   throw IoError("", std::string(e.what()) + "; the finished tiles are kept in " + job.workDir() +
                         ": free the space (or lift the limit) and run the same command with --resume to continue");
+}
+
+uint64_t parseMemoryBudget(const std::string& text, const std::string& what) {
+  const uint64_t bytes = parseByteSize(text, what);
+  if (bytes < (64ull << 20)) throw UsageError(what + " must be at least 64M");
+  const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGESIZE);
+  if (pages > 0 && pageSize > 0 && bytes > uint64_t(pages) * uint64_t(pageSize)) {
+    const double gib = double(uint64_t(pages) * uint64_t(pageSize)) / double(1ull << 30);
+    char shown[64];
+    std::snprintf(shown, sizeof shown, "%.1fG", gib);
+    throw UsageError(what + " " + text + " is more than this machine's physical memory (" + shown + "); give at most that");
+  }
+  return bytes;
 }
 
 void Job::finish() {

@@ -36,6 +36,10 @@ struct RunStats {
 class Job {
  public:
   Job(std::string input, EngineOptions options);
+  /// A job over points in memory (borrowed: they must outlive the job), named `name` in
+  /// messages. The run is the file run's, bit for bit; only --resume is refused, since arrays
+  /// have no identity a journal could check.
+  Job(const PointSet& points, std::string name, EngineOptions options);
   ~Job();
   /// Pass 1: streams the input once: count, bounds, spacing sample, occupancy; copies the
   /// positions (and normals) into the work folder in input order.
@@ -69,6 +73,10 @@ class Job {
 /// Rethrows `e` (a write of the output that failed), saying, when the job keeps its tiles,
 /// that they are kept and --resume continues the run.
 [[noreturn]] void rethrowKeepingTiles(const Job& job, const IoError& e);
+
+/// A memory budget such as "1G" or "512M" (core/units.h): UsageError naming `what` below 64M
+/// or above this machine's physical memory.
+uint64_t parseMemoryBudget(const std::string& text, const std::string& what);
 
 /// Parses --threads: 0 or empty means all cores.
 unsigned threadCount(unsigned requested);

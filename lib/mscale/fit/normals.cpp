@@ -171,6 +171,17 @@ class NormalsOutput {
 
 }  // namespace
 
+NormalResult normalsOfPoints(const PointSet& points, const NormalParams& params, const engine::EngineOptions& eopt,
+                             const std::string& name) {
+  if (params.radius < 0 || (params.radius == 0 && params.k < 3)) throw UsageError("need k >= 3 or a positive radius");
+  // The job holds the thread limit (its task arena) while the in-core kernel runs.
+  engine::Job job(points, name, eopt);
+  const engine::ScanSummary& s = job.scan();
+  NormalResult r = estimateNormals(points, params, s.spacing, s.bounds);
+  job.finish();
+  return r;
+}
+
 NormalReport runNormals(const std::string& input, const std::string& output, const NormalParams& params,
                         const engine::EngineOptions& eopt, const std::string& commandLine) {
   if (params.radius < 0 || (params.radius == 0 && params.k < 3))

@@ -62,6 +62,12 @@ struct NormalResult {
 NormalResult estimateNormals(const PointSet& points, const NormalParams& params, double spacing,
                              const Bounds3& bounds);
 
+/// Normals of points in memory (a library caller's), the engine's scan giving the spacing and
+/// bounds: the bits `runNormals` writes for the same points (params.recompute is implied;
+/// `engine.workDir` is the scan's scratch, removed when done).
+NormalResult normalsOfPoints(const PointSet& points, const NormalParams& params, const engine::EngineOptions& engine,
+                             const std::string& name = "the arrays");
+
 /// Counts per status, for reports.
 struct NormalReport {
   uint64_t points = 0, stable = 0, unstable = 0, undefined = 0, kept = 0;

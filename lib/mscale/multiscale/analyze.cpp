@@ -12,6 +12,7 @@
 
 #include "mscale/core/error.h"
 #include "mscale/io/hdf5_store.h"
+#include "mscale/multiscale/analysis_store.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/io/store_attributes.h"
 #include "mscale/spatial/radius_block.h"
@@ -205,105 +206,59 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size
   }
 }
 
+void decodeAnalyzeRecords(const unsigned char* rec, size_t n, size_t L, size_t row, AnalysisArrays& into,
+                          AnalyzeReport& rep) {
+  const size_t recBytes = 24 + AnalyzeStage::kPerScaleBytes * L;
+  for (size_t i = 0; i < n; ++i) {
+    const unsigned char* r = rec + i * recBytes;
+    std::memcpy(&into.base[3 * (row + i)], r, 24);
+    const unsigned char* s = r + 24;
+    for (size_t l = 0; l < L; ++l, s += AnalyzeStage::kPerScaleBytes) {
+      float v[10];
+      std::memcpy(v, s, 40);
+      const size_t at = (row + i) * L + l;
+      into.tau[at] = v[0], into.kappa[at] = v[1];
+      for (int k = 0; k < 3; ++k) into.eta[3 * at + size_t(k)] = v[2 + k], into.displacement[3 * at + size_t(k)] = v[7 + k];
+      into.variation[at] = v[5], into.beta[at] = v[6];
+      into.status[at] = s[40];
+      const uint8_t fitStatus = s[40] & 3;
+      ++rep.statusCounts[fitStatus];
+      if (s[40] & kNotConverged) ++rep.statusCounts[3];
+      if (s[40] & (kLeftSupport | kNoFit)) ++rep.statusCounts[4];
+      if (fitStatus != 2)
+        for (int k = 0; k < 10; ++k)
+          if (!std::isfinite(v[k])) {
+            ++rep.nonFinite;
+            break;
+          }
+    }
+  }
+}
+
 namespace {
 
-class AnalyzeOutput {
- public:
-  /// `columns`: the input's attributes (after a normals pass, its normal_status goes to
-  /// /points/normal_status instead: it is this run's, not the input's).
-  AnalyzeOutput(const std::string& path, uint64_t n, const std::vector<double>& t, double spacing,
-                const std::string& input, const std::string& command, const std::string& config,
-                const io::AttributeColumns& columns, bool normalStatus, const std::vector<Triangle>& faces)
-      : store_(path, io::StoreInfo{command, config, input, n}), n_(n), L_(t.size()), columns_(columns),
-        normalStatus_(normalStatus) {
-    const uint64_t L = L_;
-    store_.createDataset("/points/position", io::H5Type::Float64, {n, 3}, "input positions", "input units");
-    store_.createDataset("/points/normal", io::H5Type::Float32, {n, 3}, "unit normals, given or estimated");
-    if (normalStatus_)
-      store_.createDataset("/points/normal_status", io::H5Type::UInt8, {n},
-                           "status of the estimated normal: 0 stable, 1 unstable (fewer neighbours than asked), 2 undefined");
-    io::createAttributeDatasets(store_, columns_, n, input);
-    io::writeMeshFaces(store_, faces, "input mesh triangles (indices of /points rows)");
-    store_.createDataset("/scales/t", io::H5Type::Float64, {L},
-                         "scales t_l, index 0 = coarsest, strictly decreasing (seed 002 §3)", "input units");
-    store_.writeRows("/scales/t", 0, L, t.data());
-    store_.setDoubleAttribute("/scales/t", "spacing", spacing);
-    store_.createDataset("/multiscale/base", io::H5Type::Float64, {n, 3}, "P^0, the coarsest level", "input units");
-    store_.createDataset("/multiscale/displacement", io::H5Type::Float32, {n, L, 3},
-                         "D^l = P^{l+1} - P^l with P^L the input; P(a) = P^0 + sum a_l D^l (seed 002 Eq. 3)",
-                         "input units");
-    store_.createDataset("/gls/tau", io::H5Type::Float32, {n, L}, "GLS offset tau at (p_i, t_l); NaN where the fit is undefined", "input units");
-    store_.createDataset("/gls/kappa", io::H5Type::Float32, {n, L}, "GLS curvature kappa at (p_i, t_l); NaN where the fit is undefined", "1/input units");
-    store_.createDataset("/gls/eta", io::H5Type::Float32, {n, L, 3}, "GLS unit normal eta at (p_i, t_l); NaN where the fit is undefined");
-    store_.createDataset("/gls/variation", io::H5Type::Float32, {n, L}, "geometric variation nu (seed 002 Eq. 4); NaN where the fit is undefined");
-    store_.createDataset("/gls/status", io::H5Type::UInt8, {n, L},
-                         "bits 0-1: fit status (0 stable, 1 unstable, 2 undefined); 4: projection not converged; "
-                         "8: projection left the support; 16: no fit during the projection");
-    store_.createDataset("/pertinence/beta", io::H5Type::Float32, {n, L}, "pertinence beta(p_i, t_l) (seed 002 §4.2)");
+/// Rows [row, row + pts.size()) of `into`: the points as the engine hands them back, and
+/// /points/normal_status from their attribute when this run estimated the normals.
+void copyPoints(const PointSet& pts, size_t row, bool normalStatus, AnalysisArrays& into) {
+  std::copy(pts.positions.begin(), pts.positions.end(), into.points.positions.begin() + 3 * row);
+  std::copy(pts.normals.begin(), pts.normals.end(), into.points.normals.begin() + 3 * row);
+  if (normalStatus) {
+    const Attribute* a = pts.attribute("normal_status");
+    std::copy(a->values.begin(), a->values.end(), into.normalStatus.begin() + row);
   }
+}
 
-  void write(const PointSet& pts, const unsigned char* rec, size_t recBytes, AnalyzeReport& rep) {
-    const size_t n = pts.size(), L = L_;
-    base_.resize(3 * n);
-    disp_.resize(n * L * 3);
-    eta_.resize(n * L * 3);
-    tau_.resize(n * L), kappa_.resize(n * L), nu_.resize(n * L), beta_.resize(n * L);
-    status_.resize(n * L);
-    for (size_t i = 0; i < n; ++i) {
-      const unsigned char* r = rec + i * recBytes;
-      std::memcpy(&base_[3 * i], r, 24);
-      const unsigned char* s = r + 24;
-      for (size_t l = 0; l < L; ++l, s += AnalyzeStage::kPerScaleBytes) {
-        float v[10];
-        std::memcpy(v, s, 40);
-        const size_t at = i * L + l;
-        tau_[at] = v[0], kappa_[at] = v[1];
-        for (int k = 0; k < 3; ++k) eta_[3 * at + size_t(k)] = v[2 + k], disp_[3 * at + size_t(k)] = v[7 + k];
-        nu_[at] = v[5], beta_[at] = v[6];
-        status_[at] = s[40];
-        const uint8_t fitStatus = s[40] & 3;
-        ++rep.statusCounts[fitStatus];
-        if (s[40] & kNotConverged) ++rep.statusCounts[3];
-        if (s[40] & (kLeftSupport | kNoFit)) ++rep.statusCounts[4];
-        if (fitStatus != 2)
-          for (int k = 0; k < 10; ++k)
-            if (!std::isfinite(v[k])) {
-              ++rep.nonFinite;
-              break;
-            }
-      }
-    }
-    store_.writeRows("/points/position", row_, n, pts.positions.data());
-    store_.writeRows("/points/normal", row_, n, pts.normals.data());
-    if (normalStatus_) {
-      const Attribute* a = pts.attribute("normal_status");
-      normalStatusRows_.assign(a->values.begin(), a->values.end());
-      store_.writeRows("/points/normal_status", row_, n, normalStatusRows_.data());
-    }
-    io::writeAttributeRows(store_, columns_, row_, n, pts.attributes);
-    store_.writeRows("/multiscale/base", row_, n, base_.data());
-    store_.writeRows("/multiscale/displacement", row_, n, disp_.data());
-    store_.writeRows("/gls/tau", row_, n, tau_.data());
-    store_.writeRows("/gls/kappa", row_, n, kappa_.data());
-    store_.writeRows("/gls/eta", row_, n, eta_.data());
-    store_.writeRows("/gls/variation", row_, n, nu_.data());
-    store_.writeRows("/gls/status", row_, n, status_.data());
-    store_.writeRows("/pertinence/beta", row_, n, beta_.data());
-    row_ += n;
-  }
-
-  void commit() { store_.commit(); }
-
- private:
-  io::StoreWriter store_;
-  uint64_t n_, L_;
-  io::AttributeColumns columns_;
-  bool normalStatus_;
-  uint64_t row_ = 0;
-  std::vector<double> base_;
-  std::vector<float> disp_, eta_, tau_, kappa_, nu_, beta_;
-  std::vector<uint8_t> status_, normalStatusRows_;
-};
+/// The effective [analyze] table, the values used (scales resolved), for the store's `config`.
+std::string analyzeConfigText(const AnalyzeParams& params, const std::vector<double>& t, double spacing) {
+  char config[768];
+  std::snprintf(config, sizeof config,
+                "[analyze]\nscales = %zu\nscale_min = \"%.17g\"\nscale_max = \"%.17g\"\nh_v = %.17g\nH_v = %.17g\n"
+                "projection_tolerance = %.17g\nprojection_max_iterations = %u\nprojection_min_neighbours = %.17g\n"
+                "# spacing (estimated) = %.17g\n",
+                t.size(), t.back(), t.front(), params.pertinence.hV, params.pertinence.HV, params.projection.tolerance,
+                params.projection.maxIterations, params.projectionMinNeighbours, spacing);
+  return config;
+}
 
 }  // namespace
 
@@ -351,14 +306,7 @@ AnalyzeReport runAnalyze(const std::string& input, const std::string& output, co
   rep.points = s.points;
   rep.spacing = s.spacing;
   rep.scales = stage.scales();
-  char config[768];
-  std::snprintf(config, sizeof config,
-                "[analyze]\nscales = %zu\nscale_min = \"%.17g\"\nscale_max = \"%.17g\"\nh_v = %.17g\nH_v = %.17g\n"
-                "projection_tolerance = %.17g\nprojection_max_iterations = %u\nprojection_min_neighbours = %.17g\n"
-                "# spacing (estimated) = %.17g\n",
-                stage.scales().size(), stage.scales().back(), stage.scales().front(), params.pertinence.hV,
-                params.pertinence.HV, params.projection.tolerance, params.projection.maxIterations,
-                params.projectionMinNeighbours, s.spacing);
+  const std::string config = analyzeConfigText(params, stage.scales(), s.spacing);
   job.run(stage);
   rep.engine = job.stats();
   io::AttributeColumns columns;
@@ -368,10 +316,18 @@ AnalyzeReport runAnalyze(const std::string& input, const std::string& output, co
     else columns.push_back(a);
   }
   try {
-    AnalyzeOutput out(output, s.points, stage.scales(), s.spacing, input, commandLine, config, columns, normalStatus,
-                      job.faces());
-    const size_t recBytes = stage.recordBytes();
-    job.forEachChunk(1 << 14, [&](const PointSet& pts, const unsigned char* rec) { out.write(pts, rec, recBytes, rep); });
+    AnalysisStoreWriter out(output, io::StoreInfo{commandLine, config, input, s.points}, stage.scales(), s.spacing,
+                            columns, normalStatus, job.faces());
+    const size_t L = stage.scales().size();
+    AnalysisArrays block;
+    job.forEachChunk(1 << 14, [&](const PointSet& pts, const unsigned char* rec) {
+      block.resize(pts.size(), L);
+      block.points.attributes = pts.attributes;
+      if (normalStatus) block.normalStatus.resize(pts.size());
+      copyPoints(pts, 0, normalStatus, block);
+      decodeAnalyzeRecords(rec, pts.size(), L, 0, block, rep);
+      out.write(block);
+    });
     out.commit();
   } catch (const IoError& e) {
     engine::rethrowKeepingTiles(job, e);  // disk full or a size limit: --resume only writes again
@@ -379,6 +335,53 @@ AnalyzeReport runAnalyze(const std::string& input, const std::string& output, co
   job.finish();
   if (rep.normalsEstimated) std::filesystem::remove(output + ".normals.ply");
   return rep;
+}
+
+AnalysisArrays analyzePoints(const PointSet& points, const AnalyzeParams& params, const engine::EngineOptions& eopt,
+                             const std::string& name, AnalyzeReport* report) {
+  AnalyzeReport rep;
+  PointSet withNormals;
+  const PointSet* source = &points;
+  std::vector<uint8_t> normalStatus;
+  if (!points.hasNormals()) {
+    // As the CLI's normals pass (recompute, params.normals), in memory: its bits.
+    fit::NormalParams np = params.normals;
+    np.recompute = true;
+    fit::NormalResult nr = fit::normalsOfPoints(points, np, eopt, name);
+    withNormals = points;
+    withNormals.normals = std::move(nr.normals);
+    normalStatus = std::move(nr.status);
+    source = &withNormals;
+    rep.normalsEstimated = true;
+  }
+  engine::Job job(*source, name, eopt);
+  const engine::ScanSummary& s = job.scan();
+  AnalyzeStage stage(params);
+  stage.configure(s);
+  rep.points = s.points;
+  rep.spacing = s.spacing;
+  rep.scales = stage.scales();
+  job.run(stage);
+  rep.engine = job.stats();
+  AnalysisArrays a;
+  const size_t L = stage.scales().size();
+  a.t = stage.scales();
+  a.spacing = s.spacing;
+  a.resize(s.points, L);
+  a.points.ids.resize(s.points);
+  a.points.attributes = source->attributes;
+  a.points.faces = source->faces;
+  size_t row = 0;
+  job.forEachChunk(1 << 14, [&](const PointSet& pts, const unsigned char* rec) {
+    copyPoints(pts, row, false, a);
+    std::copy(pts.ids.begin(), pts.ids.end(), a.points.ids.begin() + row);
+    decodeAnalyzeRecords(rec, pts.size(), L, row, a, rep);
+    row += pts.size();
+  });
+  a.normalStatus = std::move(normalStatus);
+  job.finish();
+  if (report) *report = rep;
+  return a;
 }
 
 }  // namespace mscale::multiscale

@@ -9,6 +9,7 @@
 #include "mscale/engine/stage.h"
 #include "mscale/fit/gls.h"
 #include "mscale/fit/normals.h"
+#include "mscale/multiscale/analysis_store.h"
 #include "mscale/multiscale/pertinence.h"
 #include "mscale/multiscale/projection.h"
 
@@ -82,5 +83,18 @@ struct AnalyzeReport {
 
 AnalyzeReport runAnalyze(const std::string& input, const std::string& output, const AnalyzeParams& params,
                          const engine::EngineOptions& engine, const std::string& commandLine);
+
+/// Decodes n records of the stage (the layout above) into rows [row, row + n) of `into`
+/// (sized for them: AnalysisArrays::resize), counting statuses into `rep`.
+void decodeAnalyzeRecords(const unsigned char* records, size_t n, size_t L, size_t row, AnalysisArrays& into,
+                          AnalyzeReport& rep);
+
+/// `runAnalyze` over points in memory (a library caller's arrays, named `name` in messages),
+/// returning the arrays the CLI writes: the same engine run, hence the same bits for the same
+/// points. Points without normals get them first as the CLI's normals pass gives them
+/// (fit::normalsOfPoints). `engine.workDir` is the scratch folder of the tiles (required;
+/// removed when done); --resume is refused. The attributes and faces of `points` are kept.
+AnalysisArrays analyzePoints(const PointSet& points, const AnalyzeParams& params, const engine::EngineOptions& engine,
+                             const std::string& name = "the arrays", AnalyzeReport* report = nullptr);
 
 }  // namespace mscale::multiscale

@@ -17,6 +17,18 @@ std::vector<LevelRange> levelBands(size_t levels) {
   return b;
 }
 
+std::vector<float> editWeights(const Region& region, const double* xyz, size_t n, double falloff, size_t* members) {
+  if (region.kind() == Region::Kind::Whole) {
+    if (members) *members = n;
+    return std::vector<float>(n, 1.0f);
+  }
+  const auto res = region.resolve(xyz, n, true, falloff);
+  if (members) *members = res.members.size();
+  std::vector<float> w(n);
+  for (size_t i = 0; i < n; ++i) w[i] = editWeight(res.distance[i], falloff);
+  return w;
+}
+
 EditResult editSurface(const Analysis& a, const EditRequest& q) {
   const size_t n = a.points(), L = a.t.size();
   if (q.gains.size() != q.bands.size())
@@ -35,14 +47,7 @@ EditResult editSurface(const Analysis& a, const EditRequest& q) {
     if (!q.bands[b].empty()) bands.push_back(q.bands[b]), gains.push_back(q.gains[b]);
   const Equalizer eq(a.positions, disp, L, bands);
   EditResult out;
-  out.weight.assign(n, 1.0f);
-  if (q.region.kind() != Region::Kind::Whole) {
-    const auto res = q.region.resolve(a.positions.data(), n, true, q.falloff);
-    out.regionPoints = res.members.size();
-    for (size_t i = 0; i < n; ++i) out.weight[i] = editWeight(res.distance[i], q.falloff);
-  } else {
-    out.regionPoints = n;
-  }
+  out.weight = editWeights(q.region, a.positions.data(), n, q.falloff, &out.regionPoints);
   const auto t0 = std::chrono::steady_clock::now();
   eq.apply(gains, q.region.kind() == Region::Kind::Whole ? nullptr : out.weight.data(), out.positions);
   out.applySeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

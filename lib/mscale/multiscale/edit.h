@@ -26,6 +26,12 @@ struct EditResult {
   double applySeconds = 0;        // the Equalizer pass alone
 };
 
+/// The strength of an edit at each of n points (xyz): 1 in the region, fading by editWeight
+/// over `falloff` outside it; 1 everywhere for the whole cloud. `members` (optional) gets the
+/// region's point count.
+std::vector<float> editWeights(const Region& region, const double* xyz, size_t n, double falloff,
+                               size_t* members = nullptr);
+
 /// Reads the decomposition of `a`, builds the Equalizer for the bands and applies the gains,
 /// weighted by the region's falloff (editWeight) for a local edit.
 EditResult editSurface(const Analysis& a, const EditRequest& request);

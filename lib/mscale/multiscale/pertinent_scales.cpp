@@ -130,19 +130,34 @@ std::vector<double> medianVariation(const std::string& path, const std::vector<u
   return out;
 }
 
-RegionScales regionScales(const Analysis& a, const Region& roi, const ScaleClusterParams& params) {
+std::vector<double> accumulatePertinence(const float* beta, size_t L, const std::vector<uint32_t>& members) {
+  std::vector<double> sum(L, 0.0);
+  for (uint32_t m : members)
+    for (size_t l = 0; l < L; ++l)
+      if (std::isfinite(beta[size_t(m) * L + l])) sum[l] += double(beta[size_t(m) * L + l]);
+  return sum;
+}
+
+RegionScales clusterRegion(const std::vector<double>& t, std::vector<uint32_t> members, std::vector<double> beta,
+                           const ScaleClusterParams& params) {
   RegionScales out;
-  out.region = roi.describe();
-  const auto res = roi.resolve(a.positions.data(), a.points());
-  out.regionPoints = res.members.size();
-  out.maxMatchDistance = res.maxMatchDistance;
-  if (res.members.empty()) throw UsageError("--roi " + roi.describe() + ": the region holds no point of " + a.path);
-  out.members = res.members;
-  const auto t0 = std::chrono::steady_clock::now();
-  out.beta = accumulatePertinence(a.path, out.members, a.t.size());
+  out.regionPoints = members.size();
+  out.members = std::move(members);
+  out.beta = std::move(beta);
   ScaleClusterParams p = params;
   p.negligibleMass = std::max(p.negligibleMass, 1e-9 * double(out.regionPoints));
-  out.clusters = findPertinentScales(a.t, out.beta, p);
+  out.clusters = findPertinentScales(t, out.beta, p);
+  return out;
+}
+
+RegionScales regionScales(const Analysis& a, const Region& roi, const ScaleClusterParams& params) {
+  const auto res = roi.resolve(a.positions.data(), a.points());
+  if (res.members.empty()) throw UsageError("--roi " + roi.describe() + ": the region holds no point of " + a.path);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto beta = accumulatePertinence(a.path, res.members, a.t.size());
+  RegionScales out = clusterRegion(a.t, res.members, std::move(beta), params);
+  out.region = roi.describe();
+  out.maxMatchDistance = res.maxMatchDistance;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

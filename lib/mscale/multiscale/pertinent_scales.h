@@ -38,6 +38,13 @@ std::vector<double> accumulatePertinence(const std::string& path, const std::vec
 /// row blocks. InputError when the file has no N x L /gls/variation.
 std::vector<double> medianVariation(const std::string& path, const std::vector<uint32_t>& members, size_t levels);
 
+/// Eq. 6 from beta in memory (N x L, row-major), summed over the members (sorted) in the order
+/// the file version sums them: the same bits.
+std::vector<double> accumulatePertinence(const float* beta, size_t L, const std::vector<uint32_t>& members);
+/// The pertinent scales (Eq. 7-8) of a region's members (sorted) and their summed beta; what
+/// regionScales does after reading, for callers that hold the arrays (Python).
+RegionScales clusterRegion(const std::vector<double>& t, std::vector<uint32_t> members, std::vector<double> beta,
+                           const ScaleClusterParams& params);
 RegionScales regionScales(const Analysis& a, const Region& roi, const ScaleClusterParams& params);
 
 /// The JSON report: k, scales (c_1 > ... > c_k, absolute), scales_in_spacing, bands ([first,

@@ -82,6 +82,14 @@ std::vector<uint32_t> readIds(const std::string& file, size_t n) {
 }
 }  // namespace
 
+Region Region::ofMembers(std::vector<uint32_t> members, std::string description) {
+  Region r;
+  r.kind_ = Kind::Members;
+  r.spec_ = std::move(description);
+  r.members_ = std::move(members);
+  return r;
+}
+
 Region::Resolved Region::resolve(const double* xyz, size_t n, bool distances, double reach) const {
   Resolved out;
   if (distances) out.distance.assign(n, 0.0);
@@ -110,6 +118,12 @@ Region::Resolved Region::resolve(const double* xyz, size_t n, bool distances, do
       return out;
     case Kind::Ids:
       out.members = readIds(file_, n);
+      break;
+    case Kind::Members:
+      for (uint32_t m : members_)
+        if (m >= n)
+          throw UsageError(spec_ + ": point index " + std::to_string(m) + " out of range (" + std::to_string(n) + " points)");
+      out.members = members_;
       break;
     case Kind::Points: {
       const PointSet sel = io::readScan(file_);

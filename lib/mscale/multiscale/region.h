@@ -15,9 +15,12 @@ namespace mscale::multiscale {
 /// whole cloud.
 class Region {
  public:
-  enum class Kind { Whole, Sphere, Box, Ids, Points };
+  enum class Kind { Whole, Sphere, Box, Ids, Points, Members };
   /// Throws UsageError for a malformed spec; files are read by resolve().
   static Region parse(const std::string& spec);
+  /// The points of given indices (a library caller's mask), described as `description`;
+  /// resolve() refuses an index out of range.
+  static Region ofMembers(std::vector<uint32_t> members, std::string description);
   Kind kind() const { return kind_; }
   std::string describe() const { return spec_.empty() ? "the whole cloud" : spec_; }
 
@@ -36,6 +39,7 @@ class Region {
   Kind kind_ = Kind::Whole;
   std::string spec_, file_;
   std::array<double, 6> v_{};
+  std::vector<uint32_t> members_;  // Kind::Members
 };
 
 }  // namespace mscale::multiscale

@@ -1,0 +1,127 @@
+// mscale.curvature (seed 001) and mscale.igss (seed 000).
+#include <pybind11/stl.h>
+
+#include "arrays.h"
+#include "bindings.h"
+#include "mscale/core/progress.h"
+#include "mscale/igss/pipeline.h"
+#include "mscale/volume/curvature.h"
+#include "points.h"
+#include "run.h"
+
+namespace mscale::python {
+
+namespace {
+
+PointSet meshOf(const py::object& vertices, const py::object& faces, const py::object& normals) {
+  PointSet p = pointSet(vertices, normals, "vertices");
+  if (!faces.is_none()) p.faces = triangles(faces, p.size());
+  return p;
+}
+
+py::dict curvature(const py::object& vertices, const py::object& faces, const py::object& normals,
+                   const std::vector<double>& radii, bool absolute, double voxelsPerRadius, unsigned threads,
+                   const py::object& progress) {
+  const PointSet mesh = meshOf(vertices, faces, normals);
+  if (mesh.faces.empty() && !mesh.hasNormals())
+    throw py::value_error("curvature needs faces (a mesh) or outward normals (an oriented point cloud)");
+  volume::CurvatureOptions opt;
+  if (radii.empty()) throw py::value_error("radii: give at least one radius");
+  for (double r : radii)
+    if (!(r > 0)) throw py::value_error("radii must be > 0");
+  opt.radii = radii;
+  opt.normalisedRadii = !absolute;
+  if (!(voxelsPerRadius >= 2 && voxelsPerRadius <= 256)) throw py::value_error("voxels_per_radius must be in [2, 256]");
+  opt.voxelsPerRadius = voxelsPerRadius;
+  volume::CurvatureField f;
+  runReleased(threads, progress, [&] {
+    Progress bar("curvature", radii.size(), "radii", true);  // reaches the callback only
+    size_t reported = 0;
+    f = volume::integralInvariantCurvature(mesh, "the arrays", opt, [&](size_t done) {
+      bar.add(done - reported);
+      reported = done;
+    });
+  });
+  const size_t V = mesh.size(), R = f.radii.size();
+  std::vector<double> k1(V * R), k2(V * R), mean(V * R), gauss(V * R), d1(3 * V * R), d2(3 * V * R), nrm(3 * V * R);
+  std::vector<uint8_t> status(V * R);
+  for (size_t i = 0; i < V * R; ++i) {
+    const auto& e = f.estimates[i];
+    k1[i] = e.k1, k2[i] = e.k2, mean[i] = e.mean, gauss[i] = e.gaussian, status[i] = uint8_t(e.status);
+    for (size_t k = 0; k < 3; ++k) d1[3 * i + k] = e.dir1[k], d2[3 * i + k] = e.dir2[k], nrm[3 * i + k] = e.normal[k];
+  }
+  const auto v = py::ssize_t(V), r = py::ssize_t(R);
+  py::dict d;
+  d["radii"] = owned(std::vector<double>(f.radii), {r});
+  d["unit_scale"] = f.unitScale;
+  d["k1"] = owned(std::move(k1), {v, r});
+  d["k2"] = owned(std::move(k2), {v, r});
+  d["mean"] = owned(std::move(mean), {v, r});
+  d["gaussian"] = owned(std::move(gauss), {v, r});
+  d["dir1"] = owned(std::move(d1), {v, r, 3});
+  d["dir2"] = owned(std::move(d2), {v, r, 3});
+  d["normal"] = owned(std::move(nrm), {v, r, 3});
+  d["status"] = owned(std::move(status), {v, r});
+  return d;
+}
+
+py::dict igss(const py::object& vertices, const py::object& faces, size_t steps, double dt, size_t saveEvery,
+              size_t partitions, const std::string& scheme, double minT, double minResponse, unsigned threads,
+              const py::object& progress) {
+  if (faces.is_none()) throw py::value_error("igss needs faces: the scale space is of a triangle mesh");
+  const PointSet mesh = meshOf(vertices, faces, py::none());
+  if (steps < 2) throw py::value_error("steps must be >= 2");
+  if (saveEvery < 1 || saveEvery > steps) throw py::value_error("save_every must be in [1, steps]");
+  if (steps / saveEvery < 2) throw py::value_error("steps / save_every must be >= 2: keypoints need a saved scale on either side");
+  if (!(dt > 0) || !(dt < 10)) throw py::value_error("dt must be in (0, 10)");
+  if (partitions < 1 || partitions > 1024) throw py::value_error("partitions must be in [1, 1024]");
+  if (scheme != "implicit" && scheme != "explicit") throw py::value_error("scheme must be 'implicit' or 'explicit'");
+  if (!(minT >= 0) || !(minResponse >= 0)) throw py::value_error("min_t and min_response must be >= 0");
+  igss::IgssOptions opt;
+  opt.flow.steps = steps, opt.flow.dt = dt, opt.flow.saveEvery = saveEvery, opt.flow.partitions = partitions;
+  opt.flow.scheme = scheme == "implicit" ? ricci::TimeScheme::LinearlyImplicit : ricci::TimeScheme::Explicit;
+  opt.keypoints.minT = minT, opt.keypoints.minResponse = minResponse;
+  opt.quiet = true;
+  igss::IgssRun run;
+  runReleased(threads, progress, [&] { run = igss::runIgss(mesh, "the arrays", opt); });
+  const size_t S = run.space.t.size(), V = mesh.size();
+  auto stack = [&](const std::vector<std::vector<double>>& rows) {
+    std::vector<double> m(S * V);
+    for (size_t s = 0; s < S; ++s) std::copy(rows[s].begin(), rows[s].end(), m.begin() + s * V);
+    return owned(std::move(m), {py::ssize_t(S), py::ssize_t(V)});
+  };
+  const size_t K = run.keypoints.size();
+  std::vector<int64_t> vertex(K), scaleIndex(K);
+  std::vector<double> t(K), response(K), radius(K);
+  for (size_t k = 0; k < K; ++k) {
+    const auto& p = run.keypoints[k];
+    vertex[k] = p.vertex, scaleIndex[k] = p.scaleIndex, t[k] = p.t, response[k] = p.response, radius[k] = p.radius;
+  }
+  const auto k = py::ssize_t(K);
+  py::dict keypoints;
+  keypoints["vertex"] = owned(std::move(vertex), {k});
+  keypoints["scale_index"] = owned(std::move(scaleIndex), {k});
+  keypoints["t"] = owned(std::move(t), {k});
+  keypoints["response"] = owned(std::move(response), {k});
+  keypoints["radius"] = owned(std::move(radius), {k});
+  py::dict d;
+  d["t"] = owned(std::vector<double>(run.space.t), {py::ssize_t(S)});
+  d["curvature"] = stack(run.space.curvature);
+  d["response"] = stack(run.space.response);
+  d["keypoints"] = keypoints;
+  d["saliency"] = owned(std::move(run.saliency), {py::ssize_t(V)});
+  d["scheme"] = run.scheme;
+  return d;
+}
+
+}  // namespace
+
+void bindMeshes(py::module_& m) {
+  m.def("_curvature", &curvature, py::arg("vertices"), py::arg("faces"), py::arg("normals"), py::arg("radii"),
+        py::arg("absolute"), py::arg("voxels_per_radius"), py::arg("threads"), py::arg("progress"));
+  m.def("_igss", &igss, py::arg("vertices"), py::arg("faces"), py::arg("steps"), py::arg("dt"), py::arg("save_every"),
+        py::arg("partitions"), py::arg("scheme"), py::arg("min_t"), py::arg("min_response"), py::arg("threads"),
+        py::arg("progress"));
+}
+
+}  // namespace mscale::python

@@ -1,0 +1,67 @@
+#include "points.h"
+
+#include <pybind11/numpy.h>
+
+#include "arrays.h"
+#include "mscale/io/memory_reader.h"
+#include "mscale/io/scan_reader.h"
+
+namespace mscale::python {
+
+PointSet pointSet(const py::handle& points, const py::handle& normals, const char* what) {
+  PointSet p;
+  p.positions = rows3<double>(points, what);
+  if (!normals.is_none()) {
+    p.normals = rows3<float>(normals, "normals");
+    if (p.normals.size() != p.positions.size())
+      throw py::value_error("normals: " + std::to_string(p.normals.size() / 3) + " rows for " +
+                            std::to_string(p.size()) + " points");
+  }
+  if (p.size() == 0) throw py::value_error(std::string(what) + ": no points");
+  io::validatePointSet(p, what);
+  return p;
+}
+
+std::vector<Triangle> triangles(const py::handle& faces, size_t n) {
+  auto f = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(faces);
+  if (!f || f.ndim() != 2 || f.shape(1) != 3) throw py::value_error("faces: expected shape (F, 3) of vertex indices");
+  std::vector<Triangle> t(size_t(f.shape(0)));
+  const int64_t* v = f.data();
+  for (size_t i = 0; i < t.size(); ++i)
+    for (size_t k = 0; k < 3; ++k) {
+      const int64_t x = v[3 * i + k];
+      if (x < 0 || uint64_t(x) >= n)
+        throw py::value_error("faces: face " + std::to_string(i) + ": vertex index " + std::to_string(x) +
+                              " out of range (" + std::to_string(n) + " vertices)");
+      t[i][k] = uint32_t(x);
+    }
+  return t;
+}
+
+engine::EngineOptions engineOptions(unsigned threads, const std::string& memory, const ScratchFolder& scratch) {
+  engine::EngineOptions e;
+  if (threads > 1024) throw py::value_error("threads must be between 0 and 1024");
+  e.threads = threads;
+  e.memoryBytes = engine::parseMemoryBudget(memory, "memory");
+  e.quiet = true;  // no terminal line: progress goes to the callback
+  e.workDir = scratch.workDir();
+  return e;
+}
+
+const char* scalarTypeName(ScalarType t) {
+  switch (t) {
+    case ScalarType::Int8: return "int8";
+    case ScalarType::UInt8: return "uint8";
+    case ScalarType::Int16: return "int16";
+    case ScalarType::UInt16: return "uint16";
+    case ScalarType::Int32: return "int32";
+    case ScalarType::UInt32: return "uint32";
+    case ScalarType::Int64: return "int64";
+    case ScalarType::UInt64: return "uint64";
+    case ScalarType::Float32: return "float32";
+    case ScalarType::Float64: return "float64";
+  }
+  return "float64";
+}
+
+}  // namespace mscale::python

@@ -1,0 +1,28 @@
+// What the bindings build from Python arguments: point sets and engine options.
+#pragma once
+#include <pybind11/pybind11.h>
+
+#include <string>
+
+#include "mscale/core/point_set.h"
+#include "mscale/engine/engine.h"
+#include "run.h"
+
+namespace mscale::python {
+
+namespace py = pybind11;
+
+/// A PointSet of `points` (N, 3) and `normals` (None or (N, 3)); ValueError for a bad shape,
+/// a NaN or infinite coordinate (naming the row) or a non-finite normal.
+PointSet pointSet(const py::handle& points, const py::handle& normals, const char* what);
+
+/// Faces (F, 3) of integers, checked against n vertices (ValueError naming the face).
+std::vector<Triangle> triangles(const py::handle& faces, size_t n);
+
+/// The engine options of a call: threads (0: all cores), a memory budget ("1G"), the scratch.
+engine::EngineOptions engineOptions(unsigned threads, const std::string& memory, const ScratchFolder& scratch);
+
+/// "float32", "uint8", ...: numpy's names of the scalar types.
+const char* scalarTypeName(ScalarType t);
+
+}  // namespace mscale::python

@@ -1,0 +1,106 @@
+// mscale.read and mscale.normals.
+#include <pybind11/stl.h>
+
+#include <cmath>
+
+#include "arrays.h"
+#include "bindings.h"
+#include "mscale/core/error.h"
+#include "mscale/fit/normals.h"
+#include "mscale/io/scan_reader.h"
+#include "points.h"
+#include "run.h"
+
+namespace mscale::python {
+
+namespace {
+
+/// The Cloud fields as a dict (the package builds its Cloud from it): every array owned.
+py::dict readCloud(const std::string& path) {
+  io::ScanHeader header;
+  uint64_t nanDropped = 0;
+  PointSet p;
+  {
+    py::gil_scoped_release release;
+    p = io::readScan(path, &header, &nanDropped);
+  }
+  const auto n = py::ssize_t(p.size());
+  py::dict d;
+  d["points"] = owned(std::move(p.positions), {n, 3});
+  d["normals"] = p.hasNormals() ? py::object(owned(std::move(p.normals), {n, 3})) : py::none();
+  if (p.faces.empty()) {
+    d["faces"] = py::none();
+  } else {
+    std::vector<int64_t> f(3 * p.faces.size());
+    for (size_t i = 0; i < p.faces.size(); ++i)
+      for (size_t k = 0; k < 3; ++k) f[3 * i + k] = int64_t(p.faces[i][k]);
+    d["faces"] = owned(std::move(f), {py::ssize_t(p.faces.size()), 3});
+  }
+  py::dict attributes;
+  py::dict types;
+  for (auto& a : p.attributes) {
+    attributes[py::str(a.name)] = owned(std::move(a.values), {n});
+    types[py::str(a.name)] = scalarTypeName(a.type);
+  }
+  d["attributes"] = attributes;
+  d["attribute_types"] = types;
+  d["viewpoint"] = header.viewpoint ? py::object(py::make_tuple((*header.viewpoint)[0], (*header.viewpoint)[1],
+                                                                (*header.viewpoint)[2]))
+                                    : py::none();
+  d["format"] = header.format + (header.variant.empty() ? "" : " " + header.variant);
+  d["nan_dropped"] = nanDropped;
+  d["path"] = path;
+  return d;
+}
+
+py::tuple normals(const py::object& points, unsigned k, const py::object& radius, const py::object& maxRadius,
+                  const py::object& viewpoint, double orientCell, unsigned threads, const std::string& memory,
+                  const py::object& progress) {
+  PointSet p = pointSet(points, py::none(), "points");
+  fit::NormalParams np;
+  if (k < 3 || k > 1000) throw py::value_error("k must be an integer between 3 and 1000");
+  np.k = k;
+  if (!radius.is_none()) {
+    np.radius = radius.cast<double>();
+    if (!(np.radius > 0)) throw py::value_error("radius must be > 0");
+  }
+  if (!maxRadius.is_none()) {
+    if (np.radius > 0) throw py::value_error("radius and max_radius exclude each other");
+    np.maxRadius = maxRadius.cast<double>();
+    if (!(np.maxRadius > 0)) throw py::value_error("max_radius must be > 0 (None: 10 x the spacing)");
+  }
+  if (!viewpoint.is_none()) {
+    const auto v = viewpoint.cast<std::vector<double>>();
+    if (v.size() != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
+      throw py::value_error("viewpoint must be three finite numbers (x, y, z)");
+    np.viewpoint = std::array<double, 3>{v[0], v[1], v[2]};
+  }
+  if (!(orientCell >= 0)) throw py::value_error("orient_cell must be >= 0");
+  np.cellSpacings = orientCell;
+  np.recompute = true;
+  ScratchFolder scratch;
+  engine::EngineOptions e = engineOptions(threads, memory, scratch);
+  fit::NormalResult r;
+  runReleased(threads, progress, [&] { r = fit::normalsOfPoints(p, np, e); });
+  const auto n = py::ssize_t(p.size());
+  return py::make_tuple(owned(std::move(r.normals), {n, 3}), owned(std::move(r.status), {n}));
+}
+
+}  // namespace
+
+void bindScans(py::module_& m) {
+  m.def("_read", &readCloud, py::arg("path"));
+  m.def("normals", &normals, py::arg("points"), py::arg("k") = 16, py::arg("radius") = py::none(),
+        py::arg("max_radius") = py::none(), py::arg("viewpoint") = py::none(), py::arg("orient_cell") = 4.0,
+        py::arg("threads") = 0, py::arg("memory") = "1G", py::arg("progress") = py::none(),
+        R"(Unit normals by PCA of the k nearest neighbours (Hoppe et al. 1992), as `mscale normals`.
+
+points: (N, 3) float32 or float64, any memory order (copied once to float64).
+k: neighbours per point. radius: use all neighbours within this length instead (input units).
+max_radius: k-NN neighbours farther than this are not used (input units; None: 10 x spacing).
+viewpoint: orient toward (x, y, z); None: consistent orientation by MST over cells of
+orient_cell x the spacing (0: unoriented). threads: 0 for all cores.
+Returns (normals (N, 3) float32, status (N,) uint8: 0 stable, 1 unstable, 2 undefined).)");
+}
+
+}  // namespace mscale::python
