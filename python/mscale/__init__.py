@@ -21,10 +21,10 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _mscale
-from ._mscale import Analysis, Equalizer, load, normals
+from ._mscale import Analysis, Equalizer, load, normals, write
 
 __version__ = _mscale.__version__
-__all__ = ["Cloud", "read", "normals", "analyze", "Analysis", "load", "Scales", "pertinent_scales",
+__all__ = ["Cloud", "read", "write", "normals", "analyze", "Analysis", "load", "Scales", "pertinent_scales",
            "Equalizer", "Curvature", "curvature", "Igss", "igss", "analyze_file"]
 
 Progress = Optional[Callable[[str, int, int], Any]]

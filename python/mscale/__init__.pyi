@@ -26,6 +26,9 @@ class Cloud:
 
 def read(path: str) -> Cloud: ...
 
+def write(path: str, points: npt.ArrayLike, normals: Optional[npt.ArrayLike] = None,
+          faces: Optional[npt.ArrayLike] = None, attributes: Dict[str, npt.ArrayLike] = ...) -> None: ...
+
 def normals(points: npt.ArrayLike, k: int = 16, radius: Optional[float] = None,
             max_radius: Optional[float] = None, viewpoint: Optional[Sequence[float]] = None,
             orient_cell: float = 4.0, threads: int = 0, memory: str = "1G",
@@ -39,7 +42,10 @@ class Analysis:
     @property
     def points(self) -> npt.NDArray[np.float64]: ...        # (N, 3)
     @property
-    def normals(self) -> npt.NDArray[np.float32]: ...       # (N, 3)
+    def write(path: str, points: npt.ArrayLike, normals: Optional[npt.ArrayLike] = None,
+          faces: Optional[npt.ArrayLike] = None, attributes: Dict[str, npt.ArrayLike] = ...) -> None: ...
+
+def normals(self) -> npt.NDArray[np.float32]: ...       # (N, 3)
     @property
     def base(self) -> npt.NDArray[np.float64]: ...          # (N, 3)
     @property

@@ -25,7 +25,7 @@ std::vector<T> rows3(const py::handle& a, const char* what) {
     throw py::value_error(std::string(what) + ": expected shape (N, 3), got " + std::string(py::str(py::getattr(arr, "shape"))));
   const char kind = arr.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u')
-    throw py::value_error(std::string(what) + ": expected float32 or float64 values, got " + std::string(py::str(arr.dtype())));
+    throw py::value_error(std::string(what) + ": expected float32 or float64 values, got " + std::string(py::str(py::handle(arr.dtype()))));
   auto c = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(arr);
   return std::vector<T>(c.data(), c.data() + c.size());
 }

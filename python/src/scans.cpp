@@ -8,6 +8,7 @@
 #include "mscale/core/error.h"
 #include "mscale/fit/normals.h"
 #include "mscale/io/scan_reader.h"
+#include "mscale/io/scan_writer.h"
 #include "points.h"
 #include "run.h"
 
@@ -86,9 +87,43 @@ py::tuple normals(const py::object& points, unsigned k, const py::object& radius
   return py::make_tuple(owned(std::move(r.normals), {n, 3}), owned(std::move(r.status), {n}));
 }
 
+ScalarType scalarTypeOf(const py::dtype& d) {
+  const char k = d.kind();
+  const auto size = d.itemsize();
+  if (k == 'f') return size == 4 ? ScalarType::Float32 : ScalarType::Float64;
+  if (k == 'b') return ScalarType::UInt8;
+  const bool s = k == 'i';
+  if (k != 'i' && k != 'u') throw py::value_error("attributes: " + std::string(py::str(py::handle(d))) + " is not a numeric type");
+  switch (size) {
+    case 1: return s ? ScalarType::Int8 : ScalarType::UInt8;
+    case 2: return s ? ScalarType::Int16 : ScalarType::UInt16;
+    case 4: return s ? ScalarType::Int32 : ScalarType::UInt32;
+    default: return s ? ScalarType::Int64 : ScalarType::UInt64;
+  }
+}
+
+void writeCloud(const std::string& path, const py::object& points, const py::object& normals, const py::object& faces,
+                const py::dict& attributes) {
+  PointSet p = pointSet(points, normals, "points");
+  if (!faces.is_none()) p.faces = triangles(faces, p.size());
+  for (const auto& [name, values] : attributes) {
+    const py::array a = py::array::ensure(values);
+    if (!a) throw py::value_error("attributes: " + std::string(py::str(name)) + " is not an array");
+    p.attributes.push_back({name.cast<std::string>(), scalarTypeOf(a.dtype()), column<double>(a, p.size(), "attributes")});
+  }
+  py::gil_scoped_release release;
+  io::writeScanAtomically(path, p);
+}
+
 }  // namespace
 
 void bindScans(py::module_& m) {
+  m.def("write", &writeCloud, py::arg("path"), py::arg("points"), py::arg("normals") = py::none(),
+        py::arg("faces") = py::none(), py::arg("attributes") = py::dict(),
+        R"(Writes a scan by extension: .ply (binary, scalar fields for CloudCompare and MeshLab), .pcd,
+.las or .xyz. points (N, 3); normals (N, 3) or None; faces (F, 3) or None (PLY); attributes:
+name -> (N,) array, each stored in its numpy type. Written under a temporary name and renamed
+when complete.)");
   m.def("_read", &readCloud, py::arg("path"));
   m.def("normals", &normals, py::arg("points"), py::arg("k") = 16, py::arg("radius") = py::none(),
         py::arg("max_radius") = py::none(), py::arg("viewpoint") = py::none(), py::arg("orient_cell") = 4.0,

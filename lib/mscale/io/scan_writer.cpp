@@ -417,8 +417,10 @@ std::unique_ptr<ScanWriter> createXyzWriter(const std::string& path, const ScanL
   return std::make_unique<XyzWriter>(path, layout);
 }
 
-std::unique_ptr<ScanWriter> createScanWriter(const std::string& path, const ScanLayout& layout) {
-  const std::string e = extensionOf(path);
+namespace {
+/// The writer of the format that `named`'s extension names, writing to `path`.
+std::unique_ptr<ScanWriter> writerFor(const std::string& named, const std::string& path, const ScanLayout& layout) {
+  const std::string e = extensionOf(named);
   if (e == "ply") return createPlyWriter(path, layout);
   if (e == "pcd") return createPcdWriter(path, layout);
   if (e == "xyz" || e == "pts" || e == "txt") return createXyzWriter(path, layout);
@@ -429,19 +431,36 @@ std::unique_ptr<ScanWriter> createScanWriter(const std::string& path, const Scan
   if (e.empty())
     throw UsageError(path + ": the file name has no extension, and mscale chooses the output format by it: name the "
                             "file .ply, .pcd, .las or .xyz");
-  throw UsageError(path + ": cannot write format '." + e + "': mscale writes .ply, .pcd, .las or .xyz");
+  throw UsageError(named + ": cannot write format '." + e + "': mscale writes .ply, .pcd, .las or .xyz");
 }
 
-void writeScan(const std::string& path, const PointSet& points) {
+void writeWhole(const std::string& named, const std::string& path, const PointSet& points) {
   ScanLayout l;
   l.points = points.size();
   l.faces = points.faces.size();
   l.normals = points.hasNormals();
   for (const auto& a : points.attributes) l.attributes.emplace_back(a.name, a.type);
-  auto w = createScanWriter(path, l);
+  auto w = writerFor(named, path, l);
   w->write(points);
   if (l.faces) w->writeFaces(points.faces);
   w->close();
+}
+}  // namespace
+
+std::unique_ptr<ScanWriter> createScanWriter(const std::string& path, const ScanLayout& layout) {
+  return writerFor(path, path, layout);
+}
+
+void writeScan(const std::string& path, const PointSet& points) { writeWhole(path, path, points); }
+
+void writeScanAtomically(const std::string& path, const PointSet& points) {
+  checkWritable(path);
+  const std::string e = extensionOf(path);
+  if (e != "ply" && e != "pcd" && e != "xyz" && e != "pts" && e != "txt" && e != "las")
+    writerFor(path, path, ScanLayout{});  // throws the UsageError naming the extension, before any file exists
+  AtomicFile out(path);
+  writeWhole(path, out.tempPath(), points);
+  out.commit();
 }
 
 void checkWritable(const std::string& path) {

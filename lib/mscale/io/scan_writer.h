@@ -52,6 +52,10 @@ std::unique_ptr<ScanWriter> createScanWriter(const std::string& path, const Scan
 /// Writes a whole PointSet (points, normals, attributes, faces) by extension.
 void writeScan(const std::string& path, const PointSet& points);
 
+/// writeScan under a temporary name, renamed to `path` when whole (AtomicFile): a failure or a
+/// kill leaves no file that looks complete.
+void writeScanAtomically(const std::string& path, const PointSet& points);
+
 /// Throws IoError (exit 1) naming `path` when its folder does not exist or is not writable,
 /// and UsageError (exit 2) when `path` is a folder: checked before a long run starts, not after it.
 void checkWritable(const std::string& path);
