@@ -26,9 +26,25 @@ using multiscale::AnalysisArrays;
 struct Analysis {
   AnalysisArrays a;
   std::string source;  // the input it was made from, for the store's provenance
+  py::dict report;     // of the run that made it (empty for a loaded store)
   py::ssize_t n() const { return py::ssize_t(a.size()); }
   py::ssize_t L() const { return py::ssize_t(a.levels()); }
 };
+
+/// The run's report, as `mscale analyze` prints it: counts, spacing, scales, seconds.
+py::dict reportDict(const multiscale::AnalyzeReport& rep) {
+  py::dict d;
+  d["points"] = rep.points;
+  d["spacing"] = rep.spacing;
+  d["scales"] = rep.scales;
+  d["stable"] = rep.statusCounts[0], d["unstable"] = rep.statusCounts[1], d["undefined"] = rep.statusCounts[2];
+  d["not_converged"] = rep.statusCounts[3], d["kept"] = rep.statusCounts[4];
+  d["normals_estimated"] = rep.normalsEstimated;
+  d["tiles"] = rep.engine.tiles, d["tiles_resumed"] = rep.engine.tilesResumed;
+  d["compute_seconds"] = rep.engine.computeSeconds;
+  d["scan_seconds"] = rep.engine.scanSeconds, d["tile_seconds"] = rep.engine.tileSeconds;
+  return d;
+}
 
 multiscale::ScaleBound scaleBound(const py::handle& v, const char* what) {
   if (py::isinstance<py::str>(v)) return multiscale::ScaleBound::parse(v.cast<std::string>(), what);
@@ -61,7 +77,9 @@ std::shared_ptr<Analysis> analyze(const py::object& points, const py::object& no
   const auto e = engineOptions(threads, memory, scratch);
   auto out = std::make_shared<Analysis>();
   out->source = "numpy arrays";
-  runReleased(threads, progress, [&] { out->a = multiscale::analyzePoints(p, params, e); });
+  multiscale::AnalyzeReport rep;
+  runReleased(threads, progress, [&] { out->a = multiscale::analyzePoints(p, params, e, "the arrays", &rep); });
+  out->report = reportDict(rep);
   return out;
 }
 
@@ -203,16 +221,7 @@ py::dict analyzeFile(const std::string& input, const std::string& output, size_t
   const std::string command = "python: mscale.analyze_file('" + input + "', '" + output + "')";
   multiscale::AnalyzeReport rep;
   runReleased(threads, progress, [&] { rep = multiscale::runAnalyze(input, output, params, e, command); });
-  py::dict d;
-  d["points"] = rep.points;
-  d["spacing"] = rep.spacing;
-  d["scales"] = rep.scales;
-  d["stable"] = rep.statusCounts[0], d["unstable"] = rep.statusCounts[1], d["undefined"] = rep.statusCounts[2];
-  d["not_converged"] = rep.statusCounts[3], d["kept"] = rep.statusCounts[4];
-  d["normals_estimated"] = rep.normalsEstimated;
-  d["tiles"] = rep.engine.tiles, d["tiles_resumed"] = rep.engine.tilesResumed;
-  d["compute_seconds"] = rep.engine.computeSeconds;
-  return d;
+  return reportDict(rep);
 }
 
 }  // namespace
@@ -250,6 +259,8 @@ index 0 the coarsest). Lengths are in the input's units.)")
              if (a.a.normalStatus.empty()) return py::none();
              return view(a.a.normalStatus, {a.n()}, s);
            }, "(N,) uint8 or None: status of the normals this analysis estimated (/points/normal_status)")
+      .def_property_readonly("report", [](const Analysis& a) { return a.report; },
+                             "the run's counts and seconds (as analyze_file returns them); empty when loaded")
       .def("__len__", [](const Analysis& a) { return a.a.size(); })
       .def("__repr__", [](const Analysis& a) {
         return "<mscale.Analysis of " + std::to_string(a.a.size()) + " points x " + std::to_string(a.a.levels()) +
