@@ -40,25 +40,186 @@ enable_testing()
 set(MSCALE_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Real data for tests (../shared/data)")
 
 # --- library: one static library per module, dependencies point downward (DESIGN §1) ---
+# Sources are listed, not globbed: the build says what each library holds, and a file that
+# appears in the folder is not compiled in by accident.
 function(mscale_module name)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/mscale/${name}/*.cpp)
-  add_library(mscale_${name} STATIC ${srcs})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;PUBLIC;PRIVATE")
+  list(TRANSFORM arg_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/lib/mscale/${name}/)
+  add_library(mscale_${name} STATIC ${arg_SOURCES})
   target_include_directories(mscale_${name} PUBLIC ${CMAKE_SOURCE_DIR}/lib)
-  target_link_libraries(mscale_${name} PUBLIC ${ARGN})
+  target_link_libraries(mscale_${name} PUBLIC ${arg_PUBLIC} PRIVATE ${arg_PRIVATE})
 endfunction()
 
-mscale_module(core Eigen3::Eigen Threads::Threads)
+mscale_module(core
+  SOURCES
+    config.cpp
+    huge_pages.cpp
+    json_writer.cpp
+    point_set.cpp
+    progress.cpp
+    scalar_type.cpp
+    signal_cleanup.cpp
+    units.cpp
+  PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_definitions(mscale_core PUBLIC MSCALE_VERSION="${PROJECT_VERSION}")
-mscale_module(io mscale_core)
-# HDF5 stays private to io: no HDF5 type in a public header.
-target_include_directories(mscale_io PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(mscale_io PRIVATE ${HDF5_C_LIBRARIES} z deflate TBB::tbb)
 
+# HDF5 stays private to io: no HDF5 type in a public header.
+mscale_module(io
+  SOURCES
+    byte_source.cpp
+    conf_reader.cpp
+    hdf5_store.cpp
+    las_reader.cpp
+    lzf.cpp
+    pcd_reader.cpp
+    ply_reader.cpp
+    scale_label.cpp
+    scan_reader.cpp
+    scan_writer.cpp
+    store_attributes.cpp
+    text_readers.cpp
+  PUBLIC mscale_core
+  PRIVATE ${HDF5_C_LIBRARIES} z deflate TBB::tbb)
+target_include_directories(mscale_io PRIVATE ${HDF5_INCLUDE_DIRS})
+
+mscale_module(spatial
+  SOURCES
+    kd_tree.cpp
+    radius_block.cpp
+    spacing.cpp
+  PUBLIC mscale_core)
+
+mscale_module(engine
+  SOURCES
+    engine.cpp
+    tile_grid.cpp
+    work_dir.cpp
+  PUBLIC mscale_io mscale_spatial TBB::tbb)
+
+mscale_module(fit
+  SOURCES
+    gls.cpp
+    local_points.cpp
+    normal_orientation.cpp
+    normals.cpp
+    pca_normal.cpp
+  PUBLIC mscale_engine mscale_spatial TBB::tbb)
+# Lets the fixed-point kernels vectorise (the masked weights are computed speculatively); it
+# changes no rounding.
+target_compile_options(mscale_fit PRIVATE -fno-trapping-math)
+
+mscale_module(synth
+  SOURCES
+    shapes.cpp
+  PUBLIC mscale_io)
+
+# Figures: cairo stays private to plot (no cairo type in a public header).
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+mscale_module(plot
+  SOURCES
+    figure.cpp
+    ticks.cpp
+  PUBLIC mscale_io
+  PRIVATE PkgConfig::CAIRO)
+
+mscale_module(multiscale
+  SOURCES
+    analyze.cpp
+    edit.cpp
+    edit_output.cpp
+    equalizer.cpp
+    pertinence.cpp
+    pertinent_scales.cpp
+    projection.cpp
+    region.cpp
+    scale_clusters.cpp
+  PUBLIC mscale_fit mscale_engine mscale_plot TBB::tbb)
+
+mscale_module(mesh
+  SOURCES
+    embedding.cpp
+    geodesic_ball.cpp
+    intrinsic_geometry.cpp
+    surface_mesh.cpp
+  PUBLIC mscale_core TBB::tbb)
+
+mscale_module(ricci
+  SOURCES
+    circle_packing.cpp
+    curvature_jacobian.cpp
+    edge_matrix.cpp
+    partitioned_flow.cpp
+    ricci_flow.cpp
+  PUBLIC mscale_mesh TBB::tbb metis)
+
+mscale_module(igss
+  SOURCES
+    descriptor.cpp
+    igss_store.cpp
+    keypoints.cpp
+    pipeline.cpp
+    saliency.cpp
+    scale_space.cpp
+  PUBLIC mscale_ricci)
+
+mscale_module(simplify
+  SOURCES
+    quadric_simplify.cpp
+  PUBLIC mscale_mesh)
+
+# OpenVDB stays private to volume (DESIGN §1).
+mscale_module(volume
+  SOURCES
+    curvature.cpp
+    curvature_store.cpp
+    integral_invariants.cpp
+    solid_columns.cpp
+    vdb_solid.cpp
+  PUBLIC mscale_mesh mscale_io mscale_spatial TBB::tbb
+  PRIVATE OpenVDB::openvdb)
+
+mscale_module(salient
+  SOURCES
+    embedding.cpp
+    pipeline.cpp
+    salient_features.cpp
+    spin_image.cpp
+    surface_descriptors.cpp
+    viewpoints.cpp
+  PUBLIC mscale_volume mscale_plot TBB::tbb)
+
+add_library(mscale INTERFACE)
+target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth mscale_plot mscale_multiscale
+                      mscale_mesh mscale_ricci mscale_igss mscale_simplify mscale_volume mscale_salient)
+
+# --- the CLI: build/mscale ---
+# The subcommands are an object library so that the fuzz targets call them as main() does.
+add_library(mscale_tools OBJECT
+  tools/cmd_analyze.cpp
+  tools/cmd_curvature.cpp
+  tools/cmd_edit.cpp
+  tools/cmd_export.cpp
+  tools/cmd_igss.cpp
+  tools/cmd_info.cpp
+  tools/cmd_normals.cpp
+  tools/cmd_salient.cpp
+  tools/cmd_scales.cpp
+  tools/cmd_simplify.cpp
+  tools/cmd_synth.cpp
+  tools/engine_options.cpp
+  tools/options.cpp)
+target_link_libraries(mscale_tools PUBLIC mscale)
+add_executable(mscale_cli tools/main.cpp)
+target_link_libraries(mscale_cli PRIVATE mscale_tools)
+set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# --- tests: one executable per module ---
 function(mscale_test module)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${module}/*.cpp)
-  add_executable(test_${module} ${srcs} ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBS")
+  list(TRANSFORM arg_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/tests/${module}/)
+  add_executable(test_${module} ${arg_SOURCES} ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
   target_include_directories(test_${module} PRIVATE ${CMAKE_SOURCE_DIR}/tests ${HDF5_INCLUDE_DIRS})
-  target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES})
+  target_link_libraries(test_${module} PRIVATE ${arg_LIBS} GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES})
   target_compile_definitions(test_${module} PRIVATE
     MSCALE_DATA_DIR="${MSCALE_DATA_DIR}" MSCALE_BINARY="$<TARGET_FILE:mscale_cli>" MSCALE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   # One ctest entry per GoogleTest case, so that a case that needs ../shared/data and calls
@@ -67,60 +228,27 @@ function(mscale_test module)
                        DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 1200)
 endfunction()
 
-mscale_module(spatial mscale_core)
-mscale_module(engine mscale_io mscale_spatial TBB::tbb)
-mscale_module(fit mscale_engine mscale_spatial TBB::tbb)
-# Lets the fixed-point kernels vectorise (the masked weights are computed speculatively); it
-# changes no rounding.
-target_compile_options(mscale_fit PRIVATE -fno-trapping-math)
-mscale_module(synth mscale_io)
-# Figures: cairo stays private to plot (no cairo type in a public header).
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-mscale_module(plot mscale_io)
-target_link_libraries(mscale_plot PRIVATE PkgConfig::CAIRO)
-mscale_module(multiscale mscale_fit mscale_engine mscale_plot TBB::tbb)
-mscale_module(mesh mscale_core TBB::tbb)
-mscale_module(ricci mscale_mesh TBB::tbb metis)
-mscale_module(igss mscale_ricci)
-mscale_module(simplify mscale_mesh)
-mscale_module(volume mscale_mesh mscale_io mscale_spatial TBB::tbb)
-target_link_libraries(mscale_volume PRIVATE OpenVDB::openvdb)
-mscale_module(salient mscale_volume mscale_plot TBB::tbb)
-
-add_library(mscale INTERFACE)
-target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth mscale_plot mscale_multiscale
-                      mscale_mesh mscale_ricci mscale_igss mscale_simplify mscale_volume mscale_salient)
-
-# --- the CLI: build/mscale ---
-# The subcommands are an object library so that the fuzz targets call them as main() does.
-file(GLOB tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
-list(REMOVE_ITEM tool_srcs ${CMAKE_SOURCE_DIR}/tools/main.cpp)
-add_library(mscale_tools OBJECT ${tool_srcs})
-target_link_libraries(mscale_tools PUBLIC mscale)
-add_executable(mscale_cli tools/main.cpp)
-target_link_libraries(mscale_cli PRIVATE mscale_tools)
-set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-
-# --- tests: one executable per module ---
 # Reading figures back (PNG through cairo, SVG through libxml2) for the tests that write them.
 pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 add_library(mscale_test_figures STATIC ${CMAKE_SOURCE_DIR}/tests/support/figure_check.cpp)
 target_include_directories(mscale_test_figures PUBLIC ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(mscale_test_figures PRIVATE PkgConfig::CAIRO PkgConfig::LIBXML2 mscale_plot GTest::gtest)
-mscale_test(core mscale)
-mscale_test(io mscale)
-mscale_test(spatial mscale)
-mscale_test(engine mscale)
-mscale_test(fit mscale)
-mscale_test(synth mscale)
-mscale_test(plot mscale_plot mscale_test_figures)
-mscale_test(multiscale mscale mscale_test_figures)
-mscale_test(mesh mscale)
-mscale_test(ricci mscale)
-mscale_test(igss mscale)
-mscale_test(simplify mscale)
-mscale_test(volume mscale)
-mscale_test(salient mscale mscale_test_figures)
+mscale_test(core       LIBS mscale SOURCES test_config.cpp test_core.cpp)
+mscale_test(io         LIBS mscale SOURCES test_bad_input.cpp test_bad_stores.cpp test_formats.cpp test_hdf5.cpp
+                                           test_messages.cpp test_ply.cpp test_real_data.cpp)
+mscale_test(spatial    LIBS mscale SOURCES test_kd_tree.cpp)
+mscale_test(engine     LIBS mscale SOURCES test_engine.cpp test_faults.cpp test_refusals.cpp)
+mscale_test(fit        LIBS mscale SOURCES test_gls.cpp test_normals.cpp)
+mscale_test(synth      LIBS mscale SOURCES test_synth.cpp)
+mscale_test(plot       LIBS mscale_plot mscale_test_figures SOURCES test_plot.cpp)
+mscale_test(multiscale LIBS mscale mscale_test_figures
+                       SOURCES test_analyze.cpp test_edit_outputs.cpp test_pertinence.cpp test_scales.cpp)
+mscale_test(mesh       LIBS mscale SOURCES test_mesh.cpp)
+mscale_test(ricci      LIBS mscale SOURCES test_jacobian.cpp test_ricci.cpp)
+mscale_test(igss       LIBS mscale SOURCES test_descriptor.cpp test_igss.cpp)
+mscale_test(simplify   LIBS mscale SOURCES test_simplify.cpp)
+mscale_test(volume     LIBS mscale SOURCES test_curvature_cli.cpp test_integral_invariants.cpp test_vdb_reference.cpp)
+mscale_test(salient    LIBS mscale mscale_test_figures SOURCES test_salient.cpp test_salient_config.cpp)
 
 # --- fuzz targets (tests/fuzz): built with the sanitizer build when the compiler is clang ---
 if(MSCALE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
