@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-# C is enabled because find_package(PCL) needs MPI::MPI_C (DESIGN §10).
+# C is enabled because FindHDF5 compiles a C test and find_package(PCL) needs MPI::MPI_C (DESIGN §10).
 project(mscale VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -25,16 +25,23 @@ if(MSCALE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(TBB CONFIG REQUIRED)
-# OpenVDB ships a Find module only; its folder also has a FindTBB.cmake, hence after TBB (DESIGN §10).
-list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
-find_package(OpenVDB REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C)
+# Find modules for the dependencies that ship no CMake package.
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TBB CONFIG REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(METIS REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(mscale_deflate REQUIRED IMPORTED_TARGET libdeflate)
+pkg_check_modules(mscale_cairo REQUIRED IMPORTED_TARGET cairo)
+# OpenVDB ships a Find module only, in its library folder; that folder also has a FindTBB.cmake,
+# hence after TBB (DESIGN §10).
+include(mscaleOpenVDBModuleDir)
+list(APPEND CMAKE_MODULE_PATH ${MSCALE_OPENVDB_MODULE_DIR})
+find_package(OpenVDB REQUIRED)
 find_package(GTest REQUIRED)
 include(GoogleTest)
-find_package(Threads REQUIRED)
-find_package(PkgConfig REQUIRED)
 
 enable_testing()
 set(MSCALE_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Real data for tests (../shared/data)")
@@ -79,8 +86,7 @@ mscale_module(io
     store_attributes.cpp
     text_readers.cpp
   PUBLIC mscale_core
-  PRIVATE ${HDF5_C_LIBRARIES} z deflate TBB::tbb)
-target_include_directories(mscale_io PRIVATE ${HDF5_INCLUDE_DIRS})
+  PRIVATE HDF5::HDF5 PkgConfig::mscale_deflate TBB::tbb)
 
 mscale_module(spatial
   SOURCES
@@ -114,13 +120,12 @@ mscale_module(synth
   PUBLIC mscale_io)
 
 # Figures: cairo stays private to plot (no cairo type in a public header).
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 mscale_module(plot
   SOURCES
     figure.cpp
     ticks.cpp
   PUBLIC mscale_io
-  PRIVATE PkgConfig::CAIRO)
+  PRIVATE PkgConfig::mscale_cairo)
 
 mscale_module(multiscale
   SOURCES
@@ -150,7 +155,8 @@ mscale_module(ricci
     edge_matrix.cpp
     partitioned_flow.cpp
     ricci_flow.cpp
-  PUBLIC mscale_mesh TBB::tbb metis)
+  PUBLIC mscale_mesh TBB::tbb
+  PRIVATE METIS::METIS)
 
 mscale_module(igss
   SOURCES
@@ -218,8 +224,8 @@ function(mscale_test module)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBS")
   list(TRANSFORM arg_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/tests/${module}/)
   add_executable(test_${module} ${arg_SOURCES} ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
-  target_include_directories(test_${module} PRIVATE ${CMAKE_SOURCE_DIR}/tests ${HDF5_INCLUDE_DIRS})
-  target_link_libraries(test_${module} PRIVATE ${arg_LIBS} GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES})
+  target_include_directories(test_${module} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(test_${module} PRIVATE ${arg_LIBS} GTest::gtest GTest::gtest_main HDF5::HDF5)
   target_compile_definitions(test_${module} PRIVATE
     MSCALE_DATA_DIR="${MSCALE_DATA_DIR}" MSCALE_BINARY="$<TARGET_FILE:mscale_cli>" MSCALE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   # One ctest entry per GoogleTest case, so that a case that needs ../shared/data and calls
@@ -232,7 +238,7 @@ endfunction()
 pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 add_library(mscale_test_figures STATIC ${CMAKE_SOURCE_DIR}/tests/support/figure_check.cpp)
 target_include_directories(mscale_test_figures PUBLIC ${CMAKE_SOURCE_DIR}/tests)
-target_link_libraries(mscale_test_figures PRIVATE PkgConfig::CAIRO PkgConfig::LIBXML2 mscale_plot GTest::gtest)
+target_link_libraries(mscale_test_figures PRIVATE PkgConfig::mscale_cairo PkgConfig::LIBXML2 mscale_plot GTest::gtest)
 mscale_test(core       LIBS mscale SOURCES test_config.cpp test_core.cpp)
 mscale_test(io         LIBS mscale SOURCES test_bad_input.cpp test_bad_stores.cpp test_formats.cpp test_hdf5.cpp
                                            test_messages.cpp test_ply.cpp test_real_data.cpp)
