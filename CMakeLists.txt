@@ -25,7 +25,9 @@ if(MSCALE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Find modules for the dependencies that ship no CMake package.
+include(GNUInstallDirs)
+# Find modules for the dependencies that ship no CMake package; installed beside mscaleConfig.cmake,
+# which finds the dependencies the same way for a program that uses the installed library.
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -48,13 +50,24 @@ set(MSCALE_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Real data f
 
 # --- library: one static library per module, dependencies point downward (DESIGN §1) ---
 # Sources are listed, not globbed: the build says what each library holds, and a file that
-# appears in the folder is not compiled in by accident.
+# appears in the folder is not compiled in by accident. Each module is installed and exported as
+# mscale::<name>.
 function(mscale_module name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;PUBLIC;PRIVATE")
+  # Modules come after the modules they use: mscale.pc lists them in reverse of this order.
+  foreach(dep IN LISTS arg_PUBLIC arg_PRIVATE)
+    if(dep MATCHES "^mscale_" AND NOT TARGET ${dep})
+      message(FATAL_ERROR "mscale_module(${name}): declare ${dep} before the modules that use it")
+    endif()
+  endforeach()
   list(TRANSFORM arg_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/lib/mscale/${name}/)
   add_library(mscale_${name} STATIC ${arg_SOURCES})
-  target_include_directories(mscale_${name} PUBLIC ${CMAKE_SOURCE_DIR}/lib)
+  target_include_directories(mscale_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/lib>
+                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(mscale_${name} PUBLIC ${arg_PUBLIC} PRIVATE ${arg_PRIVATE})
+  set_target_properties(mscale_${name} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS mscale_${name} EXPORT mscaleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  set_property(GLOBAL APPEND PROPERTY MSCALE_MODULES ${name})
 endfunction()
 
 mscale_module(core
@@ -69,6 +82,13 @@ mscale_module(core
     units.cpp
   PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_definitions(mscale_core PUBLIC MSCALE_VERSION="${PROJECT_VERSION}")
+# The headers need C++17 (std::optional, std::string_view): programs that link mscale get it too.
+target_compile_features(mscale_core PUBLIC cxx_std_17)
+if(MSCALE_SANITIZE)
+  # Instrumented static libraries need the sanitizer runtimes in whatever program links them,
+  # the installed package's users included.
+  target_link_options(mscale_core INTERFACE -fsanitize=address,undefined)
+endif()
 
 # HDF5 stays private to io: no HDF5 type in a public header.
 mscale_module(io
@@ -194,9 +214,11 @@ mscale_module(salient
     viewpoints.cpp
   PUBLIC mscale_volume mscale_plot TBB::tbb)
 
+# mscale::mscale, every module.
+get_property(MSCALE_MODULES GLOBAL PROPERTY MSCALE_MODULES)
+list(TRANSFORM MSCALE_MODULES PREPEND mscale_ OUTPUT_VARIABLE module_targets)
 add_library(mscale INTERFACE)
-target_link_libraries(mscale INTERFACE mscale_core mscale_io mscale_spatial mscale_engine mscale_fit mscale_synth mscale_plot mscale_multiscale
-                      mscale_mesh mscale_ricci mscale_igss mscale_simplify mscale_volume mscale_salient)
+target_link_libraries(mscale INTERFACE ${module_targets})
 
 # --- the CLI: build/mscale ---
 # The subcommands are an object library so that the fuzz targets call them as main() does.
@@ -218,6 +240,9 @@ target_link_libraries(mscale_tools PUBLIC mscale)
 add_executable(mscale_cli tools/main.cpp)
 target_link_libraries(mscale_cli PRIVATE mscale_tools)
 set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# --- the installed package: headers, libraries, the CLI, CMake package and pkg-config file ---
+include(cmake/mscalePackage.cmake)
 
 # --- tests: one executable per module ---
 function(mscale_test module)
