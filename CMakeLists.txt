@@ -44,6 +44,8 @@ list(APPEND CMAKE_MODULE_PATH ${MSCALE_OPENVDB_MODULE_DIR})
 find_package(OpenVDB REQUIRED)
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# PCL by path, for the tests of mscale/pcl.h and the benchmarks: find_package(PCL) would pull VTK and Qt.
+find_path(PCL_INCLUDE pcl/point_types.h PATH_SUFFIXES pcl-1.13 pcl-1.12 REQUIRED)
 
 enable_testing()
 set(MSCALE_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Real data for tests (../shared/data)")
@@ -280,6 +282,9 @@ mscale_test(igss       LIBS mscale SOURCES test_descriptor.cpp test_igss.cpp)
 mscale_test(simplify   LIBS mscale SOURCES test_simplify.cpp)
 mscale_test(volume     LIBS mscale SOURCES test_curvature_cli.cpp test_integral_invariants.cpp test_vdb_reference.cpp)
 mscale_test(salient    LIBS mscale mscale_test_figures SOURCES test_salient.cpp test_salient_config.cpp)
+# mscale/pcl.h is header-only over core; its test estimates normals, hence fit.
+mscale_test(pcl        LIBS mscale_fit SOURCES test_pcl.cpp)
+target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE})
 
 # --- fuzz targets (tests/fuzz): built with the sanitizer build when the compiler is clang ---
 if(MSCALE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -1,8 +1,7 @@
 # Benchmarks: Google Benchmark micro-benchmarks, with the peer (PCL) in the same binary.
-# PCL is linked by component and found by path: find_package(PCL) would pull VTK and Qt.
+# PCL is linked by component; its headers are found by path in the top CMakeLists.txt (PCL_INCLUDE).
 find_package(benchmark REQUIRED)
 find_package(OpenMP REQUIRED)
-find_path(PCL_INCLUDE pcl/features/normal_3d_omp.h PATH_SUFFIXES pcl-1.13 pcl-1.12 REQUIRED)
 
 add_executable(bench_io bench_io.cpp)
 target_link_libraries(bench_io PRIVATE mscale benchmark::benchmark)
