@@ -286,6 +286,23 @@ mscale_test(salient    LIBS mscale mscale_test_figures SOURCES test_salient.cpp 
 mscale_test(pcl        LIBS mscale_fit SOURCES test_pcl.cpp)
 target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE})
 
+# The installed package used from outside the source tree, through find_package and pkg-config
+# (tests/package/consumer.sh); the script takes this build's settings from the environment.
+list(JOIN MSCALE_MODULES " " modules_words)
+set(package_env
+  MSCALE_BUILD_DIR=${CMAKE_BINARY_DIR}
+  MSCALE_SOURCE_DIR=${CMAKE_SOURCE_DIR}
+  MSCALE_CONFIGURED_DATA_DIR=${MSCALE_DATA_DIR}
+  MSCALE_INSTALL_LIBDIR=${CMAKE_INSTALL_LIBDIR}
+  MSCALE_MODULES=${modules_words}
+  MSCALE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+  MSCALE_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+  CXX=${CMAKE_CXX_COMPILER}
+  CC=${CMAKE_C_COMPILER}
+  PKG_CONFIG=${PKG_CONFIG_EXECUTABLE})
+add_test(NAME package.consumer COMMAND bash ${CMAKE_SOURCE_DIR}/tests/package/consumer.sh)
+set_tests_properties(package.consumer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 ENVIRONMENT "${package_env}")
+
 # --- fuzz targets (tests/fuzz): built with the sanitizer build when the compiler is clang ---
 if(MSCALE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   add_subdirectory(tests/fuzz)
