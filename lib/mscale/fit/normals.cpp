@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "mscale/core/error.h"
+#include "mscale/core/progress.h"
 #include "mscale/fit/normal_orientation.h"
 #include "mscale/io/hdf5_store.h"
 #include "mscale/io/scan_writer.h"
@@ -74,6 +75,7 @@ NormalResult estimateNormals(const PointSet& points, const NormalParams& params,
   // Queries in tree order for cache locality; each point's result is independent of order.
   const auto& order = tree.treeOrder();
   tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+    checkInterrupt();
     std::vector<spatial::Neighbor> nb;
     for (size_t j = r.begin(); j < r.end(); ++j) {
       const size_t i = order[j];

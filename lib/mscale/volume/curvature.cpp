@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include "mscale/core/error.h"
+#include "mscale/core/progress.h"
 #include "mscale/mesh/surface_mesh.h"
 #include "mscale/spatial/kd_tree.h"
 #include "mscale/spatial/spacing.h"
@@ -241,6 +242,7 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
   for (size_t v = 0; v < V; ++v)
     if (!isolated(v)) verticesOf[axisOf[v]].push_back(uint32_t(v));
   for (size_t ri = 0; ri < R; ++ri) {
+    checkInterrupt();
     const double r = radii[ri];
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<uint8_t> reachesBoundary = nearBoundary(P, boundary, r);
@@ -272,6 +274,7 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
         }();
         crossings += solid.crossingCount();
         tbb::parallel_for(size_t(0), V, [&](size_t v) {
+          checkInterrupt();  // a relaxed load per ball: Ctrl-C from Python stops within a second
           if (axisOf[v] != a) return;
           if (isolated(v)) {
             out.estimates[v * R + ri].status = CurvatureStatus::EmptyBall;
