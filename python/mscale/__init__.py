@@ -21,11 +21,11 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _mscale
-from ._mscale import Analysis, Equalizer, load, normals, write
+from ._mscale import Analysis, Equalizer, load, normals, simplify, synth, write
 
 __version__ = _mscale.__version__
 __all__ = ["Cloud", "read", "write", "normals", "analyze", "Analysis", "load", "Scales", "pertinent_scales",
-           "Equalizer", "Curvature", "curvature", "Igss", "igss", "analyze_file"]
+           "Equalizer", "Curvature", "curvature", "Igss", "igss", "simplify", "synth", "analyze_file"]
 
 Progress = Optional[Callable[[str, int, int], Any]]
 

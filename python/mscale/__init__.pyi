@@ -133,3 +133,14 @@ class Igss:
 def igss(vertices: npt.ArrayLike, faces: npt.ArrayLike, steps: int = 200, dt: float = 0.01,
          save_every: int = 5, partitions: int = 1, scheme: str = "implicit", min_t: float = 0.005,
          min_response: float = 1e-9, threads: int = 0, progress: Progress = None) -> Igss: ...
+
+def simplify(vertices: npt.ArrayLike, faces: npt.ArrayLike, target_faces: int,
+             saliency: Optional[npt.ArrayLike] = None,
+             lambda_: float = 100.0) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]: ...
+
+def synth(shape: str, n: int = 100000, noise: float = 0.0, seed: int = 1, sampling: str = "uniform",
+          offset: Sequence[float] = (0, 0, 0), radius: float = 1.0, minor_radius: float = 0.3,
+          size: float = 1.0, wavelengths: Sequence[float] = (0.05, 0.25),
+          amplitudes: Sequence[float] = (0.004, 0.02), dimples: int = 300, dimple_radius: float = 0.08,
+          dimple_depth: float = 0.01, bump_amplitude: float = 0.05,
+          bump_frequency: float = 6.0) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float32]]: ...

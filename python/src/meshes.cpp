@@ -4,7 +4,10 @@
 #include "arrays.h"
 #include "bindings.h"
 #include "mscale/core/progress.h"
+#include "mscale/igss/igss_store.h"
 #include "mscale/igss/pipeline.h"
+#include "mscale/mesh/surface_mesh.h"
+#include "mscale/simplify/quadric_simplify.h"
 #include "mscale/volume/curvature.h"
 #include "points.h"
 #include "run.h"
@@ -114,9 +117,37 @@ py::dict igss(const py::object& vertices, const py::object& faces, size_t steps,
   return d;
 }
 
+py::tuple simplify(const py::object& vertices, const py::object& faces, size_t targetFaces, const py::object& saliency,
+                   double lambda) {
+  const PointSet mesh = meshOf(vertices, faces, py::none());
+  if (mesh.faces.empty()) throw py::value_error("simplify needs faces: a triangle mesh");
+  if (targetFaces < 4) throw py::value_error("target_faces must be >= 4");
+  if (!(lambda >= 0)) throw py::value_error("lambda_ must be >= 0");
+  simplify::SimplifyOptions opt;
+  opt.targetFaces = targetFaces;
+  if (!saliency.is_none())
+    opt.vertexWeights = igss::simplificationWeights(column<double>(saliency, mesh.size(), "saliency"), lambda);
+  simplify::SimplifyResult r;
+  {
+    py::gil_scoped_release release;
+    const mesh::SurfaceMesh m(mesh.size(), mesh.faces, "the arrays", mesh::SurfaceMesh::Isolated::Ignore);
+    r = simplify::simplifyByQuadrics(mesh.positions, m, opt);
+  }
+  std::vector<int64_t> f(3 * r.faces.size());
+  for (size_t i = 0; i < r.faces.size(); ++i)
+    for (size_t k = 0; k < 3; ++k) f[3 * i + k] = r.faces[i][k];
+  const auto v = py::ssize_t(r.positions.size() / 3), nf = py::ssize_t(r.faces.size());
+  return py::make_tuple(owned(std::move(r.positions), {v, 3}), owned(std::move(f), {nf, 3}));
+}
+
 }  // namespace
 
 void bindMeshes(py::module_& m) {
+  m.def("simplify", &simplify, py::arg("vertices"), py::arg("faces"), py::arg("target_faces"),
+        py::arg("saliency") = py::none(), py::arg("lambda_") = 100.0,
+        R"(Quadric-error edge collapse (QSlim, `mscale simplify`) down to at most target_faces triangles,
+each vertex quadric weighted by 1 + lambda_ S(v) / max S when a saliency (V,) is given (seed 000
+Eq. 20, e.g. igss(...).saliency). Returns (vertices (V', 3) float64, faces (F', 3) int64).)");
   m.def("_curvature", &curvature, py::arg("vertices"), py::arg("faces"), py::arg("normals"), py::arg("radii"),
         py::arg("absolute"), py::arg("voxels_per_radius"), py::arg("threads"), py::arg("progress"));
   m.def("_igss", &igss, py::arg("vertices"), py::arg("faces"), py::arg("steps"), py::arg("dt"), py::arg("save_every"),

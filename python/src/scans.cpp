@@ -1,6 +1,8 @@
 // mscale.read and mscale.normals.
 #include <pybind11/stl.h>
 
+#include <tbb/parallel_for.h>
+
 #include <cmath>
 
 #include "arrays.h"
@@ -9,6 +11,7 @@
 #include "mscale/fit/normals.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
+#include "mscale/synth/shapes.h"
 #include "points.h"
 #include "run.h"
 
@@ -115,9 +118,50 @@ void writeCloud(const std::string& path, const py::object& points, const py::obj
   io::writeScanAtomically(path, p);
 }
 
+py::tuple synthesize(const std::string& shape, uint64_t n, double noise, uint64_t seed, const std::string& sampling,
+                     const std::vector<double>& offset, double radius, double minorRadius, double size,
+                     const std::vector<double>& wavelengths, const std::vector<double>& amplitudes, uint32_t dimples,
+                     double dimpleRadius, double dimpleDepth, double bumpAmplitude, double bumpFrequency) {
+  synth::ShapeParams p;
+  p.shape = shape;
+  if (n == 0) throw py::value_error("n must be positive");
+  p.points = n, p.noise = noise, p.seed = seed;
+  if (sampling != "uniform" && sampling != "jittered") throw py::value_error("sampling must be 'uniform' or 'jittered'");
+  p.sampling = sampling == "uniform" ? synth::Sampling::Uniform : synth::Sampling::Jittered;
+  if (offset.size() != 3) throw py::value_error("offset must be (x, y, z)");
+  p.offset = {offset[0], offset[1], offset[2]};
+  p.radius = radius, p.minorRadius = minorRadius, p.size = size;
+  p.wavelengths = wavelengths, p.amplitudes = amplitudes;
+  p.dimples = dimples, p.dimpleRadius = dimpleRadius, p.dimpleDepth = dimpleDepth;
+  p.bumpAmplitude = bumpAmplitude, p.bumpFrequency = bumpFrequency;
+  synth::validate(p);
+  std::vector<double> xyz(3 * n);
+  std::vector<float> nrm(3 * n);
+  {
+    py::gil_scoped_release release;
+    // Sample i is a pure function of (p, i): the file `mscale synth` writes, in memory.
+    tbb::parallel_for(uint64_t(0), n, [&](uint64_t i) {
+      const synth::Sample s = synth::sampleAt(p, i);
+      std::copy_n(s.p, 3, &xyz[3 * i]);
+      std::copy_n(s.n, 3, &nrm[3 * i]);
+    });
+  }
+  const auto rows = py::ssize_t(n);
+  return py::make_tuple(owned(std::move(xyz), {rows, 3}), owned(std::move(nrm), {rows, 3}));
+}
+
 }  // namespace
 
 void bindScans(py::module_& m) {
+  m.def("synth", &synthesize, py::arg("shape"), py::arg("n") = 100000, py::arg("noise") = 0.0, py::arg("seed") = 1,
+        py::arg("sampling") = "uniform", py::arg("offset") = std::vector<double>{0, 0, 0}, py::arg("radius") = 1.0,
+        py::arg("minor_radius") = 0.3, py::arg("size") = 1.0, py::arg("wavelengths") = std::vector<double>{0.05, 0.25},
+        py::arg("amplitudes") = std::vector<double>{0.004, 0.02}, py::arg("dimples") = 300,
+        py::arg("dimple_radius") = 0.08, py::arg("dimple_depth") = 0.01, py::arg("bump_amplitude") = 0.05,
+        py::arg("bump_frequency") = 6.0,
+        R"(Samples of a synthetic shape with exact normals, as `mscale synth` writes them: shape is
+plane-waves, sphere, torus, golfball or bumpy-sphere; noise: Gaussian, along the normal (input
+units). Returns (points (n, 3) float64, normals (n, 3) float32).)");
   m.def("write", &writeCloud, py::arg("path"), py::arg("points"), py::arg("normals") = py::none(),
         py::arg("faces") = py::none(), py::arg("attributes") = py::dict(),
         R"(Writes a scan by extension: .ply (binary, scalar fields for CloudCompare and MeshLab), .pcd,

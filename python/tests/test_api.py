@@ -257,3 +257,25 @@ def test_ctrl_c_raises_keyboard_interrupt_within_a_second(tmp_path):
     elapsed = time.monotonic() - sent
     assert p.returncode == 3 and "interrupted" in out
     assert elapsed < 1.0, f"KeyboardInterrupt after {elapsed:.2f} s"
+
+
+def test_synth_equals_the_cli(tmp_path):
+    cli("synth", "golfball", "-n", 5000, "--sampling", "jittered", "--noise", 0.001, "--seed", 3,
+        "-o", tmp_path / "g.ply", "--quiet")
+    ref = mscale.read(str(tmp_path / "g.ply"))
+    p, n = mscale.synth("golfball", n=5000, sampling="jittered", noise=0.001, seed=3)
+    assert same_bits(p, ref.points) and same_bits(n, ref.normals)
+    with pytest.raises(ValueError, match="shape"):
+        mscale.synth("cube", n=10)
+
+
+def test_simplify_equals_the_cli(tmp_path):
+    mesh_file = data("meshes/gargoyle_10k.off")
+    cli("simplify", mesh_file, "--faces", 2000, "--plain", "-o", tmp_path / "s.ply", "--quiet")
+    ref = mscale.read(str(tmp_path / "s.ply"))
+    m = mscale.read(str(mesh_file))
+    v, f = mscale.simplify(m.points, m.faces, target_faces=2000)
+    assert len(f) <= 2000 and same_bits(v, ref.points) and same_bits(f, ref.faces)
+    g = mscale.igss(m.points, m.faces, steps=20, save_every=5)
+    vs, fs = mscale.simplify(m.points, m.faces, target_faces=2000, saliency=g.saliency)
+    assert len(fs) <= 2000 and not same_bits(vs[: len(v)], v[: len(vs)])  # the weights change the collapses
