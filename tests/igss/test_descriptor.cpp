@@ -47,7 +47,7 @@ TEST(DescriptorMatching, AgreesWithASortingOracle) {
 }
 
 TEST(DescriptorMatching, RefusesMixedLengthsAndNeedsTwoTargets) {
-  EXPECT_THROW(igss::matchDescriptors({{1, 2}}, {{1, 2}, {1, 2, 3}}), std::invalid_argument);
+  EXPECT_THROW(igss::matchDescriptors({{1, 2}}, {{1, 2}, {1, 2, 3}}), mscale::UsageError);
   EXPECT_TRUE(igss::matchDescriptors({{1, 2}}, {{1, 2}}).empty());
 }
 

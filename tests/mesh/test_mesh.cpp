@@ -132,7 +132,7 @@ TEST(IntrinsicGeometry, FlatMeshHasNoCurvatureAndTheLaplacianOfALinearFunctionVa
   EXPECT_NEAR(mean / double(count), 4.0, 0.05);
   auto broken = edgeLengths(m, xyz);
   broken[0] = 100;  // breaks the triangle inequality of the faces at edge 0
-  EXPECT_THROW(IntrinsicGeometry(m, broken), std::invalid_argument);
+  EXPECT_THROW(IntrinsicGeometry(m, broken), mscale::mesh::DegenerateFace);
 }
 
 TEST(SurfaceMesh, BadMeshesGetErrorsNamingTheProblem) {
@@ -243,7 +243,7 @@ TEST(IntrinsicGeometry, DegenerateAngleExtensionKeepsGaussBonnet) {
   std::vector<double> l(m.edgeCount(), 1.0);
   for (size_t e = 0; e < m.edgeCount(); ++e)
     if (m.edge(e) == std::array<uint32_t, 2>{1, 2}) l[e] = 2.5;  // 2.5 > 1 + 1
-  EXPECT_THROW(IntrinsicGeometry(m, l), std::invalid_argument);
+  EXPECT_THROW(IntrinsicGeometry(m, l), mscale::mesh::DegenerateFace);
   const IntrinsicGeometry g(m, l, IntrinsicGeometry::Degenerate::Extend);
   EXPECT_EQ(g.degenerateCount(), 1u);
   EXPECT_TRUE(g.isDegenerate(0));

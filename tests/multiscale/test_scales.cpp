@@ -221,7 +221,7 @@ TEST(Equalizer, GainsAgainstEquation3AndUnitGainsGiveTheInputBack) {
   eq.apply(g, w.data(), local);
   EXPECT_EQ(0, std::memcmp(local.data(), out.data(), 8 * 3 * (n / 2)));
   EXPECT_EQ(0, std::memcmp(local.data() + 3 * (n / 2), input.data() + 3 * (n / 2), 8 * 3 * (n - n / 2)));
-  EXPECT_THROW(Equalizer(input, disp, L, {{0, 5}, {5, 6}}), std::invalid_argument);
+  EXPECT_THROW(Equalizer(input, disp, L, {{0, 5}, {5, 6}}), mscale::UsageError);
 }
 
 TEST(Equalizer, EditWeightFallsSmoothlyToZero) {

@@ -39,8 +39,8 @@ TEST(Ticks, LinearStepsAreOneTwoOrFiveTimesAPowerOfTen) {
   EXPECT_EQ(labelsOf(niceTicks(-0.03, 0.05, Scale::Linear)), (Labels{"-0.02", "0.00", "0.02", "0.04"}));
   EXPECT_EQ(labelsOf(niceTicks(1200, 4100, Scale::Linear)), (Labels{"1500", "2000", "2500", "3000", "3500", "4000"}));
   EXPECT_EQ(labelsOf(niceTicks(0, 3e-6, Scale::Linear)), (Labels{"0", "5e-7", "1e-6", "1.5e-6", "2e-6", "2.5e-6", "3e-6"}));
-  EXPECT_THROW(niceTicks(1, 1, Scale::Linear), std::invalid_argument);
-  EXPECT_THROW(niceTicks(0, NAN, Scale::Linear), std::invalid_argument);
+  EXPECT_THROW(niceTicks(1, 1, Scale::Linear), mscale::UsageError);
+  EXPECT_THROW(niceTicks(0, NAN, Scale::Linear), mscale::UsageError);
 }
 
 TEST(Ticks, LogAxesLabelDecadesOrOneTwoFive) {
@@ -59,7 +59,7 @@ TEST(Ticks, LogAxesLabelDecadesOrOneTwoFive) {
   // Less than a factor 2: the integers, then linear steps.
   EXPECT_EQ(labelsOf(niceTicks(3.5, 6.5, Scale::Log)), (Labels{"4", "5", "6"}));
   EXPECT_EQ(labelsOf(niceTicks(2.02, 2.5, Scale::Log)), (Labels{"2.1", "2.2", "2.3", "2.4", "2.5"}));
-  EXPECT_THROW(niceTicks(0, 1, Scale::Log), std::invalid_argument);
+  EXPECT_THROW(niceTicks(0, 1, Scale::Log), mscale::UsageError);
 }
 
 TEST(Ticks, NumbersAreShortAndNeighboursDiffer) {

@@ -1,9 +1,9 @@
 #include "mscale/fit/gls.h"
+#include "mscale/core/error.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <stdexcept>
 
 // The fixed-point kernels are built for AVX-512, AVX2 and baseline x86-64 and picked at load
 // time. All round every term identically (-ffp-contract=off: no FMA contraction), so results do
@@ -92,7 +92,7 @@ GlsSample glsFit(const double* xyz, const float* normals, const double q[3], con
 std::vector<double> logScales(double tmin, double tmax, size_t count) {
   if (!(tmin > 0) || !(tmax > tmin) || count < 2) {
     if (count == 1 && tmax > 0) return {tmax};
-    throw std::invalid_argument("logScales: need 0 < tmin < tmax and at least 2 scales");
+    throw UsageError("logScales: need 0 < tmin < tmax and at least 2 scales");
   }
   std::vector<double> t(count);
   for (size_t l = 0; l < count; ++l)
@@ -220,7 +220,7 @@ GlsSample sphereFitLocal(const LocalPoints& pts, size_t end, const double c[3], 
 
 ScaleSweep::ScaleSweep(std::vector<double> scales) : t_(std::move(scales)) {
   for (size_t l = 0; l < t_.size(); ++l) {
-    if (!(t_[l] > 0) || (l && !(t_[l] < t_[l - 1]))) throw std::invalid_argument("ScaleSweep: scales must decrease");
+    if (!(t_[l] > 0) || (l && !(t_[l] < t_[l - 1]))) throw UsageError("ScaleSweep: scales must decrease");
     t2_.push_back(t_[l] * t_[l]);
     std::vector<double> pw(7, 1.0);
     for (int e = 1; e < 7; ++e) pw[size_t(e)] = pw[size_t(e - 1)] * t_[l];

@@ -1,8 +1,8 @@
 #include "mscale/igss/descriptor.h"
+#include "mscale/core/error.h"
 
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -14,7 +14,7 @@ namespace mscale::igss {
 
 std::vector<std::vector<double>> ringDescriptors(const mesh::IntrinsicGeometry& g, const ScaleSpace& s,
                                                  const std::vector<Keypoint>& keypoints, const DescriptorOptions& o) {
-  if (o.rings == 0) throw std::invalid_argument("ringDescriptors: rings must be at least 1");
+  if (o.rings == 0) throw UsageError("ringDescriptors: rings must be at least 1");
   std::vector<std::vector<double>> out(keypoints.size(), std::vector<double>(2 * o.rings, 0.0));
   tbb::enumerable_thread_specific<mesh::GeodesicBall> balls([&] { return mesh::GeodesicBall(g); });
   // Each row is written by one task and summed in the ball's distance order: thread-count independent.
@@ -39,7 +39,7 @@ std::vector<DescriptorMatch> matchDescriptors(const std::vector<std::vector<doub
   std::vector<DescriptorMatch> out;
   for (const auto* set : {&q, &t})
     for (const auto& d : *set)
-      if (d.size() != q.front().size()) throw std::invalid_argument("matchDescriptors: descriptor lengths differ");
+      if (d.size() != q.front().size()) throw UsageError("matchDescriptors: descriptor lengths differ");
   if (t.size() < 2) return out;  // no second neighbour: nothing is distinctive
   std::vector<DescriptorMatch> best(q.size());
   std::vector<uint8_t> ok(q.size(), 0);

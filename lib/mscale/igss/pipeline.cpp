@@ -20,9 +20,8 @@ IgssRun runIgss(const PointSet& points, const std::string& source, const IgssOpt
   std::unique_ptr<mesh::IntrinsicGeometry> inputMetric;
   try {
     inputMetric = std::make_unique<mesh::IntrinsicGeometry>(m, lengths);
-  } catch (const std::invalid_argument& e) {  // a face with collinear vertices
-    throw InputError(source, std::string(e.what()).substr(std::string("IntrinsicGeometry: ").size()) +
-                                 " (degenerate face: collinear vertices)");
+  } catch (const mesh::DegenerateFace& e) {  // collinear vertices (zero lengths were refused above)
+    throw InputError(source, "face " + std::to_string(e.face) + " " + e.reason + " (degenerate face: collinear vertices)");
   }
   const mesh::IntrinsicGeometry& input = *inputMetric;
   IgssRun run;

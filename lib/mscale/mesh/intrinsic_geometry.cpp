@@ -1,18 +1,18 @@
 #include "mscale/mesh/intrinsic_geometry.h"
+#include "mscale/core/error.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include <tbb/parallel_for.h>
 #include <limits>
-#include <stdexcept>
 #include <string>
 
 namespace mscale::mesh {
 
 IntrinsicGeometry::IntrinsicGeometry(const SurfaceMesh& mesh, std::vector<double> lengths, Degenerate degenerate)
     : mesh_(&mesh), l_(std::move(lengths)) {
-  if (l_.size() != mesh.edgeCount()) throw std::invalid_argument("IntrinsicGeometry: one length per edge");
+  if (l_.size() != mesh.edgeCount()) throw UsageError("IntrinsicGeometry: one length per edge");
   const size_t F = mesh.faceCount();
   angle_.resize(3 * F);
   area_.resize(F);
@@ -21,10 +21,10 @@ IntrinsicGeometry::IntrinsicGeometry(const SurfaceMesh& mesh, std::vector<double
     // a[c]: the length of the edge opposite corner c.
     const double a[3] = {l_[mesh.faceEdge(f, 0)], l_[mesh.faceEdge(f, 1)], l_[mesh.faceEdge(f, 2)]};
     if (!(a[0] > 0 && a[1] > 0 && a[2] > 0))
-      throw std::invalid_argument("IntrinsicGeometry: face " + std::to_string(f) + " has an edge of length <= 0");
+      throw DegenerateFace(f, "has an edge of length <= 0");
     if (!(a[0] < a[1] + a[2] && a[1] < a[0] + a[2] && a[2] < a[0] + a[1])) {
       if (degenerate == Degenerate::Reject)
-        throw std::invalid_argument("IntrinsicGeometry: face " + std::to_string(f) + " violates the triangle inequality");
+        throw DegenerateFace(f, "violates the triangle inequality");
       const int longest = a[0] >= a[1] && a[0] >= a[2] ? 0 : (a[1] >= a[2] ? 1 : 2);
       for (int c = 0; c < 3; ++c) angle_[3 * f + size_t(c)] = c == longest ? M_PI : 0.0;
       area_[f] = 0;

@@ -4,15 +4,27 @@
 #pragma once
 #include <vector>
 
+#include "mscale/core/error.h"
 #include "mscale/mesh/surface_mesh.h"
 
 namespace mscale::mesh {
+
+/// Lengths of `face` that make no triangle (`reason`: "has an edge of length <= 0", "violates
+/// the triangle inequality"). A numerical fact of the metric; callers that know the file turn
+/// it into an InputError naming it.
+class DegenerateFace : public NumericalError {
+ public:
+  DegenerateFace(size_t face, std::string reason)
+      : NumericalError("face " + std::to_string(face) + " " + reason), face(face), reason(std::move(reason)) {}
+  size_t face;
+  std::string reason;
+};
 
 class IntrinsicGeometry {
  public:
   /// What a face whose lengths break the (strict) triangle inequality means.
   enum class Degenerate {
-    Reject,  ///< std::invalid_argument naming the face
+    Reject,  ///< DegenerateFace naming the face
     /// The degenerate-angle extension (Luo; Bobenko, Pinkall, Springborn 2015; for inversive
     /// distances Ge and Jiang, REFERENCE.md §f option 2): angle pi at the corner opposite the
     /// longest edge, 0 at the others, area 0; such a face adds nothing to the cotangent

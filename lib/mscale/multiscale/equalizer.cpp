@@ -1,10 +1,10 @@
 #include "mscale/multiscale/equalizer.h"
+#include "mscale/core/error.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <cmath>
-#include <stdexcept>
 
 namespace mscale::multiscale {
 
@@ -12,11 +12,11 @@ Equalizer::Equalizer(std::vector<double> input, const std::vector<float>& displa
                      std::vector<LevelRange> bands)
     : input_(std::move(input)), bands_(std::move(bands)) {
   const size_t n = input_.size() / 3, B = bands_.size();
-  if (displacement.size() != n * levels * 3) throw std::invalid_argument("Equalizer: displacement is not N x L x 3");
+  if (displacement.size() != n * levels * 3) throw UsageError("Equalizer: displacement is not N x L x 3");
   std::vector<int> seen(levels, 0);
   for (const auto& b : bands_)
     for (int l = b.first; l <= b.last; ++l) {
-      if (l < 0 || size_t(l) >= levels || seen[size_t(l)]++) throw std::invalid_argument("Equalizer: bad band layout");
+      if (l < 0 || size_t(l) >= levels || seen[size_t(l)]++) throw UsageError("Equalizer: bad band layout");
     }
   sums_.assign(n * B * 3, 0.0f);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
@@ -32,7 +32,7 @@ Equalizer::Equalizer(std::vector<double> input, const std::vector<float>& displa
 
 void Equalizer::apply(const std::vector<double>& gains, const float* weights, std::vector<double>& out) const {
   const size_t n = points(), B = bands_.size();
-  if (gains.size() != B) throw std::invalid_argument("Equalizer: one gain per band");
+  if (gains.size() != B) throw UsageError("Equalizer: one gain per band");
   out.resize(3 * n);
   std::vector<double> g1(B);
   for (size_t b = 0; b < B; ++b) g1[b] = gains[b] - 1;

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <stdexcept>
 
 #include "mscale/core/error.h"
 #include "mscale/io/scan_writer.h"
@@ -212,19 +211,19 @@ Axes::Axes(Figure& fig, size_t index, const Rect& box, const Axis& x, const Axis
     : fig_(&fig), index_(index), box_(box), x_(x), y_(y) {
   for (const Axis* a : {&x_, &y_}) {
     if (!(std::isfinite(a->lo) && std::isfinite(a->hi) && a->lo < a->hi))
-      throw std::invalid_argument("Axes: an axis needs finite lo < hi");
-    if (a->scale == Scale::Log && !(a->lo > 0)) throw std::invalid_argument("Axes: a log axis needs lo > 0");
+      throw UsageError("Axes: an axis needs finite lo < hi");
+    if (a->scale == Scale::Log && !(a->lo > 0)) throw UsageError("Axes: a log axis needs lo > 0");
   }
 }
 
 void Axes::setRight(const Axis& y) {
-  if (!(std::isfinite(y.lo) && std::isfinite(y.hi) && y.lo < y.hi)) throw std::invalid_argument("Axes: right axis range");
+  if (!(std::isfinite(y.lo) && std::isfinite(y.hi) && y.lo < y.hi)) throw UsageError("Axes: right axis range");
   right_ = y;
   hasRight_ = true;
 }
 
 void Axes::setTop(const std::string& label, double factor) {
-  if (!(factor > 0)) throw std::invalid_argument("Axes: top axis factor must be > 0");
+  if (!(factor > 0)) throw UsageError("Axes: top axis factor must be > 0");
   topLabel_ = label;
   topFactor_ = factor;
 }
@@ -306,7 +305,7 @@ void Axes::text(double x, double y, const std::string& s, const Font& f, double 
 
 Figure::Figure(double width, double height, std::string title) : width_(width), height_(height), title_(std::move(title)) {
   if (!(width >= 1 && height >= 1 && width <= 20000 && height <= 20000))
-    throw std::invalid_argument("Figure: size must be in [1, 20000]");
+    throw UsageError("Figure: size must be in [1, 20000]");
 }
 
 Figure::~Figure() = default;
@@ -332,7 +331,7 @@ void Figure::polyline(const std::vector<std::array<double, 2>>& points, const St
 
 void Figure::image(int width, int height, const std::vector<uint8_t>& rgb, const Rect& dest) {
   if (width <= 0 || height <= 0 || rgb.size() != size_t(width) * size_t(height) * 3)
-    throw std::invalid_argument("Figure::image: the image is not width x height x 3");
+    throw UsageError("Figure::image: the image is not width x height x 3");
   Item it;
   it.kind = Item::Kind::Image;
   it.imageWidth = width, it.imageHeight = height, it.dest = dest;
@@ -483,7 +482,7 @@ size_t missingGlyphs(const std::string& text, const Font& f) {
   int n = 0;
   if (cairo_scaled_font_text_to_glyphs(cairo_get_scaled_font(sc.cr), 0, 0, text.c_str(), int(text.size()), &glyphs, &n, nullptr,
                                        nullptr, nullptr) != CAIRO_STATUS_SUCCESS)
-    throw std::invalid_argument("missingGlyphs: not UTF-8");
+    throw UsageError("missingGlyphs: not UTF-8");
   size_t missing = 0;
   for (int i = 0; i < n; ++i) missing += glyphs[i].index == 0;
   cairo_glyph_free(glyphs);

@@ -1,10 +1,10 @@
 #include "mscale/plot/ticks.h"
+#include "mscale/core/error.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <stdexcept>
 
 namespace mscale::plot {
 
@@ -75,9 +75,9 @@ std::string formatTick(double v, double step) {
 }
 
 std::vector<Tick> niceTicks(double lo, double hi, Scale scale, int target) {
-  if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi)) throw std::invalid_argument("niceTicks: empty or non-finite range");
+  if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi)) throw UsageError("niceTicks: empty or non-finite range");
   if (scale == Scale::Linear) return linearTicks(lo, hi, target, Scale::Linear);
-  if (!(lo > 0)) throw std::invalid_argument("niceTicks: a log axis needs lo > 0");
+  if (!(lo > 0)) throw UsageError("niceTicks: a log axis needs lo > 0");
   const double llo = std::log10(lo), lhi = std::log10(hi), decades = lhi - llo;
   const double eps = 1e-9;
   // Multiples m x 10^e inside the range; `labelled` decides which of them carry a label.

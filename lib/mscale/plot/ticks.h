@@ -17,7 +17,7 @@ struct Tick {
 /// Linear: multiples of the step of 1, 2 or 5 x 10^k that gives the count nearest `target`. Log: labelled decades with minor ticks at 2..9 x 10^k
 /// when the axis spans two decades or more; below, 1, 2, 5 x 10^k labelled (then every integer
 /// multiple) so that at least two labels show; an axis narrower than that falls back to linear
-/// steps. Throws std::invalid_argument for an empty or non-finite range.
+/// steps. Throws UsageError for an empty or non-finite range.
 std::vector<Tick> niceTicks(double lo, double hi, Scale scale, int target = 6);
 
 /// A tick label: fixed notation with no trailing zeros for 1e-4 <= |v| < 1e6 ("0.02", "150"),

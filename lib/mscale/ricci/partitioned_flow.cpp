@@ -1,9 +1,9 @@
 #include "mscale/ricci/partitioned_flow.h"
+#include "mscale/core/error.h"
 
 #include <metis.h>
 
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 #include <tbb/parallel_for.h>
@@ -63,7 +63,7 @@ size_t localSolve(const EdgeMatrix& A, const std::vector<uint8_t>& freeLocal, co
 
 PartitionedSolver::PartitionedSolver(const mesh::SurfaceMesh& mesh, size_t parts, size_t overlapRings) {
   const size_t V = mesh.vertexCount();
-  if (parts < 1) throw std::invalid_argument("PartitionedSolver: at least one part");
+  if (parts < 1) throw UsageError("PartitionedSolver: at least one part");
   // The vertex graph for METIS (CSR, each edge both ways).
   std::vector<idx_t> xadj(V + 1, 0), adjncy(2 * mesh.edgeCount());
   for (size_t e = 0; e < mesh.edgeCount(); ++e)

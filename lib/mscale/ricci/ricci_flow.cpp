@@ -1,8 +1,8 @@
 #include "mscale/ricci/ricci_flow.h"
+#include "mscale/core/error.h"
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include <tbb/parallel_for.h>
 
@@ -31,7 +31,7 @@ RicciFlow::RicciFlow(const mesh::SurfaceMesh& mesh, CirclePackingMetric metric, 
   std::vector<double> u = u_;
   degenerate_.assign(mesh.faceCount(), 0);
   if (!tryMetric(u, false) || degenerateCount() > 0)
-    throw std::invalid_argument("RicciFlow: the initial metric violates a triangle inequality");
+    throw UsageError("RicciFlow: the initial metric violates a triangle inequality");
   target_.assign(V, 0.0);
   if (mesh.boundaryLoops().empty()) {
     double A = 0;

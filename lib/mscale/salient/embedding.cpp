@@ -1,17 +1,17 @@
 #include "mscale/salient/embedding.h"
+#include "mscale/core/error.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
-#include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 
 namespace mscale::salient {
 
 std::vector<std::array<double, 2>> classicalMds(const std::vector<double>& D, size_t n) {
-  if (D.size() != n * n) throw std::invalid_argument("classicalMds: the matrix is not n x n");
+  if (D.size() != n * n) throw UsageError("classicalMds: the matrix is not n x n");
   std::vector<std::array<double, 2>> X(n, {0.0, 0.0});
   if (n < 2) return X;
   Eigen::MatrixXd B(n, n);

@@ -1,7 +1,7 @@
 #include "mscale/salient/spin_image.h"
+#include "mscale/core/error.h"
 
 #include <cmath>
-#include <stdexcept>
 
 namespace mscale::salient {
 
@@ -9,7 +9,7 @@ std::vector<double> spinImage(const std::vector<double>& P, const std::vector<ui
                               const std::vector<double>& weight, const std::array<double, 3>& p,
                               const std::array<double, 3>& n, double support, const SpinImageOptions& o) {
   const size_t W = o.width, rows = W + 1, cols = 2 * W + 1;
-  if (W == 0 || !(support > 0)) throw std::invalid_argument("spinImage: width and support must be positive");
+  if (W == 0 || !(support > 0)) throw UsageError("spinImage: width and support must be positive");
   const double b = support / double(W);
   std::vector<double> img(rows * cols, 0.0);
   double total = 0;
@@ -34,7 +34,7 @@ std::vector<double> spinImage(const std::vector<double>& P, const std::vector<ui
 }
 
 double spinCorrelation(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.size() != b.size() || a.empty()) throw std::invalid_argument("spinCorrelation: images of different layouts");
+  if (a.size() != b.size() || a.empty()) throw UsageError("spinCorrelation: images of different layouts");
   const double N = double(a.size());
   double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
   for (size_t i = 0; i < a.size(); ++i) sa += a[i], sb += b[i], saa += a[i] * a[i], sbb += b[i] * b[i], sab += a[i] * b[i];

@@ -161,8 +161,8 @@ BallMoments unrotate(const BallMoments& local, int a) {
 
 CurvatureField integralInvariantCurvature(const PointSet& in, const std::string& name, const CurvatureOptions& o,
                                           const std::function<void(size_t)>& onRadius) {
-  if (o.radii.empty()) throw std::invalid_argument("integralInvariantCurvature: no radius");
-  if (!(o.voxelsPerRadius >= 2)) throw std::invalid_argument("integralInvariantCurvature: voxelsPerRadius must be >= 2");
+  if (o.radii.empty()) throw UsageError("integralInvariantCurvature: no radius");
+  if (!(o.voxelsPerRadius >= 2)) throw UsageError("integralInvariantCurvature: voxelsPerRadius must be >= 2");
   const size_t V = in.size();
   const bool cloud = in.faces.empty();
   if (V == 0) throw InputError(name, "no points");
@@ -219,7 +219,7 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
   auto rowSpacing = [&](double r) { return cloud ? std::max(r / o.voxelsPerRadius, spacing / 2) : r / o.voxelsPerRadius; };
   std::vector<double> radii;  // absolute
   for (double ru : o.radii) {
-    if (!(ru > 0) || !std::isfinite(ru)) throw std::invalid_argument("integralInvariantCurvature: radii must be positive");
+    if (!(ru > 0) || !std::isfinite(ru)) throw UsageError("integralInvariantCurvature: radii must be positive");
     char what[256];
     if (o.normalisedRadii && ru > 2) {
       std::snprintf(what, sizeof what, "radius %g is larger than the unit box (radii in the input's units: --absolute)", ru);

@@ -1,4 +1,5 @@
 #include "mscale/volume/solid_columns.h"
+#include "mscale/core/error.h"
 
 #include <algorithm>
 #include <atomic>
@@ -42,7 +43,7 @@ struct EdgeFunction {
 
 void SolidColumns::setUp(const std::vector<double>& P, double h, double margin, const std::vector<uint32_t>* only) {
   h_ = h;
-  if (!(h > 0) || !std::isfinite(h)) throw std::invalid_argument("SolidColumns: the spacing must be positive");
+  if (!(h > 0) || !std::isfinite(h)) throw UsageError("SolidColumns: the spacing must be positive");
   double lo[3] = {std::numeric_limits<double>::infinity(), 0, 0}, hi[3];
   lo[1] = lo[2] = lo[0];
   hi[0] = hi[1] = hi[2] = -lo[0];
@@ -51,7 +52,7 @@ void SolidColumns::setUp(const std::vector<double>& P, double h, double margin, 
   const auto [ny, nz] = latticeSize(hi[1] - lo[1], hi[2] - lo[2], h, margin);
   ny_ = ny, nz_ = nz;
   if (double(ny_) * double(nz_) > kMaxRows)
-    throw std::invalid_argument("SolidColumns: " + std::to_string(ny_) + " x " + std::to_string(nz_) +
+    throw UsageError("SolidColumns: " + std::to_string(ny_) + " x " + std::to_string(nz_) +
                                 " rows: the spacing is too small for this model");
 
   // Tiles of rows that some ball of `only` reaches.
@@ -176,7 +177,7 @@ void SolidColumns::indexMore() {
 
 SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::array<uint32_t, 3>>& T, double h,
                            double margin, const std::vector<uint32_t>* only, Fill fill) {
-  if (P.empty() || T.empty()) throw std::invalid_argument("SolidColumns: an empty mesh bounds no solid");
+  if (P.empty() || T.empty()) throw UsageError("SolidColumns: an empty mesh bounds no solid");
   setUp(P, h, margin, only);
   auto scan = [&](size_t f, auto&& emit) {
     const double* v[3] = {&P[3 * T[f][0]], &P[3 * T[f][1]], &P[3 * T[f][2]]};
@@ -216,7 +217,7 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
 
 SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<float>& N, double surfel, double h,
                            double margin, const std::vector<uint32_t>* only) {
-  if (P.empty() || N.size() != P.size()) throw std::invalid_argument("SolidColumns: oriented points needed");
+  if (P.empty() || N.size() != P.size()) throw UsageError("SolidColumns: oriented points needed");
   setUp(P, h, margin, only);
   // Each point is a disk of radius `surfel` in its tangent plane; a row crosses it where the
   // row meets the plane within the disk. Grazing disks count too: near a silhouette a row's two
