@@ -217,7 +217,8 @@ TEST(IgssCli, BadMeshesGetClearErrors) {
   test::expectRefused("igss " + dir + "/nm.off -o " + dir + "/o.h5", "nm.off");
   // Collinear vertices: a face of zero area.
   test::writeText(dir + "/flat.off", "OFF\n4 3 0\n0 0 0\n1 0 0\n2 0 0\n0 1 0\n3 0 1 3\n3 1 2 3\n3 0 2 1\n");
-  test::expectRefused("igss " + dir + "/flat.off -o " + dir + "/o.h5", "flat.off");
+  test::expectRefused("igss " + dir + "/flat.off -o " + dir + "/o.h5",
+                      "flat.off: face 2 violates the triangle inequality (degenerate face: collinear vertices)");
   EXPECT_FALSE(test::fileExists(dir + "/o.h5"));
   // Impossible options are refused up front.
   test::expectRefused("igss " + dir + "/flat.off -o " + dir + "/o.h5 --steps 10 --save-every 6", "save-every");
