@@ -48,20 +48,5 @@ engine::EngineOptions engineOptions(unsigned threads, const std::string& memory,
   return e;
 }
 
-const char* scalarTypeName(ScalarType t) {
-  switch (t) {
-    case ScalarType::Int8: return "int8";
-    case ScalarType::UInt8: return "uint8";
-    case ScalarType::Int16: return "int16";
-    case ScalarType::UInt16: return "uint16";
-    case ScalarType::Int32: return "int32";
-    case ScalarType::UInt32: return "uint32";
-    case ScalarType::Int64: return "int64";
-    case ScalarType::UInt64: return "uint64";
-    case ScalarType::Float32: return "float32";
-    case ScalarType::Float64: return "float64";
-  }
-  return "float64";
-}
 
 }  // namespace mscale::python

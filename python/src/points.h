@@ -22,7 +22,5 @@ std::vector<Triangle> triangles(const py::handle& faces, size_t n);
 /// The engine options of a call: threads (0: all cores), a memory budget ("1G"), the scratch.
 engine::EngineOptions engineOptions(unsigned threads, const std::string& memory, const ScratchFolder& scratch);
 
-/// "float32", "uint8", ...: numpy's names of the scalar types.
-const char* scalarTypeName(ScalarType t);
 
 }  // namespace mscale::python

@@ -44,7 +44,7 @@ py::dict readCloud(const std::string& path) {
   py::dict types;
   for (auto& a : p.attributes) {
     attributes[py::str(a.name)] = owned(std::move(a.values), {n});
-    types[py::str(a.name)] = scalarTypeName(a.type);
+    types[py::str(a.name)] = numpyTypeName(a.type);
   }
   d["attributes"] = attributes;
   d["attribute_types"] = types;

@@ -68,4 +68,20 @@ void storeScalar(unsigned char* p, ScalarType t, double v) {
   }
 }
 
+const char* numpyTypeName(ScalarType t) {
+  switch (t) {
+    case ScalarType::Int8: return "int8";
+    case ScalarType::UInt8: return "uint8";
+    case ScalarType::Int16: return "int16";
+    case ScalarType::UInt16: return "uint16";
+    case ScalarType::Int32: return "int32";
+    case ScalarType::UInt32: return "uint32";
+    case ScalarType::Int64: return "int64";
+    case ScalarType::UInt64: return "uint64";
+    case ScalarType::Float32: return "float32";
+    case ScalarType::Float64: return "float64";
+  }
+  return "?";
+}
+
 }  // namespace mscale

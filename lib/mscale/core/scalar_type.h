@@ -12,6 +12,8 @@ enum class ScalarType : uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int
 size_t scalarSize(ScalarType t);
 /// PLY's name for the type ("uchar", "float", ...).
 const char* plyTypeName(ScalarType t);
+/// numpy's name for the type ("uint16", "float32"): HDF5 attribute descriptions and Python.
+const char* numpyTypeName(ScalarType t);
 /// Parses a PLY type name, both spellings ("uchar"/"uint8", "float"/"float32"); false if unknown.
 bool parsePlyType(const std::string& name, ScalarType& out);
 

@@ -11,22 +11,6 @@ namespace mscale::io {
 namespace {
 constexpr const char* kGroup = "/points/attributes";
 
-/// numpy's name of a type ("uint16"), the same for PLY, PCD and LAS inputs.
-const char* typeName(ScalarType t) {
-  switch (t) {
-    case ScalarType::Int8: return "int8";
-    case ScalarType::UInt8: return "uint8";
-    case ScalarType::Int16: return "int16";
-    case ScalarType::UInt16: return "uint16";
-    case ScalarType::Int32: return "int32";
-    case ScalarType::UInt32: return "uint32";
-    case ScalarType::Int64: return "int64";
-    case ScalarType::UInt64: return "uint64";
-    case ScalarType::Float32: return "float32";
-    case ScalarType::Float64: return "float64";
-  }
-  return "?";
-}
 }  // namespace
 
 std::string attributeDataset(const std::string& name) {
@@ -42,7 +26,7 @@ void createAttributeDatasets(StoreWriter& w, const AttributeColumns& columns, ui
                         "input point i");
   for (const auto& [name, type] : columns)
     w.createDataset(attributeDataset(name), h5TypeOf(type), {n},
-                    "per-point attribute '" + name + "' of " + input + ", " + typeName(type) + " as on input");
+                    "per-point attribute '" + name + "' of " + input + ", " + numpyTypeName(type) + " as on input");
 }
 
 void writeAttributeRows(StoreWriter& w, const AttributeColumns& columns, uint64_t row0, uint64_t rows,
