@@ -2,6 +2,8 @@
 
 #include <tbb/task_arena.h>
 
+#include <csignal>
+
 #include <chrono>
 #include <cstdlib>
 #include <exception>
@@ -28,6 +30,35 @@ struct ProgressState {
 
 }  // namespace
 
+namespace {
+
+/// SIGINT during a call from the interpreter's main thread: the library's interrupt flag
+/// (atomic stores only: async-signal-safe). Python's own handler would only set a flag that
+/// the interpreter reads when it runs bytecode, which it does not while the library computes.
+extern "C" void interruptLibrary(int signal) { requestInterrupt(signal); }
+
+/// Installs interruptLibrary for SIGINT for its lifetime, when constructed on the main
+/// thread (where Python delivers Ctrl-C); restores the previous handler after.
+class SigintToInterrupt {
+ public:
+  explicit SigintToInterrupt(bool mainThread) : active_(mainThread) {
+    if (!active_) return;
+    struct sigaction sa{};
+    sa.sa_handler = interruptLibrary;
+    sigemptyset(&sa.sa_mask);
+    active_ = ::sigaction(SIGINT, &sa, &previous_) == 0;
+  }
+  ~SigintToInterrupt() {
+    if (active_) ::sigaction(SIGINT, &previous_, nullptr);
+  }
+
+ private:
+  bool active_;
+  struct sigaction previous_{};
+};
+
+}  // namespace
+
 void runReleased(unsigned threads, const py::object& progress, const std::function<void()>& work) {
   const bool report = !progress.is_none();
   auto state = std::make_shared<ProgressState>();
@@ -37,25 +68,12 @@ void runReleased(unsigned threads, const py::object& progress, const std::functi
       state->label = label, state->done = done, state->total = total, state->changed = true;
     });
   clearInterrupt();
-  std::exception_ptr failure;
+  const auto threading = py::module_::import("threading");
+  const bool mainThread = threading.attr("current_thread")().is(threading.attr("main_thread")());
+  // The callback runs on a thread of its own, with the GIL, while this one computes without it.
   std::atomic<bool> ended{false};
-  std::thread worker([&] {
-    try {
-      // The arena bounds every parallel loop of the call; the engine applies the same count.
-      tbb::task_arena arena(int(engine::threadCount(threads)));
-      arena.execute(work);
-    } catch (...) {
-      failure = std::current_exception();
-    }
-    ended = true;
-  });
-  auto join = [&] {
-    py::gil_scoped_release release;
-    worker.join();
-    setProgressObserver(nullptr);
-    clearInterrupt();
-  };
-  auto reportProgress = [&] {
+  std::exception_ptr callbackFailure;
+  auto deliver = [&] {
     std::string label;
     uint64_t done, total;
     {
@@ -64,26 +82,54 @@ void runReleased(unsigned threads, const py::object& progress, const std::functi
       state->changed = false;
       label = state->label, done = state->done, total = state->total;
     }
-    progress(label, done, total);
-  };
-  try {
-    while (!ended) {
-      {
-        py::gil_scoped_release release;
-        for (int i = 0; i < 10 && !ended; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      }
-      // The SIGINT handler of Python runs here, on its own thread, and raises KeyboardInterrupt.
-      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-      if (report) reportProgress();
+    py::gil_scoped_acquire gil;
+    try {
+      progress(label, done, total);
+    } catch (...) {  // an exception in the callback stops the run and is raised in its place
+      if (!callbackFailure) callbackFailure = std::current_exception();
+      requestInterrupt();
     }
-    if (report) reportProgress();
-  } catch (...) {
-    requestInterrupt();  // the work stops at its next checkInterrupt (within a tile's range)
-    join();
-    throw;
+  };
+  std::thread reporter;
+  if (report)
+    reporter = std::thread([&] {
+      while (!ended) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        deliver();
+      }
+    });
+  std::exception_ptr failure;
+  {
+    py::gil_scoped_release release;
+    // On the calling thread, as the CLI computes on its main thread: the same allocator arena,
+    // the same speed (a worker thread measured 10% slower on a 1M-point analysis).
+    SigintToInterrupt sigint(mainThread);
+    try {
+      // The arena bounds every parallel loop of the call; the engine applies the same count.
+      tbb::task_arena arena(int(engine::threadCount(threads)));
+      arena.execute(work);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    ended = true;
+    if (reporter.joinable()) reporter.join();
   }
-  join();
-  if (failure) std::rethrow_exception(failure);
+  setProgressObserver(nullptr);
+  const bool interrupted = interruptRequested();
+  clearInterrupt();
+  if (callbackFailure) std::rethrow_exception(callbackFailure);
+  if (report) deliver();  // the final counts
+  if (failure) {
+    if (interrupted) {
+      try {
+        std::rethrow_exception(failure);
+      } catch (const Interrupted&) {
+        PyErr_SetNone(PyExc_KeyboardInterrupt);
+        throw py::error_already_set();
+      }
+    }
+    std::rethrow_exception(failure);
+  }
 }
 
 ScratchFolder::ScratchFolder() {

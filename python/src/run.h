@@ -1,6 +1,5 @@
-// Running a library call from Python: off the interpreter's thread with the GIL released, in a
-// task arena of the caller's thread count, with Ctrl-C and a progress callback served from the
-// interpreter's thread.
+// Running a library call from Python: with the GIL released, in a task arena of the caller's
+// thread count, Ctrl-C turned into the library's interrupt, and a progress callback.
 #pragma once
 #include <pybind11/pybind11.h>
 
@@ -10,10 +9,11 @@ namespace mscale::python {
 
 namespace py = pybind11;
 
-/// Polls every 50 ms. Ctrl-C (the Python SIGINT handler raising KeyboardInterrupt) asks the
-/// library to stop at its next checkInterrupt; the work thread is joined and the
-/// KeyboardInterrupt raised, so no thread outlives the call. `progress` (None or a callable
-/// taking (label: str, done: int, total: int)) is called from the interpreter's thread.
+/// Runs `work` on the calling thread without the GIL. Ctrl-C during the call (from the main
+/// thread) asks the library to stop at its next checkInterrupt, and KeyboardInterrupt is raised
+/// when it has. `progress` (None or a callable taking (label: str, done: int, total: int)) is
+/// called every 50 ms at most, on a thread of its own holding the GIL; an exception it raises
+/// stops the run and is raised in the run's place.
 void runReleased(unsigned threads, const py::object& progress, const std::function<void()>& work);
 
 /// A scratch folder under $TMPDIR for the engine's tiles, removed with the object.

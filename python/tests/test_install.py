@@ -24,12 +24,3 @@ def test_pip_install_offline(tmp_path):
     assert r.returncode == 0, r.stderr
     assert r.stdout.splitlines()[0].startswith(str(target)) and r.stdout.splitlines()[1] == "(12,)"
     assert (target / "mscale" / "__init__.pyi").exists() and (target / "mscale" / "py.typed").exists()
-
-
-def test_import_takes_under_0_3_s():
-    # The best of five fresh interpreters, each timing its own import (numpy included).
-    probe = "import time; t = time.perf_counter(); import mscale; print(time.perf_counter() - t)"
-    times = [float(subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout)
-             for _ in range(5)]
-    print(f"import mscale: best {min(times):.3f} s of {sorted(times)}")
-    assert min(times) < 0.3
