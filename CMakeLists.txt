@@ -284,7 +284,7 @@ mscale_test(fit        LIBS mscale SOURCES test_gls.cpp test_normals.cpp)
 mscale_test(synth      LIBS mscale SOURCES test_synth.cpp)
 mscale_test(plot       LIBS mscale_plot mscale_test_figures SOURCES test_plot.cpp)
 mscale_test(multiscale LIBS mscale mscale_test_figures
-                       SOURCES test_analyze.cpp test_edit_outputs.cpp test_pertinence.cpp test_scales.cpp)
+                       SOURCES test_analyze.cpp test_analyze_memory.cpp test_edit_outputs.cpp test_pertinence.cpp test_scales.cpp)
 mscale_test(mesh       LIBS mscale SOURCES test_mesh.cpp)
 mscale_test(ricci      LIBS mscale SOURCES test_jacobian.cpp test_ricci.cpp)
 mscale_test(igss       LIBS mscale SOURCES test_descriptor.cpp test_igss.cpp)
