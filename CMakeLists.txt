@@ -70,6 +70,10 @@ function(mscale_module name)
   set_target_properties(mscale_${name} PROPERTIES EXPORT_NAME ${name})
   install(TARGETS mscale_${name} EXPORT mscaleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   set_property(GLOBAL APPEND PROPERTY MSCALE_MODULES ${name})
+  # For tests/check_module_includes.cmake (the test build.module_includes).
+  string(APPEND MSCALE_DEPS_TEXT "set(MSCALE_PUBLIC_${name} \"${arg_PUBLIC}\")\n"
+                                 "set(MSCALE_PRIVATE_${name} \"${arg_PRIVATE}\")\n")
+  set(MSCALE_DEPS_TEXT "${MSCALE_DEPS_TEXT}" PARENT_SCOPE)
 endfunction()
 
 mscale_module(core
@@ -92,6 +96,8 @@ if(MSCALE_SANITIZE)
   target_link_options(mscale_core INTERFACE -fsanitize=address,undefined)
 endif()
 
+# Each module links the modules its own sources include (tests/check_module_includes.cmake checks
+# it), PUBLIC when a header includes them.
 # HDF5 stays private to io: no HDF5 type in a public header.
 mscale_module(io
   SOURCES
@@ -140,7 +146,8 @@ target_compile_options(mscale_fit PRIVATE -fno-trapping-math)
 mscale_module(synth
   SOURCES
     shapes.cpp
-  PUBLIC mscale_io)
+  PUBLIC mscale_io
+  PRIVATE TBB::tbb)
 
 # Figures: cairo stays private to plot (no cairo type in a public header).
 mscale_module(plot
@@ -190,7 +197,7 @@ mscale_module(igss
     pipeline.cpp
     saliency.cpp
     scale_space.cpp
-  PUBLIC mscale_ricci)
+  PUBLIC mscale_ricci mscale_io)
 
 mscale_module(simplify
   SOURCES
@@ -261,13 +268,16 @@ function(mscale_test module)
   list(TRANSFORM arg_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/tests/${module}/)
   add_executable(test_${module} ${arg_SOURCES} ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
   target_include_directories(test_${module} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-  target_link_libraries(test_${module} PRIVATE ${arg_LIBS} GTest::gtest GTest::gtest_main HDF5::HDF5)
+  target_link_libraries(test_${module} PRIVATE ${arg_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${module} PRIVATE
     MSCALE_DATA_DIR="${MSCALE_DATA_DIR}" MSCALE_BINARY="$<TARGET_FILE:mscale_cli>" MSCALE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   # One ctest entry per GoogleTest case, so that a case that needs ../shared/data and calls
   # GTEST_SKIP is reported as skipped by ctest, not hidden inside a passing executable.
   gtest_discover_tests(test_${module} TEST_PREFIX "${module}." EXTRA_ARGS --gtest_brief=1
                        DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 1200)
+  set_property(GLOBAL APPEND PROPERTY MSCALE_TESTS ${module})
+  string(APPEND MSCALE_DEPS_TEXT "set(MSCALE_TEST_LIBS_${module} \"${arg_LIBS}\")\n")
+  set(MSCALE_DEPS_TEXT "${MSCALE_DEPS_TEXT}" PARENT_SCOPE)
 endfunction()
 
 # Reading figures back (PNG through cairo, SVG through libxml2) for the tests that write them.
@@ -275,25 +285,41 @@ pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 add_library(mscale_test_figures STATIC ${CMAKE_SOURCE_DIR}/tests/support/figure_check.cpp)
 target_include_directories(mscale_test_figures PUBLIC ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(mscale_test_figures PRIVATE PkgConfig::mscale_cairo PkgConfig::LIBXML2 mscale_plot GTest::gtest)
-mscale_test(core       LIBS mscale SOURCES test_config.cpp test_core.cpp)
-mscale_test(io         LIBS mscale SOURCES test_bad_input.cpp test_bad_stores.cpp test_formats.cpp test_hdf5.cpp
-                                           test_messages.cpp test_ply.cpp test_real_data.cpp)
-mscale_test(spatial    LIBS mscale SOURCES test_kd_tree.cpp)
-mscale_test(engine     LIBS mscale SOURCES test_engine.cpp test_faults.cpp test_refusals.cpp)
-mscale_test(fit        LIBS mscale SOURCES test_gls.cpp test_normals.cpp)
-mscale_test(synth      LIBS mscale SOURCES test_synth.cpp)
+# Each test links its own module, and only the modules its own code calls that the module does
+# not already reach: the module's declared dependencies must then suffice for it to link, and
+# tests/check_module_includes.cmake checks the includes against the same declarations.
+mscale_test(core       LIBS mscale_core SOURCES test_config.cpp test_core.cpp)
+# The io tests open stores with HDF5 directly, and build k-d trees over what they read.
+mscale_test(io         LIBS mscale_io mscale_spatial HDF5::HDF5
+                       SOURCES test_bad_input.cpp test_bad_stores.cpp test_formats.cpp test_hdf5.cpp
+                               test_messages.cpp test_ply.cpp test_real_data.cpp)
+mscale_test(spatial    LIBS mscale_spatial SOURCES test_kd_tree.cpp)
+mscale_test(engine     LIBS mscale_engine mscale_synth SOURCES test_engine.cpp test_faults.cpp test_refusals.cpp)
+mscale_test(fit        LIBS mscale_fit mscale_synth SOURCES test_gls.cpp test_normals.cpp)
+mscale_test(synth      LIBS mscale_synth SOURCES test_synth.cpp)
 mscale_test(plot       LIBS mscale_plot mscale_test_figures SOURCES test_plot.cpp)
-mscale_test(multiscale LIBS mscale mscale_test_figures
+mscale_test(multiscale LIBS mscale_multiscale mscale_synth mscale_test_figures
                        SOURCES test_analyze.cpp test_edit_outputs.cpp test_pertinence.cpp test_scales.cpp)
-mscale_test(mesh       LIBS mscale SOURCES test_mesh.cpp)
-mscale_test(ricci      LIBS mscale SOURCES test_jacobian.cpp test_ricci.cpp)
-mscale_test(igss       LIBS mscale SOURCES test_descriptor.cpp test_igss.cpp)
-mscale_test(simplify   LIBS mscale SOURCES test_simplify.cpp)
-mscale_test(volume     LIBS mscale SOURCES test_curvature_cli.cpp test_integral_invariants.cpp test_vdb_reference.cpp)
-mscale_test(salient    LIBS mscale mscale_test_figures SOURCES test_salient.cpp test_salient_config.cpp)
+# The mesh and ricci tests read their meshes with io::readScan.
+mscale_test(mesh       LIBS mscale_mesh mscale_io SOURCES test_mesh.cpp)
+mscale_test(ricci      LIBS mscale_ricci mscale_io SOURCES test_jacobian.cpp test_ricci.cpp)
+mscale_test(igss       LIBS mscale_igss SOURCES test_descriptor.cpp test_igss.cpp)
+# Saliency-weighted simplification takes its weights from the IGSS pipeline.
+mscale_test(simplify   LIBS mscale_simplify mscale_igss SOURCES test_simplify.cpp)
+mscale_test(volume     LIBS mscale_volume SOURCES test_curvature_cli.cpp test_integral_invariants.cpp test_vdb_reference.cpp)
+mscale_test(salient    LIBS mscale_salient mscale_test_figures SOURCES test_salient.cpp test_salient_config.cpp)
 # mscale/pcl.h is header-only over core; its test estimates normals, hence fit.
 mscale_test(pcl        LIBS mscale_fit SOURCES test_pcl.cpp)
 target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE})
+
+# Every include of a module's sources and of its test is covered by the dependencies declared
+# above (tests/check_module_includes.cmake).
+get_property(MSCALE_TESTS GLOBAL PROPERTY MSCALE_TESTS)
+file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/mscale_module_deps.cmake
+     CONTENT "set(MSCALE_MODULES \"${MSCALE_MODULES}\")\nset(MSCALE_TESTS \"${MSCALE_TESTS}\")\n${MSCALE_DEPS_TEXT}" @ONLY)
+add_test(NAME build.module_includes
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DDEPS_FILE=${CMAKE_BINARY_DIR}/mscale_module_deps.cmake
+                 -P ${CMAKE_SOURCE_DIR}/tests/check_module_includes.cmake)
 
 # The installed package used from outside the source tree, through find_package and pkg-config
 # (tests/package/consumer.sh); the script takes this build's settings from the environment.
