@@ -122,6 +122,7 @@ mscale_module(engine
   SOURCES
     engine.cpp
     tile_grid.cpp
+    tile_scheduler.cpp
     work_dir.cpp
   PUBLIC mscale_io mscale_spatial TBB::tbb)
 

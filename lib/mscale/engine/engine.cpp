@@ -5,11 +5,11 @@
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_pipeline.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <numeric>
@@ -21,6 +21,7 @@
 #include "mscale/core/progress.h"
 #include "mscale/core/units.h"
 #include "mscale/engine/tile_grid.h"
+#include "mscale/engine/tile_scheduler.h"
 #include "mscale/engine/work_dir.h"
 #include "mscale/io/memory_reader.h"
 #include "mscale/io/scan_reader.h"
@@ -48,6 +49,8 @@ class RawFile {
   ~RawFile() {
     if (fd_ >= 0) ::close(fd_);
   }
+  RawFile(const RawFile&) = delete;
+  RawFile& operator=(const RawFile&) = delete;
   void pwriteAll(const void* p, size_t n, uint64_t off) {
     const char* c = static_cast<const char*>(p);
     while (n) {
@@ -86,6 +89,126 @@ struct Block {
   uint32_t count;
 };
 
+/// The tiling of a run, fixed before any point is binned, and the manifest that names it.
+struct TilePlan {
+  double halo = 0;  // each tile also gets the points within this distance of its box
+  size_t recordBytes = 0;
+  uint64_t tilePoints = 0;  // owned points per tile aimed at
+  TileGrid grid;
+  std::string manifest;
+};
+
+/// Where pass 2 left each tile's points in spill.bin.
+struct SpilledTiles {
+  std::vector<std::vector<Block>> blocks;
+  std::vector<uint64_t> points;  // owned and halo
+  std::vector<uint64_t> owned;
+  size_t count() const { return blocks.size(); }
+};
+
+/// The Morton code (21 bits per axis) of a point's position in its tile's box.
+uint64_t mortonInTile(const SpillRecord& r, const TileGrid& grid) {
+  const double lo[3] = {grid.origin[0], grid.origin[1], grid.origin[2]};
+  uint64_t code = 0;
+  uint32_t c[3];
+  for (int k = 0; k < 3; ++k) {
+    const double f = std::floor((r.xyz[k] - lo[k]) / grid.edge);
+    const double u = (r.xyz[k] - lo[k]) / grid.edge - f;
+    c[k] = uint32_t(std::clamp(u, 0.0, 1.0) * 2097151.0);
+  }
+  for (int b = 20; b >= 0; --b)
+    for (int k = 0; k < 3; ++k) code = (code << 1) | ((c[k] >> b) & 1u);
+  return code;
+}
+
+/// Pass 3's steps over the spill file of pass 2, into results.bin and the journal.
+class SpilledTileSteps final : public TileSteps {
+ public:
+  SpilledTileSteps(const TileStage& stage, const TilePlan& plan, const SpilledTiles& spilled, const RawFile& spill,
+                   RawFile& results, WorkDir& work, bool withNormals, Progress& progress)
+      : stage_(stage), recordBytes_(plan.recordBytes), grid_(plan.grid), spilled_(spilled), spill_(spill),
+        results_(results), work_(work), withNormals_(withNormals), progress_(progress) {}
+
+  void load(size_t tile, TileWork& work) const override {
+    work.tile = tile;
+    std::vector<SpillRecord> recs(spilled_.points[tile]);
+    size_t at = 0;
+    for (const Block& b : spilled_.blocks[tile]) {
+      spill_.preadAll(&recs[at], b.count * sizeof(SpillRecord), b.offset);
+      at += b.count;
+    }
+    // Owned points first, then the halo; each part in Morton order of its position in the
+    // tile box so that queries walk the tree coherently. Order never changes a record:
+    // neighbours are always sorted by (distance, id).
+    std::vector<std::pair<uint64_t, uint32_t>> keys(recs.size());
+    for (size_t i = 0; i < recs.size(); ++i)
+      keys[i] = {(recs[i].id & kHaloBit) | (mortonInTile(recs[i], grid_) >> 1), uint32_t(i)};
+    std::sort(keys.begin(), keys.end());
+    {
+      std::vector<SpillRecord> sorted(recs.size());
+      for (size_t i = 0; i < keys.size(); ++i) sorted[i] = recs[keys[i].second];
+      recs.swap(sorted);
+    }
+    PointSet& p = work.points;
+    p.positions.resize(3 * recs.size());
+    p.ids.resize(recs.size());
+    if (withNormals_) p.normals.resize(3 * recs.size());
+    for (size_t i = 0; i < recs.size(); ++i) {
+      if (!(recs[i].id & kHaloBit)) work.owned = i + 1;
+      p.ids[i] = recs[i].id & ~kHaloBit;
+      std::memcpy(&p.positions[3 * i], recs[i].xyz, 24);
+      if (withNormals_) std::memcpy(&p.normals[3 * i], recs[i].n, 12);
+    }
+  }
+
+  void compute(TileWork& work) const override {
+    spatial::KdTree tree(work.points.positions.data(), work.points.ids.data(), work.points.size());
+    TileView view{work.points, work.owned, tree};
+    const auto context = stage_.prepareTile(view);
+    view.context = context.get();
+    work.records.resize(work.owned * recordBytes_);
+    // Each point's record depends only on its neighbours, so the split into ranges cannot
+    // change any bit.
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, work.owned, 256), [&](const tbb::blocked_range<size_t>& r) {
+      // A signal stops a tile within one range (256 points at most): the unfinished tile is
+      // not journaled, so --resume recomputes it.
+      checkInterrupt();
+      stage_.computeRange(view, r.begin(), r.end(), work.records.data() + r.begin() * recordBytes_);
+    });
+  }
+
+  void commit(const TileWork& work) override {
+    // Records by id, then runs of consecutive ids with one pwrite each.
+    const auto& ids = work.points.ids;
+    std::vector<uint32_t> byId(work.owned);
+    std::iota(byId.begin(), byId.end(), 0u);
+    std::sort(byId.begin(), byId.end(), [&](uint32_t a, uint32_t b) { return ids[a] < ids[b]; });
+    std::vector<unsigned char> run;
+    for (size_t a = 0; a < work.owned;) {
+      size_t b = a + 1;
+      while (b < work.owned && ids[byId[b]] == ids[byId[b - 1]] + 1) ++b;
+      run.resize((b - a) * recordBytes_);
+      for (size_t i = a; i < b; ++i)
+        std::memcpy(&run[(i - a) * recordBytes_], work.records.data() + size_t(byId[i]) * recordBytes_, recordBytes_);
+      results_.pwriteAll(run.data(), run.size(), ids[byId[a]] * recordBytes_);
+      a = b;
+    }
+    work_.markDone(work.tile);
+    progress_.add(work.owned);
+  }
+
+ private:
+  const TileStage& stage_;
+  const size_t recordBytes_;
+  const TileGrid& grid_;
+  const SpilledTiles& spilled_;
+  const RawFile& spill_;
+  RawFile& results_;
+  WorkDir& work_;
+  const bool withNormals_;
+  Progress& progress_;
+};
+
 }  // namespace
 
 struct Job::Impl {
@@ -114,6 +237,16 @@ struct Job::Impl {
   size_t attributeBytes = 0;
   std::vector<Triangle> faces;
   size_t pointBytes() const { return (hasNormals ? 36 : 24) + attributeBytes; }
+  /// Tiles alive at once in pass 3: one per thread computing, one more loading or writing.
+  uint64_t tilesInFlight() const { return threadCount(opt.threads) + 1; }
+
+  /// Tile size, occupancy, grid and manifest, from the scan's copy of the points.
+  TilePlan planTiles(const TileStage& stage, const ScanSummary& s) const;
+  /// Opens the work folder for the plan's manifest, moves the scanned points in and sizes
+  /// results.bin; returns the tiles the journal has finished.
+  std::set<uint64_t> openWork(const TilePlan& plan, const ScanSummary& s);
+  /// Pass 2: spills every point into its own tile and into the halos of tiles within reach.
+  SpilledTiles spillPoints(const TilePlan& plan, const ScanSummary& s, RunStats& stats) const;
 };
 
 Job::Job(std::string input, EngineOptions options) : impl_(new Impl(std::move(input), std::move(options))) {
@@ -194,45 +327,42 @@ const ScanSummary& Job::scan() {
   return summary_;
 }
 
-void Job::run(const TileStage& stage) {
-  Impl& m = *impl_;
-  const auto t0 = std::chrono::steady_clock::now();
+TilePlan Job::Impl::planTiles(const TileStage& stage, const ScanSummary& s) const {
   const StageNeeds needs = stage.needs();
   if (needs.kind == StageNeeds::Kind::WholeObject)
     throw UsageError("stage '" + stage.name() + "' needs the whole object at once and cannot be streamed in tiles");
-  const double halo = needs.kind == StageNeeds::Kind::Pointwise ? 0.0 : needs.supportRadius;
-  if (!(halo >= 0) || !std::isfinite(halo)) throw UsageError("stage '" + stage.name() + "': invalid support radius");
-  m.recordBytes = stage.recordBytes();
-  const unsigned nThreads = threadCount(m.opt.threads);
-  const uint64_t tokens = nThreads + 1;
+  TilePlan plan;
+  plan.halo = needs.kind == StageNeeds::Kind::Pointwise ? 0.0 : needs.supportRadius;
+  if (!(plan.halo >= 0) || !std::isfinite(plan.halo))
+    throw UsageError("stage '" + stage.name() + "': invalid support radius");
+  plan.recordBytes = stage.recordBytes();
 
   // Tile size: owned points per tile from the memory budget (about half of it for tiles in
   // flight, the rest for spill buffers and the writer), unless given.
-  uint64_t tilePoints = m.opt.tilePoints;
-  if (!tilePoints)
-    tilePoints = std::max<uint64_t>(4096, m.opt.memoryBytes / 2 / (tokens * (kBytesPerTilePoint + m.recordBytes)));
+  plan.tilePoints = opt.tilePoints;
+  if (!plan.tilePoints)
+    plan.tilePoints =
+        std::max<uint64_t>(4096, opt.memoryBytes / 2 / (tilesInFlight() * (kBytesPerTilePoint + plan.recordBytes)));
 
   // Occupancy at fine resolution decides the tile edge (power-of-two multiple of a fine cell).
-  const std::string pointsScan = m.scanPath();
-  OccupancyCounter occ(summary_.bounds);
+  OccupancyCounter occ(s.bounds);
   {
-    RawFile pf(pointsScan, O_RDONLY);
+    RawFile pf(scanPath(), O_RDONLY);
     std::vector<unsigned char> buf;
-    for (uint64_t i = 0; i < summary_.points; i += kReadChunk) {
-      const size_t n = size_t(std::min<uint64_t>(kReadChunk, summary_.points - i));
-      buf.resize(n * m.pointBytes());
-      pf.preadAll(buf.data(), buf.size(), i * m.pointBytes());
+    for (uint64_t i = 0; i < s.points; i += kReadChunk) {
+      const size_t n = size_t(std::min<uint64_t>(kReadChunk, s.points - i));
+      buf.resize(n * pointBytes());
+      pf.preadAll(buf.data(), buf.size(), i * pointBytes());
       for (size_t j = 0; j < n; ++j) {
         double p[3];
-        std::memcpy(p, buf.data() + j * m.pointBytes(), 24);
+        std::memcpy(p, buf.data() + j * pointBytes(), 24);
         occ.add(p);
       }
     }
   }
-  const int minCells = int(std::ceil(halo / occ.cellSize()));
-  const int cells = occ.chooseTileCells(tilePoints, std::max(1, minCells));
-  const TileGrid grid = TileGrid::cover(summary_.bounds, occ.origin(), occ.cellSize() * cells);
-  stats_.tileEdge = grid.edge;
+  const int minCells = int(std::ceil(plan.halo / occ.cellSize()));
+  const int cells = occ.chooseTileCells(plan.tilePoints, std::max(1, minCells));
+  plan.grid = TileGrid::cover(s.bounds, occ.origin(), occ.cellSize() * cells);
 
   // The manifest: everything the records depend on. Tiling is included because the journal
   // names tiles by index.
@@ -240,208 +370,119 @@ void Job::run(const TileStage& stage) {
   std::snprintf(manifest, sizeof manifest,
                 "mscale-engine 1\ninput %s\nidentity %s\nstage %s\nsignature %s\nrecord %zu\ntile_points %llu\n"
                 "tile_edge %.17g\npoints %llu\n",
-                m.input.c_str(), m.memory ? "memory" : fileIdentity(m.input).c_str(), stage.name().c_str(), stage.signature().c_str(),
-                m.recordBytes, (unsigned long long)tilePoints, grid.edge, (unsigned long long)summary_.points);
+                input.c_str(), memory ? "memory" : fileIdentity(input).c_str(), stage.name().c_str(),
+                stage.signature().c_str(), plan.recordBytes, (unsigned long long)plan.tilePoints, plan.grid.edge,
+                (unsigned long long)s.points);
+  plan.manifest = manifest;
+  return plan;
+}
+
+std::set<uint64_t> Job::Impl::openWork(const TilePlan& plan, const ScanSummary& s) {
   // A refused --resume throws here, before anything in the folder changed; the destructor
   // removes the scan's copy.
-  const std::set<uint64_t> done = m.work.open(manifest, m.opt.resume, m.opt.quiet);
-  m.opened = true;
+  std::set<uint64_t> done = work.open(plan.manifest, opt.resume, opt.quiet);
+  opened = true;
   // A resumed journal is kept whatever happens next: the right --resume still continues.
-  if (!done.empty()) m.keepWork = true;
-  if (std::rename(pointsScan.c_str(), m.work.file("points.bin").c_str()) != 0)
-    throw IoError(pointsScan, "cannot move the scanned points");
-
-  RawFile results(m.work.file("results.bin"), O_RDWR | O_CREAT);
+  if (!done.empty()) keepWork = true;
+  if (std::rename(scanPath().c_str(), work.file("points.bin").c_str()) != 0)
+    throw IoError(scanPath(), "cannot move the scanned points");
+  RawFile results(work.file("results.bin"), O_RDWR | O_CREAT);
   if (done.empty()) results.truncate(0);
-  results.truncate(summary_.points * m.recordBytes);
+  results.truncate(s.points * plan.recordBytes);
+  return done;
+}
 
-  // Pass 2: spill every point into its own tile and into the halos of tiles within reach.
+SpilledTiles Job::Impl::spillPoints(const TilePlan& plan, const ScanSummary& s, RunStats& stats) const {
+  const TileGrid& grid = plan.grid;
   const size_t nTiles = grid.count();
-  std::vector<std::vector<Block>> blocks(nTiles);
-  std::vector<uint64_t> tileCount(nTiles, 0), ownedCount(nTiles, 0);
-  {
-    RawFile spill(m.work.file("spill.bin"), O_RDWR | O_CREAT | O_TRUNC);
-    RawFile pf(m.work.file("points.bin"), O_RDONLY);
-    // Buffers of all tiles together use about a sixth of the budget.
-    const size_t perTile = std::max<size_t>(64, size_t(m.opt.memoryBytes / 6 / sizeof(SpillRecord) / std::max<size_t>(1, nTiles)));
-    std::vector<std::vector<SpillRecord>> buffers(nTiles);
-    uint64_t spillEnd = 0;
-    auto flush = [&](size_t t) {
-      auto& b = buffers[t];
-      if (b.empty()) return;
-      spill.pwriteAll(b.data(), b.size() * sizeof(SpillRecord), spillEnd);
-      blocks[t].push_back({spillEnd, uint32_t(b.size())});
-      spillEnd += b.size() * sizeof(SpillRecord);
-      b.clear();
-      b.shrink_to_fit();
-    };
-    std::vector<unsigned char> buf;
-    std::vector<size_t> haloTiles;
-    Progress progress("tile", summary_.points, "points", m.opt.quiet);
-    for (uint64_t i = 0; i < summary_.points; i += kReadChunk) {
-      checkInterrupt();
-      const size_t n = size_t(std::min<uint64_t>(kReadChunk, summary_.points - i));
-      buf.resize(n * m.pointBytes());
-      pf.preadAll(buf.data(), buf.size(), i * m.pointBytes());
-      for (size_t j = 0; j < n; ++j) {
-        SpillRecord r{};
-        r.id = i + j;
-        std::memcpy(r.xyz, buf.data() + j * m.pointBytes(), 24);
-        if (m.hasNormals) std::memcpy(r.n, buf.data() + j * m.pointBytes() + 24, 12);
-        const size_t own = grid.tileOf(r.xyz);
-        auto push = [&](size_t t, const SpillRecord& rec) {
-          if (buffers[t].capacity() == 0) buffers[t].reserve(perTile);
-          buffers[t].push_back(rec);
-          ++tileCount[t];
-          if (buffers[t].size() >= perTile) flush(t);
-        };
-        push(own, r);
-        ++ownedCount[own];
-        if (halo > 0) {
-          grid.haloTiles(r.xyz, halo, haloTiles);
-          SpillRecord h = r;
-          h.id |= kHaloBit;
-          for (size_t t : haloTiles) push(t, h);
-          stats_.haloPoints += haloTiles.size();
-        }
-      }
-      progress.add(n);
-    }
-    for (size_t t = 0; t < nTiles; ++t) flush(t);
-    progress.finish();
-  }
-
-  // Pass 3: tiles through a pipeline: serial load -> parallel compute -> serial write. At
-  // most `tokens` tiles are alive at once, which bounds memory by construction.
-  std::vector<size_t> pending;
-  for (size_t t = 0; t < nTiles; ++t) {
-    if (ownedCount[t] == 0) continue;
-    ++stats_.tiles;
-    stats_.maxTilePoints = std::max(stats_.maxTilePoints, tileCount[t]);
-    if (done.count(t)) ++stats_.tilesResumed;
-    else pending.push_back(t);
-  }
-  struct TileJob {
-    size_t slot;  // index in `inFlight`
-    size_t tile;
-    PointSet points;
-    size_t owned = 0;
-    std::vector<unsigned char> records;
+  SpilledTiles tiles;
+  tiles.blocks.resize(nTiles);
+  tiles.points.assign(nTiles, 0);
+  tiles.owned.assign(nTiles, 0);
+  RawFile spillFile(work.file("spill.bin"), O_RDWR | O_CREAT | O_TRUNC);
+  RawFile pf(work.file("points.bin"), O_RDONLY);
+  // Buffers of all tiles together use about a sixth of the budget.
+  const size_t perTile = std::max<size_t>(64, size_t(opt.memoryBytes / 6 / sizeof(SpillRecord) / std::max<size_t>(1, nTiles)));
+  std::vector<std::vector<SpillRecord>> buffers(nTiles);
+  uint64_t spillEnd = 0;
+  auto flush = [&](size_t t) {
+    auto& b = buffers[t];
+    if (b.empty()) return;
+    spillFile.pwriteAll(b.data(), b.size() * sizeof(SpillRecord), spillEnd);
+    tiles.blocks[t].push_back({spillEnd, uint32_t(b.size())});
+    spillEnd += b.size() * sizeof(SpillRecord);
+    b.clear();
+    b.shrink_to_fit();
   };
-  // The jobs between the first and the last filter are owned here, not by the pipeline: when a
-  // signal or an error cancels it, TBB drops the items in flight, and they must still be freed
-  // (LeakSanitizer found each interrupted run leaving a tile's points and records behind).
-  std::vector<std::unique_ptr<TileJob>> inFlight(pending.size());
-  RawFile spill(m.work.file("spill.bin"), O_RDONLY);
+  auto push = [&](size_t t, const SpillRecord& rec) {
+    if (buffers[t].capacity() == 0) buffers[t].reserve(perTile);
+    buffers[t].push_back(rec);
+    ++tiles.points[t];
+    if (buffers[t].size() >= perTile) flush(t);
+  };
+  std::vector<unsigned char> buf;
+  std::vector<size_t> haloTiles;
+  Progress progress("tile", s.points, "points", opt.quiet);
+  for (uint64_t i = 0; i < s.points; i += kReadChunk) {
+    checkInterrupt();
+    const size_t n = size_t(std::min<uint64_t>(kReadChunk, s.points - i));
+    buf.resize(n * pointBytes());
+    pf.preadAll(buf.data(), buf.size(), i * pointBytes());
+    for (size_t j = 0; j < n; ++j) {
+      SpillRecord r{};
+      r.id = i + j;
+      std::memcpy(r.xyz, buf.data() + j * pointBytes(), 24);
+      if (hasNormals) std::memcpy(r.n, buf.data() + j * pointBytes() + 24, 12);
+      const size_t own = grid.tileOf(r.xyz);
+      push(own, r);
+      ++tiles.owned[own];
+      if (plan.halo > 0) {
+        grid.haloTiles(r.xyz, plan.halo, haloTiles);
+        SpillRecord h = r;
+        h.id |= kHaloBit;
+        for (size_t t : haloTiles) push(t, h);
+        stats.haloPoints += haloTiles.size();
+      }
+    }
+    progress.add(n);
+  }
+  for (size_t t = 0; t < nTiles; ++t) flush(t);
+  progress.finish();
+  return tiles;
+}
+
+void Job::run(const TileStage& stage) {
+  Impl& m = *impl_;
+  const auto t0 = std::chrono::steady_clock::now();
+  const TilePlan plan = m.planTiles(stage, summary_);
+  m.recordBytes = plan.recordBytes;
+  stats_.tileEdge = plan.grid.edge;
+  const std::set<uint64_t> done = m.openWork(plan, summary_);
+  const SpilledTiles spilled = m.spillPoints(plan, summary_, stats_);
+
+  // Pass 3: the tiles that own points and are not in the journal, through the scheduler.
+  std::vector<size_t> pending;
+  uint64_t resumedPoints = 0;
+  for (size_t t = 0; t < spilled.count(); ++t) {
+    if (spilled.owned[t] == 0) continue;
+    ++stats_.tiles;
+    stats_.maxTilePoints = std::max(stats_.maxTilePoints, spilled.points[t]);
+    if (done.count(t)) {
+      ++stats_.tilesResumed;
+      resumedPoints += spilled.owned[t];
+    } else {
+      pending.push_back(t);
+    }
+  }
+  const RawFile spillFile(m.work.file("spill.bin"), O_RDONLY);
+  RawFile results(m.work.file("results.bin"), O_RDWR);
   m.keepWork = true;
   stats_.tileSeconds = secondsSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
   Progress progress(stage.name(), summary_.points, "points", m.opt.quiet);
-  uint64_t resumedPoints = 0;
-  for (size_t t = 0; t < nTiles; ++t)
-    if (done.count(t)) resumedPoints += ownedCount[t];
   progress.add(resumedPoints);
-  size_t next = 0;
-  WorkDir& work = m.work;
-  const size_t recBytes = m.recordBytes;
-  const bool withNormals = m.hasNormals;
-  tbb::parallel_pipeline(
-      tokens,
-      tbb::make_filter<void, TileJob*>(tbb::filter_mode::serial_in_order,
-                                       [&](tbb::flow_control& fc) -> TileJob* {
-                                         if (next >= pending.size() || interruptRequested()) {
-                                           fc.stop();
-                                           return nullptr;
-                                         }
-                                         inFlight[next] = std::make_unique<TileJob>();
-                                         TileJob* job = inFlight[next].get();
-                                         job->slot = next;
-                                         job->tile = pending[next++];
-                                         std::vector<SpillRecord> recs(tileCount[job->tile]);
-                                         size_t at = 0;
-                                         for (const Block& b : blocks[job->tile]) {
-                                           spill.preadAll(&recs[at], b.count * sizeof(SpillRecord), b.offset);
-                                           at += b.count;
-                                         }
-                                         // Owned points first, then the halo; each part in Morton order of
-                                         // its position in the tile box so that queries walk the tree
-                                         // coherently. Order never changes a record: neighbours are always
-                                         // sorted by (distance, id).
-                                         const double lo[3] = {grid.origin[0], grid.origin[1], grid.origin[2]};
-                                         auto morton = [&](const SpillRecord& r) {
-                                           uint64_t code = 0;
-                                           uint32_t c[3];
-                                           for (int k = 0; k < 3; ++k) {
-                                             const double f = std::floor((r.xyz[k] - lo[k]) / grid.edge);
-                                             const double u = (r.xyz[k] - lo[k]) / grid.edge - f;
-                                             c[k] = uint32_t(std::clamp(u, 0.0, 1.0) * 2097151.0);
-                                           }
-                                           for (int b = 20; b >= 0; --b)
-                                             for (int k = 0; k < 3; ++k) code = (code << 1) | ((c[k] >> b) & 1u);
-                                           return code;
-                                         };
-                                         std::vector<std::pair<uint64_t, uint32_t>> keys(recs.size());
-                                         for (size_t i = 0; i < recs.size(); ++i)
-                                           keys[i] = {(recs[i].id & kHaloBit) | (morton(recs[i]) >> 1), uint32_t(i)};
-                                         std::sort(keys.begin(), keys.end());
-                                         {
-                                           std::vector<SpillRecord> sorted(recs.size());
-                                           for (size_t i = 0; i < keys.size(); ++i) sorted[i] = recs[keys[i].second];
-                                           recs.swap(sorted);
-                                         }
-                                         PointSet& p = job->points;
-                                         p.positions.resize(3 * recs.size());
-                                         p.ids.resize(recs.size());
-                                         if (withNormals) p.normals.resize(3 * recs.size());
-                                         for (size_t i = 0; i < recs.size(); ++i) {
-                                           if (!(recs[i].id & kHaloBit)) job->owned = i + 1;
-                                           p.ids[i] = recs[i].id & ~kHaloBit;
-                                           std::memcpy(&p.positions[3 * i], recs[i].xyz, 24);
-                                           if (withNormals) std::memcpy(&p.normals[3 * i], recs[i].n, 12);
-                                         }
-                                         return job;
-                                       }) &
-          tbb::make_filter<TileJob*, TileJob*>(tbb::filter_mode::parallel,
-                                               [&](TileJob* job) -> TileJob* {
-                                                 spatial::KdTree tree(job->points.positions.data(), job->points.ids.data(),
-                                                                      job->points.size());
-                                                 TileView view{job->points, job->owned, tree};
-                                                 const auto context = stage.prepareTile(view);
-                                                 view.context = context.get();
-                                                 job->records.resize(job->owned * recBytes);
-                                                 // Each point's record depends only on its neighbours, so the
-                                                 // split into ranges cannot change any bit.
-                                                 tbb::parallel_for(tbb::blocked_range<size_t>(0, job->owned, 256),
-                                                                   [&](const tbb::blocked_range<size_t>& r) {
-                                                                     // A signal stops a tile within one range (256
-                                                                     // points at most): the unfinished tile is not
-                                                                     // journaled, so --resume recomputes it.
-                                                                     checkInterrupt();
-                                                                     stage.computeRange(view, r.begin(), r.end(),
-                                                                                        job->records.data() + r.begin() * recBytes);
-                                                                   });
-                                                 return job;
-                                               }) &
-          tbb::make_filter<TileJob*, void>(tbb::filter_mode::serial_in_order, [&](TileJob* job) {
-            const std::unique_ptr<TileJob> own = std::move(inFlight[job->slot]);
-            // Records by id, then runs of consecutive ids with one pwrite each.
-            const auto& ids = job->points.ids;
-            std::vector<uint32_t> byId(job->owned);
-            std::iota(byId.begin(), byId.end(), 0u);
-            std::sort(byId.begin(), byId.end(), [&](uint32_t a, uint32_t b) { return ids[a] < ids[b]; });
-            std::vector<unsigned char> run;
-            for (size_t a = 0; a < job->owned;) {
-              size_t b = a + 1;
-              while (b < job->owned && ids[byId[b]] == ids[byId[b - 1]] + 1) ++b;
-              run.resize((b - a) * recBytes);
-              for (size_t i = a; i < b; ++i)
-                std::memcpy(&run[(i - a) * recBytes], job->records.data() + size_t(byId[i]) * recBytes, recBytes);
-              results.pwriteAll(run.data(), run.size(), ids[byId[a]] * recBytes);
-              a = b;
-            }
-            work.markDone(job->tile);
-            progress.add(job->owned);
-          }));
+  SpilledTileSteps steps(stage, plan, spilled, spillFile, results, m.work, m.hasNormals, progress);
+  PipelineScheduler(m.tilesInFlight()).run(pending, steps);
   progress.finish();
   checkInterrupt();
   stats_.computeSeconds = secondsSince(t1);

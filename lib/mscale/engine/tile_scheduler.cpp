@@ -1,0 +1,42 @@
+#include "mscale/engine/tile_scheduler.h"
+
+#include <tbb/parallel_pipeline.h>
+
+#include <memory>
+
+#include "mscale/core/progress.h"
+
+namespace mscale::engine {
+
+void PipelineScheduler::run(const std::vector<size_t>& tiles, TileSteps& steps) {
+  // At most `tilesInFlight_` tiles are alive at once, which bounds memory by construction.
+  // The tiles between the first and the last filter are owned here, not by the pipeline: when
+  // a signal or an error cancels it, TBB drops the items in flight, and they must still be
+  // freed (LeakSanitizer found each interrupted run leaving a tile's points and records behind).
+  std::vector<std::unique_ptr<TileWork>> inFlight(tiles.size());
+  size_t next = 0;
+  tbb::parallel_pipeline(
+      tilesInFlight_,
+      tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order,
+                                     [&](tbb::flow_control& fc) -> size_t {
+                                       if (next >= tiles.size() || interruptRequested()) {
+                                         fc.stop();
+                                         return 0;
+                                       }
+                                       const size_t slot = next++;
+                                       inFlight[slot] = std::make_unique<TileWork>();
+                                       steps.load(tiles[slot], *inFlight[slot]);
+                                       return slot;
+                                     }) &
+          tbb::make_filter<size_t, size_t>(tbb::filter_mode::parallel,
+                                           [&](size_t slot) -> size_t {
+                                             steps.compute(*inFlight[slot]);
+                                             return slot;
+                                           }) &
+          tbb::make_filter<size_t, void>(tbb::filter_mode::serial_in_order, [&](size_t slot) {
+            const std::unique_ptr<TileWork> done = std::move(inFlight[slot]);
+            steps.commit(*done);
+          }));
+}
+
+}  // namespace mscale::engine

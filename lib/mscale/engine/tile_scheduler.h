@@ -1,0 +1,57 @@
+// The seam of the engine's pass 3: what is done to one tile (load, compute, commit) apart
+// from the scheduler that decides which tiles run, in which order and how many at once. A
+// distributed run replaces the scheduler and keeps the steps. Internal to the engine.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "mscale/core/point_set.h"
+
+namespace mscale::engine {
+
+/// One tile between its load and its commit.
+struct TileWork {
+  size_t tile = 0;
+  PointSet points;  // the owned points [0, owned) first, then the halo; ids are input indices
+  size_t owned = 0;
+  std::vector<unsigned char> records;  // the owned points' records once computed, in `points` order
+};
+
+/// What pass 3 does to a tile. A tile's records are a function of its points only, so no
+/// schedule of these steps can change an output bit; a tile is finished once committed.
+class TileSteps {
+ public:
+  virtual ~TileSteps() = default;
+  /// Reads the tile's points from the spill file of pass 2. One call at a time.
+  virtual void load(size_t tile, TileWork& work) const = 0;
+  /// Runs the stage over the tile's owned points. Concurrent calls on different tiles.
+  virtual void compute(TileWork& work) const = 0;
+  /// Writes the records into results.bin at their points' ids, then journals the tile: a
+  /// --resume skips it from then on. One call at a time.
+  virtual void commit(const TileWork& work) = 0;
+};
+
+/// Runs tiles through the steps. Memory is the scheduler's to bound: the tile size was chosen
+/// for `tilesInFlight` tiles alive at once.
+class TileScheduler {
+ public:
+  virtual ~TileScheduler() = default;
+  /// Loads, computes and commits each of `tiles` (the tiles the journal lacks, by index).
+  /// On an interrupt request it stops starting tiles and returns; an error of a step
+  /// propagates. Tiles not committed are computed again by --resume.
+  virtual void run(const std::vector<size_t>& tiles, TileSteps& steps) = 0;
+};
+
+/// The scheduler of one process: a TBB pipeline of serial load, parallel compute and serial
+/// commit in tile order, with at most `tilesInFlight` tiles alive at once.
+class PipelineScheduler final : public TileScheduler {
+ public:
+  explicit PipelineScheduler(uint64_t tilesInFlight) : tilesInFlight_(tilesInFlight) {}
+  void run(const std::vector<size_t>& tiles, TileSteps& steps) override;
+
+ private:
+  uint64_t tilesInFlight_;
+};
+
+}  // namespace mscale::engine
