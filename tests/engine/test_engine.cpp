@@ -60,9 +60,9 @@ class NeighbourhoodDigest final : public engine::TileStage {
   engine::StageNeeds needs() const override { return {engine::StageNeeds::Kind::Neighbourhood, r_}; }
   size_t recordBytes() const override { return 24; }
   std::string signature() const override { return "r=" + std::to_string(r_); }
-  void computeRange(const engine::TileView& t, size_t b, size_t e, unsigned char* out) const override {
+  void computeRange(const engine::TileView& t, const engine::TileRecords& out) const override {
     std::vector<spatial::Neighbor> nb;
-    for (size_t i = b; i < e; ++i) {
+    for (size_t i = out.begin(); i < out.end(); ++i) {
       t.tree.radius(t.points.position(i), r_, nb);
       uint64_t rec[3] = {nb.size(), 0, 1469598103934665603ull};
       for (const auto& n : nb) {
@@ -71,7 +71,7 @@ class NeighbourhoodDigest final : public engine::TileStage {
         std::memcpy(&bits, &n.d2, 8);
         rec[2] = (rec[2] ^ bits ^ t.points.ids[n.index]) * 1099511628211ull;
       }
-      std::memcpy(out + (i - b) * 24, rec, 24);
+      std::memcpy(out[i], rec, 24);
     }
   }
 
@@ -85,7 +85,7 @@ class WholeObject final : public engine::TileStage {
   engine::StageNeeds needs() const override { return {engine::StageNeeds::Kind::WholeObject, 0}; }
   size_t recordBytes() const override { return 1; }
   std::string signature() const override { return ""; }
-  void computeRange(const engine::TileView&, size_t, size_t, unsigned char*) const override {}
+  void computeRange(const engine::TileView&, const engine::TileRecords&) const override {}
 };
 
 std::vector<unsigned char> runDigest(const std::string& input, const std::string& work, uint64_t tilePoints,
@@ -147,9 +147,9 @@ class FailingStage final : public engine::TileStage {
   engine::StageNeeds needs() const override { return {engine::StageNeeds::Kind::Neighbourhood, 0.04}; }
   size_t recordBytes() const override { return 8; }
   std::string signature() const override { return "failing"; }
-  void computeRange(const engine::TileView& t, size_t b, size_t e, unsigned char* out) const override {
+  void computeRange(const engine::TileView& t, const engine::TileRecords& out) const override {
     if (++ranges_ == 5) throw NumericalError("a failing range");
-    std::memset(out, 0, (e - b) * 8);
+    std::memset(out[out.begin()], 0, (out.end() - out.begin()) * 8);
   }
 
  private:

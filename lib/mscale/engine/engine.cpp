@@ -173,7 +173,8 @@ class SpilledTileSteps final : public TileSteps {
       // A signal stops a tile within one range (256 points at most): the unfinished tile is
       // not journaled, so --resume recomputes it.
       checkInterrupt();
-      stage_.computeRange(view, r.begin(), r.end(), work.records.data() + r.begin() * recordBytes_);
+      stage_.computeRange(view, TileRecords(work.records.data() + r.begin() * recordBytes_, r.begin(), r.end(),
+                                            recordBytes_));
     });
   }
 

@@ -52,12 +52,10 @@ static NormalRecord normalRecord(const spatial::KdTree& tree, const double* xyz,
   return r;
 }
 
-void NormalStage::computeRange(const engine::TileView& tile, size_t begin, size_t end, unsigned char* out) const {
+void NormalStage::computeRange(const engine::TileView& tile, const engine::TileRecords& out) const {
   std::vector<spatial::Neighbor> nb;
-  for (size_t i = begin; i < end; ++i) {
-    const NormalRecord r = normalRecord(tile.tree, tile.points.positions.data(), i, p_, support_, nb);
-    std::memcpy(out + (i - begin) * sizeof r, &r, sizeof r);
-  }
+  for (size_t i = out.begin(); i < out.end(); ++i)
+    out.store(i, normalRecord(tile.tree, tile.points.positions.data(), i, p_, support_, nb));
 }
 
 static bool wantsMst(const NormalParams& p) { return !p.viewpoint && p.cellSpacings > 0; }

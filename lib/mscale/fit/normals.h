@@ -44,7 +44,7 @@ class NormalStage final : public engine::TileStage {
   engine::StageNeeds needs() const override;
   size_t recordBytes() const override { return sizeof(NormalRecord); }
   std::string signature() const override;
-  void computeRange(const engine::TileView& tile, size_t begin, size_t end, unsigned char* out) const override;
+  void computeRange(const engine::TileView& tile, const engine::TileRecords& out) const override;
   double support() const { return support_; }
   const NormalParams& params() const { return p_; }
 

@@ -75,7 +75,7 @@ int subsampleLevel(uint64_t id) {
 
 /// The points a tile's fits read, on subsample layers j = 0 (all points) to 4: positions,
 /// unit normals and a tree per layer (layer 0 uses the tile's tree and positions).
-struct TileLayers {
+struct TileLayers final : engine::TileContext {
   struct Layer {
     std::vector<double> xyz;  // empty for layer 0
     std::vector<double> unitNormals;
@@ -88,7 +88,7 @@ struct TileLayers {
 };
 }  // namespace
 
-std::shared_ptr<const void> AnalyzeStage::prepareTile(const engine::TileView& tile) const {
+std::shared_ptr<const engine::TileContext> AnalyzeStage::prepareTile(const engine::TileView& tile) const {
   auto data = std::make_shared<TileLayers>();
   const PointSet& pts = tile.points;
   auto& base = data->layers[0];
@@ -126,11 +126,12 @@ std::string AnalyzeStage::signature() const {
   return b;
 }
 
-void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size_t end, unsigned char* out) const {
+void AnalyzeStage::computeRange(const engine::TileView& tile, const engine::TileRecords& out) const {
+  const size_t begin = out.begin(), end = out.end();
   const size_t L = t_.size();
   const fit::ScaleSweep& sweep = *sweep_;
   const double* xyz = tile.points.positions.data();
-  const auto& layers = static_cast<const TileLayers*>(tile.context)->layers;
+  const auto& layers = tile.contextAs<TileLayers>().layers;
   // Per point and layer one neighbour set (runs of nearby points, Morton-sorted in the tile,
   // share one tree query), in q's frame and ring order: layer 0 serves the sweep, and prefixes
   // serve nearly every fit of the projections; a fit reaching further queries the layer's tree
@@ -150,7 +151,7 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, size_t begin, size
   proj.reach = support_;
   const size_t rec = recordBytes();
   for (size_t i = begin; i < end; ++i) {
-    unsigned char* r = out + (i - begin) * rec;
+    unsigned char* r = out[i];
     std::memset(r, 0, rec);
     const double* q = xyz + 3 * i;
     for (size_t j = 0; j < 5; ++j) {

@@ -52,8 +52,8 @@ class AnalyzeStage final : public engine::TileStage {
   engine::StageNeeds needs() const override;
   size_t recordBytes() const override { return 24 + kPerScaleBytes * t_.size(); }
   std::string signature() const override;
-  std::shared_ptr<const void> prepareTile(const engine::TileView& tile) const override;
-  void computeRange(const engine::TileView& tile, size_t begin, size_t end, unsigned char* out) const override;
+  std::shared_ptr<const engine::TileContext> prepareTile(const engine::TileView& tile) const override;
+  void computeRange(const engine::TileView& tile, const engine::TileRecords& out) const override;
 
   const std::vector<double>& scales() const { return t_; }
 
