@@ -58,16 +58,17 @@ def read(path: str) -> Cloud:
 
 def analyze(points, normals=None, scales: int = 30, scale_min: Union[str, float] = "2x",
             scale_max: Union[str, float] = "30x", exact: bool = False,
-            projection_min_neighbours: float = 0, threads: int = 0, memory: str = "1G",
-            progress: Progress = None) -> Analysis:
+            projection_min_neighbours: float = 0, viewpoint=None, threads: int = 0,
+            memory: str = "1G", progress: Progress = None) -> Analysis:
     """The multi-scale analysis of seed 002 (`mscale analyze`): GLS fits at `scales` scales spread
     logarithmically from scale_min to scale_max (a length, or a multiple of the spacing: "2x"),
     the geometric variation nu, the pertinence beta and the displacement levels. Points without
-    normals get them as `mscale normals` gives them. The points stream through the tiled engine
+    normals get them as `mscale normals` gives them, oriented toward `viewpoint` when given (pass
+    Cloud.viewpoint for a PCD with a sensor origin, as the CLI does), else by MST. The points stream through the tiled engine
     within `memory`; its scratch goes to $TMPDIR. projection_min_neighbours > 0 opts into the
     subsampled projection (README); exact=True forces the exact one (the default)."""
     return _mscale._analyze(points, normals, scales, scale_min, scale_max, exact,
-                            projection_min_neighbours, threads, memory, progress)
+                            projection_min_neighbours, viewpoint, threads, memory, progress)
 
 
 def analyze_file(input: str, output: str, scales: int = 30, scale_min: Union[str, float] = "2x",

@@ -71,7 +71,8 @@ def normals(self) -> npt.NDArray[np.float32]: ...       # (N, 3)
 
 def analyze(points: npt.ArrayLike, normals: Optional[npt.ArrayLike] = None, scales: int = 30,
             scale_min: Union[str, float] = "2x", scale_max: Union[str, float] = "30x",
-            exact: bool = False, projection_min_neighbours: float = 0, threads: int = 0,
+            exact: bool = False, projection_min_neighbours: float = 0,
+            viewpoint: Optional[Sequence[float]] = None, threads: int = 0,
             memory: str = "1G", progress: Progress = None) -> Analysis: ...
 
 def analyze_file(input: str, output: str, scales: int = 30, scale_min: Union[str, float] = "2x",

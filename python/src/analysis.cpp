@@ -7,6 +7,7 @@
 #include "arrays.h"
 #include "bindings.h"
 #include "mscale/core/error.h"
+#include "mscale/io/scan_writer.h"
 #include "mscale/multiscale/analysis_store.h"
 #include "mscale/multiscale/analyze.h"
 #include "mscale/multiscale/edit.h"
@@ -69,9 +70,10 @@ multiscale::AnalyzeParams analyzeParams(size_t scales, const py::handle& scaleMi
 
 std::shared_ptr<Analysis> analyze(const py::object& points, const py::object& normals, size_t scales,
                                   const py::object& scaleMin, const py::object& scaleMax, bool exact,
-                                  double projectionMinNeighbours, unsigned threads, const std::string& memory,
-                                  const py::object& progress) {
-  const auto params = analyzeParams(scales, scaleMin, scaleMax, exact, projectionMinNeighbours);
+                                  double projectionMinNeighbours, const py::object& viewpoint, unsigned threads,
+                                  const std::string& memory, const py::object& progress) {
+  auto params = analyzeParams(scales, scaleMin, scaleMax, exact, projectionMinNeighbours);
+  params.normals.viewpoint = viewpointOf(viewpoint);
   PointSet p = pointSet(points, normals, "points");
   ScratchFolder scratch;
   const auto e = engineOptions(threads, memory, scratch);
@@ -84,6 +86,7 @@ std::shared_ptr<Analysis> analyze(const py::object& points, const py::object& no
 }
 
 std::shared_ptr<Analysis> load(const std::string& path) {
+  const CallLock one;
   auto out = std::make_shared<Analysis>();
   py::gil_scoped_release release;
   out->a = multiscale::loadAnalysis(path);
@@ -212,6 +215,8 @@ py::dict analyzeFile(const std::string& input, const std::string& output, size_t
                      const std::string& memory, bool resume, const py::object& progress) {
   const auto params = analyzeParams(scales, scaleMin, scaleMax, exact, projectionMinNeighbours);
   if (output.size() < 3 || output.substr(output.size() - 3) != ".h5") throw py::value_error("the output must be a .h5 file");
+  if (threads > 1024) throw py::value_error("threads must be between 0 and 1024");
+  io::refuseInputAsOutput("output", output, {input});
   engine::EngineOptions e;
   e.threads = threads;
   e.memoryBytes = engine::parseMemoryBudget(memory, "memory");
@@ -267,17 +272,18 @@ index 0 the coarsest). Lengths are in the input's units.)")
                " scales, from " + a.source + ">";
       })
       .def("save", [](const Analysis& a, const std::string& path) {
+             const CallLock one;
              py::gil_scoped_release release;
-             multiscale::saveAnalysis(path, a.a, io::StoreInfo{"python: mscale.Analysis.save('" + path + "')", "", a.source, 0});
+             multiscale::saveAnalysis(path, a.a, io::StoreInfo{"python: mscale.Analysis.save('" + path + "')", a.a.config, a.source, 0});
            }, py::arg("path"), "Writes the store `mscale analyze` writes (the same datasets, names and types).");
   m.def("_analyze", &analyze, py::arg("points"), py::arg("normals"), py::arg("scales"), py::arg("scale_min"),
-        py::arg("scale_max"), py::arg("exact"), py::arg("projection_min_neighbours"), py::arg("threads"),
-        py::arg("memory"), py::arg("progress"));
+        py::arg("scale_max"), py::arg("exact"), py::arg("projection_min_neighbours"), py::arg("viewpoint"),
+        py::arg("threads"), py::arg("memory"), py::arg("progress"));
   m.def("load", &load, py::arg("path"), "Reads an `mscale analyze` store (or one Analysis.save wrote) whole.");
   m.def("_pertinent_scales", &pertinentScales, py::arg("analysis"), py::arg("roi"), py::arg("k_max"), py::arg("seed"));
   py::class_<PyEqualizer>(m, "Equalizer", R"(Equalizer editing (seed 002 §5, Eq. 3): P(a) = P^L + sum_l (a_l - 1) D^l,
 one gain per band of levels; gains of 1 give the input back bit for bit.)")
-      .def(py::init<std::shared_ptr<Analysis>, const py::object&>(), py::arg("analysis"), py::arg("bands"),
+      .def(py::init<std::shared_ptr<Analysis>, const py::object&>(), py::arg("analysis").none(false), py::arg("bands"),
            "bands: a list of (first, last) level ranges or None (an empty band), e.g. pertinent_scales(a).bands")
       .def("apply", &PyEqualizer::apply, py::arg("gains"), py::arg("roi") = py::none(), py::arg("falloff") = py::none(),
            R"((N, 3) float64: the edited points for one gain per band. roi: as pertinent_scales; the edit

@@ -1,6 +1,9 @@
 #include "points.h"
 
 #include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
 
 #include "arrays.h"
 #include "mscale/io/memory_reader.h"
@@ -36,6 +39,18 @@ std::vector<Triangle> triangles(const py::handle& faces, size_t n) {
       t[i][k] = uint32_t(x);
     }
   return t;
+}
+
+std::optional<std::array<double, 3>> viewpointOf(const py::handle& viewpoint) {
+  if (viewpoint.is_none()) return std::nullopt;
+  std::vector<double> v;
+  try {
+    v = viewpoint.cast<std::vector<double>>();
+  } catch (const py::cast_error&) {
+  }
+  if (v.size() != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
+    throw py::value_error("viewpoint must be three finite numbers (x, y, z)");
+  return std::array<double, 3>{v[0], v[1], v[2]};
 }
 
 engine::EngineOptions engineOptions(unsigned threads, const std::string& memory, const ScratchFolder& scratch) {

@@ -2,6 +2,8 @@
 #pragma once
 #include <pybind11/pybind11.h>
 
+#include <array>
+#include <optional>
 #include <string>
 
 #include "mscale/core/point_set.h"
@@ -18,6 +20,9 @@ PointSet pointSet(const py::handle& points, const py::handle& normals, const cha
 
 /// Faces (F, 3) of integers, checked against n vertices (ValueError naming the face).
 std::vector<Triangle> triangles(const py::handle& faces, size_t n);
+
+/// None, or three finite numbers (x, y, z): a viewpoint normals are oriented toward.
+std::optional<std::array<double, 3>> viewpointOf(const py::handle& v);
 
 /// The engine options of a call: threads (0: all cores), a memory budget ("1G"), the scratch.
 engine::EngineOptions engineOptions(unsigned threads, const std::string& memory, const ScratchFolder& scratch);

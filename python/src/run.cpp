@@ -45,6 +45,7 @@ class SigintToInterrupt {
     if (!active_) return;
     struct sigaction sa{};
     sa.sa_handler = interruptLibrary;
+    sa.sa_flags = SA_RESTART;  // as the CLI's handler: a read in progress completes, then the check stops the run
     sigemptyset(&sa.sa_mask);
     active_ = ::sigaction(SIGINT, &sa, &previous_) == 0;
   }
@@ -57,9 +58,23 @@ class SigintToInterrupt {
   struct sigaction previous_{};
 };
 
+std::mutex g_callMutex;                // one library call at a time (see CallLock)
+thread_local bool t_inCallback = false;  // this thread runs a progress callback of a call
+
 }  // namespace
 
+CallLock::CallLock() {
+  if (t_inCallback)
+    throw py::value_error("an mscale function was called from a progress callback of another mscale call; "
+                          "mscale runs one call at a time");
+  py::gil_scoped_release release;  // another thread's call may need the GIL to finish
+  lock_ = std::unique_lock<std::mutex>(g_callMutex);
+}
+
 void runReleased(unsigned threads, const py::object& progress, const std::function<void()>& work) {
+  const CallLock one;
+  const auto threading = py::module_::import("threading");
+  const bool mainThread = threading.attr("current_thread")().is(threading.attr("main_thread")());
   const bool report = !progress.is_none();
   auto state = std::make_shared<ProgressState>();
   if (report)
@@ -68,8 +83,6 @@ void runReleased(unsigned threads, const py::object& progress, const std::functi
       state->label = label, state->done = done, state->total = total, state->changed = true;
     });
   clearInterrupt();
-  const auto threading = py::module_::import("threading");
-  const bool mainThread = threading.attr("current_thread")().is(threading.attr("main_thread")());
   // The callback runs on a thread of its own, with the GIL, while this one computes without it.
   std::atomic<bool> ended{false};
   std::exception_ptr callbackFailure;
@@ -83,9 +96,12 @@ void runReleased(unsigned threads, const py::object& progress, const std::functi
       label = state->label, done = state->done, total = state->total;
     }
     py::gil_scoped_acquire gil;
+    t_inCallback = true;
     try {
       progress(label, done, total);
-    } catch (...) {  // an exception in the callback stops the run and is raised in its place
+      t_inCallback = false;
+    } catch (...) {
+      t_inCallback = false;  // an exception in the callback stops the run and is raised in its place
       if (!callbackFailure) callbackFailure = std::current_exception();
       requestInterrupt();
     }
@@ -114,21 +130,23 @@ void runReleased(unsigned threads, const py::object& progress, const std::functi
     ended = true;
     if (reporter.joinable()) reporter.join();
   }
+  if (report && !failure && !callbackFailure) deliver();  // the final counts
   setProgressObserver(nullptr);
   const bool interrupted = interruptRequested();
   clearInterrupt();
   if (callbackFailure) std::rethrow_exception(callbackFailure);
-  if (report) deliver();  // the final counts
   if (failure) {
-    if (interrupted) {
-      try {
-        std::rethrow_exception(failure);
-      } catch (const Interrupted&) {
-        PyErr_SetNone(PyExc_KeyboardInterrupt);
-        throw py::error_already_set();
-      }
+    try {
+      std::rethrow_exception(failure);
+    } catch (const Interrupted&) {
+      if (!interrupted) throw;
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
+      throw py::error_already_set();
     }
-    std::rethrow_exception(failure);
+  }
+  if (interrupted) {  // Ctrl-C after the run's last check: raised, as Python would have, not lost
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
   }
 }
 

@@ -3,6 +3,8 @@
 #pragma once
 #include <pybind11/pybind11.h>
 
+#include <functional>
+#include <mutex>
 #include <string>
 
 namespace mscale::python {
@@ -15,6 +17,18 @@ namespace py = pybind11;
 /// called every 50 ms at most, on a thread of its own holding the GIL; an exception it raises
 /// stops the run and is raised in the run's place.
 void runReleased(unsigned threads, const py::object& progress, const std::function<void()>& work);
+
+/// Held for the length of a library call: mscale's interrupt flag, progress observer, TBB
+/// thread limit and HDF5 (Debian's libhdf5 is not thread-safe) are process-wide, so calls from
+/// several Python threads run one after another. A call from inside a progress callback is
+/// refused (ValueError): it would wait for the call that runs the callback.
+class CallLock {
+ public:
+  CallLock();
+
+ private:
+  std::unique_lock<std::mutex> lock_;
+};
 
 /// A scratch folder under $TMPDIR for the engine's tiles, removed with the object.
 class ScratchFolder {

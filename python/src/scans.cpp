@@ -73,12 +73,7 @@ py::tuple normals(const py::object& points, unsigned k, const py::object& radius
     np.maxRadius = maxRadius.cast<double>();
     if (!(np.maxRadius > 0)) throw py::value_error("max_radius must be > 0 (None: 10 x the spacing)");
   }
-  if (!viewpoint.is_none()) {
-    const auto v = viewpoint.cast<std::vector<double>>();
-    if (v.size() != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
-      throw py::value_error("viewpoint must be three finite numbers (x, y, z)");
-    np.viewpoint = std::array<double, 3>{v[0], v[1], v[2]};
-  }
+  np.viewpoint = viewpointOf(viewpoint);
   if (!(orientCell >= 0)) throw py::value_error("orient_cell must be >= 0");
   np.cellSpacings = orientCell;
   np.recompute = true;
@@ -124,7 +119,7 @@ py::tuple synthesize(const std::string& shape, uint64_t n, double noise, uint64_
                      double dimpleRadius, double dimpleDepth, double bumpAmplitude, double bumpFrequency) {
   synth::ShapeParams p;
   p.shape = shape;
-  if (n == 0) throw py::value_error("n must be positive");
+  if (n == 0 || n > (uint64_t(1) << 32)) throw py::value_error("n must be between 1 and 2^32");
   p.points = n, p.noise = noise, p.seed = seed;
   if (sampling != "uniform" && sampling != "jittered") throw py::value_error("sampling must be 'uniform' or 'jittered'");
   p.sampling = sampling == "uniform" ? synth::Sampling::Uniform : synth::Sampling::Jittered;

@@ -294,3 +294,34 @@ def test_an_exception_in_the_progress_callback_stops_the_run(bun000):
         mscale.analyze(mscale.read(str(bun000)).points, None, scales=30, threads=1, progress=fail)
     assert len(calls) == 1  # the first report stopped it
     assert len(mscale.analyze(np.random.default_rng(2).random((400, 3)), None, scales=3)) == 400  # the next call runs
+
+
+def test_a_pcd_viewpoint_orients_as_the_cli(tmp_path):
+    scan = data("scans/office1_kinect.pcd")
+    c = mscale.read(str(scan))
+    assert c.viewpoint is not None  # an organized Kinect cloud: its sensor origin
+    cli("analyze", scan, "-o", tmp_path / "k.h5", "--scales", 3, "--quiet")
+    a = mscale.analyze(c.points, None, scales=3, viewpoint=c.viewpoint)
+    with h5py.File(tmp_path / "k.h5") as f:
+        assert same_bits(a.normals, f["/points/normal"][()]) and same_bits(a.beta, f["/pertinence/beta"][()])
+    a.save(str(tmp_path / "py.h5"))
+    with h5py.File(tmp_path / "py.h5") as g, h5py.File(tmp_path / "k.h5") as f:
+        assert g.attrs["config"] == f.attrs["config"]  # the effective [analyze] table
+
+
+def test_misuse_raises_instead_of_crashing():
+    with pytest.raises(TypeError):
+        mscale.Equalizer(None, [(0, 1)])
+    with pytest.raises(ValueError, match="n must be between 1 and 2"):
+        mscale.synth("sphere", n=6148914691236517206)
+
+
+def test_calls_from_threads_run_one_after_another_and_callbacks_cannot_reenter():
+    from concurrent.futures import ThreadPoolExecutor
+    clouds = [mscale.synth("sphere", n=3000, seed=s)[0] for s in (1, 2, 3)]
+    with ThreadPoolExecutor(3) as pool:
+        results = list(pool.map(lambda p: mscale.normals(p)[0], clouds))
+    for p, n in zip(clouds, results):
+        assert same_bits(n, mscale.normals(p)[0])
+    with pytest.raises(ValueError, match="called from a progress callback"):
+        mscale.normals(clouds[0], progress=lambda *a: mscale.normals(clouds[1]))

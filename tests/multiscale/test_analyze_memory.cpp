@@ -18,7 +18,7 @@ namespace {
 
 template <class T>
 bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(T) * a.size()) == 0;
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), sizeof(T) * a.size()) == 0);
 }
 
 void expectSameArrays(const multiscale::AnalysisArrays& a, const multiscale::AnalysisArrays& b, const std::string& what) {

@@ -40,6 +40,7 @@ class Job {
   /// messages. The run is the file run's, bit for bit; only --resume is refused, since arrays
   /// have no identity a journal could check.
   Job(const PointSet& points, std::string name, EngineOptions options);
+  Job(const PointSet&& points, std::string name, EngineOptions options) = delete;  // would dangle
   ~Job();
   /// Pass 1: streams the input once: count, bounds, spacing sample, occupancy; copies the
   /// positions (and normals) into the work folder in input order.

@@ -13,6 +13,7 @@ namespace mscale::io {
 /// are; ids are renumbered 0..N-1 like every reader's. The base class drops NaN points, which
 /// would shift rows against the caller's arrays: callers refuse them first (requireFinite).
 std::unique_ptr<ScanReader> readMemory(const PointSet& points, const std::string& name);
+std::unique_ptr<ScanReader> readMemory(const PointSet&& points, const std::string& name) = delete;  // would dangle
 
 /// InputError naming `name` and the first point with a NaN or infinite coordinate, and for a
 /// face index out of range; UsageError when normals or attributes have not one row per point.

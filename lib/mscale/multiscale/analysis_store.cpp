@@ -71,6 +71,7 @@ void saveAnalysis(const std::string& path, const AnalysisArrays& a, const io::St
   for (const auto& at : a.points.attributes) columns.emplace_back(at.name, at.type);
   io::StoreInfo i = info;
   i.pointCount = a.size();
+  if (i.config.empty()) i.config = a.config;
   AnalysisStoreWriter w(path, i, a.t, a.spacing, columns, !a.normalStatus.empty(), a.points.faces);
   w.write(a);
   w.commit();
@@ -86,6 +87,7 @@ AnalysisArrays loadAnalysis(const std::string& path) {
   AnalysisArrays a;
   a.t = checked.t;
   a.spacing = checked.spacing;
+  if (r.hasAttribute("/", "config")) a.config = r.stringAttribute("/", "config");
   a.points.positions = checked.positions;
   a.points.normals = r.readFloat("/points/normal");
   if (r.has("/points/normal_status")) {

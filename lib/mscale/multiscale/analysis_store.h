@@ -25,6 +25,7 @@ struct AnalysisArrays {
   std::vector<float> eta;            // /gls/eta, N x L x 3
   std::vector<float> tau, kappa, variation, beta;  // /gls/{tau,kappa,variation}, /pertinence/beta, N x L
   std::vector<uint8_t> status;       // /gls/status, N x L (bits: AnalyzeStage)
+  std::string config;                // the effective [analyze] table (root attribute `config`)
 
   size_t size() const { return points.size(); }
   size_t levels() const { return t.size(); }
@@ -52,7 +53,8 @@ class AnalysisStoreWriter {
   uint64_t row_ = 0;
 };
 
-/// Writes `a` as a whole store (the CLI's layout, with `info` as provenance).
+/// Writes `a` as a whole store (the CLI's layout, with `info` as provenance; a.config when
+/// info.config is empty).
 void saveAnalysis(const std::string& path, const AnalysisArrays& a, const io::StoreInfo& info);
 
 /// Reads a whole analyze store: InputError naming the file and the dataset for anything that is

@@ -368,6 +368,7 @@ AnalysisArrays analyzePoints(const PointSet& points, const AnalyzeParams& params
   const size_t L = stage.scales().size();
   a.t = stage.scales();
   a.spacing = s.spacing;
+  a.config = analyzeConfigText(params, a.t, s.spacing);
   a.resize(s.points, L);
   a.points.ids.resize(s.points);
   a.points.attributes = source->attributes;
