@@ -113,6 +113,7 @@ mscale_module(io
     scan_reader.cpp
     scan_writer.cpp
     store_attributes.cpp
+    store_layout.cpp
     text_readers.cpp
   PUBLIC mscale_core
   PRIVATE HDF5::HDF5 PkgConfig::mscale_deflate TBB::tbb)
@@ -160,10 +161,9 @@ mscale_module(plot
 
 mscale_module(multiscale
   SOURCES
-    analysis_store.cpp
+    analysis_arrays.cpp
     analyze.cpp
     edit.cpp
-    edit_output.cpp
     equalizer.cpp
     pertinence.cpp
     pertinent_scales.cpp
@@ -193,12 +193,11 @@ mscale_module(ricci
 mscale_module(igss
   SOURCES
     descriptor.cpp
-    igss_store.cpp
     keypoints.cpp
     pipeline.cpp
     saliency.cpp
     scale_space.cpp
-  PUBLIC mscale_ricci mscale_io)
+  PUBLIC mscale_ricci)
 
 mscale_module(simplify
   SOURCES
@@ -209,11 +208,10 @@ mscale_module(simplify
 mscale_module(volume
   SOURCES
     curvature.cpp
-    curvature_store.cpp
     integral_invariants.cpp
     solid_columns.cpp
     vdb_solid.cpp
-  PUBLIC mscale_mesh mscale_io mscale_spatial TBB::tbb
+  PUBLIC mscale_mesh mscale_spatial TBB::tbb
   PRIVATE OpenVDB::openvdb)
 
 mscale_module(salient
@@ -225,6 +223,21 @@ mscale_module(salient
     surface_descriptors.cpp
     viewpoints.cpp
   PUBLIC mscale_volume mscale_plot TBB::tbb)
+
+# Run and write (DESIGN §1): what the CLI and Python call; the one module above the algorithms
+# that writes files. HDF5 itself stays behind io.
+mscale_module(app
+  SOURCES
+    analysis_file.cpp
+    analysis_store.cpp
+    analyze_run.cpp
+    curvature_store.cpp
+    edit_output.cpp
+    export_fields.cpp
+    igss_store.cpp
+    normals_run.cpp
+    salient_outputs.cpp
+  PUBLIC mscale_multiscale mscale_salient mscale_igss mscale_io)
 
 # mscale::mscale, every module.
 get_property(MSCALE_MODULES GLOBAL PROPERTY MSCALE_MODULES)
@@ -299,16 +312,21 @@ mscale_test(engine     LIBS mscale_engine mscale_synth SOURCES test_engine.cpp t
 mscale_test(fit        LIBS mscale_fit mscale_synth SOURCES test_gls.cpp test_normals.cpp)
 mscale_test(synth      LIBS mscale_synth SOURCES test_synth.cpp)
 mscale_test(plot       LIBS mscale_plot mscale_test_figures SOURCES test_plot.cpp)
-mscale_test(multiscale LIBS mscale_multiscale mscale_synth mscale_test_figures
+# The multiscale tests read and write analysis stores through app (openAnalysis, saveAnalysis).
+mscale_test(multiscale LIBS mscale_multiscale mscale_app mscale_synth mscale_test_figures
                        SOURCES test_analyze.cpp test_analyze_memory.cpp test_edit_outputs.cpp test_pertinence.cpp test_scales.cpp)
 # The mesh and ricci tests read their meshes with io::readScan.
 mscale_test(mesh       LIBS mscale_mesh mscale_io SOURCES test_mesh.cpp)
 mscale_test(ricci      LIBS mscale_ricci mscale_io SOURCES test_jacobian.cpp test_ricci.cpp)
-mscale_test(igss       LIBS mscale_igss SOURCES test_descriptor.cpp test_igss.cpp)
+# The igss, volume and simplify tests read meshes and the CLI's stores with io.
+mscale_test(igss       LIBS mscale_igss mscale_io SOURCES test_descriptor.cpp test_igss.cpp)
 # Saliency-weighted simplification takes its weights from the IGSS pipeline.
-mscale_test(simplify   LIBS mscale_simplify mscale_igss SOURCES test_simplify.cpp)
-mscale_test(volume     LIBS mscale_volume SOURCES test_curvature_cli.cpp test_integral_invariants.cpp test_vdb_reference.cpp)
-mscale_test(salient    LIBS mscale_salient mscale_test_figures SOURCES test_salient.cpp test_salient_config.cpp)
+mscale_test(simplify   LIBS mscale_simplify mscale_igss mscale_io SOURCES test_simplify.cpp)
+mscale_test(volume     LIBS mscale_volume mscale_io SOURCES test_curvature_cli.cpp test_integral_invariants.cpp test_vdb_reference.cpp)
+# The salient tests check the colours of the views app writes.
+mscale_test(salient    LIBS mscale_salient mscale_app mscale_test_figures SOURCES test_salient.cpp test_salient_config.cpp)
+# The store layout against the stores the CLI writes and docs/hdf5-layout.md.
+mscale_test(app        LIBS mscale_app SOURCES test_store_layout.cpp)
 # mscale/pcl.h is header-only over core; its test estimates normals, hence fit.
 mscale_test(pcl        LIBS mscale_fit SOURCES test_pcl.cpp)
 target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE})

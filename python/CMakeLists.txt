@@ -15,7 +15,8 @@ pybind11_add_module(mscale_python MODULE NO_EXTRAS
   src/points.cpp
   src/scans.cpp
   src/analysis.cpp
-  src/meshes.cpp)
+  src/meshes.cpp
+  src/salient.cpp)
 target_link_libraries(mscale_python PRIVATE mscale TBB::tbb)
 set_target_properties(mscale_python PROPERTIES OUTPUT_NAME _mscale LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 

@@ -15,6 +15,8 @@
 # - "mscale/<other>/..." needs mscale_<other>; a few third-party headers need their target
 #   (TBB, Eigen, HDF5, cairo, OpenVDB, METIS, libdeflate); other includes are not checked.
 # A module may also not include a folder that is not a module.
+# And the algorithm modules compute, they do not write files (DESIGN §1): only io itself and app,
+# the run-and-write layer above them, include the HDF5 store (mscale/io/hdf5_store.h).
 cmake_minimum_required(VERSION 3.20)
 foreach(v SOURCE_DIR DEPS_FILE)
   if(NOT DEFINED ${v})
@@ -98,8 +100,19 @@ foreach(e IN LISTS entries)
   endif()
 endforeach()
 
+set(store_users io app)
 set(checked 0)
 foreach(m IN LISTS MSCALE_MODULES)
+  if(NOT m IN_LIST store_users)
+    file(GLOB own ${SOURCE_DIR}/lib/mscale/${m}/*.cpp ${SOURCE_DIR}/lib/mscale/${m}/*.h)
+    foreach(f IN LISTS own)
+      file(STRINGS ${f} store_includes REGEX "#[ \t]*include[ \t]*[<\"]mscale/io/hdf5_store.h[>\"]")
+      if(store_includes)
+        file(RELATIVE_PATH rel ${SOURCE_DIR} ${f})
+        list(APPEND problems "${rel}: includes <mscale/io/hdf5_store.h>: only io and app read and write stores")
+      endif()
+    endforeach()
+  endif()
   reachable(for_sources mscale_${m} ${MSCALE_PUBLIC_${m}} ${MSCALE_PRIVATE_${m}})
   reachable(for_headers mscale_${m} ${MSCALE_PUBLIC_${m}})
   file(GLOB sources ${SOURCE_DIR}/lib/mscale/${m}/*.cpp)

@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "engine_options.h"
+#include "mscale/app/analyze_run.h"
 #include "mscale/core/config.h"
 #include "mscale/core/error.h"
 #include "mscale/multiscale/analyze.h"
@@ -60,7 +61,7 @@ int cmdAnalyze(int argc, char** argv) {
                      std::to_string(p.scaleMin.value) + " and " + std::to_string(p.scaleMax.value) + ")");
   const auto eopt = engineOptions(o, out);
   const auto claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")});
-  const auto rep = multiscale::runAnalyze(o.get("IN"), out, p, eopt, o.commandLine());
+  const auto rep = app::runAnalyze(o.get("IN"), out, p, eopt, o.commandLine());
   if (!o.on("quiet")) {
     const uint64_t total = rep.points * rep.scales.size();
     std::fprintf(stderr,

@@ -10,7 +10,7 @@
 #include "mscale/core/progress.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
-#include "mscale/volume/curvature_store.h"
+#include "mscale/app/curvature_store.h"
 #include "options.h"
 
 namespace mscale::cli {
@@ -69,7 +69,7 @@ int cmdCurvature(int argc, char** argv) {
                 "\nvoxels_per_radius = " + std::to_string(opt.voxelsPerRadius) + "\nengine = \"" + engine + "\"\n";
   info.input = input;
   info.pointCount = mesh.size();
-  volume::writeCurvatureStore(output, info, mesh, field);
+  app::writeCurvatureStore(output, info, mesh, field);
   if (!o.on("quiet")) {
     std::printf("curvature: %zu vertices, %zu faces; unit box scale %.6g\n", mesh.size(), mesh.faces.size(), field.unitScale);
     for (size_t r = 0; r < field.radii.size(); ++r)

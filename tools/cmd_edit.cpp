@@ -7,7 +7,8 @@
 #include "mscale/core/units.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/multiscale/edit.h"
-#include "mscale/multiscale/edit_output.h"
+#include "mscale/app/analysis_file.h"
+#include "mscale/app/edit_output.h"
 #include "options.h"
 
 namespace mscale::cli {
@@ -49,7 +50,7 @@ int cmdEdit(int argc, char** argv) {
   std::vector<std::pair<std::string, std::string>> outputs{{"-o", o.get("output")}};
   if (o.has("h5")) outputs.emplace_back("--h5", o.get("h5"));
   const auto claim = claimOutputs(outputs, {o.get("FILE"), o.get("bands"), regionFile(o.get("roi"))});
-  const auto a = multiscale::openAnalysis(o.get("FILE"));
+  const auto a = app::openAnalysis(o.get("FILE"));
   multiscale::EditRequest q;
   q.region = multiscale::Region::parse(o.has("roi") ? o.get("roi") : "");
   q.falloff = o.has("falloff") ? o.getDouble("falloff") : a.t.front();
@@ -63,14 +64,14 @@ int cmdEdit(int argc, char** argv) {
     if (o.has("bands")) {
       q.bands = multiscale::readBandsJson(o.get("bands"));
     } else {
-      const auto r = multiscale::regionScales(a, q.region, clusterParams(o));
+      const auto r = app::regionScales(a, q.region, clusterParams(o));
       if (!o.on("quiet")) printScales(a, r, stdout);
       q.bands = r.clusters.bands;
     }
   }
-  const auto e = multiscale::editSurface(a, q);
-  multiscale::writeEditPly(o.get("output"), a, q, e, o.commandLine());
-  if (o.has("h5")) multiscale::writeEditStore(o.get("h5"), a, q, e, o.commandLine());
+  const auto e = app::editSurface(a, q);
+  app::writeEditPly(o.get("output"), a, q, e, o.commandLine());
+  if (o.has("h5")) app::writeEditStore(o.get("h5"), a, q, e, o.commandLine());
   if (!o.on("quiet"))
     std::printf("edit: %zu points (%zu in %s), %zu bands -> %s (equalizer pass %.1f ms)\n", a.points(), e.regionPoints,
                 q.region.describe().c_str(), q.bands.size(), o.get("output").c_str(), 1e3 * e.applySeconds);

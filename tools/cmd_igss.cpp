@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 
 #include "commands.h"
+#include "mscale/app/igss_store.h"
 #include "mscale/core/error.h"
 #include "mscale/igss/pipeline.h"
 #include "mscale/io/scan_reader.h"
@@ -83,7 +84,7 @@ int cmdIgss(int argc, char** argv) {
                 "\"\nmin_t = " + number(minT) + "\nmin_response = " + number(minResponse) + "\n";
   info.input = input;
   info.pointCount = mesh.size();
-  igss::writeIgssStore(output, info, mesh, run);
+  app::writeIgssStore(output, info, mesh, run);
   if (!opt.quiet) {
     const auto& s = run.space;
     std::printf("igss: %zu vertices, %zu faces, %zu saved scales (t %.4g .. %.4g), flow %.2f s (%.3f s per step)\n",

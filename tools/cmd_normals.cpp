@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 
+#include "mscale/app/normals_run.h"
 #include "mscale/core/config.h"
 #include "mscale/core/error.h"
 #include "mscale/core/units.h"
@@ -73,7 +74,7 @@ int cmdNormals(int argc, char** argv) {
   const std::string out = o.get("output");
   const auto eopt = engineOptions(o, out);
   const auto claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")});
-  const auto rep = fit::runNormals(o.get("IN"), out, p, eopt, o.commandLine());
+  const auto rep = app::runNormals(o.get("IN"), out, p, eopt, o.commandLine());
   if (!o.on("quiet")) {
     std::fprintf(stderr,
                  "normals: %llu points -> %s\n  spacing %.6g, support %.6g, orientation %s (%zu cells, %zu components)\n"

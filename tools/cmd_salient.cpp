@@ -8,6 +8,7 @@
 #include <tbb/global_control.h>
 
 #include "commands.h"
+#include "mscale/app/salient_outputs.h"
 #include "mscale/core/config.h"
 #include "mscale/core/error.h"
 #include "mscale/io/scan_reader.h"
@@ -153,7 +154,7 @@ int cmdSalient(int argc, char** argv) {
                 "\nrender_resolution = " + std::to_string(opt.renderResolution) + "\n";
   info.input = input;
   info.pointCount = mesh.size();
-  salient::writeSalientOutputs(dir, info, mesh, run, opt);
+  app::writeSalientOutputs(dir, info, mesh, run, opt);
   if (!opt.quiet) {
     std::printf("salient: visibility from %zu viewpoints %.2f s\n", opt.viewpoints, run.visibilitySeconds);
     for (size_t s = 0; s < run.scales.size(); ++s) {

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "mscale/app/analysis_file.h"
 #include "mscale/core/error.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/multiscale/pertinent_scales.h"
@@ -78,12 +79,12 @@ int cmdScales(int argc, char** argv) {
   if (o.has("plot")) outputs.emplace_back("--plot", o.get("plot"));
   const auto claim = claimOutputs(outputs, {o.get("FILE"), regionFile(o.get("roi"))});
   const auto roi = multiscale::Region::parse(o.has("roi") ? o.get("roi") : "");
-  const auto a = multiscale::openAnalysis(o.get("FILE"));
-  const auto r = multiscale::regionScales(a, roi, params);
+  const auto a = app::openAnalysis(o.get("FILE"));
+  const auto r = app::regionScales(a, roi, params);
   if (o.has("json")) {
     io::writeTextFile(o.get("json"), multiscale::scalesJson(a, r));  // no half JSON under the name
   }
-  if (o.has("plot")) multiscale::writeScalesFigure(o.get("plot"), a, r);
+  if (o.has("plot")) app::writeScalesFigure(o.get("plot"), a, r);
   if (!o.on("quiet")) printScales(a, r, stdout);
   return 0;
 }

@@ -4,7 +4,8 @@
 
 #include "commands.h"
 #include "mscale/core/error.h"
-#include "mscale/igss/igss_store.h"
+#include "mscale/app/igss_store.h"
+#include "mscale/igss/saliency.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/simplify/quadric_simplify.h"
@@ -42,7 +43,7 @@ int cmdSimplify(int argc, char** argv) {
   const mesh::SurfaceMesh m(p.size(), p.faces, input, mesh::SurfaceMesh::Isolated::Ignore);
   simplify::SimplifyOptions opt;
   opt.targetFaces = size_t(F);
-  if (o.has("saliency")) opt.vertexWeights = igss::simplificationWeights(igss::readSaliency(o.get("saliency"), p.size()), lambda);
+  if (o.has("saliency")) opt.vertexWeights = igss::simplificationWeights(app::readSaliency(o.get("saliency"), p.size()), lambda);
   const auto r = simplify::simplifyByQuadrics(p.positions, m, opt);
   PointSet out;
   out.positions = r.positions;

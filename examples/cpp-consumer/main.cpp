@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include "mscale/app/analyze_run.h"
 #include "mscale/core/error.h"
 #include "mscale/fit/normals.h"
 #include "mscale/io/scan_reader.h"
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
     engine.workDir = output + ".work";
     engine.quiet = true;
     const mscale::multiscale::AnalyzeReport report =
-        mscale::multiscale::runAnalyze(input, output, mscale::multiscale::AnalyzeParams{}, engine,
+        mscale::app::runAnalyze(input, output, mscale::multiscale::AnalyzeParams{}, engine,
                                        "mscale_consumer " + input + " " + output);
 
     std::printf("points %zu\nspacing %.6g\nstable normals %zu\n", points.size(), spacing, stable);

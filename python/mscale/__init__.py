@@ -21,11 +21,12 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _mscale
-from ._mscale import Analysis, Equalizer, load, normals, simplify, synth, write
+from ._mscale import Analysis, Equalizer, export, load, normals, simplify, synth, write
 
 __version__ = _mscale.__version__
 __all__ = ["Cloud", "read", "write", "normals", "analyze", "Analysis", "load", "Scales", "pertinent_scales",
-           "Equalizer", "Curvature", "curvature", "Igss", "igss", "simplify", "synth", "analyze_file"]
+           "Equalizer", "Curvature", "curvature", "Igss", "igss", "simplify", "synth", "analyze_file",
+           "Salient", "SalientScale", "salient", "export"]
 
 Progress = Optional[Callable[[str, int, int], Any]]
 
@@ -155,3 +156,41 @@ def igss(vertices, faces, steps: int = 200, dt: float = 0.01, save_every: int = 
     """Ricci flow of the mesh's circle-packing metric, keypoints and saliency (seed 000)."""
     return Igss(**_mscale._igss(vertices, faces, steps, dt, save_every, partitions, scheme,
                                 min_t, min_response, threads, progress))
+
+
+@dataclass
+class SalientScale:
+    """The salient features of one radius (seed 001 §4, `mscale salient`): saliency (V,) and
+    vertex_class (V,) int32 (-1 outside salient features) as in classes_s.ply; features (by
+    decreasing grade: grade, vertices, mean_curvature, concave, salient, class); classes (K of
+    Pham's f(K)); embedding (S, 2), the MDS of the salient features; view_directions (n, 3),
+    view_score (n,), view_order (n,) as in viewpoints_s.json. radius in input units."""
+    radius: float
+    saliency: np.ndarray
+    vertex_class: np.ndarray
+    features: List[Dict[str, Any]]
+    classes: int
+    embedding: np.ndarray
+    view_directions: np.ndarray
+    view_score: np.ndarray
+    view_order: np.ndarray
+
+
+@dataclass
+class Salient:
+    """Per radius, a SalientScale; up: the views' up axis ("+y") and up_rule, how it was chosen."""
+    scales: List[SalientScale]
+    up: str
+    up_rule: str
+
+
+def salient(vertices, faces, radii: Sequence[float] = (0.03, 0.1), absolute: bool = False,
+            curvature: str = "gaussian", viewpoints: int = 128, up: str = "auto", threads: int = 0,
+            progress: Progress = None) -> Salient:
+    """Multi-scale salient features of a closed triangle mesh (seed 001 §3-§4): curvature at each
+    radius (the unit box unless absolute), descriptors, features, their classes, and viewpoints
+    ranked by visible saliency. The bits of `mscale salient` for the same mesh and options."""
+    d = _mscale._salient(vertices, faces, [float(r) for r in radii], absolute, curvature, viewpoints, up,
+                         threads, progress)
+    return Salient([SalientScale(**s) for s in d["scales"]], d["up"], d["up_rule"])
+

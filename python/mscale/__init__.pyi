@@ -42,10 +42,7 @@ class Analysis:
     @property
     def points(self) -> npt.NDArray[np.float64]: ...        # (N, 3)
     @property
-    def write(path: str, points: npt.ArrayLike, normals: Optional[npt.ArrayLike] = None,
-          faces: Optional[npt.ArrayLike] = None, attributes: Dict[str, npt.ArrayLike] = ...) -> None: ...
-
-def normals(self) -> npt.NDArray[np.float32]: ...       # (N, 3)
+    def normals(self) -> npt.NDArray[np.float32]: ...       # (N, 3)
     @property
     def base(self) -> npt.NDArray[np.float64]: ...          # (N, 3)
     @property
@@ -145,3 +142,28 @@ def synth(shape: str, n: int = 100000, noise: float = 0.0, seed: int = 1, sampli
           amplitudes: Sequence[float] = (0.004, 0.02), dimples: int = 300, dimple_radius: float = 0.08,
           dimple_depth: float = 0.01, bump_amplitude: float = 0.05,
           bump_frequency: float = 6.0) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float32]]: ...
+
+class SalientScale:
+    radius: float                                  # absolute, input units
+    saliency: npt.NDArray[np.float64]              # (V,) S(F) / Size(F) of the feature holding the vertex
+    vertex_class: npt.NDArray[np.int32]            # (V,), -1 outside salient features
+    features: List[Dict[str, Any]]                 # by decreasing grade: grade, vertices, mean_curvature, concave, salient, class
+    classes: int
+    embedding: npt.NDArray[np.float64]             # (S, 2) classical MDS of the salient features
+    view_directions: npt.NDArray[np.float64]       # (n, 3) unit, from the model towards the eye
+    view_score: npt.NDArray[np.float64]            # (n,) visible saliency
+    view_order: npt.NDArray[np.uint32]             # (n,) views by decreasing score
+
+@dataclass
+class Salient:
+    scales: List[SalientScale]
+    up: str
+    up_rule: str
+
+def salient(vertices: npt.ArrayLike, faces: npt.ArrayLike, radii: Sequence[float] = (0.03, 0.1),
+            absolute: bool = False, curvature: str = "gaussian", viewpoints: int = 128, up: str = "auto",
+            threads: int = 0, progress: Progress = None) -> Salient: ...
+
+def export(file: str, output: str, fields: Union[None, str, Sequence[str]] = None,
+           scale: Optional[int] = None) -> None: ...
+

@@ -8,7 +8,8 @@
 #include "bindings.h"
 #include "mscale/core/error.h"
 #include "mscale/io/scan_writer.h"
-#include "mscale/multiscale/analysis_store.h"
+#include "mscale/app/analysis_store.h"
+#include "mscale/app/analyze_run.h"
 #include "mscale/multiscale/analyze.h"
 #include "mscale/multiscale/edit.h"
 #include "mscale/multiscale/equalizer.h"
@@ -89,7 +90,7 @@ std::shared_ptr<Analysis> load(const std::string& path) {
   const CallLock one;
   auto out = std::make_shared<Analysis>();
   py::gil_scoped_release release;
-  out->a = multiscale::loadAnalysis(path);
+  out->a = app::loadAnalysis(path);
   out->source = path;
   return out;
 }
@@ -225,7 +226,7 @@ py::dict analyzeFile(const std::string& input, const std::string& output, size_t
   e.workDir = output + ".work";
   const std::string command = "python: mscale.analyze_file('" + input + "', '" + output + "')";
   multiscale::AnalyzeReport rep;
-  runReleased(threads, progress, [&] { rep = multiscale::runAnalyze(input, output, params, e, command); });
+  runReleased(threads, progress, [&] { rep = app::runAnalyze(input, output, params, e, command); });
   return reportDict(rep);
 }
 
@@ -274,7 +275,7 @@ index 0 the coarsest). Lengths are in the input's units.)")
       .def("save", [](const Analysis& a, const std::string& path) {
              const CallLock one;
              py::gil_scoped_release release;
-             multiscale::saveAnalysis(path, a.a, io::StoreInfo{"python: mscale.Analysis.save('" + path + "')", a.a.config, a.source, 0});
+             app::saveAnalysis(path, a.a, io::StoreInfo{"python: mscale.Analysis.save('" + path + "')", a.a.config, a.source, 0});
            }, py::arg("path"), "Writes the store `mscale analyze` writes (the same datasets, names and types).");
   m.def("_analyze", &analyze, py::arg("points"), py::arg("normals"), py::arg("scales"), py::arg("scale_min"),
         py::arg("scale_max"), py::arg("exact"), py::arg("projection_min_neighbours"), py::arg("viewpoint"),

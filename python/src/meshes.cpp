@@ -4,7 +4,7 @@
 #include "arrays.h"
 #include "bindings.h"
 #include "mscale/core/progress.h"
-#include "mscale/igss/igss_store.h"
+#include "mscale/igss/saliency.h"
 #include "mscale/igss/pipeline.h"
 #include "mscale/mesh/surface_mesh.h"
 #include "mscale/simplify/quadric_simplify.h"

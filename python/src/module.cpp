@@ -25,4 +25,5 @@ PYBIND11_MODULE(_mscale, m) {
   mscale::python::bindScans(m);
   mscale::python::bindAnalysis(m);
   mscale::python::bindMeshes(m);
+  mscale::python::bindSalient(m);
 }

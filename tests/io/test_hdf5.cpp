@@ -177,7 +177,7 @@ TEST(StoreAttributes, ColumnsRoundTripInChunksAndFacesAreChecked) {
       for (auto& a : part) a.values = std::vector<double>(a.values.begin() + long(r0), a.values.begin() + long(r0 + rows));
       io::writeAttributeRows(w, columns, r0, rows, part);
     }
-    io::writeMeshFaces(w, faces, "triangles");
+    io::writeMeshFaces(w, faces);
     w.commit();
   }
   io::StoreReader r(dir + "/a.h5");

@@ -7,7 +7,7 @@
 #include "mscale/io/hdf5_store.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
-#include "mscale/multiscale/analysis_store.h"
+#include "mscale/app/analysis_store.h"
 #include "mscale/multiscale/analyze.h"
 #include "mscale/synth/shapes.h"
 #include "support/test_support.h"
@@ -60,7 +60,7 @@ TEST(AnalyzeMemory, EqualsTheCliBitwiseWithAndWithoutNormals) {
   for (const char* name : {"b", "bare"}) {
     const std::string in = dir + "/" + name + ".ply", out = dir + "/" + name + ".h5";
     ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + out + "' --scales 5 --scale-max 6x --quiet").exitCode, 0);
-    const auto cli = multiscale::loadAnalysis(out);
+    const auto cli = app::loadAnalysis(out);
     const PointSet& points = std::string(name) == "b" ? withNormals : bare;
     for (uint64_t tilePoints : {0ull, 700ull}) {
       engine::EngineOptions e;
@@ -92,8 +92,8 @@ TEST(AnalyzeMemory, SavedArraysAreTheStoreTheCliReads) {
   e.quiet = true;
   e.workDir = dir + "/work";
   const auto a = multiscale::analyzePoints(points, smallParams(), e);
-  multiscale::saveAnalysis(dir + "/a.h5", a, io::StoreInfo{"test", "", "memory", 0});
-  const auto b = multiscale::loadAnalysis(dir + "/a.h5");
+  app::saveAnalysis(dir + "/a.h5", a, io::StoreInfo{"test", "", "memory", 0});
+  const auto b = app::loadAnalysis(dir + "/a.h5");
   expectSameArrays(a, b, "saved and loaded");
   ASSERT_EQ(b.points.attributes.size(), 1u);
   EXPECT_EQ(b.points.attributes[0].type, ScalarType::UInt16);

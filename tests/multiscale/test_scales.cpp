@@ -11,6 +11,7 @@
 #include <fstream>
 #include <random>
 
+#include "mscale/app/analysis_file.h"
 #include "mscale/core/error.h"
 #include "mscale/io/hdf5_store.h"
 #include "mscale/io/scan_writer.h"
@@ -29,6 +30,10 @@
 
 using namespace mscale;
 using namespace mscale::multiscale;
+using mscale::app::editSurface;
+using mscale::app::medianVariation;
+using mscale::app::openAnalysis;
+using mscale::app::regionScales;
 
 namespace {
 

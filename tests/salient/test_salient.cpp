@@ -12,6 +12,7 @@
 
 #include "../volume/lathe.h"
 #include "mscale/io/scan_reader.h"
+#include "mscale/app/salient_outputs.h"
 #include "mscale/core/error.h"
 #include "mscale/plot/figure.h"
 #include "mscale/salient/pipeline.h"
@@ -380,15 +381,15 @@ TEST(SalientCli, WritesEveryOutputOnGargoyle) {
     // The view: render_resolution 512 plus the legend column, the title and the caption.
     const auto png = test::readPng(dir + "/out/view" + tag + ".png");
     ASSERT_TRUE(png.error.empty()) << png.error;
-    EXPECT_EQ(png.width, 512 + salient::kViewLegendWidth);
-    EXPECT_EQ(png.height, salient::kViewTitleHeight + 512 + salient::kViewCaptionHeight);
+    EXPECT_EQ(png.width, 512 + app::kViewLegendWidth);
+    EXPECT_EQ(png.height, app::kViewTitleHeight + 512 + app::kViewCaptionHeight);
     EXPECT_FALSE(png.uniform());
     // The legend's patches are flat: each class colour and "no feature" appear exactly.
     for (size_t c = 0; c < std::min<size_t>(k, 10); ++c) {
-      const auto col = salient::classColour(c);
+      const auto col = app::classColour(c);
       EXPECT_GT(png.count((uint32_t(col[0]) << 16) | (uint32_t(col[1]) << 8) | col[2]), 20u) << "class " << c;
     }
-    const auto none = salient::kNoFeatureColour;
+    const auto none = app::kNoFeatureColour;
     EXPECT_GT(png.count((uint32_t(none[0]) << 16) | (uint32_t(none[1]) << 8) | none[2]), 20u);
     // The embedding: well-formed XML, the title with the radius, the axes, a legend entry per
     // class with its count of features_s.json, every label drawn.

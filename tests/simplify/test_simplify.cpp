@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "mscale/igss/igss_store.h"
+#include "mscale/igss/saliency.h"
 #include "mscale/igss/pipeline.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/simplify/quadric_simplify.h"

@@ -53,6 +53,9 @@ class NormalStage final : public engine::TileStage {
   double support_ = 0;
 };
 
+/// Whether normals are oriented by MST propagation (Hoppe 1992): no viewpoint, a positive cell.
+bool wantsMst(const NormalParams& params);
+
 /// In-core normals of a whole PointSet (tests, small inputs, library users): the same kernel
 /// and orientation as the streamed run, hence the same bits.
 struct NormalResult {
@@ -67,20 +70,5 @@ NormalResult estimateNormals(const PointSet& points, const NormalParams& params,
 /// `engine.workDir` is the scan's scratch, removed when done).
 NormalResult normalsOfPoints(const PointSet& points, const NormalParams& params, const engine::EngineOptions& engine,
                              const std::string& name = "the arrays");
-
-/// Counts per status, for reports.
-struct NormalReport {
-  uint64_t points = 0, stable = 0, unstable = 0, undefined = 0, kept = 0;
-  size_t orientationCells = 0, orientationComponents = 0;
-  std::string orientation;  // "viewpoint", "mst", "none" or "input"
-  engine::RunStats engine;
-  double spacing = 0, support = 0;
-  double orientSeconds = 0, writeSeconds = 0;
-};
-
-/// `mscale normals IN -o OUT`: streams IN through the engine and writes OUT (.h5 store or
-/// .ply with nx ny nz and normal_status) under a temporary name, renamed when complete.
-NormalReport runNormals(const std::string& input, const std::string& output, const NormalParams& params,
-                        const engine::EngineOptions& engine, const std::string& commandLine);
 
 }  // namespace mscale::fit

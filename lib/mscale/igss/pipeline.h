@@ -2,9 +2,20 @@
 #pragma once
 #include <string>
 
-#include "mscale/igss/igss_store.h"
+#include <vector>
+
+#include "mscale/igss/keypoints.h"
+#include "mscale/igss/scale_space.h"
 
 namespace mscale::igss {
+
+struct IgssRun {
+  ScaleSpace space;
+  std::vector<Keypoint> keypoints;
+  std::vector<double> saliency;
+  std::string scheme;          // "implicit" or "explicit"
+  size_t partitions = 1;
+};
 
 struct IgssOptions {
   ScaleSpaceOptions flow;

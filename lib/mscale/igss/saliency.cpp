@@ -1,5 +1,6 @@
 #include "mscale/igss/saliency.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <tbb/blocked_range.h>
@@ -27,6 +28,15 @@ std::vector<double> saliencyMap(const mesh::IntrinsicGeometry& geo, const std::v
   for (const auto& phi : partial)
     for (size_t v = 0; v < V; ++v) out[v] = std::max(out[v], phi[v]);
   return out;
+}
+
+std::vector<double> simplificationWeights(const std::vector<double>& saliency, double lambda) {
+  double top = 0;
+  for (double s : saliency) top = std::max(top, s);
+  std::vector<double> w(saliency.size(), 1.0);
+  if (top > 0)
+    for (size_t v = 0; v < w.size(); ++v) w[v] = 1 + lambda * saliency[v] / top;
+  return w;
 }
 
 }  // namespace mscale::igss

@@ -537,6 +537,17 @@ std::vector<std::string> StoreReader::members(const std::string& group) const {
   return names;
 }
 
+std::vector<std::string> StoreReader::datasets() const {
+  std::vector<std::string> out;
+  auto visit = [](hid_t, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+    if (info->type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(data)->push_back(std::string("/") + name);
+    return 0;
+  };
+  if (H5Ovisit2(impl_->file, H5_INDEX_NAME, H5_ITER_INC, visit, &out, H5O_INFO_BASIC) < 0)
+    throw InputError(impl_->path, "cannot list the datasets");
+  return out;
+}
+
 std::vector<double> StoreReader::readDouble(const std::string& n, uint64_t r0, uint64_t r) const {
   return impl_->read<double>(n, r0, r, H5T_NATIVE_DOUBLE);
 }

@@ -78,6 +78,8 @@ class StoreReader {
   H5Type type(const std::string& name) const;
   /// Names of the members of a group, in creation order when the group tracks it, else by name.
   std::vector<std::string> members(const std::string& group) const;
+  /// Every dataset of the file, by path ("/gls/tau"), in name order.
+  std::vector<std::string> datasets() const;
   /// Reads rows [row0, row0 + rows) converted to double (or all rows with rows = UINT64_MAX).
   std::vector<double> readDouble(const std::string& name, uint64_t row0 = 0, uint64_t rows = UINT64_MAX) const;
   std::vector<float> readFloat(const std::string& name, uint64_t row0 = 0, uint64_t rows = UINT64_MAX) const;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "mscale/core/error.h"
+#include "mscale/io/store_layout.h"
 
 namespace mscale::io {
 
@@ -58,14 +59,14 @@ std::vector<Attribute> readAttributes(const StoreReader& r, const std::string& p
   return out;
 }
 
-void writeMeshFaces(StoreWriter& w, const std::vector<Triangle>& faces, const std::string& description) {
+void writeMeshFaces(StoreWriter& w, const std::vector<Triangle>& faces) {
   if (faces.empty()) return;
   const uint64_t F = faces.size();
   std::vector<int64_t> v(3 * F);
   for (size_t f = 0; f < F; ++f)
     for (size_t k = 0; k < 3; ++k) v[3 * f + k] = int64_t(faces[f][k]);
-  w.createDataset("/mesh/faces", H5Type::Int64, {F, 3}, description);
-  w.writeRows("/mesh/faces", 0, F, v.data());
+  createDataset(w, layout::kFaces, {F, 3});
+  w.writeRows(layout::kFaces.path, 0, F, v.data());
 }
 
 std::vector<Triangle> readMeshFaces(const StoreReader& r, const std::string& path, uint64_t vertices) {

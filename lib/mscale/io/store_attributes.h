@@ -26,7 +26,7 @@ void writeAttributeRows(StoreWriter& w, const AttributeColumns& columns, uint64_
 std::vector<Attribute> readAttributes(const StoreReader& r, const std::string& path, uint64_t n);
 
 /// /mesh/faces, F x 3 int64 vertex indices (rows of /points or /mesh/vertices). Nothing for F = 0.
-void writeMeshFaces(StoreWriter& w, const std::vector<Triangle>& faces, const std::string& description);
+void writeMeshFaces(StoreWriter& w, const std::vector<Triangle>& faces);
 /// /mesh/faces, or empty when the file has none; InputError naming the face for an index out of
 /// [0, vertices).
 std::vector<Triangle> readMeshFaces(const StoreReader& r, const std::string& path, uint64_t vertices);

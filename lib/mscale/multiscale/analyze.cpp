@@ -1,20 +1,13 @@
 #include "mscale/multiscale/analyze.h"
 
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
-#include <filesystem>
 
 #include "mscale/core/error.h"
-#include "mscale/io/hdf5_store.h"
-#include "mscale/multiscale/analysis_store.h"
-#include "mscale/io/scan_writer.h"
-#include "mscale/io/store_attributes.h"
 #include "mscale/spatial/radius_block.h"
 
 namespace mscale::multiscale {
@@ -236,11 +229,7 @@ void decodeAnalyzeRecords(const unsigned char* rec, size_t n, size_t L, size_t r
   }
 }
 
-namespace {
-
-/// Rows [row, row + pts.size()) of `into`: the points as the engine hands them back, and
-/// /points/normal_status from their attribute when this run estimated the normals.
-void copyPoints(const PointSet& pts, size_t row, bool normalStatus, AnalysisArrays& into) {
+void copyPointRows(const PointSet& pts, size_t row, bool normalStatus, AnalysisArrays& into) {
   std::copy(pts.positions.begin(), pts.positions.end(), into.points.positions.begin() + 3 * row);
   std::copy(pts.normals.begin(), pts.normals.end(), into.points.normals.begin() + 3 * row);
   if (normalStatus) {
@@ -249,7 +238,6 @@ void copyPoints(const PointSet& pts, size_t row, bool normalStatus, AnalysisArra
   }
 }
 
-/// The effective [analyze] table, the values used (scales resolved), for the store's `config`.
 std::string analyzeConfigText(const AnalyzeParams& params, const std::vector<double>& t, double spacing) {
   char config[768];
   std::snprintf(config, sizeof config,
@@ -261,82 +249,6 @@ std::string analyzeConfigText(const AnalyzeParams& params, const std::vector<dou
   return config;
 }
 
-}  // namespace
-
-AnalyzeReport runAnalyze(const std::string& input, const std::string& output, const AnalyzeParams& params,
-                         const engine::EngineOptions& eopt, const std::string& commandLine) {
-  io::checkWritable(output);
-  AnalyzeReport rep;
-  std::string source = input;
-  const std::string withNormals = output + ".normals.ply";
-  bool madeNormals = false;
-  {
-    // Inputs without normals get them from the normals stage first (kept for --resume).
-    auto reader = io::openScan(input);
-    if (!reader->header().hasNormals) {
-      const bool resumeNormals = eopt.resume && std::filesystem::exists(withNormals);
-      struct stat in{}, nr{};
-      if (resumeNormals && ::stat(input.c_str(), &in) == 0 && ::stat(withNormals.c_str(), &nr) == 0 &&
-          (in.st_mtim.tv_sec > nr.st_mtim.tv_sec ||
-           (in.st_mtim.tv_sec == nr.st_mtim.tv_sec && in.st_mtim.tv_nsec > nr.st_mtim.tv_nsec)))
-        throw UsageError("--resume: " + input + " changed after the normals pass " + withNormals +
-                         " of the interrupted run; rerun without --resume to start afresh (nothing was removed)");
-      if (!resumeNormals) {
-        madeNormals = true;
-        engine::EngineOptions n = eopt;
-        n.workDir = withNormals + ".work";
-        fit::NormalParams np = params.normals;
-        np.recompute = true;
-        fit::runNormals(input, withNormals, np, n, commandLine + " [normals pass]");
-      }
-      source = withNormals;
-      rep.normalsEstimated = true;
-    }
-  }
-  engine::Job job(source, eopt);
-  const engine::ScanSummary& s = job.scan();
-  AnalyzeStage stage(params);
-  try {
-    stage.configure(s);
-  } catch (const UsageError&) {
-    // Scale bounds of two kinds (a length, a multiple of the spacing) compare only now: a
-    // normals pass made for a refused run must not stay behind looking complete.
-    if (madeNormals) std::filesystem::remove(withNormals);
-    throw;
-  }
-  rep.points = s.points;
-  rep.spacing = s.spacing;
-  rep.scales = stage.scales();
-  const std::string config = analyzeConfigText(params, stage.scales(), s.spacing);
-  job.run(stage);
-  rep.engine = job.stats();
-  io::AttributeColumns columns;
-  bool normalStatus = false;
-  for (const auto& a : s.header.attributes) {
-    if (rep.normalsEstimated && a.first == "normal_status") normalStatus = true;
-    else columns.push_back(a);
-  }
-  try {
-    AnalysisStoreWriter out(output, io::StoreInfo{commandLine, config, input, s.points}, stage.scales(), s.spacing,
-                            columns, normalStatus, job.faces());
-    const size_t L = stage.scales().size();
-    AnalysisArrays block;
-    job.forEachChunk(1 << 14, [&](const PointSet& pts, const unsigned char* rec) {
-      block.resize(pts.size(), L);
-      block.points.attributes = pts.attributes;
-      if (normalStatus) block.normalStatus.resize(pts.size());
-      copyPoints(pts, 0, normalStatus, block);
-      decodeAnalyzeRecords(rec, pts.size(), L, 0, block, rep);
-      out.write(block);
-    });
-    out.commit();
-  } catch (const IoError& e) {
-    engine::rethrowKeepingTiles(job, e);  // disk full or a size limit: --resume only writes again
-  }
-  job.finish();
-  if (rep.normalsEstimated) std::filesystem::remove(output + ".normals.ply");
-  return rep;
-}
 
 AnalysisArrays analyzePoints(const PointSet& points, const AnalyzeParams& params, const engine::EngineOptions& eopt,
                              const std::string& name, AnalyzeReport* report) {
@@ -375,7 +287,7 @@ AnalysisArrays analyzePoints(const PointSet& points, const AnalyzeParams& params
   a.points.faces = source->faces;
   size_t row = 0;
   job.forEachChunk(1 << 14, [&](const PointSet& pts, const unsigned char* rec) {
-    copyPoints(pts, row, false, a);
+    copyPointRows(pts, row, false, a);
     std::copy(pts.ids.begin(), pts.ids.end(), a.points.ids.begin() + row);
     decodeAnalyzeRecords(rec, pts.size(), L, row, a, rep);
     row += pts.size();

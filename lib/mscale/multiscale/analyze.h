@@ -9,7 +9,7 @@
 #include "mscale/engine/stage.h"
 #include "mscale/fit/gls.h"
 #include "mscale/fit/normals.h"
-#include "mscale/multiscale/analysis_store.h"
+#include "mscale/multiscale/analysis_arrays.h"
 #include "mscale/multiscale/pertinence.h"
 #include "mscale/multiscale/projection.h"
 
@@ -81,15 +81,19 @@ struct AnalyzeReport {
   engine::RunStats engine;
 };
 
-AnalyzeReport runAnalyze(const std::string& input, const std::string& output, const AnalyzeParams& params,
-                         const engine::EngineOptions& engine, const std::string& commandLine);
+/// Rows [row, row + pts.size()) of `into`: the points as the engine hands them back, and
+/// /points/normal_status from their attribute when the run estimated the normals.
+void copyPointRows(const PointSet& pts, size_t row, bool normalStatus, AnalysisArrays& into);
+
+/// The effective [analyze] table, the values used (scales resolved), for the store's `config`.
+std::string analyzeConfigText(const AnalyzeParams& params, const std::vector<double>& t, double spacing);
 
 /// Decodes n records of the stage (the layout above) into rows [row, row + n) of `into`
 /// (sized for them: AnalysisArrays::resize), counting statuses into `rep`.
 void decodeAnalyzeRecords(const unsigned char* records, size_t n, size_t L, size_t row, AnalysisArrays& into,
                           AnalyzeReport& rep);
 
-/// `runAnalyze` over points in memory (a library caller's arrays, named `name` in messages),
+/// `app::runAnalyze` over points in memory (a library caller's arrays, named `name` in messages),
 /// returning the arrays the CLI writes: the same engine run, hence the same bits for the same
 /// points. Points without normals get them first as the CLI's normals pass gives them
 /// (fit::normalsOfPoints). `engine.workDir` is the scratch folder of the tiles (required;

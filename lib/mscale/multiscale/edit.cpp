@@ -2,11 +2,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "mscale/core/error.h"
 #include "mscale/core/point_set.h"
 #include "mscale/fit/normals.h"
-#include "mscale/io/hdf5_store.h"
 #include "mscale/spatial/spacing.h"
 
 namespace mscale::multiscale {
@@ -29,33 +29,36 @@ std::vector<float> editWeights(const Region& region, const double* xyz, size_t n
   return w;
 }
 
-EditResult editSurface(const Analysis& a, const EditRequest& q) {
-  const size_t n = a.points(), L = a.t.size();
+void checkEditRequest(const EditRequest& q, size_t L, const std::string& name) {
   if (q.gains.size() != q.bands.size())
     throw UsageError("" + std::to_string(q.gains.size()) + " gains for " + std::to_string(q.bands.size()) +
                      " bands (give one gain per band b_0..b_" + std::to_string(q.bands.size() - 1) + ")");
   for (const auto& b : q.bands)
     if (!b.empty() && (b.first < 0 || size_t(b.last) >= L))
-      throw UsageError("a band reaches beyond the " + std::to_string(L) + " levels of " + a.path);
-  io::StoreReader r(a.path);
-  const auto disp = r.readFloat("/multiscale/displacement");  // its shape was checked by openAnalysis
-  if (disp.size() != n * L * 3) throw InputError(a.path, "/multiscale/displacement is not N x L x 3");
-  io::requireFinite(a.path, "/multiscale/displacement", disp, L * 3);
+      throw UsageError("a band reaches beyond the " + std::to_string(L) + " levels of " + name);
+}
+
+EditResult editPoints(const std::vector<double>& positions, const std::vector<float>& displacement, size_t L,
+                      const std::vector<float>& inputNormals, const EditRequest& q, const std::string& name) {
+  const size_t n = positions.size() / 3;
+  checkEditRequest(q, L, name);
+  if (displacement.size() != n * L * 3) throw std::logic_error("editPoints: the displacements are not N x L x 3");
+  if (q.normals && inputNormals.size() != 3 * n) throw std::logic_error("editPoints: the input normals are not N x 3");
   std::vector<LevelRange> bands;
   std::vector<double> gains;
   for (size_t b = 0; b < q.bands.size(); ++b)  // empty bands steer no level
     if (!q.bands[b].empty()) bands.push_back(q.bands[b]), gains.push_back(q.gains[b]);
-  const Equalizer eq(a.positions, disp, L, bands);
+  const Equalizer eq(positions, displacement, L, bands);
   EditResult out;
-  out.weight = editWeights(q.region, a.positions.data(), n, q.falloff, &out.regionPoints);
+  out.weight = editWeights(q.region, positions.data(), n, q.falloff, &out.regionPoints);
   const auto t0 = std::chrono::steady_clock::now();
   eq.apply(gains, q.region.kind() == Region::Kind::Whole ? nullptr : out.weight.data(), out.positions);
   out.applySeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.offset.resize(n);
   for (size_t i = 0; i < n; ++i) {
     double d2 = 0;
-    for (int k = 0; k < 3; ++k) d2 += (out.positions[3 * i + size_t(k)] - a.positions[3 * i + size_t(k)]) *
-                                      (out.positions[3 * i + size_t(k)] - a.positions[3 * i + size_t(k)]);
+    for (int k = 0; k < 3; ++k) d2 += (out.positions[3 * i + size_t(k)] - positions[3 * i + size_t(k)]) *
+                                      (out.positions[3 * i + size_t(k)] - positions[3 * i + size_t(k)]);
     out.offset[i] = float(std::sqrt(d2));
   }
   if (q.normals) {
@@ -69,8 +72,6 @@ EditResult editSurface(const Analysis& a, const EditRequest& q) {
     np.cellSpacings = 0;  // no MST: oriented by the input normals below
     const double spacing = spatial::spacingOfPoints(pts.positions.data(), n, n > 200000 ? 0.1 : 1.0);
     auto res = fit::estimateNormals(pts, np, spacing, box);
-    const auto inputNormals = r.readFloat("/points/normal");
-    io::requireFinite(a.path, "/points/normal", inputNormals, 3);
     for (size_t i = 0; i < n; ++i) {
       const float* m = &inputNormals[3 * i];
       float* v = &res.normals[3 * i];

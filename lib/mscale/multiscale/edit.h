@@ -32,9 +32,16 @@ struct EditResult {
 std::vector<float> editWeights(const Region& region, const double* xyz, size_t n, double falloff,
                                size_t* members = nullptr);
 
-/// Reads the decomposition of `a`, builds the Equalizer for the bands and applies the gains,
-/// weighted by the region's falloff (editWeight) for a local edit.
-EditResult editSurface(const Analysis& a, const EditRequest& request);
+/// UsageError, naming the analysis `name` of L levels, for gains that do not match the bands or
+/// bands beyond the levels: checked before anything is read.
+void checkEditRequest(const EditRequest& request, size_t levels, const std::string& name);
+
+/// Edits the points P^L (`positions`, N x 3) of a decomposition (`displacement`, N x L x 3,
+/// /multiscale/displacement): builds the Equalizer for the bands and applies the gains, weighted
+/// by the region's falloff (editWeight) for a local edit. With request.normals, new PCA normals
+/// turned to agree with `inputNormals` (N x 3; unused otherwise). checkEditRequest first.
+EditResult editPoints(const std::vector<double>& positions, const std::vector<float>& displacement, size_t levels,
+                      const std::vector<float>& inputNormals, const EditRequest& request, const std::string& name);
 
 /// One band per level: --levels a_0..a_{L-1} gives direct control of Eq. 3.
 std::vector<LevelRange> levelBands(size_t levels);

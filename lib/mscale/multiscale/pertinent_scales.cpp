@@ -6,58 +6,15 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 
 #include "mscale/core/error.h"
 #include "mscale/core/json_writer.h"
-#include "mscale/io/hdf5_store.h"
 #include "mscale/plot/figure.h"
 
 namespace mscale::multiscale {
 
-Analysis openAnalysis(const std::string& path) {
-  // Every dataset scales and edit read is checked here, before any work: shapes and types
-  // from the metadata; the values of the scales and positions, read whole anyway, for NaN.
-  io::StoreReader r(path);
-  r.requireComplete("an `mscale analyze` output");
-  constexpr uint64_t any = io::StoreReader::kAny;
-  const uint64_t L = r.require("/scales/t", {any}, true)[0];
-  const uint64_t n = r.require("/points/position", {any, 3}, true)[0];
-  if (L < 2) throw InputError(path, "/scales/t holds " + std::to_string(L) + " scale(s), expected at least 2");
-  if (n == 0) throw InputError(path, "/points/position holds no points");
-  r.require("/points/normal", {n, 3}, true);
-  r.require("/pertinence/beta", {n, L}, true);
-  r.require("/multiscale/displacement", {n, L, 3}, true);
-  Analysis a;
-  a.path = path;
-  a.t = r.readDouble("/scales/t");
-  io::requireFinite(path, "/scales/t", a.t, 1);
-  for (size_t l = 0; l < a.t.size(); ++l)
-    if (!(a.t[l] > 0) || (l > 0 && !(a.t[l] < a.t[l - 1])))
-      throw InputError(path, "/scales/t: scale " + std::to_string(l) + " (" + std::to_string(a.t[l]) +
-                                 ") breaks the order of an analysis: positive, strictly decreasing from the coarsest");
-  a.spacing = r.hasAttribute("/scales/t", "spacing") ? r.doubleAttribute("/scales/t", "spacing") : 0.0;
-  if (r.hasAttribute("/scales/t", "units")) a.units = r.stringAttribute("/scales/t", "units");
-  a.positions = r.readDouble("/points/position");
-  io::requireFinite(path, "/points/position", a.positions, 3);
-  return a;
-}
-
 namespace {
-/// Calls visit(member index m, row) for each member's row of an N x L float dataset, reading
-/// only the 65536-row blocks that hold members (members sorted).
-template <class Visit>
-void forMemberRows(const io::StoreReader& r, const char* dataset, const std::vector<uint32_t>& members, size_t L,
-                   Visit visit) {
-  const uint64_t n = r.dims(dataset)[0];
-  constexpr uint64_t kBlock = 1 << 16;
-  size_t m = 0;
-  while (m < members.size()) {
-    const uint64_t row0 = members[m] / kBlock * kBlock, rows = std::min(kBlock, n - row0);
-    const auto block = r.readFloat(dataset, row0, rows);
-    for (; m < members.size() && members[m] < row0 + rows; ++m) visit(m, &block[(members[m] - row0) * L]);
-  }
-}
-
 /// An unsigned key in the order of the floats (negative ones bit-flipped), for histograms.
 uint32_t orderKey(float v) {
   uint32_t u;
@@ -66,28 +23,13 @@ uint32_t orderKey(float v) {
 }
 }  // namespace
 
-std::vector<double> accumulatePertinence(const std::string& path, const std::vector<uint32_t>& members, size_t L) {
-  io::StoreReader r(path);
-  std::vector<double> beta(L, 0.0);
-  forMemberRows(r, "/pertinence/beta", members, L, [&](size_t, const float* b) {
-    for (size_t l = 0; l < L; ++l)
-      if (std::isfinite(b[l])) beta[l] += double(b[l]);
-  });
-  return beta;
-}
-
-std::vector<double> medianVariation(const std::string& path, const std::vector<uint32_t>& members, size_t L) {
-  io::StoreReader r(path);
-  const char* ds = "/gls/variation";
-  if (!r.has(ds)) throw InputError(path, "no /gls/variation: not an `mscale analyze` output");
-  const auto dims = r.dims(ds);
-  if (dims.size() != 2 || dims[1] != L) throw InputError(path, "/gls/variation is not N x L");
+std::vector<double> levelMedians(size_t L, const RowPasses& rows) {
   // Exact medians in bounded memory: pass 1 counts the values per level in 65536 bins of the
   // top 16 bits of their order key; pass 2 keeps only the values in the bins of the middle ranks.
   constexpr size_t kBins = 1 << 16;
   std::vector<uint32_t> hist(L * kBins, 0);
   std::vector<uint64_t> finite(L, 0);
-  forMemberRows(r, ds, members, L, [&](size_t, const float* v) {
+  rows([&](const float* v) {
     for (size_t l = 0; l < L; ++l)
       if (std::isfinite(v[l])) ++hist[l * kBins + (orderKey(v[l]) >> 16)], ++finite[l];
   });
@@ -111,7 +53,7 @@ std::vector<double> medianVariation(const std::string& path, const std::vector<u
   hist.clear();
   hist.shrink_to_fit();
   std::vector<std::vector<float>> middle(L);
-  forMemberRows(r, ds, members, L, [&](size_t, const float* v) {
+  rows([&](const float* v) {
     for (size_t l = 0; l < L; ++l) {
       if (!std::isfinite(v[l])) continue;
       const uint32_t b = orderKey(v[l]) >> 16;
@@ -147,18 +89,6 @@ RegionScales clusterRegion(const std::vector<double>& t, std::vector<uint32_t> m
   ScaleClusterParams p = params;
   p.negligibleMass = std::max(p.negligibleMass, 1e-9 * double(out.regionPoints));
   out.clusters = findPertinentScales(t, out.beta, p);
-  return out;
-}
-
-RegionScales regionScales(const Analysis& a, const Region& roi, const ScaleClusterParams& params) {
-  const auto res = roi.resolve(a.positions.data(), a.points());
-  if (res.members.empty()) throw UsageError("--roi " + roi.describe() + ": the region holds no point of " + a.path);
-  const auto t0 = std::chrono::steady_clock::now();
-  auto beta = accumulatePertinence(a.path, res.members, a.t.size());
-  RegionScales out = clusterRegion(a.t, res.members, std::move(beta), params);
-  out.region = roi.describe();
-  out.maxMatchDistance = res.maxMatchDistance;
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 
@@ -287,12 +217,12 @@ double finiteMax(const std::vector<double>& v) {
 
 }  // namespace
 
-void writeScalesFigure(const std::string& path, const Analysis& a, const RegionScales& r) {
-  plot::figureFormat(path);  // refuse a bad extension before reading nu
+void writeScalesFigure(const std::string& path, const Analysis& a, const RegionScales& r, const std::vector<double>& nu) {
+  plot::figureFormat(path);
   const ScaleClusters& c = r.clusters;
   const size_t L = a.t.size();
   if (L == 0) throw InputError(a.path, "no scales");
-  const std::vector<double> nu = medianVariation(a.path, r.members, L);
+  if (nu.size() != L) throw std::logic_error("writeScalesFigure: one median nu per level");
   const std::string region = r.region == "the whole cloud" ? "the whole cloud" : "ROI " + r.region;
   plot::Figure fig(880, 690, "Pertinent scales of " + region + " in " + baseName(a.path) + ": k = " + std::to_string(c.k));
   using plot::Font;

@@ -1,5 +1,6 @@
 // `mscale scales`: the pertinent scales of a region of an analyze output (seed 002 §4.3).
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -8,16 +9,15 @@
 
 namespace mscale::multiscale {
 
-/// What `scales` and `edit` need of an analyze output, checked on open (InputError otherwise).
+/// What `scales` and `edit` need of an analyze output (app::openAnalysis reads and checks it).
 struct Analysis {
-  std::string path;
+  std::string path;               // the store; its name titles figures and messages
   std::vector<double> t;          // /scales/t
   double spacing = 0;             // the spacing analyze estimated (/scales/t attribute)
   std::string units = "input units";  // /scales/t's units attribute
   std::vector<double> positions;  // /points/position, N x 3
   size_t points() const { return positions.size() / 3; }
 };
-Analysis openAnalysis(const std::string& path);
 
 struct RegionScales {
   std::string region;
@@ -29,23 +29,21 @@ struct RegionScales {
   double seconds = 0;           // accumulation and clustering, without reading the file
 };
 
-/// Eq. 6 over the region's members (sorted), reading /pertinence/beta in row blocks.
-std::vector<double> accumulatePertinence(const std::string& path, const std::vector<uint32_t>& members, size_t levels);
-
-/// The median of the geometric variation nu (/gls/variation) over the members (sorted) at each
-/// level, NaN values left out (NaN where a level has none); the mean of the two middle values
-/// for an even count. Exact, in memory bounded by the levels, not the members: two passes of
-/// row blocks. InputError when the file has no N x L /gls/variation.
-std::vector<double> medianVariation(const std::string& path, const std::vector<uint32_t>& members, size_t levels);
+/// The median of a per-level value over a set of rows, at each of L levels, NaN values left out
+/// (NaN where a level has none); the mean of the two middle values for an even count. Exact, in
+/// memory bounded by the levels, not the rows: `rows` is called twice, and each call must visit
+/// the same rows (L floats each) in the same order.
+using RowVisitor = std::function<void(const float* row)>;
+using RowPasses = std::function<void(const RowVisitor& visit)>;
+std::vector<double> levelMedians(size_t levels, const RowPasses& rows);
 
 /// Eq. 6 from beta in memory (N x L, row-major), summed over the members (sorted) in the order
 /// the file version sums them: the same bits.
 std::vector<double> accumulatePertinence(const float* beta, size_t L, const std::vector<uint32_t>& members);
 /// The pertinent scales (Eq. 7-8) of a region's members (sorted) and their summed beta; what
-/// regionScales does after reading, for callers that hold the arrays (Python).
+/// app::regionScales does after reading, and what callers that hold the arrays call (Python).
 RegionScales clusterRegion(const std::vector<double>& t, std::vector<uint32_t> members, std::vector<double> beta,
                            const ScaleClusterParams& params);
-RegionScales regionScales(const Analysis& a, const Region& roi, const ScaleClusterParams& params);
 
 /// The JSON report: k, scales (c_1 > ... > c_k, absolute), scales_in_spacing, bands ([first,
 /// last] level pairs, b_0 first; null for an empty band), beta, s and alpha (indexed by k from
@@ -60,9 +58,8 @@ std::vector<LevelRange> readBandsJson(const std::string& path);
 /// bars coloured by cluster, the region's median nu on a right axis, the bands b_0..b_k shaded
 /// with their edges, each pertinent scale c_j marked and labelled, a title naming the region
 /// and k; below, alpha_k against k with Pham's no-structure threshold and the chosen k. 880 x
-/// 690 (points; PNG pixels). PNG,
-/// SVG or PDF by the extension (plot::Figure::save); UsageError for another one, checked before
-/// the median nu is read.
-void writeScalesFigure(const std::string& path, const Analysis& a, const RegionScales& r);
+/// 690 (points; PNG pixels). PNG, SVG or PDF by the extension (plot::Figure::save); UsageError
+/// for another one. `nu`: the region's median nu per level (levelMedians).
+void writeScalesFigure(const std::string& path, const Analysis& a, const RegionScales& r, const std::vector<double>& nu);
 
 }  // namespace mscale::multiscale

@@ -34,7 +34,7 @@ struct ScaleClusterParams {
   /// k = 2 linear, k = 3 logarithmic). Centres are then weighted geometric means.
   bool logAxis = true;
   /// Total beta at or below which the region has no pertinent structure (k = 0). Pertinence is
-  /// dimensionless and a pair weighs at most H_V, so regionScales sets 1e-9 per region point:
+  /// dimensionless and a pair weighs at most H_V, so clusterRegion sets 1e-9 per region point:
   /// a noiseless sphere, whose nu is rounding noise, sums to about 1e-17 per point.
   double negligibleMass = 0;
   /// s_k at or below degenerate x s_1 is no distortion left to reduce: every weighted level is

@@ -1,12 +1,12 @@
 // `mscale salient` (seed 001 §3-§4): curvature at each radius, descriptors, salient features,
-// their classification (spin images, MDS, k-means) and the best viewpoints; and its outputs.
+// their classification (spin images, MDS, k-means) and the best viewpoints (written by app/salient_outputs.h).
 #pragma once
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "mscale/io/hdf5_store.h"
 #include "mscale/salient/embedding.h"
 #include "mscale/salient/salient_features.h"
 #include "mscale/salient/spin_image.h"
@@ -52,22 +52,10 @@ struct SalientRun {
 /// Throws InputError for a mesh that bounds no solid (see integralInvariantCurvature).
 SalientRun runSalient(const PointSet& mesh, const std::string& name, const SalientOptions& options);
 
-/// OUTDIR/curvature.h5 (DESIGN §4 /curvature/*), salient.json (a summary per radius, and `up`,
-/// `up_rule`: the views' up axis and how it was chosen), and per radius index s:
-/// features_s.json (features, classes, the 2-D embedding, Pham's f(K)), embedding_s.svg (the
-/// embedding with axes and a legend of the classes), classes_s.ply (the mesh with per-vertex
-/// `class`, -1 outside salient features, and `saliency`), viewpoints_s.json (the ranking),
-/// viewpoints_s.ply (the viewpoints with their score), view_s.png (the model from the best
-/// view, upright by run.up, salient features coloured by class, a legend of the classes and "no
-/// feature", a caption with the radius and the viewpoint; kViewLegendWidth + R wide and
-/// kViewTitleHeight + R + kViewCaptionHeight high for R = render_resolution).
-void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, const PointSet& mesh, const SalientRun& run,
-                         const SalientOptions& options);
-constexpr int kViewLegendWidth = 210, kViewTitleHeight = 36, kViewCaptionHeight = 48;
-
-/// The colour of salient class c in the views and their legends (ten, repeating), and that of
-/// vertices in no salient feature.
-std::array<uint8_t, 3> classColour(size_t c);
-constexpr std::array<uint8_t, 3> kNoFeatureColour = {190, 190, 190};
+/// The class of each feature of one radius (-1 for a feature that is not salient).
+std::vector<int64_t> featureClasses(const ScaleResult& scale);
+/// The class of each of `vertices` vertices: that of the best-graded salient feature holding it,
+/// -1 in none (the `class` of classes_s.ply).
+std::vector<int32_t> vertexClasses(const ScaleResult& scale, size_t vertices);
 
 }  // namespace mscale::salient

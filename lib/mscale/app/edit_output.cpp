@@ -1,12 +1,19 @@
-#include "mscale/multiscale/edit_output.h"
+#include "mscale/app/edit_output.h"
 
 #include <cstdio>
 
 #include "mscale/io/hdf5_store.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/io/store_attributes.h"
+#include "mscale/io/store_layout.h"
 
-namespace mscale::multiscale {
+namespace mscale::app {
+
+using multiscale::Analysis;
+using multiscale::EditRequest;
+using multiscale::EditResult;
+using multiscale::LevelRange;
+using multiscale::Region;
 
 namespace {
 
@@ -101,23 +108,22 @@ void writeEditStore(const std::string& path, const Analysis& a, const EditReques
   const auto attributes = io::readAttributes(r, a.path, n);
   const auto faces = io::readMeshFaces(r, a.path, n);
   io::StoreWriter w(path, io::StoreInfo{command, config, a.path, n});
-  w.createDataset("/points/position", io::H5Type::Float64, {n, 3}, "edited positions (seed 002 Eq. 3)", "input units");
-  w.writeRows("/points/position", 0, n, e.positions.data());
+  io::createDataset(w, io::layout::kEditedPosition, {n, 3});
+  w.writeRows(io::layout::kEditedPosition.path, 0, n, e.positions.data());
   if (!e.normals.empty()) {
-    w.createDataset("/points/normal", io::H5Type::Float32, {n, 3}, "PCA normals of the edited surface");
-    w.writeRows("/points/normal", 0, n, e.normals.data());
+    io::createDataset(w, io::layout::kEditedNormal, {n, 3});
+    w.writeRows(io::layout::kEditedNormal.path, 0, n, e.normals.data());
   }
-  w.createDataset("/edit/weight", io::H5Type::Float32, {n}, "strength of the edit: 1 inside the region, 0 beyond the falloff");
-  w.writeRows("/edit/weight", 0, n, e.weight.data());
-  w.createDataset("/edit/offset", io::H5Type::Float32, {n}, "distance of each edited point from its input position",
-                  "input units");
-  w.writeRows("/edit/offset", 0, n, e.offset.data());
+  io::createDataset(w, io::layout::kEditWeight, {n});
+  w.writeRows(io::layout::kEditWeight.path, 0, n, e.weight.data());
+  io::createDataset(w, io::layout::kEditOffset, {n});
+  w.writeRows(io::layout::kEditOffset.path, 0, n, e.offset.data());
   io::AttributeColumns columns;
   for (const auto& att : attributes) columns.emplace_back(att.name, att.type);
   io::createAttributeDatasets(w, columns, n, analysedInput(r));
   io::writeAttributeRows(w, columns, 0, n, attributes);
-  io::writeMeshFaces(w, faces, "input mesh triangles (indices of /points rows)");
+  io::writeMeshFaces(w, faces);
   w.commit();
 }
 
-}  // namespace mscale::multiscale
+}  // namespace mscale::app

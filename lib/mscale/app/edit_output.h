@@ -6,21 +6,21 @@
 
 #include "mscale/multiscale/edit.h"
 
-namespace mscale::multiscale {
+namespace mscale::app {
 
 /// The header comments that say how the points were made: the command, the analysis and its
 /// input, the gains with each band's levels and t, the region and falloff.
-std::vector<std::string> editComments(const Analysis& a, const EditRequest& q, const std::string& command);
+std::vector<std::string> editComments(const multiscale::Analysis& a, const multiscale::EditRequest& q, const std::string& command);
 
 /// Binary PLY: x y z, nx ny nz (unless normals were not recomputed), edit_weight, edit_offset,
 /// then every /points/attributes column of the analysis under its own name and type, and the
 /// faces of /mesh/faces when the analysed input was a mesh. Written under a temporary name.
-void writeEditPly(const std::string& path, const Analysis& a, const EditRequest& q, const EditResult& e,
+void writeEditPly(const std::string& path, const multiscale::Analysis& a, const multiscale::EditRequest& q, const multiscale::EditResult& e,
                   const std::string& command);
 
 /// HDF5: /points/{position, normal}, /edit/{weight, offset}, /points/attributes/*, /mesh/faces;
 /// the root `config` holds the gains, bands, region and falloff as TOML.
-void writeEditStore(const std::string& path, const Analysis& a, const EditRequest& q, const EditResult& e,
+void writeEditStore(const std::string& path, const multiscale::Analysis& a, const multiscale::EditRequest& q, const multiscale::EditResult& e,
                     const std::string& command);
 
-}  // namespace mscale::multiscale
+}  // namespace mscale::app

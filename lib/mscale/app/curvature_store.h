@@ -6,7 +6,7 @@
 #include "mscale/io/hdf5_store.h"
 #include "mscale/volume/curvature.h"
 
-namespace mscale::volume {
+namespace mscale::app {
 
 /// /curvature/radii (R, absolute), /curvature/{k1, k2, mean, gaussian} (V x R float32),
 /// /curvature/{dir1, dir2, normal} (V x R x 3 float32), /curvature/status (V x R uint8, 0 = ok,
@@ -14,6 +14,6 @@ namespace mscale::volume {
 /// mesh's boundary). Written under a temporary name
 /// and committed: an interrupted run leaves no file that looks complete.
 void writeCurvatureStore(const std::string& path, const io::StoreInfo& info, const PointSet& mesh,
-                         const CurvatureField& field);
+                         const volume::CurvatureField& field);
 
-}  // namespace mscale::volume
+}  // namespace mscale::app

@@ -1,0 +1,112 @@
+#include "mscale/app/analysis_file.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "mscale/core/error.h"
+#include "mscale/io/hdf5_store.h"
+#include "mscale/plot/figure.h"
+
+namespace mscale::app {
+
+multiscale::Analysis openAnalysis(const std::string& path) {
+  // Every dataset scales and edit read is checked here, before any work: shapes and types
+  // from the metadata; the values of the scales and positions, read whole anyway, for NaN.
+  io::StoreReader r(path);
+  r.requireComplete("an `mscale analyze` output");
+  constexpr uint64_t any = io::StoreReader::kAny;
+  const uint64_t L = r.require("/scales/t", {any}, true)[0];
+  const uint64_t n = r.require("/points/position", {any, 3}, true)[0];
+  if (L < 2) throw InputError(path, "/scales/t holds " + std::to_string(L) + " scale(s), expected at least 2");
+  if (n == 0) throw InputError(path, "/points/position holds no points");
+  r.require("/points/normal", {n, 3}, true);
+  r.require("/pertinence/beta", {n, L}, true);
+  r.require("/multiscale/displacement", {n, L, 3}, true);
+  multiscale::Analysis a;
+  a.path = path;
+  a.t = r.readDouble("/scales/t");
+  io::requireFinite(path, "/scales/t", a.t, 1);
+  for (size_t l = 0; l < a.t.size(); ++l)
+    if (!(a.t[l] > 0) || (l > 0 && !(a.t[l] < a.t[l - 1])))
+      throw InputError(path, "/scales/t: scale " + std::to_string(l) + " (" + std::to_string(a.t[l]) +
+                                 ") breaks the order of an analysis: positive, strictly decreasing from the coarsest");
+  a.spacing = r.hasAttribute("/scales/t", "spacing") ? r.doubleAttribute("/scales/t", "spacing") : 0.0;
+  if (r.hasAttribute("/scales/t", "units")) a.units = r.stringAttribute("/scales/t", "units");
+  a.positions = r.readDouble("/points/position");
+  io::requireFinite(path, "/points/position", a.positions, 3);
+  return a;
+}
+
+namespace {
+/// Calls visit(member index m, row) for each member's row of an N x L float dataset, reading
+/// only the 65536-row blocks that hold members (members sorted).
+template <class Visit>
+void forMemberRows(const io::StoreReader& r, const char* dataset, const std::vector<uint32_t>& members, size_t L,
+                   Visit visit) {
+  const uint64_t n = r.dims(dataset)[0];
+  constexpr uint64_t kBlock = 1 << 16;
+  size_t m = 0;
+  while (m < members.size()) {
+    const uint64_t row0 = members[m] / kBlock * kBlock, rows = std::min(kBlock, n - row0);
+    const auto block = r.readFloat(dataset, row0, rows);
+    for (; m < members.size() && members[m] < row0 + rows; ++m) visit(m, &block[(members[m] - row0) * L]);
+  }
+}
+}  // namespace
+
+std::vector<double> accumulatePertinence(const std::string& path, const std::vector<uint32_t>& members, size_t L) {
+  io::StoreReader r(path);
+  std::vector<double> beta(L, 0.0);
+  forMemberRows(r, "/pertinence/beta", members, L, [&](size_t, const float* b) {
+    for (size_t l = 0; l < L; ++l)
+      if (std::isfinite(b[l])) beta[l] += double(b[l]);
+  });
+  return beta;
+}
+
+std::vector<double> medianVariation(const std::string& path, const std::vector<uint32_t>& members, size_t L) {
+  io::StoreReader r(path);
+  const char* ds = "/gls/variation";
+  if (!r.has(ds)) throw InputError(path, "no /gls/variation: not an `mscale analyze` output");
+  const auto dims = r.dims(ds);
+  if (dims.size() != 2 || dims[1] != L) throw InputError(path, "/gls/variation is not N x L");
+  return multiscale::levelMedians(L, [&](const multiscale::RowVisitor& visit) {
+    forMemberRows(r, ds, members, L, [&](size_t, const float* v) { visit(v); });
+  });
+}
+
+multiscale::RegionScales regionScales(const multiscale::Analysis& a, const multiscale::Region& roi,
+                                      const multiscale::ScaleClusterParams& params) {
+  const auto res = roi.resolve(a.positions.data(), a.points());
+  if (res.members.empty()) throw UsageError("--roi " + roi.describe() + ": the region holds no point of " + a.path);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto beta = accumulatePertinence(a.path, res.members, a.t.size());
+  multiscale::RegionScales out = multiscale::clusterRegion(a.t, res.members, std::move(beta), params);
+  out.region = roi.describe();
+  out.maxMatchDistance = res.maxMatchDistance;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+void writeScalesFigure(const std::string& path, const multiscale::Analysis& a, const multiscale::RegionScales& r) {
+  plot::figureFormat(path);  // refuse a bad extension before reading nu
+  multiscale::writeScalesFigure(path, a, r, medianVariation(a.path, r.members, a.t.size()));
+}
+
+multiscale::EditResult editSurface(const multiscale::Analysis& a, const multiscale::EditRequest& q) {
+  const size_t L = a.t.size();
+  multiscale::checkEditRequest(q, L, a.path);
+  io::StoreReader r(a.path);
+  const auto disp = r.readFloat("/multiscale/displacement");  // its shape was checked by openAnalysis
+  if (disp.size() != a.points() * L * 3) throw InputError(a.path, "/multiscale/displacement is not N x L x 3");
+  io::requireFinite(a.path, "/multiscale/displacement", disp, L * 3);
+  std::vector<float> normals;
+  if (q.normals) {
+    normals = r.readFloat("/points/normal");
+    io::requireFinite(a.path, "/points/normal", normals, 3);
+  }
+  return multiscale::editPoints(a.positions, disp, L, normals, q, a.path);
+}
+
+}  // namespace mscale::app

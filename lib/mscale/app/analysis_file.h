@@ -1,0 +1,39 @@
+// An `mscale analyze` store read for `scales` and `edit` (seed 002 §4.3, §5): opened and
+// checked once, then read in row blocks for a region's members, never whole when a region is
+// small.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mscale/multiscale/edit.h"
+#include "mscale/multiscale/pertinent_scales.h"
+
+namespace mscale::app {
+
+/// Reads what `scales` and `edit` need (/scales/t, its spacing and units, /points/position)
+/// and checks, before any work, every dataset they read: shapes and types from the metadata,
+/// the scales and positions for NaN. InputError naming the file and the dataset otherwise.
+multiscale::Analysis openAnalysis(const std::string& path);
+
+/// Eq. 6 over the region's members (sorted), reading /pertinence/beta in row blocks.
+std::vector<double> accumulatePertinence(const std::string& path, const std::vector<uint32_t>& members, size_t levels);
+
+/// The median of the geometric variation nu (/gls/variation) over the members (sorted) at each
+/// level (multiscale::levelMedians over the members' rows). InputError when the file has no
+/// N x L /gls/variation.
+std::vector<double> medianVariation(const std::string& path, const std::vector<uint32_t>& members, size_t levels);
+
+/// The pertinent scales (Eq. 6-8) of the points of `a` inside `roi`: UsageError when it holds none.
+multiscale::RegionScales regionScales(const multiscale::Analysis& a, const multiscale::Region& roi,
+                                      const multiscale::ScaleClusterParams& params);
+
+/// multiscale::writeScalesFigure with the region's median nu read from the store; a bad
+/// extension is refused before anything is read.
+void writeScalesFigure(const std::string& path, const multiscale::Analysis& a, const multiscale::RegionScales& r);
+
+/// Reads the decomposition (and, for new normals, the input normals) of `a` and edits it
+/// (multiscale::editPoints).
+multiscale::EditResult editSurface(const multiscale::Analysis& a, const multiscale::EditRequest& request);
+
+}  // namespace mscale::app

@@ -1,0 +1,92 @@
+#include "mscale/app/analyze_run.h"
+
+#include <sys/stat.h>
+
+#include <filesystem>
+
+#include "mscale/app/analysis_store.h"
+#include "mscale/app/normals_run.h"
+#include "mscale/core/error.h"
+#include "mscale/io/scan_reader.h"
+#include "mscale/io/scan_writer.h"
+#include "mscale/io/store_attributes.h"
+
+namespace mscale::app {
+
+multiscale::AnalyzeReport runAnalyze(const std::string& input, const std::string& output,
+                                 const multiscale::AnalyzeParams& params,
+                         const engine::EngineOptions& eopt, const std::string& commandLine) {
+  io::checkWritable(output);
+  multiscale::AnalyzeReport rep;
+  std::string source = input;
+  const std::string withNormals = output + ".normals.ply";
+  bool madeNormals = false;
+  {
+    // Inputs without normals get them from the normals stage first (kept for --resume).
+    auto reader = io::openScan(input);
+    if (!reader->header().hasNormals) {
+      const bool resumeNormals = eopt.resume && std::filesystem::exists(withNormals);
+      struct stat in{}, nr{};
+      if (resumeNormals && ::stat(input.c_str(), &in) == 0 && ::stat(withNormals.c_str(), &nr) == 0 &&
+          (in.st_mtim.tv_sec > nr.st_mtim.tv_sec ||
+           (in.st_mtim.tv_sec == nr.st_mtim.tv_sec && in.st_mtim.tv_nsec > nr.st_mtim.tv_nsec)))
+        throw UsageError("--resume: " + input + " changed after the normals pass " + withNormals +
+                         " of the interrupted run; rerun without --resume to start afresh (nothing was removed)");
+      if (!resumeNormals) {
+        madeNormals = true;
+        engine::EngineOptions n = eopt;
+        n.workDir = withNormals + ".work";
+        fit::NormalParams np = params.normals;
+        np.recompute = true;
+        runNormals(input, withNormals, np, n, commandLine + " [normals pass]");
+      }
+      source = withNormals;
+      rep.normalsEstimated = true;
+    }
+  }
+  engine::Job job(source, eopt);
+  const engine::ScanSummary& s = job.scan();
+  multiscale::AnalyzeStage stage(params);
+  try {
+    stage.configure(s);
+  } catch (const UsageError&) {
+    // Scale bounds of two kinds (a length, a multiple of the spacing) compare only now: a
+    // normals pass made for a refused run must not stay behind looking complete.
+    if (madeNormals) std::filesystem::remove(withNormals);
+    throw;
+  }
+  rep.points = s.points;
+  rep.spacing = s.spacing;
+  rep.scales = stage.scales();
+  const std::string config = multiscale::analyzeConfigText(params, stage.scales(), s.spacing);
+  job.run(stage);
+  rep.engine = job.stats();
+  io::AttributeColumns columns;
+  bool normalStatus = false;
+  for (const auto& a : s.header.attributes) {
+    if (rep.normalsEstimated && a.first == "normal_status") normalStatus = true;
+    else columns.push_back(a);
+  }
+  try {
+    AnalysisStoreWriter out(output, io::StoreInfo{commandLine, config, input, s.points}, stage.scales(), s.spacing,
+                            columns, normalStatus, job.faces());
+    const size_t L = stage.scales().size();
+    multiscale::AnalysisArrays block;
+    job.forEachChunk(1 << 14, [&](const PointSet& pts, const unsigned char* rec) {
+      block.resize(pts.size(), L);
+      block.points.attributes = pts.attributes;
+      if (normalStatus) block.normalStatus.resize(pts.size());
+      multiscale::copyPointRows(pts, 0, normalStatus, block);
+      multiscale::decodeAnalyzeRecords(rec, pts.size(), L, 0, block, rep);
+      out.write(block);
+    });
+    out.commit();
+  } catch (const IoError& e) {
+    engine::rethrowKeepingTiles(job, e);  // disk full or a size limit: --resume only writes again
+  }
+  job.finish();
+  if (rep.normalsEstimated) std::filesystem::remove(output + ".normals.ply");
+  return rep;
+}
+
+}  // namespace mscale::app

@@ -1,0 +1,18 @@
+// `mscale analyze IN -o OUT.h5` (seed 002 §3-§4.2): a normals pass first when IN has none,
+// then the GLS multi-scale stage through the engine, written as an analysis store.
+#pragma once
+#include <string>
+
+#include "mscale/engine/engine.h"
+#include "mscale/multiscale/analyze.h"
+
+namespace mscale::app {
+
+/// Streams IN through the engine (resumable: engine.resume) and writes OUT (DESIGN §4) under a
+/// temporary name, renamed when complete. An input without normals gets them first from
+/// runNormals into OUT.normals.ply, kept for --resume and removed when OUT is whole.
+multiscale::AnalyzeReport runAnalyze(const std::string& input, const std::string& output,
+                                     const multiscale::AnalyzeParams& params, const engine::EngineOptions& engine,
+                                     const std::string& commandLine);
+
+}  // namespace mscale::app

@@ -1,0 +1,27 @@
+// `mscale normals IN -o OUT`: the streamed normals run (fit::NormalStage through the engine),
+// oriented, and written as an HDF5 store or a PLY.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "mscale/engine/engine.h"
+#include "mscale/fit/normals.h"
+
+namespace mscale::app {
+
+/// Counts per status, for reports.
+struct NormalReport {
+  uint64_t points = 0, stable = 0, unstable = 0, undefined = 0, kept = 0;
+  size_t orientationCells = 0, orientationComponents = 0;
+  std::string orientation;  // "viewpoint", "mst", "none" or "input"
+  engine::RunStats engine;
+  double spacing = 0, support = 0;
+  double orientSeconds = 0, writeSeconds = 0;
+};
+
+/// `mscale normals IN -o OUT`: streams IN through the engine and writes OUT (.h5 store or
+/// .ply with nx ny nz and normal_status) under a temporary name, renamed when complete.
+NormalReport runNormals(const std::string& input, const std::string& output, const fit::NormalParams& params,
+                        const engine::EngineOptions& engine, const std::string& commandLine);
+
+}  // namespace mscale::app

@@ -1,0 +1,106 @@
+// mscale.salient (seed 001 §3-§4) and mscale.export (the CLI's `export`).
+#include <pybind11/stl.h>
+
+#include "arrays.h"
+#include "bindings.h"
+#include "mscale/app/export_fields.h"
+#include "mscale/salient/pipeline.h"
+#include "points.h"
+#include "run.h"
+
+namespace mscale::python {
+
+namespace {
+
+py::dict scaleResult(const salient::ScaleResult& s, size_t V) {
+  const auto classOf = salient::featureClasses(s);
+  py::list features;
+  for (size_t f = 0; f < s.features.size(); ++f) {
+    const salient::Feature& F = s.features[f];
+    py::dict d;
+    d["grade"] = F.grade;
+    d["vertices"] = owned(std::vector<uint32_t>(F.vertices), {py::ssize_t(F.vertices.size())});
+    d["mean_curvature"] = F.meanCurvature;
+    d["concave"] = F.concave;
+    d["salient"] = F.salient;
+    d["class"] = classOf[f];
+    features.append(d);
+  }
+  std::vector<double> embedding;
+  for (const auto& e : s.embedding) embedding.insert(embedding.end(), e.begin(), e.end());
+  std::vector<double> directions;
+  for (const auto& d : s.views.directions) directions.insert(directions.end(), d.begin(), d.end());
+  const auto views = py::ssize_t(s.views.directions.size());
+  py::dict d;
+  d["radius"] = s.radius;
+  d["saliency"] = owned(std::vector<double>(s.saliency), {py::ssize_t(V)});
+  d["vertex_class"] = owned(salient::vertexClasses(s, V), {py::ssize_t(V)});
+  d["features"] = features;
+  d["classes"] = s.classes.k;
+  d["embedding"] = owned(std::move(embedding), {py::ssize_t(s.embedding.size()), 2});
+  d["view_directions"] = owned(std::move(directions), {views, 3});
+  d["view_score"] = owned(std::vector<double>(s.views.score), {views});
+  d["view_order"] = owned(std::vector<uint32_t>(s.views.order), {views});
+  return d;
+}
+
+py::dict salientOf(const py::object& vertices, const py::object& faces, const std::vector<double>& radii, bool absolute,
+                   const std::string& curvature, size_t viewpoints, const std::string& up, unsigned threads,
+                   const py::object& progress) {
+  if (faces.is_none()) throw py::value_error("salient needs faces: a closed triangle mesh");
+  PointSet mesh = pointSet(vertices, py::none(), "vertices");
+  mesh.faces = triangles(faces, mesh.size());
+  salient::SalientOptions opt;
+  if (radii.empty()) throw py::value_error("radii: give at least one radius");
+  for (double r : radii)
+    if (!(r > 0)) throw py::value_error("radii must be > 0");
+  opt.curvature.radii = radii;
+  opt.curvature.normalisedRadii = !absolute;
+  if (curvature != "gaussian" && curvature != "principal")
+    throw py::value_error("curvature must be 'gaussian' or 'principal'");
+  opt.descriptors.curvature =
+      curvature == "gaussian" ? salient::CurvatureFunction::AbsGaussian : salient::CurvatureFunction::MaxAbsPrincipal;
+  if (viewpoints < 1 || viewpoints > 100000) throw py::value_error("viewpoints must be in [1, 100000]");
+  opt.viewpoints = viewpoints;
+  opt.up = salient::parseUpAxis(up);
+  opt.quiet = true;
+  salient::SalientRun run;
+  runReleased(threads, progress, [&] { run = salient::runSalient(mesh, "the arrays", opt); });
+  py::list scales;
+  for (const auto& s : run.scales) scales.append(scaleResult(s, mesh.size()));
+  py::dict d;
+  d["scales"] = scales;
+  d["up"] = run.up.name();
+  d["up_rule"] = run.upRule;
+  return d;
+}
+
+void exportFile(const std::string& file, const std::string& output, const py::object& fields,
+                const py::object& scale) {
+  app::ExportRequest q;
+  if (!fields.is_none()) {
+    q.fieldsGiven = true;
+    if (py::isinstance<py::str>(fields)) q.fields.push_back(fields.cast<std::string>());
+    else q.fields = fields.cast<std::vector<std::string>>();
+  }
+  if (!scale.is_none()) q.scale = scale.cast<int64_t>();
+  q.command = "python: mscale.export('" + file + "', '" + output + "')";
+  if (output.size() < 4 || output.substr(output.size() - 4) != ".ply")
+    throw py::value_error("output " + output + ": export writes a PLY (.ply)");
+  runReleased(0, py::none(), [&] { app::exportFields(file, output, q); });
+}
+
+}  // namespace
+
+void bindSalient(py::module_& m) {
+  m.def("_salient", &salientOf, py::arg("vertices"), py::arg("faces"), py::arg("radii"), py::arg("absolute"),
+        py::arg("curvature"), py::arg("viewpoints"), py::arg("up"), py::arg("threads"), py::arg("progress"));
+  m.def("export", &exportFile, py::arg("file"), py::arg("output"), py::arg("fields") = py::none(),
+        py::arg("scale") = py::none(),
+        R"(`mscale export FILE -o OUTPUT --field ... --scale ...`: the per-point fields of an mscale .h5
+as properties of a binary PLY (written atomically) that CloudCompare and MeshLab display. fields:
+a name or a list (normal, tau, beta, level, saliency, keypoints, a dataset path, ...; default:
+normal when the file has normals); scale: the level, radius or saved step of N x L fields.)");
+}
+
+}  // namespace mscale::python
