@@ -37,6 +37,8 @@ find_package(METIS REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(mscale_deflate REQUIRED IMPORTED_TARGET libdeflate)
 pkg_check_modules(mscale_cairo REQUIRED IMPORTED_TARGET cairo)
+# The HTTP server of `mscale view` (Debian libcpp-httplib-dev): private to the view module.
+pkg_check_modules(mscale_httplib REQUIRED IMPORTED_TARGET cpp-httplib)
 # OpenVDB ships a Find module only, in its library folder; that folder also has a FindTBB.cmake,
 # hence after TBB (DESIGN §10).
 include(mscaleOpenVDBModuleDir)
@@ -237,7 +239,27 @@ mscale_module(app
     igss_store.cpp
     normals_run.cpp
     salient_outputs.cpp
+    view_data.cpp
   PUBLIC mscale_multiscale mscale_salient mscale_igss mscale_io)
+
+# The browser equalizer (`mscale view`, seed 002 §5): the page's files (web/) are compiled in, so
+# that an installed mscale serves them; cpp-httplib stays private to view.
+set(MSCALE_WEB_FILES index.html viewer.js style.css)
+set(web_sources ${MSCALE_WEB_FILES})
+list(TRANSFORM web_sources PREPEND ${CMAKE_SOURCE_DIR}/web/)
+list(JOIN MSCALE_WEB_FILES "," web_list)  # a ; would split the shell command
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/generated/web_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/generated/web_assets.cpp -DFILES=${web_list}
+          -DWEB_DIR=${CMAKE_SOURCE_DIR}/web -P ${CMAKE_SOURCE_DIR}/cmake/embed_assets.cmake
+  DEPENDS ${web_sources} ${CMAKE_SOURCE_DIR}/cmake/embed_assets.cmake
+  COMMENT "Embedding web/ into the view module" VERBATIM)
+mscale_module(view
+  SOURCES
+    server.cpp
+    session.cpp
+  PUBLIC mscale_app
+  PRIVATE PkgConfig::mscale_httplib)
+target_sources(mscale_view PRIVATE ${CMAKE_BINARY_DIR}/generated/web_assets.cpp)
 
 # mscale::mscale, every module.
 get_property(MSCALE_MODULES GLOBAL PROPERTY MSCALE_MODULES)
@@ -259,6 +281,7 @@ add_library(mscale_tools OBJECT
   tools/cmd_scales.cpp
   tools/cmd_simplify.cpp
   tools/cmd_synth.cpp
+  tools/cmd_view.cpp
   tools/engine_options.cpp
   tools/options.cpp)
 target_link_libraries(mscale_tools PUBLIC mscale)
@@ -327,6 +350,8 @@ mscale_test(volume     LIBS mscale_volume mscale_io SOURCES test_curvature_cli.c
 mscale_test(salient    LIBS mscale_salient mscale_app mscale_test_figures SOURCES test_salient.cpp test_salient_config.cpp)
 # The store layout against the stores the CLI writes and docs/hdf5-layout.md.
 mscale_test(app        LIBS mscale_app SOURCES test_store_layout.cpp)
+# The server in-process and over HTTP (cpp-httplib's client), and the CLI's edit to compare with.
+mscale_test(view       LIBS mscale_view PkgConfig::mscale_httplib SOURCES test_server.cpp)
 # mscale/pcl.h is header-only over core; its test estimates normals, hence fit.
 mscale_test(pcl        LIBS mscale_fit SOURCES test_pcl.cpp)
 target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE})

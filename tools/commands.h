@@ -14,5 +14,6 @@ int cmdIgss(int argc, char** argv);
 int cmdSimplify(int argc, char** argv);
 int cmdCurvature(int argc, char** argv);
 int cmdSalient(int argc, char** argv);
+int cmdView(int argc, char** argv);
 
 }  // namespace mscale::cli

@@ -42,6 +42,7 @@ const Command kCommands[] = {
     {"curvature", mscale::cli::cmdCurvature, "integral-invariant principal curvatures of a mesh or an oriented cloud at several radii (seed 001)"},
     {"salient", mscale::cli::cmdSalient, "multi-scale salient features, classification, viewpoints (seed 001)"},
     {"export", mscale::cli::cmdExport, "per-point fields of an mscale HDF5 file as PLY properties"},
+    {"view", mscale::cli::cmdView, "the equalizer in a browser: a local web page to edit an analyze output (seed 002 §5)", Signals::Checked},
 };
 
 void usage(FILE* out) {

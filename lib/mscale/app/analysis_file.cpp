@@ -109,4 +109,35 @@ multiscale::EditResult editSurface(const multiscale::Analysis& a, const multisca
   return multiscale::editPoints(a.positions, disp, L, normals, q, a.path);
 }
 
+multiscale::EditResult editSurfaces(const multiscale::Analysis& a, const std::vector<multiscale::EditRequest>& edits) {
+  if (edits.empty()) throw UsageError("no edit to apply");
+  if (edits.size() == 1) return editSurface(a, edits[0]);
+  const size_t n = a.points();
+  multiscale::EditResult out;
+  out.positions = a.positions;
+  out.weight.assign(n, 0.0f);
+  for (const auto& q0 : edits) {
+    auto q = q0;
+    q.normals = false;  // once, on the sum
+    const auto e = editSurface(a, q);
+    for (size_t i = 0; i < 3 * n; ++i) out.positions[i] += e.positions[i] - a.positions[i];
+    for (size_t i = 0; i < n; ++i) out.weight[i] = std::max(out.weight[i], e.weight[i]);
+    out.regionPoints += e.regionPoints;
+    out.applySeconds += e.applySeconds;
+  }
+  out.offset.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    double d2 = 0;
+    for (size_t k = 0; k < 3; ++k) d2 += (out.positions[3 * i + k] - a.positions[3 * i + k]) * (out.positions[3 * i + k] - a.positions[3 * i + k]);
+    out.offset[i] = float(std::sqrt(d2));
+  }
+  if (edits[0].normals) {
+    io::StoreReader r(a.path);
+    auto normals = r.readFloat("/points/normal");
+    io::requireFinite(a.path, "/points/normal", normals, 3);
+    out.normals = multiscale::editNormals(out.positions, normals);
+  }
+  return out;
+}
+
 }  // namespace mscale::app

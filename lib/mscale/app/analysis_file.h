@@ -36,4 +36,12 @@ void writeScalesFigure(const std::string& path, const multiscale::Analysis& a, c
 /// (multiscale::editPoints).
 multiscale::EditResult editSurface(const multiscale::Analysis& a, const multiscale::EditRequest& request);
 
+/// Several edits of the same input, one after another (`mscale view`): each edit's change
+/// P_e - P^L is computed on the input, as if alone, and the changes are summed,
+/// P = P^L + sum_e (P_e - P^L), so that the order of the edits does not matter and each one's
+/// region and falloff are measured on the input. One edit gives editSurface's result bit for
+/// bit. weight is the largest of the edits' weights, offset |P - P^L|; normals are recomputed
+/// (multiscale::editNormals) when the first edit asks for them.
+multiscale::EditResult editSurfaces(const multiscale::Analysis& a, const std::vector<multiscale::EditRequest>& edits);
+
 }  // namespace mscale::app

@@ -68,8 +68,29 @@ std::vector<std::string> editComments(const Analysis& a, const EditRequest& q, c
   return c;
 }
 
+std::vector<std::string> editComments(const Analysis& a, const std::vector<EditRequest>& edits, const std::string& command) {
+  if (edits.size() == 1) return editComments(a, edits[0], command);
+  std::vector<std::string> c;
+  for (size_t k = 0; k < edits.size(); ++k) {
+    const auto one = editComments(a, edits[k], command);
+    if (k == 0) {
+      c.assign(one.begin(), one.begin() + 3);
+      c.push_back(std::to_string(edits.size()) + " edits, their changes summed: P = P^L + sum_e (P_e - P^L)");
+    }
+    for (size_t i = 3; i < one.size(); ++i)
+      if (one[i].rfind("edit_", 0) != 0) c.push_back("edit " + std::to_string(k + 1) + " " + one[i]);
+  }
+  c.push_back("edit_weight: strength of the edits, the largest of them: 1 inside a region, 0 beyond every falloff");
+  c.push_back("edit_offset: distance of each point from its input position (input units)");
+  return c;
+}
+
 void writeEditPly(const std::string& path, const Analysis& a, const EditRequest& q, const EditResult& e,
                   const std::string& command) {
+  writeEditPly(path, a, editComments(a, q, command), e);
+}
+
+void writeEditPly(const std::string& path, const Analysis& a, const std::vector<std::string>& comments, const EditResult& e) {
   const io::StoreReader r(a.path);
   PointSet pts;
   pts.positions = e.positions;
@@ -85,7 +106,7 @@ void writeEditPly(const std::string& path, const Analysis& a, const EditRequest&
   layout.faces = pts.faces.size();
   layout.normals = !e.normals.empty();
   for (const auto& att : pts.attributes) layout.attributes.emplace_back(att.name, att.type);
-  layout.comments = editComments(a, q, command);
+  layout.comments = comments;
   io::AtomicFile atomic(path);
   auto w = io::createPlyWriter(atomic.tempPath(), layout);
   w->write(pts);

@@ -18,6 +18,15 @@ std::vector<std::string> editComments(const multiscale::Analysis& a, const multi
 void writeEditPly(const std::string& path, const multiscale::Analysis& a, const multiscale::EditRequest& q, const multiscale::EditResult& e,
                   const std::string& command);
 
+/// The header comments of several edits summed (app::editSurfaces): the command, the analysis,
+/// then each edit's gains, bands, region and falloff as editComments gives them, numbered.
+std::vector<std::string> editComments(const multiscale::Analysis& a, const std::vector<multiscale::EditRequest>& edits,
+                                      const std::string& command);
+
+/// writeEditPly with the header comments given.
+void writeEditPly(const std::string& path, const multiscale::Analysis& a, const std::vector<std::string>& comments,
+                  const multiscale::EditResult& e);
+
 /// HDF5: /points/{position, normal}, /edit/{weight, offset}, /points/attributes/*, /mesh/faces;
 /// the root `config` holds the gains, bands, region and falloff as TOML.
 void writeEditStore(const std::string& path, const multiscale::Analysis& a, const multiscale::EditRequest& q, const multiscale::EditResult& e,

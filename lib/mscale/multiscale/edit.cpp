@@ -38,6 +38,27 @@ void checkEditRequest(const EditRequest& q, size_t L, const std::string& name) {
       throw UsageError("a band reaches beyond the " + std::to_string(L) + " levels of " + name);
 }
 
+std::vector<float> editNormals(const std::vector<double>& edited, const std::vector<float>& inputNormals) {
+  const size_t n = edited.size() / 3;
+  if (inputNormals.size() != 3 * n) throw std::logic_error("editNormals: the input normals are not N x 3");
+  // PCA normals of the edited surface (16 nearest), each turned to agree with the input's
+  // normal at the same point: the edit keeps the orientation the analysis worked with.
+  PointSet pts;
+  pts.positions = edited;
+  Bounds3 box;
+  for (size_t i = 0; i < n; ++i) box.extend(&pts.positions[3 * i]);
+  fit::NormalParams np;
+  np.cellSpacings = 0;  // no MST: oriented by the input normals below
+  const double spacing = spatial::spacingOfPoints(pts.positions.data(), n, n > 200000 ? 0.1 : 1.0);
+  auto res = fit::estimateNormals(pts, np, spacing, box);
+  for (size_t i = 0; i < n; ++i) {
+    const float* m = &inputNormals[3 * i];
+    float* v = &res.normals[3 * i];
+    if (v[0] * m[0] + v[1] * m[1] + v[2] * m[2] < 0) v[0] = -v[0], v[1] = -v[1], v[2] = -v[2];
+  }
+  return std::move(res.normals);
+}
+
 EditResult editPoints(const std::vector<double>& positions, const std::vector<float>& displacement, size_t L,
                       const std::vector<float>& inputNormals, const EditRequest& q, const std::string& name) {
   const size_t n = positions.size() / 3;
@@ -61,24 +82,7 @@ EditResult editPoints(const std::vector<double>& positions, const std::vector<fl
                                       (out.positions[3 * i + size_t(k)] - positions[3 * i + size_t(k)]);
     out.offset[i] = float(std::sqrt(d2));
   }
-  if (q.normals) {
-    // PCA normals of the edited surface (16 nearest), each turned to agree with the input's
-    // normal at the same point: the edit keeps the orientation the analysis worked with.
-    PointSet pts;
-    pts.positions = out.positions;
-    Bounds3 box;
-    for (size_t i = 0; i < n; ++i) box.extend(&pts.positions[3 * i]);
-    fit::NormalParams np;
-    np.cellSpacings = 0;  // no MST: oriented by the input normals below
-    const double spacing = spatial::spacingOfPoints(pts.positions.data(), n, n > 200000 ? 0.1 : 1.0);
-    auto res = fit::estimateNormals(pts, np, spacing, box);
-    for (size_t i = 0; i < n; ++i) {
-      const float* m = &inputNormals[3 * i];
-      float* v = &res.normals[3 * i];
-      if (v[0] * m[0] + v[1] * m[1] + v[2] * m[2] < 0) v[0] = -v[0], v[1] = -v[1], v[2] = -v[2];
-    }
-    out.normals = std::move(res.normals);
-  }
+  if (q.normals) out.normals = editNormals(out.positions, inputNormals);
   return out;
 }
 

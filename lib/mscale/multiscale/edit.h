@@ -43,6 +43,10 @@ void checkEditRequest(const EditRequest& request, size_t levels, const std::stri
 EditResult editPoints(const std::vector<double>& positions, const std::vector<float>& displacement, size_t levels,
                       const std::vector<float>& inputNormals, const EditRequest& request, const std::string& name);
 
+/// PCA normals (16 nearest) of edited points (N x 3), each turned to agree with the input's normal
+/// at the same point (N x 3): what editPoints gives an edit, and what several edits summed get.
+std::vector<float> editNormals(const std::vector<double>& edited, const std::vector<float>& inputNormals);
+
 /// One band per level: --levels a_0..a_{L-1} gives direct control of Eq. 3.
 std::vector<LevelRange> levelBands(size_t levels);
 

@@ -1,0 +1,215 @@
+#include "mscale/view/server.h"
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "mscale/core/error.h"
+#include "mscale/view/assets.h"
+
+namespace mscale::view {
+
+std::string randomToken() {
+  std::ifstream in("/dev/urandom", std::ios::binary);
+  unsigned char b[16];
+  if (!in.read(reinterpret_cast<char*>(b), sizeof b)) throw IoError("/dev/urandom", "cannot read random bytes for the token");
+  std::string s;
+  char h[3];
+  for (unsigned char c : b) std::snprintf(h, sizeof h, "%02x", c), s += h;
+  return s;
+}
+
+namespace {
+
+/// Compares in time independent of where the strings differ: the token is the one secret.
+bool sameSecret(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char d = 0;
+  for (size_t i = 0; i < a.size(); ++i) d |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return d == 0;
+}
+
+void sendFloats(httplib::Response& res, const std::vector<float>& v) {
+  // x86 and every browser platform are little-endian: the bytes go as they are in memory.
+  res.set_content(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float), "application/octet-stream");
+}
+
+size_t sizeParam(const httplib::Request& req, const char* name) {
+  if (!req.has_param(name)) throw UsageError(std::string("missing parameter ") + name);
+  const std::string v = req.get_param_value(name);
+  size_t used = 0;
+  unsigned long long x = 0;
+  try {
+    x = std::stoull(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != v.size()) throw UsageError(std::string("parameter ") + name + " is not a count: " + v);
+  return size_t(x);
+}
+
+}  // namespace
+
+struct Server::Impl {
+  ServerOptions o;
+  Session session;
+  httplib::Server http;
+  std::mutex lock;  // one request at a time reaches the session (HDF5 is not thread-safe)
+  int port = 0;
+  std::atomic<bool> stopping{false};
+
+  Impl(const std::string& path, ServerOptions options) : o(std::move(options)), session(path, o.session) {}
+
+  /// Runs a handler under the lock; the library's refusals (UsageError, InputError: exit code
+  /// 2) are the request's fault, 400; anything else 500.
+  void guarded(httplib::Response& res, const std::function<void()>& f) {
+    std::lock_guard<std::mutex> g(lock);
+    try {
+      f();
+    } catch (const Error& e) {
+      res.status = e.exitCode() == 2 ? 400 : 500;
+      res.set_content(std::string(e.what()) + "\n", "text/plain");
+    } catch (const nlohmann::json::exception& e) {
+      res.status = 400;
+      res.set_content(std::string("bad JSON: ") + e.what() + "\n", "text/plain");
+    } catch (const std::exception& e) {
+      res.status = 500;
+      res.set_content(std::string(e.what()) + "\n", "text/plain");
+    }
+  }
+
+  bool hostAllowed(const httplib::Request& req) const {
+    const std::string h = req.get_header_value("Host");
+    const std::string p = ":" + std::to_string(port);
+    return h == o.host + p || h == "localhost" + p;
+  }
+
+  bool tokenGiven(const httplib::Request& req) const {
+    if (req.has_param("token")) return sameSecret(req.get_param_value("token"), o.token);
+    return req.has_header("X-Mscale-Token") && sameSecret(req.get_header_value("X-Mscale-Token"), o.token);
+  }
+
+  void routes() {
+    http.set_payload_max_length(o.maxBody);
+    http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      // Every path, assets included, checks the Host: a page of another origin that rebinds its
+      // name to 127.0.0.1 sends its own name here.
+      const bool page = req.path == "/" || req.path == "/index.html";
+      if (!hostAllowed(req) || ((page || req.path.rfind("/api/", 0) == 0) && !tokenGiven(req))) {
+        res.status = 403;
+        res.set_content("forbidden\n", "text/plain");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+      return httplib::Server::HandlerResponse::Unhandled;
+    });
+    auto asset = [](const std::string& path, httplib::Response& res) {
+      const Asset* a = findAsset(path);
+      if (!a) {
+        res.status = 404;
+        return;
+      }
+      res.set_content(reinterpret_cast<const char*>(a->data), a->size, a->type);
+      res.set_header("Cache-Control", "no-store");
+    };
+    http.Get("/", [asset](const httplib::Request&, httplib::Response& res) { asset("/index.html", res); });
+    for (const char* p : {"/index.html", "/viewer.js", "/style.css"})
+      http.Get(p, [asset, p](const httplib::Request&, httplib::Response& res) { asset(p, res); });
+    http.Get("/api/meta", [this](const httplib::Request&, httplib::Response& res) {
+      guarded(res, [&] { res.set_content(session.metaJson(), "application/json"); });
+    });
+    http.Get("/api/positions", [this](const httplib::Request&, httplib::Response& res) {
+      guarded(res, [&] { sendFloats(res, session.positions()); });
+    });
+    http.Get("/api/bands", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(res, [&] { sendFloats(res, session.bandSums(sizeParam(req, "region"))); });
+    });
+    http.Get("/api/field", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(res, [&] {
+        if (!req.has_param("name")) throw UsageError("missing parameter name");
+        const std::string name = req.get_param_value("name");
+        sendFloats(res, session.field(name, name == "rgb" ? 0 : sizeParam(req, "level")));
+      });
+    });
+    http.Post("/api/region", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(res, [&] { res.set_content(session.regionJson(session.addRegion(req.body)), "application/json"); });
+    });
+    http.Get("/api/region", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(res, [&] { res.set_content(session.regionJson(sizeParam(req, "id")), "application/json"); });
+    });
+    http.Get("/api/figure", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(res, [&] { res.set_content(session.figureSvg(sizeParam(req, "region")), "image/svg+xml"); });
+    });
+    http.Post("/api/save", [this](const httplib::Request& req, httplib::Response& res) {
+      guarded(res, [&] {
+        const auto j = nlohmann::json::parse(req.body);
+        std::vector<SessionEdit> edits;
+        for (const auto& e : j.at("edits")) {
+          SessionEdit s;
+          s.region = e.at("region").get<size_t>();
+          s.gains = e.at("gains").get<std::vector<double>>();
+          if (e.contains("falloff") && !e["falloff"].is_null()) {
+            s.falloff = e["falloff"].get<double>();
+            if (!(s.falloff >= 0)) throw UsageError("falloff must be >= 0");
+          }
+          edits.push_back(std::move(s));
+        }
+        const bool h5 = j.contains("h5") && j["h5"].get<bool>();
+        const auto saved = session.save(edits, h5);
+        nlohmann::json out = {{"ply", saved.ply}, {"h5", saved.h5}, {"points", saved.points}, {"seconds", saved.seconds}};
+        res.set_content(out.dump(), "application/json");
+      });
+    });
+  }
+};
+
+Server::Server(const std::string& path, ServerOptions options) {
+  if (options.token.empty()) options.token = randomToken();
+  impl_ = std::make_unique<Impl>(path, std::move(options));
+  impl_->routes();
+  auto& o = impl_->o;
+  if (o.port == 0) {
+    impl_->port = impl_->http.bind_to_any_port(o.host);
+    if (impl_->port < 0) throw IoError(o.host, "cannot bind a port");
+  } else {
+    if (!impl_->http.bind_to_port(o.host, o.port)) throw IoError(o.host + ":" + std::to_string(o.port), "cannot bind (in use?)");
+    impl_->port = o.port;
+  }
+}
+
+Server::~Server() {
+  stop();
+}
+
+int Server::port() const { return impl_->port; }
+const std::string& Server::token() const { return impl_->o.token; }
+std::string Server::url() const {
+  return "http://" + impl_->o.host + ":" + std::to_string(impl_->port) + "/?token=" + impl_->o.token;
+}
+Session& Server::session() { return impl_->session; }
+
+void Server::run(const std::function<bool()>& stopRequested) {
+  std::atomic<bool> done{false};
+  std::thread watch([&] {
+    while (!done) {
+      // Again and again until listen returns: a stop() before the listen loop began is lost.
+      if (impl_->stopping || (stopRequested && stopRequested())) impl_->stopping = true, impl_->http.stop();
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  });
+  if (!impl_->stopping) impl_->http.listen_after_bind();
+  done = true;
+  watch.join();
+}
+
+void Server::stop() {
+  impl_->stopping = true;
+  impl_->http.stop();
+}
+
+}  // namespace mscale::view
