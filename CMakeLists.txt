@@ -352,6 +352,13 @@ mscale_test(salient    LIBS mscale_salient mscale_app mscale_test_figures SOURCE
 mscale_test(app        LIBS mscale_app SOURCES test_store_layout.cpp)
 # The server in-process and over HTTP (cpp-httplib's client), and the CLI's edit to compare with.
 mscale_test(view       LIBS mscale_view PkgConfig::mscale_httplib SOURCES test_server.cpp)
+# The page in headless Chromium (tests/browser; skipped, 77, without playwright-core or chromium).
+find_program(MSCALE_NODE node)
+if(MSCALE_NODE)
+  add_test(NAME view.browser COMMAND ${MSCALE_NODE} ${CMAKE_SOURCE_DIR}/tests/browser/view_test.mjs
+           --mscale $<TARGET_FILE:mscale_cli> --out ${CMAKE_SOURCE_DIR}/out/browser)
+  set_tests_properties(view.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
 # mscale/pcl.h is header-only over core; its test estimates normals, hence fit.
 mscale_test(pcl        LIBS mscale_fit SOURCES test_pcl.cpp)
 target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE})

@@ -65,7 +65,7 @@ void main() {
   gl_Position = u_mvp * vec4(a_pos + a_baked + w * s, 1.0);
   gl_PointSize = u_size;
   v_col = a_col;
-  if (u_kind != 0 && w > 0.0) v_col = mix(a_col, vec3(1.0, 0.55, 0.1), 0.3 * w);  // where the edit acts
+  if (u_kind != 0 && w > 0.0) v_col = mix(a_col, vec3(1.0, 0.55, 0.1), 0.45 * w);  // where the edit acts
 }`;
 const FS = `#version 300 es
 precision mediump float;
@@ -251,7 +251,8 @@ function buildSliders() {
 async function pickRegion(spec, shape) {
   setStatus('computing the region\'s pertinent scales…');
   const t0 = performance.now();
-  const j = await getJSON('/api/region', { method: 'POST', body: spec });
+  // The whole cloud is region 0, computed when the server started.
+  const j = spec === '' ? await getJSON('/api/region?id=0') : await getJSON('/api/region', { method: 'POST', body: spec });
   const S = await getFloats('/api/bands?region=' + j.id);
   const B = j.scales.bands.length;
   if (B > MAX_BANDS) throw new Error(B + ' bands: the page draws at most ' + MAX_BANDS);
@@ -322,7 +323,8 @@ async function save() {
   if (editing()) edits.push({ region: state.region.id, gains: state.gains.slice(), falloff: falloff() });
   if (!edits.length) { setStatus('nothing to save: every gain is 1'); return null; }
   setStatus('saving…');
-  const r = await getJSON('/api/save', { method: 'POST', body: JSON.stringify({ edits, h5: $('h5').checked }) });
+  view.lastSaveRequest = { edits, h5: $('h5').checked };
+  const r = await getJSON('/api/save', { method: 'POST', body: JSON.stringify(view.lastSaveRequest) });
   $('saved').textContent = 'saved ' + r.points + ' points to ' + r.ply + (r.h5 ? ' and ' + r.h5 : '') + ' in ' + r.seconds.toFixed(2) + ' s';
   setStatus('');
   view.lastSave = r;
