@@ -70,3 +70,5 @@ if [ -n "$DATA" ] && [ -f "$OUT/curvature.h5" ]; then
   echo "view_s.png per radius s and salient.json; igss.h5 the flow's curvature, keypoints and saliency (see README);"
   echo "simplified_salient.ply and simplified_plain.ply the face at 3,000 triangles with and without the saliency weights."
 fi
+echo "== the equalizer in a browser (seed 002 §5): serve the analysis as a local web page, then open the URL it prints"
+echo "   $MSCALE view $OUT/analysis.h5        (Ctrl-C stops it; Save writes $OUT/analysis.edited.ply)"

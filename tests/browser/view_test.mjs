@@ -3,8 +3,10 @@
 // moves a slider and checks that the canvas changed; picks a sphere by clicking and checks its
 // pertinent scales against `mscale scales --roi`; saves and compares the file bitwise with
 // `mscale edit` (header comments aside). Screenshots go to --out.
-//   node view_test.mjs --mscale build/mscale --out out/browser [--points 20000] [--measure]
-// --measure prints the load time and the slider-to-frame time (median of 15) instead of asserting.
+//   node view_test.mjs --mscale build/mscale --out out/browser [--points 20000] [--measure] [--h5 FILE.h5]
+// --measure prints the load time, the slider-to-frame time (median of 15) and the server's time
+// for a region of about 10k points instead of asserting; --h5 serves that analysis instead of
+// making one (a plane-waves analysis, for the region's size).
 import { spawn, execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -48,11 +50,13 @@ function withoutComments(file) {
 
 fs.mkdirSync(outDir, { recursive: true });
 const work = fs.mkdtempSync(path.join(os.tmpdir(), 'mscale-browser-'));
-const h5 = path.join(work, 'waves.h5');
+const h5 = opt('h5') ? path.resolve(opt('h5')) : path.join(work, 'waves.h5');
 let t0 = Date.now();
-run('synth', 'plane-waves', '-n', String(points), '-o', path.join(work, 'waves.ply'), '--quiet');
-run('analyze', path.join(work, 'waves.ply'), '-o', h5, '--scales', '8', '--quiet');
-console.log(`analysis of ${points} points in ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+if (!opt('h5')) {
+  run('synth', 'plane-waves', '-n', String(points), '-o', path.join(work, 'waves.ply'), '--quiet');
+  run('analyze', path.join(work, 'waves.ply'), '-o', h5, '--scales', '8', '--quiet');
+  console.log(`analysis of ${points} points in ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+}
 
 const saved = path.join(work, 'view.ply');
 const server = spawn(mscale, ['view', h5, '--port', '0', '-o', saved], { stdio: ['ignore', 'pipe', 'inherit'] });
@@ -101,6 +105,20 @@ try {
     const times = [];
     for (let k = 0; k < 15; ++k) times.push(await moveSlider(k % 2, k % 2 ? 2 + 0.05 * k : 0.1 * k));
     times.sort((a, b) => a - b);
+    // A sphere holding about 10k points of the unit square's million: r = sqrt(0.01 / pi).
+    const meta = await page.evaluate(() => fetch('/api/meta' + location.search).then((r) => r.json()));
+    const c = meta.centre, n = meta.points, r = Math.sqrt((10000 / n) / Math.PI);
+    const regionMs = [];
+    let regionPoints = 0;
+    for (let k = 0; k < 5; ++k) {
+      const spec = `sphere:${c[0] + 0.01 * k},${c[1]},${c[2]},${r}`;
+      const t = Date.now();
+      const j = await page.evaluate((body) => fetch('/api/region' + location.search, { method: 'POST', body }).then((x) => x.json()), spec);
+      regionMs.push(Date.now() - t);
+      regionPoints = j.scales.region_points;
+    }
+    regionMs.sort((a, b) => a - b);
+    console.log(`MEASURE region of ${regionPoints} points: scales in ${regionMs[2]} ms (median of 5, request to JSON)`);
     console.log(`MEASURE points=${points} load_page_s=${loaded.load.toFixed(2)} navigation_to_ready_s=${navigationSeconds.toFixed(2)} ` +
                 `slider_to_frame_ms_median=${times[7].toFixed(1)} min=${times[0].toFixed(1)} max=${times[14].toFixed(1)}`);
     await page.screenshot({ path: path.join(outDir, `view-${points}.png`) });
