@@ -419,9 +419,12 @@ window.addEventListener('resize', redraw);
 // ---------- start ----------
 async function start() {
   const t0 = performance.now();
+  const mark = (what) => (view.timings[what] = Math.round(performance.now() - t0));
+  view.timings = {};
   const meta = (state.meta = await getJSON('/api/meta'));
   state.pos = await getFloats('/api/positions');
   state.n = state.pos.length / 3;
+  mark('positions');
   gl.bindVertexArray(vao);
   upload(buf.pos, state.pos);
   attribute(0, buf.pos, 3, gl.FLOAT, false, 0, 0);
@@ -438,8 +441,11 @@ async function start() {
   fields.value = meta.rgb ? 'rgb' : meta.fields.includes('kappa') ? 'kappa' : 'height';
   meta.t.forEach((t, l) => $('level').add(new Option(l + ' (t ' + fmt(t) + ')', l)));
   $('level').value = Math.floor(meta.levels / 2);
+  mark('setup');
   await colour();
+  mark('colour');
   await pickRegion('', WHOLE);
+  mark('region');
   fields.addEventListener('change', () => colour().catch((e) => setStatus(String(e))));
   $('level').addEventListener('change', () => colour().catch((e) => setStatus(String(e))));
   $('psize').addEventListener('change', redraw);
@@ -454,6 +460,7 @@ async function start() {
   });
   $('save').addEventListener('click', () => save().catch((e) => setStatus(String(e))));
   await new Promise((r) => requestAnimationFrame(() => { draw(); r(); }));
+  mark('drawn');
   view.loadSeconds = (performance.now() - t0) / 1000;
   view.ready = true;
   setStatus('loaded in ' + view.loadSeconds.toFixed(2) + ' s');

@@ -79,7 +79,7 @@ try {
   t0 = Date.now();
   await page.goto(url);
   await page.waitForFunction(() => window.mscaleView && (window.mscaleView.ready || window.mscaleView.error), null, { timeout: 120000 });
-  const loaded = await page.evaluate(() => ({ error: window.mscaleView.error, load: window.mscaleView.loadSeconds }));
+  const loaded = await page.evaluate(() => ({ error: window.mscaleView.error, load: window.mscaleView.loadSeconds, timings: window.mscaleView.timings }));
   const navigationSeconds = (Date.now() - t0) / 1000;
   check(!loaded.error, 'the page loads and draws', loaded.error);
   if (loaded.error) throw new Error(loaded.error);
@@ -103,7 +103,9 @@ try {
 
   if (measure) {
     const times = [];
-    for (let k = 0; k < 15; ++k) times.push(await moveSlider(k % 2, k % 2 ? 2 + 0.05 * k : 0.1 * k));
+    // Gains on the sliders' 0.01 grid and exact in binary: the input keeps them as given.
+    const values = [0.5, 1.5, 2.5, 0.25, 2, 3, 0, 1.25, 0.75, 2.25, 1.75, 2.75, 1, 0.5, 2.5];
+    for (const v of values) times.push(await moveSlider(0, v));
     times.sort((a, b) => a - b);
     // A sphere holding about 10k points of the unit square's million: r = sqrt(0.01 / pi).
     const meta = await page.evaluate(() => fetch('/api/meta' + location.search).then((r) => r.json()));
@@ -121,6 +123,7 @@ try {
     console.log(`MEASURE region of ${regionPoints} points: scales in ${regionMs[2]} ms (median of 5, request to JSON)`);
     console.log(`MEASURE points=${points} load_page_s=${loaded.load.toFixed(2)} navigation_to_ready_s=${navigationSeconds.toFixed(2)} ` +
                 `slider_to_frame_ms_median=${times[7].toFixed(1)} min=${times[0].toFixed(1)} max=${times[14].toFixed(1)}`);
+    console.log('MEASURE load steps (ms from start, cumulative): ' + JSON.stringify(loaded.timings));
     await page.screenshot({ path: path.join(outDir, `view-${points}.png`) });
   } else {
     // 1. A slider move changes the picture (uniforms only: no request is made for it).
