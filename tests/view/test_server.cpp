@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "mscale/app/analysis_file.h"
+#include "mscale/app/view_data.h"
 #include "mscale/core/error.h"
 #include "mscale/io/hdf5_store.h"
 #include "mscale/io/scan_reader.h"
@@ -218,6 +219,9 @@ TEST(ViewServer, BandSumsRebuildAGlobalEdit) {
   const size_t n = a.points(), B = S.size() / (3 * n);
   ASSERT_EQ(S.size(), 3 * n * B);
   ASSERT_GE(B, 2u);
+  // Summed from the displacements kept in memory (the second call), the same bits as read in blocks.
+  EXPECT_EQ(floats(c.Get(s.q("/api/bands?region=0"))), S);
+  EXPECT_EQ(app::bandSums(a, s.server.session().bands(0), s.server.session().rows()), S);
   std::vector<double> g(B);
   std::string gains;
   for (size_t b = 0; b < B; ++b) g[b] = 0.5 + double(b), gains += (b ? "," : "") + std::to_string(g[b]);

@@ -40,6 +40,23 @@ const FieldSource kFields[] = {{"kappa", "/gls/kappa", false},
                                {"beta", "/pertinence/beta", false},
                                {"nu", "/gls/variation", false},
                                {"status", "/gls/status", true}};
+
+/// S_b of one row (L x 3 displacements) for each band: double sums stored as float.
+void sumBands(const float* d, const std::vector<multiscale::LevelRange>& bands, float* out) {
+  for (size_t b = 0; b < bands.size(); ++b) {
+    if (bands[b].empty()) continue;
+    double s[3] = {0, 0, 0};
+    for (int l = bands[b].first; l <= bands[b].last; ++l)
+      for (int c = 0; c < 3; ++c) s[c] += double(d[3 * size_t(l) + size_t(c)]);
+    for (int c = 0; c < 3; ++c) out[3 * b + size_t(c)] = float(s[c]);
+  }
+}
+
+void checkBands(const std::vector<multiscale::LevelRange>& bands, size_t L, const std::string& name) {
+  for (const auto& b : bands)
+    if (!b.empty() && (b.first < 0 || size_t(b.last) >= L))
+      throw UsageError("a band reaches beyond the " + std::to_string(L) + " levels of " + name);
+}
 }  // namespace
 
 std::vector<uint32_t> strideRows(size_t n, size_t budget) {
@@ -53,20 +70,28 @@ std::vector<uint32_t> strideRows(size_t n, size_t budget) {
 std::vector<float> bandSums(const multiscale::Analysis& a, const std::vector<multiscale::LevelRange>& bands,
                             const std::vector<uint32_t>& rows) {
   const size_t L = a.t.size(), B = bands.size();
-  for (const auto& b : bands)
-    if (!b.empty() && (b.first < 0 || size_t(b.last) >= L))
-      throw UsageError("a band reaches beyond the " + std::to_string(L) + " levels of " + a.path);
+  checkBands(bands, L, a.path);
   io::StoreReader r(a.path);
   std::vector<float> out(rows.size() * B * 3, 0.0f);
-  forRows(r, "/multiscale/displacement", rows, L * 3, false, [&](size_t k, const float* d) {
-    for (size_t b = 0; b < B; ++b) {
-      if (bands[b].empty()) continue;
-      double s[3] = {0, 0, 0};
-      for (int l = bands[b].first; l <= bands[b].last; ++l)
-        for (int c = 0; c < 3; ++c) s[c] += double(d[3 * size_t(l) + size_t(c)]);
-      for (int c = 0; c < 3; ++c) out[(k * B + b) * 3 + size_t(c)] = float(s[c]);
-    }
-  });
+  forRows(r, "/multiscale/displacement", rows, L * 3, false,
+          [&](size_t k, const float* d) { sumBands(d, bands, &out[k * B * 3]); });
+  return out;
+}
+
+std::vector<float> displacementRows(const multiscale::Analysis& a, const std::vector<uint32_t>& rows) {
+  const size_t L = a.t.size();
+  io::StoreReader r(a.path);
+  std::vector<float> out(rows.size() * L * 3);
+  forRows(r, "/multiscale/displacement", rows, L * 3, false,
+          [&](size_t k, const float* d) { std::copy(d, d + L * 3, &out[k * L * 3]); });
+  return out;
+}
+
+std::vector<float> bandSums(const std::vector<float>& displacement, size_t L, const std::vector<multiscale::LevelRange>& bands) {
+  checkBands(bands, L, "the analysis");
+  const size_t n = displacement.size() / (3 * L), B = bands.size();
+  std::vector<float> out(n * B * 3, 0.0f);
+  for (size_t k = 0; k < n; ++k) sumBands(&displacement[k * L * 3], bands, &out[k * B * 3]);
   return out;
 }
 

@@ -19,6 +19,12 @@ std::vector<uint32_t> strideRows(size_t n, size_t budget);
 std::vector<float> bandSums(const multiscale::Analysis& a, const std::vector<multiscale::LevelRange>& bands,
                             const std::vector<uint32_t>& rows);
 
+/// The displacements D^l of `rows` (sorted): rows x L x 3, read in row blocks.
+std::vector<float> displacementRows(const multiscale::Analysis& a, const std::vector<uint32_t>& rows);
+/// bandSums from displacements in memory (rows x L x 3, as displacementRows gives them): the same
+/// bits, without reading the store again at each region.
+std::vector<float> bandSums(const std::vector<float>& displacement, size_t levels, const std::vector<multiscale::LevelRange>& bands);
+
 /// A per-point value at one level for `rows` (sorted): "kappa" (/gls/kappa), "beta"
 /// (/pertinence/beta), "nu" (/gls/variation) or "status" (/gls/status, as float). UsageError
 /// for another name or a level out of range; InputError when the store lacks the dataset.

@@ -80,7 +80,15 @@ const Session::Picked& Session::picked(size_t id) const {
   return regions_[id];
 }
 
-std::vector<float> Session::bandSums(size_t region) const { return app::bandSums(a_, picked(region).scales.clusters.bands, rows_); }
+std::vector<float> Session::bandSums(size_t region) const {
+  const auto& bands = picked(region).scales.clusters.bands;
+  const size_t L = a_.t.size();
+  if (!displacementTried_) {
+    displacementTried_ = true;
+    if (double(rows_.size()) * double(L) * 12 <= double(1ull << 30)) displacement_ = app::displacementRows(a_, rows_);
+  }
+  return displacement_.empty() ? app::bandSums(a_, bands, rows_) : app::bandSums(displacement_, L, bands);
+}
 
 std::vector<float> Session::field(const std::string& name, size_t level) const {
   if (name == "rgb") {

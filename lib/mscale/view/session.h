@@ -49,7 +49,9 @@ class Session {
   std::string metaJson() const;
   /// float32 rows x 3, positions minus centre().
   std::vector<float> positions() const;
-  /// float32 rows x bands x 3: the band sums S_b of a region's bands (app::bandSums).
+  /// float32 rows x bands x 3: the band sums S_b of a region's bands (app::bandSums), from the
+  /// shown rows' displacements kept in memory after the first call when they take at most 1 GiB
+  /// (a region pick then reads nothing; 1M points x 30 levels take 360 MB).
   std::vector<float> bandSums(size_t region) const;
   /// float32 rows (rows x 3 for "rgb"): the colour field (app::levelField, app::rgbColours).
   std::vector<float> field(const std::string& name, size_t level) const;
@@ -90,6 +92,8 @@ class Session {
   std::vector<std::string> fields_;
   bool rgb_ = false;
   std::vector<Picked> regions_;
+  mutable std::vector<float> displacement_;  // rows x L x 3, once read
+  mutable bool displacementTried_ = false;
 };
 
 }  // namespace mscale::view
