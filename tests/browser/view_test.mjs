@@ -121,6 +121,13 @@ try {
     }
     regionMs.sort((a, b) => a - b);
     console.log(`MEASURE region of ${regionPoints} points: scales in ${regionMs[2]} ms (median of 5, request to JSON)`);
+    // The same pick through the page: scales, the band sums of every shown point, new sliders.
+    const pickMs = await page.evaluate(async ([x, y, z, rr]) => {
+      const t = performance.now();
+      await window.mscaleView.pickSphere(x, y, z, rr);
+      return performance.now() - t;
+    }, [c[0], c[1], c[2], r]);
+    console.log(`MEASURE region pick in the page (scales, band sums of ${n} points, sliders): ${pickMs.toFixed(0)} ms`);
     console.log(`MEASURE points=${points} load_page_s=${loaded.load.toFixed(2)} navigation_to_ready_s=${navigationSeconds.toFixed(2)} ` +
                 `slider_to_frame_ms_median=${times[7].toFixed(1)} min=${times[0].toFixed(1)} max=${times[14].toFixed(1)}`);
     console.log('MEASURE load steps (ms from start, cumulative): ' + JSON.stringify(loaded.timings));
