@@ -48,17 +48,10 @@ int cmdSimplify(int argc, char** argv) {
   PointSet out;
   out.positions = r.positions;
   out.faces = r.faces;
-  io::ScanLayout layout;
-  layout.points = out.size();
-  layout.faces = out.faces.size();
-  layout.comments = {"mscale simplify of " + input + (o.has("saliency") ? " weighted by " + o.get("saliency") : ""),
-                     "command: " + o.commandLine()};
-  io::AtomicFile atomic(output);
-  auto w = io::createPlyWriter(atomic.tempPath(), layout);
-  w->write(out);
-  w->writeFaces(out.faces);
-  w->close();
-  atomic.commit();
+  const std::vector<std::string> comments = {
+      "mscale simplify of " + input + (o.has("saliency") ? " weighted by " + o.get("saliency") : ""),
+      "command: " + o.commandLine()};
+  io::writeScanAtomically(output, out, comments);
   if (!o.on("quiet"))
     std::printf("simplify: %zu -> %zu faces (%zu vertices), %zu collapses, %zu refused\n", p.faces.size(), r.faces.size(),
                 out.size(), r.collapses, r.rejected);

@@ -1,5 +1,6 @@
 #include "mscale/app/curvature_store.h"
 
+#include "mscale/io/store_attributes.h"
 #include "mscale/io/store_layout.h"
 
 namespace mscale::app {
@@ -9,15 +10,9 @@ using volume::CurvatureField;
 
 void writeCurvatureStore(const std::string& path, const io::StoreInfo& info, const PointSet& mesh,
                          const CurvatureField& f) {
-  const uint64_t V = mesh.size(), F = mesh.faces.size(), R = f.radii.size();
+  const uint64_t V = mesh.size(), R = f.radii.size();
   io::StoreWriter w(path, info);
-  io::createDataset(w, io::layout::kMeshVertices, {V, 3});
-  w.writeRows(io::layout::kMeshVertices.path, 0, V, mesh.positions.data());
-  std::vector<int64_t> faces(3 * F);
-  for (size_t i = 0; i < F; ++i)
-    for (int k = 0; k < 3; ++k) faces[3 * i + size_t(k)] = int64_t(mesh.faces[i][size_t(k)]);
-  io::createDataset(w, io::layout::kMeshFaces, {F, 3});
-  w.writeRows(io::layout::kMeshFaces.path, 0, F, faces.data());
+  io::writeMesh(w, mesh);
   io::createDataset(w, io::layout::kRadii, {R});
   w.writeRows(io::layout::kRadii.path, 0, R, f.radii.data());
   w.setDoubleAttribute(io::layout::kRadii.path, "unit_box_scale", f.unitScale);

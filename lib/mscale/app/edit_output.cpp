@@ -80,18 +80,7 @@ void writeEditPly(const std::string& path, const Analysis& a, const EditRequest&
   for (auto& att : io::readAttributes(r, a.path, a.points()))
     if (!pts.attribute(att.name)) pts.attributes.push_back(std::move(att));
   pts.faces = io::readMeshFaces(r, a.path, a.points());
-  io::ScanLayout layout;
-  layout.points = a.points();
-  layout.faces = pts.faces.size();
-  layout.normals = !e.normals.empty();
-  for (const auto& att : pts.attributes) layout.attributes.emplace_back(att.name, att.type);
-  layout.comments = editComments(a, q, command);
-  io::AtomicFile atomic(path);
-  auto w = io::createPlyWriter(atomic.tempPath(), layout);
-  w->write(pts);
-  w->writeFaces(pts.faces);
-  w->close();
-  atomic.commit();
+  io::writeScanAtomically(path, pts, editComments(a, q, command));
 }
 
 void writeEditStore(const std::string& path, const Analysis& a, const EditRequest& q, const EditResult& e,

@@ -30,13 +30,11 @@ void exportKeypoints(const io::StoreReader& r, const std::string& file, const st
   if (!r.has("/igss/keypoints/vertex")) throw InputError(file, "no /igss/keypoints: not an `mscale igss` output");
   const auto vertex = r.readDouble("/igss/keypoints/vertex");
   PointSet out;
-  io::ScanLayout layout;
-  layout.points = vertex.size();
-  layout.comments = {"mscale keypoints of " + file, "command: " + command};
-  if (r.hasAttribute("/", "input")) layout.comments.push_back("input: " + r.stringAttribute("/", "input"));
+  std::vector<std::string> comments = {"mscale keypoints of " + file, "command: " + command};
+  if (r.hasAttribute("/", "input")) comments.push_back("input: " + r.stringAttribute("/", "input"));
   for (const char* name : {"radius", "response", "t", "scale_index", "vertex"}) {
     const std::string d = std::string("/igss/keypoints/") + name;
-    if (r.hasAttribute(d, "description")) layout.comments.push_back(std::string(name) + ": " + r.stringAttribute(d, "description"));
+    if (r.hasAttribute(d, "description")) comments.push_back(std::string(name) + ": " + r.stringAttribute(d, "description"));
   }
   for (double v : vertex) {
     const size_t i = size_t(v);
@@ -48,14 +46,9 @@ void exportKeypoints(const io::StoreReader& r, const std::string& file, const st
     a.name = name;
     a.type = std::string(name) == "scale_index" || std::string(name) == "vertex" ? ScalarType::Int32 : ScalarType::Float64;
     a.values = r.readDouble(std::string("/igss/keypoints/") + name);
-    layout.attributes.emplace_back(a.name, a.type);
     out.attributes.push_back(std::move(a));
   }
-  io::AtomicFile atomic(output);
-  auto w = io::createPlyWriter(atomic.tempPath(), layout);
-  w->write(out);
-  w->close();
-  atomic.commit();
+  io::writeScanAtomically(output, out, comments);
 }
 /// The PLY type of an exported dataset: integers (indices, status bytes) stay integers, as
 /// 32 bits at most (PLY has no 64-bit type); everything else is float, as CloudCompare keeps it.
@@ -88,10 +81,8 @@ void exportFields(const std::string& file, const std::string& output, const Expo
   if (!q.fieldsGiven && r.has("/points/normal")) fields = {"normal"};
   PointSet out;
   out.positions = pos;
-  io::ScanLayout layout;
-  layout.points = n;
-  layout.comments = {"mscale export of " + file, "command: " + q.command};
-  if (r.hasAttribute("/", "input")) layout.comments.push_back("input: " + r.stringAttribute("/", "input"));
+  std::vector<std::string> comments = {"mscale export of " + file, "command: " + q.command};
+  if (r.hasAttribute("/", "input")) comments.push_back("input: " + r.stringAttribute("/", "input"));
   if (std::find(fields.begin(), fields.end(), "keypoints") != fields.end()) {
     if (fields.size() != 1) throw UsageError("--field keypoints is written alone (a point set of its own)");
     exportKeypoints(r, file, pos, output, q.command);
@@ -99,11 +90,7 @@ void exportFields(const std::string& file, const std::string& output, const Expo
   }
   // The mesh of an igss or curvature output, or the faces an analysed mesh kept.
   out.faces = io::readMeshFaces(r, file, n);
-  layout.faces = out.faces.size();
-  auto addProperty = [&](Attribute a) {
-    layout.attributes.emplace_back(a.name, a.type);
-    out.attributes.push_back(std::move(a));
-  };
+  auto addProperty = [&](Attribute a) { out.attributes.push_back(std::move(a)); };
   for (const auto& f : fields) {
     if (f == "curvature" && r.has("/igss/curvature")) {  // S x V: one saved step
       const auto dims = r.dims("/igss/curvature");
@@ -112,7 +99,7 @@ void exportFields(const std::string& file, const std::string& output, const Expo
       if (l < 0 || uint64_t(l) >= dims[0]) throw UsageError("--scale must be in [0, " + std::to_string(dims[0] - 1) + "]");
       const io::ScaleLabel label = io::scaleLabel(r, "/igss/curvature", uint64_t(l));
       addProperty({"curvature" + label.suffix, ScalarType::Float32, r.readDouble("/igss/curvature", uint64_t(l), 1)});
-      layout.comments.push_back("curvature" + label.suffix + ": /igss/curvature " + label.where);
+      comments.push_back("curvature" + label.suffix + ": /igss/curvature " + label.where);
       continue;
     }
     if (f == "level") {
@@ -135,7 +122,7 @@ void exportFields(const std::string& file, const std::string& output, const Expo
           out.positions[3 * i + uint64_t(k)] = v;
         }
       const std::string level = "level: P^" + std::to_string(l) + " of P^0..P^" + std::to_string(L);
-      layout.comments.push_back(uint64_t(l) == L ? level + ", the input points"
+      comments.push_back(uint64_t(l) == L ? level + ", the input points"
                                                  : level + ", the projection onto S(t_" + std::to_string(l) + ") " +
                                                        io::scaleLabel(r, "/scales/t", uint64_t(l)).where);
       continue;
@@ -148,7 +135,6 @@ void exportFields(const std::string& file, const std::string& output, const Expo
     const std::string base = d.substr(d.find_last_of('/') + 1);
     if (dims.size() == 2 && dims[1] == 3 && base == "normal") {
       out.normals.assign(v.begin(), v.end());
-      layout.normals = true;
       continue;
     }
     uint64_t cols = 1, pick = 0, inner = 1;
@@ -176,18 +162,13 @@ void exportFields(const std::string& file, const std::string& output, const Expo
       names.push_back(a.name);
       addProperty(std::move(a));
     }
-    if (scaled) layout.comments.push_back(joined(names) + ": " + d + " " + label.where);
-    else if (r.hasAttribute(d, "description")) layout.comments.push_back(joined(names) + ": " + d + ", " + r.stringAttribute(d, "description"));
+    if (scaled) comments.push_back(joined(names) + ": " + d + " " + label.where);
+    else if (r.hasAttribute(d, "description")) comments.push_back(joined(names) + ": " + d + ", " + r.stringAttribute(d, "description"));
   }
   // The input's own attributes, under their names and types, unless a field took the name.
   for (auto& a : io::readAttributes(r, file, n))
     if (!out.attribute(a.name)) addProperty(std::move(a));
-  io::AtomicFile atomic(output);
-  auto w = io::createPlyWriter(atomic.tempPath(), layout);
-  w->write(out);
-  w->writeFaces(out.faces);
-  w->close();
-  atomic.commit();
+  io::writeScanAtomically(output, out, comments);
 }
 
 }  // namespace mscale::app

@@ -4,6 +4,7 @@
 
 #include "mscale/core/error.h"
 
+#include "mscale/io/store_attributes.h"
 #include "mscale/io/store_layout.h"
 
 namespace mscale::app {
@@ -13,17 +14,10 @@ using igss::Keypoint;
 using igss::ScaleSpace;
 
 void writeIgssStore(const std::string& path, const io::StoreInfo& info, const PointSet& mesh, const IgssRun& run) {
-  using io::H5Type;
   const ScaleSpace& s = run.space;
-  const uint64_t V = mesh.size(), F = mesh.faces.size(), S = s.t.size(), K = run.keypoints.size();
+  const uint64_t V = mesh.size(), S = s.t.size(), K = run.keypoints.size();
   io::StoreWriter w(path, info);
-  io::createDataset(w, io::layout::kMeshVertices, {V, 3});
-  w.writeRows(io::layout::kMeshVertices.path, 0, V, mesh.positions.data());
-  std::vector<int64_t> faces(3 * F);
-  for (size_t f = 0; f < F; ++f)
-    for (int k = 0; k < 3; ++k) faces[3 * f + size_t(k)] = int64_t(mesh.faces[f][size_t(k)]);
-  io::createDataset(w, io::layout::kMeshFaces, {F, 3});
-  w.writeRows(io::layout::kMeshFaces.path, 0, F, faces.data());
+  io::writeMesh(w, mesh);
   io::createDataset(w, io::layout::kFlowTime, {S});
   w.writeRows(io::layout::kFlowTime.path, 0, S, s.t.data());
   io::createDataset(w, io::layout::kFlowCurvature, {S, V});

@@ -26,20 +26,6 @@ plot::Colour colourOf(const std::array<uint8_t, 3>& c) { return {c[0] / 255.0, c
 
 void writeText(const std::string& path, const std::string& text) { io::writeTextFile(path, text); }
 
-void writePly(const std::string& path, const PointSet& p, const std::vector<std::string>& comments) {
-  io::ScanLayout layout;
-  layout.points = p.size();
-  layout.faces = p.faces.size();
-  layout.comments = comments;
-  for (const auto& a : p.attributes) layout.attributes.emplace_back(a.name, a.type);
-  io::AtomicFile atomic(path);
-  auto w = io::createPlyWriter(atomic.tempPath(), layout);
-  w->write(p);
-  if (!p.faces.empty()) w->writeFaces(p.faces);
-  w->close();
-  atomic.commit();
-}
-
 std::string radiusText(const ScaleResult& s, const SalientOptions& o, size_t si) {
   std::string t = "r = " + plot::formatNumber(s.radius, 4);
   if (o.curvature.normalisedRadii && si < o.curvature.radii.size())
@@ -203,7 +189,7 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
     char radiusNote[128];
     std::snprintf(radiusNote, sizeof radiusNote, "radius: %.9g (input units), radius index %zu of %zu", s.radius, si,
                   run.scales.size());
-    writePly(out + "/classes" + tag + ".ply", cls,
+    io::writeScanAtomically(out + "/classes" + tag + ".ply", cls,
              {"mscale salient: class of the salient feature (-1: none)", "command: " + info.command, radiusNote});
 
     JsonWriter vj;
@@ -223,7 +209,7 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
     vj.endArray().endObject();
     writeText(out + "/viewpoints" + tag + ".json", vj.str() + "\n");
     sphere.attributes.push_back({"score", ScalarType::Float32, score});
-    writePly(out + "/viewpoints" + tag + ".ply", sphere,
+    io::writeScanAtomically(out + "/viewpoints" + tag + ".ply", sphere,
              {"mscale salient: viewpoints with their visible saliency", "command: " + info.command, radiusNote});
 
     writeViewFigure(out + "/view" + tag + ".png", mesh, s, run, o, si, vertexClass);

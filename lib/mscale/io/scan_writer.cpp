@@ -434,8 +434,10 @@ std::unique_ptr<ScanWriter> writerFor(const std::string& named, const std::strin
   throw UsageError(named + ": cannot write format '." + e + "': mscale writes .ply, .pcd, .las or .xyz");
 }
 
-void writeWhole(const std::string& named, const std::string& path, const PointSet& points) {
+void writeWhole(const std::string& named, const std::string& path, const PointSet& points,
+                const std::vector<std::string>& comments = {}) {
   ScanLayout l;
+  l.comments = comments;
   l.points = points.size();
   l.faces = points.faces.size();
   l.normals = points.hasNormals();
@@ -453,13 +455,13 @@ std::unique_ptr<ScanWriter> createScanWriter(const std::string& path, const Scan
 
 void writeScan(const std::string& path, const PointSet& points) { writeWhole(path, path, points); }
 
-void writeScanAtomically(const std::string& path, const PointSet& points) {
+void writeScanAtomically(const std::string& path, const PointSet& points, const std::vector<std::string>& comments) {
   checkWritable(path);
   const std::string e = extensionOf(path);
   if (e != "ply" && e != "pcd" && e != "xyz" && e != "pts" && e != "txt" && e != "las")
     writerFor(path, path, ScanLayout{});  // throws the UsageError naming the extension, before any file exists
   AtomicFile out(path);
-  writeWhole(path, out.tempPath(), points);
+  writeWhole(path, out.tempPath(), points, comments);
   out.commit();
 }
 

@@ -53,8 +53,9 @@ std::unique_ptr<ScanWriter> createScanWriter(const std::string& path, const Scan
 void writeScan(const std::string& path, const PointSet& points);
 
 /// writeScan under a temporary name, renamed to `path` when whole (AtomicFile): a failure or a
-/// kill leaves no file that looks complete.
-void writeScanAtomically(const std::string& path, const PointSet& points);
+/// kill leaves no file that looks complete. `comments` go in the header of the formats that have
+/// them (PLY, PCD).
+void writeScanAtomically(const std::string& path, const PointSet& points, const std::vector<std::string>& comments = {});
 
 /// Throws IoError (exit 1) naming `path` when its folder does not exist or is not writable,
 /// and UsageError (exit 2) when `path` is a folder: checked before a long run starts, not after it.

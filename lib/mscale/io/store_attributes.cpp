@@ -91,4 +91,15 @@ std::vector<Triangle> readMeshFaces(const StoreReader& r, const std::string& pat
   return faces;
 }
 
+void writeMesh(StoreWriter& w, const PointSet& mesh) {
+  const uint64_t V = mesh.size(), F = mesh.faces.size();
+  createDataset(w, layout::kMeshVertices, {V, 3});
+  w.writeRows(layout::kMeshVertices.path, 0, V, mesh.positions.data());
+  std::vector<int64_t> faces(3 * F);
+  for (size_t f = 0; f < F; ++f)
+    for (size_t k = 0; k < 3; ++k) faces[3 * f + k] = int64_t(mesh.faces[f][k]);
+  createDataset(w, layout::kMeshFaces, {F, 3});
+  w.writeRows(layout::kMeshFaces.path, 0, F, faces.data());
+}
+
 }  // namespace mscale::io

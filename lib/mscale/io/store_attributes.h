@@ -27,6 +27,9 @@ std::vector<Attribute> readAttributes(const StoreReader& r, const std::string& p
 
 /// /mesh/faces, F x 3 int64 vertex indices (rows of /points or /mesh/vertices). Nothing for F = 0.
 void writeMeshFaces(StoreWriter& w, const std::vector<Triangle>& faces);
+/// /mesh/vertices (V x 3 float64) and /mesh/faces (F x 3 int64 vertex indices, 0 x 3 for a
+/// point cloud): the input of the mesh stores (curvature, igss).
+void writeMesh(StoreWriter& w, const PointSet& mesh);
 /// /mesh/faces, or empty when the file has none; InputError naming the face for an index out of
 /// [0, vertices).
 std::vector<Triangle> readMeshFaces(const StoreReader& r, const std::string& path, uint64_t vertices);
