@@ -160,6 +160,8 @@ try {
           JSON.stringify(cli.bands) + ' vs ' + JSON.stringify(region.scales.bands));
     check(JSON.stringify(cli) === JSON.stringify(region.scales), 'the whole scales report is that of mscale scales --json');
     await page.waitForFunction(() => document.getElementById('figure').complete && document.getElementById('figure').naturalWidth > 0);
+    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+    const picked = await pixels();
     check(await page.evaluate(() => document.querySelectorAll('#sliders input[type=range]').length) === cli.bands.length,
           'one slider per band');
 
@@ -178,11 +180,39 @@ try {
     check(fs.existsSync(saved) && withoutComments(saved).equals(withoutComments(edited)),
           'the saved PLY is bitwise mscale edit\'s (header comments aside)');
 
-    // 4. Apply, undo and reset come back to the input's picture.
+    // 4. Apply keeps the edit with the gains back at 1; Undo gives the picture of the picked
+    // region unedited; Reset the first picture.
     await page.click('#commit');
     await page.waitForFunction(() => document.getElementById('edits').textContent.startsWith('1 edit'));
+    const applied = await pixels();
+    check(applied.some((v, i) => v !== picked[i]), 'an applied edit stays drawn with the sliders back at 1');
+    check(await page.evaluate(() => [...document.querySelectorAll('#sliders input[type=range]')].every((e) => e.value === '1')),
+          'the sliders are back at 1 after Apply');
+    let f = await frames();
+    await page.click('#undo');
+    await page.waitForFunction((n) => window.mscaleView.frames > n, f);
+    const undone = await pixels();
+    const undoDiff = undone.filter((v, i) => v !== picked[i]).length;
+    check(undoDiff === 0, `undo gives the unedited picture of the region back (${undoDiff} values differ)`);
+
+    // 5. Shift-drag a rectangle: a box of the points inside, with the scales of mscale scales --roi.
+    const idBefore = await page.evaluate(() => window.mscaleView.lastRegion.id);
+    await page.keyboard.down('Shift');
+    await page.mouse.move(box.x + box.width * 0.3, box.y + box.height * 0.4);
+    await page.mouse.down();
+    await page.mouse.move(box.x + box.width * 0.45, box.y + box.height * 0.55, { steps: 5 });
+    await page.mouse.up();
+    await page.keyboard.up('Shift');
+    await page.waitForFunction((id) => window.mscaleView.lastRegion.id !== id, idBefore, { timeout: 60000 });
+    const boxRegion = await page.evaluate(() => window.mscaleView.lastRegion);
+    check(/^box:/.test(boxRegion.roi), 'a shift-drag picks a box: ' + boxRegion.roi);
+    run('scales', h5, '--roi', boxRegion.roi, '--json', json, '--quiet');
+    check(JSON.stringify(JSON.parse(fs.readFileSync(json, 'utf8'))) === JSON.stringify(boxRegion.scales),
+          'the box\'s scales are those of mscale scales --roi');
+    check(boxRegion.scales.region_points > 0 && boxRegion.scales.region_points < points, `the box holds ${boxRegion.scales.region_points} points`);
+    await page.screenshot({ path: path.join(outDir, 'view-box.png') });
     await page.click('#reset');
-    await page.waitForFunction((id) => window.mscaleView.lastRegion.id !== id, region.id);
+    await page.waitForFunction((id) => window.mscaleView.lastRegion.id !== id, boxRegion.id);
     const resetPixels = await pixels();
     const diff = resetPixels.filter((v, i) => v !== before[i]).length;
     check(diff === 0, `reset gives the first picture back (${diff} values differ)`);
