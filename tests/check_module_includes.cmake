@@ -16,7 +16,8 @@
 #   (TBB, Eigen, HDF5, cairo, OpenVDB, METIS, libdeflate); other includes are not checked.
 # A module may also not include a folder that is not a module.
 # And the algorithm modules compute, they do not write files (DESIGN §1): only io itself and app,
-# the run-and-write layer above them, include the HDF5 store (mscale/io/hdf5_store.h).
+# the run-and-write layer above them, include the HDF5 store (mscale/io/hdf5_store.h, or the io
+# headers that include it: store_layout.h, store_attributes.h, scale_label.h).
 cmake_minimum_required(VERSION 3.20)
 foreach(v SOURCE_DIR DEPS_FILE)
   if(NOT DEFINED ${v})
@@ -106,10 +107,11 @@ foreach(m IN LISTS MSCALE_MODULES)
   if(NOT m IN_LIST store_users)
     file(GLOB own ${SOURCE_DIR}/lib/mscale/${m}/*.cpp ${SOURCE_DIR}/lib/mscale/${m}/*.h)
     foreach(f IN LISTS own)
-      file(STRINGS ${f} store_includes REGEX "#[ \t]*include[ \t]*[<\"]mscale/io/hdf5_store.h[>\"]")
+      file(STRINGS ${f} store_includes
+           REGEX "#[ \t]*include[ \t]*[<\"]mscale/io/(hdf5_store|store_layout|store_attributes|scale_label).h[>\"]")
       if(store_includes)
         file(RELATIVE_PATH rel ${SOURCE_DIR} ${f})
-        list(APPEND problems "${rel}: includes <mscale/io/hdf5_store.h>: only io and app read and write stores")
+        list(APPEND problems "${rel}: includes the HDF5 store (${store_includes}): only io and app read and write stores")
       endif()
     endforeach()
   endif()

@@ -143,6 +143,7 @@ def synth(shape: str, n: int = 100000, noise: float = 0.0, seed: int = 1, sampli
           dimple_depth: float = 0.01, bump_amplitude: float = 0.05,
           bump_frequency: float = 6.0) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float32]]: ...
 
+@dataclass
 class SalientScale:
     radius: float                                  # absolute, input units
     saliency: npt.NDArray[np.float64]              # (V,) S(F) / Size(F) of the feature holding the vertex

@@ -1,9 +1,15 @@
 // mscale.salient (seed 001 §3-§4) and mscale.export (the CLI's `export`).
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <variant>
+
 #include "arrays.h"
 #include "bindings.h"
 #include "mscale/app/export_fields.h"
+#include "mscale/io/scan_writer.h"
 #include "mscale/salient/pipeline.h"
 #include "points.h"
 #include "run.h"
@@ -53,7 +59,7 @@ py::dict salientOf(const py::object& vertices, const py::object& faces, const st
   salient::SalientOptions opt;
   if (radii.empty()) throw py::value_error("radii: give at least one radius");
   for (double r : radii)
-    if (!(r > 0)) throw py::value_error("radii must be > 0");
+    if (!(r > 0) || !std::isfinite(r)) throw py::value_error("radii must be > 0");
   opt.curvature.radii = radii;
   opt.curvature.normalisedRadii = !absolute;
   if (curvature != "gaussian" && curvature != "principal")
@@ -75,18 +81,20 @@ py::dict salientOf(const py::object& vertices, const py::object& faces, const st
   return d;
 }
 
-void exportFile(const std::string& file, const std::string& output, const py::object& fields,
-                const py::object& scale) {
+void exportFile(const std::string& file, const std::string& output,
+                const std::optional<std::variant<std::string, std::vector<std::string>>>& fields,
+                std::optional<int64_t> scale) {
   app::ExportRequest q;
-  if (!fields.is_none()) {
+  if (fields) {
     q.fieldsGiven = true;
-    if (py::isinstance<py::str>(fields)) q.fields.push_back(fields.cast<std::string>());
-    else q.fields = fields.cast<std::vector<std::string>>();
+    if (const auto* one = std::get_if<std::string>(&*fields)) q.fields.push_back(*one);
+    else q.fields = std::get<std::vector<std::string>>(*fields);
+    // As the CLI's comma-separated list: empty names are skipped.
+    q.fields.erase(std::remove(q.fields.begin(), q.fields.end(), std::string()), q.fields.end());
   }
-  if (!scale.is_none()) q.scale = scale.cast<int64_t>();
+  q.scale = scale;
   q.command = "python: mscale.export('" + file + "', '" + output + "')";
-  if (output.size() < 4 || output.substr(output.size() - 4) != ".ply")
-    throw py::value_error("output " + output + ": export writes a PLY (.ply)");
+  io::requireExtension("output", output, ".ply", "PLY");
   runReleased(0, py::none(), [&] { app::exportFields(file, output, q); });
 }
 

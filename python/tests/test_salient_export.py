@@ -62,8 +62,11 @@ def test_export_level_and_errors(cli_analysis, tmp_path):
         mscale.export(str(cli_analysis), str(tmp_path / "x.ply"), fields="nonsense")
     with pytest.raises(ValueError, match="--scale must be in"):
         mscale.export(str(cli_analysis), str(tmp_path / "x.ply"), fields="beta", scale=99)
-    with pytest.raises(ValueError, match="PLY"):
+    with pytest.raises(ValueError, match="this writes PLY; give a name ending in .ply"):
         mscale.export(str(cli_analysis), str(tmp_path / "x.txt"), fields="beta", scale=0)
+    with pytest.raises(TypeError):
+        mscale.export(str(cli_analysis), str(tmp_path / "x.ply"), fields="beta", scale=1.5)
+    mscale.export(str(cli_analysis), str(tmp_path / "upper.PLY"), fields=["", "beta"], scale=0)  # as the CLI: any case, empty names skipped
     assert not (tmp_path / "x.ply").exists()
 
 

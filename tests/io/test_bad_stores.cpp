@@ -148,6 +148,14 @@ TEST(BadStores, WrongShapesAndTypesAreNamed) {
     H5Tclose(t);
   });
   test::expectRefused("scales " + q(strT) + " --quiet", "/scales/t: not a numeric dataset");
+  // nu of fewer rows than points: `scales --plot` read its median over rows that are not there
+  // (and looped for ever on the block that never held them).
+  const std::string shortNu = changedCopy("nu-short", [L = uint64_t(kScales)](hid_t f) {
+    replaceDataset(f, "/gls/variation", {100, L}, H5T_IEEE_F32LE);
+  });
+  test::expectRefused("scales " + q(shortNu) + " --plot " + q(shortNu + ".png") + " --quiet",
+                      "/gls/variation has 100 rows; point " + std::to_string(n - 1) + " is beyond them");
+  EXPECT_FALSE(fs::exists(shortNu + ".png"));
 }
 
 TEST(BadStores, NanInsideIsNamedWithItsRow) {

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "mscale/multiscale/pertinence.h"
+#include "mscale/multiscale/pertinent_scales.h"
 
 using namespace mscale::multiscale;
 
@@ -77,4 +79,37 @@ TEST(Pertinence, ThirdFactorCountsOnlyTheMinimaInsideTheInterval) {
   EXPECT_NEAR(beta[6 - 2], 0.06 * phi03 + 1.44 * phi03 * (1 - phi02), 1e-15);
   EXPECT_NEAR(beta[6 - 4], 1.46 * phi02, 1e-15);
   for (int i : {0, 1, 3, 5, 6}) EXPECT_EQ(beta[6 - i], 0.0) << "level " << i << " is no minimum";
+}
+
+// levelMedians against a sort of every level's finite values, for an odd and an even count,
+// values spread over many bins and values that share their top 16 bits, NaN left out.
+TEST(LevelMedians, EqualTheMediansOfASort) {
+  std::mt19937 rng(7);
+  std::normal_distribution<float> spread(0.0f, 100.0f);
+  for (size_t rows : {size_t(1), size_t(1000), size_t(1001)}) {
+    const size_t L = 4;
+    std::vector<float> v(rows * L);
+    for (size_t i = 0; i < rows; ++i) {
+      v[i * L + 0] = spread(rng);                                   // many bins
+      v[i * L + 1] = 1.0f + 1e-6f * float(i % 37);                  // one bin: the top 16 bits agree
+      v[i * L + 2] = i % 3 == 0 ? NAN : -spread(rng);               // a third missing
+      v[i * L + 3] = NAN;                                           // none: NaN
+    }
+    const auto got = levelMedians(L, [&](const RowVisitor& visit) {
+      for (size_t i = 0; i < rows; ++i) visit(&v[i * L]);
+    });
+    for (size_t l = 0; l < L; ++l) {
+      std::vector<float> finite;
+      for (size_t i = 0; i < rows; ++i)
+        if (std::isfinite(v[i * L + l])) finite.push_back(v[i * L + l]);
+      std::sort(finite.begin(), finite.end());
+      if (finite.empty()) {
+        EXPECT_TRUE(std::isnan(got[l])) << "level " << l;
+        continue;
+      }
+      const size_t n = finite.size();
+      const double expected = 0.5 * (double(finite[(n - 1) / 2]) + double(finite[n / 2]));
+      EXPECT_EQ(got[l], expected) << rows << " rows, level " << l;
+    }
+  }
 }

@@ -6,6 +6,7 @@
 
 #include "mscale/core/error.h"
 #include "mscale/io/hdf5_store.h"
+#include "mscale/io/store_layout.h"
 #include "mscale/plot/figure.h"
 
 namespace mscale::app {
@@ -16,25 +17,25 @@ multiscale::Analysis openAnalysis(const std::string& path) {
   io::StoreReader r(path);
   r.requireComplete("an `mscale analyze` output");
   constexpr uint64_t any = io::StoreReader::kAny;
-  const uint64_t L = r.require("/scales/t", {any}, true)[0];
-  const uint64_t n = r.require("/points/position", {any, 3}, true)[0];
+  const uint64_t L = r.require(io::layout::kScales.path, {any}, true)[0];
+  const uint64_t n = r.require(io::layout::kPosition.path, {any, 3}, true)[0];
   if (L < 2) throw InputError(path, "/scales/t holds " + std::to_string(L) + " scale(s), expected at least 2");
   if (n == 0) throw InputError(path, "/points/position holds no points");
-  r.require("/points/normal", {n, 3}, true);
-  r.require("/pertinence/beta", {n, L}, true);
-  r.require("/multiscale/displacement", {n, L, 3}, true);
+  r.require(io::layout::kNormal.path, {n, 3}, true);
+  r.require(io::layout::kBeta.path, {n, L}, true);
+  r.require(io::layout::kDisplacement.path, {n, L, 3}, true);
   multiscale::Analysis a;
   a.path = path;
-  a.t = r.readDouble("/scales/t");
-  io::requireFinite(path, "/scales/t", a.t, 1);
+  a.t = r.readDouble(io::layout::kScales.path);
+  io::requireFinite(path, io::layout::kScales.path, a.t, 1);
   for (size_t l = 0; l < a.t.size(); ++l)
     if (!(a.t[l] > 0) || (l > 0 && !(a.t[l] < a.t[l - 1])))
       throw InputError(path, "/scales/t: scale " + std::to_string(l) + " (" + std::to_string(a.t[l]) +
                                  ") breaks the order of an analysis: positive, strictly decreasing from the coarsest");
-  a.spacing = r.hasAttribute("/scales/t", "spacing") ? r.doubleAttribute("/scales/t", "spacing") : 0.0;
-  if (r.hasAttribute("/scales/t", "units")) a.units = r.stringAttribute("/scales/t", "units");
-  a.positions = r.readDouble("/points/position");
-  io::requireFinite(path, "/points/position", a.positions, 3);
+  a.spacing = r.hasAttribute(io::layout::kScales.path, "spacing") ? r.doubleAttribute(io::layout::kScales.path, "spacing") : 0.0;
+  if (r.hasAttribute(io::layout::kScales.path, "units")) a.units = r.stringAttribute(io::layout::kScales.path, "units");
+  a.positions = r.readDouble(io::layout::kPosition.path);
+  io::requireFinite(path, io::layout::kPosition.path, a.positions, 3);
   return a;
 }
 
@@ -46,6 +47,10 @@ void forMemberRows(const io::StoreReader& r, const char* dataset, const std::vec
                    Visit visit) {
   const uint64_t n = r.dims(dataset)[0];
   constexpr uint64_t kBlock = 1 << 16;
+  // A member beyond the dataset's rows would never be visited (and the loop never end).
+  if (!members.empty() && members.back() >= n)
+    throw InputError(r.path(), std::string(dataset) + " has " + std::to_string(n) + " rows; point " +
+                                   std::to_string(members.back()) + " is beyond them");
   size_t m = 0;
   while (m < members.size()) {
     const uint64_t row0 = members[m] / kBlock * kBlock, rows = std::min(kBlock, n - row0);
@@ -58,7 +63,7 @@ void forMemberRows(const io::StoreReader& r, const char* dataset, const std::vec
 std::vector<double> accumulatePertinence(const std::string& path, const std::vector<uint32_t>& members, size_t L) {
   io::StoreReader r(path);
   std::vector<double> beta(L, 0.0);
-  forMemberRows(r, "/pertinence/beta", members, L, [&](size_t, const float* b) {
+  forMemberRows(r, io::layout::kBeta.path, members, L, [&](size_t, const float* b) {
     for (size_t l = 0; l < L; ++l)
       if (std::isfinite(b[l])) beta[l] += double(b[l]);
   });
@@ -67,10 +72,9 @@ std::vector<double> accumulatePertinence(const std::string& path, const std::vec
 
 std::vector<double> medianVariation(const std::string& path, const std::vector<uint32_t>& members, size_t L) {
   io::StoreReader r(path);
-  const char* ds = "/gls/variation";
+  const char* ds = io::layout::kVariation.path;
   if (!r.has(ds)) throw InputError(path, "no /gls/variation: not an `mscale analyze` output");
-  const auto dims = r.dims(ds);
-  if (dims.size() != 2 || dims[1] != L) throw InputError(path, "/gls/variation is not N x L");
+  r.require(ds, {io::StoreReader::kAny, L}, false);  // rows: forMemberRows refuses members beyond them
   return multiscale::levelMedians(L, [&](const multiscale::RowVisitor& visit) {
     forMemberRows(r, ds, members, L, [&](size_t, const float* v) { visit(v); });
   });
@@ -98,13 +102,13 @@ multiscale::EditResult editSurface(const multiscale::Analysis& a, const multisca
   const size_t L = a.t.size();
   multiscale::checkEditRequest(q, L, a.path);
   io::StoreReader r(a.path);
-  const auto disp = r.readFloat("/multiscale/displacement");  // its shape was checked by openAnalysis
+  const auto disp = r.readFloat(io::layout::kDisplacement.path);  // its shape was checked by openAnalysis
   if (disp.size() != a.points() * L * 3) throw InputError(a.path, "/multiscale/displacement is not N x L x 3");
-  io::requireFinite(a.path, "/multiscale/displacement", disp, L * 3);
+  io::requireFinite(a.path, io::layout::kDisplacement.path, disp, L * 3);
   std::vector<float> normals;
   if (q.normals) {
-    normals = r.readFloat("/points/normal");
-    io::requireFinite(a.path, "/points/normal", normals, 3);
+    normals = r.readFloat(io::layout::kNormal.path);
+    io::requireFinite(a.path, io::layout::kNormal.path, normals, 3);
   }
   return multiscale::editPoints(a.positions, disp, L, normals, q, a.path);
 }

@@ -69,33 +69,33 @@ AnalysisArrays loadAnalysis(const std::string& path) {
   const multiscale::Analysis checked = openAnalysis(path);  // completeness, t, positions, beta, displacement
   io::StoreReader r(path);
   const uint64_t n = checked.points(), L = checked.t.size();
-  for (const char* name : {"/gls/tau", "/gls/kappa", "/gls/variation", "/gls/status"}) r.require(name, {n, L}, false);
-  r.require("/gls/eta", {n, L, 3}, true);
-  r.require("/multiscale/base", {n, 3}, true);
+  for (const char* name : {io::layout::kTau.path, io::layout::kKappa.path, io::layout::kVariation.path, io::layout::kFitStatus.path}) r.require(name, {n, L}, false);
+  r.require(io::layout::kEta.path, {n, L, 3}, true);
+  r.require(io::layout::kBase.path, {n, 3}, true);
   AnalysisArrays a;
   a.t = checked.t;
   a.spacing = checked.spacing;
   if (r.hasAttribute("/", "config")) a.config = r.stringAttribute("/", "config");
   a.points.positions = checked.positions;
-  a.points.normals = r.readFloat("/points/normal");
-  if (r.has("/points/normal_status")) {
-    r.require("/points/normal_status", {n}, false);
-    a.normalStatus = r.readUInt8("/points/normal_status");
+  a.points.normals = r.readFloat(io::layout::kNormal.path);
+  if (r.has(io::layout::kNormalStatus.path)) {
+    r.require(io::layout::kNormalStatus.path, {n}, false);
+    a.normalStatus = r.readUInt8(io::layout::kNormalStatus.path);
   }
   a.points.ids.resize(n);
   for (uint64_t i = 0; i < n; ++i) a.points.ids[i] = i;
   a.points.attributes = io::readAttributes(r, path, n);
   a.points.faces = io::readMeshFaces(r, path, n);
-  a.base = r.readDouble("/multiscale/base");
-  io::requireFinite(path, "/multiscale/base", a.base, 3);
-  a.displacement = r.readFloat("/multiscale/displacement");
-  io::requireFinite(path, "/multiscale/displacement", a.displacement, 3 * L);
-  a.eta = r.readFloat("/gls/eta");
-  a.tau = r.readFloat("/gls/tau");
-  a.kappa = r.readFloat("/gls/kappa");
-  a.variation = r.readFloat("/gls/variation");
-  a.beta = r.readFloat("/pertinence/beta");
-  a.status = r.readUInt8("/gls/status");
+  a.base = r.readDouble(io::layout::kBase.path);
+  io::requireFinite(path, io::layout::kBase.path, a.base, 3);
+  a.displacement = r.readFloat(io::layout::kDisplacement.path);
+  io::requireFinite(path, io::layout::kDisplacement.path, a.displacement, 3 * L);
+  a.eta = r.readFloat(io::layout::kEta.path);
+  a.tau = r.readFloat(io::layout::kTau.path);
+  a.kappa = r.readFloat(io::layout::kKappa.path);
+  a.variation = r.readFloat(io::layout::kVariation.path);
+  a.beta = r.readFloat(io::layout::kBeta.path);
+  a.status = r.readUInt8(io::layout::kFitStatus.path);
   return a;
 }
 

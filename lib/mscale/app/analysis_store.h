@@ -2,7 +2,6 @@
 // CLI's row blocks and a library caller's whole arrays, so that both give the same file.
 #pragma once
 #include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 

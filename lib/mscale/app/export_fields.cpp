@@ -5,6 +5,7 @@
 
 #include "mscale/core/error.h"
 #include "mscale/io/hdf5_store.h"
+#include "mscale/io/store_layout.h"
 #include "mscale/io/scale_label.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/io/store_attributes.h"
@@ -27,8 +28,8 @@ std::string datasetOf(const io::StoreReader& r, const std::string& file, const s
 /// scale_index properties (CloudCompare can draw each as a sphere of its radius).
 void exportKeypoints(const io::StoreReader& r, const std::string& file, const std::vector<double>& vertices,
                     const std::string& output, const std::string& command) {
-  if (!r.has("/igss/keypoints/vertex")) throw InputError(file, "no /igss/keypoints: not an `mscale igss` output");
-  const auto vertex = r.readDouble("/igss/keypoints/vertex");
+  if (!r.has(io::layout::kKeypointVertex.path)) throw InputError(file, "no /igss/keypoints: not an `mscale igss` output");
+  const auto vertex = r.readDouble(io::layout::kKeypointVertex.path);
   PointSet out;
   std::vector<std::string> comments = {"mscale keypoints of " + file, "command: " + command};
   if (r.hasAttribute("/", "input")) comments.push_back("input: " + r.stringAttribute("/", "input"));
@@ -71,14 +72,15 @@ std::string joined(const std::vector<std::string>& names) {
 void exportFields(const std::string& file, const std::string& output, const ExportRequest& q) {
   io::StoreReader r(file);
   r.requireComplete("an mscale .h5 file");
-  const bool isMesh = !r.has("/points/position") && r.has("/mesh/vertices");
-  const std::string where = isMesh ? "/mesh/vertices" : "/points/position";
+  const bool isMesh = !r.has(io::layout::kPosition.path) && r.has(io::layout::kMeshVertices.path);
+  const std::string where = isMesh ? io::layout::kMeshVertices.path : io::layout::kPosition.path;
   r.require(where, {io::StoreReader::kAny, 3}, true);
   const auto pos = r.readDouble(where);
   io::requireFinite(file, where, pos, 3);
   const uint64_t n = pos.size() / 3;
+  if (n == 0) throw InputError(file, std::string(where) + " holds no points");
   std::vector<std::string> fields = q.fields;
-  if (!q.fieldsGiven && r.has("/points/normal")) fields = {"normal"};
+  if (!q.fieldsGiven && r.has(io::layout::kNormal.path)) fields = {"normal"};
   PointSet out;
   out.positions = pos;
   std::vector<std::string> comments = {"mscale export of " + file, "command: " + q.command};
@@ -92,29 +94,29 @@ void exportFields(const std::string& file, const std::string& output, const Expo
   out.faces = io::readMeshFaces(r, file, n);
   auto addProperty = [&](Attribute a) { out.attributes.push_back(std::move(a)); };
   for (const auto& f : fields) {
-    if (f == "curvature" && r.has("/igss/curvature")) {  // S x V: one saved step
-      const auto dims = r.dims("/igss/curvature");
+    if (f == "curvature" && r.has(io::layout::kFlowCurvature.path)) {  // S x V: one saved step
+      const auto dims = r.dims(io::layout::kFlowCurvature.path);
       if (!q.scale.has_value()) throw UsageError("/igss/curvature has " + std::to_string(dims[0]) + " saved steps; give --scale");
       const long long l = *q.scale;
       if (l < 0 || uint64_t(l) >= dims[0]) throw UsageError("--scale must be in [0, " + std::to_string(dims[0] - 1) + "]");
-      const io::ScaleLabel label = io::scaleLabel(r, "/igss/curvature", uint64_t(l));
-      addProperty({"curvature" + label.suffix, ScalarType::Float32, r.readDouble("/igss/curvature", uint64_t(l), 1)});
+      const io::ScaleLabel label = io::scaleLabel(r, io::layout::kFlowCurvature.path, uint64_t(l));
+      addProperty({"curvature" + label.suffix, ScalarType::Float32, r.readDouble(io::layout::kFlowCurvature.path, uint64_t(l), 1)});
       comments.push_back("curvature" + label.suffix + ": /igss/curvature " + label.where);
       continue;
     }
     if (f == "level") {
       // P^l = P^0 + sum_{m < l} D^m (seed 002 Eq. 3): the points of level l replace x y z;
       // l = L is the input.
-      if (!r.has("/multiscale/base")) throw InputError(file, "no /multiscale/base: not an analyze output");
-      r.require("/multiscale/base", {n, 3}, true);
-      const uint64_t L = r.require("/multiscale/displacement", {n, io::StoreReader::kAny, 3}, true)[1];
+      if (!r.has(io::layout::kBase.path)) throw InputError(file, "no /multiscale/base: not an analyze output");
+      r.require(io::layout::kBase.path, {n, 3}, true);
+      const uint64_t L = r.require(io::layout::kDisplacement.path, {n, io::StoreReader::kAny, 3}, true)[1];
       if (!q.scale.has_value()) throw UsageError("--field level needs --scale l (0 = coarsest, L = input)");
       const long long l = *q.scale;
       if (l < 0 || uint64_t(l) > L) throw UsageError("--scale must be in [0, " + std::to_string(L) + "]");
-      const auto base = r.readDouble("/multiscale/base");
-      const auto disp = r.readFloat("/multiscale/displacement");
-      io::requireFinite(file, "/multiscale/base", base, 3);
-      io::requireFinite(file, "/multiscale/displacement", disp, 3 * L);
+      const auto base = r.readDouble(io::layout::kBase.path);
+      const auto disp = r.readFloat(io::layout::kDisplacement.path);
+      io::requireFinite(file, io::layout::kBase.path, base, 3);
+      io::requireFinite(file, io::layout::kDisplacement.path, disp, 3 * L);
       for (uint64_t i = 0; i < n; ++i)
         for (int k = 0; k < 3; ++k) {
           double v = base[3 * i + uint64_t(k)];
@@ -124,7 +126,7 @@ void exportFields(const std::string& file, const std::string& output, const Expo
       const std::string level = "level: P^" + std::to_string(l) + " of P^0..P^" + std::to_string(L);
       comments.push_back(uint64_t(l) == L ? level + ", the input points"
                                                  : level + ", the projection onto S(t_" + std::to_string(l) + ") " +
-                                                       io::scaleLabel(r, "/scales/t", uint64_t(l)).where);
+                                                       io::scaleLabel(r, io::layout::kScales.path, uint64_t(l)).where);
       continue;
     }
     const std::string d = datasetOf(r, file, f);

@@ -51,10 +51,10 @@ void writeIgssStore(const std::string& path, const io::StoreInfo& info, const Po
 
 std::vector<double> readSaliency(const std::string& path, size_t vertices) {
   io::StoreReader r(path);
-  if (!r.has("/igss/saliency")) throw InputError(path, "no /igss/saliency: not an `mscale igss` output");
+  if (!r.has(io::layout::kSaliency.path)) throw InputError(path, "no /igss/saliency: not an `mscale igss` output");
   if (!r.hasAttribute("/", "complete") || r.intAttribute("/", "complete") != 1)
     throw InputError(path, "the file is not marked complete (an interrupted run?)");
-  std::vector<double> s = r.readDouble("/igss/saliency");
+  std::vector<double> s = r.readDouble(io::layout::kSaliency.path);
   if (s.size() != vertices)
     throw InputError(path, "/igss/saliency has " + std::to_string(s.size()) + " values, the mesh " +
                                std::to_string(vertices) + " vertices");

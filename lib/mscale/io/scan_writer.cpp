@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -463,6 +464,14 @@ void writeScanAtomically(const std::string& path, const PointSet& points, const 
   AtomicFile out(path);
   writeWhole(path, out.tempPath(), points, comments);
   out.commit();
+}
+
+void requireExtension(const std::string& option, const std::string& path, const std::string& extension,
+                      const std::string& format) {
+  std::string tail = path.size() >= extension.size() ? path.substr(path.size() - extension.size()) : "";
+  for (auto& c : tail) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (tail != extension)
+    throw UsageError(option + " " + path + ": this writes " + format + "; give a name ending in " + extension);
 }
 
 void checkWritable(const std::string& path) {

@@ -53,9 +53,15 @@ std::unique_ptr<ScanWriter> createScanWriter(const std::string& path, const Scan
 void writeScan(const std::string& path, const PointSet& points);
 
 /// writeScan under a temporary name, renamed to `path` when whole (AtomicFile): a failure or a
-/// kill leaves no file that looks complete. `comments` go in the header of the formats that have
-/// them (PLY, PCD).
+/// kill leaves no file that looks complete. `comments` go in a PLY's header (other formats have
+/// no place for them and leave them out).
 void writeScanAtomically(const std::string& path, const PointSet& points, const std::vector<std::string>& comments = {});
+
+/// Refuses (UsageError, exit 2) an output name that does not end in `extension` (".ply", ".h5";
+/// any case): a writer of one format must not put it under another's name. `option` names
+/// where the name came from ("-o", "output").
+void requireExtension(const std::string& option, const std::string& path, const std::string& extension,
+                      const std::string& format);
 
 /// Throws IoError (exit 1) naming `path` when its folder does not exist or is not writable,
 /// and UsageError (exit 2) when `path` is a folder: checked before a long run starts, not after it.

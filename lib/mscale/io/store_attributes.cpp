@@ -65,8 +65,8 @@ void writeMeshFaces(StoreWriter& w, const std::vector<Triangle>& faces) {
   std::vector<int64_t> v(3 * F);
   for (size_t f = 0; f < F; ++f)
     for (size_t k = 0; k < 3; ++k) v[3 * f + k] = int64_t(faces[f][k]);
-  createDataset(w, layout::kFaces, {F, 3});
-  w.writeRows(layout::kFaces.path, 0, F, v.data());
+  createDataset(w, layout::kPointFaces, {F, 3});
+  w.writeRows(layout::kPointFaces.path, 0, F, v.data());
 }
 
 std::vector<Triangle> readMeshFaces(const StoreReader& r, const std::string& path, uint64_t vertices) {

@@ -40,10 +40,12 @@ const DatasetSpec kNormal{"/points/normal", T::Float32, "N x 3", "unit normals, 
 const DatasetSpec kNormalStatus{"/points/normal_status", T::UInt8, "N",
                                 "status of the estimated normal: 0 stable, 1 unstable (fewer neighbours than asked), 2 undefined",
                                 "", "normals analyze"};
-// One dataset per input attribute, named and typed as read; its description names the attribute.
+// One dataset per input attribute, named and typed as read (the float64 here stands for "the
+// input's type": the tests and the docs take the type from the input); createAttributeDatasets
+// writes a description that names the attribute, the input and its type.
 const DatasetSpec kAttribute{"/points/attributes/NAME", T::Float64, "N", "per-point attribute of the input, as on input",
                              "", "normals analyze edit"};
-const DatasetSpec kFaces{"/mesh/faces", T::Int64, "F x 3", "input mesh triangles (indices of /points rows)", "",
+const DatasetSpec kPointFaces{"/mesh/faces", T::Int64, "F x 3", "input mesh triangles (indices of /points rows)", "",
                          "normals analyze edit"};
 
 const DatasetSpec kScales{"/scales/t", T::Float64, "L", "scales t_l, index 0 = coarsest, strictly decreasing (seed 002 §3)",
@@ -119,7 +121,7 @@ const DatasetSpec kSaliency{"/igss/saliency", T::Float64, "V", "saliency map (se
 const std::vector<const DatasetSpec*>& storeLayout() {
   using namespace layout;
   static const std::vector<const DatasetSpec*> all = {
-      &kPosition, &kNormal, &kNormalStatus, &kAttribute, &kFaces,
+      &kPosition, &kNormal, &kNormalStatus, &kAttribute, &kPointFaces,
       &kScales, &kBase, &kDisplacement, &kTau, &kKappa, &kEta, &kVariation, &kFitStatus, &kBeta,
       &kEditedPosition, &kEditedNormal, &kEditWeight, &kEditOffset,
       &kMeshVertices, &kMeshFaces,

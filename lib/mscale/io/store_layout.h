@@ -3,8 +3,7 @@
 // readers name them by them, and tests check the written files and docs/hdf5-layout.md against
 // the same table.
 #pragma once
-#include <cstdint>
-#include <string>
+#include <cstddef>
 #include <vector>
 
 #include "mscale/io/hdf5_store.h"
@@ -34,8 +33,9 @@ const char* h5TypeName(H5Type t);
 void createDataset(StoreWriter& w, const DatasetSpec& spec, const std::vector<uint64_t>& dims);
 
 namespace layout {
-// Points: every point-indexed store (normals, analyze).
-extern const DatasetSpec kPosition, kNormal, kNormalStatus, kAttribute, kFaces;
+// Points: every point-indexed store (normals, analyze). kPointFaces: the triangles of a mesh
+// read as points (rows of /points); kMeshFaces: those of a mesh store (rows of /mesh/vertices).
+extern const DatasetSpec kPosition, kNormal, kNormalStatus, kAttribute, kPointFaces;
 // analyze (seed 002 §3-§4.2).
 extern const DatasetSpec kScales, kBase, kDisplacement, kTau, kKappa, kEta, kVariation, kFitStatus, kBeta;
 // edit --h5 (seed 002 §5).

@@ -67,6 +67,7 @@ std::vector<double> levelMedians(size_t L, const RowPasses& rows) {
     if (finite[l] == 0) continue;
     std::sort(middle[l].begin(), middle[l].end());
     const uint64_t k1 = (finite[l] - 1) / 2, k2 = finite[l] / 2;
+    if (k2 - below[l] >= middle[l].size()) throw std::logic_error("levelMedians: the two passes saw different rows");
     out[l] = 0.5 * (double(middle[l][k1 - below[l]]) + double(middle[l][k2 - below[l]]));
   }
   return out;

@@ -31,8 +31,11 @@ struct RegionScales {
 
 /// The median of a per-level value over a set of rows, at each of L levels, NaN values left out
 /// (NaN where a level has none); the mean of the two middle values for an even count. Exact, in
-/// memory bounded by the levels, not the rows: `rows` is called twice, and each call must visit
-/// the same rows (L floats each) in the same order.
+/// two passes: the first counts the values per level in 65536 bins of their top 16 bits, the
+/// second keeps only the values of the one or two bins holding the middle ranks. Memory is L x
+/// 65536 counts plus those values: bounded by the levels unless most values share their top 16
+/// bits (a constant nu keeps them all). `rows` is called twice, and each call must visit the same
+/// rows (L floats each) in the same order.
 using RowVisitor = std::function<void(const float* row)>;
 using RowPasses = std::function<void(const RowVisitor& visit)>;
 std::vector<double> levelMedians(size_t levels, const RowPasses& rows);
