@@ -83,10 +83,12 @@ mscale_module(core
     json_writer.cpp
     point_set.cpp
     progress.cpp
+    run_context.cpp
     scalar_type.cpp
     signal_cleanup.cpp
     units.cpp
-  PUBLIC Eigen3::Eigen Threads::Threads)
+  # TBB: a run context holds its threads as a tbb::task_arena (core/run_context.h).
+  PUBLIC Eigen3::Eigen Threads::Threads TBB::tbb)
 target_compile_definitions(mscale_core PUBLIC MSCALE_VERSION="${PROJECT_VERSION}")
 # The headers need C++17 (std::optional, std::string_view): programs that link mscale get it too.
 target_compile_features(mscale_core PUBLIC cxx_std_17)
@@ -246,6 +248,7 @@ add_library(mscale_tools OBJECT
   tools/cmd_scales.cpp
   tools/cmd_simplify.cpp
   tools/cmd_synth.cpp
+  tools/cli_context.cpp
   tools/engine_options.cpp
   tools/options.cpp)
 target_link_libraries(mscale_tools PUBLIC mscale)

@@ -7,18 +7,18 @@
 #include <new>
 #include <string>
 
+#include "cli_context.h"
 #include "commands.h"
 #include "mscale/core/error.h"
-#include "mscale/core/progress.h"
 #include "mscale/core/signal_cleanup.h"
 
 namespace {
 
 /// How a subcommand meets SIGINT and SIGTERM.
 enum class Signals {
-  Default,    // never calls checkInterrupt(): the default action ends it at once, after the
+  Default,    // never polls the interrupter: the default action ends it at once, after the
               // handler of removeTempPathsOnSignals removed its OUT.part and OUT.lock
-  Checked,    // calls checkInterrupt() in its long loops: it stops with 128 + signal
+  Checked,    // polls the program's interrupter in its long loops: it stops with 128 + signal
   Resumable,  // Checked, and its journal (OUT.work) lets --resume continue
 };
 
@@ -50,7 +50,7 @@ void usage(FILE* out) {
   std::fprintf(out, "\nexit codes: 0 success, 1 failure while running, 2 bad usage or bad input\n");
 }
 
-void onSignal(int signal) { mscale::requestInterrupt(signal); }
+void onSignal(int signal) { mscale::cli::programInterrupter().request(signal); }
 
 }  // namespace
 
@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
   }
   for (const auto& c : kCommands) {
     if (cmd != c.name) continue;
-    // Only the subcommands whose long loops call checkInterrupt() take the signals over; the
+    // Only the subcommands whose long loops poll the interrupter take the signals over; the
     // others keep the default action, so a signal still ends them at once instead of being
     // noted and ignored until they finish.
     if (c.signals != Signals::Default) {

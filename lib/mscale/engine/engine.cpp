@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -28,12 +27,6 @@
 #include "mscale/spatial/spacing.h"
 
 namespace mscale::engine {
-
-unsigned threadCount(unsigned requested) {
-  if (requested) return requested;
-  const unsigned hw = std::thread::hardware_concurrency();
-  return hw ? hw : 1;
-}
 
 namespace {
 
@@ -125,9 +118,9 @@ uint64_t mortonInTile(const SpillRecord& r, const TileGrid& grid) {
 class SpilledTileSteps final : public TileSteps {
  public:
   SpilledTileSteps(const TileStage& stage, const TilePlan& plan, const SpilledTiles& spilled, const RawFile& spill,
-                   RawFile& results, WorkDir& work, bool withNormals, Progress& progress)
+                   RawFile& results, WorkDir& work, bool withNormals, Progress& progress, const Interrupter& interrupter)
       : stage_(stage), recordBytes_(plan.recordBytes), grid_(plan.grid), spilled_(spilled), spill_(spill),
-        results_(results), work_(work), withNormals_(withNormals), progress_(progress) {}
+        results_(results), work_(work), withNormals_(withNormals), progress_(progress), interrupter_(interrupter) {}
 
   void load(size_t tile, TileWork& work) const override {
     work.tile = tile;
@@ -172,7 +165,7 @@ class SpilledTileSteps final : public TileSteps {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, work.owned, 256), [&](const tbb::blocked_range<size_t>& r) {
       // A signal stops a tile within one range (256 points at most): the unfinished tile is
       // not journaled, so --resume recomputes it.
-      checkInterrupt();
+      interrupter_.check();
       stage_.computeRange(view, TileRecords(work.records.data() + r.begin() * recordBytes_, r.begin(), r.end(),
                                             recordBytes_));
     });
@@ -208,11 +201,13 @@ class SpilledTileSteps final : public TileSteps {
   WorkDir& work_;
   const bool withNormals_;
   Progress& progress_;
+  const Interrupter& interrupter_;
 };
 
 }  // namespace
 
 struct Job::Impl {
+  const RunContext& ctx;
   std::string input;
   const PointSet* memory = nullptr;  // a library caller's points instead of the file `input`
   EngineOptions opt;
@@ -226,12 +221,9 @@ struct Job::Impl {
   /// The scan's copy of the points, beside the work folder until run() has opened it: a
   /// refused --resume must leave the folder exactly as it was.
   std::string scanPath() const { return opt.workDir + ".points.tmp"; }
-  std::unique_ptr<tbb::global_control> threads;
 
-  Impl(std::string in, EngineOptions o)
-      : input(std::move(in)), opt(std::move(o)), work(opt.workDir) {
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threadCount(opt.threads));
-  }
+  Impl(const RunContext& c, std::string in, EngineOptions o)
+      : ctx(c), input(std::move(in)), opt(std::move(o)), work(opt.workDir) {}
   /// The input's per-point attributes ride in the work copy of the points, in their own types,
   /// after the position and normal, so that forEachChunk hands them to the writer in input order.
   std::vector<std::pair<std::string, ScalarType>> attributes;
@@ -239,7 +231,7 @@ struct Job::Impl {
   std::vector<Triangle> faces;
   size_t pointBytes() const { return (hasNormals ? 36 : 24) + attributeBytes; }
   /// Tiles alive at once in pass 3: one per thread computing, one more loading or writing.
-  uint64_t tilesInFlight() const { return threadCount(opt.threads) + 1; }
+  uint64_t tilesInFlight() const { return ctx.threads() + 1; }
 
   /// Tile size, occupancy, grid and manifest, from the scan's copy of the points.
   TilePlan planTiles(const TileStage& stage, const ScanSummary& s) const;
@@ -250,11 +242,13 @@ struct Job::Impl {
   SpilledTiles spillPoints(const TilePlan& plan, const ScanSummary& s, RunStats& stats) const;
 };
 
-Job::Job(std::string input, EngineOptions options) : impl_(new Impl(std::move(input), std::move(options))) {
+Job::Job(const RunContext& context, std::string input, EngineOptions options)
+    : impl_(new Impl(context, std::move(input), std::move(options))) {
   if (impl_->opt.workDir.empty()) throw UsageError("engine: no work folder given");
 }
 
-Job::Job(const PointSet& points, std::string name, EngineOptions options) : Job(std::move(name), std::move(options)) {
+Job::Job(const RunContext& context, const PointSet& points, std::string name, EngineOptions options)
+    : Job(context, std::move(name), std::move(options)) {
   if (impl_->opt.resume) throw UsageError(impl_->input + ": a run over points in memory cannot be resumed");
   impl_->memory = &points;
 }
@@ -272,6 +266,11 @@ static double secondsSince(std::chrono::steady_clock::time_point t0) {
 }
 
 const ScanSummary& Job::scan() {
+  impl_->ctx.run([this] { scanInArena(); });
+  return summary_;
+}
+
+void Job::scanInArena() {
   const auto t0 = std::chrono::steady_clock::now();
   // The work folder is opened (and, without --resume, emptied) by run(); the scan writes its
   // copy of the points beside it first, so that it touches nothing a --resume needs.
@@ -289,11 +288,11 @@ const ScanSummary& Job::scan() {
   std::unique_ptr<FILE, int (*)(FILE*)> guard(out, std::fclose);
   PointSet chunk;
   spatial::SpacingSampler sampler;
-  Progress progress("scan " + impl_->input, summary_.header.recordsKnown ? summary_.header.records : 0, "points",
-                    impl_->opt.quiet);
+  Progress progress(impl_->ctx, "scan " + impl_->input, summary_.header.recordsKnown ? summary_.header.records : 0,
+                    "points");
   std::vector<unsigned char> buf;
   while (size_t n = reader->read(chunk, kReadChunk)) {
-    checkInterrupt();
+    impl_->ctx.checkInterrupt();
     summary_.bounds.extend(chunk.bounds());
     sampler.add(chunk.positions.data(), n);
     buf.resize(n * impl_->pointBytes());
@@ -325,7 +324,6 @@ const ScanSummary& Job::scan() {
   if (!(summary_.spacing > 0)) summary_.spacing = summary_.bounds.diagonal() / std::max<double>(1, std::sqrt(double(summary_.points)));
   if (!(summary_.spacing > 0)) summary_.spacing = 1;  // all points coincide
   stats_.scanSeconds = secondsSince(t0);
-  return summary_;
 }
 
 TilePlan Job::Impl::planTiles(const TileStage& stage, const ScanSummary& s) const {
@@ -381,7 +379,7 @@ TilePlan Job::Impl::planTiles(const TileStage& stage, const ScanSummary& s) cons
 std::set<uint64_t> Job::Impl::openWork(const TilePlan& plan, const ScanSummary& s) {
   // A refused --resume throws here, before anything in the folder changed; the destructor
   // removes the scan's copy.
-  std::set<uint64_t> done = work.open(plan.manifest, opt.resume, opt.quiet);
+  std::set<uint64_t> done = work.open(plan.manifest, opt.resume, ctx);
   opened = true;
   // A resumed journal is kept whatever happens next: the right --resume still continues.
   if (!done.empty()) keepWork = true;
@@ -423,9 +421,9 @@ SpilledTiles Job::Impl::spillPoints(const TilePlan& plan, const ScanSummary& s, 
   };
   std::vector<unsigned char> buf;
   std::vector<size_t> haloTiles;
-  Progress progress("tile", s.points, "points", opt.quiet);
+  Progress progress(ctx, "tile", s.points, "points");
   for (uint64_t i = 0; i < s.points; i += kReadChunk) {
-    checkInterrupt();
+    ctx.checkInterrupt();
     const size_t n = size_t(std::min<uint64_t>(kReadChunk, s.points - i));
     buf.resize(n * pointBytes());
     pf.preadAll(buf.data(), buf.size(), i * pointBytes());
@@ -453,6 +451,10 @@ SpilledTiles Job::Impl::spillPoints(const TilePlan& plan, const ScanSummary& s, 
 }
 
 void Job::run(const TileStage& stage) {
+  impl_->ctx.run([&] { runInArena(stage); });
+}
+
+void Job::runInArena(const TileStage& stage) {
   Impl& m = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
   const TilePlan plan = m.planTiles(stage, summary_);
@@ -480,12 +482,12 @@ void Job::run(const TileStage& stage) {
   m.keepWork = true;
   stats_.tileSeconds = secondsSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
-  Progress progress(stage.name(), summary_.points, "points", m.opt.quiet);
+  Progress progress(m.ctx, stage.name(), summary_.points, "points");
   progress.add(resumedPoints);
-  SpilledTileSteps steps(stage, plan, spilled, spillFile, results, m.work, m.hasNormals, progress);
-  PipelineScheduler(m.tilesInFlight()).run(pending, steps);
+  SpilledTileSteps steps(stage, plan, spilled, spillFile, results, m.work, m.hasNormals, progress, m.ctx.interrupter());
+  PipelineScheduler(m.tilesInFlight(), m.ctx.interrupter()).run(pending, steps);
   progress.finish();
-  checkInterrupt();
+  m.ctx.checkInterrupt();
   stats_.computeSeconds = secondsSince(t1);
   ::unlink(m.work.file("spill.bin").c_str());
   m.ran = true;
@@ -493,6 +495,12 @@ void Job::run(const TileStage& stage) {
 
 void Job::forEachChunk(size_t chunkPoints,
                        const std::function<void(const PointSet&, const unsigned char*)>& fn) const {
+  // The writer's compression tasks go to the arena that runs them.
+  impl_->ctx.run([&] { forEachChunkInArena(chunkPoints, fn); });
+}
+
+void Job::forEachChunkInArena(size_t chunkPoints,
+                              const std::function<void(const PointSet&, const unsigned char*)>& fn) const {
   const Impl& m = *impl_;
   RawFile pf(m.opened ? m.work.file("points.bin") : m.scanPath(), O_RDONLY);
   std::unique_ptr<RawFile> results;
@@ -500,7 +508,7 @@ void Job::forEachChunk(size_t chunkPoints,
   PointSet chunk;
   std::vector<unsigned char> buf, rec;
   for (uint64_t i = 0; i < summary_.points; i += chunkPoints) {
-    checkInterrupt();
+    m.ctx.checkInterrupt();
     const size_t n = size_t(std::min<uint64_t>(chunkPoints, summary_.points - i));
     buf.resize(n * m.pointBytes());
     pf.preadAll(buf.data(), buf.size(), i * m.pointBytes());
@@ -535,6 +543,8 @@ void Job::forEachChunk(size_t chunkPoints,
 const std::vector<Triangle>& Job::faces() const { return impl_->faces; }
 
 const std::string& Job::workDir() const { return impl_->opt.workDir; }
+
+const RunContext& Job::context() const { return impl_->ctx; }
 
 bool Job::keepsTiles() const { return impl_->opened && impl_->keepWork && !impl_->finished; }
 

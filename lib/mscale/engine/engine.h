@@ -7,15 +7,16 @@
 #include <string>
 
 #include "mscale/core/error.h"
+#include "mscale/core/run_context.h"
 #include "mscale/engine/stage.h"
 
 namespace mscale::engine {
 
+/// What the engine computes with; how it runs (threads, interrupts, progress, messages) is the
+/// run context's, given to the Job.
 struct EngineOptions {
-  unsigned threads = 0;                 // 0: all cores
   uint64_t memoryBytes = 1ull << 30;    // --memory
   uint64_t tilePoints = 0;              // owned points per tile; 0: derived from memoryBytes
-  bool quiet = false;
   bool resume = false;
   std::string workDir;                  // scratch folder, usually "<output>.work"
 };
@@ -33,14 +34,17 @@ struct RunStats {
 
 /// One run of one stage over one input. Usage: scan(), run(stage), then forEachChunk() to
 /// stream points and their records in input order to the one serial writer, then finish().
+/// Every pass runs in `context`'s arena (its thread count also sets the tiles in flight),
+/// polls its interrupter, reports to its progress sink and logs to its logger ("resuming: N
+/// tiles already finished"); the context must outlive the job.
 class Job {
  public:
-  Job(std::string input, EngineOptions options);
+  Job(const RunContext& context, std::string input, EngineOptions options);
   /// A job over points in memory (borrowed: they must outlive the job), named `name` in
   /// messages. The run is the file run's, bit for bit; only --resume is refused, since arrays
   /// have no identity a journal could check.
-  Job(const PointSet& points, std::string name, EngineOptions options);
-  Job(const PointSet&& points, std::string name, EngineOptions options) = delete;  // would dangle
+  Job(const RunContext& context, const PointSet& points, std::string name, EngineOptions options);
+  Job(const RunContext& context, const PointSet&& points, std::string name, EngineOptions options) = delete;  // would dangle
   ~Job();
   /// Pass 1: streams the input once: count, bounds, spacing sample, occupancy; copies the
   /// positions (and normals) into the work folder in input order.
@@ -63,8 +67,13 @@ class Job {
   const std::string& workDir() const;
   const RunStats& stats() const { return stats_; }
   const ScanSummary& summary() const { return summary_; }
+  const RunContext& context() const;
 
  private:
+  void scanInArena();
+  void runInArena(const TileStage& stage);
+  void forEachChunkInArena(size_t chunkPoints,
+                           const std::function<void(const PointSet& points, const unsigned char* records)>& fn) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   ScanSummary summary_;
@@ -78,8 +87,5 @@ class Job {
 /// A memory budget such as "1G" or "512M" (core/units.h): UsageError naming `what` below 64M
 /// or above this machine's physical memory.
 uint64_t parseMemoryBudget(const std::string& text, const std::string& what);
-
-/// Parses --threads: 0 or empty means all cores.
-unsigned threadCount(unsigned requested);
 
 }  // namespace mscale::engine

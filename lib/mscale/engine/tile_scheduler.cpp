@@ -4,7 +4,6 @@
 
 #include <memory>
 
-#include "mscale/core/progress.h"
 
 namespace mscale::engine {
 
@@ -19,7 +18,7 @@ void PipelineScheduler::run(const std::vector<size_t>& tiles, TileSteps& steps) 
       tilesInFlight_,
       tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order,
                                      [&](tbb::flow_control& fc) -> size_t {
-                                       if (next >= tiles.size() || interruptRequested()) {
+                                       if (next >= tiles.size() || interrupter_.requested()) {
                                          fc.stop();
                                          return 0;
                                        }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mscale/core/point_set.h"
+#include "mscale/core/run_context.h"
 
 namespace mscale::engine {
 
@@ -47,11 +48,14 @@ class TileScheduler {
 /// commit in tile order, with at most `tilesInFlight` tiles alive at once.
 class PipelineScheduler final : public TileScheduler {
  public:
-  explicit PipelineScheduler(uint64_t tilesInFlight) : tilesInFlight_(tilesInFlight) {}
+  /// Stops starting tiles once `interrupter` is requested; it must outlive the scheduler.
+  PipelineScheduler(uint64_t tilesInFlight, const Interrupter& interrupter)
+      : tilesInFlight_(tilesInFlight), interrupter_(interrupter) {}
   void run(const std::vector<size_t>& tiles, TileSteps& steps) override;
 
  private:
   uint64_t tilesInFlight_;
+  const Interrupter& interrupter_;
 };
 
 }  // namespace mscale::engine

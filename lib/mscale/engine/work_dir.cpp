@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -28,7 +27,7 @@ static std::string slurp(const std::string& p) {
   return ss.str();
 }
 
-std::set<uint64_t> WorkDir::open(const std::string& manifest, bool resume, bool quiet) {
+std::set<uint64_t> WorkDir::open(const std::string& manifest, bool resume, const RunContext& context) {
   namespace fs = std::filesystem;
   std::set<uint64_t> done;
   std::error_code ec;
@@ -42,9 +41,9 @@ std::set<uint64_t> WorkDir::open(const std::string& manifest, bool resume, bool 
     uint64_t t;
     while (j >> word >> t)
       if (word == "tile") done.insert(t);
-    if (!quiet) std::fprintf(stderr, "resuming: %zu tiles already finished\n", done.size());
+    context.log("resuming: " + std::to_string(done.size()) + " tiles already finished");
   } else {
-    if (resume && !quiet) std::fprintf(stderr, "--resume: no earlier run in %s; starting afresh\n", path_.c_str());
+    if (resume) context.log("--resume: no earlier run in " + path_ + "; starting afresh");
     fs::remove_all(path_, ec);
     if (!fs::create_directories(path_, ec) && ec)
       throw IoError(path_, "cannot create the work folder: " + ec.message());

@@ -4,6 +4,8 @@
 #include <set>
 #include <string>
 
+#include "mscale/core/run_context.h"
+
 namespace mscale::engine {
 
 /// "<output>.work/" by default. The manifest names what the run computes (input identity,
@@ -16,8 +18,9 @@ class WorkDir {
   std::string file(const std::string& name) const { return path_ + "/" + name; }
 
   /// Starts afresh (removing an old folder) or, with resume, checks the manifest and keeps
-  /// the journal. Returns the set of tiles already finished.
-  std::set<uint64_t> open(const std::string& manifest, bool resume, bool quiet);
+  /// the journal. Returns the set of tiles already finished. Says which it did to `context`'s
+  /// logger.
+  std::set<uint64_t> open(const std::string& manifest, bool resume, const RunContext& context);
   void markDone(uint64_t tile);
   void remove();
 

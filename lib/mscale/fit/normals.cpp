@@ -60,7 +60,8 @@ void NormalStage::computeRange(const engine::TileView& tile, const engine::TileR
 
 static bool wantsMst(const NormalParams& p) { return !p.viewpoint && p.cellSpacings > 0; }
 
-NormalResult estimateNormals(const PointSet& points, const NormalParams& params, double spacing, const Bounds3& bounds) {
+static NormalResult estimateInArena(const Interrupter& interrupter, const PointSet& points, const NormalParams& params,
+                                    double spacing, const Bounds3& bounds) {
   engine::ScanSummary s;
   s.spacing = spacing;
   NormalStage stage(params);
@@ -73,7 +74,7 @@ NormalResult estimateNormals(const PointSet& points, const NormalParams& params,
   // Queries in tree order for cache locality; each point's result is independent of order.
   const auto& order = tree.treeOrder();
   tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-    checkInterrupt();
+    interrupter.check();
     std::vector<spatial::Neighbor> nb;
     for (size_t j = r.begin(); j < r.end(); ++j) {
       const size_t i = order[j];
@@ -92,6 +93,11 @@ NormalResult estimateNormals(const PointSet& points, const NormalParams& params,
     }
   }
   return res;
+}
+
+NormalResult estimateNormals(const RunContext& context, const PointSet& points, const NormalParams& params,
+                             double spacing, const Bounds3& bounds) {
+  return context.run([&] { return estimateInArena(context.interrupter(), points, params, spacing, bounds); });
 }
 
 namespace {
@@ -171,25 +177,25 @@ class NormalsOutput {
 
 }  // namespace
 
-NormalResult normalsOfPoints(const PointSet& points, const NormalParams& params, const engine::EngineOptions& eopt,
-                             const std::string& name) {
+NormalResult normalsOfPoints(const RunContext& context, const PointSet& points, const NormalParams& params,
+                             const engine::EngineOptions& eopt, const std::string& name) {
   if (params.radius < 0 || (params.radius == 0 && params.k < 3)) throw UsageError("need k >= 3 or a positive radius");
-  // The job holds the thread limit (its task arena) while the in-core kernel runs.
-  engine::Job job(points, name, eopt);
+  engine::Job job(context, points, name, eopt);
   const engine::ScanSummary& s = job.scan();
-  NormalResult r = estimateNormals(points, params, s.spacing, s.bounds);
+  NormalResult r = estimateNormals(context, points, params, s.spacing, s.bounds);
   job.finish();
   return r;
 }
 
-NormalReport runNormals(const std::string& input, const std::string& output, const NormalParams& params,
-                        const engine::EngineOptions& eopt, const std::string& commandLine) {
+static NormalReport runNormalsInArena(const RunContext& context, const std::string& input, const std::string& output,
+                                      const NormalParams& params, const engine::EngineOptions& eopt,
+                                      const std::string& commandLine) {
   if (params.radius < 0 || (params.radius == 0 && params.k < 3))
     throw UsageError("need k >= 3 or a positive --radius");
   if (params.maxRadius < 0) throw UsageError("max_radius must be >= 0 (0: max_radius_spacings x the spacing)");
   if (params.radius > 0 && params.maxRadius > 0) throw UsageError("--radius and --max-radius exclude each other");
   io::checkWritable(output);
-  engine::Job job(input, eopt);
+  engine::Job job(context, input, eopt);
   const engine::ScanSummary& s = job.scan();
   NormalStage stage(params);
   stage.configure(s);
@@ -284,6 +290,12 @@ NormalReport runNormals(const std::string& input, const std::string& output, con
   job.finish();
   rep.writeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - writeStart).count();
   return rep;
+}
+
+NormalReport runNormals(const RunContext& context, const std::string& input, const std::string& output,
+                        const NormalParams& params, const engine::EngineOptions& eopt, const std::string& commandLine) {
+  // The whole run in the arena: the writer's compression tasks too, not only the engine's passes.
+  return context.run([&] { return runNormalsInArena(context, input, output, params, eopt, commandLine); });
 }
 
 }  // namespace mscale::fit

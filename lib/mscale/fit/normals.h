@@ -54,19 +54,20 @@ class NormalStage final : public engine::TileStage {
 };
 
 /// In-core normals of a whole PointSet (tests, small inputs, library users): the same kernel
-/// and orientation as the streamed run, hence the same bits.
+/// and orientation as the streamed run, hence the same bits. Runs in `context`'s arena and
+/// polls its interrupter (the context is a parameter, not an option: core/run_context.h).
 struct NormalResult {
   std::vector<float> normals;
   std::vector<uint8_t> status;
 };
-NormalResult estimateNormals(const PointSet& points, const NormalParams& params, double spacing,
-                             const Bounds3& bounds);
+NormalResult estimateNormals(const RunContext& context, const PointSet& points, const NormalParams& params,
+                             double spacing, const Bounds3& bounds);
 
 /// Normals of points in memory (a library caller's), the engine's scan giving the spacing and
 /// bounds: the bits `runNormals` writes for the same points (params.recompute is implied;
 /// `engine.workDir` is the scan's scratch, removed when done).
-NormalResult normalsOfPoints(const PointSet& points, const NormalParams& params, const engine::EngineOptions& engine,
-                             const std::string& name = "the arrays");
+NormalResult normalsOfPoints(const RunContext& context, const PointSet& points, const NormalParams& params,
+                             const engine::EngineOptions& engine, const std::string& name = "the arrays");
 
 /// Counts per status, for reports.
 struct NormalReport {
@@ -80,7 +81,7 @@ struct NormalReport {
 
 /// `mscale normals IN -o OUT`: streams IN through the engine and writes OUT (.h5 store or
 /// .ply with nx ny nz and normal_status) under a temporary name, renamed when complete.
-NormalReport runNormals(const std::string& input, const std::string& output, const NormalParams& params,
-                        const engine::EngineOptions& engine, const std::string& commandLine);
+NormalReport runNormals(const RunContext& context, const std::string& input, const std::string& output,
+                        const NormalParams& params, const engine::EngineOptions& engine, const std::string& commandLine);
 
 }  // namespace mscale::fit

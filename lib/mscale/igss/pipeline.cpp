@@ -9,7 +9,8 @@
 
 namespace mscale::igss {
 
-IgssRun runIgss(const PointSet& points, const std::string& source, const IgssOptions& o) {
+static IgssRun runIgssInArena(const RunContext& context, const PointSet& points, const std::string& source,
+                              const IgssOptions& o) {
   if (points.faces.empty()) throw InputError(source, "no faces: `mscale igss` needs a triangle mesh");
   const mesh::SurfaceMesh m(points.size(), points.faces, source, mesh::SurfaceMesh::Isolated::Ignore);
   const std::vector<double> lengths = mesh::edgeLengths(m, points.positions);
@@ -28,14 +29,19 @@ IgssRun runIgss(const PointSet& points, const std::string& source, const IgssOpt
   run.scheme = o.flow.scheme == ricci::TimeScheme::LinearlyImplicit ? "implicit" : "explicit";
   run.partitions = o.flow.partitions;
   {
-    Progress progress("igss flow", o.flow.steps, "steps", o.quiet);
+    Progress progress(context, "igss flow", o.flow.steps, "steps");
     size_t last = 0;
-    run.space = buildScaleSpace(m, lengths, o.flow, [&](size_t done) { progress.add(done - last), last = done; });
+    run.space = buildScaleSpace(m, lengths, o.flow, context.interrupter(),
+                                [&](size_t done) { progress.add(done - last), last = done; });
     progress.finish();
   }
   run.keypoints = detectKeypoints(m, run.space, o.keypoints);
   run.saliency = saliencyMap(input, run.keypoints);
   return run;
+}
+
+IgssRun runIgss(const RunContext& context, const PointSet& points, const std::string& source, const IgssOptions& o) {
+  return context.run([&] { return runIgssInArena(context, points, source, o); });
 }
 
 }  // namespace mscale::igss

@@ -9,11 +9,12 @@ namespace mscale::igss {
 struct IgssOptions {
   ScaleSpaceOptions flow;
   KeypointOptions keypoints;
-  bool quiet = false;  // no progress line
 };
 
 /// `mesh` must carry faces; its connectivity is validated (SurfaceMesh, isolated vertices
 /// ignored), and InputError names `source` and the face or vertex when it is not a manifold.
-IgssRun runIgss(const PointSet& mesh, const std::string& source, const IgssOptions& options);
+/// Runs in `context`'s arena, polls its interrupter between flow steps and reports the steps to
+/// its progress sink (the context is a parameter, not an option: core/run_context.h).
+IgssRun runIgss(const RunContext& context, const PointSet& mesh, const std::string& source, const IgssOptions& options);
 
 }  // namespace mscale::igss

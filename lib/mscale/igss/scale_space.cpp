@@ -4,7 +4,6 @@
 
 #include <tbb/parallel_for.h>
 
-#include "mscale/core/progress.h"
 #include "mscale/ricci/partitioned_flow.h"
 
 namespace mscale::igss {
@@ -24,7 +23,8 @@ std::vector<double> curvatureLaplacian(const mesh::IntrinsicGeometry& geo, const
 }
 
 ScaleSpace buildScaleSpace(const mesh::SurfaceMesh& mesh, const std::vector<double>& lengths,
-                           const ScaleSpaceOptions& o, const std::function<void(size_t)>& onStep) {
+                           const ScaleSpaceOptions& o, const Interrupter& interrupter,
+                           const std::function<void(size_t)>& onStep) {
   const auto start = std::chrono::steady_clock::now();
   ScaleSpace s;
   ricci::CirclePackingMetric metric = ricci::initialMetric(mesh, lengths);
@@ -48,7 +48,7 @@ ScaleSpace buildScaleSpace(const mesh::SurfaceMesh& mesh, const std::vector<doub
   };
   save();
   for (size_t k = 1; k <= o.steps; ++k) {
-    checkInterrupt();
+    interrupter.check();
     // Each step aims at the scheduled time k dt; a step shortened by the step control is
     // made up by the next ones, so saved times stay on the schedule when the flow allows.
     const double goal = double(k) * o.dt;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "mscale/core/run_context.h"
 #include "mscale/mesh/surface_mesh.h"
 #include "mscale/ricci/ricci_flow.h"
 
@@ -37,8 +38,10 @@ struct ScaleSpace {
 std::vector<double> curvatureLaplacian(const mesh::IntrinsicGeometry& geometry, const std::vector<double>& K);
 
 /// Runs the flow from the edge lengths of the input (initial metric: ricci::initialMetric)
-/// and saves every options.saveEvery steps. `onStep(done)` is called after each step (progress).
+/// and saves every options.saveEvery steps. `onStep(done)` is called after each step (progress);
+/// Interrupted is thrown between steps once `interrupter` is requested.
 ScaleSpace buildScaleSpace(const mesh::SurfaceMesh& mesh, const std::vector<double>& lengths,
-                           const ScaleSpaceOptions& options, const std::function<void(size_t)>& onStep = {});
+                           const ScaleSpaceOptions& options, const Interrupter& interrupter,
+                           const std::function<void(size_t)>& onStep = {});
 
 }  // namespace mscale::igss

@@ -70,18 +70,36 @@ hid_t fileType(H5Type t) {
   return H5T_IEEE_F64LE;
 }
 
-/// HDF5 prints its own error stack by default; mscale reports errors itself. And HDF5's own
-/// exit handler is not installed: after a write failed (disk full, a file size limit) H5Fclose
-/// fails and leaves the file open, and that handler then crashed closing it again at exit
-/// (SIGSEGV instead of exit 1). The output is unlinked anyway; every file mscale keeps was
-/// closed and checked explicitly (StoreWriter::commit), so there is nothing for it to do.
-struct SilenceHdf5 {
-  SilenceHdf5() {
-    H5dont_atexit();
+/// Around each of mscale's own HDF5 calls: HDF5 prints its error stack by default and mscale
+/// reports errors itself, but the printing state is the embedding program's (h5py's, say) and
+/// is restored as it was. Debian's libhdf5 is not thread-safe: mscale makes its HDF5 calls
+/// from one thread at a time (the engine's single writer; Python's CallLock), so the state
+/// saved here is not changed by another thread of mscale's meanwhile. Guards nest.
+///
+/// The first guard also declines HDF5's exit handler, which works only before HDF5's first
+/// call in the process: after a write failed (disk full, a file size limit) H5Fclose fails and
+/// leaves the file open, and that handler then crashed closing it again at exit (SIGSEGV
+/// instead of exit 1). The output is unlinked anyway; every file mscale keeps was closed and
+/// checked explicitly (StoreWriter::commit). A program that called HDF5 first keeps its handler.
+class QuietHdf5 {
+ public:
+  QuietHdf5() {
+    static const bool declined = H5dont_atexit() >= 0;
+    (void)declined;
+    saved_ = H5Eget_auto2(H5E_DEFAULT, &func_, &data_) >= 0;
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   }
+  ~QuietHdf5() {
+    if (saved_) H5Eset_auto2(H5E_DEFAULT, func_, data_);
+  }
+  QuietHdf5(const QuietHdf5&) = delete;
+  QuietHdf5& operator=(const QuietHdf5&) = delete;
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+  bool saved_ = false;
 };
-const SilenceHdf5 g_silence;
 
 void ensureGroups(hid_t file, const std::string& name) {
   for (size_t p = name.find('/', 1); p != std::string::npos; p = name.find('/', p + 1)) {
@@ -236,6 +254,7 @@ struct StoreWriter::Impl {
 };
 
 StoreWriter::StoreWriter(const std::string& path, const StoreInfo& info) : impl_(new Impl) {
+  const QuietHdf5 quiet;
   impl_->path = path;
   impl_->temp = path + ".part";
   impl_->file = H5Fcreate(impl_->temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -264,6 +283,7 @@ StoreWriter::StoreWriter(const std::string& path, const StoreInfo& info) : impl_
 }
 
 StoreWriter::~StoreWriter() {
+  const QuietHdf5 quiet;
   impl_->closeAll();
   if (!impl_->committed) ::unlink(impl_->temp.c_str());
   unregisterTempPath(impl_->cleanup);
@@ -273,6 +293,7 @@ const std::string& StoreWriter::path() const { return impl_->path; }
 
 void StoreWriter::createDataset(const std::string& name, H5Type type, const std::vector<uint64_t>& dims,
                                 const std::string& description, const std::string& units) {
+  const QuietHdf5 quiet;
   if (dims.empty() || dims.size() > 3) throw IoError(impl_->path, name + ": datasets have 1 to 3 dimensions");
   ensureGroups(impl_->file, name);
   std::vector<hsize_t> d(dims.begin(), dims.end());
@@ -302,6 +323,7 @@ void StoreWriter::createDataset(const std::string& name, H5Type type, const std:
 }
 
 void StoreWriter::writeRows(const std::string& name, uint64_t row0, uint64_t rows, const void* data) {
+  const QuietHdf5 quiet;
   auto it = impl_->datasets.find(name);
   if (it == impl_->datasets.end()) throw IoError(impl_->path, "no such dataset " + name);
   if (rows == 0) return;
@@ -325,6 +347,7 @@ void StoreWriter::writeRows(const std::string& name, uint64_t row0, uint64_t row
 }
 
 void StoreWriter::createGroup(const std::string& name, const std::string& description) {
+  const QuietHdf5 quiet;
   ensureGroups(impl_->file, name);
   if (H5Lexists(impl_->file, name.c_str(), H5P_DEFAULT) > 0) throw IoError(impl_->path, "group " + name + " exists");
   hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
@@ -342,16 +365,20 @@ void StoreWriter::createGroup(const std::string& name, const std::string& descri
 }
 
 void StoreWriter::setStringAttribute(const std::string& object, const std::string& name, const std::string& value) {
+  const QuietHdf5 quiet;
   writeStringAttr(impl_->object(object), name, value, impl_->path);
 }
 void StoreWriter::setIntAttribute(const std::string& object, const std::string& name, int64_t value) {
+  const QuietHdf5 quiet;
   writeScalarAttr<int64_t>(impl_->object(object), name, H5T_STD_I64LE, H5T_NATIVE_INT64, value, impl_->path);
 }
 void StoreWriter::setDoubleAttribute(const std::string& object, const std::string& name, double value) {
+  const QuietHdf5 quiet;
   writeScalarAttr<double>(impl_->object(object), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value, impl_->path);
 }
 
 void StoreWriter::commit() {
+  const QuietHdf5 quiet;
   for (auto& [name, ds] : impl_->datasets) {
     if (ds.nextRow != ds.dims[0])
       throw IoError(impl_->path, name + ": " + std::to_string(ds.nextRow) + " of " + std::to_string(ds.dims[0]) +
@@ -423,6 +450,7 @@ struct StoreReader::Impl {
 };
 
 StoreReader::StoreReader(const std::string& path) : impl_(new Impl) {
+  const QuietHdf5 quiet;
   impl_->path = path;
   if (::access(path.c_str(), R_OK) != 0) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
   impl_->file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -430,12 +458,14 @@ StoreReader::StoreReader(const std::string& path) : impl_(new Impl) {
 }
 
 StoreReader::~StoreReader() {
+  const QuietHdf5 quiet;
   if (impl_->file >= 0) H5Fclose(impl_->file);
 }
 
 const std::string& StoreReader::path() const { return impl_->path; }
 
 void StoreReader::requireComplete(const std::string& expected) const {
+  const QuietHdf5 quiet;
   const bool ours = hasAttribute("/", "format") && stringAttribute("/", "format") == "mscale";
   if (!ours)
     throw InputError(impl_->path, "not an mscale store (no root attribute format = \"mscale\": an HDF5 file of another "
@@ -456,6 +486,7 @@ std::string shapeText(const std::vector<uint64_t>& dims) {
 }  // namespace
 
 std::vector<uint64_t> StoreReader::require(const std::string& name, const std::vector<uint64_t>& shape, bool floating) const {
+  const QuietHdf5 quiet;
   if (!has(name)) throw InputError(impl_->path, "no dataset " + name + " (a store of another kind, or damaged)");
   const auto d = dims(name);  // InputError when `name` is a group
   bool fits = d.size() == shape.size();
@@ -473,6 +504,7 @@ void throwNotFinite(const std::string& file, const std::string& name, size_t row
 }
 
 bool StoreReader::has(const std::string& name) const {
+  const QuietHdf5 quiet;
   // H5Lexists needs every intermediate group to exist.
   for (size_t p = name.find('/', 1); p != std::string::npos; p = name.find('/', p + 1))
     if (H5Lexists(impl_->file, name.substr(0, p).c_str(), H5P_DEFAULT) <= 0) return false;
@@ -480,6 +512,7 @@ bool StoreReader::has(const std::string& name) const {
 }
 
 std::vector<uint64_t> StoreReader::dims(const std::string& name) const {
+  const QuietHdf5 quiet;
   hid_t d = impl_->open(name);
   hid_t s = H5Dget_space(d);
   const int rank = H5Sget_simple_extent_ndims(s);
@@ -491,6 +524,7 @@ std::vector<uint64_t> StoreReader::dims(const std::string& name) const {
 }
 
 H5Type StoreReader::type(const std::string& name) const {
+  const QuietHdf5 quiet;
   hid_t d = impl_->open(name);
   hid_t t = H5Dget_type(d);
   const H5T_class_t cls = H5Tget_class(t);
@@ -514,6 +548,7 @@ H5Type StoreReader::type(const std::string& name) const {
 }
 
 std::vector<std::string> StoreReader::members(const std::string& group) const {
+  const QuietHdf5 quiet;
   hid_t g = H5Gopen2(impl_->file, group.c_str(), H5P_DEFAULT);
   if (g < 0) throw InputError(impl_->path, "no group " + group);
   H5G_info_t info;
@@ -538,20 +573,25 @@ std::vector<std::string> StoreReader::members(const std::string& group) const {
 }
 
 std::vector<double> StoreReader::readDouble(const std::string& n, uint64_t r0, uint64_t r) const {
+  const QuietHdf5 quiet;
   return impl_->read<double>(n, r0, r, H5T_NATIVE_DOUBLE);
 }
 std::vector<float> StoreReader::readFloat(const std::string& n, uint64_t r0, uint64_t r) const {
+  const QuietHdf5 quiet;
   return impl_->read<float>(n, r0, r, H5T_NATIVE_FLOAT);
 }
 std::vector<uint8_t> StoreReader::readUInt8(const std::string& n, uint64_t r0, uint64_t r) const {
+  const QuietHdf5 quiet;
   return impl_->read<uint8_t>(n, r0, r, H5T_NATIVE_UINT8);
 }
 
 bool StoreReader::hasAttribute(const std::string& object, const std::string& name) const {
+  const QuietHdf5 quiet;
   return H5Aexists_by_name(impl_->file, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
 }
 
 std::string StoreReader::stringAttribute(const std::string& object, const std::string& name) const {
+  const QuietHdf5 quiet;
   hid_t a = H5Aopen_by_name(impl_->file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
   if (a < 0) throw InputError(impl_->path, "no attribute " + object + ":" + name);
   hid_t t = H5Aget_type(a);
@@ -595,10 +635,12 @@ T scalarAttribute(hid_t file, const std::string& path, const std::string& object
 }  // namespace
 
 int64_t StoreReader::intAttribute(const std::string& object, const std::string& name) const {
+  const QuietHdf5 quiet;
   return scalarAttribute<int64_t>(impl_->file, impl_->path, object, name, H5T_NATIVE_INT64);
 }
 
 double StoreReader::doubleAttribute(const std::string& object, const std::string& name) const {
+  const QuietHdf5 quiet;
   return scalarAttribute<double>(impl_->file, impl_->path, object, name, H5T_NATIVE_DOUBLE);
 }
 

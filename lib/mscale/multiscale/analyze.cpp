@@ -263,8 +263,9 @@ std::string analyzeConfigText(const AnalyzeParams& params, const std::vector<dou
 
 }  // namespace
 
-AnalyzeReport runAnalyze(const std::string& input, const std::string& output, const AnalyzeParams& params,
-                         const engine::EngineOptions& eopt, const std::string& commandLine) {
+static AnalyzeReport runAnalyzeInArena(const RunContext& context, const std::string& input, const std::string& output,
+                                       const AnalyzeParams& params, const engine::EngineOptions& eopt,
+                                       const std::string& commandLine) {
   io::checkWritable(output);
   AnalyzeReport rep;
   std::string source = input;
@@ -287,13 +288,13 @@ AnalyzeReport runAnalyze(const std::string& input, const std::string& output, co
         n.workDir = withNormals + ".work";
         fit::NormalParams np = params.normals;
         np.recompute = true;
-        fit::runNormals(input, withNormals, np, n, commandLine + " [normals pass]");
+        fit::runNormals(context, input, withNormals, np, n, commandLine + " [normals pass]");
       }
       source = withNormals;
       rep.normalsEstimated = true;
     }
   }
-  engine::Job job(source, eopt);
+  engine::Job job(context, source, eopt);
   const engine::ScanSummary& s = job.scan();
   AnalyzeStage stage(params);
   try {
@@ -338,8 +339,14 @@ AnalyzeReport runAnalyze(const std::string& input, const std::string& output, co
   return rep;
 }
 
-AnalysisArrays analyzePoints(const PointSet& points, const AnalyzeParams& params, const engine::EngineOptions& eopt,
-                             const std::string& name, AnalyzeReport* report) {
+AnalyzeReport runAnalyze(const RunContext& context, const std::string& input, const std::string& output,
+                         const AnalyzeParams& params, const engine::EngineOptions& eopt, const std::string& commandLine) {
+  // The whole run in the arena: the writer's compression tasks too, not only the engine's passes.
+  return context.run([&] { return runAnalyzeInArena(context, input, output, params, eopt, commandLine); });
+}
+
+AnalysisArrays analyzePoints(const RunContext& context, const PointSet& points, const AnalyzeParams& params,
+                             const engine::EngineOptions& eopt, const std::string& name, AnalyzeReport* report) {
   AnalyzeReport rep;
   PointSet withNormals;
   const PointSet* source = &points;
@@ -348,14 +355,14 @@ AnalysisArrays analyzePoints(const PointSet& points, const AnalyzeParams& params
     // As the CLI's normals pass (recompute, params.normals), in memory: its bits.
     fit::NormalParams np = params.normals;
     np.recompute = true;
-    fit::NormalResult nr = fit::normalsOfPoints(points, np, eopt, name);
+    fit::NormalResult nr = fit::normalsOfPoints(context, points, np, eopt, name);
     withNormals = points;
     withNormals.normals = std::move(nr.normals);
     normalStatus = std::move(nr.status);
     source = &withNormals;
     rep.normalsEstimated = true;
   }
-  engine::Job job(*source, name, eopt);
+  engine::Job job(context, *source, name, eopt);
   const engine::ScanSummary& s = job.scan();
   AnalyzeStage stage(params);
   stage.configure(s);

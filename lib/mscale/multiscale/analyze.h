@@ -81,8 +81,10 @@ struct AnalyzeReport {
   engine::RunStats engine;
 };
 
-AnalyzeReport runAnalyze(const std::string& input, const std::string& output, const AnalyzeParams& params,
-                         const engine::EngineOptions& engine, const std::string& commandLine);
+/// Runs in `context` (its arena, interrupter, progress sink and logger), a parameter rather than
+/// an option: it changes no bit of the result (core/run_context.h).
+AnalyzeReport runAnalyze(const RunContext& context, const std::string& input, const std::string& output,
+                         const AnalyzeParams& params, const engine::EngineOptions& engine, const std::string& commandLine);
 
 /// Decodes n records of the stage (the layout above) into rows [row, row + n) of `into`
 /// (sized for them: AnalysisArrays::resize), counting statuses into `rep`.
@@ -94,7 +96,8 @@ void decodeAnalyzeRecords(const unsigned char* records, size_t n, size_t L, size
 /// points. Points without normals get them first as the CLI's normals pass gives them
 /// (fit::normalsOfPoints). `engine.workDir` is the scratch folder of the tiles (required;
 /// removed when done); --resume is refused. The attributes and faces of `points` are kept.
-AnalysisArrays analyzePoints(const PointSet& points, const AnalyzeParams& params, const engine::EngineOptions& engine,
-                             const std::string& name = "the arrays", AnalyzeReport* report = nullptr);
+AnalysisArrays analyzePoints(const RunContext& context, const PointSet& points, const AnalyzeParams& params,
+                             const engine::EngineOptions& engine, const std::string& name = "the arrays",
+                             AnalyzeReport* report = nullptr);
 
 }  // namespace mscale::multiscale

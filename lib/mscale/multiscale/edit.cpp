@@ -29,7 +29,7 @@ std::vector<float> editWeights(const Region& region, const double* xyz, size_t n
   return w;
 }
 
-EditResult editSurface(const Analysis& a, const EditRequest& q) {
+static EditResult editInArena(const RunContext& context, const Analysis& a, const EditRequest& q) {
   const size_t n = a.points(), L = a.t.size();
   if (q.gains.size() != q.bands.size())
     throw UsageError("" + std::to_string(q.gains.size()) + " gains for " + std::to_string(q.bands.size()) +
@@ -68,7 +68,7 @@ EditResult editSurface(const Analysis& a, const EditRequest& q) {
     fit::NormalParams np;
     np.cellSpacings = 0;  // no MST: oriented by the input normals below
     const double spacing = spatial::spacingOfPoints(pts.positions.data(), n, n > 200000 ? 0.1 : 1.0);
-    auto res = fit::estimateNormals(pts, np, spacing, box);
+    auto res = fit::estimateNormals(context, pts, np, spacing, box);
     const auto inputNormals = r.readFloat("/points/normal");
     io::requireFinite(a.path, "/points/normal", inputNormals, 3);
     for (size_t i = 0; i < n; ++i) {
@@ -79,6 +79,10 @@ EditResult editSurface(const Analysis& a, const EditRequest& q) {
     out.normals = std::move(res.normals);
   }
   return out;
+}
+
+EditResult editSurface(const RunContext& context, const Analysis& a, const EditRequest& q) {
+  return context.run([&] { return editInArena(context, a, q); });
 }
 
 }  // namespace mscale::multiscale

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "mscale/core/run_context.h"
 #include "mscale/multiscale/equalizer.h"
 #include "mscale/multiscale/pertinent_scales.h"
 #include "mscale/multiscale/region.h"
@@ -33,8 +34,9 @@ std::vector<float> editWeights(const Region& region, const double* xyz, size_t n
                                size_t* members = nullptr);
 
 /// Reads the decomposition of `a`, builds the Equalizer for the bands and applies the gains,
-/// weighted by the region's falloff (editWeight) for a local edit.
-EditResult editSurface(const Analysis& a, const EditRequest& request);
+/// weighted by the region's falloff (editWeight) for a local edit. Runs in `context`'s arena
+/// (a parameter, not an option: core/run_context.h).
+EditResult editSurface(const RunContext& context, const Analysis& a, const EditRequest& request);
 
 /// One band per level: --levels a_0..a_{L-1} gives direct control of Eq. 3.
 std::vector<LevelRange> levelBands(size_t levels);

@@ -18,7 +18,8 @@
 
 namespace mscale::salient {
 
-SalientRun runSalient(const PointSet& in, const std::string& name, const SalientOptions& o) {
+static SalientRun runSalientInArena(const RunContext& context, const PointSet& in, const std::string& name,
+                                    const SalientOptions& o) {
   // Before the curvature: descriptors grow along mesh edges, so a cloud would give no feature.
   if (in.faces.empty())
     throw InputError(name, "no faces: salient features need a triangle mesh (descriptors grow along its edges); "
@@ -32,9 +33,9 @@ SalientRun runSalient(const PointSet& in, const std::string& name, const Salient
     run.up = a.up;
     run.upRule = a.convention ? "auto: the +y convention" : "auto: the side it stands on";
   }
-  Progress progress("salient curvature", o.curvature.radii.size(), "radii", o.quiet);
+  Progress progress(context, "salient curvature", o.curvature.radii.size(), "radii");
   size_t reported = 0;
-  run.curvature = volume::integralInvariantCurvature(in, name, o.curvature, [&](size_t done) {
+  run.curvature = volume::integralInvariantCurvature(context, in, name, o.curvature, [&](size_t done) {
     progress.add(done - reported);
     reported = done;
   });
@@ -46,6 +47,7 @@ SalientRun runSalient(const PointSet& in, const std::string& name, const Salient
   const ViewVisibility visibility = viewVisibility(in, o.viewpoints, o.viewResolution);
   run.visibilitySeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
   for (size_t ri = 0; ri < R; ++ri) {
+    context.checkInterrupt();
     const auto t0 = std::chrono::steady_clock::now();
     ScaleResult s;
     s.radius = run.curvature.radii[ri];
@@ -83,6 +85,10 @@ SalientRun runSalient(const PointSet& in, const std::string& name, const Salient
     run.scales.push_back(std::move(s));
   }
   return run;
+}
+
+SalientRun runSalient(const RunContext& context, const PointSet& in, const std::string& name, const SalientOptions& o) {
+  return context.run([&] { return runSalientInArena(context, in, name, o); });
 }
 
 std::array<uint8_t, 3> classColour(size_t c) {

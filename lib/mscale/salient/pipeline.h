@@ -25,7 +25,6 @@ struct SalientOptions {
   int viewResolution = 256;    // depth buffer for visibility
   int renderResolution = 512;  // the rendered model in view_s.png, pixels square
   std::optional<UpAxis> up;    // the views' up; nullopt: autoUpAxis
-  bool quiet = false;
 };
 
 struct ScaleResult {
@@ -49,8 +48,11 @@ struct SalientRun {
   std::vector<ScaleResult> scales;
 };
 
-/// Throws InputError for a mesh that bounds no solid (see integralInvariantCurvature).
-SalientRun runSalient(const PointSet& mesh, const std::string& name, const SalientOptions& options);
+/// Throws InputError for a mesh that bounds no solid (see integralInvariantCurvature). Runs in
+/// `context`'s arena, polls its interrupter and reports the curvature radii to its progress sink
+/// (the context is a parameter, not an option: core/run_context.h).
+SalientRun runSalient(const RunContext& context, const PointSet& mesh, const std::string& name,
+                      const SalientOptions& options);
 
 /// OUTDIR/curvature.h5 (DESIGN §4 /curvature/*), salient.json (a summary per radius, and `up`,
 /// `up_rule`: the views' up axis and how it was chosen), and per radius index s:

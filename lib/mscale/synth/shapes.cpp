@@ -222,7 +222,7 @@ std::string truthJson(const ShapeParams& p) {
   return j.str();
 }
 
-void writeSynthetic(const ShapeParams& p, const std::string& path, bool quiet) {
+static void writeSyntheticInArena(const RunContext& context, const ShapeParams& p, const std::string& path) {
   validate(p);
   io::AtomicFile file(path);
   io::ScanLayout layout;
@@ -247,9 +247,9 @@ void writeSynthetic(const ShapeParams& p, const std::string& path, bool quiet) {
   const uint64_t chunk = 1 << 16;
   PointSet c;
   std::vector<Sample> samples;
-  Progress progress("synth " + p.shape, p.points, "points", quiet);
+  Progress progress(context, "synth " + p.shape, p.points, "points");
   for (uint64_t b = 0; b < p.points; b += chunk) {
-    checkInterrupt();
+    context.checkInterrupt();
     const size_t n = size_t(std::min(chunk, p.points - b));
     samples.resize(n);
     tbb::parallel_for(size_t(0), n, [&](size_t i) { samples[i] = sampleAt(p, b + i); });
@@ -266,6 +266,10 @@ void writeSynthetic(const ShapeParams& p, const std::string& path, bool quiet) {
   progress.finish();
   io::writeTextFile(path + ".json", truthJson(p) + "\n");
   file.commit();
+}
+
+void writeSynthetic(const RunContext& context, const ShapeParams& p, const std::string& path) {
+  context.run([&] { writeSyntheticInArena(context, p, path); });
 }
 
 }  // namespace mscale::synth

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "mscale/core/run_context.h"
+
 namespace mscale::synth {
 
 enum class Sampling { Uniform, Jittered };
@@ -54,7 +56,9 @@ std::vector<std::array<double, 3>> dimpleCentres(const ShapeParams& params);
 std::string truthJson(const ShapeParams& params);
 
 /// Writes params.points samples to `path` (.ply .pcd .las .xyz) chunk by chunk, holding at
-/// most one chunk in memory, and the truth to `path + ".json"`. Output is atomic.
-void writeSynthetic(const ShapeParams& params, const std::string& path, bool quiet);
+/// most one chunk in memory, and the truth to `path + ".json"`. Output is atomic. Runs in
+/// `context`'s arena, polls its interrupter per chunk and reports to its progress sink (a
+/// parameter, not an option: core/run_context.h).
+void writeSynthetic(const RunContext& context, const ShapeParams& params, const std::string& path);
 
 }  // namespace mscale::synth

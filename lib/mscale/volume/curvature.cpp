@@ -14,7 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include "mscale/core/error.h"
-#include "mscale/core/progress.h"
+#include "mscale/core/run_context.h"
 #include "mscale/mesh/surface_mesh.h"
 #include "mscale/spatial/kd_tree.h"
 #include "mscale/spatial/spacing.h"
@@ -159,8 +159,8 @@ BallMoments unrotate(const BallMoments& local, int a) {
 
 }  // namespace
 
-CurvatureField integralInvariantCurvature(const PointSet& in, const std::string& name, const CurvatureOptions& o,
-                                          const std::function<void(size_t)>& onRadius) {
+static CurvatureField curvatureInArena(const Interrupter& interrupter, const PointSet& in, const std::string& name,
+                                       const CurvatureOptions& o, const std::function<void(size_t)>& onRadius) {
   if (o.radii.empty()) throw UsageError("integralInvariantCurvature: no radius");
   if (!(o.voxelsPerRadius >= 2)) throw UsageError("integralInvariantCurvature: voxelsPerRadius must be >= 2");
   const size_t V = in.size();
@@ -242,7 +242,7 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
   for (size_t v = 0; v < V; ++v)
     if (!isolated(v)) verticesOf[axisOf[v]].push_back(uint32_t(v));
   for (size_t ri = 0; ri < R; ++ri) {
-    checkInterrupt();
+    interrupter.check();
     const double r = radii[ri];
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<uint8_t> reachesBoundary = nearBoundary(P, boundary, r);
@@ -274,7 +274,7 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
         }();
         crossings += solid.crossingCount();
         tbb::parallel_for(size_t(0), V, [&](size_t v) {
-          checkInterrupt();  // a relaxed load per ball: Ctrl-C from Python stops within a second
+          interrupter.check();  // a load per ball: Ctrl-C from Python stops within a second
           if (axisOf[v] != a) return;
           if (isolated(v)) {
             out.estimates[v * R + ri].status = CurvatureStatus::EmptyBall;
@@ -294,6 +294,11 @@ CurvatureField integralInvariantCurvature(const PointSet& in, const std::string&
     if (onRadius) onRadius(ri + 1);
   }
   return out;
+}
+
+CurvatureField integralInvariantCurvature(const RunContext& context, const PointSet& in, const std::string& name,
+                                          const CurvatureOptions& o, const std::function<void(size_t)>& onRadius) {
+  return context.run([&] { return curvatureInArena(context.interrupter(), in, name, o, onRadius); });
 }
 
 }  // namespace mscale::volume

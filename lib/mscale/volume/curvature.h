@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mscale/core/point_set.h"
+#include "mscale/core/run_context.h"
 #include "mscale/volume/integral_invariants.h"
 
 namespace mscale::volume {
@@ -42,8 +43,10 @@ struct CurvatureField {
 /// Before any work: UsageError for a unit-box radius above 2 or a lattice of more than
 /// SolidColumns::kMaxRows rows; InputError for Engine::OpenVdb on an open mesh or a cloud.
 /// `onRadius(done)` reports progress. Results do not depend on the thread count: each vertex's
-/// moments are summed by one task in a fixed row order.
-CurvatureField integralInvariantCurvature(const PointSet& mesh, const std::string& name, const CurvatureOptions& options,
+/// moments are summed by one task in a fixed row order. Runs in `context`'s arena and polls its
+/// interrupter once per ball (the context is a parameter, not an option: core/run_context.h).
+CurvatureField integralInvariantCurvature(const RunContext& context, const PointSet& mesh, const std::string& name,
+                                          const CurvatureOptions& options,
                                           const std::function<void(size_t)>& onRadius = {});
 
 }  // namespace mscale::volume
