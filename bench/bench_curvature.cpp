@@ -9,7 +9,6 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
-#include <tbb/global_control.h>
 
 #include <cstdlib>
 
@@ -35,11 +34,11 @@ double unitScale() {
 const double kRadii[2] = {0.03, 0.1};
 
 void BM_MscaleIntegralInvariants(benchmark::State& state) {
-  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, size_t(state.range(1)));
+  const RunContext context(unsigned(state.range(1)));
   volume::CurvatureOptions o;
   o.radii = {kRadii[state.range(0)]};
   for (auto _ : state) {
-    auto f = volume::integralInvariantCurvature(mesh(), "bench", o);
+    auto f = volume::integralInvariantCurvature(context, mesh(), "bench", o);
     benchmark::DoNotOptimize(f.estimates.data());
   }
   state.counters["vertices_per_s"] =

@@ -19,7 +19,7 @@ const std::string& input(const std::string& ext) {
   if (it != made.end()) return it->second;
   const std::string path = bench::benchDir() + "/io_" + std::to_string(kPoints) + "." + ext;
   struct stat st;
-  if (::stat(path.c_str(), &st) != 0) synth::writeSynthetic(bench::benchShape(kPoints), path, true);
+  if (::stat(path.c_str(), &st) != 0) synth::writeSynthetic(RunContext(), bench::benchShape(kPoints), path);
   return made[ext] = path;
 }
 

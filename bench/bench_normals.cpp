@@ -5,7 +5,6 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
-#include <tbb/global_control.h>
 
 #include "bench_common.h"
 #include "mscale/fit/normals.h"
@@ -27,13 +26,13 @@ double spacing() {
 }
 
 void mscaleNormals(benchmark::State& state, bool orient) {
-  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
+  const RunContext context(unsigned(state.range(0)));
   fit::NormalParams p;
   p.k = 16;
   p.cellSpacings = orient ? 4 : 0;  // 0: PCA only, like PCL (which flips toward a viewpoint)
   const Bounds3 b = points().bounds();
   for (auto _ : state) {
-    auto r = fit::estimateNormals(points(), p, spacing(), b);
+    auto r = fit::estimateNormals(context, points(), p, spacing(), b);
     benchmark::DoNotOptimize(r.normals.data());
   }
   state.SetItemsProcessed(int64_t(state.iterations() * kPoints));

@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
                                              mesh::SurfaceMesh(p.size(), p.faces, path, mesh::SurfaceMesh::Isolated::Ignore),
                                              std::nullopt, {}, {}});
     const auto l = mesh::edgeLengths(M.mesh, p.positions);
-    const auto space = igss::buildScaleSpace(M.mesh, l, o);
+    const auto space = igss::buildScaleSpace(M.mesh, l, o, Interrupter());
     M.geometry.emplace(M.mesh, l);
     M.keypoints = igss::detectKeypoints(M.mesh, space);
     M.descriptors = igss::ringDescriptors(*M.geometry, space, M.keypoints);

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   }
   const double tBig = 0.25 * o.dt * double(o.steps), tHuge = 0.5 * o.dt * double(o.steps);
   const auto l0 = mesh::edgeLengths(m, p.positions);
-  const auto clean = igss::detectKeypoints(m, igss::buildScaleSpace(m, l0, o));
+  const auto clean = igss::detectKeypoints(m, igss::buildScaleSpace(m, l0, o, Interrupter()));
   const mesh::IntrinsicGeometry g(m, l0);
   mesh::GeodesicBall ball(g);
   std::printf("%s: %zu vertices, bounding radius %.4g, %zu clean keypoints, tolerance %g x support radius\n", argv[1], V,
@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
       const double d = level * radius * U(rng);
       for (int k = 0; k < 3; ++k) xyz[3 * v + size_t(k)] += d * n[3 * v + size_t(k)];
     }
-    const auto noisy = igss::detectKeypoints(m, igss::buildScaleSpace(m, mesh::edgeLengths(m, xyz), o));
+    const auto noisy = igss::detectKeypoints(m, igss::buildScaleSpace(m, mesh::edgeLengths(m, xyz), o, Interrupter()));
     // The chance baseline: the noisy keypoints moved to vertices drawn at random (interior
     // vertices, scales kept), i.e. what a detector that ignored the shape would repeat.
     std::vector<uint32_t> interior;

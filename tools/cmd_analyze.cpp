@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <optional>
 
+#include "cli_context.h"
 #include "commands.h"
 #include "engine_options.h"
 #include "mscale/core/config.h"
@@ -60,7 +61,8 @@ int cmdAnalyze(int argc, char** argv) {
                      std::to_string(p.scaleMin.value) + " and " + std::to_string(p.scaleMax.value) + ")");
   const auto eopt = engineOptions(o, out);
   const auto claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")});
-  const auto rep = multiscale::runAnalyze(o.get("IN"), out, p, eopt, o.commandLine());
+  const CliContext ctx(threadsFlag(o), o.on("quiet"));
+  const auto rep = multiscale::runAnalyze(ctx, o.get("IN"), out, p, eopt, o.commandLine());
   if (!o.on("quiet")) {
     const uint64_t total = rep.points * rep.scales.size();
     std::fprintf(stderr,

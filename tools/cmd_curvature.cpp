@@ -3,8 +3,7 @@
 #include <cstdio>
 #include <memory>
 
-#include <tbb/global_control.h>
-
+#include "cli_context.h"
 #include "commands.h"
 #include "mscale/core/error.h"
 #include "mscale/core/progress.h"
@@ -50,15 +49,14 @@ int cmdCurvature(int argc, char** argv) {
   opt.engine = engine == "vdb" ? volume::CurvatureOptions::Engine::OpenVdb : volume::CurvatureOptions::Engine::Columns;
   const long long threads = o.getInt("threads");
   if (threads < 0) throw UsageError("--threads must be >= 0");
-  std::unique_ptr<tbb::global_control> limit;
-  if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  const CliContext ctx(unsigned(threads), o.on("quiet"));
   const std::string input = o.get("IN"), output = o.get("output");
   requireExtension("-o", output, ".h5", "an HDF5 store");
   const auto claim = claimOutputs({{"-o", output}}, {input});
   const PointSet mesh = io::readScan(input);
-  Progress progress("curvature", opt.radii.size(), "radii", o.on("quiet"));
+  Progress progress(ctx, "curvature", opt.radii.size(), "radii");
   size_t reported = 0;
-  const auto field = volume::integralInvariantCurvature(mesh, input, opt, [&](size_t done) {
+  const auto field = volume::integralInvariantCurvature(ctx, mesh, input, opt, [&](size_t done) {
     progress.add(done - reported);
     reported = done;
   });

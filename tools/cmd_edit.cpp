@@ -2,6 +2,7 @@
 // of surface features (seed 002 §5).
 #include <cstdio>
 
+#include "cli_context.h"
 #include "commands.h"
 #include "mscale/core/error.h"
 #include "mscale/core/units.h"
@@ -68,7 +69,7 @@ int cmdEdit(int argc, char** argv) {
       q.bands = r.clusters.bands;
     }
   }
-  const auto e = multiscale::editSurface(a, q);
+  const auto e = multiscale::editSurface(CliContext(0, o.on("quiet")), a, q);
   multiscale::writeEditPly(o.get("output"), a, q, e, o.commandLine());
   if (o.has("h5")) multiscale::writeEditStore(o.get("h5"), a, q, e, o.commandLine());
   if (!o.on("quiet"))

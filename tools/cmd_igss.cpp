@@ -4,8 +4,7 @@
 #include <cstdio>
 #include <memory>
 
-#include <tbb/global_control.h>
-
+#include "cli_context.h"
 #include "commands.h"
 #include "mscale/core/error.h"
 #include "mscale/igss/pipeline.h"
@@ -67,14 +66,13 @@ int cmdIgss(int argc, char** argv) {
   opt.flow.scheme = scheme == "implicit" ? ricci::TimeScheme::LinearlyImplicit : ricci::TimeScheme::Explicit;
   opt.keypoints.minT = minT;
   opt.keypoints.minResponse = minResponse;
-  opt.quiet = o.on("quiet");
-  std::unique_ptr<tbb::global_control> limit;
-  if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  const bool quiet = o.on("quiet");
+  const CliContext ctx(unsigned(threads), quiet);
   const std::string input = o.get("MESH"), output = o.get("output");
   requireExtension("-o", output, ".h5", "an HDF5 store");
   const auto claim = claimOutputs({{"-o", output}}, {input});
   const PointSet mesh = io::readScan(input);
-  const igss::IgssRun run = igss::runIgss(mesh, input, opt);
+  const igss::IgssRun run = igss::runIgss(ctx, mesh, input, opt);
   io::StoreInfo info;
   info.command = o.commandLine();
   // number(), not std::to_string: "%f" would echo dt = 1e-7 as 0.000000.
@@ -84,7 +82,7 @@ int cmdIgss(int argc, char** argv) {
   info.input = input;
   info.pointCount = mesh.size();
   igss::writeIgssStore(output, info, mesh, run);
-  if (!opt.quiet) {
+  if (!quiet) {
     const auto& s = run.space;
     std::printf("igss: %zu vertices, %zu faces, %zu saved scales (t %.4g .. %.4g), flow %.2f s (%.3f s per step)\n",
                 mesh.size(), mesh.faces.size(), s.t.size(), s.t.front(), s.t.back(), s.seconds,

@@ -1,6 +1,7 @@
 // mscale normals IN -o OUT: PCA normals through the streaming engine (.h5 or .ply output).
 #include <cstdio>
 
+#include "cli_context.h"
 #include "commands.h"
 #include "engine_options.h"
 #include <cmath>
@@ -73,7 +74,8 @@ int cmdNormals(int argc, char** argv) {
   const std::string out = o.get("output");
   const auto eopt = engineOptions(o, out);
   const auto claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")});
-  const auto rep = fit::runNormals(o.get("IN"), out, p, eopt, o.commandLine());
+  const CliContext ctx(threadsFlag(o), o.on("quiet"));
+  const auto rep = fit::runNormals(ctx, o.get("IN"), out, p, eopt, o.commandLine());
   if (!o.on("quiet")) {
     std::fprintf(stderr,
                  "normals: %llu points -> %s\n  spacing %.6g, support %.6g, orientation %s (%zu cells, %zu components)\n"

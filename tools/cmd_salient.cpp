@@ -5,8 +5,7 @@
 #include <memory>
 #include <vector>
 
-#include <tbb/global_control.h>
-
+#include "cli_context.h"
 #include "commands.h"
 #include "mscale/core/config.h"
 #include "mscale/core/error.h"
@@ -90,9 +89,8 @@ int cmdSalient(int argc, char** argv) {
   if (threads < 0) throw UsageError("--threads must be >= 0");
   opt.viewpoints = size_t(views);
   opt.up = salient::parseUpAxis(o.get("up"));
-  opt.quiet = o.on("quiet");
-  std::unique_ptr<tbb::global_control> limit;
-  if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  const bool quiet = o.on("quiet");
+  const CliContext ctx(unsigned(threads), quiet);
   const std::string input = o.get("MESH"), dir = o.get("output");
   // The output folder: not a file, none of its files an input, locked against a second run
   // (OUTDIR.lock beside it). It is built as OUTDIR.part and appears only when complete
@@ -131,7 +129,7 @@ int cmdSalient(int argc, char** argv) {
     lock = std::make_unique<io::OutputLock>(base);
   }
   const PointSet mesh = io::readScan(input);
-  const auto run = salient::runSalient(mesh, input, opt);
+  const auto run = salient::runSalient(ctx, mesh, input, opt);
   io::StoreInfo info;
   info.command = o.commandLine();
   // Every value used, the [salient] keys after the flags, so that the text is a valid --config.
@@ -154,7 +152,7 @@ int cmdSalient(int argc, char** argv) {
   info.input = input;
   info.pointCount = mesh.size();
   salient::writeSalientOutputs(dir, info, mesh, run, opt);
-  if (!opt.quiet) {
+  if (!quiet) {
     std::printf("salient: visibility from %zu viewpoints %.2f s\n", opt.viewpoints, run.visibilitySeconds);
     for (size_t s = 0; s < run.scales.size(); ++s) {
       const auto& r = run.scales[s];

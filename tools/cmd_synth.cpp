@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cstdio>
 
+#include "cli_context.h"
 #include "commands.h"
 #include "mscale/core/error.h"
 #include "mscale/core/units.h"
@@ -66,7 +67,7 @@ int cmdSynth(int argc, char** argv) {
   if (ext == "las")  // a loss the user did not ask for: said even with --quiet
     std::fprintf(stderr, "synth: %s: LAS has no normal field, so the exact normals are dropped; write .ply or "
                          ".pcd to keep them\n", out.c_str());
-  synth::writeSynthetic(p, out, o.on("quiet"));
+  synth::writeSynthetic(CliContext(0, o.on("quiet")), p, out);
   if (!o.on("quiet"))
     std::fprintf(stderr, "wrote %llu points of %s to %s (truth in %s.json)\n", (unsigned long long)p.points,
                  p.shape.c_str(), o.get("output").c_str(), o.get("output").c_str());

@@ -4,20 +4,22 @@
 
 namespace mscale::cli {
 
+unsigned threadsFlag(const Options& o) {
+  if (!o.has("threads")) return 0;
+  const long long t = o.getInt("threads");
+  if (t < 0 || t > 1024) throw UsageError("--threads must be between 0 and 1024");
+  return unsigned(t);
+}
+
 engine::EngineOptions engineOptions(const Options& o, const std::string& output) {
   engine::EngineOptions e;
-  if (o.has("threads")) {
-    const long long t = o.getInt("threads");
-    if (t < 0 || t > 1024) throw UsageError("--threads must be between 0 and 1024");
-    e.threads = unsigned(t);
-  }
+  threadsFlag(o);  // refused before the other flags, as it always was
   e.memoryBytes = engine::parseMemoryBudget(o.get("memory"), "--memory");
   if (o.has("tile-points")) {
     const long long t = o.getInt("tile-points");
     if (t < 16) throw UsageError("--tile-points must be at least 16");
     e.tilePoints = uint64_t(t);
   }
-  e.quiet = o.on("quiet");
   e.resume = o.on("resume");
   e.workDir = output + ".work";
   return e;

@@ -7,7 +7,10 @@
 
 namespace mscale::cli {
 
-/// --threads --memory --tile-points --quiet --resume; the work folder is OUTPUT.work.
+/// --memory --tile-points --resume (and checks --threads); the work folder is OUTPUT.work.
 engine::EngineOptions engineOptions(const Options& o, const std::string& output);
+
+/// --threads, for the run context (0 or absent: all cores).
+unsigned threadsFlag(const Options& o);
 
 }  // namespace mscale::cli

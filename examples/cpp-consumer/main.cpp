@@ -5,6 +5,7 @@
 #include <string>
 
 #include "mscale/core/error.h"
+#include "mscale/core/run_context.h"
 #include "mscale/fit/normals.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/multiscale/analyze.h"
@@ -17,6 +18,8 @@ int main(int argc, char** argv) {
   }
   const std::string input = argv[1], output = argv[2];
   try {
+    // How the calls run: all cores, no progress, no messages (the library prints nothing itself).
+    const mscale::RunContext context;
     const mscale::PointSet points = mscale::io::readScan(input);
 
     // The spacing estimate the library uses for its own runs; every length below defaults to a
@@ -26,16 +29,15 @@ int main(int argc, char** argv) {
     const double spacing = sampler.spacing();
 
     const mscale::fit::NormalResult normals =
-        mscale::fit::estimateNormals(points, mscale::fit::NormalParams{}, spacing, points.bounds());
+        mscale::fit::estimateNormals(context, points, mscale::fit::NormalParams{}, spacing, points.bounds());
     size_t stable = 0;
     for (uint8_t s : normals.status) stable += s == uint8_t(mscale::fit::FitStatus::Stable);
 
     // The analysis streams the file through the engine, which keeps its tiles in workDir.
     mscale::engine::EngineOptions engine;
     engine.workDir = output + ".work";
-    engine.quiet = true;
     const mscale::multiscale::AnalyzeReport report =
-        mscale::multiscale::runAnalyze(input, output, mscale::multiscale::AnalyzeParams{}, engine,
+        mscale::multiscale::runAnalyze(context, input, output, mscale::multiscale::AnalyzeParams{}, engine,
                                        "mscale_consumer " + input + " " + output);
 
     std::printf("points %zu\nspacing %.6g\nstable normals %zu\n", points.size(), spacing, stable);

@@ -80,7 +80,9 @@ std::shared_ptr<Analysis> analyze(const py::object& points, const py::object& no
   auto out = std::make_shared<Analysis>();
   out->source = "numpy arrays";
   multiscale::AnalyzeReport rep;
-  runReleased(threads, progress, [&] { out->a = multiscale::analyzePoints(p, params, e, "the arrays", &rep); });
+  runReleased(threads, progress, UsesHdf5::No, [&](const RunContext& context) {
+    out->a = multiscale::analyzePoints(context, p, params, e, "the arrays", &rep);
+  });
   out->report = reportDict(rep);
   return out;
 }
@@ -218,14 +220,14 @@ py::dict analyzeFile(const std::string& input, const std::string& output, size_t
   if (threads > 1024) throw py::value_error("threads must be between 0 and 1024");
   io::refuseInputAsOutput("output", output, {input});
   engine::EngineOptions e;
-  e.threads = threads;
   e.memoryBytes = engine::parseMemoryBudget(memory, "memory");
-  e.quiet = true;
   e.resume = resume;
   e.workDir = output + ".work";
   const std::string command = "python: mscale.analyze_file('" + input + "', '" + output + "')";
   multiscale::AnalyzeReport rep;
-  runReleased(threads, progress, [&] { rep = multiscale::runAnalyze(input, output, params, e, command); });
+  runReleased(threads, progress, UsesHdf5::Yes, [&](const RunContext& context) {
+    rep = multiscale::runAnalyze(context, input, output, params, e, command);
+  });
   return reportDict(rep);
 }
 

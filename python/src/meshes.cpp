@@ -37,10 +37,10 @@ py::dict curvature(const py::object& vertices, const py::object& faces, const py
   if (!(voxelsPerRadius >= 2 && voxelsPerRadius <= 256)) throw py::value_error("voxels_per_radius must be in [2, 256]");
   opt.voxelsPerRadius = voxelsPerRadius;
   volume::CurvatureField f;
-  runReleased(threads, progress, [&] {
-    Progress bar("curvature", radii.size(), "radii", true);  // reaches the callback only
+  runReleased(threads, progress, UsesHdf5::No, [&](const RunContext& context) {
+    Progress bar(context, "curvature", radii.size(), "radii");
     size_t reported = 0;
-    f = volume::integralInvariantCurvature(mesh, "the arrays", opt, [&](size_t done) {
+    f = volume::integralInvariantCurvature(context, mesh, "the arrays", opt, [&](size_t done) {
       bar.add(done - reported);
       reported = done;
     });
@@ -84,9 +84,9 @@ py::dict igss(const py::object& vertices, const py::object& faces, size_t steps,
   opt.flow.steps = steps, opt.flow.dt = dt, opt.flow.saveEvery = saveEvery, opt.flow.partitions = partitions;
   opt.flow.scheme = scheme == "implicit" ? ricci::TimeScheme::LinearlyImplicit : ricci::TimeScheme::Explicit;
   opt.keypoints.minT = minT, opt.keypoints.minResponse = minResponse;
-  opt.quiet = true;
   igss::IgssRun run;
-  runReleased(threads, progress, [&] { run = igss::runIgss(mesh, "the arrays", opt); });
+  runReleased(threads, progress, UsesHdf5::No,
+              [&](const RunContext& context) { run = igss::runIgss(context, mesh, "the arrays", opt); });
   const size_t S = run.space.t.size(), V = mesh.size();
   auto stack = [&](const std::vector<std::vector<double>>& rows) {
     std::vector<double> m(S * V);

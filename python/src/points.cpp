@@ -56,9 +56,7 @@ std::optional<std::array<double, 3>> viewpointOf(const py::handle& viewpoint) {
 engine::EngineOptions engineOptions(unsigned threads, const std::string& memory, const ScratchFolder& scratch) {
   engine::EngineOptions e;
   if (threads > 1024) throw py::value_error("threads must be between 0 and 1024");
-  e.threads = threads;
   e.memoryBytes = engine::parseMemoryBudget(memory, "memory");
-  e.quiet = true;  // no terminal line: progress goes to the callback
   e.workDir = scratch.workDir();
   return e;
 }

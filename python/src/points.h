@@ -24,7 +24,8 @@ std::vector<Triangle> triangles(const py::handle& faces, size_t n);
 /// None, or three finite numbers (x, y, z): a viewpoint normals are oriented toward.
 std::optional<std::array<double, 3>> viewpointOf(const py::handle& v);
 
-/// The engine options of a call: threads (0: all cores), a memory budget ("1G"), the scratch.
+/// The engine options of a call: a memory budget ("1G") and the scratch; `threads` (0: all
+/// cores; the run context's) is checked here, before any work.
 engine::EngineOptions engineOptions(unsigned threads, const std::string& memory, const ScratchFolder& scratch);
 
 

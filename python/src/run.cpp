@@ -1,7 +1,5 @@
 #include "run.h"
 
-#include <tbb/task_arena.h>
-
 #include <csignal>
 
 #include <chrono>
@@ -10,11 +8,10 @@
 #include <filesystem>
 #include <atomic>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "mscale/core/error.h"
-#include "mscale/core/progress.h"
-#include "mscale/engine/engine.h"
 
 namespace mscale::python {
 
@@ -32,25 +29,36 @@ struct ProgressState {
 
 namespace {
 
-/// SIGINT during a call from the interpreter's main thread: the library's interrupt flag
-/// (atomic stores only: async-signal-safe). Python's own handler would only set a flag that
-/// the interpreter reads when it runs bytecode, which it does not while the library computes.
-extern "C" void interruptLibrary(int signal) { requestInterrupt(signal); }
+/// The interrupter of the call running on the interpreter's main thread, the one thread that
+/// installs the SIGINT handler below (a handler takes no argument, hence this one pointer).
+std::atomic<Interrupter*> g_sigintTarget{nullptr};
+static_assert(std::atomic<Interrupter*>::is_always_lock_free, "read in a signal handler");
 
-/// Installs interruptLibrary for SIGINT for its lifetime, when constructed on the main
-/// thread (where Python delivers Ctrl-C); restores the previous handler after.
+/// SIGINT during a call from the interpreter's main thread: requests on the call's interrupter
+/// (lock-free atomics only: async-signal-safe). Python's own handler would only set a flag that
+/// the interpreter reads when it runs bytecode, which it does not while the library computes.
+extern "C" void interruptLibrary(int signal) {
+  if (Interrupter* target = g_sigintTarget.load()) target->request(signal);
+}
+
+/// Installs interruptLibrary for SIGINT for its lifetime, aimed at `target`, when constructed on
+/// the main thread (where Python delivers Ctrl-C); restores the previous handler after.
 class SigintToInterrupt {
  public:
-  explicit SigintToInterrupt(bool mainThread) : active_(mainThread) {
+  SigintToInterrupt(bool mainThread, Interrupter& target) : active_(mainThread) {
     if (!active_) return;
+    g_sigintTarget.store(&target);
     struct sigaction sa{};
     sa.sa_handler = interruptLibrary;
     sa.sa_flags = SA_RESTART;  // as the CLI's handler: a read in progress completes, then the check stops the run
     sigemptyset(&sa.sa_mask);
     active_ = ::sigaction(SIGINT, &sa, &previous_) == 0;
+    if (!active_) g_sigintTarget.store(nullptr);
   }
   ~SigintToInterrupt() {
-    if (active_) ::sigaction(SIGINT, &previous_, nullptr);
+    if (!active_) return;
+    ::sigaction(SIGINT, &previous_, nullptr);
+    g_sigintTarget.store(nullptr);
   }
 
  private:
@@ -58,31 +66,39 @@ class SigintToInterrupt {
   struct sigaction previous_{};
 };
 
-std::mutex g_callMutex;                // one library call at a time (see CallLock)
+std::mutex g_hdf5Mutex;                  // see CallLock
 thread_local bool t_inCallback = false;  // this thread runs a progress callback of a call
+
+void refuseFromCallback() {
+  if (t_inCallback)
+    throw py::value_error("an mscale function was called from a progress callback of another mscale call; "
+                          "call it after that call returns");
+}
 
 }  // namespace
 
 CallLock::CallLock() {
-  if (t_inCallback)
-    throw py::value_error("an mscale function was called from a progress callback of another mscale call; "
-                          "mscale runs one call at a time");
+  refuseFromCallback();
   py::gil_scoped_release release;  // another thread's call may need the GIL to finish
-  lock_ = std::unique_lock<std::mutex>(g_callMutex);
+  lock_ = std::unique_lock<std::mutex>(g_hdf5Mutex);
 }
 
-void runReleased(unsigned threads, const py::object& progress, const std::function<void()>& work) {
-  const CallLock one;
+void runReleased(unsigned threads, const py::object& progress, UsesHdf5 hdf5,
+                 const std::function<void(const RunContext&)>& work) {
+  refuseFromCallback();
+  std::optional<CallLock> one;
+  if (hdf5 == UsesHdf5::Yes) one.emplace();
   const auto threading = py::module_::import("threading");
   const bool mainThread = threading.attr("current_thread")().is(threading.attr("main_thread")());
   const bool report = !progress.is_none();
   auto state = std::make_shared<ProgressState>();
+  Interrupter interrupter;
+  RunContext context(threads, interrupter);
   if (report)
-    setProgressObserver([state](const std::string& label, uint64_t done, uint64_t total) {
+    context.setProgressSink([state](const ProgressUpdate& u) {
       std::lock_guard<std::mutex> lock(state->mutex);
-      state->label = label, state->done = done, state->total = total, state->changed = true;
+      state->label = u.label, state->done = u.done, state->total = u.total, state->changed = true;
     });
-  clearInterrupt();
   // The callback runs on a thread of its own, with the GIL, while this one computes without it.
   std::atomic<bool> ended{false};
   std::exception_ptr callbackFailure;
@@ -103,7 +119,7 @@ void runReleased(unsigned threads, const py::object& progress, const std::functi
     } catch (...) {
       t_inCallback = false;  // an exception in the callback stops the run and is raised in its place
       if (!callbackFailure) callbackFailure = std::current_exception();
-      requestInterrupt();
+      interrupter.request();
     }
   };
   std::thread reporter;
@@ -119,11 +135,9 @@ void runReleased(unsigned threads, const py::object& progress, const std::functi
     py::gil_scoped_release release;
     // On the calling thread, as the CLI computes on its main thread: the same allocator arena,
     // the same speed (a worker thread measured 10% slower on a 1M-point analysis).
-    SigintToInterrupt sigint(mainThread);
+    SigintToInterrupt sigint(mainThread, interrupter);
     try {
-      // The arena bounds every parallel loop of the call; the engine applies the same count.
-      tbb::task_arena arena(int(engine::threadCount(threads)));
-      arena.execute(work);
+      context.run([&] { work(context); });
     } catch (...) {
       failure = std::current_exception();
     }
@@ -131,9 +145,7 @@ void runReleased(unsigned threads, const py::object& progress, const std::functi
     if (reporter.joinable()) reporter.join();
   }
   if (report && !failure && !callbackFailure) deliver();  // the final counts
-  setProgressObserver(nullptr);
-  const bool interrupted = interruptRequested();
-  clearInterrupt();
+  const bool interrupted = interrupter.requested();
   if (callbackFailure) std::rethrow_exception(callbackFailure);
   if (failure) {
     try {

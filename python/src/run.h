@@ -1,5 +1,6 @@
-// Running a library call from Python: with the GIL released, in a task arena of the caller's
-// thread count, Ctrl-C turned into the library's interrupt, and a progress callback.
+// Running a library call from Python: with the GIL released, under a run context of its own
+// (a task arena of the caller's thread count, an interrupter Ctrl-C requests, a progress sink
+// feeding the Python callback).
 #pragma once
 #include <pybind11/pybind11.h>
 
@@ -7,21 +8,33 @@
 #include <mutex>
 #include <string>
 
+#include "mscale/core/run_context.h"
+
 namespace mscale::python {
 
 namespace py = pybind11;
 
-/// Runs `work` on the calling thread without the GIL. Ctrl-C during the call (from the main
-/// thread) asks the library to stop at its next checkInterrupt, and KeyboardInterrupt is raised
-/// when it has. `progress` (None or a callable taking (label: str, done: int, total: int)) is
-/// called every 50 ms at most, on a thread of its own holding the GIL; an exception it raises
-/// stops the run and is raised in the run's place.
-void runReleased(unsigned threads, const py::object& progress, const std::function<void()>& work);
+/// Whether a call reads or writes HDF5 (stores), which Debian's libhdf5 allows from one thread
+/// at a time: such calls hold the CallLock.
+enum class UsesHdf5 : bool { No, Yes };
 
-/// Held for the length of a library call: mscale's interrupt flag, progress observer, TBB
-/// thread limit and HDF5 (Debian's libhdf5 is not thread-safe) are process-wide, so calls from
-/// several Python threads run one after another. A call from inside a progress callback is
-/// refused (ValueError): it would wait for the call that runs the callback.
+/// Runs `work` on the calling thread without the GIL, under a run context of its own: an arena
+/// of `threads` (0: all cores), an interrupter that Ctrl-C during the call (from the main
+/// thread) requests, KeyboardInterrupt raised when the run has stopped, and the progress sink
+/// below. `progress` (None or a callable taking (label: str, done: int, total: int)) is called
+/// every 50 ms at most, on a thread of its own holding the GIL; an exception it raises stops
+/// the run and is raised in the run's place. A call from inside a progress callback is refused
+/// (ValueError): it would hold up the reports of the call that runs the callback, and wait
+/// forever for the CallLock when both touch HDF5.
+void runReleased(unsigned threads, const py::object& progress, UsesHdf5 hdf5,
+                 const std::function<void(const RunContext&)>& work);
+
+/// Held for the length of a call that reads or writes HDF5: Debian's libhdf5 is not
+/// thread-safe (nor is the error-printing state mscale saves and restores around its HDF5
+/// calls), so such calls from several Python threads run one after another. Everything else a
+/// call used to share (the interrupt flag, the progress observer, the TBB thread limit) is now
+/// the call's own run context, and calls on arrays alone run concurrently. A call from inside a
+/// progress callback is refused (ValueError), as runReleased says.
 class CallLock {
  public:
   CallLock();

@@ -80,7 +80,8 @@ py::tuple normals(const py::object& points, unsigned k, const py::object& radius
   ScratchFolder scratch;
   engine::EngineOptions e = engineOptions(threads, memory, scratch);
   fit::NormalResult r;
-  runReleased(threads, progress, [&] { r = fit::normalsOfPoints(p, np, e); });
+  runReleased(threads, progress, UsesHdf5::No,
+              [&](const RunContext& context) { r = fit::normalsOfPoints(context, p, np, e); });
   const auto n = py::ssize_t(p.size());
   return py::make_tuple(owned(std::move(r.normals), {n, 3}), owned(std::move(r.status), {n}));
 }

@@ -91,11 +91,10 @@ class WholeObject final : public engine::TileStage {
 std::vector<unsigned char> runDigest(const std::string& input, const std::string& work, uint64_t tilePoints,
                                      unsigned threads, engine::RunStats* stats = nullptr) {
   engine::EngineOptions o;
-  o.threads = threads;
   o.tilePoints = tilePoints;
-  o.quiet = true;
   o.workDir = work;
-  engine::Job job(input, o);
+  const RunContext context(threads);
+  engine::Job job(context, input, o);
   job.scan();
   NeighbourhoodDigest stage(0.04);
   job.run(stage);
@@ -168,11 +167,10 @@ TEST(Engine, AFailedTileStopsTheRunAndFreesTheTilesInFlight) {
   for (int i = 0; i < 20000; ++i) p.positions.insert(p.positions.end(), {u(rng), u(rng), 0.1 * u(rng)});
   io::writeScan(dir + "/c.ply", p);
   engine::EngineOptions o;
-  o.threads = 2;
   o.tilePoints = 1000;
-  o.quiet = true;
   o.workDir = dir + "/w";
-  engine::Job job(dir + "/c.ply", o);
+  const RunContext context(2);
+  engine::Job job(context, dir + "/c.ply", o);
   job.scan();
   FailingStage stage;
   EXPECT_THROW(job.run(stage), NumericalError);
@@ -182,9 +180,9 @@ TEST(Engine, RefusesWholeObjectStages) {
   const auto dir = test::tempDir("engine");
   test::writeText(dir + "/a.xyz", "0 0 0\n1 1 1\n");
   engine::EngineOptions o;
-  o.quiet = true;
   o.workDir = dir + "/w";
-  engine::Job job(dir + "/a.xyz", o);
+  const RunContext context;
+  engine::Job job(context, dir + "/a.xyz", o);
   job.scan();
   WholeObject stage;
   try {
@@ -203,11 +201,10 @@ TEST(Engine, TileSizeFollowsTheMemoryBudget) {
   io::writeScan(dir + "/g.ply", p);
   auto tiles = [&](uint64_t mem) {
     engine::EngineOptions o;
-    o.quiet = true;
-    o.threads = 2;
     o.memoryBytes = mem;
     o.workDir = dir + "/w";
-    engine::Job job(dir + "/g.ply", o);
+    const RunContext context(2);
+    engine::Job job(context, dir + "/g.ply", o);
     job.scan();
     NeighbourhoodDigest stage(0.02);
     job.run(stage);
@@ -249,11 +246,10 @@ TEST(Engine, ChunksCarryTheInputsAttributesAndTheJobKeepsItsFaces) {
   io::writeScan(dir + "/bare.ply", bare);
   for (uint64_t tilePoints : {300u, 1u << 30}) {
     engine::EngineOptions o;
-    o.threads = 2;
     o.tilePoints = tilePoints;
-    o.quiet = true;
     o.workDir = dir + "/w";
-    engine::Job job(dir + "/m.ply", o);
+    const RunContext context(2);
+    engine::Job job(context, dir + "/m.ply", o);
     job.scan();
     NeighbourhoodDigest stage(0.04);  // as runDigest
     job.run(stage);

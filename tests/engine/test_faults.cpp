@@ -147,7 +147,7 @@ TEST(Faults, AnalyzeOutputPastAFileSizeLimitFailsWithExit1AndResumesToTheSameBit
   sp.shape = "bumpy-sphere";
   sp.points = 40000;
   sp.sampling = synth::Sampling::Jittered;
-  synth::writeSynthetic(sp, dir + "/s.ply", true);
+  synth::writeSynthetic(RunContext(), sp, dir + "/s.ply");
   PointSet pts = io::readScan(dir + "/s.ply");
   addNoiseAttributes(pts, 2);
   const std::string in = dir + "/in.ply";
@@ -175,7 +175,7 @@ TEST(Faults, WholeObjectOutputsPastAFileSizeLimitFailWithExit1AndLeaveNothing) {
   synth::ShapeParams sp;
   sp.shape = "sphere";
   sp.points = 20000;
-  synth::writeSynthetic(sp, dir + "/s.ply", true);
+  synth::writeSynthetic(RunContext(), sp, dir + "/s.ply");
   const std::string in = dir + "/s.ply";
   const uint64_t limit = 64 << 10;
   const std::string curv = dir + "/c.h5";
@@ -211,7 +211,7 @@ TEST(Faults, ADiskFullAtTheCloseIsAnErrorNamingTheOutput) {
   synth::ShapeParams sp;
   sp.shape = "sphere";
   sp.points = 3000;
-  synth::writeSynthetic(sp, dir + "/s.ply", true);
+  synth::writeSynthetic(RunContext(), sp, dir + "/s.ply");
   const std::string in = dir + "/s.ply", a = dir + "/a.h5";
   ASSERT_EQ(test::runMscale("analyze '" + in + "' -o '" + a + "' --scales 4 --quiet").exitCode, 0);
   const std::string ply = dir + "/e.ply", json = dir + "/s.json", curv = dir + "/c.h5";
@@ -239,7 +239,7 @@ TEST(Faults, ASignalEndingAWholeObjectRunLeavesNoOutputNoTempAndNoLock) {
   synth::ShapeParams sp;
   sp.shape = "sphere";
   sp.points = 60000;
-  synth::writeSynthetic(sp, dir + "/s.ply", true);
+  synth::writeSynthetic(RunContext(), sp, dir + "/s.ply");
   for (int sig : {SIGINT, SIGTERM}) {
     const std::string out = dir + "/c" + std::to_string(sig) + ".h5";
     const auto run = test::signalOnceExists({"curvature", dir + "/s.ply", "-o", out, "--radii", "0.05,0.1,0.2", "--quiet"},

@@ -23,7 +23,7 @@ namespace {
 
 std::string makeScan(const std::string& dir, const std::string& name, const synth::ShapeParams& p) {
   const std::string path = dir + "/" + name;
-  synth::writeSynthetic(p, path, true);
+  synth::writeSynthetic(RunContext(), p, path);
   return path;
 }
 
@@ -118,7 +118,7 @@ TEST(Normals, StreamedRunsEqualTheInCoreRunBitwise) {
   spatial::SpacingSampler sampler;
   sampler.add(pts.positions.data(), pts.size());
   fit::NormalParams np;
-  const auto ref = fit::estimateNormals(pts, np, sampler.spacing(), pts.bounds());
+  const auto ref = fit::estimateNormals(RunContext(), pts, np, sampler.spacing(), pts.bounds());
   for (const char* tiles : {"1500", "6000", "25000"})
     for (const char* threads : {"1", "2"}) {
       const std::string out = dir + "/o_" + tiles + "_" + threads + ".h5";

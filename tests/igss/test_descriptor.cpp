@@ -65,7 +65,7 @@ TEST(RingDescriptors, InvariantUnderSimilarityAndSelfMatching) {
   o.steps = 40;
   o.saveEvery = 4;
   const auto la = mesh::edgeLengths(m, p.positions), lb = mesh::edgeLengths(m, moved);
-  const auto sa = igss::buildScaleSpace(m, la, o), sb = igss::buildScaleSpace(m, lb, o);
+  const auto sa = igss::buildScaleSpace(m, la, o, Interrupter()), sb = igss::buildScaleSpace(m, lb, o, Interrupter());
   const auto ka = igss::detectKeypoints(m, sa);
   ASSERT_GT(ka.size(), 50u);
   auto kb = ka;  // the same keypoints, with the radii of the moved mesh
@@ -92,7 +92,7 @@ TEST(RingDescriptors, ARadiusBelowTheShortestEdgeHoldsTheVertexAlone) {
   o.steps = 8;
   o.saveEvery = 4;
   const auto l = mesh::edgeLengths(m, p.positions);
-  const auto s = igss::buildScaleSpace(m, l, o);
+  const auto s = igss::buildScaleSpace(m, l, o, Interrupter());
   const double shortest = *std::min_element(l.begin(), l.end());
   const std::vector<igss::Keypoint> k = {{100, 1, s.t[1], 0, 0.5 * shortest}, {2000, 2, s.t[2], 0, 0.5 * shortest}};
   igss::DescriptorOptions d;

@@ -55,8 +55,8 @@ TEST(Keypoints, InvariantUnderRigidMotionAndUniformScaling) {
       for (int j = 0; j < 3; ++j) x += R[i][j] * p.positions[3 * v + size_t(j)];
       moved[3 * v + size_t(i)] = k * x + (i == 0 ? 5e5 : i == 1 ? 5e6 : 100);
     }
-  const auto a = igss::buildScaleSpace(m, mesh::edgeLengths(m, p.positions), shortFlow());
-  const auto b = igss::buildScaleSpace(m, mesh::edgeLengths(m, moved), shortFlow());
+  const auto a = igss::buildScaleSpace(m, mesh::edgeLengths(m, p.positions), shortFlow(), Interrupter());
+  const auto b = igss::buildScaleSpace(m, mesh::edgeLengths(m, moved), shortFlow(), Interrupter());
   const auto ka = igss::detectKeypoints(m, a), kb = igss::detectKeypoints(m, b);
   ASSERT_GT(ka.size(), 50u);
   const auto sa = keypointSet(ka), sb = keypointSet(kb);
@@ -78,7 +78,7 @@ TEST(Saliency, WithinIndependentBoundsOfTheKeypointSupports) {
   const PointSet p = io::readScan(path);
   const SurfaceMesh m(p.size(), p.faces, path);
   const auto l = mesh::edgeLengths(m, p.positions);
-  const auto space = igss::buildScaleSpace(m, l, shortFlow());
+  const auto space = igss::buildScaleSpace(m, l, shortFlow(), Interrupter());
   const auto kp = igss::detectKeypoints(m, space);
   const mesh::IntrinsicGeometry g(m, l);
   const auto S = igss::saliencyMap(g, kp);

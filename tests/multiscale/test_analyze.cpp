@@ -19,7 +19,7 @@ using namespace mscale;
 namespace {
 
 std::string makeScan(const std::string& dir, const std::string& name, const synth::ShapeParams& p) {
-  synth::writeSynthetic(p, dir + "/" + name, true);
+  synth::writeSynthetic(RunContext(), p, dir + "/" + name);
   return dir + "/" + name;
 }
 

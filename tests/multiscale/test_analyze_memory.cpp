@@ -52,7 +52,7 @@ TEST(AnalyzeMemory, EqualsTheCliBitwiseWithAndWithoutNormals) {
   s.points = 4000;
   s.sampling = synth::Sampling::Jittered;
   s.noise = 0.002;
-  synth::writeSynthetic(s, dir + "/b.ply", true);
+  synth::writeSynthetic(RunContext(), s, dir + "/b.ply");
   PointSet withNormals = io::readScan(dir + "/b.ply");
   PointSet bare = withNormals;
   bare.normals.clear();
@@ -64,11 +64,10 @@ TEST(AnalyzeMemory, EqualsTheCliBitwiseWithAndWithoutNormals) {
     const PointSet& points = std::string(name) == "b" ? withNormals : bare;
     for (uint64_t tilePoints : {0ull, 700ull}) {
       engine::EngineOptions e;
-      e.quiet = true;
       e.tilePoints = tilePoints;
       e.workDir = dir + "/work";
       multiscale::AnalyzeReport rep;
-      const auto mem = multiscale::analyzePoints(points, smallParams(), e, "the arrays", &rep);
+      const auto mem = multiscale::analyzePoints(RunContext(), points, smallParams(), e, "the arrays", &rep);
       expectSameArrays(mem, cli, std::string(name) + " tile points " + std::to_string(tilePoints));
       EXPECT_EQ(rep.normalsEstimated, std::string(name) == "bare");
       EXPECT_FALSE(test::fileExists(e.workDir)) << "the scratch folder is removed";
@@ -89,9 +88,8 @@ TEST(AnalyzeMemory, SavedArraysAreTheStoreTheCliReads) {
   }
   points.attributes.push_back({"intensity", ScalarType::UInt16, std::vector<double>(s.points, 7.0)});
   engine::EngineOptions e;
-  e.quiet = true;
   e.workDir = dir + "/work";
-  const auto a = multiscale::analyzePoints(points, smallParams(), e);
+  const auto a = multiscale::analyzePoints(RunContext(), points, smallParams(), e);
   multiscale::saveAnalysis(dir + "/a.h5", a, io::StoreInfo{"test", "", "memory", 0});
   const auto b = multiscale::loadAnalysis(dir + "/a.h5");
   expectSameArrays(a, b, "saved and loaded");
@@ -108,12 +106,12 @@ TEST(AnalyzeMemory, BadPointsAndResumeAreRefused) {
   engine::EngineOptions e;
   e.workDir = test::tempDir("analyze-memory") + "/work";
   try {
-    multiscale::analyzePoints(p, smallParams(), e);
+    multiscale::analyzePoints(RunContext(), p, smallParams(), e);
     FAIL() << "a NaN coordinate was accepted";
   } catch (const InputError& err) {
     EXPECT_STREQ(err.what(), "the arrays: point 2: NaN coordinate");
   }
   p.positions[7] = 1;
   e.resume = true;
-  EXPECT_THROW(multiscale::analyzePoints(p, smallParams(), e), UsageError);
+  EXPECT_THROW(multiscale::analyzePoints(RunContext(), p, smallParams(), e), UsageError);
 }

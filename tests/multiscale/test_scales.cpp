@@ -49,7 +49,7 @@ std::string analyzedWaves(const std::string& dir, const std::string& name, std::
   p.amplitudes = std::move(amplitude);
   p.sampling = synth::Sampling::Jittered;
   const std::string in = dir + "/" + name + ".ply", out = dir + "/" + name + ".h5";
-  synth::writeSynthetic(p, in, false);
+  synth::writeSynthetic(RunContext(), p, in);
   const auto r = test::runMscale("analyze '" + in + "' -o '" + out + "' --scale-max 0.3 --quiet");
   EXPECT_EQ(r.exitCode, 0) << r.err;
   return out;
@@ -254,7 +254,7 @@ TEST(PertinentScales, TwoWavesGiveAFineScaleBelowTheFineWaveAndACoarseOneBeyondI
   p.wavelengths = {l1, l2};
   p.amplitudes = {0.08 * l1, 0.08 * l2};
   p.sampling = synth::Sampling::Jittered;
-  synth::writeSynthetic(p, dir + "/w.ply", false);
+  synth::writeSynthetic(RunContext(), p, dir + "/w.ply");
   const auto run = test::runMscale("analyze '" + dir + "/w.ply' -o '" + dir + "/w.h5' --scale-min 0.02 --scale-max 0.72 --quiet");
   ASSERT_EQ(run.exitCode, 0) << run.err;
   const auto a = openAnalysis(dir + "/w.h5");
@@ -275,7 +275,7 @@ TEST(PertinentScales, TwoWavesGiveAFineScaleBelowTheFineWaveAndACoarseOneBeyondI
   for (double t : a.t) q.gains.push_back(t < 2 * l1 ? 0.0 : 1.0);
   q.normals = false;
   const auto before = test::waveAmplitudes(a.positions, l1, l2, 1.1, 2.1);
-  const auto after = test::waveAmplitudes(editSurface(a, q).positions, l1, l2, 1.1, 2.1);
+  const auto after = test::waveAmplitudes(editSurface(RunContext(), a, q).positions, l1, l2, 1.1, 2.1);
   std::printf("two waves, levels below 2 lambda1 removed: fine %.3g -> %.3g, coarse %.3g -> %.3g\n", before[0], after[0],
               before[1], after[1]);
   EXPECT_LE(after[0], 0.1 * before[0]);
@@ -304,7 +304,7 @@ TEST(ScaleClusters, NoiselessSphereHasNoPertinentStructure) {
   synth::ShapeParams p;
   p.shape = "sphere";
   p.points = 2000;
-  synth::writeSynthetic(p, dir + "/s.ply", false);
+  synth::writeSynthetic(RunContext(), p, dir + "/s.ply");
   ASSERT_EQ(test::runMscale("analyze '" + dir + "/s.ply' -o '" + dir + "/s.h5' --scales 8 --quiet").exitCode, 0);
   const auto r = regionScales(openAnalysis(dir + "/s.h5"), Region::parse(""), {});
   EXPECT_LE(r.clusters.k, 1);
@@ -386,7 +386,7 @@ TEST(PertinentScales, GolfBallHasAScaleAtTheDimpleRadius) {
   p.shape = "golfball";
   p.points = 100000;
   p.sampling = synth::Sampling::Jittered;
-  synth::writeSynthetic(p, dir + "/g.ply", false);
+  synth::writeSynthetic(RunContext(), p, dir + "/g.ply");
   const auto run = test::runMscale("analyze '" + dir + "/g.ply' -o '" + dir + "/g.h5' --quiet");
   ASSERT_EQ(run.exitCode, 0) << run.err;
   const auto a = openAnalysis(dir + "/g.h5");
@@ -474,14 +474,14 @@ TEST(Edit, PlaneWaveGainsRemoveAndDoubleTheFineWave) {
   q.normals = false;
   // The fine wave lives in the bands finer than the coarse pertinent scale: b_1 and b_2.
   q.gains = {1, 0, 0};
-  const auto removed = amplitudes(editSurface(a, q).positions);
+  const auto removed = amplitudes(editSurface(RunContext(), a, q).positions);
   EXPECT_LT(removed[0], 0.1 * in[0]);
   EXPECT_NEAR(removed[1], in[1], 0.1 * in[1]);
   q.gains = {1, 2, 2};
-  const auto doubled = amplitudes(editSurface(a, q).positions);
+  const auto doubled = amplitudes(editSurface(RunContext(), a, q).positions);
   EXPECT_NEAR(doubled[0], 2 * in[0], 0.15 * 2 * in[0]);
   q.gains = {1, 1, 1};
-  const auto same = editSurface(a, q);
+  const auto same = editSurface(RunContext(), a, q);
   EXPECT_EQ(0, std::memcmp(same.positions.data(), a.positions.data(), 8 * a.positions.size()));
 }
 
@@ -493,10 +493,10 @@ TEST(Edit, LocalEditsLeaveFarPointsAndMatchTheGlobalEditDeepInside) {
   q.bands = {{0, 9}, {10, 19}, {20, 29}};
   q.gains = {1, 0, 3};
   q.normals = false;
-  const auto global = editSurface(a, q);
+  const auto global = editSurface(RunContext(), a, q);
   q.region = Region::parse("sphere:0.5,0.5,0,0.15");
   q.falloff = 0.1;
-  const auto local = editSurface(a, q);
+  const auto local = editSurface(RunContext(), a, q);
   size_t far = 0, inside = 0;
   double worstJump = 0;
   for (size_t i = 0; i < a.points(); ++i) {

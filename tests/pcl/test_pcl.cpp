@@ -58,7 +58,7 @@ TEST(PclAdapter, NormalsOfAPclCloudAreThePlanesNormal) {
 
   spatial::SpacingSampler sampler;
   sampler.add(points.positions.data(), points.size());
-  const fit::NormalResult normals = fit::estimateNormals(points, fit::NormalParams{}, sampler.spacing(), points.bounds());
+  const fit::NormalResult normals = fit::estimateNormals(RunContext(), points, fit::NormalParams{}, sampler.spacing(), points.bounds());
   ASSERT_EQ(normals.normals.size(), 3 * points.size());
 
   const double len = std::sqrt(1.0 / 16 + 1.0 / 4 + 1);

@@ -187,9 +187,8 @@ TEST(SalientFeatures, TheBumpsOfABumpySphereAreItsSalientFeatures) {
   salient::SalientOptions o;
   o.curvature.radii = {0.04};
   o.viewpoints = 32;
-  o.quiet = true;
-  const auto run = salient::runSalient(p, "bumpy", o);
-  const auto again = salient::runSalient(p, "bumpy", o);
+  const auto run = salient::runSalient(RunContext(), p, "bumpy", o);
+  const auto again = salient::runSalient(RunContext(), p, "bumpy", o);
   const auto& s = run.scales[0];
   ASSERT_EQ(s.features.size(), again.scales[0].features.size());
   for (size_t f = 0; f < s.features.size(); ++f) {

@@ -49,8 +49,7 @@ namespace {
 std::pair<double, double> salientDistances(const std::string& path, size_t faces) {
   const PointSet p = io::readScan(path);
   igss::IgssOptions o;
-  o.quiet = true;
-  const auto run = igss::runIgss(p, path, o);
+  const auto run = igss::runIgss(RunContext(), p, path, o);
   const SurfaceMesh m(p.size(), p.faces, path, SurfaceMesh::Isolated::Ignore);
   std::vector<double> sorted = run.saliency;
   std::sort(sorted.begin(), sorted.end());

@@ -106,12 +106,12 @@ TEST(Synth, DeterministicFilesNoiseAndErrors) {
   ShapeParams p = shape("bumpy-sphere", 5000);
   p.noise = 0.01;
   p.sampling = synth::Sampling::Jittered;
-  synth::writeSynthetic(p, dir + "/a.ply", true);
-  synth::writeSynthetic(p, dir + "/b.ply", true);
+  synth::writeSynthetic(RunContext(), p, dir + "/a.ply");
+  synth::writeSynthetic(RunContext(), p, dir + "/b.ply");
   EXPECT_EQ(test::readText(dir + "/a.ply"), test::readText(dir + "/b.ply"));
   EXPECT_NE(test::readText(dir + "/a.ply.json").find("\"bump_frequency\""), std::string::npos);
   p.seed = 2;
-  synth::writeSynthetic(p, dir + "/c.ply", true);
+  synth::writeSynthetic(RunContext(), p, dir + "/c.ply");
   EXPECT_NE(test::readText(dir + "/a.ply"), test::readText(dir + "/c.ply"));
   // Noise: offsets along the exact normal with the requested standard deviation.
   ShapeParams s = shape("sphere", 20000);
@@ -125,9 +125,9 @@ TEST(Synth, DeterministicFilesNoiseAndErrors) {
   EXPECT_NEAR(std::sqrt(sum2 / double(s.points)), 0.01, 0.0005);
   // Formats: LAS and XYZ round trip through the readers.
   ShapeParams t = shape("torus", 1000);
-  synth::writeSynthetic(t, dir + "/t.las", true);
-  synth::writeSynthetic(t, dir + "/t.xyz", true);
-  synth::writeSynthetic(t, dir + "/t.pcd", true);
+  synth::writeSynthetic(RunContext(), t, dir + "/t.las");
+  synth::writeSynthetic(RunContext(), t, dir + "/t.xyz");
+  synth::writeSynthetic(RunContext(), t, dir + "/t.pcd");
   EXPECT_EQ(io::readScan(dir + "/t.las").size(), 1000u);
   EXPECT_EQ(io::readScan(dir + "/t.xyz").size(), 1000u);
   EXPECT_EQ(io::readScan(dir + "/t.pcd").size(), 1000u);

@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-#include <tbb/global_control.h>
 
 #include "lathe.h"
 #include "mscale/core/error.h"
@@ -97,7 +96,7 @@ TEST(ColumnSolid, OddCrossingsAreNotWatertight) {
 TEST(IntegralInvariants, SphereAtAFifthOfItsRadius) {
   const double R = 1.0;
   const PointSet p = lathe::sphere(R, 256);
-  const auto f = volume::integralInvariantCurvature(p, "sphere", absolute(R / 5));
+  const auto f = volume::integralInvariantCurvature(RunContext(), p, "sphere", absolute(R / 5));
   const auto w = worst(p, f, [](const double*) { return true; }, 1 / R, 1 / R);
   EXPECT_LT(w[0], 0.02 / R);
   EXPECT_LT(w[1], 0.02 / R);
@@ -114,7 +113,7 @@ TEST(IntegralInvariants, ErrorShrinksWithTheLatticeSpacing) {
   const PointSet p = lathe::sphere(1.0, 256);
   double previous = 1e9;
   for (double voxels : {4.0, 8.0, 16.0, 32.0}) {
-    const auto f = volume::integralInvariantCurvature(p, "sphere", absolute(0.2, voxels));
+    const auto f = volume::integralInvariantCurvature(RunContext(), p, "sphere", absolute(0.2, voxels));
     double rms = 0;
     for (const auto& e : f.estimates) rms += (e.k1 - 1) * (e.k1 - 1) + (e.k2 - 1) * (e.k2 - 1);
     rms = std::sqrt(rms / double(2 * f.estimates.size()));
@@ -128,7 +127,7 @@ TEST(IntegralInvariants, ErrorShrinksWithTheLatticeSpacing) {
 TEST(IntegralInvariants, CylinderHasOneCurvedDirection) {
   const double R = 1.0;
   const PointSet p = lathe::cylinder(R, 2.0, 256, 0.025);
-  const auto f = volume::integralInvariantCurvature(p, "cylinder", absolute(0.2));
+  const auto f = volume::integralInvariantCurvature(RunContext(), p, "cylinder", absolute(0.2));
   auto middle = [](const double* x) { return std::fabs(x[2]) < 1.0; };
   const auto w = worst(p, f, middle, 1 / R, 0);
   EXPECT_LT(w[0], 0.02);
@@ -140,7 +139,7 @@ TEST(IntegralInvariants, CylinderHasOneCurvedDirection) {
 TEST(IntegralInvariants, TorusConvexOutsideSaddleInside) {
   const double R = 2.0, a = 0.5, r = a / 5;
   const PointSet p = lathe::torus(R, a, 512, 128);
-  const auto f = volume::integralInvariantCurvature(p, "torus", absolute(r));
+  const auto f = volume::integralInvariantCurvature(RunContext(), p, "torus", absolute(r));
   auto ring = [&](double rho) {
     return [=](const double* x) { return std::fabs(x[2]) < 1e-9 && std::fabs(std::hypot(x[0], x[1]) - rho) < 1e-6; };
   };
@@ -162,8 +161,8 @@ TEST(IntegralInvariants, IndependentOfTheTessellation) {
   // The coarse torus's vertices are vertices of the fine one (2x finer in both directions).
   const double R = 2.0, a = 0.5;
   const PointSet coarse = lathe::torus(R, a, 256, 64), fine = lathe::torus(R, a, 512, 128);
-  const auto fc = volume::integralInvariantCurvature(coarse, "coarse", absolute(0.2));
-  const auto ff = volume::integralInvariantCurvature(fine, "fine", absolute(0.2));
+  const auto fc = volume::integralInvariantCurvature(RunContext(), coarse, "coarse", absolute(0.2));
+  const auto ff = volume::integralInvariantCurvature(RunContext(), fine, "fine", absolute(0.2));
   double worstDiff = 0;
   for (size_t i = 0; i < 64; ++i)
     for (size_t k = 0; k < 256; ++k) {
@@ -182,7 +181,7 @@ TEST(IntegralInvariants, UnitBoxRadiiScaleWithTheModel) {
   const PointSet p = lathe::sphere(3.0, 128);
   CurvatureOptions o;
   o.radii = {0.2};
-  const auto f = volume::integralInvariantCurvature(p, "sphere", o);
+  const auto f = volume::integralInvariantCurvature(RunContext(), p, "sphere", o);
   EXPECT_NEAR(f.unitScale, 3.0, 1e-12);
   EXPECT_NEAR(f.radii[0], 0.6, 1e-12);
   EXPECT_NEAR(f.estimates[10].k1, 1 / 3.0, 0.02 / 3.0);
@@ -191,11 +190,11 @@ TEST(IntegralInvariants, UnitBoxRadiiScaleWithTheModel) {
 TEST(IntegralInvariants, RefusesMeshesThatBoundNoSolid) {
   PointSet cloud = lathe::sphere(1.0, 32);
   cloud.faces.clear();
-  EXPECT_THROW(volume::integralInvariantCurvature(cloud, "cloud", absolute(0.2)), InputError);
+  EXPECT_THROW(volume::integralInvariantCurvature(RunContext(), cloud, "cloud", absolute(0.2)), InputError);
   PointSet flipped = lathe::sphere(1.0, 32);  // one face against its neighbours' orientation
   std::swap(flipped.faces[100][1], flipped.faces[100][2]);
   try {
-    volume::integralInvariantCurvature(flipped, "flipped.ply", absolute(0.2));
+    volume::integralInvariantCurvature(RunContext(), flipped, "flipped.ply", absolute(0.2));
     FAIL() << "an inconsistently oriented mesh was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("flipped.ply"), std::string::npos);
@@ -224,7 +223,7 @@ TEST(IntegralInvariants, OpenMeshesBoundTheSideTheirNormalsLeave) {
   const double R = 1.0, r = 0.2;
   for (bool flip : {false, true}) {
     const PointSet p = cap(R, 256, -0.3, flip);
-    const auto f = volume::integralInvariantCurvature(p, "cap", absolute(r));
+    const auto f = volume::integralInvariantCurvature(RunContext(), p, "cap", absolute(r));
     size_t flagged = 0, checked = 0;
     double worst = 0;
     for (size_t v = 0; v < p.size(); ++v) {
@@ -250,12 +249,8 @@ TEST(IntegralInvariants, OpenMeshesBoundTheSideTheirNormalsLeave) {
 
 TEST(IntegralInvariants, SameBitsOnOneThreadAndOnAll) {
   const PointSet p = lathe::torus(2.0, 0.5, 128, 48);
-  const auto all = volume::integralInvariantCurvature(p, "torus", absolute(0.2, 16));
-  volume::CurvatureField one;
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    one = volume::integralInvariantCurvature(p, "torus", absolute(0.2, 16));
-  }
+  const auto all = volume::integralInvariantCurvature(RunContext(), p, "torus", absolute(0.2, 16));
+  const auto one = volume::integralInvariantCurvature(RunContext(1), p, "torus", absolute(0.2, 16));
   ASSERT_EQ(all.estimates.size(), one.estimates.size());
   for (size_t i = 0; i < all.estimates.size(); ++i) {
     EXPECT_EQ(all.estimates[i].k1, one.estimates[i].k1);
@@ -287,7 +282,7 @@ TEST(IntegralInvariants, OrientedPointCloudsOfASphereAndACap) {
   // boundary points; the balls that reach them are flagged.
   const double R = 1.0, r = 0.2;
   const PointSet full = sphereCloud(R, 40000, -2);
-  const auto f = volume::integralInvariantCurvature(full, "cloud", absolute(r));
+  const auto f = volume::integralInvariantCurvature(RunContext(), full, "cloud", absolute(r));
   double worst = 0, rms = 0;
   size_t at = 0;
   for (size_t v = 0; v < f.estimates.size(); ++v) {
@@ -302,7 +297,7 @@ TEST(IntegralInvariants, OrientedPointCloudsOfASphereAndACap) {
   EXPECT_LT(worst, 0.04 / R);
   EXPECT_LT(std::sqrt(rms / double(f.estimates.size())), 0.02 / R);  // measured 1.76%
   const PointSet capCloud = sphereCloud(R, 40000, -0.3);
-  const auto g = volume::integralInvariantCurvature(capCloud, "cap cloud", absolute(r));
+  const auto g = volume::integralInvariantCurvature(RunContext(), capCloud, "cap cloud", absolute(r));
   size_t flagged = 0, interiorFlagged = 0;
   for (size_t v = 0; v < capCloud.size(); ++v) {
     const double z = capCloud.positions[3 * v + 2];
@@ -314,5 +309,5 @@ TEST(IntegralInvariants, OrientedPointCloudsOfASphereAndACap) {
   EXPECT_EQ(interiorFlagged, 0u);
   PointSet bare = full;
   bare.normals.clear();
-  EXPECT_THROW(volume::integralInvariantCurvature(bare, "bare.xyz", absolute(r)), InputError);
+  EXPECT_THROW(volume::integralInvariantCurvature(RunContext(), bare, "bare.xyz", absolute(r)), InputError);
 }

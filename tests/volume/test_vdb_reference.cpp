@@ -34,7 +34,7 @@ TEST(VdbReference, ColumnsAgreeWithVoxelsOnGargoyle) {
   const PointSet g = io::readScan(path);
   volume::CurvatureOptions o;
   o.radii = {0.05};
-  const auto f = volume::integralInvariantCurvature(g, path, o);
+  const auto f = volume::integralInvariantCurvature(RunContext(), g, path, o);
   const double r = f.radii[0];
   // The same centred frame as the columns (the bounding-box centre at the origin).
   const auto c = g.bounds().center();
