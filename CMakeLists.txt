@@ -292,13 +292,13 @@ target_link_libraries(mscale_test_figures PRIVATE PkgConfig::mscale_cairo PkgCon
 # Each test links its own module, and only the modules its own code calls that the module does
 # not already reach: the module's declared dependencies must then suffice for it to link, and
 # tests/check_module_includes.cmake checks the includes against the same declarations.
-mscale_test(core       LIBS mscale_core SOURCES test_config.cpp test_core.cpp)
+mscale_test(core       LIBS mscale_core SOURCES test_config.cpp test_core.cpp test_run_context.cpp)
 # The io tests open stores with HDF5 directly, and build k-d trees over what they read.
 mscale_test(io         LIBS mscale_io mscale_spatial HDF5::HDF5
                        SOURCES test_bad_input.cpp test_bad_stores.cpp test_formats.cpp test_hdf5.cpp
                                test_messages.cpp test_ply.cpp test_real_data.cpp)
 mscale_test(spatial    LIBS mscale_spatial SOURCES test_kd_tree.cpp)
-mscale_test(engine     LIBS mscale_engine mscale_synth SOURCES test_engine.cpp test_faults.cpp test_refusals.cpp)
+mscale_test(engine     LIBS mscale_engine mscale_synth SOURCES test_engine.cpp test_faults.cpp test_refusals.cpp test_run_context.cpp)
 mscale_test(fit        LIBS mscale_fit mscale_synth SOURCES test_gls.cpp test_normals.cpp)
 mscale_test(synth      LIBS mscale_synth SOURCES test_synth.cpp)
 mscale_test(plot       LIBS mscale_plot mscale_test_figures SOURCES test_plot.cpp)

@@ -316,7 +316,7 @@ def test_misuse_raises_instead_of_crashing():
         mscale.synth("sphere", n=6148914691236517206)
 
 
-def test_calls_from_threads_run_one_after_another_and_callbacks_cannot_reenter():
+def test_calls_from_threads_give_the_same_bits_and_callbacks_cannot_reenter():
     from concurrent.futures import ThreadPoolExecutor
     clouds = [mscale.synth("sphere", n=3000, seed=s)[0] for s in (1, 2, 3)]
     with ThreadPoolExecutor(3) as pool:

@@ -228,3 +228,47 @@ TEST(StoreAttributes, FaceIndicesThatAreNotVertexNumbersAreRefused) {
     }
   }
 }
+
+namespace {
+int g_printed = 0;
+herr_t countingPrinter(hid_t, void* client) {
+  ++*static_cast<int*>(client);
+  return 0;
+}
+}  // namespace
+
+TEST(Hdf5Store, TheCallersHdf5ErrorPrintingIsLeftAsItWas) {
+  // An embedding program's state (h5py's, say): mscale silences HDF5 only inside its own calls.
+  H5E_auto2_t func = nullptr;
+  void* data = nullptr;
+  ASSERT_GE(H5Eget_auto2(H5E_DEFAULT, &func, &data), 0);
+  EXPECT_NE(func, nullptr) << "loading mscale turned HDF5's default printing off";
+  const auto dir = test::tempDir("h5");
+  {
+    io::StoreWriter w(dir + "/a.h5", {"mscale test", "", "in.ply", 1});
+    w.createDataset("/points/position", io::H5Type::Float64, {1, 3}, "positions");
+    const double p[3] = {1, 2, 3};
+    w.writeRows("/points/position", 0, 1, p);
+    w.commit();
+  }
+  test::writeText(dir + "/not.h5", "not an HDF5 file\n");
+  g_printed = 0;
+  ASSERT_GE(H5Eset_auto2(H5E_DEFAULT, countingPrinter, &g_printed), 0);
+  EXPECT_THROW(io::StoreReader{dir + "/not.h5"}, InputError);  // H5Fopen fails inside
+  {
+    const io::StoreReader r(dir + "/a.h5");
+    EXPECT_THROW(r.readDouble("/no/such"), InputError);  // H5Dopen2 fails inside
+    EXPECT_THROW(r.stringAttribute("/", "missing"), InputError);
+  }
+  EXPECT_EQ(g_printed, 0) << "mscale's own failing HDF5 calls reached the caller's printer";
+  H5E_auto2_t after = nullptr;
+  void* afterData = nullptr;
+  ASSERT_GE(H5Eget_auto2(H5E_DEFAULT, &after, &afterData), 0);
+  EXPECT_EQ(after, &countingPrinter);
+  EXPECT_EQ(afterData, &g_printed);
+  // The caller's own failing call still prints through its printer.
+  const hid_t bad = H5Fopen((dir + "/not.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_LT(bad, 0);
+  EXPECT_GT(g_printed, 0);
+  H5Eset_auto2(H5E_DEFAULT, func, data);
+}

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -14,6 +15,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 namespace mscale::test {
@@ -213,6 +215,26 @@ PointSet attributedSheet(int side, double h) {
   p.ids.resize(p.size());
   for (size_t i = 0; i < p.ids.size(); ++i) p.ids[i] = i;
   return p;
+}
+
+StderrCapture::StderrCapture() : path_(tempDir("stderr") + "/err.txt") {
+  std::fflush(stderr);
+  const int fd = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("StderrCapture: cannot create " + path_);
+  saved_ = ::dup(STDERR_FILENO);
+  ::dup2(fd, STDERR_FILENO);
+  ::close(fd);
+}
+
+StderrCapture::~StderrCapture() { finish(); }
+
+std::string StderrCapture::finish() {
+  if (saved_ < 0) return readText(path_);
+  std::fflush(stderr);
+  ::dup2(saved_, STDERR_FILENO);
+  ::close(saved_);
+  saved_ = -1;
+  return readText(path_);
 }
 
 }  // namespace mscale::test

@@ -60,6 +60,22 @@ SignalledRun signalOnceExists(const std::vector<std::string>& args, const std::s
 /// (float), each a different function of the point index. No normals.
 PointSet attributedSheet(int side, double h);
 
+/// Everything written to file descriptor 2 while it lives (the C stream and raw writes alike),
+/// for tests of what the library prints by itself.
+class StderrCapture {
+ public:
+  StderrCapture();
+  ~StderrCapture();
+  StderrCapture(const StderrCapture&) = delete;
+  StderrCapture& operator=(const StderrCapture&) = delete;
+  /// Restores fd 2 and returns what was written meanwhile.
+  std::string finish();
+
+ private:
+  int saved_ = -1;
+  std::string path_;
+};
+
 }  // namespace mscale::test
 
 #define MSCALE_REQUIRE_DATA(var, rel)                                                  \
