@@ -7,6 +7,7 @@
 #include "cli_context.h"
 #include "commands.h"
 #include "engine_options.h"
+#include "mscale/app/analyze_run.h"
 #include "mscale/core/config.h"
 #include "mscale/core/error.h"
 #include "mscale/multiscale/analyze.h"
@@ -62,7 +63,7 @@ int cmdAnalyze(int argc, char** argv) {
   const auto eopt = engineOptions(o, out);
   const auto claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")});
   const CliContext ctx(threadsFlag(o), o.on("quiet"));
-  const auto rep = multiscale::runAnalyze(ctx, o.get("IN"), out, p, eopt, o.commandLine());
+  const auto rep = app::runAnalyze(ctx, o.get("IN"), out, p, eopt, o.commandLine());
   if (!o.on("quiet")) {
     const uint64_t total = rep.points * rep.scales.size();
     std::fprintf(stderr,

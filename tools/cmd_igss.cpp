@@ -6,6 +6,7 @@
 
 #include "cli_context.h"
 #include "commands.h"
+#include "mscale/app/igss_store.h"
 #include "mscale/core/error.h"
 #include "mscale/igss/pipeline.h"
 #include "mscale/io/scan_reader.h"
@@ -81,7 +82,7 @@ int cmdIgss(int argc, char** argv) {
                 "\"\nmin_t = " + number(minT) + "\nmin_response = " + number(minResponse) + "\n";
   info.input = input;
   info.pointCount = mesh.size();
-  igss::writeIgssStore(output, info, mesh, run);
+  app::writeIgssStore(output, info, mesh, run);
   if (!quiet) {
     const auto& s = run.space;
     std::printf("igss: %zu vertices, %zu faces, %zu saved scales (t %.4g .. %.4g), flow %.2f s (%.3f s per step)\n",

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include "mscale/app/analyze_run.h"
 #include "mscale/core/error.h"
 #include "mscale/core/run_context.h"
 #include "mscale/fit/normals.h"
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
     mscale::engine::EngineOptions engine;
     engine.workDir = output + ".work";
     const mscale::multiscale::AnalyzeReport report =
-        mscale::multiscale::runAnalyze(context, input, output, mscale::multiscale::AnalyzeParams{}, engine,
+        mscale::app::runAnalyze(context, input, output, mscale::multiscale::AnalyzeParams{}, engine,
                                        "mscale_consumer " + input + " " + output);
 
     std::printf("points %zu\nspacing %.6g\nstable normals %zu\n", points.size(), spacing, stable);
