@@ -53,10 +53,12 @@ struct ProgressUpdate {
   bool final = false;       // the meter's last report
 };
 /// Called at most 5 times per second per meter and once when the meter finishes, from
-/// whichever thread of the run advanced it; calls through one context never overlap.
+/// whichever thread of the run advanced it; calls through one context never overlap (they
+/// hold the context's lock: a sink must not call back into its context). It runs on the run's
+/// threads, so a slow sink slows the run: hand the update over and return.
 using ProgressSink = std::function<void(const ProgressUpdate&)>;
 /// One line of news for a person (no newline), e.g. "resuming: 3 tiles already finished".
-/// Calls through one context never overlap.
+/// Calls through one context never overlap, nor overlap its progress reports.
 using Logger = std::function<void(const std::string& message)>;
 
 /// The run-level entry points (engine::Job, normalsOfPoints, analyzePoints, runIgss,

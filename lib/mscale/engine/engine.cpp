@@ -14,7 +14,6 @@
 #include <numeric>
 #include <filesystem>
 #include <set>
-#include <thread>
 
 #include "mscale/core/error.h"
 #include "mscale/core/progress.h"

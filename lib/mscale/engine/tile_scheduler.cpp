@@ -4,7 +4,6 @@
 
 #include <memory>
 
-
 namespace mscale::engine {
 
 void PipelineScheduler::run(const std::vector<size_t>& tiles, TileSteps& steps) {
