@@ -67,7 +67,8 @@ int cmdCurvature(int argc, char** argv) {
                 "\nvoxels_per_radius = " + std::to_string(opt.voxelsPerRadius) + "\nengine = \"" + engine + "\"\n";
   info.input = input;
   info.pointCount = mesh.size();
-  app::writeCurvatureStore(output, info, mesh, field);
+  // In the arena: --threads bounds the writer's compression tasks too.
+  ctx.run([&] { app::writeCurvatureStore(output, info, mesh, field); });
   if (!o.on("quiet")) {
     std::printf("curvature: %zu vertices, %zu faces; unit box scale %.6g\n", mesh.size(), mesh.faces.size(), field.unitScale);
     for (size_t r = 0; r < field.radii.size(); ++r)

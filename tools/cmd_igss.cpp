@@ -82,7 +82,8 @@ int cmdIgss(int argc, char** argv) {
                 "\"\nmin_t = " + number(minT) + "\nmin_response = " + number(minResponse) + "\n";
   info.input = input;
   info.pointCount = mesh.size();
-  app::writeIgssStore(output, info, mesh, run);
+  // In the arena: --threads bounds the writer's compression tasks too.
+  ctx.run([&] { app::writeIgssStore(output, info, mesh, run); });
   if (!quiet) {
     const auto& s = run.space;
     std::printf("igss: %zu vertices, %zu faces, %zu saved scales (t %.4g .. %.4g), flow %.2f s (%.3f s per step)\n",

@@ -152,7 +152,8 @@ int cmdSalient(int argc, char** argv) {
                 "\nrender_resolution = " + std::to_string(opt.renderResolution) + "\n";
   info.input = input;
   info.pointCount = mesh.size();
-  app::writeSalientOutputs(dir, info, mesh, run, opt);
+  // In the arena: --threads bounds the writer's compression tasks too.
+  ctx.run([&] { app::writeSalientOutputs(dir, info, mesh, run, opt); });
   if (!quiet) {
     std::printf("salient: visibility from %zu viewpoints %.2f s\n", opt.viewpoints, run.visibilitySeconds);
     for (size_t s = 0; s < run.scales.size(); ++s) {
