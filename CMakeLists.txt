@@ -313,6 +313,12 @@ mscale_test(salient    LIBS mscale_salient mscale_test_figures SOURCES test_sali
 mscale_test(pcl        LIBS mscale_fit SOURCES test_pcl.cpp)
 target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE})
 
+# The CLI's exit codes, case by case, against the table recorded before the move to CLI11.
+add_test(NAME tools.cli_cases
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/tools/cli_cases.sh $<TARGET_FILE:mscale_cli>
+                 ${CMAKE_SOURCE_DIR}/tests/tools/cli_cases.tsv ${CMAKE_SOURCE_DIR} ${MSCALE_DATA_DIR})
+set_tests_properties(tools.cli_cases PROPERTIES TIMEOUT 600)
+
 # Every include of a module's sources and of its test is covered by the dependencies declared
 # above (tests/check_module_includes.cmake).
 get_property(MSCALE_TESTS GLOBAL PROPERTY MSCALE_TESTS)
