@@ -43,6 +43,8 @@ include(mscaleOpenVDBModuleDir)
 list(APPEND CMAKE_MODULE_PATH ${MSCALE_OPENVDB_MODULE_DIR})
 find_package(OpenVDB REQUIRED)
 find_package(GTest REQUIRED)
+# The CLI's parser (header-only; tools/ only, not part of the installed package).
+find_package(CLI11 CONFIG REQUIRED)
 include(GoogleTest)
 # PCL by path, for the tests of mscale/pcl.h and the benchmarks: find_package(PCL) would pull VTK and Qt.
 find_path(PCL_INCLUDE pcl/point_types.h PATH_SUFFIXES pcl-1.13 pcl-1.12 REQUIRED)
@@ -246,9 +248,13 @@ add_library(mscale_tools OBJECT
   tools/cmd_scales.cpp
   tools/cmd_simplify.cpp
   tools/cmd_synth.cpp
+  tools/command_line.cpp
+  tools/command_lines.cpp
   tools/engine_options.cpp
-  tools/options.cpp)
-target_link_libraries(mscale_tools PUBLIC mscale)
+  tools/large_allocations.cpp
+  tools/output_claim.cpp)
+# CLI11 costs about 5.6 s a translation unit: only tools/command_line.cpp includes it.
+target_link_libraries(mscale_tools PUBLIC mscale PRIVATE CLI11::CLI11)
 add_executable(mscale_cli tools/main.cpp)
 target_link_libraries(mscale_cli PRIVATE mscale_tools)
 set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -313,7 +319,16 @@ mscale_test(salient    LIBS mscale_salient mscale_test_figures SOURCES test_sali
 mscale_test(pcl        LIBS mscale_fit SOURCES test_pcl.cpp)
 target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE})
 
-# The CLI's exit codes, case by case, against the table recorded before the move to CLI11.
+# The CLI: its --help against its parser, its configs (tests/tools), and its exit codes, case by
+# case, against the table recorded before the move to CLI11. Not an mscale_test(): tools/ is
+# not a module, it links them all.
+add_executable(test_tools ${CMAKE_SOURCE_DIR}/tests/tools/test_cli.cpp ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
+target_include_directories(test_tools PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/tools)
+target_link_libraries(test_tools PRIVATE mscale_tools GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_tools PRIVATE
+  MSCALE_DATA_DIR="${MSCALE_DATA_DIR}" MSCALE_BINARY="$<TARGET_FILE:mscale_cli>" MSCALE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(test_tools TEST_PREFIX "tools." EXTRA_ARGS --gtest_brief=1 DISCOVERY_MODE PRE_TEST
+                     PROPERTIES TIMEOUT 1200)
 add_test(NAME tools.cli_cases
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/tools/cli_cases.sh $<TARGET_FILE:mscale_cli>
                  ${CMAKE_SOURCE_DIR}/tests/tools/cli_cases.tsv ${CMAKE_SOURCE_DIR} ${MSCALE_DATA_DIR})

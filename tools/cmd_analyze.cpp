@@ -9,12 +9,13 @@
 #include "mscale/core/config.h"
 #include "mscale/core/error.h"
 #include "mscale/multiscale/analyze.h"
-#include "options.h"
+#include "command_line.h"
+#include "output_claim.h"
 
 namespace mscale::cli {
 
-int cmdAnalyze(int argc, char** argv) {
-  Options o("analyze", "IN -o OUT.h5 [options]",
+CommandLine analyzeCommandLine() {
+  CommandLine o("analyze", "IN -o OUT.h5 [options]",
             "Multi-scale analysis of a point cloud (seed 002 §3-§4.2): APSS/GLS fits at L scales spread\n"
             "logarithmically between --scale-min and --scale-max (one pass over each point's neighbours), the\n"
             "geometric variation nu, the pertinence beta, and the decomposition into displacement levels\n"
@@ -28,6 +29,11 @@ int cmdAnalyze(int argc, char** argv) {
       .value("scale-max", "Y", "largest scale: a length, or a multiple of the spacing (30x)", "30x")
       .flag("exact", "project on all points at every scale (the default; overrides projection_min_neighbours of --config)")
       .engineFlags();
+  return o;
+}
+
+int cmdAnalyze(int argc, char** argv) {
+  CommandLine o = analyzeCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT.h5 is required");
   const std::string out = o.get("output");

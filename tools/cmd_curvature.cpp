@@ -11,13 +11,14 @@
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/volume/curvature_store.h"
-#include "options.h"
+#include "command_line.h"
+#include "large_allocations.h"
+#include "output_claim.h"
 
 namespace mscale::cli {
 
-int cmdCurvature(int argc, char** argv) {
-  keepLargeAllocations();
-  Options o("curvature", "IN -o OUT.h5 [--radii r1,r2,...] [--absolute]",
+CommandLine curvatureCommandLine() {
+  CommandLine o("curvature", "IN -o OUT.h5 [--radii r1,r2,...] [--absolute]",
             "Integral invariants (seed 001 §3.1): for each vertex (or point) and each radius r, the volume and\n"
             "covariance of the ball B_r(vertex) intersected with the solid give k1 >= k2, their directions,\n"
             "the outward normal (covariance), the mean curvature (volume) and the Gaussian curvature k1 k2.\n"
@@ -37,6 +38,12 @@ int cmdCurvature(int argc, char** argv) {
       .value("engine", "NAME", "columns (exact rows) or vdb (OpenVDB level set, voxel sums: a slow cross-check)", "columns")
       .value("threads", "N", "worker threads (0: all cores)", "0")
       .flag("quiet", "no progress line");
+  return o;
+}
+
+int cmdCurvature(int argc, char** argv) {
+  keepLargeAllocations();
+  CommandLine o = curvatureCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT.h5 is required");
   volume::CurvatureOptions opt;

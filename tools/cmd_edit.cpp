@@ -8,15 +8,16 @@
 #include "mscale/io/scan_writer.h"
 #include "mscale/multiscale/edit.h"
 #include "mscale/multiscale/edit_output.h"
-#include "options.h"
+#include "command_line.h"
+#include "output_claim.h"
 
 namespace mscale::cli {
 
 void printScales(const multiscale::Analysis& a, const multiscale::RegionScales& r, FILE* out);
-multiscale::ScaleClusterParams clusterParams(const Options& o);
+multiscale::ScaleClusterParams clusterParams(const CommandLine& o);
 
-int cmdEdit(int argc, char** argv) {
-  Options o("edit", "FILE.h5 (--gains g0,...,gk | --levels a0,...,aL-1) [--roi ROI [--falloff W]] -o OUT.ply",
+CommandLine editCommandLine() {
+  CommandLine o("edit", "FILE.h5 (--gains g0,...,gk | --levels a0,...,aL-1) [--roi ROI [--falloff W]] -o OUT.ply",
             "Edits the surface features of an analyze output with an equalizer (seed 002 §5): each gain g_b\n"
             "scales the displacement levels of band b (b_0 = coarsest), and the points are rebuilt by Eq. 3,\n"
             "P = P^0 + sum_l a_l D^l. The bands are those `mscale scales` finds on the region (or on the whole\n"
@@ -39,6 +40,11 @@ int cmdEdit(int argc, char** argv) {
       .value("seed", "S", "k-means++ seed when detecting the bands", "1")
       .flag("no-normals", "do not recompute normals")
       .flag("quiet", "print nothing");
+  return o;
+}
+
+int cmdEdit(int argc, char** argv) {
+  CommandLine o = editCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT.ply is required");
   if (o.has("gains") == o.has("levels")) throw UsageError("give exactly one of --gains and --levels");

@@ -9,7 +9,8 @@
 #include "mscale/io/scale_label.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/io/store_attributes.h"
-#include "options.h"
+#include "command_line.h"
+#include "output_claim.h"
 
 namespace mscale::cli {
 
@@ -78,8 +79,8 @@ std::string joined(const std::vector<std::string>& names) {
 }
 }  // namespace
 
-int cmdExport(int argc, char** argv) {
-  Options o("export", "FILE.h5 -o OUT.ply --field NAME[,NAME...] [--scale l]",
+CommandLine exportCommandLine() {
+  CommandLine o("export", "FILE.h5 -o OUT.ply --field NAME[,NAME...] [--scale l]",
             "Writes the points of an mscale HDF5 file as a binary PLY with the chosen per-point fields as\n"
             "properties (float; integer datasets such as status bytes keep an integer type). Fields of shape\n"
             "N x L need --scale l (0 = coarsest) and are named by the scale's value: beta_t0.0123 (t of\n"
@@ -96,6 +97,11 @@ int cmdExport(int argc, char** argv) {
       .value("output", "OUT", "output .ply (-o)")
       .value("field", "NAMES", "comma-separated fields (default: normal if present)")
       .value("scale", "L", "scale index for N x L fields");
+  return o;
+}
+
+int cmdExport(int argc, char** argv) {
+  CommandLine o = exportCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT.ply is required");
   requireExtension("-o", o.get("output"), ".ply", "PLY");

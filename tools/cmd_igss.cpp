@@ -11,7 +11,8 @@
 #include "mscale/igss/pipeline.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
-#include "options.h"
+#include "command_line.h"
+#include "output_claim.h"
 
 namespace mscale::cli {
 
@@ -23,8 +24,8 @@ std::string number(double x) {
 }
 }  // namespace
 
-int cmdIgss(int argc, char** argv) {
-  Options o("igss", "MESH -o OUT.h5 [--steps N] [--dt D] [--save-every S] [--partitions P]",
+CommandLine igssCommandLine() {
+  CommandLine o("igss", "MESH -o OUT.h5 [--steps N] [--dt D] [--save-every S] [--partitions P]",
             "Intrinsic geometric scale space (seed 000): the circle-packing metric of the mesh (bounded\n"
             "least-squares radii), the discrete Ricci flow du/dt = K_hat - K with the boundary fixed (K_hat = 0\n"
             "on a surface with boundary; 2 pi chi A_i / A on a closed one), its curvature at every S-th step\n"
@@ -44,6 +45,11 @@ int cmdIgss(int argc, char** argv) {
              "1e-9")
       .value("threads", "N", "worker threads (0: all cores)", "0")
       .flag("quiet", "no progress line");
+  return o;
+}
+
+int cmdIgss(int argc, char** argv) {
+  CommandLine o = igssCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT.h5 is required");
   igss::IgssOptions opt;

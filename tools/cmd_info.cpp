@@ -5,15 +5,20 @@
 #include "mscale/core/json_writer.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/spatial/spacing.h"
-#include "options.h"
+#include "command_line.h"
 
 namespace mscale::cli {
 
-int cmdInfo(int argc, char** argv) {
-  Options o("info", "FILE [--json]",
+CommandLine infoCommandLine() {
+  CommandLine o("info", "FILE [--json]",
             "Streams FILE once and prints its format, point and face counts, bounds, attributes,\n"
             "NaN points dropped and an average spacing estimate (sqrt of the area per point).");
   o.positional("FILE", "a .ply .pcd .las .xyz .pts .obj or .off file").flag("json", "print one JSON object");
+  return o;
+}
+
+int cmdInfo(int argc, char** argv) {
+  CommandLine o = infoCommandLine();
   if (!o.parse(argc, argv)) return 0;
   const std::string path = o.get("FILE");
   auto reader = io::openScan(path);

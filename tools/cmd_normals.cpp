@@ -10,12 +10,13 @@
 #include "mscale/core/error.h"
 #include "mscale/core/units.h"
 #include "mscale/fit/normals.h"
-#include "options.h"
+#include "command_line.h"
+#include "output_claim.h"
 
 namespace mscale::cli {
 
-int cmdNormals(int argc, char** argv) {
-  Options o("normals", "IN -o OUT [options]",
+CommandLine normalsCommandLine() {
+  CommandLine o("normals", "IN -o OUT [options]",
             "Estimates a unit normal per point by PCA of its k nearest neighbours (or of a radius),\n"
             "streaming IN through the tiled engine, and writes OUT (.h5: /points/position, /points/normal,\n"
             "/points/normal_status; .ply: x y z nx ny nz normal_status). Orientation: toward --viewpoint,\n"
@@ -30,6 +31,11 @@ int cmdNormals(int argc, char** argv) {
       .value("orient-cell", "C", "MST orientation cell, in multiples of the spacing (0: no orientation)", "4")
       .flag("recompute", "recompute normals the input already has")
       .engineFlags();
+  return o;
+}
+
+int cmdNormals(int argc, char** argv) {
+  CommandLine o = normalsCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT is required");
   // Values: a flag the user gave, else the --config file's [normals] table, else the default.

@@ -13,13 +13,14 @@
 #include "mscale/io/scan_reader.h"
 #include "mscale/salient/pipeline.h"
 #include "mscale/salient/surface_descriptors.h"
-#include "options.h"
+#include "command_line.h"
+#include "large_allocations.h"
+#include "output_claim.h"
 
 namespace mscale::cli {
 
-int cmdSalient(int argc, char** argv) {
-  keepLargeAllocations();
-  Options o("salient", "MESH -o OUTDIR [--radii r1,r2,...] [--config salient.toml]",
+CommandLine salientCommandLine() {
+  CommandLine o("salient", "MESH -o OUTDIR [--radii r1,r2,...] [--config salient.toml]",
             "Multi-scale salient features (seed 001): integral-invariant curvature at each radius (unit box unless\n"
             "--absolute), local surface descriptors grown by the osculating-paraboloid test (Eq. 1), salient\n"
             "features as graded clusters of descriptors (concave ones suppressed; the grade is this project's, see\n"
@@ -45,6 +46,12 @@ int cmdSalient(int argc, char** argv) {
       .value("up", "AXIS", "up in the rendered views: x, y, z, -x, -y, -z or auto (see above)", "auto")
       .value("threads", "N", "worker threads (0: all cores)", "0")
       .flag("quiet", "no progress line");
+  return o;
+}
+
+int cmdSalient(int argc, char** argv) {
+  keepLargeAllocations();
+  CommandLine o = salientCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUTDIR is required");
   salient::SalientOptions opt;

@@ -7,7 +7,8 @@
 #include "mscale/io/scan_writer.h"
 #include "mscale/multiscale/pertinent_scales.h"
 #include "mscale/plot/figure.h"
-#include "options.h"
+#include "command_line.h"
+#include "output_claim.h"
 
 namespace mscale::cli {
 
@@ -37,7 +38,7 @@ void printScales(const multiscale::Analysis& a, const multiscale::RegionScales& 
   std::fprintf(out, "\n  pertinence summed and clustered in %.1f ms\n", 1e3 * r.seconds);
 }
 
-multiscale::ScaleClusterParams clusterParams(const Options& o) {
+multiscale::ScaleClusterParams clusterParams(const CommandLine& o) {
   multiscale::ScaleClusterParams p;
   const long long k = o.getInt("k-max");
   if (k < 1 || k > 20) throw UsageError("--k-max must be in [1, 20]");
@@ -48,8 +49,8 @@ multiscale::ScaleClusterParams clusterParams(const Options& o) {
   return p;
 }
 
-int cmdScales(int argc, char** argv) {
-  Options o("scales", "FILE.h5 [--roi ROI] [--json FILE] [--plot FILE.png|.svg|.pdf]",
+CommandLine scalesCommandLine() {
+  CommandLine o("scales", "FILE.h5 [--roi ROI] [--json FILE] [--plot FILE.png|.svg|.pdf]",
             "Pertinent scales of a region (seed 002 §4.3): the pertinence beta of the region's points summed\n"
             "per level (Eq. 6), weighted k-means++ on the scale axis for k = 1..k_max (Eq. 7), and k chosen\n"
             "by the smallest alpha_k = s_k / s_{k-1} (k = 1 when no k beats a structureless distribution by\n"
@@ -64,6 +65,11 @@ int cmdScales(int argc, char** argv) {
       .value("k-max", "K", "largest number of scales searched (seed 002: 7)", "7")
       .value("seed", "S", "k-means++ seed: the same seed, the same result", "1")
       .flag("quiet", "print nothing");
+  return o;
+}
+
+int cmdScales(int argc, char** argv) {
+  CommandLine o = scalesCommandLine();
   if (!o.parse(argc, argv)) return 0;
   const auto params = clusterParams(o);
   if (o.has("plot")) {  // a bad extension is refused before any work

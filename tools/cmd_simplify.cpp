@@ -8,12 +8,13 @@
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/simplify/quadric_simplify.h"
-#include "options.h"
+#include "command_line.h"
+#include "output_claim.h"
 
 namespace mscale::cli {
 
-int cmdSimplify(int argc, char** argv) {
-  Options o("simplify", "MESH --faces F [--saliency OUT.h5 | --plain] -o OUT.ply",
+CommandLine simplifyCommandLine() {
+  CommandLine o("simplify", "MESH --faces F [--saliency OUT.h5 | --plain] -o OUT.ply",
             "Simplifies a triangle mesh to at most F faces by quadric-error edge collapses (Garland and\n"
             "Heckbert's QSlim: area-weighted face quadrics, boundary planes weighted 1000 |e|^2, no collapse\n"
             "that makes the mesh non-manifold or turns a face over). With --saliency, each vertex quadric is\n"
@@ -26,6 +27,11 @@ int cmdSimplify(int argc, char** argv) {
       .value("lambda", "L", "saliency amplification lambda", "100")
       .flag("plain", "plain QSlim (no saliency)")
       .flag("quiet", "print nothing");
+  return o;
+}
+
+int cmdSimplify(int argc, char** argv) {
+  CommandLine o = simplifyCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT.ply is required");
   if (!o.has("faces")) throw UsageError("--faces F is required");

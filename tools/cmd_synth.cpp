@@ -7,12 +7,12 @@
 #include "mscale/core/error.h"
 #include "mscale/core/units.h"
 #include "mscale/synth/shapes.h"
-#include "options.h"
+#include "command_line.h"
 
 namespace mscale::cli {
 
-int cmdSynth(int argc, char** argv) {
-  Options o("synth", "SHAPE -n N -o FILE [options]",
+CommandLine synthCommandLine() {
+  CommandLine o("synth", "SHAPE -n N -o FILE [options]",
             "Writes N samples of SHAPE (plane-waves, sphere, torus, golfball, bumpy-sphere) with exact\n"
             "normals to FILE (.ply .pcd .las .xyz), and the ground truth to FILE.json. Sample i is a pure\n"
             "function of (parameters, seed, i): any N, chunking or thread count gives the same points.\n"
@@ -35,6 +35,11 @@ int cmdSynth(int argc, char** argv) {
       .value("bump-amplitude", "A", "bumpy-sphere: relative bump amplitude", "0.05")
       .value("bump-frequency", "F", "bumpy-sphere: bump frequency", "6")
       .flag("quiet", "no progress output");
+  return o;
+}
+
+int cmdSynth(int argc, char** argv) {
+  CommandLine o = synthCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o FILE is required");
   synth::ShapeParams p;

@@ -1,5 +1,9 @@
-// The subcommands of the mscale CLI, one file each (tools/cmd_*.cpp).
+// The subcommands of the mscale CLI, one file each (tools/cmd_*.cpp): each declares its command
+// line once (xCommandLine) and runs it (cmdX).
 #pragma once
+#include <vector>
+
+#include "command_line.h"
 
 namespace mscale::cli {
 
@@ -14,5 +18,20 @@ int cmdIgss(int argc, char** argv);
 int cmdSimplify(int argc, char** argv);
 int cmdCurvature(int argc, char** argv);
 int cmdSalient(int argc, char** argv);
+
+CommandLine infoCommandLine();
+CommandLine synthCommandLine();
+CommandLine normalsCommandLine();
+CommandLine exportCommandLine();
+CommandLine analyzeCommandLine();
+CommandLine scalesCommandLine();
+CommandLine editCommandLine();
+CommandLine igssCommandLine();
+CommandLine simplifyCommandLine();
+CommandLine curvatureCommandLine();
+CommandLine salientCommandLine();
+
+/// Every subcommand's command line, as parsed (for the tests of --help and --config).
+std::vector<CommandLine> allCommandLines();
 
 }  // namespace mscale::cli

@@ -4,7 +4,7 @@
 
 namespace mscale::cli {
 
-engine::EngineOptions engineOptions(const Options& o, const std::string& output) {
+engine::EngineOptions engineOptions(const CommandLine& o, const std::string& output) {
   engine::EngineOptions e;
   if (o.has("threads")) {
     const long long t = o.getInt("threads");

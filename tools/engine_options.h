@@ -3,11 +3,11 @@
 #include <string>
 
 #include "mscale/engine/engine.h"
-#include "options.h"
+#include "command_line.h"
 
 namespace mscale::cli {
 
 /// --threads --memory --tile-points --quiet --resume; the work folder is OUTPUT.work.
-engine::EngineOptions engineOptions(const Options& o, const std::string& output);
+engine::EngineOptions engineOptions(const CommandLine& o, const std::string& output);
 
 }  // namespace mscale::cli

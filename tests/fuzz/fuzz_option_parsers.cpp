@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "../../tools/options.h"
+#include "../../tools/command_line.h"
 #include "fuzz_input.h"
 #include "mscale/core/error.h"
 #include "mscale/core/units.h"
@@ -44,7 +44,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       case 3: resolve(multiscale::Region::parse(text)); break;
       case 4: resolve(multiscale::Region::parse("ids:" + fuzz::writeInput("region.ids", data + 1, size - 1))); break;
       case 5: {
-        cli::Options o("fuzz", "", "");
+        cli::CommandLine o("fuzz", "", "");
         o.value("radii", "R", "radii");
         std::string flag = "--radii", value = text;
         char* argv[] = {flag.data(), value.data(), nullptr};

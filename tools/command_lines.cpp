@@ -1,0 +1,14 @@
+#include "commands.h"
+
+namespace mscale::cli {
+
+std::vector<CommandLine> allCommandLines() {
+  std::vector<CommandLine> all;
+  for (auto make : {infoCommandLine, synthCommandLine, normalsCommandLine, analyzeCommandLine, scalesCommandLine,
+                    editCommandLine, exportCommandLine, curvatureCommandLine, salientCommandLine, igssCommandLine,
+                    simplifyCommandLine})
+    all.push_back(make());
+  return all;
+}
+
+}  // namespace mscale::cli

@@ -1,0 +1,33 @@
+#include "output_claim.h"
+
+#include <cctype>
+
+#include "mscale/core/error.h"
+
+namespace mscale::cli {
+
+void requireExtension(const std::string& option, const std::string& path, const std::string& extension,
+                      const std::string& format) {
+  std::string tail = path.size() >= extension.size() ? path.substr(path.size() - extension.size()) : "";
+  for (auto& c : tail) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (tail != extension)
+    throw UsageError(option + " " + path + ": this writes " + format + "; give a name ending in " + extension);
+}
+
+OutputClaim claimOutputs(const std::vector<std::pair<std::string, std::string>>& outputs,
+                         const std::vector<std::string>& inputs) {
+  for (const auto& out : outputs) {
+    io::checkWritable(out.second);
+    io::refuseInputAsOutput(out.first, out.second, inputs);
+  }
+  OutputClaim claim;
+  for (const auto& out : outputs) claim.locks.push_back(std::make_unique<io::OutputLock>(out.second));
+  return claim;
+}
+
+std::string regionFile(const std::string& roi) {
+  if (roi.rfind("ids:", 0) == 0 || roi.rfind("ply:", 0) == 0) return roi.substr(4);
+  return "";
+}
+
+}  // namespace mscale::cli
