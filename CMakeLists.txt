@@ -83,6 +83,7 @@ mscale_module(core
     config.cpp
     huge_pages.cpp
     json_writer.cpp
+    param_text.cpp
     point_set.cpp
     progress.cpp
     scalar_type.cpp
@@ -139,6 +140,7 @@ mscale_module(fit
     gls.cpp
     local_points.cpp
     normal_orientation.cpp
+    normal_params.cpp
     normals.cpp
     pca_normal.cpp
   PUBLIC mscale_engine mscale_spatial TBB::tbb)
@@ -164,6 +166,7 @@ mscale_module(multiscale
   SOURCES
     analysis_store.cpp
     analyze.cpp
+    analyze_params.cpp
     edit.cpp
     edit_output.cpp
     equalizer.cpp
@@ -196,6 +199,7 @@ mscale_module(igss
   SOURCES
     descriptor.cpp
     igss_store.cpp
+    igss_params.cpp
     keypoints.cpp
     pipeline.cpp
     saliency.cpp
@@ -211,6 +215,7 @@ mscale_module(simplify
 mscale_module(volume
   SOURCES
     curvature.cpp
+    curvature_params.cpp
     curvature_store.cpp
     integral_invariants.cpp
     solid_columns.cpp
@@ -223,6 +228,7 @@ mscale_module(salient
     embedding.cpp
     pipeline.cpp
     salient_features.cpp
+    salient_params.cpp
     spin_image.cpp
     surface_descriptors.cpp
     viewpoints.cpp

@@ -1,12 +1,8 @@
 // mscale analyze IN -o OUT.h5: GLS profiles, pertinence and the multi-scale decomposition.
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <optional>
 
 #include "commands.h"
 #include "engine_options.h"
-#include "mscale/core/config.h"
 #include "mscale/core/error.h"
 #include "mscale/multiscale/analyze.h"
 #include "command_line.h"
@@ -38,32 +34,15 @@ int cmdAnalyze(int argc, char** argv) {
   if (!o.has("output")) throw UsageError("-o OUT.h5 is required");
   const std::string out = o.get("output");
   if (out.size() < 3 || out.substr(out.size() - 3) != ".h5") throw UsageError("the output must be a .h5 file");
-  Config cfg;
-  if (o.has("config"))
-    cfg = Config::load(o.get("config"), "analyze",
-                       "scales,scale_min,scale_max,h_v,H_v,projection_tolerance,projection_max_iterations,"
-                       "projection_min_neighbours,k_max");
-  multiscale::AnalyzeParams p;
-  const double L = o.given("scales") ? o.getDouble("scales") : cfg.number("scales").value_or(o.getDouble("scales"));
-  if (L < 2 || L > 200 || L != std::floor(L)) throw UsageError("--scales must be an integer in [2, 200]");
-  p.scales = size_t(L);
-  p.scaleMin = multiscale::ScaleBound::parse(o.given("scale-min") ? o.get("scale-min") : cfg.text("scale_min").value_or(o.get("scale-min")), "--scale-min");
-  p.scaleMax = multiscale::ScaleBound::parse(o.given("scale-max") ? o.get("scale-max") : cfg.text("scale_max").value_or(o.get("scale-max")), "--scale-max");
-  p.pertinence.hV = cfg.number("h_v").value_or(p.pertinence.hV);
-  p.pertinence.HV = cfg.number("H_v").value_or(p.pertinence.HV);
-  p.projection.tolerance = cfg.number("projection_tolerance").value_or(p.projection.tolerance);
-  p.projection.maxIterations = unsigned(cfg.number("projection_max_iterations").value_or(p.projection.maxIterations));
-  p.projectionMinNeighbours = cfg.number("projection_min_neighbours").value_or(p.projectionMinNeighbours);
+  // Values: a flag the user gave, else the --config file's [analyze] table, else the default.
+  multiscale::AnalyzeParams p = o.has("config")
+                                    ? multiscale::AnalyzeParams::fromConfig(multiscale::AnalyzeParams::loadConfig(o.get("config")))
+                                    : multiscale::AnalyzeParams();
+  if (o.given("scales")) p.scales = multiscale::AnalyzeParams::checkedScales(o.getDouble("scales"));
+  if (o.given("scale-min")) p.scaleMin = multiscale::ScaleBound::parse(o.get("scale-min"), "--scale-min");
+  if (o.given("scale-max")) p.scaleMax = multiscale::ScaleBound::parse(o.get("scale-max"), "--scale-max");
   if (o.on("exact")) p.projectionMinNeighbours = 0;
-  if (p.projectionMinNeighbours < 0) throw UsageError("projection_min_neighbours must be >= 0");
-  if (!(p.pertinence.hV > 0) || !(p.pertinence.HV > p.pertinence.hV)) throw UsageError("need 0 < h_v < H_v");
-  if (!(p.projection.tolerance > 0) || p.projection.maxIterations < 1)
-    throw UsageError("projection_tolerance must be > 0 and projection_max_iterations >= 1");
-  // Bounds of one kind compare now; a length against a multiple of the spacing waits for the
-  // spacing (runAnalyze then removes a normals pass it made for nothing).
-  if (p.scaleMin.spacings == p.scaleMax.spacings && !(p.scaleMin.value < p.scaleMax.value))
-    throw UsageError("need 0 < --scale-min < --scale-max (got " + std::string(p.scaleMin.spacings ? "multiples of the spacing " : "") +
-                     std::to_string(p.scaleMin.value) + " and " + std::to_string(p.scaleMax.value) + ")");
+  p.validate();
   const auto eopt = engineOptions(o, out);
   const auto claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")});
   const auto rep = multiscale::runAnalyze(o.get("IN"), out, p, eopt, o.commandLine());

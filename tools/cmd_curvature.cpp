@@ -48,13 +48,10 @@ int cmdCurvature(int argc, char** argv) {
   if (!o.has("output")) throw UsageError("-o OUT.h5 is required");
   volume::CurvatureOptions opt;
   opt.radii = o.getPositiveList("radii");
-  const std::string list = o.get("radii");
   opt.normalisedRadii = !o.on("absolute");  // radii past the unit box: refused by the library
   opt.voxelsPerRadius = o.getDouble("voxels-per-radius");
-  if (!(opt.voxelsPerRadius >= 2 && opt.voxelsPerRadius <= 256)) throw UsageError("--voxels-per-radius must be in [2, 256]");
-  const std::string engine = o.get("engine");
-  if (engine != "columns" && engine != "vdb") throw UsageError("--engine must be columns or vdb");
-  opt.engine = engine == "vdb" ? volume::CurvatureOptions::Engine::OpenVdb : volume::CurvatureOptions::Engine::Columns;
+  opt.engine = volume::CurvatureOptions::parseEngine(o.get("engine"));
+  opt.validate();
   const long long threads = o.getInt("threads");
   if (threads < 0) throw UsageError("--threads must be >= 0");
   std::unique_ptr<tbb::global_control> limit;
@@ -72,8 +69,7 @@ int cmdCurvature(int argc, char** argv) {
   progress.finish();
   io::StoreInfo info;
   info.command = o.commandLine();
-  info.config = "radii = [" + list + "]\nabsolute = " + (o.on("absolute") ? "true" : "false") +
-                "\nvoxels_per_radius = " + std::to_string(opt.voxelsPerRadius) + "\nengine = \"" + engine + "\"\n";
+  info.config = opt.toToml();
   info.input = input;
   info.pointCount = mesh.size();
   volume::writeCurvatureStore(output, info, mesh, field);

@@ -16,14 +16,6 @@
 
 namespace mscale::cli {
 
-namespace {
-std::string number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-}  // namespace
-
 CommandLine igssCommandLine() {
   CommandLine o("igss", "MESH -o OUT.h5 [--steps N] [--dt D] [--save-every S] [--partitions P]",
             "Intrinsic geometric scale space (seed 000): the circle-packing metric of the mesh (bounded\n"
@@ -55,24 +47,19 @@ int cmdIgss(int argc, char** argv) {
   igss::IgssOptions opt;
   const long long steps = o.getInt("steps"), save = o.getInt("save-every"), parts = o.getInt("partitions");
   const long long threads = o.getInt("threads");
-  const double dt = o.getDouble("dt"), minT = o.getDouble("min-t"), minResponse = o.getDouble("min-response");
+  // Counts below 1 are refused here: as size_t they would wrap before validate() sees them.
   if (steps < 2) throw UsageError("--steps must be >= 2");
-  if (save < 1 || save > steps) throw UsageError("--save-every must be in [1, --steps]");
-  if (steps / save < 2) throw UsageError("--steps / --save-every must be >= 2: keypoints need a saved scale on either side");
-  if (!(dt > 0) || !(dt < 10)) throw UsageError("--dt must be in (0, 10)");
-  if (parts < 1 || parts > 1024) throw UsageError("--partitions must be in [1, 1024]");
+  if (save < 1) throw UsageError("--save-every must be in [1, --steps]");
+  if (parts < 1) throw UsageError("--partitions must be in [1, 1024]");
   if (threads < 0) throw UsageError("--threads must be >= 0");
-  if (!(minT >= 0)) throw UsageError("--min-t must be >= 0");
-  if (!(minResponse >= 0)) throw UsageError("--min-response must be >= 0");
-  const std::string scheme = o.get("scheme");
-  if (scheme != "implicit" && scheme != "explicit") throw UsageError("--scheme must be implicit or explicit");
   opt.flow.steps = size_t(steps);
   opt.flow.saveEvery = size_t(save);
-  opt.flow.dt = dt;
   opt.flow.partitions = size_t(parts);
-  opt.flow.scheme = scheme == "implicit" ? ricci::TimeScheme::LinearlyImplicit : ricci::TimeScheme::Explicit;
-  opt.keypoints.minT = minT;
-  opt.keypoints.minResponse = minResponse;
+  opt.flow.dt = o.getDouble("dt");
+  opt.flow.scheme = igss::IgssOptions::parseScheme(o.get("scheme"));
+  opt.keypoints.minT = o.getDouble("min-t");
+  opt.keypoints.minResponse = o.getDouble("min-response");
+  opt.validate();
   opt.quiet = o.on("quiet");
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
@@ -83,10 +70,7 @@ int cmdIgss(int argc, char** argv) {
   const igss::IgssRun run = igss::runIgss(mesh, input, opt);
   io::StoreInfo info;
   info.command = o.commandLine();
-  // number(), not std::to_string: "%f" would echo dt = 1e-7 as 0.000000.
-  info.config = "steps = " + std::to_string(steps) + "\ndt = " + number(dt) + "\nsave_every = " +
-                std::to_string(save) + "\npartitions = " + std::to_string(parts) + "\nscheme = \"" + scheme +
-                "\"\nmin_t = " + number(minT) + "\nmin_response = " + number(minResponse) + "\n";
+  info.config = opt.toToml();
   info.input = input;
   info.pointCount = mesh.size();
   igss::writeIgssStore(output, info, mesh, run);

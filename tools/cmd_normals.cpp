@@ -1,16 +1,13 @@
 // mscale normals IN -o OUT: PCA normals through the streaming engine (.h5 or .ply output).
+#include <array>
 #include <cstdio>
 
+#include "command_line.h"
 #include "commands.h"
 #include "engine_options.h"
-#include <cmath>
-#include <optional>
-
-#include "mscale/core/config.h"
 #include "mscale/core/error.h"
 #include "mscale/core/units.h"
 #include "mscale/fit/normals.h"
-#include "command_line.h"
 #include "output_claim.h"
 
 namespace mscale::cli {
@@ -39,43 +36,27 @@ int cmdNormals(int argc, char** argv) {
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT is required");
   // Values: a flag the user gave, else the --config file's [normals] table, else the default.
-  Config cfg;
-  if (o.has("config"))
-    cfg = Config::load(o.get("config"), "normals", "k,radius,max_radius,max_radius_spacings,orient_cell,recompute");
-  auto number = [&](const char* flag, const char* key) -> std::optional<double> {
-    if (o.given(flag)) return o.getDouble(flag);
-    if (auto v = cfg.number(key)) return v;
-    if (o.has(flag)) return o.getDouble(flag);
-    return std::nullopt;
-  };
-  fit::NormalParams p;
-  const double k = *number("k", "k");
-  if (k < 3 || k > 1000 || k != std::floor(k)) throw UsageError("k must be an integer between 3 and 1000");
-  p.k = unsigned(k);
-  if (auto r = number("radius", "radius"); r && *r != 0) {
-    if (!(*r > 0)) throw UsageError("--radius must be > 0");
-    p.radius = *r;
+  fit::NormalParams p = o.has("config") ? fit::NormalParams::fromConfig(fit::NormalParams::loadConfig(o.get("config")))
+                                        : fit::NormalParams();
+  if (o.given("k")) p.k = fit::NormalParams::checkedK(o.getDouble("k"));
+  if (o.given("radius")) {
+    p.radius = o.getDouble("radius");
+    if (!(p.radius > 0) && p.radius != 0) throw UsageError("--radius must be > 0");
   }
   // On the command line R must be > 0 (omitting it gives the default); in a --config file
   // max_radius = 0 means max_radius_spacings x spacing, as configs/normals.toml documents.
-  if (o.given("max-radius") && !(o.getDouble("max-radius") > 0))
-    throw UsageError("--max-radius " + o.get("max-radius") + ": must be > 0 (omit it for the default, 10 x the spacing)");
-  if (auto r = number("max-radius", "max_radius"); r && *r != 0) {
-    if (p.radius > 0) throw UsageError("--radius and --max-radius exclude each other");
-    if (!(*r > 0)) throw UsageError("max_radius must be >= 0 (0: max_radius_spacings x the spacing)");
-    p.maxRadius = *r;
-  }
-  if (auto s = cfg.number("max_radius_spacings")) {
-    if (!(*s > 0)) throw UsageError("max_radius_spacings must be > 0");
-    p.maxRadiusSpacings = *s;
+  if (o.given("max-radius")) {
+    p.maxRadius = o.getDouble("max-radius");
+    if (!(p.maxRadius > 0))
+      throw UsageError("--max-radius " + o.get("max-radius") + ": must be > 0 (omit it for the default, 10 x the spacing)");
   }
   if (o.has("viewpoint")) {
     const auto v = parseDoubleList(o.get("viewpoint"), "--viewpoint", 3);
     p.viewpoint = std::array<double, 3>{v[0], v[1], v[2]};
   }
-  p.cellSpacings = *number("orient-cell", "orient_cell");
-  if (p.cellSpacings < 0) throw UsageError("--orient-cell must be >= 0");
-  p.recompute = o.on("recompute") || cfg.boolean("recompute").value_or(false);
+  if (o.given("orient-cell")) p.cellSpacings = o.getDouble("orient-cell");
+  if (o.on("recompute")) p.recompute = true;
+  p.validate();
   const std::string out = o.get("output");
   const auto eopt = engineOptions(o, out);
   const auto claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")});

@@ -8,7 +8,6 @@
 #include <tbb/global_control.h>
 
 #include "commands.h"
-#include "mscale/core/config.h"
 #include "mscale/core/error.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/salient/pipeline.h"
@@ -54,49 +53,18 @@ int cmdSalient(int argc, char** argv) {
   CommandLine o = salientCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUTDIR is required");
-  salient::SalientOptions opt;
-  Config cfg;
-  if (o.has("config"))
-    cfg = Config::load(o.get("config"), "salient",
-                       "w_curvature,w_variance,w_size,size_radii,max_salient,min_gain,concave_factor,top_fraction,min_grade,threshold_ratio,"
-                       "max_extent_radii,spin_width,k_max,voxels_per_radius,view_resolution,render_resolution");
-  auto num = [&](const char* key, double fallback) { return cfg.number(key).value_or(fallback); };
-  opt.features.wCurvature = num("w_curvature", opt.features.wCurvature);
-  opt.features.wVariance = num("w_variance", opt.features.wVariance);
-  opt.features.wSize = num("w_size", opt.features.wSize);
-  opt.features.minGain = num("min_gain", opt.features.minGain);
-  opt.features.sizeRadii = num("size_radii", opt.features.sizeRadii);
-  opt.features.maxSalient = size_t(num("max_salient", double(opt.features.maxSalient)));
-  if (opt.features.maxSalient < 1) throw UsageError("max_salient must be >= 1");
-  if (!(opt.features.sizeRadii > 0)) throw UsageError("size_radii must be > 0");
-  opt.features.concaveFactor = num("concave_factor", opt.features.concaveFactor);
-  opt.features.topFraction = num("top_fraction", opt.features.topFraction);
-  opt.features.minGrade = num("min_grade", opt.features.minGrade);
-  opt.descriptors.thresholdRatio = num("threshold_ratio", opt.descriptors.thresholdRatio);
-  opt.descriptors.maxExtentRadii = num("max_extent_radii", opt.descriptors.maxExtentRadii);
-  opt.spin.width = size_t(num("spin_width", double(opt.spin.width)));
-  opt.kMax = size_t(num("k_max", double(opt.kMax)));
-  opt.curvature.voxelsPerRadius = num("voxels_per_radius", opt.curvature.voxelsPerRadius);
-  opt.viewResolution = int(num("view_resolution", opt.viewResolution));
-  opt.renderResolution = int(num("render_resolution", opt.renderResolution));
-  if (!(opt.features.topFraction > 0 && opt.features.topFraction <= 1)) throw UsageError("top_fraction must be in (0, 1]");
-  if (opt.spin.width < 2 || opt.spin.width > 256) throw UsageError("spin_width must be in [2, 256]");
-  if (opt.kMax < 1 || opt.kMax > 64) throw UsageError("k_max must be in [1, 64]");
-  if (opt.viewResolution < 16 || opt.viewResolution > 4096 || opt.renderResolution < 16 || opt.renderResolution > 4096)
-    throw UsageError("view_resolution and render_resolution must be in [16, 4096]");
-  if (!(opt.curvature.voxelsPerRadius >= 2 && opt.curvature.voxelsPerRadius <= 256))
-    throw UsageError("voxels_per_radius must be in [2, 256]");
+  // Values: the --config file's [salient] table, else the defaults; the flags set the rest.
+  salient::SalientOptions opt = o.has("config") ? salient::SalientOptions::fromConfig(salient::SalientOptions::loadConfig(o.get("config")))
+                                                : salient::SalientOptions();
   opt.curvature.radii = o.getPositiveList("radii");
   opt.curvature.normalisedRadii = !o.on("absolute");
-  const std::string curv = o.get("curvature");
-  if (curv != "gaussian" && curv != "principal") throw UsageError("--curvature must be gaussian or principal");
-  opt.descriptors.curvature =
-      curv == "gaussian" ? salient::CurvatureFunction::AbsGaussian : salient::CurvatureFunction::MaxAbsPrincipal;
+  opt.descriptors.curvature = salient::SalientOptions::parseCurvatureFunction(o.get("curvature"));
   const long long views = o.getInt("viewpoints"), threads = o.getInt("threads");
   if (views < 1 || views > 100000) throw UsageError("--viewpoints must be in [1, 100000]");
   if (threads < 0) throw UsageError("--threads must be >= 0");
   opt.viewpoints = size_t(views);
   opt.up = salient::parseUpAxis(o.get("up"));
+  opt.validate();
   opt.quiet = o.on("quiet");
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
@@ -141,23 +109,10 @@ int cmdSalient(int argc, char** argv) {
   const auto run = salient::runSalient(mesh, input, opt);
   io::StoreInfo info;
   info.command = o.commandLine();
-  // Every value used, the [salient] keys after the flags, so that the text is a valid --config.
-  auto g = [](double v) {
-    char b[40];
-    std::snprintf(b, sizeof b, "%.17g", v);
-    return std::string(b);
-  };
-  info.config = "radii = [" + o.get("radii") + "]\nabsolute = " + (o.on("absolute") ? "true" : "false") +
-                "\ncurvature = \"" + curv + "\"\nviewpoints = " + std::to_string(views) + "\n\n[salient]\n" +
-                "w_curvature = " + g(opt.features.wCurvature) + "\nw_variance = " + g(opt.features.wVariance) +
-                "\nw_size = " + g(opt.features.wSize) + "\nsize_radii = " + g(opt.features.sizeRadii) +
-                "\nmin_gain = " + g(opt.features.minGain) + "\nconcave_factor = " + g(opt.features.concaveFactor) +
-                "\ntop_fraction = " + g(opt.features.topFraction) + "\nmax_salient = " + std::to_string(opt.features.maxSalient) +
-                "\nmin_grade = " + g(opt.features.minGrade) + "\nthreshold_ratio = " + g(salient::thresholdRatioFor(opt.descriptors, mesh.faces.size())) +
-                "\nmax_extent_radii = " + g(opt.descriptors.maxExtentRadii) + "\nspin_width = " + std::to_string(opt.spin.width) +
-                "\nk_max = " + std::to_string(opt.kMax) + "\nvoxels_per_radius = " + g(opt.curvature.voxelsPerRadius) +
-                "\nview_resolution = " + std::to_string(opt.viewResolution) +
-                "\nrender_resolution = " + std::to_string(opt.renderResolution) + "\n";
+  // Every value used, the threshold ratio as resolved for this mesh.
+  salient::SalientOptions used = opt;
+  used.descriptors.thresholdRatio = salient::thresholdRatioFor(opt.descriptors, mesh.faces.size());
+  info.config = used.toToml();
   info.input = input;
   info.pointCount = mesh.size();
   salient::writeSalientOutputs(dir, info, mesh, run, opt);

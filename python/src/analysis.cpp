@@ -57,14 +57,12 @@ multiscale::ScaleBound scaleBound(const py::handle& v, const char* what) {
 multiscale::AnalyzeParams analyzeParams(size_t scales, const py::handle& scaleMin, const py::handle& scaleMax,
                                         bool exact, double projectionMinNeighbours) {
   multiscale::AnalyzeParams p;
-  if (scales < 2 || scales > 200) throw py::value_error("scales must be an integer in [2, 200]");
   p.scales = scales;
   p.scaleMin = scaleBound(scaleMin, "scale_min");
   p.scaleMax = scaleBound(scaleMax, "scale_max");
-  if (p.scaleMin.spacings == p.scaleMax.spacings && !(p.scaleMin.value < p.scaleMax.value))
-    throw py::value_error("need 0 < scale_min < scale_max");
-  if (!(projectionMinNeighbours >= 0)) throw py::value_error("projection_min_neighbours must be >= 0");
-  p.projectionMinNeighbours = exact ? 0 : projectionMinNeighbours;
+  p.projectionMinNeighbours = projectionMinNeighbours;
+  p.validate();  // the CLI's checks and messages
+  if (exact) p.projectionMinNeighbours = 0;
   return p;
 }
 

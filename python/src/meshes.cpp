@@ -29,13 +29,10 @@ py::dict curvature(const py::object& vertices, const py::object& faces, const py
   if (mesh.faces.empty() && !mesh.hasNormals())
     throw py::value_error("curvature needs faces (a mesh) or outward normals (an oriented point cloud)");
   volume::CurvatureOptions opt;
-  if (radii.empty()) throw py::value_error("radii: give at least one radius");
-  for (double r : radii)
-    if (!(r > 0)) throw py::value_error("radii must be > 0");
   opt.radii = radii;
   opt.normalisedRadii = !absolute;
-  if (!(voxelsPerRadius >= 2 && voxelsPerRadius <= 256)) throw py::value_error("voxels_per_radius must be in [2, 256]");
   opt.voxelsPerRadius = voxelsPerRadius;
+  opt.validate();  // the CLI's checks and messages
   volume::CurvatureField f;
   runReleased(threads, progress, [&] {
     Progress bar("curvature", radii.size(), "radii", true);  // reaches the callback only
@@ -73,17 +70,11 @@ py::dict igss(const py::object& vertices, const py::object& faces, size_t steps,
               const py::object& progress) {
   if (faces.is_none()) throw py::value_error("igss needs faces: the scale space is of a triangle mesh");
   const PointSet mesh = meshOf(vertices, faces, py::none());
-  if (steps < 2) throw py::value_error("steps must be >= 2");
-  if (saveEvery < 1 || saveEvery > steps) throw py::value_error("save_every must be in [1, steps]");
-  if (steps / saveEvery < 2) throw py::value_error("steps / save_every must be >= 2: keypoints need a saved scale on either side");
-  if (!(dt > 0) || !(dt < 10)) throw py::value_error("dt must be in (0, 10)");
-  if (partitions < 1 || partitions > 1024) throw py::value_error("partitions must be in [1, 1024]");
-  if (scheme != "implicit" && scheme != "explicit") throw py::value_error("scheme must be 'implicit' or 'explicit'");
-  if (!(minT >= 0) || !(minResponse >= 0)) throw py::value_error("min_t and min_response must be >= 0");
   igss::IgssOptions opt;
   opt.flow.steps = steps, opt.flow.dt = dt, opt.flow.saveEvery = saveEvery, opt.flow.partitions = partitions;
-  opt.flow.scheme = scheme == "implicit" ? ricci::TimeScheme::LinearlyImplicit : ricci::TimeScheme::Explicit;
+  opt.flow.scheme = igss::IgssOptions::parseScheme(scheme);
   opt.keypoints.minT = minT, opt.keypoints.minResponse = minResponse;
+  opt.validate();  // the CLI's checks and messages
   opt.quiet = true;
   igss::IgssRun run;
   runReleased(threads, progress, [&] { run = igss::runIgss(mesh, "the arrays", opt); });

@@ -62,21 +62,20 @@ py::tuple normals(const py::object& points, unsigned k, const py::object& radius
                   const py::object& progress) {
   PointSet p = pointSet(points, py::none(), "points");
   fit::NormalParams np;
-  if (k < 3 || k > 1000) throw py::value_error("k must be an integer between 3 and 1000");
   np.k = k;
+  // None is the default (k-NN; 10 x the spacing); a value given must be a length.
   if (!radius.is_none()) {
     np.radius = radius.cast<double>();
     if (!(np.radius > 0)) throw py::value_error("radius must be > 0");
   }
   if (!maxRadius.is_none()) {
-    if (np.radius > 0) throw py::value_error("radius and max_radius exclude each other");
     np.maxRadius = maxRadius.cast<double>();
     if (!(np.maxRadius > 0)) throw py::value_error("max_radius must be > 0 (None: 10 x the spacing)");
   }
   np.viewpoint = viewpointOf(viewpoint);
-  if (!(orientCell >= 0)) throw py::value_error("orient_cell must be >= 0");
   np.cellSpacings = orientCell;
   np.recompute = true;
+  np.validate();  // the CLI's checks and messages
   ScratchFolder scratch;
   engine::EngineOptions e = engineOptions(threads, memory, scratch);
   fit::NormalResult r;

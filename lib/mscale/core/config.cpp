@@ -98,7 +98,8 @@ Config Config::load(const std::string& path, const std::string& table, const std
   const std::string list = "," + known + ",";
   for (const auto& [k, v] : c.impl_->table) {
     if (list.find("," + std::string(k.str()) + ",") == std::string::npos)
-      throw InputError(path, "[" + table + "] has an unknown key '" + std::string(k.str()) + "' (known: " + known + ")");
+      throw InputError(path, "line " + std::to_string(v.source().begin.line) + ": [" + table + "] has an unknown key '" +
+                                 std::string(k.str()) + "' (known: " + known + ")");
   }
   return c;
 }
@@ -123,6 +124,22 @@ std::optional<std::string> Config::text(const std::string& key) const {
   if (!node) return std::nullopt;
   if (node.is_string()) return node.value<std::string>();
   throw InputError(impl_->path, "'" + key + "' must be a string");
+}
+
+std::optional<std::vector<double>> Config::numbers(const std::string& key) const {
+  const auto node = impl_->table[key];
+  if (!node) return std::nullopt;
+  std::vector<double> out;
+  if (const toml::array* a = node.as_array())
+    for (const auto& v : *a) {
+      if (!v.is_number()) {
+        out.clear();
+        break;
+      }
+      out.push_back(*v.value<double>());
+    }
+  if (out.empty()) throw InputError(impl_->path, "'" + key + "' must be an array of numbers, such as [0.03, 0.1]");
+  return out;
 }
 
 }  // namespace mscale

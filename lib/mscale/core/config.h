@@ -3,6 +3,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace mscale {
 
@@ -22,6 +23,8 @@ class Config {
   std::optional<double> number(const std::string& key) const;
   std::optional<bool> boolean(const std::string& key) const;
   std::optional<std::string> text(const std::string& key) const;
+  /// An array of numbers ("radii = [0.03, 0.1]"); InputError on anything else.
+  std::optional<std::vector<double>> numbers(const std::string& key) const;
 
  private:
   struct Impl;

@@ -23,15 +23,7 @@ void NormalStage::configure(const engine::ScanSummary& s) {
 
 engine::StageNeeds NormalStage::needs() const { return {engine::StageNeeds::Kind::Neighbourhood, support_}; }
 
-std::string NormalStage::signature() const {
-  char b[256];
-  std::snprintf(b, sizeof b, "k=%u radius=%.17g support=%.17g viewpoint=%s", p_.k, p_.radius, support_,
-                p_.viewpoint ? (std::to_string((*p_.viewpoint)[0]) + "," + std::to_string((*p_.viewpoint)[1]) + "," +
-                                std::to_string((*p_.viewpoint)[2]))
-                                   .c_str()
-                             : "none");
-  return b;
-}
+std::string NormalStage::signature() const { return p_.signature(support_); }
 
 /// The per-point kernel shared by the engine stage and the in-core path.
 static NormalRecord normalRecord(const spatial::KdTree& tree, const double* xyz, size_t i, const NormalParams& p,

@@ -9,23 +9,10 @@
 #include "mscale/core/point_set.h"
 #include "mscale/engine/engine.h"
 #include "mscale/engine/stage.h"
+#include "mscale/fit/normal_params.h"
 #include "mscale/fit/pca_normal.h"
 
 namespace mscale::fit {
-
-struct NormalParams {
-  unsigned k = 16;          // neighbours (k-NN mode)
-  double radius = 0;        // > 0: radius mode, absolute units
-  /// k-NN mode: neighbours are the k nearest within maxRadius (absolute; 0 = maxRadiusSpacings
-  /// times the spacing). This bound is the stage's support, so it sizes the engine's halos.
-  double maxRadius = 0;
-  double maxRadiusSpacings = 10;
-  /// Orientation: toward `viewpoint` when given; otherwise MST propagation over cells of
-  /// `cellSpacings` times the spacing (0 disables orientation).
-  std::optional<std::array<double, 3>> viewpoint;
-  double cellSpacings = 4;
-  bool recompute = false;  // recompute normals the input already has
-};
 
 /// One output record per point (16 bytes; padding zeroed so that files compare bitwise).
 struct NormalRecord {

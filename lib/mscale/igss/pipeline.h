@@ -2,15 +2,10 @@
 #pragma once
 #include <string>
 
+#include "mscale/igss/igss_params.h"
 #include "mscale/igss/igss_store.h"
 
 namespace mscale::igss {
-
-struct IgssOptions {
-  ScaleSpaceOptions flow;
-  KeypointOptions keypoints;
-  bool quiet = false;  // no progress line
-};
 
 /// `mesh` must carry faces; its connectivity is validated (SurfaceMesh, isolated vertices
 /// ignored), and InputError names `source` and the face or vertex when it is not a manifold.

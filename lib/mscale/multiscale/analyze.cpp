@@ -19,18 +19,6 @@
 
 namespace mscale::multiscale {
 
-ScaleBound ScaleBound::parse(const std::string& text, const std::string& what) {
-  ScaleBound b;
-  std::string v = text;
-  b.spacings = !v.empty() && (v.back() == 'x' || v.back() == 'X');
-  if (b.spacings) v.pop_back();
-  char* end = nullptr;
-  b.value = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !(b.value > 0) || !std::isfinite(b.value))
-    throw UsageError(what + " '" + text + "' must be a positive length or a multiple of the spacing such as 2x");
-  return b;
-}
-
 void AnalyzeStage::configure(const engine::ScanSummary& s) {
   const double tmin = p_.scaleMin.resolve(s.spacing), tmax = p_.scaleMax.resolve(s.spacing);
   if (!(tmin > 0) || !(tmax > tmin)) throw UsageError("need 0 < --scale-min < --scale-max");
@@ -116,15 +104,7 @@ std::shared_ptr<const engine::TileContext> AnalyzeStage::prepareTile(const engin
 
 engine::StageNeeds AnalyzeStage::needs() const { return {engine::StageNeeds::Kind::Neighbourhood, support_}; }
 
-std::string AnalyzeStage::signature() const {
-  char b[256];
-  // "v3": the pertinence rule of 2026-12-14 (Eq. 5 over minima); a journal of an older build is
-  // not resumed into a new one.
-  std::snprintf(b, sizeof b, "v3 L=%zu tmin=%.17g tmax=%.17g hV=%.17g HV=%.17g tol=%.17g iter=%u sub=%.17g accel=%d",
-                t_.size(), t_.back(), t_.front(), p_.pertinence.hV, p_.pertinence.HV, p_.projection.tolerance,
-                p_.projection.maxIterations, p_.projectionMinNeighbours, int(p_.projection.accelerate));
-  return b;
-}
+std::string AnalyzeStage::signature() const { return p_.signature(t_.back(), t_.front()); }
 
 void AnalyzeStage::computeRange(const engine::TileView& tile, const engine::TileRecords& out) const {
   const size_t begin = out.begin(), end = out.end();

@@ -10,35 +10,11 @@
 #include "mscale/fit/gls.h"
 #include "mscale/fit/normals.h"
 #include "mscale/multiscale/analysis_store.h"
+#include "mscale/multiscale/analyze_params.h"
 #include "mscale/multiscale/pertinence.h"
 #include "mscale/multiscale/projection.h"
 
 namespace mscale::multiscale {
-
-/// A scale bound: absolute units, or a multiple of the average spacing.
-struct ScaleBound {
-  double value = 0;
-  bool spacings = true;
-  double resolve(double spacing) const { return spacings ? value * spacing : value; }
-  /// "2x" = 2 times the spacing, "0.01" = absolute units; UsageError naming `what` otherwise.
-  static ScaleBound parse(const std::string& text, const std::string& what);
-};
-
-struct AnalyzeParams {
-  size_t scales = 30;                 // seed 002 §6: 10 to 30 levels
-  ScaleBound scaleMin{2, true};       // seed 002 §6: 2x the spacing
-  ScaleBound scaleMax{30, true};      // ... to 30x
-  PertinenceParams pertinence;
-  ProjectionParams projection;
-  /// Opt-in decomposition speed-up (0, the default, is the exact procedure): the projection
-  /// at scale t fits on a deterministic subsample of the points (kept when a hash of the id is
-  /// 0 modulo 4^j), with the largest j <= 4 that still leaves about this many neighbours within
-  /// t (pi t^2 / spacing^2 / 4^j). It changes the coarse levels by more than 1e-2 t at the 99th
-  /// percentile on real scans (README, "Speed-up at coarse scales"), and a per-point check
-  /// against the fit on all points, which bounds that, cost more than the exact procedure.
-  double projectionMinNeighbours = 0;
-  fit::NormalParams normals;          // for inputs without normals
-};
 
 /// Per point and scale status bits in /gls/status: bits 0-1 the GLS fit status (0 stable,
 /// 1 unstable, 2 undefined); 4 projection did not converge within the iteration cap; 8 the

@@ -8,25 +8,13 @@
 
 #include "mscale/io/hdf5_store.h"
 #include "mscale/salient/embedding.h"
+#include "mscale/salient/salient_params.h"
 #include "mscale/salient/salient_features.h"
 #include "mscale/salient/spin_image.h"
 #include "mscale/salient/viewpoints.h"
 #include "mscale/volume/curvature.h"
 
 namespace mscale::salient {
-
-struct SalientOptions {
-  volume::CurvatureOptions curvature;
-  DescriptorOptions descriptors;
-  FeatureOptions features;
-  SpinImageOptions spin;
-  size_t kMax = 8;             // classes tried by Pham's f(K)
-  size_t viewpoints = 128;     // on the Fibonacci sphere
-  int viewResolution = 256;    // depth buffer for visibility
-  int renderResolution = 512;  // the rendered model in view_s.png, pixels square
-  std::optional<UpAxis> up;    // the views' up; nullopt: autoUpAxis
-  bool quiet = false;
-};
 
 struct ScaleResult {
   double radius = 0;  // absolute

@@ -7,23 +7,10 @@
 #include <vector>
 
 #include "mscale/core/point_set.h"
+#include "mscale/volume/curvature_params.h"
 #include "mscale/volume/integral_invariants.h"
 
 namespace mscale::volume {
-
-struct CurvatureOptions {
-  std::vector<double> radii = {0.03, 0.1};  // seed 001 §4.3
-  /// true: radii in the unit box, the model scaled so that its largest bounding-box side spans
-  /// [-1, 1] (seed 001 §4.3); false: radii in the input's units.
-  bool normalisedRadii = true;
-  /// The lattice spacing is h = r / voxelsPerRadius. On a sphere at r = R/5 the rms error of
-  /// k1, k2 is 10.5%, 2.5%, 0.63% of 1/R at 8, 16, 32 (tests/volume: about h^2); 32 keeps
-  /// every vertex within 2%.
-  double voxelsPerRadius = 32;
-  /// Columns (default), or OpenVDB's level set with voxel sums (closed meshes only; O((r/h)^3)
-  /// per ball: a cross-check, see vdb_solid.h).
-  enum class Engine { Columns, OpenVdb } engine = Engine::Columns;
-};
 
 struct CurvatureField {
   std::vector<double> radii;  // absolute (input units)
