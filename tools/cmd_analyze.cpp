@@ -1,11 +1,12 @@
 // mscale analyze IN -o OUT.h5: GLS profiles, pertinence and the multi-scale decomposition.
 #include <cstdio>
 
+#include "command_line.h"
 #include "commands.h"
 #include "engine_options.h"
+#include "mscale/app/analyze_run.h"
 #include "mscale/core/error.h"
 #include "mscale/multiscale/analyze.h"
-#include "command_line.h"
 #include "output_claim.h"
 
 namespace mscale::cli {
@@ -45,7 +46,7 @@ int cmdAnalyze(int argc, char** argv) {
   p.validate();
   const auto eopt = engineOptions(o, out);
   const auto claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")});
-  const auto rep = multiscale::runAnalyze(o.get("IN"), out, p, eopt, o.commandLine());
+  const auto rep = app::runAnalyze(o.get("IN"), out, p, eopt, o.commandLine());
   if (!o.on("quiet")) {
     const uint64_t total = rep.points * rep.scales.size();
     std::fprintf(stderr,

@@ -5,14 +5,14 @@
 
 #include <tbb/global_control.h>
 
+#include "command_line.h"
 #include "commands.h"
+#include "large_allocations.h"
+#include "mscale/app/curvature_store.h"
 #include "mscale/core/error.h"
 #include "mscale/core/progress.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
-#include "mscale/volume/curvature_store.h"
-#include "command_line.h"
-#include "large_allocations.h"
 #include "output_claim.h"
 
 namespace mscale::cli {
@@ -72,7 +72,7 @@ int cmdCurvature(int argc, char** argv) {
   info.config = opt.toToml();
   info.input = input;
   info.pointCount = mesh.size();
-  volume::writeCurvatureStore(output, info, mesh, field);
+  app::writeCurvatureStore(output, info, mesh, field);
   if (!o.on("quiet")) {
     std::printf("curvature: %zu vertices, %zu faces; unit box scale %.6g\n", mesh.size(), mesh.faces.size(), field.unitScale);
     for (size_t r = 0; r < field.radii.size(); ++r)

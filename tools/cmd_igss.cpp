@@ -6,12 +6,13 @@
 
 #include <tbb/global_control.h>
 
+#include "command_line.h"
 #include "commands.h"
+#include "mscale/app/igss_store.h"
 #include "mscale/core/error.h"
 #include "mscale/igss/pipeline.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
-#include "command_line.h"
 #include "output_claim.h"
 
 namespace mscale::cli {
@@ -73,7 +74,7 @@ int cmdIgss(int argc, char** argv) {
   info.config = opt.toToml();
   info.input = input;
   info.pointCount = mesh.size();
-  igss::writeIgssStore(output, info, mesh, run);
+  app::writeIgssStore(output, info, mesh, run);
   if (!opt.quiet) {
     const auto& s = run.space;
     std::printf("igss: %zu vertices, %zu faces, %zu saved scales (t %.4g .. %.4g), flow %.2f s (%.3f s per step)\n",

@@ -1,11 +1,11 @@
 // mscale info FILE: what a scan holds (format, counts, bounds, attributes, spacing).
 #include <cstdio>
 
+#include "command_line.h"
 #include "commands.h"
 #include "mscale/core/json_writer.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/spatial/spacing.h"
-#include "command_line.h"
 
 namespace mscale::cli {
 

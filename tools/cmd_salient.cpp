@@ -7,13 +7,14 @@
 
 #include <tbb/global_control.h>
 
+#include "command_line.h"
 #include "commands.h"
+#include "large_allocations.h"
+#include "mscale/app/salient_outputs.h"
 #include "mscale/core/error.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/salient/pipeline.h"
 #include "mscale/salient/surface_descriptors.h"
-#include "command_line.h"
-#include "large_allocations.h"
 #include "output_claim.h"
 
 namespace mscale::cli {
@@ -115,7 +116,7 @@ int cmdSalient(int argc, char** argv) {
   info.config = used.toToml();
   info.input = input;
   info.pointCount = mesh.size();
-  salient::writeSalientOutputs(dir, info, mesh, run, opt);
+  app::writeSalientOutputs(dir, info, mesh, run, opt);
   if (!opt.quiet) {
     std::printf("salient: visibility from %zu viewpoints %.2f s\n", opt.viewpoints, run.visibilitySeconds);
     for (size_t s = 0; s < run.scales.size(); ++s) {

@@ -2,13 +2,14 @@
 // simplification, weighted by the IGSS saliency (seed 000 §4.1, Eq. 20).
 #include <cstdio>
 
+#include "command_line.h"
 #include "commands.h"
+#include "mscale/app/igss_store.h"
 #include "mscale/core/error.h"
-#include "mscale/igss/igss_store.h"
+#include "mscale/igss/saliency.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/simplify/quadric_simplify.h"
-#include "command_line.h"
 #include "output_claim.h"
 
 namespace mscale::cli {
@@ -48,7 +49,7 @@ int cmdSimplify(int argc, char** argv) {
   const mesh::SurfaceMesh m(p.size(), p.faces, input, mesh::SurfaceMesh::Isolated::Ignore);
   simplify::SimplifyOptions opt;
   opt.targetFaces = size_t(F);
-  if (o.has("saliency")) opt.vertexWeights = igss::simplificationWeights(igss::readSaliency(o.get("saliency"), p.size()), lambda);
+  if (o.has("saliency")) opt.vertexWeights = igss::simplificationWeights(app::readSaliency(o.get("saliency"), p.size()), lambda);
   const auto r = simplify::simplifyByQuadrics(p.positions, m, opt);
   PointSet out;
   out.positions = r.positions;

@@ -3,11 +3,11 @@
 #include <cctype>
 #include <cstdio>
 
+#include "command_line.h"
 #include "commands.h"
 #include "mscale/core/error.h"
 #include "mscale/core/units.h"
 #include "mscale/synth/shapes.h"
-#include "command_line.h"
 
 namespace mscale::cli {
 

@@ -2,10 +2,19 @@
 #pragma once
 #include <string>
 
+#include <vector>
+
 #include "mscale/igss/igss_params.h"
-#include "mscale/igss/igss_store.h"
 
 namespace mscale::igss {
+
+struct IgssRun {
+  ScaleSpace space;
+  std::vector<Keypoint> keypoints;
+  std::vector<double> saliency;
+  std::string scheme;          // "implicit" or "explicit"
+  size_t partitions = 1;
+};
 
 /// `mesh` must carry faces; its connectivity is validated (SurfaceMesh, isolated vertices
 /// ignored), and InputError names `source` and the face or vertex when it is not a manifold.
