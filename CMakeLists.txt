@@ -174,6 +174,7 @@ mscale_module(multiscale
     pertinent_scales.cpp
     projection.cpp
     region.cpp
+    scale_cluster_params.cpp
     scale_clusters.cpp
   PUBLIC mscale_fit mscale_engine mscale_plot TBB::tbb)
 

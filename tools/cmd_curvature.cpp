@@ -10,6 +10,7 @@
 #include "large_allocations.h"
 #include "mscale/app/curvature_store.h"
 #include "mscale/core/error.h"
+#include "mscale/core/param_text.h"
 #include "mscale/core/progress.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
@@ -17,7 +18,16 @@
 
 namespace mscale::cli {
 
+namespace {
+std::string radiiList(const std::vector<double>& radii) {
+  std::string s;
+  for (double r : radii) s += (s.empty() ? "" : ",") + shortestNumber(r);
+  return s;
+}
+}  // namespace
+
 CommandLine curvatureCommandLine() {
+  const volume::CurvatureOptions d;  // the defaults shown are the library's
   CommandLine o("curvature", "IN -o OUT.h5 [--radii r1,r2,...] [--absolute]",
             "Integral invariants (seed 001 §3.1): for each vertex (or point) and each radius r, the volume and\n"
             "covariance of the ball B_r(vertex) intersected with the solid give k1 >= k2, their directions,\n"
@@ -32,10 +42,11 @@ CommandLine curvatureCommandLine() {
             "--field k1,k2,mean --scale r` writes the mesh with the curvatures at radius index r.");
   o.positional("IN", "a closed or open triangle mesh (PLY, OBJ, OFF), or an oriented point cloud")
       .value("output", "OUT", "output .h5 (-o)")
-      .value("radii", "LIST", "comma-separated ball radii", "0.03,0.1")
+      .value("radii", "LIST", "comma-separated ball radii", radiiList(d.radii))
       .flag("absolute", "radii in the input's length unit instead of the unit box")
-      .value("voxels-per-radius", "N", "lattice rows per radius (spacing r / N)", "32")
-      .value("engine", "NAME", "columns (exact rows) or vdb (OpenVDB level set, voxel sums: a slow cross-check)", "columns")
+      .value("voxels-per-radius", "N", "lattice rows per radius (spacing r / N)", shortestNumber(d.voxelsPerRadius))
+      .value("engine", "NAME", "columns (exact rows) or vdb (OpenVDB level set, voxel sums: a slow cross-check)", d.engineName())
+      .configFlag(volume::CurvatureOptions::kTable)
       .value("threads", "N", "worker threads (0: all cores)", "0")
       .flag("quiet", "no progress line");
   return o;
@@ -46,11 +57,13 @@ int cmdCurvature(int argc, char** argv) {
   CommandLine o = curvatureCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT.h5 is required");
-  volume::CurvatureOptions opt;
-  opt.radii = o.getPositiveList("radii");
-  opt.normalisedRadii = !o.on("absolute");  // radii past the unit box: refused by the library
-  opt.voxelsPerRadius = o.getDouble("voxels-per-radius");
-  opt.engine = volume::CurvatureOptions::parseEngine(o.get("engine"));
+  // Values: a flag the user gave, else the --config file's [curvature] table, else the default.
+  volume::CurvatureOptions opt = o.has("config") ? volume::CurvatureOptions::fromConfig(volume::CurvatureOptions::loadConfig(o.get("config")))
+                                                 : volume::CurvatureOptions();
+  if (o.given("radii")) opt.radii = o.getPositiveList("radii");
+  if (o.on("absolute")) opt.normalisedRadii = false;  // radii past the unit box: refused by the library
+  if (o.given("voxels-per-radius")) opt.voxelsPerRadius = o.getDouble("voxels-per-radius");
+  if (o.given("engine")) opt.engine = volume::CurvatureOptions::parseEngine(o.get("engine"));
   opt.validate();
   const long long threads = o.getInt("threads");
   if (threads < 0) throw UsageError("--threads must be >= 0");
@@ -58,7 +71,7 @@ int cmdCurvature(int argc, char** argv) {
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
   const std::string input = o.get("IN"), output = o.get("output");
   requireExtension("-o", output, ".h5", "an HDF5 store");
-  const auto claim = claimOutputs({{"-o", output}}, {input});
+  const auto claim = claimOutputs({{"-o", output}}, {input, o.get("config")});
   const PointSet mesh = io::readScan(input);
   Progress progress("curvature", opt.radii.size(), "radii", o.on("quiet"));
   size_t reported = 0;

@@ -18,6 +18,7 @@ void printScales(const multiscale::Analysis& a, const multiscale::RegionScales& 
 multiscale::ScaleClusterParams clusterParams(const CommandLine& o);
 
 CommandLine editCommandLine() {
+  const multiscale::ScaleClusterParams d;  // the defaults shown are the library's
   CommandLine o("edit", "FILE.h5 (--gains g0,...,gk | --levels a0,...,aL-1) [--roi ROI [--falloff W]] -o OUT.ply",
             "Edits the surface features of an analyze output with an equalizer (seed 002 §5): each gain g_b\n"
             "scales the displacement levels of band b (b_0 = coarsest), and the points are rebuilt by Eq. 3,\n"
@@ -37,8 +38,9 @@ CommandLine editCommandLine() {
       .value("roi", "ROI", "region where the edit applies (see `mscale scales --help`); default everywhere")
       .value("falloff", "W", "distance over which a local edit fades out (default: the coarsest scale)")
       .value("h5", "FILE.h5", "also write the edited points as an HDF5 store")
-      .value("k-max", "K", "largest number of scales searched when detecting the bands", "7")
-      .value("seed", "S", "k-means++ seed when detecting the bands", "1")
+      .value("k-max", "K", "largest number of scales searched when detecting the bands", std::to_string(d.kMax))
+      .value("seed", "S", "k-means++ seed when detecting the bands", std::to_string(d.seed))
+      .configFlag("edit")
       .flag("no-normals", "do not recompute normals")
       .flag("quiet", "print nothing");
   return o;
@@ -55,7 +57,8 @@ int cmdEdit(int argc, char** argv) {
   if (o.has("h5")) requireExtension("--h5", o.get("h5"), ".h5", "an HDF5 store");
   std::vector<std::pair<std::string, std::string>> outputs{{"-o", o.get("output")}};
   if (o.has("h5")) outputs.emplace_back("--h5", o.get("h5"));
-  const auto claim = claimOutputs(outputs, {o.get("FILE"), o.get("bands"), regionFile(o.get("roi"))});
+  const auto cluster = clusterParams(o);  // a bad --config is refused before any work
+  const auto claim = claimOutputs(outputs, {o.get("FILE"), o.get("bands"), regionFile(o.get("roi")), o.get("config")});
   const auto a = app::openAnalysis(o.get("FILE"));
   multiscale::EditRequest q;
   q.region = multiscale::Region::parse(o.has("roi") ? o.get("roi") : "");
@@ -70,7 +73,7 @@ int cmdEdit(int argc, char** argv) {
     if (o.has("bands")) {
       q.bands = multiscale::readBandsJson(o.get("bands"));
     } else {
-      const auto r = app::regionScales(a, q.region, clusterParams(o));
+      const auto r = app::regionScales(a, q.region, cluster);
       if (!o.on("quiet")) printScales(a, r, stdout);
       q.bands = r.clusters.bands;
     }

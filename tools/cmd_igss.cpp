@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "mscale/app/igss_store.h"
 #include "mscale/core/error.h"
+#include "mscale/core/param_text.h"
 #include "mscale/igss/pipeline.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
@@ -18,6 +19,7 @@
 namespace mscale::cli {
 
 CommandLine igssCommandLine() {
+  const igss::IgssOptions d;  // the defaults shown are the library's
   CommandLine o("igss", "MESH -o OUT.h5 [--steps N] [--dt D] [--save-every S] [--partitions P]",
             "Intrinsic geometric scale space (seed 000): the circle-packing metric of the mesh (bounded\n"
             "least-squares radii), the discrete Ricci flow du/dt = K_hat - K with the boundary fixed (K_hat = 0\n"
@@ -28,14 +30,16 @@ CommandLine igssCommandLine() {
             "--field saliency` and `--field keypoints` write PLYs for MeshLab and CloudCompare.");
   o.positional("MESH", "a triangle mesh (PLY, OBJ, OFF)")
       .value("output", "OUT", "output .h5 (-o)")
-      .value("steps", "N", "flow steps", "200")
-      .value("dt", "D", "flow time per step", "0.01")
-      .value("save-every", "S", "save every S-th step (step 0 is always saved)", "5")
-      .value("partitions", "P", "partitioned parallel flow over P METIS parts (1: sequential solver)", "1")
-      .value("scheme", "NAME", "implicit (linearly implicit Euler) or explicit (Algorithm 1 as printed)", "implicit")
-      .value("min-t", "T", "keypoints below this flow time are noise (seed 000 §4.2)", "0.005")
+      .value("steps", "N", "flow steps", std::to_string(d.flow.steps))
+      .value("dt", "D", "flow time per step", shortestNumber(d.flow.dt))
+      .value("save-every", "S", "save every S-th step (step 0 is always saved)", std::to_string(d.flow.saveEvery))
+      .value("partitions", "P", "partitioned parallel flow over P METIS parts (1: sequential solver)",
+             std::to_string(d.flow.partitions))
+      .value("scheme", "NAME", "implicit (linearly implicit Euler) or explicit (Algorithm 1 as printed)", d.schemeName())
+      .value("min-t", "T", "keypoints below this flow time are noise (seed 000 §4.2)", shortestNumber(d.keypoints.minT))
       .value("min-response", "R", "keypoints with |t Laplacian(K)| at or below R are dropped (feature strength, §3.2)",
-             "1e-9")
+             shortestNumber(d.keypoints.minResponse))
+      .configFlag(igss::IgssOptions::kTable)
       .value("threads", "N", "worker threads (0: all cores)", "0")
       .flag("quiet", "no progress line");
   return o;
@@ -45,28 +49,32 @@ int cmdIgss(int argc, char** argv) {
   CommandLine o = igssCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT.h5 is required");
-  igss::IgssOptions opt;
-  const long long steps = o.getInt("steps"), save = o.getInt("save-every"), parts = o.getInt("partitions");
+  // Values: a flag the user gave, else the --config file's [igss] table, else the default.
+  igss::IgssOptions opt = o.has("config") ? igss::IgssOptions::fromConfig(igss::IgssOptions::loadConfig(o.get("config")))
+                                          : igss::IgssOptions();
+  // Counts below their least value are refused here: as size_t they would wrap before validate().
+  auto count = [&](const char* name, long long least, const char* message, size_t& into) {
+    if (!o.given(name)) return;
+    const long long v = o.getInt(name);
+    if (v < least) throw UsageError(message);
+    into = size_t(v);
+  };
+  count("steps", 2, "--steps must be >= 2", opt.flow.steps);
+  count("save-every", 1, "--save-every must be in [1, --steps]", opt.flow.saveEvery);
+  count("partitions", 1, "--partitions must be in [1, 1024]", opt.flow.partitions);
   const long long threads = o.getInt("threads");
-  // Counts below 1 are refused here: as size_t they would wrap before validate() sees them.
-  if (steps < 2) throw UsageError("--steps must be >= 2");
-  if (save < 1) throw UsageError("--save-every must be in [1, --steps]");
-  if (parts < 1) throw UsageError("--partitions must be in [1, 1024]");
   if (threads < 0) throw UsageError("--threads must be >= 0");
-  opt.flow.steps = size_t(steps);
-  opt.flow.saveEvery = size_t(save);
-  opt.flow.partitions = size_t(parts);
-  opt.flow.dt = o.getDouble("dt");
-  opt.flow.scheme = igss::IgssOptions::parseScheme(o.get("scheme"));
-  opt.keypoints.minT = o.getDouble("min-t");
-  opt.keypoints.minResponse = o.getDouble("min-response");
+  if (o.given("dt")) opt.flow.dt = o.getDouble("dt");
+  if (o.given("scheme")) opt.flow.scheme = igss::IgssOptions::parseScheme(o.get("scheme"));
+  if (o.given("min-t")) opt.keypoints.minT = o.getDouble("min-t");
+  if (o.given("min-response")) opt.keypoints.minResponse = o.getDouble("min-response");
   opt.validate();
   opt.quiet = o.on("quiet");
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
   const std::string input = o.get("MESH"), output = o.get("output");
   requireExtension("-o", output, ".h5", "an HDF5 store");
-  const auto claim = claimOutputs({{"-o", output}}, {input});
+  const auto claim = claimOutputs({{"-o", output}}, {input, o.get("config")});
   const PointSet mesh = io::readScan(input);
   const igss::IgssRun run = igss::runIgss(mesh, input, opt);
   io::StoreInfo info;

@@ -40,17 +40,26 @@ void printScales(const multiscale::Analysis& a, const multiscale::RegionScales& 
 }
 
 multiscale::ScaleClusterParams clusterParams(const CommandLine& o) {
-  multiscale::ScaleClusterParams p;
-  const long long k = o.getInt("k-max");
-  if (k < 1 || k > 20) throw UsageError("--k-max must be in [1, 20]");
-  p.kMax = int(k);
-  const long long seed = o.getInt("seed");
-  if (seed < 0) throw UsageError("--seed must be >= 0");
-  p.seed = uint64_t(seed);
+  // Values: a flag the user gave, else the --config file's table ([scales] or [edit]), else the default.
+  multiscale::ScaleClusterParams p =
+      o.has("config") ? multiscale::ScaleClusterParams::fromConfig(multiscale::ScaleClusterParams::loadConfig(o.get("config"), o.command()))
+                      : multiscale::ScaleClusterParams();
+  if (o.given("k-max")) {
+    const long long k = o.getInt("k-max");
+    if (k < 1 || k > 20) throw UsageError("--k-max must be in [1, 20]");
+    p.kMax = int(k);
+  }
+  if (o.given("seed")) {
+    const long long seed = o.getInt("seed");
+    if (seed < 0) throw UsageError("--seed must be >= 0");
+    p.seed = uint64_t(seed);
+  }
+  p.validate();
   return p;
 }
 
 CommandLine scalesCommandLine() {
+  const multiscale::ScaleClusterParams d;  // the defaults shown are the library's
   CommandLine o("scales", "FILE.h5 [--roi ROI] [--json FILE] [--plot FILE.png|.svg|.pdf]",
             "Pertinent scales of a region (seed 002 §4.3): the pertinence beta of the region's points summed\n"
             "per level (Eq. 6), weighted k-means++ on the scale axis for k = 1..k_max (Eq. 7), and k chosen\n"
@@ -63,8 +72,9 @@ CommandLine scalesCommandLine() {
       .value("roi", "ROI", "region of interest (default: the whole cloud)")
       .value("json", "FILE", "write the result as JSON")
       .value("plot", "FILE", "write the figure (beta and median nu against t, bands, scales; alpha_k) as .png, .svg or .pdf")
-      .value("k-max", "K", "largest number of scales searched (seed 002: 7)", "7")
-      .value("seed", "S", "k-means++ seed: the same seed, the same result", "1")
+      .value("k-max", "K", "largest number of scales searched (seed 002: 7)", std::to_string(d.kMax))
+      .value("seed", "S", "k-means++ seed: the same seed, the same result", std::to_string(d.seed))
+      .configFlag("scales")
       .flag("quiet", "print nothing");
   return o;
 }
@@ -83,7 +93,7 @@ int cmdScales(int argc, char** argv) {
   std::vector<std::pair<std::string, std::string>> outputs;
   if (o.has("json")) outputs.emplace_back("--json", o.get("json"));
   if (o.has("plot")) outputs.emplace_back("--plot", o.get("plot"));
-  const auto claim = claimOutputs(outputs, {o.get("FILE"), regionFile(o.get("roi"))});
+  const auto claim = claimOutputs(outputs, {o.get("FILE"), regionFile(o.get("roi")), o.get("config")});
   const auto roi = multiscale::Region::parse(o.has("roi") ? o.get("roi") : "");
   const auto a = app::openAnalysis(o.get("FILE"));
   const auto r = app::regionScales(a, roi, params);

@@ -1,12 +1,22 @@
-// The CLI's --help against its parser: every option CLI11 accepts is in the subcommand's --help
-// with its help text and default, and mscale --help lists every subcommand (issue 15 §3).
+// The CLI's --help against its parser (every option CLI11 accepts is in the subcommand's --help
+// with its help text and default; mscale --help lists every subcommand), and configs/*.toml
+// against the typed parameters (issue 15 §3).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <set>
 #include <sstream>
 
 #include "commands.h"
+#include "mscale/core/error.h"
+#include "mscale/fit/normal_params.h"
+#include "mscale/igss/igss_params.h"
+#include "mscale/io/hdf5_store.h"
+#include "mscale/multiscale/analyze_params.h"
+#include "mscale/multiscale/scale_cluster_params.h"
+#include "mscale/salient/salient_params.h"
 #include "support/test_support.h"
+#include "mscale/volume/curvature_params.h"
 
 using namespace mscale;
 
@@ -82,4 +92,105 @@ TEST(Cli, TopLevelHelpListsExactlyTheSubcommands) {
   while (std::getline(in, line) && !line.empty()) listed.insert(line.substr(2, line.find(' ', 2) - 2));
   for (const auto& c : cli::allCommandLines()) parsed.insert(c.command());
   EXPECT_EQ(listed, parsed);
+}
+
+// --- configs/<table>.toml: every parameter with its default (DESIGN §6) ---
+
+namespace {
+std::string configPath(const std::string& table) { return std::string(MSCALE_SOURCE_DIR) + "/configs/" + table + ".toml"; }
+
+/// Every key of `keys` (comma-separated) is set in the file: "key = " at the start of a line.
+void expectEveryKeySet(const std::string& table, const std::string& keys) {
+  const std::string text = "\n" + test::readText(configPath(table));
+  for (size_t a = 0; a < keys.size();) {
+    size_t b = keys.find(',', a);
+    if (b == std::string::npos) b = keys.size();
+    const std::string key = keys.substr(a, b - a);
+    EXPECT_NE(text.find("\n" + key + " = "), std::string::npos) << "configs/" << table << ".toml does not set " << key;
+    a = b + 1;
+  }
+}
+}  // namespace
+
+TEST(Configs, EachFileParsesToExactlyTheDefaults) {
+  using namespace mscale;
+  EXPECT_TRUE(fit::NormalParams::fromConfig(fit::NormalParams::loadConfig(configPath("normals"))) == fit::NormalParams());
+  EXPECT_TRUE(multiscale::AnalyzeParams::fromConfig(multiscale::AnalyzeParams::loadConfig(configPath("analyze"))) ==
+              multiscale::AnalyzeParams());
+  EXPECT_TRUE(salient::SalientOptions::fromConfig(salient::SalientOptions::loadConfig(configPath("salient"))) ==
+              salient::SalientOptions());
+  EXPECT_TRUE(volume::CurvatureOptions::fromConfig(volume::CurvatureOptions::loadConfig(configPath("curvature"))) ==
+              volume::CurvatureOptions());
+  EXPECT_TRUE(igss::IgssOptions::fromConfig(igss::IgssOptions::loadConfig(configPath("igss"))) == igss::IgssOptions());
+  for (const char* table : {"scales", "edit"})
+    EXPECT_TRUE(multiscale::ScaleClusterParams::fromConfig(multiscale::ScaleClusterParams::loadConfig(configPath(table), table)) ==
+                multiscale::ScaleClusterParams())
+        << table;
+  expectEveryKeySet("normals", fit::NormalParams::configKeys());
+  expectEveryKeySet("analyze", multiscale::AnalyzeParams::configKeys());
+  expectEveryKeySet("salient", salient::SalientOptions::configKeys());
+  expectEveryKeySet("curvature", volume::CurvatureOptions::configKeys());
+  expectEveryKeySet("igss", igss::IgssOptions::configKeys());
+  expectEveryKeySet("scales", multiscale::ScaleClusterParams::configKeys());
+  expectEveryKeySet("edit", multiscale::ScaleClusterParams::configKeys());
+}
+
+TEST(Configs, AChangedValueIsReadAndTheStoredTableReadsBackTheSame) {
+  using namespace mscale;
+  const auto dir = test::tempDir("configs");
+  test::writeText(dir + "/c.toml", "[curvature]\nradii = [0.2, 0.05]\nabsolute = true\nvoxels_per_radius = 12\nengine = \"vdb\"\n");
+  const auto c = volume::CurvatureOptions::fromConfig(volume::CurvatureOptions::loadConfig(dir + "/c.toml"));
+  EXPECT_EQ(c.radii, (std::vector<double>{0.2, 0.05}));
+  EXPECT_FALSE(c.normalisedRadii);
+  EXPECT_EQ(c.voxelsPerRadius, 12);
+  EXPECT_EQ(c.engine, volume::CurvatureOptions::Engine::OpenVdb);
+  // toToml() is a --config that gives the same parameters back.
+  test::writeText(dir + "/back.toml", c.toToml());
+  EXPECT_TRUE(volume::CurvatureOptions::fromConfig(volume::CurvatureOptions::loadConfig(dir + "/back.toml")) == c);
+  igss::IgssOptions g;
+  g.flow.steps = 40, g.flow.dt = 1e-7, g.flow.scheme = ricci::TimeScheme::Explicit, g.keypoints.minT = 0.125;
+  test::writeText(dir + "/g.toml", g.toToml());
+  EXPECT_TRUE(igss::IgssOptions::fromConfig(igss::IgssOptions::loadConfig(dir + "/g.toml")) == g);
+  multiscale::AnalyzeParams a;
+  a.scales = 12, a.scaleMin = {0.5, false}, a.pertinence.HV = 3, a.projection.maxIterations = 4;
+  test::writeText(dir + "/a.toml", a.toToml());
+  EXPECT_TRUE(multiscale::AnalyzeParams::fromConfig(multiscale::AnalyzeParams::loadConfig(dir + "/a.toml")) == a);
+  // A fraction where a count is meant is refused, not cut.
+  test::writeText(dir + "/bad.toml", "[igss]\nsteps = 2.5\n");
+  EXPECT_THROW(igss::IgssOptions::fromConfig(igss::IgssOptions::loadConfig(dir + "/bad.toml")), UsageError);
+}
+
+TEST(Configs, EverySubcommandWithATableRefusesAnUnknownKeyNamingFileAndLine) {
+  const auto dir = test::tempDir("configs-unknown");
+  const std::string mesh = std::string(MSCALE_SOURCE_DIR) + "/tests/tools/icosphere.off";
+  // The subcommand, its table, and arguments that would run.
+  const std::vector<std::array<std::string, 2>> runs = {
+      {"normals", mesh + " -o " + dir + "/n.h5"},        {"analyze", mesh + " -o " + dir + "/a.h5"},
+      {"curvature", mesh + " -o " + dir + "/c.h5"},      {"igss", mesh + " -o " + dir + "/g.h5"},
+      {"salient", mesh + " -o " + dir + "/s"},           {"scales", dir + "/none.h5"},
+      {"edit", dir + "/none.h5 --gains 1 -o " + dir + "/e.ply"}};
+  for (const auto& [command, args] : runs) {
+    SCOPED_TRACE(command);
+    const std::string path = dir + "/" + command + ".toml";
+    test::writeText(path, "# a comment\n[" + command + "]\n\nnot_a_key = 1\n");
+    const auto r = test::runMscale(command + " " + args + " --config " + path + " --quiet");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("line 4"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("unknown key 'not_a_key'"), std::string::npos) << r.err;
+    // Its own file from configs/ is taken (the run itself may then fail on its input).
+    EXPECT_EQ(test::runMscale(command + " --config " + configPath(command) + " --help").exitCode, 0);
+  }
+}
+
+TEST(Configs, FlagsOverrideTheFileAndTheOutputStoresTheValuesUsed) {
+  const auto dir = test::tempDir("configs-override");
+  const std::string mesh = std::string(MSCALE_SOURCE_DIR) + "/tests/tools/icosphere.off";
+  test::writeText(dir + "/g.toml", "[igss]\nsteps = 8\nsave_every = 2\nmin_t = 0.125\n");
+  ASSERT_EQ(test::runMscale("igss " + mesh + " -o " + dir + "/g.h5 --config " + dir + "/g.toml --steps 12 --quiet").exitCode, 0);
+  const std::string config = mscale::io::StoreReader(dir + "/g.h5").stringAttribute("/", "config");
+  EXPECT_NE(config.find("\nsteps = 12\n"), std::string::npos) << config;       // the flag
+  EXPECT_NE(config.find("\nsave_every = 2\n"), std::string::npos) << config;   // the file
+  EXPECT_NE(config.find("\nmin_t = 0.125\n"), std::string::npos) << config;    // the file
+  EXPECT_NE(config.find("\ndt = 0.01"), std::string::npos) << config;          // the default
 }

@@ -96,7 +96,7 @@ Config Config::load(const std::string& path, const std::string& table, const std
   }
   c.impl_->table = *t;
   const std::string list = "," + known + ",";
-  for (const auto& [k, v] : c.impl_->table) {
+  for (const auto& [k, v] : *t) {  // the parsed table: a copy has no source lines
     if (list.find("," + std::string(k.str()) + ",") == std::string::npos)
       throw InputError(path, "line " + std::to_string(v.source().begin.line) + ": [" + table + "] has an unknown key '" +
                                  std::string(k.str()) + "' (known: " + known + ")");

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "mscale/multiscale/scale_cluster_params.h"
+
 namespace mscale::multiscale {
 
 /// A range of decomposition levels [first, last] (level 0 = coarsest); empty when first > last.
@@ -21,26 +23,6 @@ struct ScaleClusters {
   std::vector<double> alpha;        // alpha[k - 1] = s_k / s_{k-1}, alpha_1 = 1 (k = 1 has no predecessor)
   std::vector<double> pham;         // pham[k - 1] = f(k) = alpha_k / ((k-1)/k)^2, f(1) = 1 (REFERENCE §e)
   std::vector<int> cluster;         // per level: its cluster (0 = the coarsest centre c_1) for the chosen k
-};
-
-struct ScaleClusterParams {
-  int kMax = 7;               // seed 002 §4.3
-  uint64_t seed = 1;          // k-means++ draws: the same seed, the same result
-  int restarts = 10;          // k-means++ runs per k; the lowest s_k is kept
-  double noStructure = 0.85;  // Pham et al.: f(k) < 0.85 marks cluster structure
-  /// Cluster log t_l rather than t_l (an mscale choice; seed 002 Eq. 7 writes t_l): the levels
-  /// are spread logarithmically and features sit at scale ratios, so on the linear axis the
-  /// fine features crowd together near 0 and merge (three plane waves at ratios of 3 give
-  /// k = 2 linear, k = 3 logarithmic). Centres are then weighted geometric means.
-  bool logAxis = true;
-  /// Total beta at or below which the region has no pertinent structure (k = 0). Pertinence is
-  /// dimensionless and a pair weighs at most H_V, so clusterRegion sets 1e-9 per region point:
-  /// a noiseless sphere, whose nu is rounding noise, sums to about 1e-17 per point.
-  double negligibleMass = 0;
-  /// s_k at or below degenerate x s_1 is no distortion left to reduce: every weighted level is
-  /// (to rounding) a centre of its own, and alpha_k = s_k / s_{k-1} measures rounding, not
-  /// structure. k is searched only up to the last k with s_k above it.
-  double degenerate = 1e-9;
 };
 
 /// Eq. 6 to 8 over the scales t (on the axis of params.logAxis) (decreasing, /scales/t) and the accumulated pertinence beta_l.

@@ -1,6 +1,5 @@
 #include "mscale/volume/curvature_params.h"
 
-#include <charconv>
 #include <cmath>
 
 #include "mscale/core/error.h"
@@ -36,11 +35,7 @@ void CurvatureOptions::validate() const {
 
 std::string radiiToml(const std::vector<double>& radii) {
   std::string s = "[";
-  for (size_t i = 0; i < radii.size(); ++i) {
-    char b[32];
-    const auto end = std::to_chars(b, b + sizeof b, radii[i]).ptr;  // shortest round trip
-    s += (i ? "," : "") + std::string(b, end);
-  }
+  for (size_t i = 0; i < radii.size(); ++i) s += (i ? "," : "") + shortestNumber(radii[i]);
   return s + "]";
 }
 
