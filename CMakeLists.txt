@@ -209,6 +209,7 @@ mscale_module(igss
 mscale_module(simplify
   SOURCES
     quadric_simplify.cpp
+    simplify_params.cpp
   PUBLIC mscale_mesh)
 
 # OpenVDB stays private to volume (DESIGN §1).

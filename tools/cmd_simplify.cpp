@@ -6,10 +6,12 @@
 #include "commands.h"
 #include "mscale/app/igss_store.h"
 #include "mscale/core/error.h"
+#include "mscale/core/param_text.h"
 #include "mscale/igss/saliency.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/simplify/quadric_simplify.h"
+#include "mscale/simplify/simplify_params.h"
 #include "output_claim.h"
 
 namespace mscale::cli {
@@ -25,7 +27,8 @@ CommandLine simplifyCommandLine() {
       .value("output", "OUT", "output .ply (-o)")
       .value("faces", "F", "face budget")
       .value("saliency", "FILE", "an `mscale igss` output of MESH")
-      .value("lambda", "L", "saliency amplification lambda", "100")
+      .value("lambda", "L", "saliency amplification lambda", shortestNumber(simplify::SimplifyParams().lambda))
+      .configFlag(simplify::SimplifyParams::kTable)
       .flag("plain", "plain QSlim (no saliency)")
       .flag("quiet", "print nothing");
   return o;
@@ -35,21 +38,26 @@ int cmdSimplify(int argc, char** argv) {
   CommandLine o = simplifyCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT.ply is required");
-  if (!o.has("faces")) throw UsageError("--faces F is required");
   if (o.has("saliency") == o.on("plain")) throw UsageError("give exactly one of --saliency FILE and --plain");
-  const long long F = o.getInt("faces");
-  if (F < 4) throw UsageError("--faces must be >= 4");
-  const double lambda = o.getDouble("lambda");
-  if (!(lambda >= 0)) throw UsageError("--lambda must be >= 0");
+  // Values: a flag the user gave, else the --config file's [simplify] table, else the default.
+  simplify::SimplifyParams params = o.has("config") ? simplify::SimplifyParams::fromConfig(simplify::SimplifyParams::loadConfig(o.get("config")))
+                                                    : simplify::SimplifyParams();
+  if (o.given("faces")) {
+    const long long F = o.getInt("faces");
+    if (F < 4) throw UsageError("--faces must be >= 4");
+    params.faces = size_t(F);
+  }
+  if (o.given("lambda")) params.lambda = o.getDouble("lambda");
+  params.validate();
   const std::string input = o.get("MESH"), output = o.get("output");
   requireExtension("-o", output, ".ply", "a PLY mesh");
-  const auto claim = claimOutputs({{"-o", output}}, {input, o.get("saliency")});
+  const auto claim = claimOutputs({{"-o", output}}, {input, o.get("saliency"), o.get("config")});
   const PointSet p = io::readScan(input);
   if (p.faces.empty()) throw InputError(input, "no faces: `mscale simplify` needs a triangle mesh");
   const mesh::SurfaceMesh m(p.size(), p.faces, input, mesh::SurfaceMesh::Isolated::Ignore);
   simplify::SimplifyOptions opt;
-  opt.targetFaces = size_t(F);
-  if (o.has("saliency")) opt.vertexWeights = igss::simplificationWeights(app::readSaliency(o.get("saliency"), p.size()), lambda);
+  opt.targetFaces = params.faces;
+  if (o.has("saliency")) opt.vertexWeights = igss::simplificationWeights(app::readSaliency(o.get("saliency"), p.size()), params.lambda);
   const auto r = simplify::simplifyByQuadrics(p.positions, m, opt);
   PointSet out;
   out.positions = r.positions;

@@ -8,6 +8,7 @@
 #include "mscale/igss/pipeline.h"
 #include "mscale/mesh/surface_mesh.h"
 #include "mscale/simplify/quadric_simplify.h"
+#include "mscale/simplify/simplify_params.h"
 #include "mscale/volume/curvature.h"
 #include "points.h"
 #include "run.h"
@@ -112,12 +113,14 @@ py::tuple simplify(const py::object& vertices, const py::object& faces, size_t t
                    double lambda) {
   const PointSet mesh = meshOf(vertices, faces, py::none());
   if (mesh.faces.empty()) throw py::value_error("simplify needs faces: a triangle mesh");
-  if (targetFaces < 4) throw py::value_error("target_faces must be >= 4");
-  if (!(lambda >= 0)) throw py::value_error("lambda_ must be >= 0");
+  simplify::SimplifyParams params;
+  params.faces = targetFaces, params.lambda = lambda;
+  if (targetFaces < 4) throw py::value_error("target_faces must be >= 4");  // 0 is no "missing --faces" here
+  params.validate();  // the CLI's checks and messages
   simplify::SimplifyOptions opt;
-  opt.targetFaces = targetFaces;
+  opt.targetFaces = params.faces;
   if (!saliency.is_none())
-    opt.vertexWeights = igss::simplificationWeights(column<double>(saliency, mesh.size(), "saliency"), lambda);
+    opt.vertexWeights = igss::simplificationWeights(column<double>(saliency, mesh.size(), "saliency"), params.lambda);
   simplify::SimplifyResult r;
   {
     py::gil_scoped_release release;

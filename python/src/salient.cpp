@@ -51,18 +51,12 @@ py::dict salientOf(const py::object& vertices, const py::object& faces, const st
   PointSet mesh = pointSet(vertices, py::none(), "vertices");
   mesh.faces = triangles(faces, mesh.size());
   salient::SalientOptions opt;
-  if (radii.empty()) throw py::value_error("radii: give at least one radius");
-  for (double r : radii)
-    if (!(r > 0)) throw py::value_error("radii must be > 0");
   opt.curvature.radii = radii;
   opt.curvature.normalisedRadii = !absolute;
-  if (curvature != "gaussian" && curvature != "principal")
-    throw py::value_error("curvature must be 'gaussian' or 'principal'");
-  opt.descriptors.curvature =
-      curvature == "gaussian" ? salient::CurvatureFunction::AbsGaussian : salient::CurvatureFunction::MaxAbsPrincipal;
-  if (viewpoints < 1 || viewpoints > 100000) throw py::value_error("viewpoints must be in [1, 100000]");
+  opt.descriptors.curvature = salient::SalientOptions::parseCurvatureFunction(curvature);
   opt.viewpoints = viewpoints;
   opt.up = salient::parseUpAxis(up);
+  opt.validate();  // the CLI's checks and messages
   opt.quiet = true;
   salient::SalientRun run;
   runReleased(threads, progress, [&] { run = salient::runSalient(mesh, "the arrays", opt); });

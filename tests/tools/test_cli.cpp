@@ -15,6 +15,7 @@
 #include "mscale/multiscale/analyze_params.h"
 #include "mscale/multiscale/scale_cluster_params.h"
 #include "mscale/salient/salient_params.h"
+#include "mscale/simplify/simplify_params.h"
 #include "support/test_support.h"
 #include "mscale/volume/curvature_params.h"
 
@@ -126,6 +127,9 @@ TEST(Configs, EachFileParsesToExactlyTheDefaults) {
     EXPECT_TRUE(multiscale::ScaleClusterParams::fromConfig(multiscale::ScaleClusterParams::loadConfig(configPath(table), table)) ==
                 multiscale::ScaleClusterParams())
         << table;
+  EXPECT_TRUE(simplify::SimplifyParams::fromConfig(simplify::SimplifyParams::loadConfig(configPath("simplify"))) ==
+              simplify::SimplifyParams());
+  expectEveryKeySet("simplify", simplify::SimplifyParams::configKeys());
   expectEveryKeySet("normals", fit::NormalParams::configKeys());
   expectEveryKeySet("analyze", multiscale::AnalyzeParams::configKeys());
   expectEveryKeySet("salient", salient::SalientOptions::configKeys());
@@ -168,7 +172,8 @@ TEST(Configs, EverySubcommandWithATableRefusesAnUnknownKeyNamingFileAndLine) {
       {"normals", mesh + " -o " + dir + "/n.h5"},        {"analyze", mesh + " -o " + dir + "/a.h5"},
       {"curvature", mesh + " -o " + dir + "/c.h5"},      {"igss", mesh + " -o " + dir + "/g.h5"},
       {"salient", mesh + " -o " + dir + "/s"},           {"scales", dir + "/none.h5"},
-      {"edit", dir + "/none.h5 --gains 1 -o " + dir + "/e.ply"}};
+      {"edit", dir + "/none.h5 --gains 1 -o " + dir + "/e.ply"},
+      {"simplify", mesh + " --plain -o " + dir + "/m.ply"}};
   for (const auto& [command, args] : runs) {
     SCOPED_TRACE(command);
     const std::string path = dir + "/" + command + ".toml";

@@ -29,7 +29,7 @@ CurvatureOptions CurvatureOptions::fromConfig(const Config& c) {
 void CurvatureOptions::validate() const {
   if (radii.empty()) throw UsageError("--radii: give at least one radius");
   for (double r : radii)
-    if (!(r > 0) || !std::isfinite(r)) throw UsageError("--radii: '" + exactNumber(r) + "' is not a positive number");
+    if (!(r > 0) || !std::isfinite(r)) throw UsageError("--radii must be > 0 and finite (got " + shortestNumber(r) + ")");
   if (!(voxelsPerRadius >= 2 && voxelsPerRadius <= 256)) throw UsageError("--voxels-per-radius must be in [2, 256]");
 }
 
