@@ -151,6 +151,7 @@ target_compile_options(mscale_fit PRIVATE -fno-trapping-math)
 
 mscale_module(synth
   SOURCES
+    shape_params.cpp
     shapes.cpp
   PUBLIC mscale_io
   PRIVATE TBB::tbb)

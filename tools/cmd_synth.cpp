@@ -34,6 +34,7 @@ CommandLine synthCommandLine() {
       .value("dimple-depth", "H", "golfball: dimple depth", "0.01")
       .value("bump-amplitude", "A", "bumpy-sphere: relative bump amplitude", "0.05")
       .value("bump-frequency", "F", "bumpy-sphere: bump frequency", "6")
+      .configFlag(synth::ShapeParams::kTable)
       .flag("quiet", "no progress output");
   return o;
 }
@@ -42,29 +43,36 @@ int cmdSynth(int argc, char** argv) {
   CommandLine o = synthCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o FILE is required");
-  synth::ShapeParams p;
+  // Values: a flag the user gave, else the --config file's [synth] table, else the default.
+  synth::ShapeParams p = o.has("config") ? synth::ShapeParams::fromConfig(synth::ShapeParams::loadConfig(o.get("config")))
+                                         : synth::ShapeParams();
   p.shape = o.get("SHAPE");
-  const long long n = o.getInt("points");
-  if (n <= 0) throw UsageError("-n must be positive");
-  p.points = uint64_t(n);
-  p.noise = o.getDouble("noise");
-  p.seed = uint64_t(o.getInt("seed"));
-  const std::string sampling = o.get("sampling");
-  if (sampling == "uniform") p.sampling = synth::Sampling::Uniform;
-  else if (sampling == "jittered") p.sampling = synth::Sampling::Jittered;
-  else throw UsageError("--sampling must be uniform or jittered");
-  const auto off = parseDoubleList(o.get("offset"), "--offset", 3);
-  p.offset = {off[0], off[1], off[2]};
-  p.radius = o.getDouble("radius");
-  p.minorRadius = o.getDouble("minor-radius");
-  p.size = o.getDouble("size");
-  p.wavelengths = parseDoubleList(o.get("wavelengths"), "--wavelengths");
-  p.amplitudes = parseDoubleList(o.get("amplitudes"), "--amplitudes");
-  p.dimples = uint32_t(o.getInt("dimples"));
-  p.dimpleRadius = o.getDouble("dimple-radius");
-  p.dimpleDepth = o.getDouble("dimple-depth");
-  p.bumpAmplitude = o.getDouble("bump-amplitude");
-  p.bumpFrequency = o.getDouble("bump-frequency");
+  if (o.given("points")) {
+    const long long n = o.getInt("points");
+    if (n <= 0) throw UsageError("-n must be positive");
+    p.points = uint64_t(n);
+  }
+  if (o.given("noise")) p.noise = o.getDouble("noise");
+  if (o.given("seed")) p.seed = uint64_t(o.getInt("seed"));
+  if (o.given("sampling")) p.sampling = synth::ShapeParams::parseSampling(o.get("sampling"));
+  if (o.given("offset")) {
+    const auto off = parseDoubleList(o.get("offset"), "--offset", 3);
+    p.offset = {off[0], off[1], off[2]};
+  }
+  auto number = [&](const char* flag, double& into) {
+    if (o.given(flag)) into = o.getDouble(flag);
+  };
+  number("radius", p.radius);
+  number("minor-radius", p.minorRadius);
+  number("size", p.size);
+  if (o.given("wavelengths")) p.wavelengths = parseDoubleList(o.get("wavelengths"), "--wavelengths");
+  if (o.given("amplitudes")) p.amplitudes = parseDoubleList(o.get("amplitudes"), "--amplitudes");
+  if (o.given("dimples")) p.dimples = uint32_t(o.getInt("dimples"));
+  number("dimple-radius", p.dimpleRadius);
+  number("dimple-depth", p.dimpleDepth);
+  number("bump-amplitude", p.bumpAmplitude);
+  number("bump-frequency", p.bumpFrequency);
+  p.validate();
   const std::string out = o.get("output");
   std::string ext = out.substr(std::min(out.size(), out.find_last_of('.') + 1));
   for (char& ch : ext) ch = char(std::tolower((unsigned char)ch));

@@ -120,15 +120,14 @@ py::tuple synthesize(const std::string& shape, uint64_t n, double noise, uint64_
   p.shape = shape;
   if (n == 0 || n > (uint64_t(1) << 32)) throw py::value_error("n must be between 1 and 2^32");
   p.points = n, p.noise = noise, p.seed = seed;
-  if (sampling != "uniform" && sampling != "jittered") throw py::value_error("sampling must be 'uniform' or 'jittered'");
-  p.sampling = sampling == "uniform" ? synth::Sampling::Uniform : synth::Sampling::Jittered;
+  p.sampling = synth::ShapeParams::parseSampling(sampling);
   if (offset.size() != 3) throw py::value_error("offset must be (x, y, z)");
   p.offset = {offset[0], offset[1], offset[2]};
   p.radius = radius, p.minorRadius = minorRadius, p.size = size;
   p.wavelengths = wavelengths, p.amplitudes = amplitudes;
   p.dimples = dimples, p.dimpleRadius = dimpleRadius, p.dimpleDepth = dimpleDepth;
   p.bumpAmplitude = bumpAmplitude, p.bumpFrequency = bumpFrequency;
-  synth::validate(p);
+  p.validate();  // the CLI's checks and messages
   std::vector<double> xyz(3 * n);
   std::vector<float> nrm(3 * n);
   {

@@ -16,6 +16,7 @@
 #include "mscale/multiscale/scale_cluster_params.h"
 #include "mscale/salient/salient_params.h"
 #include "mscale/simplify/simplify_params.h"
+#include "mscale/synth/shape_params.h"
 #include "support/test_support.h"
 #include "mscale/volume/curvature_params.h"
 
@@ -130,6 +131,8 @@ TEST(Configs, EachFileParsesToExactlyTheDefaults) {
   EXPECT_TRUE(simplify::SimplifyParams::fromConfig(simplify::SimplifyParams::loadConfig(configPath("simplify"))) ==
               simplify::SimplifyParams());
   expectEveryKeySet("simplify", simplify::SimplifyParams::configKeys());
+  EXPECT_TRUE(synth::ShapeParams::fromConfig(synth::ShapeParams::loadConfig(configPath("synth"))) == synth::ShapeParams());
+  expectEveryKeySet("synth", synth::ShapeParams::configKeys());
   expectEveryKeySet("normals", fit::NormalParams::configKeys());
   expectEveryKeySet("analyze", multiscale::AnalyzeParams::configKeys());
   expectEveryKeySet("salient", salient::SalientOptions::configKeys());
@@ -173,7 +176,8 @@ TEST(Configs, EverySubcommandWithATableRefusesAnUnknownKeyNamingFileAndLine) {
       {"curvature", mesh + " -o " + dir + "/c.h5"},      {"igss", mesh + " -o " + dir + "/g.h5"},
       {"salient", mesh + " -o " + dir + "/s"},           {"scales", dir + "/none.h5"},
       {"edit", dir + "/none.h5 --gains 1 -o " + dir + "/e.ply"},
-      {"simplify", mesh + " --plain -o " + dir + "/m.ply"}};
+      {"simplify", mesh + " --plain -o " + dir + "/m.ply"},
+      {"synth", "sphere -o " + dir + "/s.ply"}};
   for (const auto& [command, args] : runs) {
     SCOPED_TRACE(command);
     const std::string path = dir + "/" + command + ".toml";

@@ -78,25 +78,7 @@ double torusMinorAngle(double u, double R, double r) {
 
 }  // namespace
 
-void validate(const ShapeParams& p) {
-  const std::string& s = p.shape;
-  if (s != "plane-waves" && s != "sphere" && s != "torus" && s != "golfball" && s != "bumpy-sphere")
-    throw UsageError("unknown shape '" + s + "' (plane-waves, sphere, torus, golfball, bumpy-sphere)");
-  if (p.points == 0) throw UsageError("-n must be at least 1");
-  if (!(p.noise >= 0)) throw UsageError("--noise must be >= 0");
-  if (!(p.radius > 0)) throw UsageError("--radius must be > 0");
-  if (s == "torus" && !(p.minorRadius > 0 && p.minorRadius < p.radius))
-    throw UsageError("torus needs 0 < --minor-radius < --radius");
-  if (s == "plane-waves") {
-    if (p.wavelengths.size() != p.amplitudes.size() || p.wavelengths.empty())
-      throw UsageError("plane-waves needs as many --amplitudes as --wavelengths");
-    for (double l : p.wavelengths)
-      if (!(l > 0)) throw UsageError("wavelengths must be > 0");
-    if (!(p.size > 0)) throw UsageError("--size must be > 0");
-  }
-  if (s == "golfball" && (p.dimples == 0 || !(p.dimpleRadius > 0) || !(p.dimpleDepth >= 0)))
-    throw UsageError("golfball needs --dimples > 0, --dimple-radius > 0, --dimple-depth >= 0");
-}
+void validate(const ShapeParams& p) { p.validate(); }
 
 std::vector<std::array<double, 3>> dimpleCentres(const ShapeParams& p) {
   ShapeParams q = p;
