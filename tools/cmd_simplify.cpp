@@ -38,10 +38,11 @@ int cmdSimplify(int argc, char** argv) {
   CommandLine o = simplifyCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT.ply is required");
-  if (o.has("saliency") == o.on("plain")) throw UsageError("give exactly one of --saliency FILE and --plain");
   // Values: a flag the user gave, else the --config file's [simplify] table, else the default.
   simplify::SimplifyParams params = o.has("config") ? simplify::SimplifyParams::fromConfig(simplify::SimplifyParams::loadConfig(o.get("config")))
                                                     : simplify::SimplifyParams();
+  if (!o.has("faces") && params.faces == 0) throw UsageError("--faces F is required");
+  if (o.has("saliency") == o.on("plain")) throw UsageError("give exactly one of --saliency FILE and --plain");
   if (o.given("faces")) {
     const long long F = o.getInt("faces");
     if (F < 4) throw UsageError("--faces must be >= 4");
