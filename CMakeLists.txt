@@ -43,6 +43,8 @@ include(mscaleOpenVDBModuleDir)
 list(APPEND CMAKE_MODULE_PATH ${MSCALE_OPENVDB_MODULE_DIR})
 find_package(OpenVDB REQUIRED)
 find_package(GTest REQUIRED)
+# The CLI's parser (header-only; tools/ only, not part of the installed package).
+find_package(CLI11 CONFIG REQUIRED)
 include(GoogleTest)
 # PCL by path, for the tests of mscale/pcl.h and the benchmarks: find_package(PCL) would pull VTK and Qt.
 find_path(PCL_INCLUDE pcl/point_types.h PATH_SUFFIXES pcl-1.13 pcl-1.12 REQUIRED)
@@ -81,6 +83,7 @@ mscale_module(core
     config.cpp
     huge_pages.cpp
     json_writer.cpp
+    param_text.cpp
     point_set.cpp
     progress.cpp
     run_context.cpp
@@ -140,6 +143,7 @@ mscale_module(fit
     gls.cpp
     local_points.cpp
     normal_orientation.cpp
+    normal_params.cpp
     normals.cpp
     pca_normal.cpp
   PUBLIC mscale_engine mscale_spatial TBB::tbb)
@@ -149,6 +153,7 @@ target_compile_options(mscale_fit PRIVATE -fno-trapping-math)
 
 mscale_module(synth
   SOURCES
+    shape_params.cpp
     shapes.cpp
   PUBLIC mscale_io
   PRIVATE TBB::tbb)
@@ -165,12 +170,14 @@ mscale_module(multiscale
   SOURCES
     analysis_arrays.cpp
     analyze.cpp
+    analyze_params.cpp
     edit.cpp
     equalizer.cpp
     pertinence.cpp
     pertinent_scales.cpp
     projection.cpp
     region.cpp
+    scale_cluster_params.cpp
     scale_clusters.cpp
   PUBLIC mscale_fit mscale_engine mscale_plot TBB::tbb)
 
@@ -195,6 +202,7 @@ mscale_module(ricci
 mscale_module(igss
   SOURCES
     descriptor.cpp
+    igss_params.cpp
     keypoints.cpp
     pipeline.cpp
     saliency.cpp
@@ -204,12 +212,14 @@ mscale_module(igss
 mscale_module(simplify
   SOURCES
     quadric_simplify.cpp
+    simplify_params.cpp
   PUBLIC mscale_mesh)
 
 # OpenVDB stays private to volume (DESIGN §1).
 mscale_module(volume
   SOURCES
     curvature.cpp
+    curvature_params.cpp
     integral_invariants.cpp
     solid_columns.cpp
     vdb_solid.cpp
@@ -221,6 +231,7 @@ mscale_module(salient
     embedding.cpp
     pipeline.cpp
     salient_features.cpp
+    salient_params.cpp
     spin_image.cpp
     surface_descriptors.cpp
     viewpoints.cpp
@@ -262,9 +273,13 @@ add_library(mscale_tools OBJECT
   tools/cmd_simplify.cpp
   tools/cmd_synth.cpp
   tools/cli_context.cpp
+  tools/command_line.cpp
+  tools/command_lines.cpp
   tools/engine_options.cpp
-  tools/options.cpp)
-target_link_libraries(mscale_tools PUBLIC mscale)
+  tools/large_allocations.cpp
+  tools/output_claim.cpp)
+# CLI11 costs about 5.6 s a translation unit: only tools/command_line.cpp includes it.
+target_link_libraries(mscale_tools PUBLIC mscale PRIVATE CLI11::CLI11)
 add_executable(mscale_cli tools/main.cpp)
 target_link_libraries(mscale_cli PRIVATE mscale_tools)
 set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -333,6 +348,21 @@ mscale_test(app        LIBS mscale_app SOURCES test_store_layout.cpp)
 # mscale/pcl.h is header-only over core; its test estimates normals, hence fit.
 mscale_test(pcl        LIBS mscale_fit SOURCES test_pcl.cpp)
 target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE})
+
+# The CLI: its --help against its parser, its configs (tests/tools), and its exit codes, case by
+# case, against the table recorded before the move to CLI11. Not an mscale_test(): tools/ is
+# not a module, it links them all.
+add_executable(test_tools ${CMAKE_SOURCE_DIR}/tests/tools/test_cli.cpp ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
+target_include_directories(test_tools PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/tools)
+target_link_libraries(test_tools PRIVATE mscale_tools GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_tools PRIVATE
+  MSCALE_DATA_DIR="${MSCALE_DATA_DIR}" MSCALE_BINARY="$<TARGET_FILE:mscale_cli>" MSCALE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(test_tools TEST_PREFIX "tools." EXTRA_ARGS --gtest_brief=1 DISCOVERY_MODE PRE_TEST
+                     PROPERTIES TIMEOUT 1200)
+add_test(NAME tools.cli_cases
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/tools/cli_cases.sh $<TARGET_FILE:mscale_cli>
+                 ${CMAKE_SOURCE_DIR}/tests/tools/cli_cases.tsv ${CMAKE_SOURCE_DIR} ${MSCALE_DATA_DIR})
+set_tests_properties(tools.cli_cases PROPERTIES TIMEOUT 600)
 
 # Every include of a module's sources and of its test is covered by the dependencies declared
 # above (tests/check_module_includes.cmake).

@@ -2,19 +2,22 @@
 // simplification, weighted by the IGSS saliency (seed 000 §4.1, Eq. 20).
 #include <cstdio>
 
+#include "command_line.h"
 #include "commands.h"
-#include "mscale/core/error.h"
 #include "mscale/app/igss_store.h"
+#include "mscale/core/error.h"
+#include "mscale/core/param_text.h"
 #include "mscale/igss/saliency.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
 #include "mscale/simplify/quadric_simplify.h"
-#include "options.h"
+#include "mscale/simplify/simplify_params.h"
+#include "output_claim.h"
 
 namespace mscale::cli {
 
-int cmdSimplify(int argc, char** argv) {
-  Options o("simplify", "MESH --faces F [--saliency OUT.h5 | --plain] -o OUT.ply",
+CommandLine simplifyCommandLine() {
+  CommandLine o("simplify", "MESH --faces F [--saliency OUT.h5 | --plain] -o OUT.ply",
             "Simplifies a triangle mesh to at most F faces by quadric-error edge collapses (Garland and\n"
             "Heckbert's QSlim: area-weighted face quadrics, boundary planes weighted 1000 |e|^2, no collapse\n"
             "that makes the mesh non-manifold or turns a face over). With --saliency, each vertex quadric is\n"
@@ -24,26 +27,38 @@ int cmdSimplify(int argc, char** argv) {
       .value("output", "OUT", "output .ply (-o)")
       .value("faces", "F", "face budget")
       .value("saliency", "FILE", "an `mscale igss` output of MESH")
-      .value("lambda", "L", "saliency amplification lambda", "100")
+      .value("lambda", "L", "saliency amplification lambda", shortestNumber(simplify::SimplifyParams().lambda))
+      .configFlag(simplify::SimplifyParams::kTable)
       .flag("plain", "plain QSlim (no saliency)")
       .flag("quiet", "print nothing");
+  return o;
+}
+
+int cmdSimplify(int argc, char** argv) {
+  CommandLine o = simplifyCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT.ply is required");
-  if (!o.has("faces")) throw UsageError("--faces F is required");
+  // Values: a flag the user gave, else the --config file's [simplify] table, else the default.
+  simplify::SimplifyParams params = o.has("config") ? simplify::SimplifyParams::fromConfig(simplify::SimplifyParams::loadConfig(o.get("config")))
+                                                    : simplify::SimplifyParams();
+  if (!o.has("faces") && params.faces == 0) throw UsageError("--faces F is required");
   if (o.has("saliency") == o.on("plain")) throw UsageError("give exactly one of --saliency FILE and --plain");
-  const long long F = o.getInt("faces");
-  if (F < 4) throw UsageError("--faces must be >= 4");
-  const double lambda = o.getDouble("lambda");
-  if (!(lambda >= 0)) throw UsageError("--lambda must be >= 0");
+  if (o.given("faces")) {
+    const long long F = o.getInt("faces");
+    if (F < 4) throw UsageError("--faces must be >= 4");
+    params.faces = size_t(F);
+  }
+  if (o.given("lambda")) params.lambda = o.getDouble("lambda");
+  params.validate();
   const std::string input = o.get("MESH"), output = o.get("output");
   requireExtension("-o", output, ".ply", "a PLY mesh");
-  const auto claim = claimOutputs({{"-o", output}}, {input, o.get("saliency")});
+  const auto claim = claimOutputs({{"-o", output}}, {input, o.get("saliency"), o.get("config")});
   const PointSet p = io::readScan(input);
   if (p.faces.empty()) throw InputError(input, "no faces: `mscale simplify` needs a triangle mesh");
   const mesh::SurfaceMesh m(p.size(), p.faces, input, mesh::SurfaceMesh::Isolated::Ignore);
   simplify::SimplifyOptions opt;
-  opt.targetFaces = size_t(F);
-  if (o.has("saliency")) opt.vertexWeights = igss::simplificationWeights(app::readSaliency(o.get("saliency"), p.size()), lambda);
+  opt.targetFaces = params.faces;
+  if (o.has("saliency")) opt.vertexWeights = igss::simplificationWeights(app::readSaliency(o.get("saliency"), p.size()), params.lambda);
   const auto r = simplify::simplifyByQuadrics(p.positions, m, opt);
   PointSet out;
   out.positions = r.positions;

@@ -4,14 +4,14 @@
 
 namespace mscale::cli {
 
-unsigned threadsFlag(const Options& o) {
+unsigned threadsFlag(const CommandLine& o) {
   if (!o.has("threads")) return 0;
   const long long t = o.getInt("threads");
   if (t < 0 || t > 1024) throw UsageError("--threads must be between 0 and 1024");
   return unsigned(t);
 }
 
-engine::EngineOptions engineOptions(const Options& o, const std::string& output) {
+engine::EngineOptions engineOptions(const CommandLine& o, const std::string& output) {
   engine::EngineOptions e;
   threadsFlag(o);  // refused before the other flags, as it always was
   e.memoryBytes = engine::parseMemoryBudget(o.get("memory"), "--memory");

@@ -4,8 +4,7 @@
 
 #include <vector>
 
-#include "mscale/igss/keypoints.h"
-#include "mscale/igss/scale_space.h"
+#include "mscale/igss/igss_params.h"
 
 namespace mscale::igss {
 
@@ -15,11 +14,6 @@ struct IgssRun {
   std::vector<double> saliency;
   std::string scheme;          // "implicit" or "explicit"
   size_t partitions = 1;
-};
-
-struct IgssOptions {
-  ScaleSpaceOptions flow;
-  KeypointOptions keypoints;
 };
 
 /// `mesh` must carry faces; its connectivity is validated (SurfaceMesh, isolated vertices

@@ -1,0 +1,205 @@
+// The CLI's --help against its parser (every option CLI11 accepts is in the subcommand's --help
+// with its help text and default; mscale --help lists every subcommand), and configs/*.toml
+// against the typed parameters (issue 15 §3).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <set>
+#include <sstream>
+
+#include "commands.h"
+#include "mscale/core/error.h"
+#include "mscale/fit/normal_params.h"
+#include "mscale/igss/igss_params.h"
+#include "mscale/io/hdf5_store.h"
+#include "mscale/multiscale/analyze_params.h"
+#include "mscale/multiscale/scale_cluster_params.h"
+#include "mscale/salient/salient_params.h"
+#include "mscale/simplify/simplify_params.h"
+#include "mscale/synth/shape_params.h"
+#include "support/test_support.h"
+#include "mscale/volume/curvature_params.h"
+
+using namespace mscale;
+
+namespace {
+/// The lines of `text` that name `name` as an option or argument: the name as a whole word.
+std::vector<std::string> linesNaming(const std::string& text, const std::string& name) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    for (size_t at = line.find(name); at != std::string::npos; at = line.find(name, at + 1)) {
+      const size_t end = at + name.size();
+      const bool before = at == 0 || line[at - 1] == ' ' || line[at - 1] == ',';
+      const bool after = end == line.size() || line[end] == ' ' || line[end] == ',';
+      if (before && after) {
+        out.push_back(line);
+        break;
+      }
+    }
+  }
+  return out;
+}
+}  // namespace
+
+TEST(Cli, EveryHelpListsEveryOptionTheParserAccepts) {
+  const auto all = cli::allCommandLines();
+  ASSERT_EQ(all.size(), 11u);
+  for (const auto& c : all) {
+    SCOPED_TRACE("mscale " + c.command());
+    const auto run = test::runMscale(c.command() + " --help");
+    EXPECT_EQ(run.exitCode, 0);
+    EXPECT_EQ(run.err, "");
+    // The binary prints the help of the very parser it parses with.
+    EXPECT_EQ(run.out, c.helpText());
+    EXPECT_EQ(run.out.rfind("usage: mscale " + c.command() + " ", 0), 0u) << run.out;
+    const auto accepted = c.accepted();
+    ASSERT_GT(accepted.size(), 1u);
+    for (const auto& a : accepted) {
+      EXPECT_FALSE(a.help.empty()) << a.names.front() << " has no help";
+      for (const auto& name : a.names) {
+        const auto lines = linesNaming(run.out, name);
+        ASSERT_FALSE(lines.empty()) << name << " is accepted but not in --help:\n" << run.out;
+        bool withHelp = false, withDefault = a.dflt.empty();
+        for (const auto& l : lines) {
+          withHelp |= l.find(a.help) != std::string::npos;
+          withDefault |= l.find("(default " + a.dflt + ")") != std::string::npos;
+        }
+        EXPECT_TRUE(withHelp) << name << ": its help '" << a.help << "' is not on its line";
+        EXPECT_TRUE(withDefault) << name << ": its default " << a.dflt << " is not on its line";
+      }
+    }
+  }
+}
+
+TEST(Cli, HelpComesFirstOnlyWhenTheArgumentsParse) {
+  // As before CLI11: a bad option is refused even beside --help; a missing argument is not.
+  EXPECT_EQ(test::runMscale("normals --help --bogus").exitCode, 2);
+  EXPECT_EQ(test::runMscale("normals --bogus --help").exitCode, 2);
+  EXPECT_EQ(test::runMscale("normals --help").exitCode, 0);
+  test::expectRefused("normals in.ply -o", "--output needs a value (OUT)");
+  test::expectRefused("normals in.ply --bogus", "unknown option '--bogus'");
+  test::expectRefused("info a.ply b.ply", "unexpected argument 'b.ply'");
+  test::expectRefused("info", "missing argument FILE");
+  test::expectRefused("synth sphere -n 5 --quiet=1", "--quiet takes no value");
+}
+
+TEST(Cli, TopLevelHelpListsExactlyTheSubcommands) {
+  const auto run = test::runMscale("--help");
+  ASSERT_EQ(run.exitCode, 0);
+  std::set<std::string> listed, parsed;
+  std::istringstream in(run.out.substr(run.out.find("commands:")));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line) && !line.empty()) listed.insert(line.substr(2, line.find(' ', 2) - 2));
+  for (const auto& c : cli::allCommandLines()) parsed.insert(c.command());
+  EXPECT_EQ(listed, parsed);
+}
+
+// --- configs/<table>.toml: every parameter with its default (DESIGN §6) ---
+
+namespace {
+std::string configPath(const std::string& table) { return std::string(MSCALE_SOURCE_DIR) + "/configs/" + table + ".toml"; }
+
+/// Every key of `keys` (comma-separated) is set in the file: "key = " at the start of a line.
+void expectEveryKeySet(const std::string& table, const std::string& keys) {
+  const std::string text = "\n" + test::readText(configPath(table));
+  for (size_t a = 0; a < keys.size();) {
+    size_t b = keys.find(',', a);
+    if (b == std::string::npos) b = keys.size();
+    const std::string key = keys.substr(a, b - a);
+    EXPECT_NE(text.find("\n" + key + " = "), std::string::npos) << "configs/" << table << ".toml does not set " << key;
+    a = b + 1;
+  }
+}
+}  // namespace
+
+TEST(Configs, EachFileParsesToExactlyTheDefaults) {
+  using namespace mscale;
+  EXPECT_TRUE(fit::NormalParams::fromConfig(fit::NormalParams::loadConfig(configPath("normals"))) == fit::NormalParams());
+  EXPECT_TRUE(multiscale::AnalyzeParams::fromConfig(multiscale::AnalyzeParams::loadConfig(configPath("analyze"))) ==
+              multiscale::AnalyzeParams());
+  EXPECT_TRUE(salient::SalientOptions::fromConfig(salient::SalientOptions::loadConfig(configPath("salient"))) ==
+              salient::SalientOptions());
+  EXPECT_TRUE(volume::CurvatureOptions::fromConfig(volume::CurvatureOptions::loadConfig(configPath("curvature"))) ==
+              volume::CurvatureOptions());
+  EXPECT_TRUE(igss::IgssOptions::fromConfig(igss::IgssOptions::loadConfig(configPath("igss"))) == igss::IgssOptions());
+  for (const char* table : {"scales", "edit"})
+    EXPECT_TRUE(multiscale::ScaleClusterParams::fromConfig(multiscale::ScaleClusterParams::loadConfig(configPath(table), table)) ==
+                multiscale::ScaleClusterParams())
+        << table;
+  EXPECT_TRUE(simplify::SimplifyParams::fromConfig(simplify::SimplifyParams::loadConfig(configPath("simplify"))) ==
+              simplify::SimplifyParams());
+  expectEveryKeySet("simplify", simplify::SimplifyParams::configKeys());
+  EXPECT_TRUE(synth::ShapeParams::fromConfig(synth::ShapeParams::loadConfig(configPath("synth"))) == synth::ShapeParams());
+  expectEveryKeySet("synth", synth::ShapeParams::configKeys());
+  expectEveryKeySet("normals", fit::NormalParams::configKeys());
+  expectEveryKeySet("analyze", multiscale::AnalyzeParams::configKeys());
+  expectEveryKeySet("salient", salient::SalientOptions::configKeys());
+  expectEveryKeySet("curvature", volume::CurvatureOptions::configKeys());
+  expectEveryKeySet("igss", igss::IgssOptions::configKeys());
+  expectEveryKeySet("scales", multiscale::ScaleClusterParams::configKeys());
+  expectEveryKeySet("edit", multiscale::ScaleClusterParams::configKeys());
+}
+
+TEST(Configs, AChangedValueIsReadAndTheStoredTableReadsBackTheSame) {
+  using namespace mscale;
+  const auto dir = test::tempDir("configs");
+  test::writeText(dir + "/c.toml", "[curvature]\nradii = [0.2, 0.05]\nabsolute = true\nvoxels_per_radius = 12\nengine = \"vdb\"\n");
+  const auto c = volume::CurvatureOptions::fromConfig(volume::CurvatureOptions::loadConfig(dir + "/c.toml"));
+  EXPECT_EQ(c.radii, (std::vector<double>{0.2, 0.05}));
+  EXPECT_FALSE(c.normalisedRadii);
+  EXPECT_EQ(c.voxelsPerRadius, 12);
+  EXPECT_EQ(c.engine, volume::CurvatureOptions::Engine::OpenVdb);
+  // toToml() is a --config that gives the same parameters back.
+  test::writeText(dir + "/back.toml", c.toToml());
+  EXPECT_TRUE(volume::CurvatureOptions::fromConfig(volume::CurvatureOptions::loadConfig(dir + "/back.toml")) == c);
+  igss::IgssOptions g;
+  g.flow.steps = 40, g.flow.dt = 1e-7, g.flow.scheme = ricci::TimeScheme::Explicit, g.keypoints.minT = 0.125;
+  test::writeText(dir + "/g.toml", g.toToml());
+  EXPECT_TRUE(igss::IgssOptions::fromConfig(igss::IgssOptions::loadConfig(dir + "/g.toml")) == g);
+  multiscale::AnalyzeParams a;
+  a.scales = 12, a.scaleMin = {0.5, false}, a.pertinence.HV = 3, a.projection.maxIterations = 4;
+  test::writeText(dir + "/a.toml", a.toToml());
+  EXPECT_TRUE(multiscale::AnalyzeParams::fromConfig(multiscale::AnalyzeParams::loadConfig(dir + "/a.toml")) == a);
+  // A fraction where a count is meant is refused, not cut.
+  test::writeText(dir + "/bad.toml", "[igss]\nsteps = 2.5\n");
+  EXPECT_THROW(igss::IgssOptions::fromConfig(igss::IgssOptions::loadConfig(dir + "/bad.toml")), UsageError);
+}
+
+TEST(Configs, EverySubcommandWithATableRefusesAnUnknownKeyNamingFileAndLine) {
+  const auto dir = test::tempDir("configs-unknown");
+  const std::string mesh = std::string(MSCALE_SOURCE_DIR) + "/tests/tools/icosphere.off";
+  // The subcommand, its table, and arguments that would run.
+  const std::vector<std::array<std::string, 2>> runs = {
+      {"normals", mesh + " -o " + dir + "/n.h5"},        {"analyze", mesh + " -o " + dir + "/a.h5"},
+      {"curvature", mesh + " -o " + dir + "/c.h5"},      {"igss", mesh + " -o " + dir + "/g.h5"},
+      {"salient", mesh + " -o " + dir + "/s"},           {"scales", dir + "/none.h5"},
+      {"edit", dir + "/none.h5 --gains 1 -o " + dir + "/e.ply"},
+      {"simplify", mesh + " --plain -o " + dir + "/m.ply"},
+      {"synth", "sphere -o " + dir + "/s.ply"}};
+  for (const auto& [command, args] : runs) {
+    SCOPED_TRACE(command);
+    const std::string path = dir + "/" + command + ".toml";
+    test::writeText(path, "# a comment\n[" + command + "]\n\nnot_a_key = 1\n");
+    const auto r = test::runMscale(command + " " + args + " --config " + path + " --quiet");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("line 4"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("unknown key 'not_a_key'"), std::string::npos) << r.err;
+    // Its own file from configs/ is taken (the run itself may then fail on its input).
+    EXPECT_EQ(test::runMscale(command + " --config " + configPath(command) + " --help").exitCode, 0);
+  }
+}
+
+TEST(Configs, FlagsOverrideTheFileAndTheOutputStoresTheValuesUsed) {
+  const auto dir = test::tempDir("configs-override");
+  const std::string mesh = std::string(MSCALE_SOURCE_DIR) + "/tests/tools/icosphere.off";
+  test::writeText(dir + "/g.toml", "[igss]\nsteps = 8\nsave_every = 2\nmin_t = 0.125\n");
+  ASSERT_EQ(test::runMscale("igss " + mesh + " -o " + dir + "/g.h5 --config " + dir + "/g.toml --steps 12 --quiet").exitCode, 0);
+  const std::string config = mscale::io::StoreReader(dir + "/g.h5").stringAttribute("/", "config");
+  EXPECT_NE(config.find("\nsteps = 12\n"), std::string::npos) << config;       // the flag
+  EXPECT_NE(config.find("\nsave_every = 2\n"), std::string::npos) << config;   // the file
+  EXPECT_NE(config.find("\nmin_t = 0.125\n"), std::string::npos) << config;    // the file
+  EXPECT_NE(config.find("\ndt = 0.01"), std::string::npos) << config;          // the default
+}
