@@ -45,6 +45,8 @@ include(mscaleOpenVDBModuleDir)
 list(APPEND CMAKE_MODULE_PATH ${MSCALE_OPENVDB_MODULE_DIR})
 find_package(OpenVDB REQUIRED)
 find_package(GTest REQUIRED)
+# The CLI's parser (header-only; tools/ only, not part of the installed package).
+find_package(CLI11 CONFIG REQUIRED)
 include(GoogleTest)
 # PCL by path, for the tests of mscale/pcl.h and the benchmarks: find_package(PCL) would pull VTK and Qt.
 find_path(PCL_INCLUDE pcl/point_types.h PATH_SUFFIXES pcl-1.13 pcl-1.12 REQUIRED)
@@ -83,12 +85,15 @@ mscale_module(core
     config.cpp
     huge_pages.cpp
     json_writer.cpp
+    param_text.cpp
     point_set.cpp
     progress.cpp
+    run_context.cpp
     scalar_type.cpp
     signal_cleanup.cpp
     units.cpp
-  PUBLIC Eigen3::Eigen Threads::Threads)
+  # TBB: a run context holds its threads as a tbb::task_arena (core/run_context.h).
+  PUBLIC Eigen3::Eigen Threads::Threads TBB::tbb)
 target_compile_definitions(mscale_core PUBLIC MSCALE_VERSION="${PROJECT_VERSION}")
 # The headers need C++17 (std::optional, std::string_view): programs that link mscale get it too.
 target_compile_features(mscale_core PUBLIC cxx_std_17)
@@ -140,6 +145,7 @@ mscale_module(fit
     gls.cpp
     local_points.cpp
     normal_orientation.cpp
+    normal_params.cpp
     normals.cpp
     pca_normal.cpp
   PUBLIC mscale_engine mscale_spatial TBB::tbb)
@@ -149,6 +155,7 @@ target_compile_options(mscale_fit PRIVATE -fno-trapping-math)
 
 mscale_module(synth
   SOURCES
+    shape_params.cpp
     shapes.cpp
   PUBLIC mscale_io
   PRIVATE TBB::tbb)
@@ -165,12 +172,14 @@ mscale_module(multiscale
   SOURCES
     analysis_arrays.cpp
     analyze.cpp
+    analyze_params.cpp
     edit.cpp
     equalizer.cpp
     pertinence.cpp
     pertinent_scales.cpp
     projection.cpp
     region.cpp
+    scale_cluster_params.cpp
     scale_clusters.cpp
   PUBLIC mscale_fit mscale_engine mscale_plot TBB::tbb)
 
@@ -195,6 +204,7 @@ mscale_module(ricci
 mscale_module(igss
   SOURCES
     descriptor.cpp
+    igss_params.cpp
     keypoints.cpp
     pipeline.cpp
     saliency.cpp
@@ -204,12 +214,14 @@ mscale_module(igss
 mscale_module(simplify
   SOURCES
     quadric_simplify.cpp
+    simplify_params.cpp
   PUBLIC mscale_mesh)
 
 # OpenVDB stays private to volume (DESIGN §1).
 mscale_module(volume
   SOURCES
     curvature.cpp
+    curvature_params.cpp
     integral_invariants.cpp
     solid_columns.cpp
     vdb_solid.cpp
@@ -221,6 +233,7 @@ mscale_module(salient
     embedding.cpp
     pipeline.cpp
     salient_features.cpp
+    salient_params.cpp
     spin_image.cpp
     surface_descriptors.cpp
     viewpoints.cpp
@@ -281,10 +294,15 @@ add_library(mscale_tools OBJECT
   tools/cmd_scales.cpp
   tools/cmd_simplify.cpp
   tools/cmd_synth.cpp
+  tools/cli_context.cpp
+  tools/command_line.cpp
+  tools/command_lines.cpp
   tools/cmd_view.cpp
   tools/engine_options.cpp
-  tools/options.cpp)
-target_link_libraries(mscale_tools PUBLIC mscale)
+  tools/large_allocations.cpp
+  tools/output_claim.cpp)
+# CLI11 costs about 5.6 s a translation unit: only tools/command_line.cpp includes it.
+target_link_libraries(mscale_tools PUBLIC mscale PRIVATE CLI11::CLI11)
 add_executable(mscale_cli tools/main.cpp)
 target_link_libraries(mscale_cli PRIVATE mscale_tools)
 set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -325,13 +343,13 @@ target_link_libraries(mscale_test_figures PRIVATE PkgConfig::mscale_cairo PkgCon
 # Each test links its own module, and only the modules its own code calls that the module does
 # not already reach: the module's declared dependencies must then suffice for it to link, and
 # tests/check_module_includes.cmake checks the includes against the same declarations.
-mscale_test(core       LIBS mscale_core SOURCES test_config.cpp test_core.cpp)
+mscale_test(core       LIBS mscale_core SOURCES test_config.cpp test_core.cpp test_run_context.cpp)
 # The io tests open stores with HDF5 directly, and build k-d trees over what they read.
 mscale_test(io         LIBS mscale_io mscale_spatial HDF5::HDF5
                        SOURCES test_bad_input.cpp test_bad_stores.cpp test_formats.cpp test_hdf5.cpp
                                test_messages.cpp test_ply.cpp test_real_data.cpp)
 mscale_test(spatial    LIBS mscale_spatial SOURCES test_kd_tree.cpp)
-mscale_test(engine     LIBS mscale_engine mscale_synth SOURCES test_engine.cpp test_faults.cpp test_refusals.cpp)
+mscale_test(engine     LIBS mscale_engine mscale_synth SOURCES test_engine.cpp test_faults.cpp test_refusals.cpp test_run_context.cpp)
 mscale_test(fit        LIBS mscale_fit mscale_synth SOURCES test_gls.cpp test_normals.cpp)
 mscale_test(synth      LIBS mscale_synth SOURCES test_synth.cpp)
 mscale_test(plot       LIBS mscale_plot mscale_test_figures SOURCES test_plot.cpp)
@@ -362,6 +380,21 @@ endif()
 # mscale/pcl.h is header-only over core; its test estimates normals, hence fit.
 mscale_test(pcl        LIBS mscale_fit SOURCES test_pcl.cpp)
 target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE})
+
+# The CLI: its --help against its parser, its configs (tests/tools), and its exit codes, case by
+# case, against the table recorded before the move to CLI11. Not an mscale_test(): tools/ is
+# not a module, it links them all.
+add_executable(test_tools ${CMAKE_SOURCE_DIR}/tests/tools/test_cli.cpp ${CMAKE_SOURCE_DIR}/tests/support/test_support.cpp)
+target_include_directories(test_tools PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/tools)
+target_link_libraries(test_tools PRIVATE mscale_tools GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_tools PRIVATE
+  MSCALE_DATA_DIR="${MSCALE_DATA_DIR}" MSCALE_BINARY="$<TARGET_FILE:mscale_cli>" MSCALE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(test_tools TEST_PREFIX "tools." EXTRA_ARGS --gtest_brief=1 DISCOVERY_MODE PRE_TEST
+                     PROPERTIES TIMEOUT 1200)
+add_test(NAME tools.cli_cases
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/tools/cli_cases.sh $<TARGET_FILE:mscale_cli>
+                 ${CMAKE_SOURCE_DIR}/tests/tools/cli_cases.tsv ${CMAKE_SOURCE_DIR} ${MSCALE_DATA_DIR})
+set_tests_properties(tools.cli_cases PROPERTIES TIMEOUT 600)
 
 # Every include of a module's sources and of its test is covered by the dependencies declared
 # above (tests/check_module_includes.cmake).

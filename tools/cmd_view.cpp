@@ -6,9 +6,11 @@
 
 #include "commands.h"
 #include "mscale/core/error.h"
-#include "mscale/core/progress.h"
 #include "mscale/view/server.h"
-#include "options.h"
+#include "cli_context.h"
+#include "command_line.h"
+#include "mscale/io/scan_writer.h"
+#include "output_claim.h"
 
 namespace mscale::cli {
 
@@ -30,8 +32,8 @@ size_t parsePointCount(const std::string& text) {
 }
 }  // namespace
 
-int cmdView(int argc, char** argv) {
-  Options o("view", "FILE.h5 [--port P] [--host H] [--open] [--budget N] [-o OUT.ply]",
+CommandLine viewCommandLine() {
+  CommandLine o("view", "FILE.h5 [--port P] [--host H] [--open] [--budget N] [-o OUT.ply]",
             "Serves the equalizer of seed 002 §5 for one `mscale analyze` output as a local web page: the\n"
             "points drawn with WebGL2, one slider per band (gain 0..3) of the pertinent scales of the whole\n"
             "cloud or of a picked region (click a point for a sphere, shift-drag for a box), local edits with\n"
@@ -50,6 +52,11 @@ int cmdView(int argc, char** argv) {
       .value("output", "OUT.ply", "where Save writes (-o; default FILE.edited.ply beside the input, numbered)")
       .flag("open", "open the page in the default browser (xdg-open)")
       .flag("quiet", "print only the URL line");
+  return o;
+}
+
+int cmdView(int argc, char** argv) {
+  CommandLine o = viewCommandLine();
   if (!o.parse(argc, argv)) return 0;
   view::ServerOptions s;
   s.host = o.get("host");
@@ -59,7 +66,7 @@ int cmdView(int argc, char** argv) {
   s.session.budget = parsePointCount(o.get("budget"));
   std::vector<std::pair<std::string, std::string>> outputs;
   if (o.has("output")) {
-    requireExtension("-o", o.get("output"), ".ply", "PLY");
+    io::requireExtension("-o", o.get("output"), ".ply", "PLY");
     outputs.emplace_back("-o", o.get("output"));
     s.session.output = o.get("output");
   }
@@ -67,7 +74,8 @@ int cmdView(int argc, char** argv) {
   // each save replaces the file under a temporary name.
   const auto claim = claimOutputs(outputs, {o.get("FILE")});
   s.session.command = o.commandLine();
-  view::Server server(o.get("FILE"), s);
+  const CliContext context(0, o.on("quiet"));
+  view::Server server(context, o.get("FILE"), s);
   std::printf("URL: %s\n", server.url().c_str());
   std::fflush(stdout);
   if (!o.on("quiet")) {
@@ -80,8 +88,8 @@ int cmdView(int argc, char** argv) {
     const std::string cmd = "xdg-open '" + server.url() + "' >/dev/null 2>&1 &";
     if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "view: could not run xdg-open; open the URL above\n");
   }
-  server.run([] { return interruptRequested(); });
-  checkInterrupt();  // Ctrl-C: Interrupted, exit 128 + signal, as every Checked subcommand
+  server.run([&] { return context.interrupter().requested(); });
+  context.interrupter().check();  // Ctrl-C: Interrupted, exit 128 + signal, as every Checked subcommand
   return 0;
 }
 

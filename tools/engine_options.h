@@ -3,11 +3,14 @@
 #include <string>
 
 #include "mscale/engine/engine.h"
-#include "options.h"
+#include "command_line.h"
 
 namespace mscale::cli {
 
-/// --threads --memory --tile-points --quiet --resume; the work folder is OUTPUT.work.
-engine::EngineOptions engineOptions(const Options& o, const std::string& output);
+/// --memory --tile-points --resume (and checks --threads); the work folder is OUTPUT.work.
+engine::EngineOptions engineOptions(const CommandLine& o, const std::string& output);
+
+/// --threads, for the run context (0 or absent: all cores).
+unsigned threadsFlag(const CommandLine& o);
 
 }  // namespace mscale::cli

@@ -58,14 +58,12 @@ multiscale::ScaleBound scaleBound(const py::handle& v, const char* what) {
 multiscale::AnalyzeParams analyzeParams(size_t scales, const py::handle& scaleMin, const py::handle& scaleMax,
                                         bool exact, double projectionMinNeighbours) {
   multiscale::AnalyzeParams p;
-  if (scales < 2 || scales > 200) throw py::value_error("scales must be an integer in [2, 200]");
   p.scales = scales;
   p.scaleMin = scaleBound(scaleMin, "scale_min");
   p.scaleMax = scaleBound(scaleMax, "scale_max");
-  if (p.scaleMin.spacings == p.scaleMax.spacings && !(p.scaleMin.value < p.scaleMax.value))
-    throw py::value_error("need 0 < scale_min < scale_max");
-  if (!(projectionMinNeighbours >= 0)) throw py::value_error("projection_min_neighbours must be >= 0");
-  p.projectionMinNeighbours = exact ? 0 : projectionMinNeighbours;
+  p.projectionMinNeighbours = projectionMinNeighbours;
+  p.validate();  // the CLI's checks and messages
+  if (exact) p.projectionMinNeighbours = 0;
   return p;
 }
 
@@ -81,7 +79,9 @@ std::shared_ptr<Analysis> analyze(const py::object& points, const py::object& no
   auto out = std::make_shared<Analysis>();
   out->source = "numpy arrays";
   multiscale::AnalyzeReport rep;
-  runReleased(threads, progress, [&] { out->a = multiscale::analyzePoints(p, params, e, "the arrays", &rep); });
+  runReleased(threads, progress, UsesHdf5::No, [&](const RunContext& context) {
+    out->a = multiscale::analyzePoints(context, p, params, e, "the arrays", &rep);
+  });
   out->report = reportDict(rep);
   return out;
 }
@@ -219,14 +219,14 @@ py::dict analyzeFile(const std::string& input, const std::string& output, size_t
   if (threads > 1024) throw py::value_error("threads must be between 0 and 1024");
   io::refuseInputAsOutput("output", output, {input});
   engine::EngineOptions e;
-  e.threads = threads;
   e.memoryBytes = engine::parseMemoryBudget(memory, "memory");
-  e.quiet = true;
   e.resume = resume;
   e.workDir = output + ".work";
   const std::string command = "python: mscale.analyze_file('" + input + "', '" + output + "')";
   multiscale::AnalyzeReport rep;
-  runReleased(threads, progress, [&] { rep = app::runAnalyze(input, output, params, e, command); });
+  runReleased(threads, progress, UsesHdf5::Yes, [&](const RunContext& context) {
+    rep = app::runAnalyze(context, input, output, params, e, command);
+  });
   return reportDict(rep);
 }
 

@@ -57,21 +57,15 @@ py::dict salientOf(const py::object& vertices, const py::object& faces, const st
   PointSet mesh = pointSet(vertices, py::none(), "vertices");
   mesh.faces = triangles(faces, mesh.size());
   salient::SalientOptions opt;
-  if (radii.empty()) throw py::value_error("radii: give at least one radius");
-  for (double r : radii)
-    if (!(r > 0) || !std::isfinite(r)) throw py::value_error("radii must be > 0");
   opt.curvature.radii = radii;
   opt.curvature.normalisedRadii = !absolute;
-  if (curvature != "gaussian" && curvature != "principal")
-    throw py::value_error("curvature must be 'gaussian' or 'principal'");
-  opt.descriptors.curvature =
-      curvature == "gaussian" ? salient::CurvatureFunction::AbsGaussian : salient::CurvatureFunction::MaxAbsPrincipal;
-  if (viewpoints < 1 || viewpoints > 100000) throw py::value_error("viewpoints must be in [1, 100000]");
+  opt.descriptors.curvature = salient::SalientOptions::parseCurvatureFunction(curvature);
   opt.viewpoints = viewpoints;
   opt.up = salient::parseUpAxis(up);
-  opt.quiet = true;
+  opt.validate();  // the CLI's checks and messages
   salient::SalientRun run;
-  runReleased(threads, progress, [&] { run = salient::runSalient(mesh, "the arrays", opt); });
+  runReleased(threads, progress, UsesHdf5::No,
+              [&](const RunContext& context) { run = salient::runSalient(context, mesh, "the arrays", opt); });
   py::list scales;
   for (const auto& s : run.scales) scales.append(scaleResult(s, mesh.size()));
   py::dict d;
@@ -95,7 +89,7 @@ void exportFile(const std::string& file, const std::string& output,
   q.scale = scale;
   q.command = "python: mscale.export('" + file + "', '" + output + "')";
   io::requireExtension("output", output, ".ply", "PLY");
-  runReleased(0, py::none(), [&] { app::exportFields(file, output, q); });
+  runReleased(0, py::none(), UsesHdf5::Yes, [&](const RunContext&) { app::exportFields(file, output, q); });
 }
 
 }  // namespace

@@ -62,25 +62,25 @@ py::tuple normals(const py::object& points, unsigned k, const py::object& radius
                   const py::object& progress) {
   PointSet p = pointSet(points, py::none(), "points");
   fit::NormalParams np;
-  if (k < 3 || k > 1000) throw py::value_error("k must be an integer between 3 and 1000");
   np.k = k;
+  // None is the default (k-NN; 10 x the spacing); a value given must be a length.
   if (!radius.is_none()) {
     np.radius = radius.cast<double>();
     if (!(np.radius > 0)) throw py::value_error("radius must be > 0");
   }
   if (!maxRadius.is_none()) {
-    if (np.radius > 0) throw py::value_error("radius and max_radius exclude each other");
     np.maxRadius = maxRadius.cast<double>();
     if (!(np.maxRadius > 0)) throw py::value_error("max_radius must be > 0 (None: 10 x the spacing)");
   }
   np.viewpoint = viewpointOf(viewpoint);
-  if (!(orientCell >= 0)) throw py::value_error("orient_cell must be >= 0");
   np.cellSpacings = orientCell;
   np.recompute = true;
+  np.validate();  // the CLI's checks and messages
   ScratchFolder scratch;
   engine::EngineOptions e = engineOptions(threads, memory, scratch);
   fit::NormalResult r;
-  runReleased(threads, progress, [&] { r = fit::normalsOfPoints(p, np, e); });
+  runReleased(threads, progress, UsesHdf5::No,
+              [&](const RunContext& context) { r = fit::normalsOfPoints(context, p, np, e); });
   const auto n = py::ssize_t(p.size());
   return py::make_tuple(owned(std::move(r.normals), {n, 3}), owned(std::move(r.status), {n}));
 }
@@ -121,15 +121,14 @@ py::tuple synthesize(const std::string& shape, uint64_t n, double noise, uint64_
   p.shape = shape;
   if (n == 0 || n > (uint64_t(1) << 32)) throw py::value_error("n must be between 1 and 2^32");
   p.points = n, p.noise = noise, p.seed = seed;
-  if (sampling != "uniform" && sampling != "jittered") throw py::value_error("sampling must be 'uniform' or 'jittered'");
-  p.sampling = sampling == "uniform" ? synth::Sampling::Uniform : synth::Sampling::Jittered;
+  p.sampling = synth::ShapeParams::parseSampling(sampling);
   if (offset.size() != 3) throw py::value_error("offset must be (x, y, z)");
   p.offset = {offset[0], offset[1], offset[2]};
   p.radius = radius, p.minorRadius = minorRadius, p.size = size;
   p.wavelengths = wavelengths, p.amplitudes = amplitudes;
   p.dimples = dimples, p.dimpleRadius = dimpleRadius, p.dimpleDepth = dimpleDepth;
   p.bumpAmplitude = bumpAmplitude, p.bumpFrequency = bumpFrequency;
-  synth::validate(p);
+  p.validate();  // the CLI's checks and messages
   std::vector<double> xyz(3 * n);
   std::vector<float> nrm(3 * n);
   {

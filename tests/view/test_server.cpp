@@ -25,6 +25,12 @@
 namespace mscale {
 namespace {
 
+/// The context of the servers under test: all cores, its own interrupter, silent.
+const RunContext& context() {
+  static const RunContext c;
+  return c;
+}
+
 /// A 40 x 40 sheet on two plane waves with red, green and blue (test::attributedSheet), analysed
 /// at 6 scales once for every test of this file.
 const std::string& analysis() {
@@ -43,7 +49,7 @@ struct Running {
   view::Server server;
   std::thread thread;
   explicit Running(view::ServerOptions o = {}, const std::string& path = analysis())
-      : server(path, std::move(o)), thread([this] { server.run(); }) {}
+      : server(context(), path, std::move(o)), thread([this] { server.run(); }) {}
   ~Running() {
     server.stop();
     thread.join();
@@ -328,7 +334,7 @@ TEST(ViewServer, NotAnAnalysisIsRefusedNamingTheFile) {
   const auto dir = test::tempDir("view-bad");
   test::writeText(dir + "/x.h5", "not hdf5");
   try {
-    view::Server s(dir + "/x.h5", {});
+    view::Server s(context(), dir + "/x.h5", {});
     FAIL() << "opened";
   } catch (const Error& e) {
     EXPECT_EQ(e.exitCode(), 2);

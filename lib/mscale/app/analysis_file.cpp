@@ -98,7 +98,8 @@ void writeScalesFigure(const std::string& path, const multiscale::Analysis& a, c
   multiscale::writeScalesFigure(path, a, r, medianVariation(a.path, r.members, a.t.size()));
 }
 
-multiscale::EditResult editSurface(const multiscale::Analysis& a, const multiscale::EditRequest& q) {
+multiscale::EditResult editSurface(const RunContext& context, const multiscale::Analysis& a,
+                                   const multiscale::EditRequest& q) {
   const size_t L = a.t.size();
   multiscale::checkEditRequest(q, L, a.path);
   io::StoreReader r(a.path);
@@ -110,12 +111,13 @@ multiscale::EditResult editSurface(const multiscale::Analysis& a, const multisca
     normals = r.readFloat(io::layout::kNormal.path);
     io::requireFinite(a.path, io::layout::kNormal.path, normals, 3);
   }
-  return multiscale::editPoints(a.positions, disp, L, normals, q, a.path);
+  return multiscale::editPoints(context, a.positions, disp, L, normals, q, a.path);
 }
 
-multiscale::EditResult editSurfaces(const multiscale::Analysis& a, const std::vector<multiscale::EditRequest>& edits) {
+multiscale::EditResult editSurfaces(const RunContext& context, const multiscale::Analysis& a,
+                                    const std::vector<multiscale::EditRequest>& edits) {
   if (edits.empty()) throw UsageError("no edit to apply");
-  if (edits.size() == 1) return editSurface(a, edits[0]);
+  if (edits.size() == 1) return editSurface(context, a, edits[0]);
   const size_t n = a.points();
   multiscale::EditResult out;
   out.positions = a.positions;
@@ -123,7 +125,7 @@ multiscale::EditResult editSurfaces(const multiscale::Analysis& a, const std::ve
   for (const auto& q0 : edits) {
     auto q = q0;
     q.normals = false;  // once, on the sum
-    const auto e = editSurface(a, q);
+    const auto e = editSurface(context, a, q);
     for (size_t i = 0; i < 3 * n; ++i) out.positions[i] += e.positions[i] - a.positions[i];
     for (size_t i = 0; i < n; ++i) out.weight[i] = std::max(out.weight[i], e.weight[i]);
     out.regionPoints += e.regionPoints;
@@ -139,7 +141,7 @@ multiscale::EditResult editSurfaces(const multiscale::Analysis& a, const std::ve
     io::StoreReader r(a.path);
     auto normals = r.readFloat("/points/normal");
     io::requireFinite(a.path, "/points/normal", normals, 3);
-    out.normals = multiscale::editNormals(out.positions, normals);
+    out.normals = context.run([&] { return multiscale::editNormals(context, out.positions, normals); });
   }
   return out;
 }

@@ -33,8 +33,9 @@ multiscale::RegionScales regionScales(const multiscale::Analysis& a, const multi
 void writeScalesFigure(const std::string& path, const multiscale::Analysis& a, const multiscale::RegionScales& r);
 
 /// Reads the decomposition (and, for new normals, the input normals) of `a` and edits it
-/// (multiscale::editPoints).
-multiscale::EditResult editSurface(const multiscale::Analysis& a, const multiscale::EditRequest& request);
+/// (multiscale::editPoints) in `context`'s arena.
+multiscale::EditResult editSurface(const RunContext& context, const multiscale::Analysis& a,
+                                   const multiscale::EditRequest& request);
 
 /// Several edits of the same input, one after another (`mscale view`): each edit's change
 /// P_e - P^L is computed on the input, as if alone, and the changes are summed,
@@ -42,6 +43,7 @@ multiscale::EditResult editSurface(const multiscale::Analysis& a, const multisca
 /// region and falloff are measured on the input. One edit gives editSurface's result bit for
 /// bit. weight is the largest of the edits' weights, offset |P - P^L|; normals are recomputed
 /// (multiscale::editNormals) when the first edit asks for them.
-multiscale::EditResult editSurfaces(const multiscale::Analysis& a, const std::vector<multiscale::EditRequest>& edits);
+multiscale::EditResult editSurfaces(const RunContext& context, const multiscale::Analysis& a,
+                                    const std::vector<multiscale::EditRequest>& edits);
 
 }  // namespace mscale::app

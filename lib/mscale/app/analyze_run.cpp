@@ -13,9 +13,9 @@
 
 namespace mscale::app {
 
-multiscale::AnalyzeReport runAnalyze(const std::string& input, const std::string& output,
-                                 const multiscale::AnalyzeParams& params,
-                         const engine::EngineOptions& eopt, const std::string& commandLine) {
+static multiscale::AnalyzeReport runInArena(const RunContext& context, const std::string& input,
+                                            const std::string& output, const multiscale::AnalyzeParams& params,
+                                            const engine::EngineOptions& eopt, const std::string& commandLine) {
   io::checkWritable(output);
   multiscale::AnalyzeReport rep;
   std::string source = input;
@@ -38,13 +38,13 @@ multiscale::AnalyzeReport runAnalyze(const std::string& input, const std::string
         n.workDir = withNormals + ".work";
         fit::NormalParams np = params.normals;
         np.recompute = true;
-        runNormals(input, withNormals, np, n, commandLine + " [normals pass]");
+        runNormals(context, input, withNormals, np, n, commandLine + " [normals pass]");
       }
       source = withNormals;
       rep.normalsEstimated = true;
     }
   }
-  engine::Job job(source, eopt);
+  engine::Job job(context, source, eopt);
   const engine::ScanSummary& s = job.scan();
   multiscale::AnalyzeStage stage(params);
   try {
@@ -87,6 +87,13 @@ multiscale::AnalyzeReport runAnalyze(const std::string& input, const std::string
   job.finish();
   if (rep.normalsEstimated) std::filesystem::remove(output + ".normals.ply");
   return rep;
+}
+
+multiscale::AnalyzeReport runAnalyze(const RunContext& context, const std::string& input, const std::string& output,
+                                     const multiscale::AnalyzeParams& params, const engine::EngineOptions& eopt,
+                                     const std::string& commandLine) {
+  // The whole run in the arena: the writer's compression tasks too, not only the engine's passes.
+  return context.run([&] { return runInArena(context, input, output, params, eopt, commandLine); });
 }
 
 }  // namespace mscale::app

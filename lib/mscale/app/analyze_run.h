@@ -10,8 +10,10 @@ namespace mscale::app {
 
 /// Streams IN through the engine (resumable: engine.resume) and writes OUT (DESIGN §4) under a
 /// temporary name, renamed when complete. An input without normals gets them first from
-/// runNormals into OUT.normals.ply, kept for --resume and removed when OUT is whole.
-multiscale::AnalyzeReport runAnalyze(const std::string& input, const std::string& output,
+/// runNormals into OUT.normals.ply, kept for --resume and removed when OUT is whole. Runs in
+/// `context` (arena, interrupter, progress sink, logger), a parameter rather than an option: it
+/// changes no bit of the output (core/run_context.h).
+multiscale::AnalyzeReport runAnalyze(const RunContext& context, const std::string& input, const std::string& output,
                                      const multiscale::AnalyzeParams& params, const engine::EngineOptions& engine,
                                      const std::string& commandLine);
 

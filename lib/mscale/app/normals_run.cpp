@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "mscale/core/error.h"
+#include "mscale/core/param_text.h"
 #include "mscale/fit/normal_orientation.h"
 #include "mscale/io/hdf5_store.h"
 #include "mscale/io/scan_writer.h"
@@ -96,14 +97,12 @@ class NormalsOutput {
 
 }  // namespace
 
-NormalReport runNormals(const std::string& input, const std::string& output, const NormalParams& params,
-                        const engine::EngineOptions& eopt, const std::string& commandLine) {
-  if (params.radius < 0 || (params.radius == 0 && params.k < 3))
-    throw UsageError("need k >= 3 or a positive --radius");
-  if (params.maxRadius < 0) throw UsageError("max_radius must be >= 0 (0: max_radius_spacings x the spacing)");
-  if (params.radius > 0 && params.maxRadius > 0) throw UsageError("--radius and --max-radius exclude each other");
+static NormalReport runInArena(const RunContext& context, const std::string& input, const std::string& output,
+                               const NormalParams& params, const engine::EngineOptions& eopt,
+                               const std::string& commandLine) {
+  params.validate();
   io::checkWritable(output);
-  engine::Job job(input, eopt);
+  engine::Job job(context, input, eopt);
   const engine::ScanSummary& s = job.scan();
   NormalStage stage(params);
   stage.configure(s);
@@ -114,18 +113,12 @@ NormalReport runNormals(const std::string& input, const std::string& output, con
   rep.support = stage.support();
   // The values used: in k-NN mode max_radius is the support actually applied (0 meant
   // max_radius_spacings times the estimated spacing), so the echo re-runs the same job.
-  char config[640];
-  std::snprintf(config, sizeof config,
-                "[normals]\nk = %u\nradius = %.17g\nmax_radius = %.17g\nmax_radius_spacings = %.17g\n"
-                "orient_cell = %.17g\nrecompute = %s\n# spacing (estimated) = %.17g\n",
-                p.k, p.radius, p.radius > 0 ? 0.0 : stage.support(), p.maxRadiusSpacings, p.cellSpacings,
-                p.recompute ? "true" : "false", s.spacing);
-  std::string configText = config;
-  if (p.viewpoint) {
-    char v[128];
-    std::snprintf(v, sizeof v, "# viewpoint = %.17g, %.17g, %.17g\n", (*p.viewpoint)[0], (*p.viewpoint)[1], (*p.viewpoint)[2]);
-    configText += v;
-  }
+  NormalParams used = p;
+  used.maxRadius = p.radius > 0 ? 0.0 : stage.support();
+  std::string configText = used.toToml() + "# spacing (estimated) = " + exactNumber(s.spacing) + "\n";
+  if (p.viewpoint)
+    configText += "# viewpoint = " + exactNumber((*p.viewpoint)[0]) + ", " + exactNumber((*p.viewpoint)[1]) + ", " +
+                  exactNumber((*p.viewpoint)[2]) + "\n";
   char method[256];
   if (p.radius > 0) std::snprintf(method, sizeof method, "normals: PCA of the neighbours within radius %.9g", p.radius);
   else
@@ -198,6 +191,12 @@ NormalReport runNormals(const std::string& input, const std::string& output, con
   job.finish();
   rep.writeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - writeStart).count();
   return rep;
+}
+
+NormalReport runNormals(const RunContext& context, const std::string& input, const std::string& output,
+                        const NormalParams& params, const engine::EngineOptions& eopt, const std::string& commandLine) {
+  // The whole run in the arena: the writer's compression tasks too, not only the engine's passes.
+  return context.run([&] { return runInArena(context, input, output, params, eopt, commandLine); });
 }
 
 }  // namespace mscale::app

@@ -20,8 +20,11 @@ struct NormalReport {
 };
 
 /// `mscale normals IN -o OUT`: streams IN through the engine and writes OUT (.h5 store or
-/// .ply with nx ny nz and normal_status) under a temporary name, renamed when complete.
-NormalReport runNormals(const std::string& input, const std::string& output, const fit::NormalParams& params,
-                        const engine::EngineOptions& engine, const std::string& commandLine);
+/// .ply with nx ny nz and normal_status) under a temporary name, renamed when complete. Runs
+/// in `context` (arena, interrupter, progress sink, logger), a parameter rather than an option:
+/// it changes no bit of the output (core/run_context.h).
+NormalReport runNormals(const RunContext& context, const std::string& input, const std::string& output,
+                        const fit::NormalParams& params, const engine::EngineOptions& engine,
+                        const std::string& commandLine);
 
 }  // namespace mscale::app

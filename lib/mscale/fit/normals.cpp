@@ -20,15 +20,7 @@ void NormalStage::configure(const engine::ScanSummary& s) {
 
 engine::StageNeeds NormalStage::needs() const { return {engine::StageNeeds::Kind::Neighbourhood, support_}; }
 
-std::string NormalStage::signature() const {
-  char b[256];
-  std::snprintf(b, sizeof b, "k=%u radius=%.17g support=%.17g viewpoint=%s", p_.k, p_.radius, support_,
-                p_.viewpoint ? (std::to_string((*p_.viewpoint)[0]) + "," + std::to_string((*p_.viewpoint)[1]) + "," +
-                                std::to_string((*p_.viewpoint)[2]))
-                                   .c_str()
-                             : "none");
-  return b;
-}
+std::string NormalStage::signature() const { return p_.signature(support_); }
 
 /// The per-point kernel shared by the engine stage and the in-core path.
 static NormalRecord normalRecord(const spatial::KdTree& tree, const double* xyz, size_t i, const NormalParams& p,
@@ -57,7 +49,8 @@ void NormalStage::computeRange(const engine::TileView& tile, const engine::TileR
 
 bool wantsMst(const NormalParams& p) { return !p.viewpoint && p.cellSpacings > 0; }
 
-NormalResult estimateNormals(const PointSet& points, const NormalParams& params, double spacing, const Bounds3& bounds) {
+static NormalResult estimateInArena(const Interrupter& interrupter, const PointSet& points, const NormalParams& params,
+                                    double spacing, const Bounds3& bounds) {
   engine::ScanSummary s;
   s.spacing = spacing;
   NormalStage stage(params);
@@ -70,7 +63,7 @@ NormalResult estimateNormals(const PointSet& points, const NormalParams& params,
   // Queries in tree order for cache locality; each point's result is independent of order.
   const auto& order = tree.treeOrder();
   tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-    checkInterrupt();
+    interrupter.check();
     std::vector<spatial::Neighbor> nb;
     for (size_t j = r.begin(); j < r.end(); ++j) {
       const size_t i = order[j];
@@ -91,13 +84,17 @@ NormalResult estimateNormals(const PointSet& points, const NormalParams& params,
   return res;
 }
 
-NormalResult normalsOfPoints(const PointSet& points, const NormalParams& params, const engine::EngineOptions& eopt,
-                             const std::string& name) {
+NormalResult estimateNormals(const RunContext& context, const PointSet& points, const NormalParams& params,
+                             double spacing, const Bounds3& bounds) {
+  return context.run([&] { return estimateInArena(context.interrupter(), points, params, spacing, bounds); });
+}
+
+NormalResult normalsOfPoints(const RunContext& context, const PointSet& points, const NormalParams& params,
+                             const engine::EngineOptions& eopt, const std::string& name) {
   if (params.radius < 0 || (params.radius == 0 && params.k < 3)) throw UsageError("need k >= 3 or a positive radius");
-  // The job holds the thread limit (its task arena) while the in-core kernel runs.
-  engine::Job job(points, name, eopt);
+  engine::Job job(context, points, name, eopt);
   const engine::ScanSummary& s = job.scan();
-  NormalResult r = estimateNormals(points, params, s.spacing, s.bounds);
+  NormalResult r = estimateNormals(context, points, params, s.spacing, s.bounds);
   job.finish();
   return r;
 }

@@ -9,23 +9,10 @@
 #include "mscale/core/point_set.h"
 #include "mscale/engine/engine.h"
 #include "mscale/engine/stage.h"
+#include "mscale/fit/normal_params.h"
 #include "mscale/fit/pca_normal.h"
 
 namespace mscale::fit {
-
-struct NormalParams {
-  unsigned k = 16;          // neighbours (k-NN mode)
-  double radius = 0;        // > 0: radius mode, absolute units
-  /// k-NN mode: neighbours are the k nearest within maxRadius (absolute; 0 = maxRadiusSpacings
-  /// times the spacing). This bound is the stage's support, so it sizes the engine's halos.
-  double maxRadius = 0;
-  double maxRadiusSpacings = 10;
-  /// Orientation: toward `viewpoint` when given; otherwise MST propagation over cells of
-  /// `cellSpacings` times the spacing (0 disables orientation).
-  std::optional<std::array<double, 3>> viewpoint;
-  double cellSpacings = 4;
-  bool recompute = false;  // recompute normals the input already has
-};
 
 /// One output record per point (16 bytes; padding zeroed so that files compare bitwise).
 struct NormalRecord {
@@ -57,18 +44,19 @@ class NormalStage final : public engine::TileStage {
 bool wantsMst(const NormalParams& params);
 
 /// In-core normals of a whole PointSet (tests, small inputs, library users): the same kernel
-/// and orientation as the streamed run, hence the same bits.
+/// and orientation as the streamed run, hence the same bits. Runs in `context`'s arena and
+/// polls its interrupter (the context is a parameter, not an option: core/run_context.h).
 struct NormalResult {
   std::vector<float> normals;
   std::vector<uint8_t> status;
 };
-NormalResult estimateNormals(const PointSet& points, const NormalParams& params, double spacing,
-                             const Bounds3& bounds);
+NormalResult estimateNormals(const RunContext& context, const PointSet& points, const NormalParams& params,
+                             double spacing, const Bounds3& bounds);
 
 /// Normals of points in memory (a library caller's), the engine's scan giving the spacing and
 /// bounds: the bits `runNormals` writes for the same points (params.recompute is implied;
 /// `engine.workDir` is the scan's scratch, removed when done).
-NormalResult normalsOfPoints(const PointSet& points, const NormalParams& params, const engine::EngineOptions& engine,
-                             const std::string& name = "the arrays");
+NormalResult normalsOfPoints(const RunContext& context, const PointSet& points, const NormalParams& params,
+                             const engine::EngineOptions& engine, const std::string& name = "the arrays");
 
 }  // namespace mscale::fit

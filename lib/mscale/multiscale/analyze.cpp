@@ -8,21 +8,10 @@
 #include <memory>
 
 #include "mscale/core/error.h"
+#include "mscale/core/param_text.h"
 #include "mscale/spatial/radius_block.h"
 
 namespace mscale::multiscale {
-
-ScaleBound ScaleBound::parse(const std::string& text, const std::string& what) {
-  ScaleBound b;
-  std::string v = text;
-  b.spacings = !v.empty() && (v.back() == 'x' || v.back() == 'X');
-  if (b.spacings) v.pop_back();
-  char* end = nullptr;
-  b.value = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !(b.value > 0) || !std::isfinite(b.value))
-    throw UsageError(what + " '" + text + "' must be a positive length or a multiple of the spacing such as 2x");
-  return b;
-}
 
 void AnalyzeStage::configure(const engine::ScanSummary& s) {
   const double tmin = p_.scaleMin.resolve(s.spacing), tmax = p_.scaleMax.resolve(s.spacing);
@@ -109,15 +98,7 @@ std::shared_ptr<const engine::TileContext> AnalyzeStage::prepareTile(const engin
 
 engine::StageNeeds AnalyzeStage::needs() const { return {engine::StageNeeds::Kind::Neighbourhood, support_}; }
 
-std::string AnalyzeStage::signature() const {
-  char b[256];
-  // "v3": the pertinence rule of 2026-12-14 (Eq. 5 over minima); a journal of an older build is
-  // not resumed into a new one.
-  std::snprintf(b, sizeof b, "v3 L=%zu tmin=%.17g tmax=%.17g hV=%.17g HV=%.17g tol=%.17g iter=%u sub=%.17g accel=%d",
-                t_.size(), t_.back(), t_.front(), p_.pertinence.hV, p_.pertinence.HV, p_.projection.tolerance,
-                p_.projection.maxIterations, p_.projectionMinNeighbours, int(p_.projection.accelerate));
-  return b;
-}
+std::string AnalyzeStage::signature() const { return p_.signature(t_.back(), t_.front()); }
 
 void AnalyzeStage::computeRange(const engine::TileView& tile, const engine::TileRecords& out) const {
   const size_t begin = out.begin(), end = out.end();
@@ -239,19 +220,15 @@ void copyPointRows(const PointSet& pts, size_t row, bool normalStatus, AnalysisA
 }
 
 std::string analyzeConfigText(const AnalyzeParams& params, const std::vector<double>& t, double spacing) {
-  char config[768];
-  std::snprintf(config, sizeof config,
-                "[analyze]\nscales = %zu\nscale_min = \"%.17g\"\nscale_max = \"%.17g\"\nh_v = %.17g\nH_v = %.17g\n"
-                "projection_tolerance = %.17g\nprojection_max_iterations = %u\nprojection_min_neighbours = %.17g\n"
-                "# spacing (estimated) = %.17g\n",
-                t.size(), t.back(), t.front(), params.pertinence.hV, params.pertinence.HV, params.projection.tolerance,
-                params.projection.maxIterations, params.projectionMinNeighbours, spacing);
-  return config;
+  AnalyzeParams used = params;
+  used.scales = t.size();
+  used.scaleMin = ScaleBound{t.back(), false};
+  used.scaleMax = ScaleBound{t.front(), false};
+  return used.toToml() + "# spacing (estimated) = " + exactNumber(spacing) + "\n";
 }
 
-
-AnalysisArrays analyzePoints(const PointSet& points, const AnalyzeParams& params, const engine::EngineOptions& eopt,
-                             const std::string& name, AnalyzeReport* report) {
+AnalysisArrays analyzePoints(const RunContext& context, const PointSet& points, const AnalyzeParams& params,
+                             const engine::EngineOptions& eopt, const std::string& name, AnalyzeReport* report) {
   AnalyzeReport rep;
   PointSet withNormals;
   const PointSet* source = &points;
@@ -260,14 +237,14 @@ AnalysisArrays analyzePoints(const PointSet& points, const AnalyzeParams& params
     // As the CLI's normals pass (recompute, params.normals), in memory: its bits.
     fit::NormalParams np = params.normals;
     np.recompute = true;
-    fit::NormalResult nr = fit::normalsOfPoints(points, np, eopt, name);
+    fit::NormalResult nr = fit::normalsOfPoints(context, points, np, eopt, name);
     withNormals = points;
     withNormals.normals = std::move(nr.normals);
     normalStatus = std::move(nr.status);
     source = &withNormals;
     rep.normalsEstimated = true;
   }
-  engine::Job job(*source, name, eopt);
+  engine::Job job(context, *source, name, eopt);
   const engine::ScanSummary& s = job.scan();
   AnalyzeStage stage(params);
   stage.configure(s);

@@ -38,7 +38,8 @@ void checkEditRequest(const EditRequest& q, size_t L, const std::string& name) {
       throw UsageError("a band reaches beyond the " + std::to_string(L) + " levels of " + name);
 }
 
-std::vector<float> editNormals(const std::vector<double>& edited, const std::vector<float>& inputNormals) {
+std::vector<float> editNormals(const RunContext& context, const std::vector<double>& edited,
+                               const std::vector<float>& inputNormals) {
   const size_t n = edited.size() / 3;
   if (inputNormals.size() != 3 * n) throw std::logic_error("editNormals: the input normals are not N x 3");
   // PCA normals of the edited surface (16 nearest), each turned to agree with the input's
@@ -50,7 +51,7 @@ std::vector<float> editNormals(const std::vector<double>& edited, const std::vec
   fit::NormalParams np;
   np.cellSpacings = 0;  // no MST: oriented by the input normals below
   const double spacing = spatial::spacingOfPoints(pts.positions.data(), n, n > 200000 ? 0.1 : 1.0);
-  auto res = fit::estimateNormals(pts, np, spacing, box);
+  auto res = fit::estimateNormals(context, pts, np, spacing, box);
   for (size_t i = 0; i < n; ++i) {
     const float* m = &inputNormals[3 * i];
     float* v = &res.normals[3 * i];
@@ -59,8 +60,9 @@ std::vector<float> editNormals(const std::vector<double>& edited, const std::vec
   return std::move(res.normals);
 }
 
-EditResult editPoints(const std::vector<double>& positions, const std::vector<float>& displacement, size_t L,
-                      const std::vector<float>& inputNormals, const EditRequest& q, const std::string& name) {
+static EditResult editInArena(const RunContext& context, const std::vector<double>& positions,
+                              const std::vector<float>& displacement, size_t L, const std::vector<float>& inputNormals,
+                              const EditRequest& q, const std::string& name) {
   const size_t n = positions.size() / 3;
   checkEditRequest(q, L, name);
   if (displacement.size() != n * L * 3) throw std::logic_error("editPoints: the displacements are not N x L x 3");
@@ -82,8 +84,14 @@ EditResult editPoints(const std::vector<double>& positions, const std::vector<fl
                                       (out.positions[3 * i + size_t(k)] - positions[3 * i + size_t(k)]);
     out.offset[i] = float(std::sqrt(d2));
   }
-  if (q.normals) out.normals = editNormals(out.positions, inputNormals);
+  if (q.normals) out.normals = editNormals(context, out.positions, inputNormals);
   return out;
+}
+
+EditResult editPoints(const RunContext& context, const std::vector<double>& positions,
+                      const std::vector<float>& displacement, size_t L, const std::vector<float>& inputNormals,
+                      const EditRequest& q, const std::string& name) {
+  return context.run([&] { return editInArena(context, positions, displacement, L, inputNormals, q, name); });
 }
 
 }  // namespace mscale::multiscale

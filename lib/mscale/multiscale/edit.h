@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "mscale/core/run_context.h"
 #include "mscale/multiscale/equalizer.h"
 #include "mscale/multiscale/pertinent_scales.h"
 #include "mscale/multiscale/region.h"
@@ -39,13 +40,16 @@ void checkEditRequest(const EditRequest& request, size_t levels, const std::stri
 /// Edits the points P^L (`positions`, N x 3) of a decomposition (`displacement`, N x L x 3,
 /// /multiscale/displacement): builds the Equalizer for the bands and applies the gains, weighted
 /// by the region's falloff (editWeight) for a local edit. With request.normals, new PCA normals
-/// turned to agree with `inputNormals` (N x 3; unused otherwise). checkEditRequest first.
-EditResult editPoints(const std::vector<double>& positions, const std::vector<float>& displacement, size_t levels,
-                      const std::vector<float>& inputNormals, const EditRequest& request, const std::string& name);
+/// turned to agree with `inputNormals` (N x 3; unused otherwise). checkEditRequest first. Runs
+/// in `context`'s arena (a parameter, not an option: core/run_context.h).
+EditResult editPoints(const RunContext& context, const std::vector<double>& positions,
+                      const std::vector<float>& displacement, size_t levels, const std::vector<float>& inputNormals,
+                      const EditRequest& request, const std::string& name);
 
 /// PCA normals (16 nearest) of edited points (N x 3), each turned to agree with the input's normal
 /// at the same point (N x 3): what editPoints gives an edit, and what several edits summed get.
-std::vector<float> editNormals(const std::vector<double>& edited, const std::vector<float>& inputNormals);
+std::vector<float> editNormals(const RunContext& context, const std::vector<double>& edited,
+                               const std::vector<float>& inputNormals);
 
 /// One band per level: --levels a_0..a_{L-1} gives direct control of Eq. 3.
 std::vector<LevelRange> levelBands(size_t levels);

@@ -8,25 +8,13 @@
 #include <vector>
 
 #include "mscale/salient/embedding.h"
+#include "mscale/salient/salient_params.h"
 #include "mscale/salient/salient_features.h"
 #include "mscale/salient/spin_image.h"
 #include "mscale/salient/viewpoints.h"
 #include "mscale/volume/curvature.h"
 
 namespace mscale::salient {
-
-struct SalientOptions {
-  volume::CurvatureOptions curvature;
-  DescriptorOptions descriptors;
-  FeatureOptions features;
-  SpinImageOptions spin;
-  size_t kMax = 8;             // classes tried by Pham's f(K)
-  size_t viewpoints = 128;     // on the Fibonacci sphere
-  int viewResolution = 256;    // depth buffer for visibility
-  int renderResolution = 512;  // the rendered model in view_s.png, pixels square
-  std::optional<UpAxis> up;    // the views' up; nullopt: autoUpAxis
-  bool quiet = false;
-};
 
 struct ScaleResult {
   double radius = 0;  // absolute
@@ -49,8 +37,11 @@ struct SalientRun {
   std::vector<ScaleResult> scales;
 };
 
-/// Throws InputError for a mesh that bounds no solid (see integralInvariantCurvature).
-SalientRun runSalient(const PointSet& mesh, const std::string& name, const SalientOptions& options);
+/// Throws InputError for a mesh that bounds no solid (see integralInvariantCurvature). Runs in
+/// `context`'s arena, polls its interrupter and reports the curvature radii to its progress sink
+/// (the context is a parameter, not an option: core/run_context.h).
+SalientRun runSalient(const RunContext& context, const PointSet& mesh, const std::string& name,
+                      const SalientOptions& options);
 
 /// The class of each feature of one radius (-1 for a feature that is not salient).
 std::vector<int64_t> featureClasses(const ScaleResult& scale);

@@ -78,25 +78,7 @@ double torusMinorAngle(double u, double R, double r) {
 
 }  // namespace
 
-void validate(const ShapeParams& p) {
-  const std::string& s = p.shape;
-  if (s != "plane-waves" && s != "sphere" && s != "torus" && s != "golfball" && s != "bumpy-sphere")
-    throw UsageError("unknown shape '" + s + "' (plane-waves, sphere, torus, golfball, bumpy-sphere)");
-  if (p.points == 0) throw UsageError("-n must be at least 1");
-  if (!(p.noise >= 0)) throw UsageError("--noise must be >= 0");
-  if (!(p.radius > 0)) throw UsageError("--radius must be > 0");
-  if (s == "torus" && !(p.minorRadius > 0 && p.minorRadius < p.radius))
-    throw UsageError("torus needs 0 < --minor-radius < --radius");
-  if (s == "plane-waves") {
-    if (p.wavelengths.size() != p.amplitudes.size() || p.wavelengths.empty())
-      throw UsageError("plane-waves needs as many --amplitudes as --wavelengths");
-    for (double l : p.wavelengths)
-      if (!(l > 0)) throw UsageError("wavelengths must be > 0");
-    if (!(p.size > 0)) throw UsageError("--size must be > 0");
-  }
-  if (s == "golfball" && (p.dimples == 0 || !(p.dimpleRadius > 0) || !(p.dimpleDepth >= 0)))
-    throw UsageError("golfball needs --dimples > 0, --dimple-radius > 0, --dimple-depth >= 0");
-}
+void validate(const ShapeParams& p) { p.validate(); }
 
 std::vector<std::array<double, 3>> dimpleCentres(const ShapeParams& p) {
   ShapeParams q = p;
@@ -222,7 +204,7 @@ std::string truthJson(const ShapeParams& p) {
   return j.str();
 }
 
-void writeSynthetic(const ShapeParams& p, const std::string& path, bool quiet) {
+static void writeSyntheticInArena(const RunContext& context, const ShapeParams& p, const std::string& path) {
   validate(p);
   io::AtomicFile file(path);
   io::ScanLayout layout;
@@ -247,9 +229,9 @@ void writeSynthetic(const ShapeParams& p, const std::string& path, bool quiet) {
   const uint64_t chunk = 1 << 16;
   PointSet c;
   std::vector<Sample> samples;
-  Progress progress("synth " + p.shape, p.points, "points", quiet);
+  Progress progress(context, "synth " + p.shape, p.points, "points");
   for (uint64_t b = 0; b < p.points; b += chunk) {
-    checkInterrupt();
+    context.checkInterrupt();
     const size_t n = size_t(std::min(chunk, p.points - b));
     samples.resize(n);
     tbb::parallel_for(size_t(0), n, [&](size_t i) { samples[i] = sampleAt(p, b + i); });
@@ -266,6 +248,10 @@ void writeSynthetic(const ShapeParams& p, const std::string& path, bool quiet) {
   progress.finish();
   io::writeTextFile(path + ".json", truthJson(p) + "\n");
   file.commit();
+}
+
+void writeSynthetic(const RunContext& context, const ShapeParams& p, const std::string& path) {
+  context.run([&] { writeSyntheticInArena(context, p, path); });
 }
 
 }  // namespace mscale::synth

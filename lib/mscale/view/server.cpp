@@ -64,7 +64,8 @@ struct Server::Impl {
   int port = 0;
   std::atomic<bool> stopping{false};
 
-  Impl(const std::string& path, ServerOptions options) : o(std::move(options)), session(path, o.session) {}
+  Impl(const RunContext& context, const std::string& path, ServerOptions options)
+      : o(std::move(options)), session(context, path, o.session) {}
 
   /// Runs a handler under the lock; the library's refusals (UsageError, InputError: exit code
   /// 2) are the request's fault, 400; anything else 500.
@@ -168,9 +169,9 @@ struct Server::Impl {
   }
 };
 
-Server::Server(const std::string& path, ServerOptions options) {
+Server::Server(const RunContext& context, const std::string& path, ServerOptions options) {
   if (options.token.empty()) options.token = randomToken();
-  impl_ = std::make_unique<Impl>(path, std::move(options));
+  impl_ = std::make_unique<Impl>(context, path, std::move(options));
   impl_->routes();
   auto& o = impl_->o;
   if (o.port == 0) {

@@ -35,7 +35,8 @@ struct ServerOptions {
 class Server {
  public:
   /// Opens the analysis (InputError naming it otherwise) and binds (IoError when it cannot).
-  Server(const std::string& analysisPath, ServerOptions options);
+  /// The saves run in `context` (borrowed: it must outlive the server).
+  Server(const RunContext& context, const std::string& analysisPath, ServerOptions options);
   ~Server();
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;

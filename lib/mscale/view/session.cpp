@@ -30,7 +30,8 @@ std::string quoted(const std::string& s) {
 }
 }  // namespace
 
-Session::Session(const std::string& path, SessionOptions options) : a_(app::openAnalysis(path)), o_(std::move(options)) {
+Session::Session(const RunContext& context, const std::string& path, SessionOptions options)
+    : context_(context), a_(app::openAnalysis(path)), o_(std::move(options)) {
   rows_ = app::strideRows(a_.points(), o_.budget);
   Bounds3 box;
   for (size_t i = 0; i < a_.points(); ++i) box.extend(&a_.positions[3 * i]);
@@ -168,7 +169,7 @@ SavedFiles Session::save(const std::vector<SessionEdit>& edits, bool h5) {
   SavedFiles out;
   out.ply = nextOutput();
   if (h5) out.h5 = out.ply.substr(0, out.ply.size() - 4) + ".h5";
-  const auto e = app::editSurfaces(a_, q);
+  const auto e = app::editSurfaces(context_, a_, q);
   app::writeEditPly(out.ply, a_, app::editComments(a_, q, o_.command), e);
   if (h5) app::writeEditStore(out.h5, a_, q[0], e, o_.command);
   out.points = a_.points();

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mscale/core/run_context.h"
 #include "mscale/multiscale/edit.h"
 #include "mscale/multiscale/pertinent_scales.h"
 
@@ -36,7 +37,8 @@ class Session {
  public:
   /// Opens the analysis (app::openAnalysis: InputError naming the file for anything else) and
   /// computes the pertinent scales of the whole cloud, region 0.
-  Session(const std::string& path, SessionOptions options);
+  /// The saves run in `context` (borrowed: it must outlive the session).
+  Session(const RunContext& context, const std::string& path, SessionOptions options);
 
   const multiscale::Analysis& analysis() const { return a_; }
   const std::vector<uint32_t>& rows() const { return rows_; }
@@ -84,6 +86,7 @@ class Session {
     multiscale::RegionScales scales;
   };
   const Picked& picked(size_t id) const;
+  const RunContext& context_;
   multiscale::Analysis a_;
   SessionOptions o_;
   std::vector<uint32_t> rows_;

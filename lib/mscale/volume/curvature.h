@@ -7,23 +7,11 @@
 #include <vector>
 
 #include "mscale/core/point_set.h"
+#include "mscale/core/run_context.h"
+#include "mscale/volume/curvature_params.h"
 #include "mscale/volume/integral_invariants.h"
 
 namespace mscale::volume {
-
-struct CurvatureOptions {
-  std::vector<double> radii = {0.03, 0.1};  // seed 001 §4.3
-  /// true: radii in the unit box, the model scaled so that its largest bounding-box side spans
-  /// [-1, 1] (seed 001 §4.3); false: radii in the input's units.
-  bool normalisedRadii = true;
-  /// The lattice spacing is h = r / voxelsPerRadius. On a sphere at r = R/5 the rms error of
-  /// k1, k2 is 10.5%, 2.5%, 0.63% of 1/R at 8, 16, 32 (tests/volume: about h^2); 32 keeps
-  /// every vertex within 2%.
-  double voxelsPerRadius = 32;
-  /// Columns (default), or OpenVDB's level set with voxel sums (closed meshes only; O((r/h)^3)
-  /// per ball: a cross-check, see vdb_solid.h).
-  enum class Engine { Columns, OpenVdb } engine = Engine::Columns;
-};
 
 struct CurvatureField {
   std::vector<double> radii;  // absolute (input units)
@@ -42,8 +30,10 @@ struct CurvatureField {
 /// Before any work: UsageError for a unit-box radius above 2 or a lattice of more than
 /// SolidColumns::kMaxRows rows; InputError for Engine::OpenVdb on an open mesh or a cloud.
 /// `onRadius(done)` reports progress. Results do not depend on the thread count: each vertex's
-/// moments are summed by one task in a fixed row order.
-CurvatureField integralInvariantCurvature(const PointSet& mesh, const std::string& name, const CurvatureOptions& options,
+/// moments are summed by one task in a fixed row order. Runs in `context`'s arena and polls its
+/// interrupter once per ball (the context is a parameter, not an option: core/run_context.h).
+CurvatureField integralInvariantCurvature(const RunContext& context, const PointSet& mesh, const std::string& name,
+                                          const CurvatureOptions& options,
                                           const std::function<void(size_t)>& onRadius = {});
 
 }  // namespace mscale::volume
