@@ -3,6 +3,7 @@
 #include "command_line.h"
 #include "commands.h"
 #include "mscale/app/export_fields.h"
+#include "mscale/core/config.h"
 #include "mscale/core/error.h"
 #include "output_claim.h"
 
@@ -25,7 +26,8 @@ CommandLine exportCommandLine() {
   o.positional("FILE", "an mscale .h5 file")
       .value("output", "OUT", "output .ply (-o)")
       .value("field", "NAMES", "comma-separated fields (default: normal if present)")
-      .value("scale", "L", "scale index for N x L fields");
+      .value("scale", "L", "scale index for N x L fields")
+      .configFlag("export");
   return o;
 }
 
@@ -35,15 +37,15 @@ int cmdExport(int argc, char** argv) {
   if (!o.has("output")) throw UsageError("-o OUT.ply is required");
   requireExtension("-o", o.get("output"), ".ply", "PLY");
   const std::string file = o.get("FILE");
-  const auto claim = claimOutputs({{"-o", o.get("output")}}, {file});
-  app::ExportRequest q;
-  q.fieldsGiven = o.has("field");
-  const std::string list = o.has("field") ? o.get("field") : "";
-  for (size_t a = 0; a < list.size();) {  // empty items are skipped
-    size_t b = list.find(',', a);
-    if (b == std::string::npos) b = list.size();
-    if (b > a) q.fields.push_back(list.substr(a, b - a));
-    a = b + 1;
+  const auto claim = claimOutputs({{"-o", o.get("output")}}, {file, o.get("config")});
+  // A flag the user gave, else the --config file's [export] table, else the default.
+  app::ExportRequest q = o.has("config")
+                             ? app::ExportRequest::fromConfig(Config::load(o.get("config"), "export", app::ExportRequest::configKeys()))
+                             : app::ExportRequest();
+  if (o.has("field")) {
+    q.fields.clear();
+    q.fieldsGiven = true;
+    q.addFields(o.get("field"));
   }
   if (o.has("scale")) q.scale = o.getInt("scale");
   q.command = o.commandLine();

@@ -3,6 +3,7 @@
 
 #include "command_line.h"
 #include "commands.h"
+#include "mscale/core/config.h"
 #include "mscale/core/json_writer.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/spatial/spacing.h"
@@ -13,13 +14,17 @@ CommandLine infoCommandLine() {
   CommandLine o("info", "FILE [--json]",
             "Streams FILE once and prints its format, point and face counts, bounds, attributes,\n"
             "NaN points dropped and an average spacing estimate (sqrt of the area per point).");
-  o.positional("FILE", "a .ply .pcd .las .xyz .pts .obj or .off file").flag("json", "print one JSON object");
+  o.positional("FILE", "a .ply .pcd .las .xyz .pts .obj or .off file")
+      .flag("json", "print one JSON object")
+      .configFlag("info");
   return o;
 }
 
 int cmdInfo(int argc, char** argv) {
   CommandLine o = infoCommandLine();
   if (!o.parse(argc, argv)) return 0;
+  // --json, else the --config file's [info] table (json = true), else text.
+  const bool json = o.on("json") || (o.has("config") && Config::load(o.get("config"), "info", "json").boolean("json").value_or(false));
   const std::string path = o.get("FILE");
   auto reader = io::openScan(path);
   PointSet chunk;
@@ -34,7 +39,7 @@ int cmdInfo(int argc, char** argv) {
   const uint64_t faces = reader->readFaces().size();
   const auto& h = reader->header();
   const double spacing = sampler.spacing();
-  if (o.on("json")) {
+  if (json) {
     JsonWriter j;
     j.beginObject().key("file").value(path).key("format").value(h.format).key("variant").value(h.variant);
     j.key("points").value((unsigned long long)points).key("faces").value((unsigned long long)faces);

@@ -5,7 +5,9 @@
 #include <string>
 
 #include "commands.h"
+#include "mscale/core/config.h"
 #include "mscale/core/error.h"
+#include "mscale/core/param_text.h"
 #include "mscale/view/server.h"
 #include "cli_context.h"
 #include "command_line.h"
@@ -51,7 +53,8 @@ CommandLine viewCommandLine() {
       .value("budget", "N", "points drawn at most; above, every ceil(N_points/N)-th point is shown (saves edit all)", "2M")
       .value("output", "OUT.ply", "where Save writes (-o; default FILE.edited.ply beside the input, numbered)")
       .flag("open", "open the page in the default browser (xdg-open)")
-      .flag("quiet", "print only the URL line");
+      .flag("quiet", "print only the URL line")
+      .configFlag("view");
   return o;
 }
 
@@ -59,11 +62,13 @@ int cmdView(int argc, char** argv) {
   CommandLine o = viewCommandLine();
   if (!o.parse(argc, argv)) return 0;
   view::ServerOptions s;
-  s.host = o.get("host");
-  const long long port = o.getInt("port");
+  // A flag the user gave, else the --config file's [view] table (port, host, budget), else the default.
+  const Config cfg = o.has("config") ? Config::load(o.get("config"), "view", "port,host,budget") : Config();
+  s.host = o.given("host") ? o.get("host") : cfg.text("host").value_or(o.get("host"));
+  const long long port = o.given("port") ? o.getInt("port") : cfg.number("port") ? wholeNumberIn(*cfg.number("port"), 0, 65535, "--port must be in [0, 65535]") : o.getInt("port");
   if (port < 0 || port > 65535) throw UsageError("--port must be in [0, 65535]");
   s.port = int(port);
-  s.session.budget = parsePointCount(o.get("budget"));
+  s.session.budget = parsePointCount(o.given("budget") ? o.get("budget") : cfg.text("budget").value_or(o.get("budget")));
   std::vector<std::pair<std::string, std::string>> outputs;
   if (o.has("output")) {
     io::requireExtension("-o", o.get("output"), ".ply", "PLY");

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "mscale/app/export_fields.h"
 #include "mscale/core/error.h"
 #include "mscale/fit/normal_params.h"
 #include "mscale/igss/igss_params.h"
@@ -140,6 +141,29 @@ TEST(Configs, EachFileParsesToExactlyTheDefaults) {
   expectEveryKeySet("igss", igss::IgssOptions::configKeys());
   expectEveryKeySet("scales", multiscale::ScaleClusterParams::configKeys());
   expectEveryKeySet("edit", multiscale::ScaleClusterParams::configKeys());
+  // export, info and view: their files leave every default as it is.
+  const auto q = app::ExportRequest::fromConfig(Config::load(configPath("export"), "export", app::ExportRequest::configKeys()));
+  EXPECT_TRUE(q.fields.empty() && !q.fieldsGiven && !q.scale);
+  EXPECT_EQ(Config::load(configPath("info"), "info", "json").boolean("json"), std::optional<bool>(false));
+  const Config view = Config::load(configPath("view"), "view", "port,host,budget");
+  EXPECT_EQ(view.number("port"), std::optional<double>(0));
+  EXPECT_EQ(view.text("host"), std::optional<std::string>("127.0.0.1"));
+  EXPECT_EQ(view.text("budget"), std::optional<std::string>("2M"));
+}
+
+TEST(Configs, AnExportTableWritesWhatItsFlagsWrite) {
+  const auto dir = test::tempDir("configs-export");
+  ASSERT_EQ(test::runMscale("synth plane-waves -n 2000 -o " + dir + "/w.ply --quiet").exitCode, 0);
+  ASSERT_EQ(test::runMscale("analyze " + dir + "/w.ply -o " + dir + "/a.h5 --scales 4 --quiet").exitCode, 0);
+  ASSERT_EQ(test::runMscale("export " + dir + "/a.h5 -o " + dir + "/flags.ply --field beta,,tau --scale 2").exitCode, 0);
+  test::writeText(dir + "/e.toml", "[export]\nfield = \"beta,,tau\"\nscale = 2\n");
+  ASSERT_EQ(test::runMscale("export " + dir + "/a.h5 -o " + dir + "/file.ply --config " + dir + "/e.toml").exitCode, 0);
+  // The same PLY but for the command in its header; a flag overrides the table.
+  auto body = [](const std::string& text) { return text.substr(text.find("end_header")); };
+  EXPECT_EQ(body(test::readText(dir + "/flags.ply")), body(test::readText(dir + "/file.ply")));
+  ASSERT_EQ(test::runMscale("export " + dir + "/a.h5 -o " + dir + "/over.ply --config " + dir + "/e.toml --scale 9").exitCode, 2);
+  test::writeText(dir + "/bad.toml", "[export]\nscale = 1.5\n");
+  test::expectRefused("export " + dir + "/a.h5 -o " + dir + "/x.ply --config " + dir + "/bad.toml", "scale must be a whole number");
 }
 
 TEST(Configs, AChangedValueIsReadAndTheStoredTableReadsBackTheSame) {
@@ -177,12 +201,16 @@ TEST(Configs, EverySubcommandWithATableRefusesAnUnknownKeyNamingFileAndLine) {
       {"salient", mesh + " -o " + dir + "/s"},           {"scales", dir + "/none.h5"},
       {"edit", dir + "/none.h5 --gains 1 -o " + dir + "/e.ply"},
       {"simplify", mesh + " --plain -o " + dir + "/m.ply"},
-      {"synth", "sphere -o " + dir + "/s.ply"}};
+      {"synth", "sphere -o " + dir + "/s.ply"},
+      {"export", dir + "/none.h5 -o " + dir + "/x.ply"},
+      {"info", mesh},
+      {"view", dir + "/none.h5"}};
   for (const auto& [command, args] : runs) {
     SCOPED_TRACE(command);
     const std::string path = dir + "/" + command + ".toml";
     test::writeText(path, "# a comment\n[" + command + "]\n\nnot_a_key = 1\n");
-    const auto r = test::runMscale(command + " " + args + " --config " + path + " --quiet");
+    const bool noQuiet = command == "export" || command == "info";  // no --quiet: export prints nothing, info only what it is asked
+    const auto r = test::runMscale(command + " " + args + " --config " + path + (noQuiet ? "" : " --quiet"));
     EXPECT_EQ(r.exitCode, 2) << r.err;
     EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("line 4"), std::string::npos) << r.err;

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "mscale/core/error.h"
+#include "mscale/core/param_text.h"
 #include "mscale/io/hdf5_store.h"
 #include "mscale/io/store_layout.h"
 #include "mscale/io/scale_label.h"
@@ -68,6 +69,25 @@ std::string joined(const std::vector<std::string>& names) {
   return s;
 }
 }  // namespace
+
+void ExportRequest::addFields(const std::string& list) {
+  for (size_t a = 0; a < list.size();) {
+    size_t b = list.find(',', a);
+    if (b == std::string::npos) b = list.size();
+    if (b > a) fields.push_back(list.substr(a, b - a));
+    a = b + 1;
+  }
+}
+
+ExportRequest ExportRequest::fromConfig(const Config& c) {
+  ExportRequest q;
+  if (auto f = c.text("field")) {
+    q.fieldsGiven = true;
+    q.addFields(*f);
+  }
+  if (auto s = c.number("scale")) q.scale = wholeNumberIn(*s, 0, 1LL << 31, "scale must be a whole number >= 0");
+  return q;
+}
 
 void exportFields(const std::string& file, const std::string& output, const ExportRequest& q) {
   io::StoreReader r(file);

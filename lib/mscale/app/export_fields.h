@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "mscale/core/config.h"
+
 namespace mscale::app {
 
 struct ExportRequest {
@@ -16,6 +18,15 @@ struct ExportRequest {
   bool fieldsGiven = false;     // false: `normal` when the file has normals, else none
   std::optional<int64_t> scale; // the level, radius or saved step of N x L fields
   std::string command;          // for the PLY's header comments
+
+  /// The keys of an [export] table (configs/export.toml): field (a name or a comma-separated
+  /// list) and scale.
+  static const char* configKeys() { return "field,scale"; }
+  /// The request an [export] table makes (command left empty); UsageError for a scale that is not
+  /// a whole number >= 0.
+  static ExportRequest fromConfig(const Config& c);
+  /// Appends the fields of a comma-separated list, empty items skipped (as `--field a,,b`).
+  void addFields(const std::string& list);
 };
 
 /// Writes `output` (atomically) from `file`: x y z (P^l for `level`), nx ny nz for `normal`, the
