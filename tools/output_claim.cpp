@@ -1,17 +1,12 @@
 #include "output_claim.h"
 
-#include <cctype>
-
 #include "mscale/core/error.h"
 
 namespace mscale::cli {
 
 void requireExtension(const std::string& option, const std::string& path, const std::string& extension,
                       const std::string& format) {
-  std::string tail = path.size() >= extension.size() ? path.substr(path.size() - extension.size()) : "";
-  for (auto& c : tail) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (tail != extension)
-    throw UsageError(option + " " + path + ": this writes " + format + "; give a name ending in " + extension);
+  io::requireExtension(option, path, extension, format);  // the library's rule, shared with Python
 }
 
 OutputClaim claimOutputs(const std::vector<std::pair<std::string, std::string>>& outputs,
