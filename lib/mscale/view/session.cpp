@@ -1,5 +1,7 @@
 #include "mscale/view/session.h"
 
+#include <cstdlib>
+
 #include <unistd.h>
 
 #include <chrono>
@@ -118,9 +120,12 @@ std::string Session::regionJson(size_t id) const {
 
 std::string Session::figureSvg(size_t id) const {
   const auto& p = picked(id);
-  char name[] = "/tmp/mscale-view-XXXXXX.svg";
+  // In $TMPDIR, as the other scratch files of library callers.
+  const char* tmp = std::getenv("TMPDIR");
+  std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/mscale-view-XXXXXX.svg";
+  char* name = pattern.data();
   const int fd = ::mkstemps(name, 4);
-  if (fd < 0) throw IoError(name, "cannot create a temporary file");
+  if (fd < 0) throw IoError(pattern, "cannot create a temporary file");
   ::close(fd);
   std::string text;
   try {
