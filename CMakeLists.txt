@@ -135,6 +135,8 @@ mscale_module(spatial
 mscale_module(engine
   SOURCES
     engine.cpp
+    rank_plan.cpp
+    ranks.cpp
     tile_grid.cpp
     tile_scheduler.cpp
     work_dir.cpp
@@ -300,9 +302,15 @@ add_library(mscale_tools OBJECT
   tools/cmd_view.cpp
   tools/engine_options.cpp
   tools/large_allocations.cpp
+  tools/mpi_ranks.cpp
   tools/output_claim.cpp)
 # CLI11 costs about 5.6 s a translation unit: only tools/command_line.cpp includes it.
 target_link_libraries(mscale_tools PUBLIC mscale PRIVATE CLI11::CLI11)
+# Distributed runs (issue 17): OpenMPI, for the CLI only (tools/mpi_ranks.cpp is the one unit
+# that includes mpi.h); the library and the Python package never load it.
+find_package(MPI REQUIRED COMPONENTS C)
+target_link_libraries(mscale_tools PUBLIC MPI::MPI_C)
+set_source_files_properties(tools/mpi_ranks.cpp PROPERTIES COMPILE_DEFINITIONS OMPI_SKIP_MPICXX)
 add_executable(mscale_cli tools/main.cpp)
 target_link_libraries(mscale_cli PRIVATE mscale_tools)
 set_target_properties(mscale_cli PROPERTIES OUTPUT_NAME mscale RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

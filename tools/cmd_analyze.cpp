@@ -5,6 +5,7 @@
 #include "command_line.h"
 #include "commands.h"
 #include "engine_options.h"
+#include "mpi_ranks.h"
 #include "mscale/app/analyze_run.h"
 #include "mscale/core/error.h"
 #include "mscale/multiscale/analyze.h"
@@ -46,10 +47,17 @@ int cmdAnalyze(int argc, char** argv) {
   if (o.on("exact")) p.projectionMinNeighbours = 0;
   p.validate();
   const auto eopt = engineOptions(o, out);
-  const auto claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")});
-  const CliContext ctx(threadsFlag(o), o.on("quiet"));
+  const bool quiet = o.on("quiet") || !speaksForRun();
+  if (const int ranks = planOnlyRanks(o)) {
+    const CliContext ctx(threadsFlag(o), quiet);
+    std::printf("%s\n", app::planAnalyze(ctx, o.get("IN"), p, eopt, ranks).json().c_str());
+    return 0;
+  }
+  OutputClaim claim;  // rank 0 claims the output for every rank of a distributed run
+  onRootAgreed([&] { claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")}); });
+  const CliContext ctx(threadsFlag(o), quiet);
   const auto rep = app::runAnalyze(ctx, o.get("IN"), out, p, eopt, o.commandLine());
-  if (!o.on("quiet")) {
+  if (!quiet) {
     const uint64_t total = rep.points * rep.scales.size();
     std::fprintf(stderr,
                  "analyze: %llu points x %zu scales -> %s\n  spacing %.6g, scales %.6g .. %.6g%s\n"

@@ -10,6 +10,7 @@
 #include "mscale/core/error.h"
 #include "mscale/core/units.h"
 #include "mscale/fit/normals.h"
+#include "mpi_ranks.h"
 #include "output_claim.h"
 
 namespace mscale::cli {
@@ -61,10 +62,17 @@ int cmdNormals(int argc, char** argv) {
   p.validate();
   const std::string out = o.get("output");
   const auto eopt = engineOptions(o, out);
-  const auto claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")});
-  const CliContext ctx(threadsFlag(o), o.on("quiet"));
+  const bool quiet = o.on("quiet") || !speaksForRun();
+  if (const int ranks = planOnlyRanks(o)) {
+    const CliContext ctx(threadsFlag(o), quiet);
+    std::printf("%s\n", app::planNormals(ctx, o.get("IN"), p, eopt, ranks).json().c_str());
+    return 0;
+  }
+  OutputClaim claim;  // rank 0 claims the output for every rank of a distributed run
+  onRootAgreed([&] { claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")}); });
+  const CliContext ctx(threadsFlag(o), quiet);
   const auto rep = app::runNormals(ctx, o.get("IN"), out, p, eopt, o.commandLine());
-  if (!o.on("quiet")) {
+  if (!quiet) {
     std::fprintf(stderr,
                  "normals: %llu points -> %s\n  spacing %.6g, support %.6g, orientation %s (%zu cells, %zu components)\n"
                  "  status: %llu stable, %llu unstable, %llu undefined, %llu kept from input\n"

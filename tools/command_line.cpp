@@ -150,6 +150,8 @@ CommandLine& CommandLine::engineFlags() {
   value("tile-points", "N", "points per tile (default: derived from --memory)");
   flag("quiet", "no progress output");
   flag("resume", "continue an interrupted run from its journal");
+  value("plan-only", "RANKS",
+        "print the plan of a run over RANKS MPI ranks (load balance, halo overhead; JSON on stdout) and stop");
   return *this;
 }
 

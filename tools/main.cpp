@@ -9,6 +9,7 @@
 
 #include "cli_context.h"
 #include "commands.h"
+#include "mpi_ranks.h"
 #include "mscale/core/error.h"
 #include "mscale/core/signal_cleanup.h"
 
@@ -27,13 +28,15 @@ struct Command {
   int (*run)(int, char**);
   const char* summary;
   Signals signals = Signals::Default;
+  bool distributes = false;  // runs its tiles over the ranks of `mpirun -np N` (issue 17)
 };
 
 const Command kCommands[] = {
     {"info", mscale::cli::cmdInfo, "format, counts, bounds, attributes, spacing estimate"},
     {"synth", mscale::cli::cmdSynth, "deterministic synthetic scans with known ground truth", Signals::Checked},
-    {"normals", mscale::cli::cmdNormals, "normal estimation and orientation through the streaming engine", Signals::Resumable},
-    {"analyze", mscale::cli::cmdAnalyze, "GLS multi-scale analysis and decomposition (seed 002 §3-§4.2)", Signals::Resumable},
+    {"normals", mscale::cli::cmdNormals, "normal estimation and orientation through the streaming engine", Signals::Resumable, true},
+    {"analyze", mscale::cli::cmdAnalyze, "GLS multi-scale analysis and decomposition (seed 002 §3-§4.2)", Signals::Resumable,
+     true},
     {"scales", mscale::cli::cmdScales, "pertinent scales of a region of an analyze output (seed 002 §4.3)"},
     {"edit", mscale::cli::cmdEdit, "equalizer editing of surface features, global or local (seed 002 §5)"},
     {"igss", mscale::cli::cmdIgss, "intrinsic geometric scale space of a mesh by Ricci flow: keypoints, saliency (seed 000)",
@@ -53,6 +56,21 @@ void usage(FILE* out) {
 
 void onSignal(int signal) { mscale::cli::programInterrupter().request(signal); }
 
+/// Whether this process prints error `e` of a run. In a distributed run rank 0 speaks for the
+/// run; another rank prints only what happened to it alone (a failed write on its node, say):
+/// usage errors and interrupts reach every rank alike, and a peer's failure was said by that peer.
+bool printsError(const std::exception& e) {
+  if (dynamic_cast<const mscale::StoppedByPeer*>(&e)) return false;
+  if (mscale::cli::speaksForRun()) return true;
+  return !dynamic_cast<const mscale::UsageError*>(&e) && !dynamic_cast<const mscale::Interrupted*>(&e);
+}
+
+/// "rank 2: " before the errors of a rank other than 0, so that the message says where it happened.
+std::string rankPrefix() {
+  const auto ranks = mscale::cli::programRanks();
+  return ranks && !ranks->root() ? "rank " + std::to_string(ranks->rank()) + ": " : "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -69,8 +87,27 @@ int main(int argc, char** argv) {
     std::printf("mscale %s\n", MSCALE_VERSION);
     return 0;
   }
+  // Under mpirun (or srun) this process is one rank of a job: it joins it here and leaves it
+  // when main returns, after every rank has agreed how the run ended.
+  std::shared_ptr<void> mpi;
+  if (mscale::cli::launchedByMpi()) {
+    try {
+      mpi = mscale::cli::startRanks();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "mscale: error: %s\n", e.what());
+      return 1;
+    }
+  }
   for (const auto& c : kCommands) {
     if (cmd != c.name) continue;
+    if (const auto ranks = mscale::cli::programRanks(); ranks && ranks->size() > 1 && !c.distributes) {
+      if (ranks->root())
+        std::fprintf(stderr,
+                     "mscale %s: error: this subcommand does not run over MPI ranks (normals and analyze do; "
+                     "see the README); run it without mpirun\n",
+                     c.name);
+      return 2;
+    }
     // Only the subcommands whose long loops poll the interrupter take the signals over; the
     // others keep the default action, so a signal still ends them at once instead of being
     // noted and ignored until they finish.
@@ -83,19 +120,21 @@ int main(int argc, char** argv) {
     try {
       return c.run(argc - 2, argv + 2);
     } catch (const mscale::Interrupted& e) {
+      if (!printsError(e)) return e.exitCode();
       std::fprintf(stderr, "mscale %s: %s%s\n", c.name, e.what(),
                    c.signals == Signals::Resumable
                        ? "; the finished tiles are kept: run the same command with --resume to continue"
                        : "; run the command again to start afresh");
       return e.exitCode();
     } catch (const mscale::Error& e) {
-      std::fprintf(stderr, "mscale %s: error: %s\n", c.name, e.what());
+      if (printsError(e)) std::fprintf(stderr, "mscale %s: %serror: %s\n", c.name, rankPrefix().c_str(), e.what());
       return e.exitCode();
     } catch (const std::bad_alloc&) {
-      std::fprintf(stderr, "mscale %s: error: out of memory (try a smaller --memory or --tile-points)\n", c.name);
+      std::fprintf(stderr, "mscale %s: %serror: out of memory (try a smaller --memory or --tile-points)\n", c.name,
+                   rankPrefix().c_str());
       return 1;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "mscale %s: error: %s\n", c.name, e.what());
+      std::fprintf(stderr, "mscale %s: %serror: %s\n", c.name, rankPrefix().c_str(), e.what());
       return 1;
     }
   }

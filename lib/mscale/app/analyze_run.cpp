@@ -61,6 +61,7 @@ static multiscale::AnalyzeReport runInArena(const RunContext& context, const std
   const std::string config = multiscale::analyzeConfigText(params, stage.scales(), s.spacing);
   job.run(stage);
   rep.engine = job.stats();
+  if (!job.writesOutput()) return rep;  // another rank of a distributed run: rank 0 writes
   io::AttributeColumns columns;
   bool normalStatus = false;
   for (const auto& a : s.header.attributes) {
@@ -87,6 +88,19 @@ static multiscale::AnalyzeReport runInArena(const RunContext& context, const std
   job.finish();
   if (rep.normalsEstimated) std::filesystem::remove(output + ".normals.ply");
   return rep;
+}
+
+engine::PlanFigures planAnalyze(const RunContext& context, const std::string& input,
+                                const multiscale::AnalyzeParams& params, const engine::EngineOptions& eopt, int ranks) {
+  return context.run([&] {
+    engine::EngineOptions one = eopt;
+    one.ranks = nullptr;
+    one.resume = false;
+    engine::Job job(context, input, one);
+    multiscale::AnalyzeStage stage(params);
+    stage.configure(job.scan());
+    return job.planOnly(stage, ranks);
+  });
 }
 
 multiscale::AnalyzeReport runAnalyze(const RunContext& context, const std::string& input, const std::string& output,

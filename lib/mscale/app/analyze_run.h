@@ -8,6 +8,11 @@
 
 namespace mscale::app {
 
+/// The plan of a distributed analyze of `input` over `ranks` ranks, from a scan alone (the
+/// work is not run): load balance and halo overhead (`--plan-only`).
+engine::PlanFigures planAnalyze(const RunContext& context, const std::string& input,
+                                const multiscale::AnalyzeParams& params, const engine::EngineOptions& eopt, int ranks);
+
 /// Streams IN through the engine (resumable: engine.resume) and writes OUT (DESIGN §4) under a
 /// temporary name, renamed when complete. An input without normals gets them first from
 /// runNormals into OUT.normals.ply, kept for --resume and removed when OUT is whole. Runs in

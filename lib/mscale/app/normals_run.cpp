@@ -124,6 +124,11 @@ static NormalReport runInArena(const RunContext& context, const std::string& inp
   else
     std::snprintf(method, sizeof method, "normals: PCA of the %u nearest within max_radius %.9g (spacing %.9g)", p.k,
                   stage.support(), s.spacing);
+  if (!job.writesOutput()) {  // another rank of a distributed run computes its tiles; rank 0 writes
+    if (!(s.header.hasNormals && !p.recompute)) job.run(stage), rep.engine = job.stats();
+    job.finish();
+    return rep;
+  }
   auto writeStart = std::chrono::steady_clock::now();
   // A failed write (disk full, a size limit) after tiles were computed keeps them: say so.
   try {
@@ -191,6 +196,20 @@ static NormalReport runInArena(const RunContext& context, const std::string& inp
   job.finish();
   rep.writeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - writeStart).count();
   return rep;
+}
+
+engine::PlanFigures planNormals(const RunContext& context, const std::string& input, const NormalParams& params,
+                               const engine::EngineOptions& eopt, int ranks) {
+  return context.run([&] {
+    params.validate();
+    engine::EngineOptions one = eopt;
+    one.ranks = nullptr;
+    one.resume = false;
+    engine::Job job(context, input, one);
+    NormalStage stage(params);
+    stage.configure(job.scan());
+    return job.planOnly(stage, ranks);
+  });
 }
 
 NormalReport runNormals(const RunContext& context, const std::string& input, const std::string& output,

@@ -19,6 +19,10 @@ struct NormalReport {
   double orientSeconds = 0, writeSeconds = 0;
 };
 
+/// The plan of a distributed normals run of `input` over `ranks` ranks, from a scan alone.
+engine::PlanFigures planNormals(const RunContext& context, const std::string& input, const fit::NormalParams& params,
+                               const engine::EngineOptions& eopt, int ranks);
+
 /// `mscale normals IN -o OUT`: streams IN through the engine and writes OUT (.h5 store or
 /// .ply with nx ny nz and normal_status) under a temporary name, renamed when complete. Runs
 /// in `context` (arena, interrupter, progress sink, logger), a parameter rather than an option:

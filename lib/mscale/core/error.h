@@ -58,4 +58,12 @@ class Interrupted : public Error {
   int signal_;
 };
 
+/// This process of a distributed run stops because another one failed (and said why on its
+/// stderr): the CLI exits with that rank's code and prints nothing more, so that a bad input
+/// gives one message, not one per rank.
+class StoppedByPeer : public Error {
+ public:
+  explicit StoppedByPeer(int exitCode) : Error("stopped: another rank failed", exitCode) {}
+};
+
 }  // namespace mscale

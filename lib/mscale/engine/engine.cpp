@@ -20,6 +20,7 @@
 #include "mscale/core/units.h"
 #include "mscale/engine/tile_grid.h"
 #include "mscale/engine/tile_scheduler.h"
+#include "mscale/engine/wire.h"
 #include "mscale/engine/work_dir.h"
 #include "mscale/io/memory_reader.h"
 #include "mscale/io/scan_reader.h"
@@ -79,6 +80,7 @@ constexpr uint64_t kHaloBit = 1ull << 63;
 struct Block {
   uint64_t offset;
   uint32_t count;
+  uint32_t file;  // the spill file: the rank that spilled the block (0 in one process)
 };
 
 /// The tiling of a run, fixed before any point is binned, and the manifest that names it.
@@ -88,9 +90,10 @@ struct TilePlan {
   uint64_t tilePoints = 0;  // owned points per tile aimed at
   TileGrid grid;
   std::string manifest;
+  std::vector<TileEstimate> estimates;  // per tile, for the ranks' plan (distributed runs only)
 };
 
-/// Where pass 2 left each tile's points in spill.bin.
+/// Where pass 2 left each tile's points in the spill files.
 struct SpilledTiles {
   std::vector<std::vector<Block>> blocks;
   std::vector<uint64_t> points;  // owned and halo
@@ -116,8 +119,8 @@ uint64_t mortonInTile(const SpillRecord& r, const TileGrid& grid) {
 /// Pass 3's steps over the spill file of pass 2, into results.bin and the journal.
 class SpilledTileSteps final : public TileSteps {
  public:
-  SpilledTileSteps(const TileStage& stage, const TilePlan& plan, const SpilledTiles& spilled, const RawFile& spill,
-                   RawFile& results, WorkDir& work, bool withNormals, Progress& progress, const Interrupter& interrupter)
+  SpilledTileSteps(const TileStage& stage, const TilePlan& plan, const SpilledTiles& spilled,
+                   const std::vector<std::unique_ptr<RawFile>>& spill, RawFile& results, WorkDir& work, bool withNormals, Progress& progress, const Interrupter& interrupter)
       : stage_(stage), recordBytes_(plan.recordBytes), grid_(plan.grid), spilled_(spilled), spill_(spill),
         results_(results), work_(work), withNormals_(withNormals), progress_(progress), interrupter_(interrupter) {}
 
@@ -126,7 +129,7 @@ class SpilledTileSteps final : public TileSteps {
     std::vector<SpillRecord> recs(spilled_.points[tile]);
     size_t at = 0;
     for (const Block& b : spilled_.blocks[tile]) {
-      spill_.preadAll(&recs[at], b.count * sizeof(SpillRecord), b.offset);
+      spill_[b.file]->preadAll(&recs[at], b.count * sizeof(SpillRecord), b.offset);
       at += b.count;
     }
     // Owned points first, then the halo; each part in Morton order of its position in the
@@ -195,7 +198,7 @@ class SpilledTileSteps final : public TileSteps {
   const size_t recordBytes_;
   const TileGrid& grid_;
   const SpilledTiles& spilled_;
-  const RawFile& spill_;
+  const std::vector<std::unique_ptr<RawFile>>& spill_;
   RawFile& results_;
   WorkDir& work_;
   const bool withNormals_;
@@ -232,13 +235,19 @@ struct Job::Impl {
   /// Tiles alive at once in pass 3: one per thread computing, one more loading or writing.
   uint64_t tilesInFlight() const { return ctx.threads() + 1; }
 
-  /// Tile size, occupancy, grid and manifest, from the scan's copy of the points.
-  TilePlan planTiles(const TileStage& stage, const ScanSummary& s) const;
+  /// Tile size, occupancy, grid and manifest, from the scan's copy of the points; with
+  /// `estimate`, the tiles' estimates for a plan over ranks too.
+  TilePlan planTiles(const TileStage& stage, const ScanSummary& s, bool estimate) const;
   /// Opens the work folder for the plan's manifest, moves the scanned points in and sizes
   /// results.bin; returns the tiles the journal has finished.
   std::set<uint64_t> openWork(const TilePlan& plan, const ScanSummary& s);
-  /// Pass 2: spills every point into its own tile and into the halos of tiles within reach.
-  SpilledTiles spillPoints(const TilePlan& plan, const ScanSummary& s, RunStats& stats) const;
+  /// Pass 2: spills every point of [begin, end) into its own tile and into the halos of tiles
+  /// within reach, in input order, into the spill file `file` (a rank's own in a distributed run).
+  SpilledTiles spillPoints(const TilePlan& plan, const ScanSummary& s, RunStats& stats, uint64_t begin, uint64_t end,
+                           uint32_t file) const;
+  std::string spillPath(uint32_t file) const { return work.file("spill." + std::to_string(file) + ".bin"); }
+  bool distributed() const { return opt.ranks && opt.ranks->size() > 1; }
+  bool root() const { return !opt.ranks || opt.ranks->root(); }
 };
 
 Job::Job(const RunContext& context, std::string input, EngineOptions options)
@@ -256,7 +265,8 @@ Job::~Job() {
   // A run that failed before computing anything leaves nothing to resume: clean up. One that
   // failed later keeps its journal for --resume (a SIGKILL skips this, harmlessly).
   // A refused --resume never opened the folder: it stays as it was, for the right --resume.
-  ::unlink(impl_->scanPath().c_str());
+  // Only rank 0 scans: another rank's job never touches the scan's copy.
+  if (impl_->root()) ::unlink(impl_->scanPath().c_str());
   if (!impl_->finished && impl_->opened && !impl_->keepWork) impl_->work.remove();
 }
 
@@ -264,8 +274,56 @@ static double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+namespace {
+
+void putSummary(WireWriter& w, const ScanSummary& s) {
+  const io::ScanHeader& h = s.header;
+  w.put(s.input).put(h.format).put(h.variant).put(h.records).put(h.recordsKnown).put(h.faceRecords);
+  w.put(uint64_t(h.attributes.size()));
+  for (const auto& a : h.attributes) w.put(a.first).put(a.second);
+  w.put(h.hasNormals).put(h.viewpoint.has_value()).put(h.viewpoint.value_or(std::array<double, 3>{}));
+  w.put(h.width).put(h.height).put(h.comments);
+  w.put(s.points).put(s.nanDropped).put(s.faces).put(s.bounds).put(s.spacing);
+}
+
+void getSummary(WireReader& r, ScanSummary& s) {
+  io::ScanHeader& h = s.header;
+  r.get(s.input), r.get(h.format), r.get(h.variant), r.get(h.records), r.get(h.recordsKnown), r.get(h.faceRecords);
+  uint64_t n;
+  r.get(n);
+  h.attributes.resize(size_t(n));
+  for (auto& a : h.attributes) r.get(a.first), r.get(a.second);
+  bool hasViewpoint;
+  std::array<double, 3> viewpoint;
+  r.get(h.hasNormals), r.get(hasViewpoint), r.get(viewpoint);
+  if (hasViewpoint) h.viewpoint = viewpoint;
+  r.get(h.width), r.get(h.height), r.get(h.comments);
+  r.get(s.points), r.get(s.nanDropped), r.get(s.faces), r.get(s.bounds), r.get(s.spacing);
+}
+
+}  // namespace
+
 const ScanSummary& Job::scan() {
-  impl_->ctx.run([this] { scanInArena(); });
+  impl_->ctx.run([this] {
+    if (!impl_->distributed()) return scanInArena();
+    // Rank 0 reads the input once into the work copy (a text input can be read only from its
+    // start); every rank then has the summary, and reads its slice of that copy in pass 2.
+    const Ranks& ranks = *impl_->opt.ranks;
+    agreeOn(ranks, [&] {
+      if (ranks.root()) scanInArena();
+    });
+    WireWriter w;
+    if (ranks.root()) putSummary(w, summary_);
+    ranks.broadcast(w.bytes());
+    if (!ranks.root()) {
+      WireReader r(w.bytes());
+      getSummary(r, summary_);
+      impl_->hasNormals = summary_.header.hasNormals;
+      impl_->attributes = summary_.header.attributes;
+      impl_->attributeBytes = 0;
+      for (const auto& a : impl_->attributes) impl_->attributeBytes += scalarSize(a.second);
+    }
+  });
   return summary_;
 }
 
@@ -325,7 +383,7 @@ void Job::scanInArena() {
   stats_.scanSeconds = secondsSince(t0);
 }
 
-TilePlan Job::Impl::planTiles(const TileStage& stage, const ScanSummary& s) const {
+TilePlan Job::Impl::planTiles(const TileStage& stage, const ScanSummary& s, bool estimate) const {
   const StageNeeds needs = stage.needs();
   if (needs.kind == StageNeeds::Kind::WholeObject)
     throw UsageError("stage '" + stage.name() + "' needs the whole object at once and cannot be streamed in tiles");
@@ -361,6 +419,7 @@ TilePlan Job::Impl::planTiles(const TileStage& stage, const ScanSummary& s) cons
   const int minCells = int(std::ceil(plan.halo / occ.cellSize()));
   const int cells = occ.chooseTileCells(plan.tilePoints, std::max(1, minCells));
   plan.grid = TileGrid::cover(s.bounds, occ.origin(), occ.cellSize() * cells);
+  if (estimate) plan.estimates = occ.estimateTiles(plan.grid, cells, plan.halo);
 
   // The manifest: everything the records depend on. Tiling is included because the journal
   // names tiles by index.
@@ -390,14 +449,15 @@ std::set<uint64_t> Job::Impl::openWork(const TilePlan& plan, const ScanSummary& 
   return done;
 }
 
-SpilledTiles Job::Impl::spillPoints(const TilePlan& plan, const ScanSummary& s, RunStats& stats) const {
+SpilledTiles Job::Impl::spillPoints(const TilePlan& plan, const ScanSummary& s, RunStats& stats, uint64_t begin,
+                                    uint64_t end, uint32_t file) const {
   const TileGrid& grid = plan.grid;
   const size_t nTiles = grid.count();
   SpilledTiles tiles;
   tiles.blocks.resize(nTiles);
   tiles.points.assign(nTiles, 0);
   tiles.owned.assign(nTiles, 0);
-  RawFile spillFile(work.file("spill.bin"), O_RDWR | O_CREAT | O_TRUNC);
+  RawFile spillFile(spillPath(file), O_RDWR | O_CREAT | O_TRUNC);
   RawFile pf(work.file("points.bin"), O_RDONLY);
   // Buffers of all tiles together use about a sixth of the budget.
   const size_t perTile = std::max<size_t>(64, size_t(opt.memoryBytes / 6 / sizeof(SpillRecord) / std::max<size_t>(1, nTiles)));
@@ -407,7 +467,7 @@ SpilledTiles Job::Impl::spillPoints(const TilePlan& plan, const ScanSummary& s, 
     auto& b = buffers[t];
     if (b.empty()) return;
     spillFile.pwriteAll(b.data(), b.size() * sizeof(SpillRecord), spillEnd);
-    tiles.blocks[t].push_back({spillEnd, uint32_t(b.size())});
+    tiles.blocks[t].push_back({spillEnd, uint32_t(b.size()), file});
     spillEnd += b.size() * sizeof(SpillRecord);
     b.clear();
     b.shrink_to_fit();
@@ -420,10 +480,10 @@ SpilledTiles Job::Impl::spillPoints(const TilePlan& plan, const ScanSummary& s, 
   };
   std::vector<unsigned char> buf;
   std::vector<size_t> haloTiles;
-  Progress progress(ctx, "tile", s.points, "points");
-  for (uint64_t i = 0; i < s.points; i += kReadChunk) {
+  Progress progress(ctx, "tile", end - begin, "points");
+  for (uint64_t i = begin; i < end; i += kReadChunk) {
     ctx.checkInterrupt();
-    const size_t n = size_t(std::min<uint64_t>(kReadChunk, s.points - i));
+    const size_t n = size_t(std::min<uint64_t>(kReadChunk, end - i));
     buf.resize(n * pointBytes());
     pf.preadAll(buf.data(), buf.size(), i * pointBytes());
     for (size_t j = 0; j < n; ++j) {
@@ -450,17 +510,20 @@ SpilledTiles Job::Impl::spillPoints(const TilePlan& plan, const ScanSummary& s, 
 }
 
 void Job::run(const TileStage& stage) {
-  impl_->ctx.run([&] { runInArena(stage); });
+  impl_->ctx.run([&] {
+    if (impl_->distributed()) runDistributed(stage, *impl_->opt.ranks);
+    else runInArena(stage);
+  });
 }
 
 void Job::runInArena(const TileStage& stage) {
   Impl& m = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
-  const TilePlan plan = m.planTiles(stage, summary_);
+  const TilePlan plan = m.planTiles(stage, summary_, false);
   m.recordBytes = plan.recordBytes;
   stats_.tileEdge = plan.grid.edge;
   const std::set<uint64_t> done = m.openWork(plan, summary_);
-  const SpilledTiles spilled = m.spillPoints(plan, summary_, stats_);
+  const SpilledTiles spilled = m.spillPoints(plan, summary_, stats_, 0, summary_.points, 0);
 
   // Pass 3: the tiles that own points and are not in the journal, through the scheduler.
   std::vector<size_t> pending;
@@ -476,7 +539,8 @@ void Job::runInArena(const TileStage& stage) {
       pending.push_back(t);
     }
   }
-  const RawFile spillFile(m.work.file("spill.bin"), O_RDONLY);
+  std::vector<std::unique_ptr<RawFile>> spillFile;
+  spillFile.push_back(std::make_unique<RawFile>(m.spillPath(0), O_RDONLY));
   RawFile results(m.work.file("results.bin"), O_RDWR);
   m.keepWork = true;
   stats_.tileSeconds = secondsSince(t0);
@@ -488,9 +552,124 @@ void Job::runInArena(const TileStage& stage) {
   progress.finish();
   m.ctx.checkInterrupt();
   stats_.computeSeconds = secondsSince(t1);
-  ::unlink(m.work.file("spill.bin").c_str());
+  ::unlink(m.spillPath(0).c_str());
   m.ran = true;
 }
+
+void Job::runDistributed(const TileStage& stage, const Ranks& ranks) {
+  Impl& m = *impl_;
+  const auto t0 = std::chrono::steady_clock::now();
+  // Rank 0 plans the tiles, opens the work folder (or resumes it) and gives each rank a
+  // contiguous run of tiles of about equal estimated cost; the others receive all of it. The
+  // tiling is the one-process tiling, so a tile's records are the same bits on any rank.
+  TilePlan plan;
+  std::vector<uint64_t> done;
+  std::vector<int> owner;
+  agreeOn(ranks, [&] {
+    if (!ranks.root()) return;
+    plan = m.planTiles(stage, summary_, true);
+    const std::set<uint64_t> journal = m.openWork(plan, summary_);
+    done.assign(journal.begin(), journal.end());
+    std::vector<double> cost(plan.estimates.size());
+    for (size_t t = 0; t < cost.size(); ++t) cost[t] = plan.estimates[t].cost;
+    owner = assignTiles(cost, ranks.size());
+  });
+  {
+    WireWriter w;
+    if (ranks.root()) w.put(plan.halo).put(plan.recordBytes).put(plan.tilePoints).put(plan.grid).put(plan.manifest).put(done).put(owner);
+    ranks.broadcast(w.bytes());
+    if (!ranks.root()) {
+      WireReader r(w.bytes());
+      r.get(plan.halo), r.get(plan.recordBytes), r.get(plan.tilePoints), r.get(plan.grid), r.get(plan.manifest);
+      r.get(done), r.get(owner);
+    }
+  }
+  m.recordBytes = plan.recordBytes;
+  stats_.tileEdge = plan.grid.edge;
+
+  // Pass 2: each rank spills its own slice of the points, in input order, into its own file.
+  const uint32_t me = uint32_t(ranks.rank()), P = uint32_t(ranks.size());
+  SpilledTiles mine;
+  agreeOn(ranks, [&] {
+    if (!ranks.root()) m.work.join(ranks.rank());
+    const uint64_t n = summary_.points;
+    mine = m.spillPoints(plan, summary_, stats_, n * me / P, n * (me + 1) / P, me);
+  });
+  // Every rank learns where every tile's points are. Rank r's slice precedes rank r+1's, so
+  // the blocks in rank order give each tile its points in input order, as in one process.
+  SpilledTiles spilled;
+  {
+    WireWriter w;
+    w.put(mine.points).put(mine.owned);
+    for (const auto& b : mine.blocks) w.put(b);
+    const std::vector<std::string> all = ranks.allGather(w.bytes());
+    const size_t nTiles = plan.grid.count();
+    spilled.blocks.resize(nTiles);
+    spilled.points.assign(nTiles, 0);
+    spilled.owned.assign(nTiles, 0);
+    for (const std::string& bytes : all) {
+      WireReader r(bytes);
+      std::vector<uint64_t> points, owned;
+      r.get(points), r.get(owned);
+      for (size_t t = 0; t < nTiles; ++t) {
+        std::vector<Block> blocks;
+        r.get(blocks);
+        spilled.points[t] += points[t];
+        spilled.owned[t] += owned[t];
+        spilled.blocks[t].insert(spilled.blocks[t].end(), blocks.begin(), blocks.end());
+      }
+    }
+  }
+
+  // Pass 3: this rank's tiles that own points and are not in any journal.
+  const std::set<uint64_t> finished(done.begin(), done.end());
+  std::vector<size_t> pending;
+  uint64_t myPoints = 0, resumedPoints = 0;
+  for (size_t t = 0; t < spilled.count(); ++t) {
+    if (spilled.owned[t] == 0) continue;
+    ++stats_.tiles;
+    stats_.maxTilePoints = std::max(stats_.maxTilePoints, spilled.points[t]);
+    if (finished.count(t)) ++stats_.tilesResumed;
+    if (owner[t] != int(me)) continue;
+    myPoints += spilled.owned[t];
+    if (finished.count(t)) resumedPoints += spilled.owned[t];
+    else pending.push_back(t);
+  }
+  std::vector<std::unique_ptr<RawFile>> spillFiles;
+  for (uint32_t r = 0; r < P; ++r) spillFiles.push_back(std::make_unique<RawFile>(m.spillPath(r), O_RDONLY));
+  m.keepWork = true;
+  stats_.tileSeconds = secondsSince(t0);
+  const auto t1 = std::chrono::steady_clock::now();
+  agreeOn(ranks, [&] {
+    // The ranks write their records into the one results.bin at their points' rows: disjoint
+    // byte ranges, read by rank 0 only after every rank closed the file (the agreement).
+    RawFile results(m.work.file("results.bin"), O_RDWR);
+    Progress progress(m.ctx, stage.name(), myPoints, "points");
+    progress.add(resumedPoints);
+    SpilledTileSteps steps(stage, plan, spilled, spillFiles, results, m.work, m.hasNormals, progress,
+                           m.ctx.interrupter());
+    PipelineScheduler(m.tilesInFlight(), m.ctx.interrupter()).run(pending, steps);
+    progress.finish();
+    m.ctx.checkInterrupt();
+    if (!ranks.root()) m.work.closeJournal();
+  });
+  stats_.computeSeconds = secondsSince(t1);
+  // After the agreement no rank reads a spill file any more.
+  spillFiles.clear();
+  ::unlink(m.spillPath(me).c_str());
+  m.ran = true;
+}
+
+PlanFigures Job::planOnly(const TileStage& stage, int ranks) {
+  return impl_->ctx.run([&] {
+    const TilePlan plan = impl_->planTiles(stage, summary_, true);
+    std::vector<double> cost(plan.estimates.size());
+    for (size_t t = 0; t < cost.size(); ++t) cost[t] = plan.estimates[t].cost;
+    return planFigures(plan.estimates, assignTiles(cost, ranks), ranks);
+  });
+}
+
+bool Job::writesOutput() const { return impl_->root(); }
 
 void Job::forEachChunk(size_t chunkPoints,
                        const std::function<void(const PointSet&, const unsigned char*)>& fn) const {
@@ -501,6 +680,7 @@ void Job::forEachChunk(size_t chunkPoints,
 void Job::forEachChunkInArena(size_t chunkPoints,
                               const std::function<void(const PointSet&, const unsigned char*)>& fn) const {
   const Impl& m = *impl_;
+  if (!m.root()) throw std::logic_error("engine: only rank 0 of a distributed run reads the results");
   RawFile pf(m.opened ? m.work.file("points.bin") : m.scanPath(), O_RDONLY);
   std::unique_ptr<RawFile> results;
   if (m.ran) results = std::make_unique<RawFile>(m.work.file("results.bin"), O_RDONLY);
@@ -567,7 +747,9 @@ uint64_t parseMemoryBudget(const std::string& text, const std::string& what) {
 }
 
 void Job::finish() {
-  impl_->work.remove();
+  // Rank 0 removes the folder once the output is committed; the other ranks are done by then.
+  if (impl_->root()) impl_->work.remove();
+  else impl_->work.closeJournal();
   impl_->finished = true;
 }
 

@@ -8,6 +8,8 @@
 
 #include "mscale/core/error.h"
 #include "mscale/core/run_context.h"
+#include "mscale/engine/rank_plan.h"
+#include "mscale/engine/ranks.h"
 #include "mscale/engine/stage.h"
 
 namespace mscale::engine {
@@ -19,6 +21,9 @@ struct EngineOptions {
   uint64_t tilePoints = 0;              // owned points per tile; 0: derived from memoryBytes
   bool resume = false;
   std::string workDir;                  // scratch folder, usually "<output>.work"
+  /// The processes of a distributed run (null: this process alone). The work folder must then
+  /// be on a filesystem every rank shares; rank 0 scans, plans and writes the output.
+  std::shared_ptr<const Ranks> ranks;
 };
 
 /// Bytes a tile costs per point while in flight (points, ids, kd-tree, spill buffers), to
@@ -61,6 +66,12 @@ class Job {
   const std::vector<Triangle>& faces() const;
   /// Removes the work folder (call after the output has been committed).
   void finish();
+  /// False on the ranks other than 0 of a distributed run: they compute tiles, and only rank 0
+  /// writes the output (forEachChunk is rank 0's).
+  bool writesOutput() const;
+  /// The plan of `stage` over `ranks` ranks, from the scan alone, without running anything
+  /// (`--plan-only`).
+  PlanFigures planOnly(const TileStage& stage, int ranks);
   /// True when this job's work folder holds computed tiles and stays if the run fails now:
   /// a failure after this point can say that --resume continues.
   bool keepsTiles() const;
@@ -72,6 +83,7 @@ class Job {
  private:
   void scanInArena();
   void runInArena(const TileStage& stage);
+  void runDistributed(const TileStage& stage, const Ranks& ranks);
   void forEachChunkInArena(size_t chunkPoints,
                            const std::function<void(const PointSet& points, const unsigned char* records)>& fn) const;
   struct Impl;

@@ -27,6 +27,45 @@ void OccupancyCounter::add(const double* p) {
   ++counts_[key];
 }
 
+void OccupancyCounter::addToCell(uint32_t x, uint32_t y, uint32_t z, uint64_t n) {
+  const uint32_t f = uint32_t(kFine) - 1;
+  counts_[(std::min(z, f) * kFine + std::min(y, f)) * kFine + std::min(x, f)] += n;
+}
+
+std::vector<TileEstimate> OccupancyCounter::estimateTiles(const TileGrid& grid, int cells, double halo) const {
+  std::vector<TileEstimate> tiles(grid.count());
+  // A fine cell is in a tile's halo when its box lies within `halo` of the tile's box: in
+  // cells, up to h = ceil(halo / cell) cells beyond each face.
+  const int64_t h = halo > 0 ? int64_t(std::ceil(halo / cell_ - 1e-9)) : 0;
+  for (const auto& [key, n] : counts_) {
+    const int64_t c[3] = {int64_t(key % kFine), int64_t((key / kFine) % kFine), int64_t(key / (kFine * kFine))};
+    std::array<int64_t, 3> own, lo, hi;
+    for (int k = 0; k < 3; ++k) {
+      own[size_t(k)] = std::min<int64_t>(c[k] / cells, grid.dims[size_t(k)] - 1);
+      lo[size_t(k)] = std::max<int64_t>(0, (c[k] - h) / cells);
+      hi[size_t(k)] = std::min<int64_t>(grid.dims[size_t(k)] - 1, (c[k] + h) / cells);
+    }
+    TileEstimate& mine = tiles[grid.indexOf(own)];
+    mine.owned += n;
+    mine.cost += double(n) * double(n);
+    for (int64_t z = lo[2]; z <= hi[2]; ++z)
+      for (int64_t y = lo[1]; y <= hi[1]; ++y)
+        for (int64_t x = lo[0]; x <= hi[0]; ++x) {
+          const std::array<int64_t, 3> t{x, y, z};
+          if (t == own) continue;
+          // Cell-level distance (in cells) from the cell to the tile's box, per axis.
+          double d2 = 0;
+          for (int k = 0; k < 3; ++k) {
+            const int64_t b0 = t[size_t(k)] * cells, b1 = b0 + cells - 1;
+            const int64_t d = c[k] < b0 ? b0 - c[k] - 1 : c[k] > b1 ? c[k] - b1 - 1 : 0;
+            d2 += double(d) * double(d);
+          }
+          if (d2 * cell_ * cell_ <= halo * halo) tiles[grid.indexOf(t)].halo += n;
+        }
+  }
+  return tiles;
+}
+
 int OccupancyCounter::chooseTileCells(uint64_t maxPoints, int minCells) const {
   minCells = std::clamp(minCells, 1, kFine);
   int best = 0;

@@ -9,6 +9,18 @@
 
 namespace mscale::engine {
 
+struct TileGrid;
+
+/// What the plan of a distributed run expects of one tile, from the fine occupancy alone,
+/// before any point is binned.
+struct TileEstimate {
+  uint64_t owned = 0;  // points the tile owns (exact up to the rounding at fine-cell borders)
+  uint64_t halo = 0;   // points of the fine cells outside the tile within the halo distance of
+                       // its box: an upper bound of the halo the spill will give it
+  double cost = 0;     // the compute estimate: points times the points around them, at the
+                       // scale of a fine cell (sum of count^2 over the tile's cells)
+};
+
 /// Counts points on a fine grid of 2^kFineLevels cells per axis over the bounding cube, so
 /// that a tile size can be chosen before any point is binned.
 class OccupancyCounter {
@@ -20,6 +32,11 @@ class OccupancyCounter {
   /// at most maxPoints points; the smallest edge >= minCells when none does.
   int chooseTileCells(uint64_t maxPoints, int minCells) const;
   double cellSize() const { return cell_; }
+  /// Owned and halo points and the cost of each tile of `grid`, whose edge is `cells` fine
+  /// cells from this counter's origin (TileGrid::cover of chooseTileCells).
+  std::vector<TileEstimate> estimateTiles(const TileGrid& grid, int cells, double halo) const;
+  /// Adds `n` points to the fine cell (x, y, z), for plans of synthetic surveys (bench/).
+  void addToCell(uint32_t x, uint32_t y, uint32_t z, uint64_t n);
   const std::array<double, 3>& origin() const { return origin_; }
 
  private:

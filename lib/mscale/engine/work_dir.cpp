@@ -36,11 +36,15 @@ std::set<uint64_t> WorkDir::open(const std::string& manifest, bool resume, const
     if (slurp(file("manifest")) != manifest)
       throw UsageError("--resume: " + path_ + " belongs to a different run (input, options or version changed); "
                        "rerun without --resume to start afresh");
-    std::ifstream j(file("journal"));
-    std::string word;
-    uint64_t t;
-    while (j >> word >> t)
-      if (word == "tile") done.insert(t);
+    for (const auto& entry : fs::directory_iterator(path_, ec)) {
+      const std::string name = entry.path().filename().string();
+      if (name != "journal" && name.rfind("journal.", 0) != 0) continue;
+      std::ifstream j(entry.path());
+      std::string word;
+      uint64_t t;
+      while (j >> word >> t)
+        if (word == "tile") done.insert(t);
+    }
     context.log("resuming: " + std::to_string(done.size()) + " tiles already finished");
   } else {
     if (resume) context.log("--resume: no earlier run in " + path_ + "; starting afresh");
@@ -57,6 +61,17 @@ std::set<uint64_t> WorkDir::open(const std::string& manifest, bool resume, const
   return done;
 }
 
+void WorkDir::join(int rank) {
+  const std::string name = file("journal." + std::to_string(rank));
+  journalFd_ = ::open(name.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (journalFd_ < 0) throw IoError(name, std::string("cannot open: ") + std::strerror(errno));
+}
+
+void WorkDir::closeJournal() {
+  if (journalFd_ >= 0) ::close(journalFd_);
+  journalFd_ = -1;
+}
+
 void WorkDir::markDone(uint64_t tile) {
   const std::string line = "tile " + std::to_string(tile) + "\n";
   if (::write(journalFd_, line.data(), line.size()) != ssize_t(line.size()))
@@ -64,8 +79,7 @@ void WorkDir::markDone(uint64_t tile) {
 }
 
 void WorkDir::remove() {
-  if (journalFd_ >= 0) ::close(journalFd_);
-  journalFd_ = -1;
+  closeJournal();
   std::error_code ec;
   std::filesystem::remove_all(path_, ec);
 }
