@@ -357,7 +357,7 @@ mscale_test(io         LIBS mscale_io mscale_spatial HDF5::HDF5
                        SOURCES test_bad_input.cpp test_bad_stores.cpp test_formats.cpp test_hdf5.cpp
                                test_messages.cpp test_ply.cpp test_real_data.cpp)
 mscale_test(spatial    LIBS mscale_spatial SOURCES test_kd_tree.cpp)
-mscale_test(engine     LIBS mscale_engine mscale_synth SOURCES test_engine.cpp test_faults.cpp test_refusals.cpp test_run_context.cpp)
+mscale_test(engine     LIBS mscale_engine mscale_synth SOURCES test_engine.cpp test_faults.cpp test_rank_plan.cpp test_refusals.cpp test_run_context.cpp)
 mscale_test(fit        LIBS mscale_fit mscale_synth SOURCES test_gls.cpp test_normals.cpp)
 mscale_test(synth      LIBS mscale_synth SOURCES test_synth.cpp)
 mscale_test(plot       LIBS mscale_plot mscale_test_figures SOURCES test_plot.cpp)
@@ -403,6 +403,17 @@ add_test(NAME tools.cli_cases
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/tools/cli_cases.sh $<TARGET_FILE:mscale_cli>
                  ${CMAKE_SOURCE_DIR}/tests/tools/cli_cases.tsv ${CMAKE_SOURCE_DIR} ${MSCALE_DATA_DIR})
 set_tests_properties(tools.cli_cases PROPERTIES TIMEOUT 600)
+
+# Distributed runs: mpirun of the CLI at 1 to 4 ranks against one process, bitwise; a rank
+# killed and resumed; bad input (tests/mpi, pytest with h5py). Not under the sanitizers, whose
+# leak checker stops on OpenMPI's own allocations at exit.
+if(NOT MSCALE_SANITIZE)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the package is built for")  # with h5py (DESIGN §10)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME mpi.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/mpi)
+  set_tests_properties(mpi.pytest PROPERTIES TIMEOUT 900
+    ENVIRONMENT "MSCALE_BINARY=$<TARGET_FILE:mscale_cli>;MSCALE_DATA_DIR=${MSCALE_DATA_DIR}")
+endif()
 
 # Every include of a module's sources and of its test is covered by the dependencies declared
 # above (tests/check_module_includes.cmake).

@@ -58,11 +58,13 @@ void onSignal(int signal) { mscale::cli::programInterrupter().request(signal); }
 
 /// Whether this process prints error `e` of a run. In a distributed run rank 0 speaks for the
 /// run; another rank prints only what happened to it alone (a failed write on its node, say):
-/// usage errors and interrupts reach every rank alike, and a peer's failure was said by that peer.
+/// usage errors, the input's errors (every rank reads the same header) and interrupts reach
+/// every rank alike, and a peer's failure was said by that peer.
 bool printsError(const std::exception& e) {
   if (dynamic_cast<const mscale::StoppedByPeer*>(&e)) return false;
   if (mscale::cli::speaksForRun()) return true;
-  return !dynamic_cast<const mscale::UsageError*>(&e) && !dynamic_cast<const mscale::Interrupted*>(&e);
+  return !dynamic_cast<const mscale::UsageError*>(&e) && !dynamic_cast<const mscale::InputError*>(&e) &&
+         !dynamic_cast<const mscale::Interrupted*>(&e);
 }
 
 /// "rank 2: " before the errors of a rank other than 0, so that the message says where it happened.

@@ -2,8 +2,10 @@
 
 #include <mpi.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -12,6 +14,16 @@
 namespace mscale::cli {
 
 namespace {
+
+/// Waits for a nonblocking collective, sleeping between tests: a rank that finished its tiles
+/// (or waits for rank 0 to write the output) must not spin on a core another rank computes on.
+void waitIdly(MPI_Request& request) {
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
 
 /// MPI_COMM_WORLD, as the engine's ranks. Counts above 2^31 bytes do not occur: the largest
 /// message is the spill index, 16 bytes per block.
@@ -44,7 +56,9 @@ class MpiRanks final : public engine::Ranks {
   }
   int maxOver(int value) const override {
     int worst = 0;
-    MPI_Allreduce(&value, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Request request;
+    MPI_Iallreduce(&value, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &request);
+    waitIdly(request);
     return worst;
   }
 
@@ -69,6 +83,10 @@ std::shared_ptr<void> startRanks() {
   g_ranks = std::make_shared<MpiRanks>();
   return std::shared_ptr<void>(nullptr, [](void*) {
     g_ranks.reset();
+    // The other ranks wait here while rank 0 writes the output.
+    MPI_Request request;
+    MPI_Ibarrier(MPI_COMM_WORLD, &request);
+    waitIdly(request);
     MPI_Finalize();
   });
 }

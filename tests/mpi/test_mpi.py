@@ -1,0 +1,169 @@
+"""Distributed runs over MPI (issue 17): the output of `mpirun -np N mscale normals|analyze` is
+bitwise the one-process output for N = 1..4; a rank killed with SIGKILL ends the job and
+--resume finishes it with the same bits; a bad input stops every rank with one message.
+
+Run by ctest (mpi.pytest) with MSCALE_BINARY and MSCALE_DATA_DIR; as root too, through
+OMPI_ALLOW_RUN_AS_ROOT. On 2 cores the ranks oversubscribe, with one thread each.
+"""
+import os
+import pathlib
+import signal
+import subprocess
+import time
+
+import h5py
+import pytest
+
+MSCALE = os.environ["MSCALE_BINARY"]
+DATA = pathlib.Path(os.environ.get("MSCALE_DATA_DIR", ""))
+ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+           OMPI_MCA_rmaps_base_oversubscribe="1")
+
+
+def mpirun(n, *args, check=True, **kw):
+    cmd = ["mpirun", "--oversubscribe", "-np", str(n), MSCALE, *map(str, args)]
+    r = subprocess.run(cmd, env=ENV, capture_output=True, text=True, timeout=600, **kw)
+    if check:
+        assert r.returncode == 0, r.stderr
+    return r
+
+
+def plain(*args):
+    r = subprocess.run([MSCALE, *map(str, args)], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    return r
+
+
+def datasets(path):
+    """Every dataset of an HDF5 file, as bytes, with its dtype and shape."""
+    out = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda n, o: out.__setitem__(n, (o.dtype.str, o.shape, o[()].tobytes()))
+                     if isinstance(o, h5py.Dataset) else None)
+    return out
+
+
+def assert_same_bits(a, b):
+    da, db = datasets(a), datasets(b)
+    assert sorted(da) == sorted(db)
+    differ = [n for n in da if da[n] != db[n]]
+    assert not differ, f"{b} differs from {a} in {differ}"
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        for key in ("point_count", "complete", "config", "input"):
+            assert fa.attrs[key] == fb.attrs[key], key
+
+
+@pytest.fixture(scope="module")
+def waves(tmp_path_factory):
+    d = tmp_path_factory.mktemp("mpi")
+    plain("synth", "plane-waves", "-n", 40000, "-o", d / "waves.ply", "--sampling", "jittered", "--noise", "0.002",
+          "--quiet")
+    return d / "waves.ply"
+
+
+ANALYZE = ["--threads", 1, "--scales", 8, "--scale-max", "8x", "--tile-points", 2500, "--quiet"]
+
+
+def test_analyze_is_bitwise_the_one_process_run_for_1_to_4_ranks(waves, tmp_path):
+    plain("analyze", waves, "-o", tmp_path / "plain.h5", *ANALYZE)
+    for n in (1, 2, 3, 4):
+        mpirun(n, "analyze", waves, "-o", tmp_path / f"np{n}.h5", *ANALYZE)
+        assert_same_bits(tmp_path / "plain.h5", tmp_path / f"np{n}.h5")
+        assert not (tmp_path / f"np{n}.h5.work").exists(), "the work folder is removed"
+
+
+@pytest.mark.skipif(not (DATA / "scans/csite1_airborne_utm.pcd").exists(), reason="needs ../shared/data")
+def test_normals_of_an_airborne_utm_scan_are_bitwise_the_one_process_run(tmp_path):
+    scan = DATA / "scans/csite1_airborne_utm.pcd"
+    args = ["--threads", 1, "--tile-points", 40000, "--quiet"]
+    plain("normals", scan, "-o", tmp_path / "plain.h5", *args)
+    for n in (1, 2, 3, 4):
+        mpirun(n, "normals", scan, "-o", tmp_path / f"np{n}.h5", *args)
+        assert_same_bits(tmp_path / "plain.h5", tmp_path / f"np{n}.h5")
+
+
+@pytest.mark.skipif(not (DATA / "scans/office1_kinect.pcd").exists(), reason="needs ../shared/data")
+def test_analyze_of_a_scan_without_normals_distributes_its_normals_pass_too(tmp_path):
+    scan = DATA / "scans/office1_kinect.pcd"
+    args = ["--threads", 1, "--scales", 4, "--scale-max", "4x", "--tile-points", 30000, "--quiet"]
+    plain("analyze", scan, "-o", tmp_path / "plain.h5", *args)
+    mpirun(3, "analyze", scan, "-o", tmp_path / "np3.h5", *args)
+    assert_same_bits(tmp_path / "plain.h5", tmp_path / "np3.h5")
+    assert not (tmp_path / "np3.h5.normals.ply").exists()
+
+
+def rank_pids(launcher_pid):
+    """The pids of the ranks mpirun started (its children), by rank."""
+    pids = {}
+    for p in pathlib.Path("/proc").iterdir():
+        if not p.name.isdigit():
+            continue
+        try:
+            ppid = int((p / "stat").read_text().rsplit(")", 1)[1].split()[1])
+            env = (p / "environ").read_bytes().split(b"\0")
+        except (OSError, IndexError, ValueError):
+            continue
+        rank = [e for e in env if e.startswith(b"OMPI_COMM_WORLD_RANK=")]
+        if ppid == launcher_pid and rank:
+            pids[int(rank[0].split(b"=")[1])] = int(p.name)
+    return pids
+
+
+def finished_tiles(work):
+    return sum(f.read_text().count("tile ") for f in work.glob("journal*")) if work.exists() else 0
+
+
+def test_a_rank_killed_with_sigkill_ends_the_job_and_resume_gives_the_same_bits(waves, tmp_path):
+    out = tmp_path / "killed.h5"
+    args = ["--threads", 1, "--scales", 12, "--scale-max", "8x", "--tile-points", 1500, "--quiet"]
+    plain("analyze", waves, "-o", tmp_path / "plain.h5", *args)
+    job = subprocess.Popen(["mpirun", "--oversubscribe", "-np", "2", MSCALE, "analyze", str(waves), "-o", str(out),
+                            *map(str, args)], env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    work = pathlib.Path(str(out) + ".work")
+    deadline = time.monotonic() + 120
+    while finished_tiles(work) < 3 and job.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    pids = rank_pids(job.pid)
+    assert 1 in pids and job.poll() is None, "the job ended before a rank could be killed"
+    os.kill(pids[1], signal.SIGKILL)
+    _, err = job.communicate(timeout=120)
+    assert job.returncode != 0, "mpirun ends the job when a rank dies"
+    assert not out.exists(), "no output that looks complete"
+    done = finished_tiles(work)
+    assert done >= 3
+    # The journals of both ranks survive; the rerun continues from them, on another rank count too.
+    r = mpirun(3, "analyze", waves, "-o", out, *args[:-1], "--resume")
+    assert f"resuming: {done} tiles already finished" in r.stderr, r.stderr
+    assert_same_bits(tmp_path / "plain.h5", out)
+
+
+def test_a_bad_input_stops_every_rank_with_one_message_and_exit_2(waves, tmp_path):
+    data = waves.read_bytes()
+    header_end = data.index(b"end_header\n") + len(b"end_header\n")
+    bad = tmp_path / "truncated.ply"
+    bad.write_bytes(data[:header_end + (len(data) - header_end) // 2])
+    r = mpirun(3, "analyze", bad, "-o", tmp_path / "bad.h5", *ANALYZE, check=False)
+    assert r.returncode == 2, r.stderr
+    ours = [line for line in r.stderr.splitlines() if line.startswith("mscale ")]
+    assert len(ours) == 1 and "truncated.ply" in ours[0], r.stderr
+    assert not (tmp_path / "bad.h5").exists()
+
+
+def test_whole_mesh_subcommands_refuse_to_run_over_ranks(tmp_path):
+    r = mpirun(2, "igss", "mesh.off", "-o", tmp_path / "g.h5", check=False)
+    assert r.returncode == 2
+    ours = [line for line in r.stderr.splitlines() if line.startswith("mscale ")]
+    assert len(ours) == 1 and "does not run over MPI ranks" in ours[0], r.stderr
+
+
+def test_plan_only_reports_balance_and_halo_without_running(waves, tmp_path):
+    r = plain("analyze", waves, "-o", tmp_path / "plan.h5", *ANALYZE, "--plan-only", 3)
+    import json
+    plan = json.loads(r.stdout)
+    assert plan["ranks"] == 3 and plan["points"] == 40000
+    assert 1.0 <= plan["load_balance"] < 1.5
+    assert plan["halo_overhead"] > 0
+    assert not (tmp_path / "plan.h5").exists() and not (tmp_path / "plan.h5.work").exists()
+    # The plan of one rank is the whole work on it.
+    one = json.loads(plain("analyze", waves, "-o", tmp_path / "plan.h5", *ANALYZE, "--plan-only", 1).stdout)
+    assert one["load_balance"] == 1.0 and one["owned_min"] == one["owned_max"] == 40000
