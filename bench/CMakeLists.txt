@@ -34,3 +34,8 @@ target_compile_definitions(bench_curvature PRIVATE MSCALE_DATA_DIR="${MSCALE_DAT
 # The coarse-scale subsampling of analyze against --exact, level by level (README figures).
 add_executable(subsample_error subsample_error.cpp)
 target_link_libraries(subsample_error PRIVATE mscale TBB::tbb)
+
+# The plan of a distributed analyze of a synthetic 1-billion-point survey (issue 17), run by
+# bench/mpi_bench.sh with the per-point costs it measures.
+add_executable(mpi_plan mpi_plan.cpp)
+target_link_libraries(mpi_plan PRIVATE mscale)

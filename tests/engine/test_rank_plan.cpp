@@ -1,5 +1,5 @@
 // The plan of a distributed run: tiles to ranks (against a brute-force optimum), the tiles'
-// estimates from the occupancy (against the exact counts), the agreement of ranks on a
+// estimates from the occupancy (against the exact counts of the spill), the agreement of ranks on a
 // failure, and resumes that read every rank's journal.
 #include <gtest/gtest.h>
 
@@ -89,18 +89,28 @@ TEST(RankPlan, EstimatesOwnExactlyAndBoundTheHalo) {
   uint64_t haloExact = 0, haloEstimated = 0;
   for (size_t t = 0; t < grid.count(); ++t) {
     EXPECT_EQ(est[t].owned, owned[t]) << "tile " << t;
-    EXPECT_GE(est[t].halo, haloOf[t]) << "tile " << t << ": the estimate bounds the spill's halo";
     haloExact += haloOf[t], haloEstimated += est[t].halo;
   }
-  // An upper bound, and a useful one: the cell-level estimate stays within twice the truth here.
-  EXPECT_LE(haloEstimated, 2 * haloExact);
-  const auto f = engine::planFigures(est, engine::assignTiles([&] {
-                                       std::vector<double> c;
-                                       for (const auto& e : est) c.push_back(e.cost);
-                                       return c;
-                                     }(), 3), 3);
+  // Points are uniform in x and y here, as the estimate assumes within a cell: the halo of all
+  // tiles together within 10% of the spill's (the box distance counts a little more at corners).
+  EXPECT_NEAR(double(haloEstimated), double(haloExact), 0.10 * double(haloExact));
+  // The plan over 3 ranks: the points each rank needs from the others, against the exact count
+  // (each point once per rank that has a tile within reach of it).
+  const std::vector<int> owner = engine::assignTilesOfGrid(grid, est, 3);
+  const auto rankHalo = occ.estimateRankHalo(grid, cells, halo, owner, 3);
+  std::vector<uint64_t> exact(3, 0);
+  for (const auto& p : pts) {
+    const int mine = owner[grid.tileOf(p.data())];
+    grid.haloTiles(p.data(), halo, near);
+    bool needs[3] = {false, false, false};
+    for (size_t t : near) needs[owner[t]] = owner[t] != mine;
+    for (int r = 0; r < 3; ++r) exact[size_t(r)] += needs[r];
+  }
+  for (int r = 0; r < 3; ++r) EXPECT_NEAR(double(rankHalo[size_t(r)]), double(exact[size_t(r)]), 0.15 * double(exact[size_t(r)]) + 20) << "rank " << r;
+  const auto f = engine::planFigures(est, owner, 3, rankHalo);
   EXPECT_EQ(f.points, pts.size());
   EXPECT_GE(f.balance, 1.0);
+  EXPECT_LE(f.haloOverhead, f.tileHaloOverhead) << "a rank reads fewer points of others than its tiles' halos hold";
 }
 
 namespace {

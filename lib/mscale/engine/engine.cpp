@@ -90,7 +90,8 @@ struct TilePlan {
   uint64_t tilePoints = 0;  // owned points per tile aimed at
   TileGrid grid;
   std::string manifest;
-  std::vector<TileEstimate> estimates;  // per tile, for the ranks' plan (distributed runs only)
+  std::vector<int> owner;  // the rank of each tile (distributed runs and --plan-only only)
+  PlanFigures figures;     // what the ranks' plan asks of each rank
 };
 
 /// Where pass 2 left each tile's points in the spill files.
@@ -232,12 +233,11 @@ struct Job::Impl {
   size_t attributeBytes = 0;
   std::vector<Triangle> faces;
   size_t pointBytes() const { return (hasNormals ? 36 : 24) + attributeBytes; }
-  /// Tiles alive at once in pass 3: one per thread computing, one more loading or writing.
-  uint64_t tilesInFlight() const { return ctx.threads() + 1; }
+  uint64_t tilesInFlight() const { return engine::tilesInFlight(ctx.threads()); }
 
-  /// Tile size, occupancy, grid and manifest, from the scan's copy of the points; with
-  /// `estimate`, the tiles' estimates for a plan over ranks too.
-  TilePlan planTiles(const TileStage& stage, const ScanSummary& s, bool estimate) const;
+  /// Tile size, occupancy, grid and manifest, from the scan's copy of the points; for `ranks`
+  /// > 0, the tiles' ranks and the plan's figures too.
+  TilePlan planTiles(const TileStage& stage, const ScanSummary& s, int ranks) const;
   /// Opens the work folder for the plan's manifest, moves the scanned points in and sizes
   /// results.bin; returns the tiles the journal has finished.
   std::set<uint64_t> openWork(const TilePlan& plan, const ScanSummary& s);
@@ -383,7 +383,7 @@ void Job::scanInArena() {
   stats_.scanSeconds = secondsSince(t0);
 }
 
-TilePlan Job::Impl::planTiles(const TileStage& stage, const ScanSummary& s, bool estimate) const {
+TilePlan Job::Impl::planTiles(const TileStage& stage, const ScanSummary& s, int ranks) const {
   const StageNeeds needs = stage.needs();
   if (needs.kind == StageNeeds::Kind::WholeObject)
     throw UsageError("stage '" + stage.name() + "' needs the whole object at once and cannot be streamed in tiles");
@@ -393,12 +393,7 @@ TilePlan Job::Impl::planTiles(const TileStage& stage, const ScanSummary& s, bool
     throw UsageError("stage '" + stage.name() + "': invalid support radius");
   plan.recordBytes = stage.recordBytes();
 
-  // Tile size: owned points per tile from the memory budget (about half of it for tiles in
-  // flight, the rest for spill buffers and the writer), unless given.
-  plan.tilePoints = opt.tilePoints;
-  if (!plan.tilePoints)
-    plan.tilePoints =
-        std::max<uint64_t>(4096, opt.memoryBytes / 2 / (tilesInFlight() * (kBytesPerTilePoint + plan.recordBytes)));
+  plan.tilePoints = opt.tilePoints ? opt.tilePoints : tilePointsFor(opt.memoryBytes, ctx.threads(), plan.recordBytes);
 
   // Occupancy at fine resolution decides the tile edge (power-of-two multiple of a fine cell).
   OccupancyCounter occ(s.bounds);
@@ -419,7 +414,11 @@ TilePlan Job::Impl::planTiles(const TileStage& stage, const ScanSummary& s, bool
   const int minCells = int(std::ceil(plan.halo / occ.cellSize()));
   const int cells = occ.chooseTileCells(plan.tilePoints, std::max(1, minCells));
   plan.grid = TileGrid::cover(s.bounds, occ.origin(), occ.cellSize() * cells);
-  if (estimate) plan.estimates = occ.estimateTiles(plan.grid, cells, plan.halo);
+  if (ranks > 0) {
+    const std::vector<TileEstimate> estimates = occ.estimateTiles(plan.grid, cells, plan.halo);
+    plan.owner = assignTilesOfGrid(plan.grid, estimates, ranks);
+    plan.figures = planFigures(estimates, plan.owner, ranks, occ.estimateRankHalo(plan.grid, cells, plan.halo, plan.owner, ranks));
+  }
 
   // The manifest: everything the records depend on. Tiling is included because the journal
   // names tiles by index.
@@ -519,7 +518,7 @@ void Job::run(const TileStage& stage) {
 void Job::runInArena(const TileStage& stage) {
   Impl& m = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
-  const TilePlan plan = m.planTiles(stage, summary_, false);
+  const TilePlan plan = m.planTiles(stage, summary_, 0);
   m.recordBytes = plan.recordBytes;
   stats_.tileEdge = plan.grid.edge;
   const std::set<uint64_t> done = m.openWork(plan, summary_);
@@ -560,20 +559,17 @@ void Job::runDistributed(const TileStage& stage, const Ranks& ranks) {
   Impl& m = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
   // Rank 0 plans the tiles, opens the work folder (or resumes it) and gives each rank a
-  // contiguous run of tiles of about equal estimated cost; the others receive all of it. The
+  // compact region of tiles of about equal estimated cost; the others receive all of it. The
   // tiling is the one-process tiling, so a tile's records are the same bits on any rank.
   TilePlan plan;
   std::vector<uint64_t> done;
-  std::vector<int> owner;
   agreeOn(ranks, [&] {
     if (!ranks.root()) return;
-    plan = m.planTiles(stage, summary_, true);
+    plan = m.planTiles(stage, summary_, ranks.size());
     const std::set<uint64_t> journal = m.openWork(plan, summary_);
     done.assign(journal.begin(), journal.end());
-    std::vector<double> cost(plan.estimates.size());
-    for (size_t t = 0; t < cost.size(); ++t) cost[t] = plan.estimates[t].cost;
-    owner = assignTiles(cost, ranks.size());
   });
+  std::vector<int>& owner = plan.owner;
   {
     WireWriter w;
     if (ranks.root()) w.put(plan.halo).put(plan.recordBytes).put(plan.tilePoints).put(plan.grid).put(plan.manifest).put(done).put(owner);
@@ -661,12 +657,7 @@ void Job::runDistributed(const TileStage& stage, const Ranks& ranks) {
 }
 
 PlanFigures Job::planOnly(const TileStage& stage, int ranks) {
-  return impl_->ctx.run([&] {
-    const TilePlan plan = impl_->planTiles(stage, summary_, true);
-    std::vector<double> cost(plan.estimates.size());
-    for (size_t t = 0; t < cost.size(); ++t) cost[t] = plan.estimates[t].cost;
-    return planFigures(plan.estimates, assignTiles(cost, ranks), ranks);
-  });
+  return impl_->ctx.run([&] { return impl_->planTiles(stage, summary_, ranks).figures; });
 }
 
 bool Job::writesOutput() const { return impl_->root(); }
@@ -731,6 +722,12 @@ bool Job::keepsTiles() const { return impl_->opened && impl_->keepWork && !impl_
   if (!job.keepsTiles()) throw e;
   throw IoError("", std::string(e.what()) + "; the finished tiles are kept in " + job.workDir() +
                         ": free the space (or lift the limit) and run the same command with --resume to continue");
+}
+
+uint64_t tilesInFlight(unsigned threads) { return uint64_t(std::min(threads, kMaxTilesComputing)) + 1; }
+
+uint64_t tilePointsFor(uint64_t memoryBytes, unsigned threads, size_t recordBytes) {
+  return std::max<uint64_t>(4096, memoryBytes / 2 / (tilesInFlight(threads) * (kBytesPerTilePoint + recordBytes)));
 }
 
 uint64_t parseMemoryBudget(const std::string& text, const std::string& what) {

@@ -30,6 +30,17 @@ struct EngineOptions {
 /// which the stage's record size is added: the figure `--memory` is divided by.
 constexpr uint64_t kBytesPerTilePoint = 160;
 
+/// Tiles alive at once in pass 3: one per thread computing, up to kMaxTilesComputing, and one
+/// more loading or writing. Threads beyond that share tiles (each tile's points are split into
+/// ranges over all threads): on a 32-core node more tiles in flight would only shrink each tile
+/// and grow the share of halo points it loads.
+constexpr unsigned kMaxTilesComputing = 4;
+uint64_t tilesInFlight(unsigned threads);
+
+/// Owned points per tile for a memory budget (unless --tile-points is given): about half of the
+/// budget for the tiles in flight, the rest for the spill buffers and the writer.
+uint64_t tilePointsFor(uint64_t memoryBytes, unsigned threads, size_t recordBytes);
+
 /// Statistics of a run, for reports and tests.
 struct RunStats {
   uint64_t tiles = 0, tilesResumed = 0, haloPoints = 0, maxTilePoints = 0;

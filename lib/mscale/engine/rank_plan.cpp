@@ -42,12 +42,34 @@ std::vector<int> assignTiles(const std::vector<double>& cost, int ranks) {
   return owner;
 }
 
-PlanFigures planFigures(const std::vector<TileEstimate>& tiles, const std::vector<int>& owner, int ranks) {
+std::vector<int> assignTilesOfGrid(const TileGrid& grid, const std::vector<TileEstimate>& tiles, int ranks) {
+  // Morton codes of the tile coordinates (21 bits per axis), ties broken by index.
+  std::vector<std::pair<uint64_t, size_t>> curve(tiles.size());
+  for (size_t t = 0; t < tiles.size(); ++t) {
+    const uint64_t c[3] = {t % uint64_t(grid.dims[0]), (t / uint64_t(grid.dims[0])) % uint64_t(grid.dims[1]),
+                           t / uint64_t(grid.dims[0] * grid.dims[1])};
+    uint64_t code = 0;
+    for (int b = 20; b >= 0; --b)
+      for (int k = 2; k >= 0; --k) code = (code << 1) | ((c[k] >> b) & 1u);
+    curve[t] = {code, t};
+  }
+  std::sort(curve.begin(), curve.end());
+  std::vector<double> cost(tiles.size());
+  for (size_t i = 0; i < curve.size(); ++i) cost[i] = tiles[curve[i].second].cost;
+  const std::vector<int> along = assignTiles(cost, ranks);
+  std::vector<int> owner(tiles.size());
+  for (size_t i = 0; i < curve.size(); ++i) owner[curve[i].second] = along[i];
+  return owner;
+}
+
+PlanFigures planFigures(const std::vector<TileEstimate>& tiles, const std::vector<int>& owner, int ranks,
+                        const std::vector<uint64_t>& rankHalo) {
   PlanFigures f;
   f.ranks = ranks;
   f.cost.assign(size_t(ranks), 0);
   f.owned.assign(size_t(ranks), 0);
-  f.halo.assign(size_t(ranks), 0);
+  f.halo = rankHalo;
+  f.tileHalo.assign(size_t(ranks), 0);
   f.tilesOf.assign(size_t(ranks), 0);
   for (size_t t = 0; t < tiles.size(); ++t) {
     if (tiles[t].owned == 0) continue;
@@ -56,12 +78,15 @@ PlanFigures planFigures(const std::vector<TileEstimate>& tiles, const std::vecto
     f.points += tiles[t].owned;
     f.cost[r] += tiles[t].cost;
     f.owned[r] += tiles[t].owned;
-    f.halo[r] += tiles[t].halo;
+    f.tileHalo[r] += tiles[t].halo;
   }
   const double total = std::accumulate(f.cost.begin(), f.cost.end(), 0.0);
   f.balance = total > 0 ? *std::max_element(f.cost.begin(), f.cost.end()) / (total / ranks) : 1.0;
-  for (int r = 0; r < ranks; ++r)
-    if (f.owned[size_t(r)]) f.haloOverhead = std::max(f.haloOverhead, double(f.halo[size_t(r)]) / double(f.owned[size_t(r)]));
+  for (size_t r = 0; r < size_t(ranks); ++r) {
+    if (!f.owned[r]) continue;
+    f.haloOverhead = std::max(f.haloOverhead, double(f.halo[r]) / double(f.owned[r]));
+    f.tileHaloOverhead = std::max(f.tileHaloOverhead, double(f.tileHalo[r]) / double(f.owned[r]));
+  }
   return f;
 }
 
@@ -71,8 +96,8 @@ std::string PlanFigures::json() const {
   char text[512];
   std::snprintf(text, sizeof text,
                 "{\"ranks\": %d, \"tiles\": %llu, \"points\": %llu, \"load_balance\": %.4f, \"halo_overhead\": %.4f, "
-                "\"owned_min\": %llu, \"owned_max\": %llu}",
-                ranks, (unsigned long long)tiles, (unsigned long long)points, balance, haloOverhead,
+                "\"tile_halo_overhead\": %.4f, \"owned_min\": %llu, \"owned_max\": %llu}",
+                ranks, (unsigned long long)tiles, (unsigned long long)points, balance, haloOverhead, tileHaloOverhead,
                 (unsigned long long)minOwned, (unsigned long long)maxOwned);
   return text;
 }

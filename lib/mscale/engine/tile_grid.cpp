@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace mscale::engine {
 
@@ -32,10 +33,11 @@ void OccupancyCounter::addToCell(uint32_t x, uint32_t y, uint32_t z, uint64_t n)
   counts_[(std::min(z, f) * kFine + std::min(y, f)) * kFine + std::min(x, f)] += n;
 }
 
-std::vector<TileEstimate> OccupancyCounter::estimateTiles(const TileGrid& grid, int cells, double halo) const {
-  std::vector<TileEstimate> tiles(grid.count());
-  // A fine cell is in a tile's halo when its box lies within `halo` of the tile's box: in
-  // cells, up to h = ceil(halo / cell) cells beyond each face.
+void OccupancyCounter::visitCellsNearTiles(
+    const TileGrid& grid, int cells, double halo,
+    const std::function<void(uint64_t n, size_t ownTile, size_t tile, double share)>& visit) const {
+  // A fine cell is near a tile when its box lies within `halo` of the tile's box: in cells, up
+  // to h = ceil(halo / cell) cells beyond each face.
   const int64_t h = halo > 0 ? int64_t(std::ceil(halo / cell_ - 1e-9)) : 0;
   for (const auto& [key, n] : counts_) {
     const int64_t c[3] = {int64_t(key % kFine), int64_t((key / kFine) % kFine), int64_t(key / (kFine * kFine))};
@@ -45,25 +47,65 @@ std::vector<TileEstimate> OccupancyCounter::estimateTiles(const TileGrid& grid, 
       lo[size_t(k)] = std::max<int64_t>(0, (c[k] - h) / cells);
       hi[size_t(k)] = std::min<int64_t>(grid.dims[size_t(k)] - 1, (c[k] + h) / cells);
     }
-    TileEstimate& mine = tiles[grid.indexOf(own)];
-    mine.owned += n;
-    mine.cost += double(n) * double(n);
+    const size_t ownTile = grid.indexOf(own);
+    visit(n, ownTile, ownTile, 1.0);
     for (int64_t z = lo[2]; z <= hi[2]; ++z)
       for (int64_t y = lo[1]; y <= hi[1]; ++y)
         for (int64_t x = lo[0]; x <= hi[0]; ++x) {
           const std::array<int64_t, 3> t{x, y, z};
           if (t == own) continue;
-          // Cell-level distance (in cells) from the cell to the tile's box, per axis.
-          double d2 = 0;
+          // The share of the cell within `halo` of the tile's box, its points taken as
+          // uniform in the cell: per axis where the cell lies outside the tile's range, the
+          // part of its extent nearer than `halo` (the box distance, not the Euclidean one).
+          double share = 1;
           for (int k = 0; k < 3; ++k) {
             const int64_t b0 = t[size_t(k)] * cells, b1 = b0 + cells - 1;
-            const int64_t d = c[k] < b0 ? b0 - c[k] - 1 : c[k] > b1 ? c[k] - b1 - 1 : 0;
-            d2 += double(d) * double(d);
+            const int64_t gap = c[k] < b0 ? b0 - c[k] - 1 : c[k] > b1 ? c[k] - b1 - 1 : -1;
+            if (gap >= 0) share *= std::clamp((halo - double(gap) * cell_) / cell_, 0.0, 1.0);
           }
-          if (d2 * cell_ * cell_ <= halo * halo) tiles[grid.indexOf(t)].halo += n;
+          if (share > 0) visit(n, ownTile, grid.indexOf(t), share);
         }
   }
+}
+
+std::vector<TileEstimate> OccupancyCounter::estimateTiles(const TileGrid& grid, int cells, double halo) const {
+  std::vector<TileEstimate> tiles(grid.count());
+  visitCellsNearTiles(grid, cells, halo, [&](uint64_t n, size_t own, size_t tile, double share) {
+    if (tile == own) {
+      tiles[own].owned += n;
+      tiles[own].cost += double(n) * double(n);
+    } else {
+      tiles[tile].halo += uint64_t(std::llround(share * double(n)));
+    }
+  });
   return tiles;
+}
+
+std::vector<uint64_t> OccupancyCounter::estimateRankHalo(const TileGrid& grid, int cells, double halo,
+                                                         const std::vector<int>& owner, int ranks) const {
+  // A cell near several tiles of one rank is read by that rank once: its largest share counts.
+  std::vector<uint64_t> haloOf(size_t(ranks), 0);
+  std::vector<double> share(size_t(ranks), 0);
+  std::vector<int> touched;
+  uint64_t cellPoints = 0;
+  size_t cellTile = SIZE_MAX;
+  auto flush = [&] {
+    for (int r : touched) haloOf[size_t(r)] += uint64_t(std::llround(share[size_t(r)] * double(cellPoints))), share[size_t(r)] = 0;
+    touched.clear();
+  };
+  visitCellsNearTiles(grid, cells, halo, [&](uint64_t n, size_t own, size_t tile, double s) {
+    if (tile == own) {  // the visit of each cell starts with its own tile
+      flush();
+      cellPoints = n, cellTile = own;
+      return;
+    }
+    const int r = owner[tile];
+    if (r == owner[cellTile]) return;
+    if (share[size_t(r)] == 0) touched.push_back(r);
+    share[size_t(r)] = std::max(share[size_t(r)], s);
+  });
+  flush();
+  return haloOf;
 }
 
 int OccupancyCounter::chooseTileCells(uint64_t maxPoints, int minCells) const {

@@ -2,6 +2,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <unordered_map>
 #include <vector>
 
@@ -15,8 +16,8 @@ struct TileGrid;
 /// before any point is binned.
 struct TileEstimate {
   uint64_t owned = 0;  // points the tile owns (exact up to the rounding at fine-cell borders)
-  uint64_t halo = 0;   // points of the fine cells outside the tile within the halo distance of
-                       // its box: an upper bound of the halo the spill will give it
+  uint64_t halo = 0;   // points outside the tile within the halo distance of its box, from
+                       // the fine cells near it (points taken as uniform in each cell)
   double cost = 0;     // the compute estimate: points times the points around them, at the
                        // scale of a fine cell (sum of count^2 over the tile's cells)
 };
@@ -35,11 +36,19 @@ class OccupancyCounter {
   /// Owned and halo points and the cost of each tile of `grid`, whose edge is `cells` fine
   /// cells from this counter's origin (TileGrid::cover of chooseTileCells).
   std::vector<TileEstimate> estimateTiles(const TileGrid& grid, int cells, double halo) const;
+  /// Per rank of a plan (`owner` by tile), the points of other ranks within `halo` of its
+  /// tiles: what it reads beyond what it owns, each point once.
+  std::vector<uint64_t> estimateRankHalo(const TileGrid& grid, int cells, double halo, const std::vector<int>& owner,
+                                         int ranks) const;
   /// Adds `n` points to the fine cell (x, y, z), for plans of synthetic surveys (bench/).
   void addToCell(uint32_t x, uint32_t y, uint32_t z, uint64_t n);
   const std::array<double, 3>& origin() const { return origin_; }
 
  private:
+  /// Calls `visit` for each occupied cell with its own tile (share 1), then for each other
+  /// tile within `halo` with the share of the cell's points within reach of that tile.
+  void visitCellsNearTiles(const TileGrid& grid, int cells, double halo,
+                           const std::function<void(uint64_t n, size_t ownTile, size_t tile, double share)>& visit) const;
   std::array<double, 3> origin_;
   double cell_;
   std::unordered_map<uint32_t, uint64_t> counts_;
