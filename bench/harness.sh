@@ -89,5 +89,7 @@ run() {  # label, extra args
 run streamed_1G --memory 1G
 run incore --memory 64G
 rm -f "$OUT"/normals_*.h5
+echo "== distributed runs over MPI ranks"
+bash "$(dirname "$0")/mpi_bench.sh" "$BUILD" "$OUT" "$CSV" "$([ "$QUICK" = "--quick" ] && echo 60000 || echo 300000)"
 echo "== figures: $CSV"
 column -s, -t "$CSV"

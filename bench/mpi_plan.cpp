@@ -10,9 +10,10 @@
 // are never made: their counts go into the engine's fine occupancy directly, 8 x 8 samples of
 // the surface per column of fine cells, and the engine's own planning runs on it (tile size
 // from the memory budget, tiles from the occupancy, ranks from the tiles' estimated cost).
-// The per-point costs (microseconds) come from a run here (bench/mpi_bench.sh measures them):
-// scan and write are rank 0's, once per point; spill is every rank's share; compute is per
-// point and thread.
+// The per-point costs (microseconds, one thread) come from a run here (bench/mpi_bench.sh
+// measures them). Rank 0 scans every point on one thread (reading and parsing are serial) and
+// writes every point on all of its threads (the writer compresses chunks in parallel tasks);
+// each rank spills its share of the points; pass 3 ends with the dearest rank's compute.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -105,12 +106,11 @@ int main(int argc, char** argv) {
   const engine::PlanFigures f =
       engine::planFigures(estimates, owner, ranks, occ.estimateRankHalo(grid, cells, halo, owner, ranks));
 
-  // Projection: rank 0 scans and writes every point; the ranks spill their slices side by
-  // side; the dearest rank's compute, on `threads` threads, decides when pass 3 ends.
   uint64_t maxOwned = 0;
   for (uint64_t o : f.owned) maxOwned = std::max(maxOwned, o);
   const double scanS = points * scanUs * 1e-6, spillS = points / ranks * spillUs * 1e-6;
-  const double computeS = f.balance * points / ranks * computeUs * 1e-6 / threads, writeS = points * writeUs * 1e-6;
+  const double computeS = f.balance * points / ranks * computeUs * 1e-6 / threads;
+  const double writeS = points * writeUs * 1e-6 / threads;
   const double total = scanS + spillS + computeS + writeS;
   char text[2048];
   std::snprintf(text, sizeof text,
