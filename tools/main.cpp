@@ -61,7 +61,7 @@ void onSignal(int signal) { mscale::cli::programInterrupter().request(signal); }
 /// usage errors, the input's errors (every rank reads the same header) and interrupts reach
 /// every rank alike, and a peer's failure was said by that peer.
 bool printsError(const std::exception& e) {
-  if (dynamic_cast<const mscale::StoppedByPeer*>(&e)) return false;
+  if (const auto* stopped = dynamic_cast<const mscale::StoppedByPeer*>(&e)) return !stopped->silent();
   if (mscale::cli::speaksForRun()) return true;
   return !dynamic_cast<const mscale::UsageError*>(&e) && !dynamic_cast<const mscale::InputError*>(&e) &&
          !dynamic_cast<const mscale::Interrupted*>(&e);

@@ -61,7 +61,7 @@ TEST(RankPlan, ContiguousRunsWithTheSmallestBottleneck) {
   }
 }
 
-TEST(RankPlan, EstimatesOwnExactlyAndBoundTheHalo) {
+TEST(RankPlan, EstimatesOwnExactlyAndMatchTheHalo) {
   // Points on a wavy sheet, as a scan is: the estimates against the counts of every point.
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0, 1);
@@ -115,34 +115,60 @@ TEST(RankPlan, EstimatesOwnExactlyAndBoundTheHalo) {
 
 namespace {
 
-/// Two ranks of which the other one ended its step with `peerCode`.
+/// This process as rank `me` of two, the other of which ended its step with `peerCode` and
+/// message `peerMessage`.
 class TwoRanks final : public engine::Ranks {
  public:
-  explicit TwoRanks(int peerCode) : peer_(peerCode) {}
-  int rank() const override { return 1; }
+  TwoRanks(int me, int peerCode, std::string peerMessage = "")
+      : me_(me), peer_(peerCode), peerMessage_(std::move(peerMessage)) {}
+  int rank() const override { return me_; }
   int size() const override { return 2; }
   void broadcast(std::string&) const override {}
-  std::vector<std::string> allGather(const std::string& mine) const override { return {mine, mine}; }
+  std::vector<std::string> allGather(const std::string& mine) const override {
+    return me_ == 0 ? std::vector<std::string>{mine, peerMessage_} : std::vector<std::string>{peerMessage_, mine};
+  }
   int maxOver(int value) const override { return std::max(value, peer_); }
 
  private:
-  int peer_;
+  int me_, peer_;
+  std::string peerMessage_;
 };
 
 }  // namespace
 
-TEST(RankPlan, EveryRankStopsWhenOneFails) {
-  // The peer failed on bad input: this rank, which succeeded, stops with the peer's code.
+TEST(RankPlan, EveryRankStopsWhenOneFailsAndRankZeroSaysWhy) {
+  const auto bad = [] { throw InputError("scan.ply", "vertex 3: truncated"); };
+  // Rank 1 failed on bad input: rank 0, which succeeded, stops with rank 1's code and message.
   try {
-    engine::agreeOn(TwoRanks(2), [] {});
+    engine::agreeOn(TwoRanks(0, 2, "scan.ply: vertex 3: truncated"), [] {});
     FAIL() << "no StoppedByPeer";
   } catch (const StoppedByPeer& e) {
     EXPECT_EQ(e.exitCode(), 2);
+    EXPECT_FALSE(e.silent());
+    EXPECT_STREQ(e.what(), "rank 1: scan.ply: vertex 3: truncated");
   }
-  // This rank failed: it rethrows its own error (and prints it), whatever the peer did.
-  EXPECT_THROW(engine::agreeOn(TwoRanks(0), [] { throw InputError("scan.ply", "vertex 3: truncated"); }), InputError);
-  EXPECT_THROW(engine::agreeOn(TwoRanks(1), [] { throw InputError("scan.ply", "vertex 3: truncated"); }), InputError);
-  EXPECT_NO_THROW(engine::agreeOn(TwoRanks(0), [] {}));
+  // Rank 0 failed: it rethrows its own error, which the CLI prints.
+  EXPECT_THROW(engine::agreeOn(TwoRanks(0, 0), bad), InputError);
+  EXPECT_THROW(engine::agreeOn(TwoRanks(0, 2, "scan.ply: vertex 3: truncated"), bad), InputError);
+  // Rank 1 stops silently, whether it failed itself or rank 0 did: rank 0 speaks for the run.
+  for (const int peer : {0, 2}) {
+    try {
+      engine::agreeOn(TwoRanks(1, peer, peer ? "scan.ply: vertex 3: truncated" : ""), bad);
+      FAIL() << "no StoppedByPeer";
+    } catch (const StoppedByPeer& e) {
+      EXPECT_TRUE(e.silent());
+      EXPECT_EQ(e.exitCode(), 2);
+    }
+  }
+  try {
+    engine::agreeOn(TwoRanks(1, 2, "scan.ply: vertex 3: truncated"), [] {});
+    FAIL() << "no StoppedByPeer";
+  } catch (const StoppedByPeer& e) {
+    EXPECT_TRUE(e.silent());
+    EXPECT_EQ(e.exitCode(), 2);
+  }
+  EXPECT_NO_THROW(engine::agreeOn(TwoRanks(0, 0), [] {}));
+  EXPECT_NO_THROW(engine::agreeOn(TwoRanks(1, 0), [] {}));
 }
 
 TEST(RankPlan, AResumeReadsTheJournalOfEveryRank) {

@@ -92,6 +92,58 @@ def test_analyze_of_a_scan_without_normals_distributes_its_normals_pass_too(tmp_
     assert not (tmp_path / "np3.h5.normals.ply").exists()
 
 
+@pytest.mark.skipif(not (DATA / "scans/lone-star.las").exists(), reason="needs ../shared/data")
+def test_each_rank_reads_its_slice_of_a_las_survey_and_the_bits_stay(tmp_path):
+    scan = DATA / "scans/lone-star.las"
+    args = ["--threads", 1, "--tile-points", 60000, "--quiet"]
+    plain("normals", scan, "-o", tmp_path / "plain.h5", *args)
+    for n in (2, 3, 4):
+        mpirun(n, "normals", scan, "-o", tmp_path / f"np{n}.h5", *args)
+        assert_same_bits(tmp_path / "plain.h5", tmp_path / f"np{n}.h5")
+
+
+def binary_ply(path, xyz, normals, tail=b""):
+    import numpy as np
+    rows = np.zeros(len(xyz), dtype=[("x", "<f8"), ("y", "<f8"), ("z", "<f8"), ("nx", "<f4"), ("ny", "<f4"),
+                                     ("nz", "<f4")])
+    for i, k in enumerate("xyz"):
+        rows[k] = xyz[:, i]
+        rows["n" + k] = normals[:, i]
+    header = ("ply\nformat binary_little_endian 1.0\nelement vertex %d\nproperty double x\nproperty double y\n"
+              "property double z\nproperty float nx\nproperty float ny\nproperty float nz\nend_header\n" % len(xyz))
+    path.write_bytes(header.encode() + rows.tobytes() + tail)
+
+
+def test_slices_with_nan_points_keep_the_rows_of_one_process(tmp_path):
+    # NaN points are dropped where they are read: a rank's rows start after the points the
+    # ranks before it kept, not at its first record.
+    import numpy as np
+    rng = np.random.default_rng(4)
+    n = 30000
+    xyz = np.c_[rng.uniform(0, 10, n), rng.uniform(0, 10, n), np.zeros(n)]
+    xyz[:, 2] = 0.3 * np.sin(xyz[:, 0]) + 0.01 * rng.standard_normal(n)
+    nan_rows = rng.choice(n, 500, replace=False)
+    xyz[nan_rows, int(rng.integers(3))] = np.nan
+    normals = np.tile(np.array([0, 0, 1], "f4"), (n, 1))
+    scan = tmp_path / "nans.ply"
+    binary_ply(scan, xyz, normals)
+    args = ["--threads", 1, "--tile-points", 3000, "--recompute", "--quiet"]
+    plain("normals", scan, "-o", tmp_path / "plain.h5", *args)
+    for k in (2, 3):
+        mpirun(k, "normals", scan, "-o", tmp_path / f"np{k}.h5", *args)
+        assert_same_bits(tmp_path / "plain.h5", tmp_path / f"np{k}.h5")
+    with h5py.File(tmp_path / "np3.h5") as f:
+        assert f.attrs["point_count"] == n - 500
+    # Data after the last record is refused by the rank that reads the last slice, once.
+    bad = tmp_path / "tail.ply"
+    binary_ply(bad, np.nan_to_num(xyz), normals, tail=b"appended junk" * 10)
+    r = mpirun(3, "normals", bad, "-o", tmp_path / "tail.h5", *args, check=False)
+    assert r.returncode == 2, r.stderr
+    ours = [line for line in r.stderr.splitlines() if line.startswith("mscale ")]
+    assert len(ours) == 1 and "tail.ply" in ours[0] and "rank 2" in ours[0], r.stderr
+    assert not (tmp_path / "tail.h5").exists()
+
+
 def rank_pids(launcher_pid):
     """The pids of the ranks mpirun started (its children), by rank."""
     pids = {}

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "mscale/spatial/kd_tree.h"
@@ -85,6 +86,25 @@ TEST(Spacing, SquareGridGivesItsStep) {
   SpacingSampler s(12000);
   for (size_t i = 0; i < xyz.size() / 3; i += 1000) s.add(&xyz[3 * i], std::min<size_t>(1000, xyz.size() / 3 - i));
   EXPECT_NEAR(s.spacing() / h, std::sqrt(M_PI / 3), 0.25);
+}
+
+TEST(Spacing, TheSampleOfSlicesIsTheSamplersBitForBit) {
+  // Ranks that read slices of a scan gather the points whose index is a multiple of
+  // samplerStride: the same sample, hence the same spacing, as one sampler over all points.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (const uint64_t n : {7ull, 1000ull, 4097ull, 25000ull}) {
+    std::vector<double> xyz(3 * n);
+    for (double& v : xyz) v = u(rng);
+    SpacingSampler sampler(1000);
+    for (uint64_t i = 0; i < n; i += 333) sampler.add(&xyz[3 * i], size_t(std::min<uint64_t>(333, n - i)));
+    const uint64_t s = samplerStride(n, 1000);
+    std::vector<double> sample;
+    for (uint64_t i = 0; i < n; i += s) sample.insert(sample.end(), &xyz[3 * i], &xyz[3 * i + 3]);
+    const double gathered = spacingOfPoints(sample.data(), sample.size() / 3, double(sample.size() / 3) / double(n));
+    const double direct = sampler.spacing();
+    EXPECT_EQ(std::memcmp(&gathered, &direct, sizeof direct), 0) << n << ": " << gathered << " vs " << direct;
+  }
 }
 
 TEST(RadiusBlock, EveryQueryOfARunReturnsTheTreesRadiusSet) {

@@ -61,7 +61,10 @@ static multiscale::AnalyzeReport runInArena(const RunContext& context, const std
   const std::string config = multiscale::analyzeConfigText(params, stage.scales(), s.spacing);
   job.run(stage);
   rep.engine = job.stats();
-  if (!job.writesOutput()) return rep;  // another rank of a distributed run: rank 0 writes
+  if (!job.writesOutput()) {  // another rank of a distributed run: it waits for rank 0 to write
+    job.finish();
+    return rep;
+  }
   io::AttributeColumns columns;
   bool normalStatus = false;
   for (const auto& a : s.header.attributes) {

@@ -58,12 +58,17 @@ class Interrupted : public Error {
   int signal_;
 };
 
-/// This process of a distributed run stops because another one failed (and said why on its
-/// stderr): the CLI exits with that rank's code and prints nothing more, so that a bad input
-/// gives one message, not one per rank.
+/// This process of a distributed run stops because a step failed on some rank. On rank 0 it
+/// carries the failed rank's message ("rank 2: ..."), which the CLI prints; on the other ranks
+/// it carries none and the CLI prints nothing: a bad input gives one message, not one per rank.
 class StoppedByPeer : public Error {
  public:
-  explicit StoppedByPeer(int exitCode) : Error("stopped: another rank failed", exitCode) {}
+  StoppedByPeer(int exitCode, const std::string& message)
+      : Error(message.empty() ? "stopped: another rank failed" : message, exitCode), silent_(message.empty()) {}
+  bool silent() const { return silent_; }
+
+ private:
+  bool silent_;
 };
 
 }  // namespace mscale

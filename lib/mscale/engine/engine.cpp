@@ -221,6 +221,7 @@ struct Job::Impl {
   bool keepWork = false;  // once tiles are computed, the folder is what --resume needs
   bool opened = false;    // the work folder is this run's (started afresh or resumed)
   bool finished = false;
+  bool endAgreed = false;  // a distributed job reached the agreement at its end
   /// The scan's copy of the points, beside the work folder until run() has opened it: a
   /// refused --resume must leave the folder exactly as it was.
   std::string scanPath() const { return opt.workDir + ".points.tmp"; }
@@ -233,6 +234,8 @@ struct Job::Impl {
   size_t attributeBytes = 0;
   std::vector<Triangle> faces;
   size_t pointBytes() const { return (hasNormals ? 36 : 24) + attributeBytes; }
+  /// A chunk's points as rows of the work copy: position, normal, attributes in their types.
+  void packRows(const PointSet& chunk, std::vector<unsigned char>& buf) const;
   uint64_t tilesInFlight() const { return engine::tilesInFlight(ctx.threads()); }
 
   /// Tile size, occupancy, grid and manifest, from the scan's copy of the points; for `ranks`
@@ -262,6 +265,14 @@ Job::Job(const RunContext& context, const PointSet& points, std::string name, En
 }
 
 Job::~Job() {
+  // A distributed job that fails before finish() (rank 0's write, say) still takes part in the
+  // agreement at its end, as a failure: the ranks waiting in finish() stop instead of hanging.
+  if (impl_->distributed() && !impl_->endAgreed) {
+    try {
+      if (impl_->opt.ranks->maxOver(1) != 0) (void)impl_->opt.ranks->allGather("stopped before the end of the run");
+    } catch (...) {
+    }
+  }
   // A run that failed before computing anything leaves nothing to resume: clean up. One that
   // failed later keeps its journal for --resume (a SIGKILL skips this, harmlessly).
   // A refused --resume never opened the folder: it stays as it was, for the right --resume.
@@ -306,9 +317,11 @@ void getSummary(WireReader& r, ScanSummary& s) {
 const ScanSummary& Job::scan() {
   impl_->ctx.run([this] {
     if (!impl_->distributed()) return scanInArena();
-    // Rank 0 reads the input once into the work copy (a text input can be read only from its
-    // start); every rank then has the summary, and reads its slice of that copy in pass 2.
     const Ranks& ranks = *impl_->opt.ranks;
+    if (scanSlices(ranks)) return;
+    // A text input, a compressed PCD or a mesh can be read only from its start: rank 0 reads
+    // it once into the work copy; every rank then has the summary, and reads its slice of
+    // that copy in pass 2.
     agreeOn(ranks, [&] {
       if (ranks.root()) scanInArena();
     });
@@ -325,6 +338,142 @@ const ScanSummary& Job::scan() {
     }
   });
   return summary_;
+}
+
+namespace {
+
+/// What one rank's slice of the input held.
+struct SliceCount {
+  uint64_t kept = 0, nanDropped = 0;
+  Bounds3 bounds;
+};
+
+/// The spacing estimate, or a fallback where the sample cannot give one.
+double spacingOrFallback(double sampled, const ScanSummary& s) {
+  if (sampled > 0) return sampled;
+  const double fromBounds = s.bounds.diagonal() / std::max<double>(1, std::sqrt(double(s.points)));
+  return fromBounds > 0 ? fromBounds : 1;  // 1: all points coincide
+}
+
+}  // namespace
+
+void Job::Impl::packRows(const PointSet& chunk, std::vector<unsigned char>& buf) const {
+  const size_t n = chunk.size();
+  buf.resize(n * pointBytes());
+  for (size_t i = 0; i < n; ++i) {
+    unsigned char* r = buf.data() + i * pointBytes();
+    std::memcpy(r, chunk.position(i), 24);
+    if (hasNormals) std::memcpy(r + 24, chunk.normal(i), 12);
+    unsigned char* at = r + (hasNormals ? 36 : 24);
+    for (size_t a = 0; a < attributes.size(); ++a) {
+      storeScalar(at, attributes[a].second, chunk.attributes[a].values[i]);
+      at += scalarSize(attributes[a].second);
+    }
+  }
+}
+
+bool Job::scanSlices(const Ranks& ranks) {
+  Impl& m = *impl_;
+  const auto t0 = std::chrono::steady_clock::now();
+  const uint64_t me = uint64_t(ranks.rank()), P = uint64_t(ranks.size());
+  std::unique_ptr<io::ScanReader> reader;
+  bool sliced = false;
+  agreeOn(ranks, [&] {
+    if (m.memory) return;
+    reader = io::openScan(m.input);
+    const io::ScanHeader& h = reader->header();
+    sliced = h.recordsKnown && h.faceRecords == 0 && reader->readSlice(h.records * me / P, h.records * (me + 1) / P);
+  });
+  if (ranks.maxOver(sliced ? 0 : 1) != 0) return false;  // all ranks slice, or none
+
+  summary_.input = m.input;
+  summary_.header = reader->header();
+  m.hasNormals = summary_.header.hasNormals;
+  m.attributes = summary_.header.attributes;
+  m.attributeBytes = 0;
+  for (const auto& a : m.attributes) m.attributeBytes += scalarSize(a.second);
+  const size_t rowBytes = m.pointBytes();
+  // This rank's slice goes into a piece of its own beside the work folder, removed on the way out.
+  const std::string piece = m.opt.workDir + ".points." + std::to_string(me) + ".tmp";
+  const std::unique_ptr<const std::string, void (*)(const std::string*)> removePiece(
+      &piece, [](const std::string* path) { ::unlink(path->c_str()); });
+  SliceCount mine;
+  agreeOn(ranks, [&] {
+    RawFile out(piece, O_WRONLY | O_CREAT | O_TRUNC);
+    const uint64_t records = summary_.header.records;
+    Progress progress(m.ctx, "scan " + m.input, records * (me + 1) / P - records * me / P, "points");
+    PointSet chunk;
+    std::vector<unsigned char> buf;
+    while (const size_t n = reader->read(chunk, kReadChunk)) {
+      m.ctx.checkInterrupt();
+      mine.bounds.extend(chunk.bounds());
+      m.packRows(chunk, buf);
+      out.pwriteAll(buf.data(), buf.size(), mine.kept * rowBytes);
+      mine.kept += n;
+      progress.add(n);
+    }
+    progress.finish();
+    mine.nanDropped = reader->nanDropped();
+    // The last slice ends with the body: the format's checks of what follows it run here.
+    if (me == P - 1) (void)reader->readFaces();
+  });
+
+  // Rank r's points are the rows [offset, offset + kept) of the whole, in input order.
+  uint64_t offset = 0;
+  {
+    WireWriter w;
+    w.put(mine);
+    const std::vector<std::string> all = ranks.allGather(w.bytes());
+    for (uint64_t q = 0; q < P; ++q) {
+      WireReader r(all[q]);
+      SliceCount c;
+      r.get(c);
+      if (q < me) offset += c.kept;
+      summary_.points += c.kept;
+      summary_.nanDropped += c.nanDropped;
+      summary_.bounds.extend(c.bounds);
+    }
+  }
+  if (summary_.points == 0) throw InputError(m.input, "no points");
+  // The one work copy: sized by rank 0, then filled by every rank at its rows, which also
+  // gives each rank its share of the spacing sample (the rows one sampler would keep).
+  agreeOn(ranks, [&] {
+    if (ranks.root()) RawFile(m.scanPath(), O_RDWR | O_CREAT | O_TRUNC).truncate(summary_.points * rowBytes);
+  });
+  const uint64_t stride = spatial::samplerStride(summary_.points);
+  std::vector<double> sample;
+  agreeOn(ranks, [&] {
+    const RawFile in(piece, O_RDONLY);
+    RawFile out(m.scanPath(), O_RDWR);
+    std::vector<unsigned char> buf;
+    for (uint64_t i = 0; i < mine.kept; i += kReadChunk) {
+      m.ctx.checkInterrupt();
+      const size_t n = size_t(std::min<uint64_t>(kReadChunk, mine.kept - i));
+      buf.resize(n * rowBytes);
+      in.preadAll(buf.data(), buf.size(), i * rowBytes);
+      out.pwriteAll(buf.data(), buf.size(), (offset + i) * rowBytes);
+      for (size_t j = 0; j < n; ++j)
+        if ((offset + i + j) % stride == 0) {
+          double p[3];
+          std::memcpy(p, buf.data() + j * rowBytes, 24);
+          sample.insert(sample.end(), p, p + 3);
+        }
+    }
+  });
+  {
+    const std::string bytes(reinterpret_cast<const char*>(sample.data()), sample.size() * sizeof(double));
+    std::vector<double> all;
+    for (const std::string& part : ranks.allGather(bytes)) {
+      const size_t at = all.size();
+      all.resize(at + part.size() / sizeof(double));
+      std::memcpy(all.data() + at, part.data(), part.size());
+    }
+    const size_t n = all.size() / 3;
+    const double sampled = n ? spatial::spacingOfPoints(all.data(), n, double(n) / double(summary_.points)) : std::nan("");
+    summary_.spacing = spacingOrFallback(sampled, summary_);
+  }
+  stats_.scanSeconds = secondsSince(t0);
+  return true;
 }
 
 void Job::scanInArena() {
@@ -352,17 +501,7 @@ void Job::scanInArena() {
     impl_->ctx.checkInterrupt();
     summary_.bounds.extend(chunk.bounds());
     sampler.add(chunk.positions.data(), n);
-    buf.resize(n * impl_->pointBytes());
-    for (size_t i = 0; i < n; ++i) {
-      unsigned char* r = buf.data() + i * impl_->pointBytes();
-      std::memcpy(r, chunk.position(i), 24);
-      if (impl_->hasNormals) std::memcpy(r + 24, chunk.normal(i), 12);
-      unsigned char* at = r + (impl_->hasNormals ? 36 : 24);
-      for (size_t a = 0; a < impl_->attributes.size(); ++a) {
-        storeScalar(at, impl_->attributes[a].second, chunk.attributes[a].values[i]);
-        at += scalarSize(impl_->attributes[a].second);
-      }
-    }
+    impl_->packRows(chunk, buf);
     if (std::fwrite(buf.data(), 1, buf.size(), out) != buf.size())
       throw IoError(pointsPath, std::string("write failed: ") + std::strerror(errno));
     summary_.points += n;
@@ -377,9 +516,7 @@ void Job::scanInArena() {
   summary_.faces = impl_->faces.size();
   summary_.nanDropped = reader->nanDropped();
   if (summary_.points == 0) throw InputError(impl_->input, "no points");
-  summary_.spacing = sampler.spacing();
-  if (!(summary_.spacing > 0)) summary_.spacing = summary_.bounds.diagonal() / std::max<double>(1, std::sqrt(double(summary_.points)));
-  if (!(summary_.spacing > 0)) summary_.spacing = 1;  // all points coincide
+  summary_.spacing = spacingOrFallback(sampler.spacing(), summary_);
   stats_.scanSeconds = secondsSince(t0);
 }
 
@@ -744,10 +881,19 @@ uint64_t parseMemoryBudget(const std::string& text, const std::string& what) {
 }
 
 void Job::finish() {
-  // Rank 0 removes the folder once the output is committed; the other ranks are done by then.
-  if (impl_->root()) impl_->work.remove();
-  else impl_->work.closeJournal();
-  impl_->finished = true;
+  Impl& m = *impl_;
+  if (m.distributed()) {
+    // The end of a distributed run is agreed: the other ranks wait here until rank 0 has
+    // committed the output (the output of analyze's normals pass is its next input).
+    m.endAgreed = true;
+    agreeOn(*m.opt.ranks, [&] {
+      if (m.root()) m.work.remove();
+      else m.work.closeJournal();
+    });
+  } else {
+    m.work.remove();
+  }
+  m.finished = true;
 }
 
 }  // namespace mscale::engine

@@ -93,6 +93,10 @@ class Job {
 
  private:
   void scanInArena();
+  /// Pass 1 of a distributed run over a binary input: every rank reads its own slice of the
+  /// records (at an offset), then writes its points at their rows of the one work copy. False,
+  /// before any point is read, when a rank cannot read a slice (rank 0 then scans alone).
+  bool scanSlices(const Ranks& ranks);
   void runInArena(const TileStage& stage);
   void runDistributed(const TileStage& stage, const Ranks& ranks);
   void forEachChunkInArena(size_t chunkPoints,

@@ -2,6 +2,8 @@
 
 #include <exception>
 #include <new>
+#include <string>
+#include <vector>
 
 #include "mscale/core/error.h"
 
@@ -9,19 +11,34 @@ namespace mscale::engine {
 
 void agreeOn(const Ranks& ranks, const std::function<void()>& step) {
   int code = 0;
+  std::string message;
   std::exception_ptr failure;
   try {
     step();
+  } catch (const StoppedByPeer& e) {
+    code = e.exitCode();  // a nested agreement stopped already: say nothing twice
+    failure = std::current_exception();
   } catch (const Error& e) {
     code = e.exitCode();
+    message = e.what();
     failure = std::current_exception();
-  } catch (...) {
-    code = 1;  // bad_alloc and the like: main reports them as failures while running
+  } catch (const std::bad_alloc&) {
+    code = 1;
+    message = "out of memory (try a smaller --memory or --tile-points)";
+    failure = std::current_exception();
+  } catch (const std::exception& e) {
+    code = 1;
+    message = e.what();
     failure = std::current_exception();
   }
   const int worst = ranks.maxOver(code);
+  if (worst == 0) return;
+  const std::vector<std::string> messages = ranks.allGather(message);
+  if (!ranks.root()) throw StoppedByPeer(code ? code : worst, "");
   if (failure) std::rethrow_exception(failure);
-  if (worst != 0) throw StoppedByPeer(worst);
+  for (size_t r = 0; r < messages.size(); ++r)
+    if (!messages[r].empty()) throw StoppedByPeer(worst, "rank " + std::to_string(r) + ": " + messages[r]);
+  throw StoppedByPeer(worst, "");
 }
 
 }  // namespace mscale::engine

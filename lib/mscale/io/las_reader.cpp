@@ -121,7 +121,14 @@ class LasReader final : public ScanReader {
     }
     if (hasNir_) header_.attributes.emplace_back("nir", ScalarType::UInt16);
     (void)legacy;
+    dataOffset_ = dataOffset;
     src_.seek(dataOffset);
+  }
+
+  bool seekRecord(uint64_t record) override {
+    src_.seek(dataOffset_ + record * recordLength_);
+    done_ = recordIndex_ = record;
+    return true;
   }
 
   void decode(const unsigned char* p, PointSet& c, size_t i) {
@@ -157,6 +164,7 @@ class LasReader final : public ScanReader {
   double scale_[3], offset_[3];
   bool hasGps_ = false, hasRgb_ = false, hasNir_ = false;
   uint64_t done_ = 0;
+  uint64_t dataOffset_ = 0;  // the first point record
 };
 
 }  // namespace

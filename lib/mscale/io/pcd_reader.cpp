@@ -201,6 +201,14 @@ class PcdReader final : public ScanReader {
       fail("truncated: " + std::to_string(header_.records) + " records of " + std::to_string(recordSize_) +
            " bytes announced, the body has " + std::to_string(src_.fileSize() - src_.offset()) + " bytes");
     if (data_ == "binary_compressed") loadCompressed();
+    bodyStart_ = src_.offset();
+  }
+
+  bool seekRecord(uint64_t record) override {
+    if (data_ != "binary") return false;
+    src_.seek(bodyStart_ + record * recordSize_);
+    done_ = recordIndex_ = record;
+    return true;
   }
 
   /// The rule of the PLY reader: the body ends where the header says. ASCII: only whitespace
@@ -316,6 +324,7 @@ class PcdReader final : public ScanReader {
   std::vector<uint32_t> raw_;
   size_t recordSize_ = 0;
   uint64_t done_ = 0;
+  uint64_t bodyStart_ = 0;  // the first record of a binary body
   std::vector<unsigned char> unpacked_;
 };
 

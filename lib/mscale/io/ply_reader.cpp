@@ -59,6 +59,20 @@ class PlyReader final : public ScanReader {
     return n;
   }
 
+  /// Binary bodies whose vertex records, and the elements before them, have a fixed size.
+  bool seekRecord(uint64_t record) override {
+    if (format_ == PlyFormat::Ascii) return false;
+    uint64_t offset = bodyStart_;
+    for (size_t e = 0; e <= size_t(vertexIndex_); ++e) {
+      if (hasLists(elements_[e])) return false;
+      if (e < size_t(vertexIndex_)) offset += recordSize(elements_[e]) * elements_[e].count;
+    }
+    src_.seek(offset + record * recordSize(elements_[size_t(vertexIndex_)]));
+    vertexReached_ = true;
+    vertexDone_ = recordIndex_ = record;
+    return true;
+  }
+
   std::vector<Triangle> readFaces() override {
     if (!vertexReached_) advanceToVertex();
     // Skip vertex records the caller did not read.
@@ -199,6 +213,7 @@ class PlyReader final : public ScanReader {
       }
     }
     if (vertexIndex_ < 0) fail("PLY file has no vertex element");
+    bodyStart_ = src_.offset();
     // A body smaller than its fixed-size records is truncated: say so before reading.
     if (format_ != PlyFormat::Ascii) {
       uint64_t minBytes = 0;
@@ -423,6 +438,7 @@ class PlyReader final : public ScanReader {
   int xyz_[3] = {-1, -1, -1}, nxyz_[3] = {-1, -1, -1};
   std::vector<size_t> attrProps_;
   bool vertexReached_ = false;
+  uint64_t bodyStart_ = 0;  // the first byte after end_header
   uint64_t vertexDone_ = 0;
   std::vector<Triangle> faces_;
 };

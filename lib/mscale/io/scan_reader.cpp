@@ -9,6 +9,14 @@
 
 namespace mscale::io {
 
+bool ScanReader::readSlice(uint64_t first, uint64_t end) {
+  if (first > end || end > header_.records) return false;
+  if (first < end && !seekRecord(first)) return false;
+  if (first == end && first < header_.records && !seekRecord(first)) return false;
+  recordEnd_ = end;
+  return true;
+}
+
 size_t ScanReader::read(PointSet& chunk, size_t maxPoints) {
   chunk.clearPoints();
   chunk.attributes.resize(header_.attributes.size());
@@ -19,7 +27,9 @@ size_t ScanReader::read(PointSet& chunk, size_t maxPoints) {
   const bool isMesh = header_.faceRecords > 0;
   while (chunk.size() < maxPoints) {
     const size_t before = chunk.size();
-    const size_t got = readRecords(chunk, maxPoints - before);
+    const size_t want = size_t(std::min<uint64_t>(maxPoints - before, recordEnd_ - std::min(recordEnd_, recordIndex_)));
+    if (want == 0) break;
+    const size_t got = readRecords(chunk, want);
     if (got == 0) break;
     // Drop NaN points in place, refuse infinities; keep the order of the file.
     size_t w = before;

@@ -43,14 +43,24 @@ class ScanReader {
   size_t read(PointSet& chunk, size_t maxPoints);
   /// All faces, triangulated. Call after `read` returned 0. Empty for point clouds.
   virtual std::vector<Triangle> readFaces() { return {}; }
+  /// Makes `read` deliver the point records [first, end) only, for one rank of a distributed
+  /// run that reads its own slice of the input. Call before the first `read`. False, with
+  /// nothing changed, for the bodies that can only be read from their start: text, PCD
+  /// binary_compressed, PLY whose vertex records (or the elements before them) hold lists.
+  /// Ids then count from 0 at `first`'s first kept point. The final slice ends at the end of
+  /// the body, whose tail checks (nothing after the records) run as in a whole read.
+  bool readSlice(uint64_t first, uint64_t end);
 
  protected:
   explicit ScanReader(std::string path) : path_(std::move(path)) {}
   /// Appends up to maxRecords raw records to chunk (NaN points included); returns records
   /// consumed, 0 at end of body.
   virtual size_t readRecords(PointSet& chunk, size_t maxRecords) = 0;
+  /// Moves to point record `record` (< header().records); false when the format cannot.
+  virtual bool seekRecord(uint64_t /*record*/) { return false; }
   /// The record index the next readRecords call starts at (for messages).
   uint64_t recordIndex_ = 0;
+  uint64_t recordEnd_ = UINT64_MAX;  // readSlice's end
   ScanHeader header_;
   std::string path_;
 

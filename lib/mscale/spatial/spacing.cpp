@@ -25,6 +25,14 @@ double spacingOfPoints(const double* xyz, size_t n, double fraction) {
   return std::sqrt(areaPerPoint * fraction);
 }
 
+uint64_t samplerStride(uint64_t n, size_t budget) {
+  // The sampler doubles its stride whenever its sample exceeds the budget: it ends with the
+  // smallest power of two s with ceil(n / s) <= budget.
+  uint64_t s = 1;
+  while ((n + s - 1) / s > budget) s *= 2;
+  return s;
+}
+
 void SpacingSampler::add(const double* xyz, size_t n) {
   for (size_t i = 0; i < n; ++i, ++seen_) {
     if (seen_ % stride_ != 0) continue;

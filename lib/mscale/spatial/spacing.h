@@ -13,6 +13,11 @@ namespace mscale::spatial {
 /// times larger, so the estimate is multiplied by sqrt(f). NaN when fewer than 7 points.
 double spacingOfPoints(const double* xyz, size_t n, double sampleFraction = 1.0);
 
+/// The stride a SpacingSampler with `budget` ends with after `n` points: it keeps the points
+/// whose index is a multiple of it, so that ranks reading slices of one scan can gather the
+/// same sample (then spacingOfPoints(sample, m, m / n) is the sampler's spacing, bit for bit).
+uint64_t samplerStride(uint64_t n, size_t budget = 200000);
+
 /// Streams points in and keeps every s-th one, doubling s whenever the sample exceeds its
 /// budget, so that memory stays bounded and the sample is the same for any chunking.
 class SpacingSampler {
