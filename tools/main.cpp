@@ -92,13 +92,11 @@ int main(int argc, char** argv) {
   // Under mpirun (or srun) this process is one rank of a job: it joins it here and leaves it
   // when main returns, after every rank has agreed how the run ended.
   std::shared_ptr<void> mpi;
-  if (mscale::cli::launchedByMpi()) {
-    try {
-      mpi = mscale::cli::startRanks();
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "mscale: error: %s\n", e.what());
-      return 1;
-    }
+  try {
+    if (mscale::cli::launchedByMpi()) mpi = mscale::cli::startRanks();
+  } catch (const mscale::Error& e) {
+    std::fprintf(stderr, "mscale: error: %s\n", e.what());
+    return e.exitCode();
   }
   for (const auto& c : kCommands) {
     if (cmd != c.name) continue;
@@ -121,6 +119,13 @@ int main(int argc, char** argv) {
     }
     try {
       return c.run(argc - 2, argv + 2);
+    } catch (const mscale::StoppedByPeer& e) {  // a distributed run: rank 0 says what failed where
+      if (!e.silent())
+        std::fprintf(stderr, "mscale %s: error: %s%s\n", c.name, e.what(),
+                     c.signals == Signals::Resumable && e.exitCode() > 128
+                         ? "; the finished tiles are kept: run the same command with --resume to continue"
+                         : "");
+      return e.exitCode();
     } catch (const mscale::Interrupted& e) {
       if (!printsError(e)) return e.exitCode();
       std::fprintf(stderr, "mscale %s: %s%s\n", c.name, e.what(),

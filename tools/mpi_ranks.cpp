@@ -73,6 +73,15 @@ std::shared_ptr<const engine::Ranks> g_ranks;
 bool launchedByMpi() {
   for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "OMPI_COMM_WORLD_RANK"})
     if (std::getenv(name)) return true;
+  // Started as one of several tasks by a launcher OpenMPI cannot join (MPICH's hydra, srun
+  // without PMIx): each task would run the whole job alone, on the same output. Refused.
+  const auto several = [](const char* name) {
+    const char* v = std::getenv(name);
+    return v && std::atol(v) > 1;
+  };
+  if (several("PMI_SIZE") || (std::getenv("SLURM_PROCID") && several("SLURM_NTASKS")))
+    throw UsageError("this process is one of several tasks of a launcher that OpenMPI cannot join "
+                     "(PMI_SIZE or SLURM_NTASKS > 1 without PMIx): start mscale with OpenMPI's mpirun, or srun --mpi=pmix");
   return false;
 }
 

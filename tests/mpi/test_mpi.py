@@ -20,9 +20,9 @@ ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIR
            OMPI_MCA_rmaps_base_oversubscribe="1")
 
 
-def mpirun(n, *args, check=True, **kw):
+def mpirun(n, *args, check=True, timeout=600):
     cmd = ["mpirun", "--oversubscribe", "-np", str(n), MSCALE, *map(str, args)]
-    r = subprocess.run(cmd, env=ENV, capture_output=True, text=True, timeout=600, **kw)
+    r = subprocess.run(cmd, env=ENV, capture_output=True, text=True, timeout=timeout)
     if check:
         assert r.returncode == 0, r.stderr
     return r
@@ -199,6 +199,25 @@ def test_a_bad_input_stops_every_rank_with_one_message_and_exit_2(waves, tmp_pat
     ours = [line for line in r.stderr.splitlines() if line.startswith("mscale ")]
     assert len(ours) == 1 and "truncated.ply" in ours[0], r.stderr
     assert not (tmp_path / "bad.h5").exists()
+
+
+def test_an_output_rank_0_cannot_write_stops_every_rank_once(waves, tmp_path):
+    # Rank 0 refuses the output's format only when it opens it, while the other ranks are
+    # already waiting in the engine: they stop too, and the job ends with one message.
+    r = mpirun(2, "normals", waves, "-o", tmp_path / "normals.las", "--threads", 1, "--recompute", "--quiet",
+               check=False, timeout=120)
+    assert r.returncode == 2, r.stderr
+    ours = [line for line in r.stderr.splitlines() if line.startswith("mscale ")]
+    assert len(ours) == 1 and "normals.las" in ours[0], r.stderr
+
+
+def test_srun_without_pmix_is_refused(waves, tmp_path):
+    # Each task would run the whole job alone on one output.
+    env = dict(os.environ, SLURM_PROCID="0", SLURM_NTASKS="4")
+    r = subprocess.run([MSCALE, "normals", str(waves), "-o", str(tmp_path / "n.h5")], env=env, capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == 2 and "srun --mpi=pmix" in r.stderr, r.stderr
+    assert not (tmp_path / "n.h5").exists()
 
 
 def test_whole_mesh_subcommands_refuse_to_run_over_ranks(tmp_path):

@@ -99,6 +99,7 @@ engine::PlanFigures planAnalyze(const RunContext& context, const std::string& in
     engine::EngineOptions one = eopt;
     one.ranks = nullptr;
     one.resume = false;
+    one.workDir += ".plan";  // never the scan copy of a real run on the same output
     engine::Job job(context, input, one);
     multiscale::AnalyzeStage stage(params);
     stage.configure(job.scan());

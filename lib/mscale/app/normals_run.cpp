@@ -205,6 +205,7 @@ engine::PlanFigures planNormals(const RunContext& context, const std::string& in
     engine::EngineOptions one = eopt;
     one.ranks = nullptr;
     one.resume = false;
+    one.workDir += ".plan";  // never the scan copy of a real run on the same output
     engine::Job job(context, input, one);
     NormalStage stage(params);
     stage.configure(job.scan());

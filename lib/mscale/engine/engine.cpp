@@ -221,7 +221,7 @@ struct Job::Impl {
   bool keepWork = false;  // once tiles are computed, the folder is what --resume needs
   bool opened = false;    // the work folder is this run's (started afresh or resumed)
   bool finished = false;
-  bool endAgreed = false;  // a distributed job reached the agreement at its end
+  bool endAgreed = false;  // a distributed job reached its last agreement (finish, or a failed one)
   /// The scan's copy of the points, beside the work folder until run() has opened it: a
   /// refused --resume must leave the folder exactly as it was.
   std::string scanPath() const { return opt.workDir + ".points.tmp"; }
@@ -250,6 +250,17 @@ struct Job::Impl {
                            uint32_t file) const;
   std::string spillPath(uint32_t file) const { return work.file("spill." + std::to_string(file) + ".bin"); }
   bool distributed() const { return opt.ranks && opt.ranks->size() > 1; }
+  /// agreeOn for this job's steps. A failed agreement ends the job on every rank at once, so
+  /// that the destructors do not vote again: only a rank that failed outside an agreement
+  /// votes, in its destructor, in the agreement the others are in.
+  void agree(const std::function<void()>& step) {
+    try {
+      agreeOn(*opt.ranks, step);
+    } catch (...) {
+      endAgreed = true;
+      throw;
+    }
+  }
   bool root() const { return !opt.ranks || opt.ranks->root(); }
 };
 
@@ -269,7 +280,9 @@ Job::~Job() {
   // agreement at its end, as a failure: the ranks waiting in finish() stop instead of hanging.
   if (impl_->distributed() && !impl_->endAgreed) {
     try {
-      if (impl_->opt.ranks->maxOver(1) != 0) (void)impl_->opt.ranks->allGather("stopped before the end of the run");
+      // No message: this rank printed its own error (or, for a usage or input error, every
+      // rank met the same one and rank 0 printed it).
+      if (impl_->opt.ranks->maxOver(1) != 0) (void)impl_->opt.ranks->allGather("");
     } catch (...) {
     }
   }
@@ -322,7 +335,7 @@ const ScanSummary& Job::scan() {
     // A text input, a compressed PCD or a mesh can be read only from its start: rank 0 reads
     // it once into the work copy; every rank then has the summary, and reads its slice of
     // that copy in pass 2.
-    agreeOn(ranks, [&] {
+    impl_->agree([&] {
       if (ranks.root()) scanInArena();
     });
     WireWriter w;
@@ -378,7 +391,7 @@ bool Job::scanSlices(const Ranks& ranks) {
   const uint64_t me = uint64_t(ranks.rank()), P = uint64_t(ranks.size());
   std::unique_ptr<io::ScanReader> reader;
   bool sliced = false;
-  agreeOn(ranks, [&] {
+  m.agree([&] {
     if (m.memory) return;
     reader = io::openScan(m.input);
     const io::ScanHeader& h = reader->header();
@@ -398,7 +411,7 @@ bool Job::scanSlices(const Ranks& ranks) {
   const std::unique_ptr<const std::string, void (*)(const std::string*)> removePiece(
       &piece, [](const std::string* path) { ::unlink(path->c_str()); });
   SliceCount mine;
-  agreeOn(ranks, [&] {
+  m.agree([&] {
     RawFile out(piece, O_WRONLY | O_CREAT | O_TRUNC);
     const uint64_t records = summary_.header.records;
     Progress progress(m.ctx, "scan " + m.input, records * (me + 1) / P - records * me / P, "points");
@@ -437,12 +450,12 @@ bool Job::scanSlices(const Ranks& ranks) {
   if (summary_.points == 0) throw InputError(m.input, "no points");
   // The one work copy: sized by rank 0, then filled by every rank at its rows, which also
   // gives each rank its share of the spacing sample (the rows one sampler would keep).
-  agreeOn(ranks, [&] {
+  m.agree([&] {
     if (ranks.root()) RawFile(m.scanPath(), O_RDWR | O_CREAT | O_TRUNC).truncate(summary_.points * rowBytes);
   });
   const uint64_t stride = spatial::samplerStride(summary_.points);
   std::vector<double> sample;
-  agreeOn(ranks, [&] {
+  m.agree([&] {
     const RawFile in(piece, O_RDONLY);
     RawFile out(m.scanPath(), O_RDWR);
     std::vector<unsigned char> buf;
@@ -700,7 +713,7 @@ void Job::runDistributed(const TileStage& stage, const Ranks& ranks) {
   // tiling is the one-process tiling, so a tile's records are the same bits on any rank.
   TilePlan plan;
   std::vector<uint64_t> done;
-  agreeOn(ranks, [&] {
+  m.agree([&] {
     if (!ranks.root()) return;
     plan = m.planTiles(stage, summary_, ranks.size());
     const std::set<uint64_t> journal = m.openWork(plan, summary_);
@@ -723,7 +736,7 @@ void Job::runDistributed(const TileStage& stage, const Ranks& ranks) {
   // Pass 2: each rank spills its own slice of the points, in input order, into its own file.
   const uint32_t me = uint32_t(ranks.rank()), P = uint32_t(ranks.size());
   SpilledTiles mine;
-  agreeOn(ranks, [&] {
+  m.agree([&] {
     if (!ranks.root()) m.work.join(ranks.rank());
     const uint64_t n = summary_.points;
     mine = m.spillPoints(plan, summary_, stats_, n * me / P, n * (me + 1) / P, me);
@@ -769,11 +782,11 @@ void Job::runDistributed(const TileStage& stage, const Ranks& ranks) {
     else pending.push_back(t);
   }
   std::vector<std::unique_ptr<RawFile>> spillFiles;
-  for (uint32_t r = 0; r < P; ++r) spillFiles.push_back(std::make_unique<RawFile>(m.spillPath(r), O_RDONLY));
   m.keepWork = true;
   stats_.tileSeconds = secondsSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
-  agreeOn(ranks, [&] {
+  m.agree([&] {
+    for (uint32_t r = 0; r < P; ++r) spillFiles.push_back(std::make_unique<RawFile>(m.spillPath(r), O_RDONLY));
     // The ranks write their records into the one results.bin at their points' rows: disjoint
     // byte ranges, read by rank 0 only after every rank closed the file (the agreement).
     RawFile results(m.work.file("results.bin"), O_RDWR);
@@ -886,7 +899,7 @@ void Job::finish() {
     // The end of a distributed run is agreed: the other ranks wait here until rank 0 has
     // committed the output (the output of analyze's normals pass is its next input).
     m.endAgreed = true;
-    agreeOn(*m.opt.ranks, [&] {
+    m.agree([&] {
       if (m.root()) m.work.remove();
       else m.work.closeJournal();
     });

@@ -34,7 +34,7 @@ void agreeOn(const Ranks& ranks, const std::function<void()>& step) {
   const int worst = ranks.maxOver(code);
   if (worst == 0) return;
   const std::vector<std::string> messages = ranks.allGather(message);
-  if (!ranks.root()) throw StoppedByPeer(code ? code : worst, "");
+  if (!ranks.root()) throw StoppedByPeer(worst, "");  // every rank exits with the same code
   if (failure) std::rethrow_exception(failure);
   for (size_t r = 0; r < messages.size(); ++r)
     if (!messages[r].empty()) throw StoppedByPeer(worst, "rank " + std::to_string(r) + ": " + messages[r]);

@@ -27,7 +27,7 @@ class Ranks {
 /// Runs `step` on this rank, then agrees with every rank on how the step ended. When a rank
 /// failed, every rank stops here: rank 0 rethrows its own error, or throws StoppedByPeer with
 /// the message of the lowest rank that failed ("rank 2: ..."); the other ranks throw a silent
-/// StoppedByPeer with their own exit code, or the largest of the failed ones. So none waits in
+/// StoppedByPeer. Every rank's exit code is the largest of the failed ranks' codes. So none waits in
 /// a collective for one that is gone, and a failure is said once, by rank 0.
 void agreeOn(const Ranks& ranks, const std::function<void()>& step);
 

@@ -11,8 +11,11 @@ namespace mscale::io {
 
 bool ScanReader::readSlice(uint64_t first, uint64_t end) {
   if (first > end || end > header_.records) return false;
-  if (first < end && !seekRecord(first)) return false;
-  if (first == end && first < header_.records && !seekRecord(first)) return false;
+  if (first == end) {  // an empty slice: nothing to read, from wherever the reader is
+    recordEnd_ = recordIndex_;
+    return true;
+  }
+  if (!seekRecord(first)) return false;
   recordEnd_ = end;
   return true;
 }
