@@ -67,7 +67,7 @@ plan = json.loads(subprocess.run([f"{build}/bench/mpi_plan", "--ranks", "64", "-
 p = plan["projected_seconds"]
 print(f"plan of 1e9 points over 64 ranks x 32 threads: load balance {plan['load_balance']:.3f}, points of other ranks "
       f"read {100 * plan['halo_overhead']:.1f}% of owned (tile halos {100 * plan['tile_halo_overhead']:.1f}%), "
-      f"projected {p['total'] / 3600:.2f} h: scan {p['scan_rank0']:.0f} s, spill {p['spill']:.0f} s, compute "
+      f"projected {p['total'] / 60:.1f} min: scan {p['scan']:.0f} s, spill {p['spill']:.0f} s, compute "
       f"{p['compute']:.0f} s, write {p['write_rank0']:.0f} s")
 cmd = "mpirun -np 1|2 mscale analyze waves.ply --threads 1 --memory 256M"
 rows = [("mpi_analyze_1rank_wall", t1, "s"), ("mpi_analyze_2ranks_wall", t2, "s"),

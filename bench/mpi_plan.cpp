@@ -11,9 +11,12 @@
 // the surface per column of fine cells, and the engine's own planning runs on it (tile size
 // from the memory budget, tiles from the occupancy, ranks from the tiles' estimated cost).
 // The per-point costs (microseconds, one thread) come from a run here (bench/mpi_bench.sh
-// measures them). Rank 0 scans every point on one thread (reading and parsing are serial) and
-// writes every point on all of its threads (the writer compresses chunks in parallel tasks);
-// each rank spills its share of the points; pass 3 ends with the dearest rank's compute.
+// measures them). The survey is a binary LAS, so each rank reads its own slice on one thread
+// (a text input would be read by rank 0 alone: points x scan); each rank spills its share;
+// pass 3 ends with the dearest rank's compute on its threads; rank 0 writes every point, its
+// writer compressing up to 8 chunks at once (io::StoreWriter's chunks in flight), the rest of
+// the write taken as parallel too: an optimistic bound.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -108,16 +111,16 @@ int main(int argc, char** argv) {
 
   uint64_t maxOwned = 0;
   for (uint64_t o : f.owned) maxOwned = std::max(maxOwned, o);
-  const double scanS = points * scanUs * 1e-6, spillS = points / ranks * spillUs * 1e-6;
+  const double scanS = points / ranks * scanUs * 1e-6, spillS = points / ranks * spillUs * 1e-6;
   const double computeS = f.balance * points / ranks * computeUs * 1e-6 / threads;
-  const double writeS = points * writeUs * 1e-6 / threads;
+  const double writeS = points * writeUs * 1e-6 / std::min(threads, 8u);
   const double total = scanS + spillS + computeS + writeS;
   char text[2048];
   std::snprintf(text, sizeof text,
                 "{\"survey\": \"10 km x 10 km terrain, %.3g points\", \"ranks\": %d, \"threads_per_rank\": %u, "
                 "\"memory_gib\": %.0f, \"spacing\": %.4f, \"support\": %.4f, \"record_bytes\": %zu, \"tile_points\": %llu, "
                 "\"tile_edge\": %.2f, \"tiles\": %llu, \"load_balance\": %.4f, \"halo_overhead\": %.4f, \"tile_halo_overhead\": %.4f, "
-                "\"owned_max\": %llu, \"projected_seconds\": {\"scan_rank0\": %.0f, \"spill\": %.0f, \"compute\": %.0f, "
+                "\"owned_max\": %llu, \"projected_seconds\": {\"scan\": %.0f, \"spill\": %.0f, \"compute\": %.0f, "
                 "\"write_rank0\": %.0f, \"total\": %.0f}}",
                 points, ranks, threads, memory / double(1ull << 30), summary.spacing, halo, stage.recordBytes(),
                 (unsigned long long)tilePoints, grid.edge, (unsigned long long)f.tiles, f.balance, f.haloOverhead, f.tileHaloOverhead,
