@@ -53,8 +53,7 @@ int cmdAnalyze(int argc, char** argv) {
     std::printf("%s\n", app::planAnalyze(ctx, o.get("IN"), p, eopt, ranks).json().c_str());
     return 0;
   }
-  OutputClaim claim;  // rank 0 claims the output for every rank of a distributed run
-  onRootAgreed([&] { claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")}); });
+  const auto claim = claimOutputsForRun({{"-o", out}}, {o.get("IN"), o.get("config")});
   const CliContext ctx(threadsFlag(o), quiet);
   const auto rep = app::runAnalyze(ctx, o.get("IN"), out, p, eopt, o.commandLine());
   if (!quiet) {

@@ -68,8 +68,7 @@ int cmdNormals(int argc, char** argv) {
     std::printf("%s\n", app::planNormals(ctx, o.get("IN"), p, eopt, ranks).json().c_str());
     return 0;
   }
-  OutputClaim claim;  // rank 0 claims the output for every rank of a distributed run
-  onRootAgreed([&] { claim = claimOutputs({{"-o", out}}, {o.get("IN"), o.get("config")}); });
+  const auto claim = claimOutputsForRun({{"-o", out}}, {o.get("IN"), o.get("config")});
   const CliContext ctx(threadsFlag(o), quiet);
   const auto rep = app::runNormals(ctx, o.get("IN"), out, p, eopt, o.commandLine());
   if (!quiet) {

@@ -57,9 +57,10 @@ void usage(FILE* out) {
 void onSignal(int signal) { mscale::cli::programInterrupter().request(signal); }
 
 /// Whether this process prints error `e` of a run. In a distributed run rank 0 speaks for the
-/// run; another rank prints only what happened to it alone (a failed write on its node, say):
-/// usage errors, the input's errors (every rank reads the same header) and interrupts reach
-/// every rank alike, and a peer's failure was said by that peer.
+/// run: a failure in an agreed step reaches it as StoppedByPeer with the failed rank's message.
+/// Another rank prints only what failed on it outside the engine's agreed steps, except usage
+/// errors, the input's errors (every rank reads the same header) and interrupts, which reach
+/// every rank alike and which rank 0 prints.
 bool printsError(const std::exception& e) {
   if (const auto* stopped = dynamic_cast<const mscale::StoppedByPeer*>(&e)) return !stopped->silent();
   if (mscale::cli::speaksForRun()) return true;
@@ -71,6 +72,37 @@ bool printsError(const std::exception& e) {
 std::string rankPrefix() {
   const auto ranks = mscale::cli::programRanks();
   return ranks && !ranks->root() ? "rank " + std::to_string(ranks->rank()) + ": " : "";
+}
+
+/// Runs subcommand `c` and maps its typed errors to exit codes, printing each error once.
+int runCommand(const Command& c, int argc, char** argv) {
+  try {
+    return c.run(argc - 2, argv + 2);
+  } catch (const mscale::StoppedByPeer& e) {  // a distributed run: rank 0 says what failed where
+    if (!e.silent())
+      std::fprintf(stderr, "mscale %s: error: %s%s\n", c.name, e.what(),
+                   c.signals == Signals::Resumable && e.exitCode() > 128
+                       ? "; the finished tiles are kept: run the same command with --resume to continue"
+                       : "");
+    return e.exitCode();
+  } catch (const mscale::Interrupted& e) {
+    if (!printsError(e)) return e.exitCode();
+    std::fprintf(stderr, "mscale %s: %s%s\n", c.name, e.what(),
+                 c.signals == Signals::Resumable
+                     ? "; the finished tiles are kept: run the same command with --resume to continue"
+                     : "; run the command again to start afresh");
+    return e.exitCode();
+  } catch (const mscale::Error& e) {
+    if (printsError(e)) std::fprintf(stderr, "mscale %s: %serror: %s\n", c.name, rankPrefix().c_str(), e.what());
+    return e.exitCode();
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "mscale %s: %serror: out of memory (try a smaller --memory or --tile-points)\n", c.name,
+                 rankPrefix().c_str());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mscale %s: %serror: %s\n", c.name, rankPrefix().c_str(), e.what());
+    return 1;
+  }
 }
 
 }  // namespace
@@ -117,33 +149,8 @@ int main(int argc, char** argv) {
     } else {
       mscale::removeTempPathsOnSignals();
     }
-    try {
-      return c.run(argc - 2, argv + 2);
-    } catch (const mscale::StoppedByPeer& e) {  // a distributed run: rank 0 says what failed where
-      if (!e.silent())
-        std::fprintf(stderr, "mscale %s: error: %s%s\n", c.name, e.what(),
-                     c.signals == Signals::Resumable && e.exitCode() > 128
-                         ? "; the finished tiles are kept: run the same command with --resume to continue"
-                         : "");
-      return e.exitCode();
-    } catch (const mscale::Interrupted& e) {
-      if (!printsError(e)) return e.exitCode();
-      std::fprintf(stderr, "mscale %s: %s%s\n", c.name, e.what(),
-                   c.signals == Signals::Resumable
-                       ? "; the finished tiles are kept: run the same command with --resume to continue"
-                       : "; run the command again to start afresh");
-      return e.exitCode();
-    } catch (const mscale::Error& e) {
-      if (printsError(e)) std::fprintf(stderr, "mscale %s: %serror: %s\n", c.name, rankPrefix().c_str(), e.what());
-      return e.exitCode();
-    } catch (const std::bad_alloc&) {
-      std::fprintf(stderr, "mscale %s: %serror: out of memory (try a smaller --memory or --tile-points)\n", c.name,
-                   rankPrefix().c_str());
-      return 1;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "mscale %s: %serror: %s\n", c.name, rankPrefix().c_str(), e.what());
-      return 1;
-    }
+    // Every rank of a distributed run exits with the same code, whichever of them mpirun sees first.
+    return mscale::cli::agreeOnExitCode(runCommand(c, argc, argv));
   }
   std::fprintf(stderr, "mscale: unknown command '%s'\n", cmd.c_str());
   usage(stderr);

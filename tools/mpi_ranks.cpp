@@ -104,6 +104,10 @@ std::shared_ptr<const engine::Ranks> programRanks() { return g_ranks; }
 
 bool speaksForRun() { return !g_ranks || g_ranks->root(); }
 
+int agreeOnExitCode(int code) {
+  return g_ranks && g_ranks->size() > 1 ? g_ranks->maxOver(code) : code;
+}
+
 void onRootAgreed(const std::function<void()>& step) {
   if (!g_ranks || g_ranks->size() == 1) return step();
   engine::agreeOn(*g_ranks, [&] {

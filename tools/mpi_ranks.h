@@ -24,6 +24,9 @@ std::shared_ptr<const engine::Ranks> programRanks();
 /// tiles and says nothing, rank 0 speaks for the run.
 bool speaksForRun();
 
+/// The largest of the ranks' exit codes, on every rank (in a plain run: `code`).
+int agreeOnExitCode(int code);
+
 /// Runs `step` on rank 0 only (in a plain run: here), and makes every rank stop when it fails
 /// (engine::agreeOn): for the steps a run takes once, such as claiming the output.
 void onRootAgreed(const std::function<void()>& step);

@@ -1,5 +1,6 @@
 #include "output_claim.h"
 
+#include "mpi_ranks.h"
 #include "mscale/core/error.h"
 
 namespace mscale::cli {
@@ -17,6 +18,13 @@ OutputClaim claimOutputs(const std::vector<std::pair<std::string, std::string>>&
   }
   OutputClaim claim;
   for (const auto& out : outputs) claim.locks.push_back(std::make_unique<io::OutputLock>(out.second));
+  return claim;
+}
+
+OutputClaim claimOutputsForRun(const std::vector<std::pair<std::string, std::string>>& outputs,
+                               const std::vector<std::string>& inputs) {
+  OutputClaim claim;
+  onRootAgreed([&] { claim = claimOutputs(outputs, inputs); });
   return claim;
 }
 

@@ -23,6 +23,10 @@ struct OutputClaim {
 };
 OutputClaim claimOutputs(const std::vector<std::pair<std::string, std::string>>& outputs,
                          const std::vector<std::string>& inputs);
+/// claimOutputs for a streamed subcommand: in a distributed run rank 0 claims the outputs for
+/// every rank, and every rank stops when that fails.
+OutputClaim claimOutputsForRun(const std::vector<std::pair<std::string, std::string>>& outputs,
+                               const std::vector<std::string>& inputs);
 /// The file a region names (ids:FILE, ply:FILE), to list among the inputs; "" otherwise.
 std::string regionFile(const std::string& roi);
 
