@@ -60,14 +60,25 @@ void forMemberRows(const io::StoreReader& r, const char* dataset, const std::vec
 }
 }  // namespace
 
+namespace {
+/// Adds a member's row of beta to the region's sums (non-finite entries left out).
+void addPertinence(const float* b, size_t L, std::vector<double>& beta) {
+  for (size_t l = 0; l < L; ++l)
+    if (std::isfinite(b[l])) beta[l] += double(b[l]);
+}
+}  // namespace
+
 std::vector<double> accumulatePertinence(const std::string& path, const std::vector<uint32_t>& members, size_t L) {
   io::StoreReader r(path);
   std::vector<double> beta(L, 0.0);
-  forMemberRows(r, io::layout::kBeta.path, members, L, [&](size_t, const float* b) {
-    for (size_t l = 0; l < L; ++l)
-      if (std::isfinite(b[l])) beta[l] += double(b[l]);
-  });
+  forMemberRows(r, io::layout::kBeta.path, members, L, [&](size_t, const float* b) { addPertinence(b, L, beta); });
   return beta;
+}
+
+std::vector<float> readPertinence(const multiscale::Analysis& a) {
+  io::StoreReader r(a.path);
+  r.require(io::layout::kBeta.path, {a.points(), a.t.size()}, false);
+  return r.readFloat(io::layout::kBeta.path);
 }
 
 std::vector<double> medianVariation(const std::string& path, const std::vector<uint32_t>& members, size_t L) {
@@ -81,11 +92,17 @@ std::vector<double> medianVariation(const std::string& path, const std::vector<u
 }
 
 multiscale::RegionScales regionScales(const multiscale::Analysis& a, const multiscale::Region& roi,
-                                      const multiscale::ScaleClusterParams& params) {
+                                      const multiscale::ScaleClusterParams& params, const std::vector<float>* rows) {
   const auto res = roi.resolve(a.positions.data(), a.points());
   if (res.members.empty()) throw UsageError("--roi " + roi.describe() + ": the region holds no point of " + a.path);
   const auto t0 = std::chrono::steady_clock::now();
-  auto beta = accumulatePertinence(a.path, res.members, a.t.size());
+  const size_t L = a.t.size();
+  std::vector<double> beta(L, 0.0);
+  if (rows) {
+    for (const uint32_t m : res.members) addPertinence(rows->data() + size_t(m) * L, L, beta);
+  } else {
+    beta = accumulatePertinence(a.path, res.members, L);
+  }
   multiscale::RegionScales out = multiscale::clusterRegion(a.t, res.members, std::move(beta), params);
   out.region = roi.describe();
   out.maxMatchDistance = res.maxMatchDistance;

@@ -24,9 +24,16 @@ std::vector<double> accumulatePertinence(const std::string& path, const std::vec
 /// N x L /gls/variation.
 std::vector<double> medianVariation(const std::string& path, const std::vector<uint32_t>& members, size_t levels);
 
-/// The pertinent scales (Eq. 6-8) of the points of `a` inside `roi`: UsageError when it holds none.
+/// The whole /pertinence/beta of `a` (N x L float32, row-major), for a caller that picks many
+/// regions (`mscale view`): a region then reads no file.
+std::vector<float> readPertinence(const multiscale::Analysis& a);
+
+/// The pertinent scales (Eq. 6-8) of the points of `a` inside `roi`: UsageError when it holds
+/// none. Beta comes from `beta` when given (readPertinence's rows), else from the store: the
+/// same sums in the same order, so the same bits.
 multiscale::RegionScales regionScales(const multiscale::Analysis& a, const multiscale::Region& roi,
-                                      const multiscale::ScaleClusterParams& params);
+                                      const multiscale::ScaleClusterParams& params,
+                                      const std::vector<float>* beta = nullptr);
 
 /// multiscale::writeScalesFigure with the region's median nu read from the store; a bad
 /// extension is refused before anything is read.

@@ -41,6 +41,7 @@ Session::Session(const RunContext& context, const std::string& path, SessionOpti
   radius_ = 0.5 * box.diagonal();
   fields_ = app::levelFields(a_);
   rgb_ = !app::rgbColours(a_, {0}).empty();
+  beta_ = app::readPertinence(a_);
   addRegion("");
 }
 
@@ -107,7 +108,7 @@ size_t Session::addRegion(const std::string& spec) {
   if (!spec.empty() && spec.rfind("sphere:", 0) != 0 && spec.rfind("box:", 0) != 0)
     throw UsageError("a region is sphere:x,y,z,r or box:x0,y0,z0,x1,y1,z1");
   Picked p{multiscale::Region::parse(spec), {}};
-  p.scales = app::regionScales(a_, p.region, multiscale::ScaleClusterParams{});
+  p.scales = app::regionScales(a_, p.region, multiscale::ScaleClusterParams{}, &beta_);
   regions_.push_back(std::move(p));
   return regions_.size() - 1;
 }

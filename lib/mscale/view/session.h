@@ -95,6 +95,9 @@ class Session {
   std::vector<std::string> fields_;
   bool rgb_ = false;
   std::vector<Picked> regions_;
+  std::vector<float> beta_;  // N x L /pertinence/beta, read once: a region pick reads no file
+                             // (120 MB for 1M points x 30 levels; decompressing the blocks that
+                             // hold a 10k-point region took 130 ms a pick)
   mutable std::vector<float> displacement_;  // rows x L x 3, once read
   mutable bool displacementTried_ = false;
 };
