@@ -29,11 +29,11 @@ std::vector<double> medianVariation(const std::string& path, const std::vector<u
 std::vector<float> readPertinence(const multiscale::Analysis& a);
 
 /// The pertinent scales (Eq. 6-8) of the points of `a` inside `roi`: UsageError when it holds
-/// none. Beta comes from `beta` when given (readPertinence's rows), else from the store: the
-/// same sums in the same order, so the same bits.
+/// none. Beta comes from `rows` when given (readPertinence's), else from the store: the same
+/// sums in the same order, so the same bits.
 multiscale::RegionScales regionScales(const multiscale::Analysis& a, const multiscale::Region& roi,
                                       const multiscale::ScaleClusterParams& params,
-                                      const std::vector<float>* beta = nullptr);
+                                      const std::vector<float>* rows = nullptr);
 
 /// multiscale::writeScalesFigure with the region's median nu read from the store; a bad
 /// extension is refused before anything is read.

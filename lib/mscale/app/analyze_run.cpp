@@ -95,16 +95,8 @@ static multiscale::AnalyzeReport runInArena(const RunContext& context, const std
 
 engine::PlanFigures planAnalyze(const RunContext& context, const std::string& input,
                                 const multiscale::AnalyzeParams& params, const engine::EngineOptions& eopt, int ranks) {
-  return context.run([&] {
-    engine::EngineOptions one = eopt;
-    one.ranks = nullptr;
-    one.resume = false;
-    one.workDir += ".plan";  // never the scan copy of a real run on the same output
-    engine::Job job(context, input, one);
-    multiscale::AnalyzeStage stage(params);
-    stage.configure(job.scan());
-    return job.planOnly(stage, ranks);
-  });
+  multiscale::AnalyzeStage stage(params);
+  return engine::planRun(context, input, eopt, stage, ranks);
 }
 
 multiscale::AnalyzeReport runAnalyze(const RunContext& context, const std::string& input, const std::string& output,

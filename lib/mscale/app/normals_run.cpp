@@ -200,17 +200,9 @@ static NormalReport runInArena(const RunContext& context, const std::string& inp
 
 engine::PlanFigures planNormals(const RunContext& context, const std::string& input, const NormalParams& params,
                                const engine::EngineOptions& eopt, int ranks) {
-  return context.run([&] {
-    params.validate();
-    engine::EngineOptions one = eopt;
-    one.ranks = nullptr;
-    one.resume = false;
-    one.workDir += ".plan";  // never the scan copy of a real run on the same output
-    engine::Job job(context, input, one);
-    NormalStage stage(params);
-    stage.configure(job.scan());
-    return job.planOnly(stage, ranks);
-  });
+  params.validate();
+  NormalStage stage(params);
+  return engine::planRun(context, input, eopt, stage, ranks);
 }
 
 NormalReport runNormals(const RunContext& context, const std::string& input, const std::string& output,

@@ -117,11 +117,12 @@ uint64_t mortonInTile(const SpillRecord& r, const TileGrid& grid) {
   return code;
 }
 
-/// Pass 3's steps over the spill file of pass 2, into results.bin and the journal.
+/// Pass 3's steps over the spill files of pass 2, into results.bin and the journal.
 class SpilledTileSteps final : public TileSteps {
  public:
   SpilledTileSteps(const TileStage& stage, const TilePlan& plan, const SpilledTiles& spilled,
-                   const std::vector<std::unique_ptr<RawFile>>& spill, RawFile& results, WorkDir& work, bool withNormals, Progress& progress, const Interrupter& interrupter)
+                   const std::vector<std::unique_ptr<RawFile>>& spill, RawFile& results, WorkDir& work,
+                   bool withNormals, Progress& progress, const Interrupter& interrupter)
       : stage_(stage), recordBytes_(plan.recordBytes), grid_(plan.grid), spilled_(spilled), spill_(spill),
         results_(results), work_(work), withNormals_(withNormals), progress_(progress), interrupter_(interrupter) {}
 
@@ -234,6 +235,20 @@ struct Job::Impl {
   size_t attributeBytes = 0;
   std::vector<Triangle> faces;
   size_t pointBytes() const { return (hasNormals ? 36 : 24) + attributeBytes; }
+  /// The scan's header into the summary, and the row layout of the work copy it implies.
+  void takeHeader(const io::ScanHeader& h, ScanSummary& s) {
+    s.header = h;
+    hasNormals = h.hasNormals;
+    attributes = h.attributes;
+    attributeBytes = 0;
+    for (const auto& a : attributes) attributeBytes += scalarSize(a.second);
+  }
+  /// Pass 3 over the tiles that own points, are in no journal (`done`) and are this rank's
+  /// (`owner[t] == me`; every tile when `owner` is empty), through the scheduler; reads the
+  /// spill files of ranks [0, spillFiles), writes results.bin and the journal.
+  void computeTiles(const TileStage& stage, const TilePlan& plan, const SpilledTiles& spilled,
+                    const std::set<uint64_t>& done, const std::vector<int>& owner, int me, uint32_t spillFiles,
+                    RunStats& stats);
   /// A chunk's points as rows of the work copy: position, normal, attributes in their types.
   void packRows(const PointSet& chunk, std::vector<unsigned char>& buf) const;
   uint64_t tilesInFlight() const { return engine::tilesInFlight(ctx.threads()); }
@@ -344,10 +359,7 @@ const ScanSummary& Job::scan() {
     if (!ranks.root()) {
       WireReader r(w.bytes());
       getSummary(r, summary_);
-      impl_->hasNormals = summary_.header.hasNormals;
-      impl_->attributes = summary_.header.attributes;
-      impl_->attributeBytes = 0;
-      for (const auto& a : impl_->attributes) impl_->attributeBytes += scalarSize(a.second);
+      impl_->takeHeader(summary_.header, summary_);
     }
   });
   return summary_;
@@ -400,11 +412,7 @@ bool Job::scanSlices(const Ranks& ranks) {
   if (ranks.maxOver(sliced ? 0 : 1) != 0) return false;  // all ranks slice, or none
 
   summary_.input = m.input;
-  summary_.header = reader->header();
-  m.hasNormals = summary_.header.hasNormals;
-  m.attributes = summary_.header.attributes;
-  m.attributeBytes = 0;
-  for (const auto& a : m.attributes) m.attributeBytes += scalarSize(a.second);
+  m.takeHeader(reader->header(), summary_);
   const size_t rowBytes = m.pointBytes();
   // This rank's slice goes into a piece of its own beside the work folder, removed on the way out.
   const std::string piece = m.opt.workDir + ".points." + std::to_string(me) + ".tmp";
@@ -495,11 +503,7 @@ void Job::scanInArena() {
   // copy of the points beside it first, so that it touches nothing a --resume needs.
   auto reader = impl_->memory ? io::readMemory(*impl_->memory, impl_->input) : io::openScan(impl_->input);
   summary_.input = impl_->input;
-  summary_.header = reader->header();
-  impl_->hasNormals = summary_.header.hasNormals;
-  impl_->attributes = summary_.header.attributes;
-  impl_->attributeBytes = 0;
-  for (const auto& a : impl_->attributes) impl_->attributeBytes += scalarSize(a.second);
+  impl_->takeHeader(reader->header(), summary_);
   const std::string pointsPath = impl_->scanPath();
   FILE* out = std::fopen(pointsPath.c_str(), "wb");
   if (!out) throw IoError(pointsPath, std::string("cannot create: ") + std::strerror(errno));
@@ -674,35 +678,42 @@ void Job::runInArena(const TileStage& stage) {
   const std::set<uint64_t> done = m.openWork(plan, summary_);
   const SpilledTiles spilled = m.spillPoints(plan, summary_, stats_, 0, summary_.points, 0);
 
-  // Pass 3: the tiles that own points and are not in the journal, through the scheduler.
-  std::vector<size_t> pending;
-  uint64_t resumedPoints = 0;
-  for (size_t t = 0; t < spilled.count(); ++t) {
-    if (spilled.owned[t] == 0) continue;
-    ++stats_.tiles;
-    stats_.maxTilePoints = std::max(stats_.maxTilePoints, spilled.points[t]);
-    if (done.count(t)) {
-      ++stats_.tilesResumed;
-      resumedPoints += spilled.owned[t];
-    } else {
-      pending.push_back(t);
-    }
-  }
-  std::vector<std::unique_ptr<RawFile>> spillFile;
-  spillFile.push_back(std::make_unique<RawFile>(m.spillPath(0), O_RDONLY));
-  RawFile results(m.work.file("results.bin"), O_RDWR);
   m.keepWork = true;
   stats_.tileSeconds = secondsSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
-  Progress progress(m.ctx, stage.name(), summary_.points, "points");
-  progress.add(resumedPoints);
-  SpilledTileSteps steps(stage, plan, spilled, spillFile, results, m.work, m.hasNormals, progress, m.ctx.interrupter());
-  PipelineScheduler(m.tilesInFlight(), m.ctx.interrupter()).run(pending, steps);
-  progress.finish();
-  m.ctx.checkInterrupt();
+  m.computeTiles(stage, plan, spilled, done, {}, 0, 1, stats_);
   stats_.computeSeconds = secondsSince(t1);
   ::unlink(m.spillPath(0).c_str());
   m.ran = true;
+}
+
+void Job::Impl::computeTiles(const TileStage& stage, const TilePlan& plan, const SpilledTiles& spilled,
+                             const std::set<uint64_t>& done, const std::vector<int>& owner, int me,
+                             uint32_t spillFiles, RunStats& stats) {
+  std::vector<size_t> pending;
+  uint64_t myPoints = 0, resumedPoints = 0;
+  for (size_t t = 0; t < spilled.count(); ++t) {
+    if (spilled.owned[t] == 0) continue;
+    ++stats.tiles;
+    stats.maxTilePoints = std::max(stats.maxTilePoints, spilled.points[t]);
+    const bool finished = done.count(t) != 0;
+    if (finished) ++stats.tilesResumed;
+    if (!owner.empty() && owner[t] != me) continue;
+    myPoints += spilled.owned[t];
+    if (finished) resumedPoints += spilled.owned[t];
+    else pending.push_back(t);
+  }
+  std::vector<std::unique_ptr<RawFile>> spill;
+  for (uint32_t r = 0; r < spillFiles; ++r) spill.push_back(std::make_unique<RawFile>(spillPath(r), O_RDONLY));
+  // In a distributed run the ranks write into the one results.bin at their points' rows:
+  // disjoint byte ranges, read by rank 0 only after every rank closed the file.
+  RawFile results(work.file("results.bin"), O_RDWR);
+  Progress progress(ctx, stage.name(), myPoints, "points");
+  progress.add(resumedPoints);
+  SpilledTileSteps steps(stage, plan, spilled, spill, results, work, hasNormals, progress, ctx.interrupter());
+  PipelineScheduler(tilesInFlight(), ctx.interrupter()).run(pending, steps);
+  progress.finish();
+  ctx.checkInterrupt();
 }
 
 void Job::runDistributed(const TileStage& stage, const Ranks& ranks) {
@@ -719,15 +730,15 @@ void Job::runDistributed(const TileStage& stage, const Ranks& ranks) {
     const std::set<uint64_t> journal = m.openWork(plan, summary_);
     done.assign(journal.begin(), journal.end());
   });
-  std::vector<int>& owner = plan.owner;
   {
     WireWriter w;
-    if (ranks.root()) w.put(plan.halo).put(plan.recordBytes).put(plan.tilePoints).put(plan.grid).put(plan.manifest).put(done).put(owner);
+    if (ranks.root())
+      w.put(plan.halo).put(plan.recordBytes).put(plan.tilePoints).put(plan.grid).put(plan.manifest).put(done).put(plan.owner);
     ranks.broadcast(w.bytes());
     if (!ranks.root()) {
       WireReader r(w.bytes());
       r.get(plan.halo), r.get(plan.recordBytes), r.get(plan.tilePoints), r.get(plan.grid), r.get(plan.manifest);
-      r.get(done), r.get(owner);
+      r.get(done), r.get(plan.owner);
     }
   }
   m.recordBytes = plan.recordBytes;
@@ -767,41 +778,16 @@ void Job::runDistributed(const TileStage& stage, const Ranks& ranks) {
     }
   }
 
-  // Pass 3: this rank's tiles that own points and are not in any journal.
-  const std::set<uint64_t> finished(done.begin(), done.end());
-  std::vector<size_t> pending;
-  uint64_t myPoints = 0, resumedPoints = 0;
-  for (size_t t = 0; t < spilled.count(); ++t) {
-    if (spilled.owned[t] == 0) continue;
-    ++stats_.tiles;
-    stats_.maxTilePoints = std::max(stats_.maxTilePoints, spilled.points[t]);
-    if (finished.count(t)) ++stats_.tilesResumed;
-    if (owner[t] != int(me)) continue;
-    myPoints += spilled.owned[t];
-    if (finished.count(t)) resumedPoints += spilled.owned[t];
-    else pending.push_back(t);
-  }
-  std::vector<std::unique_ptr<RawFile>> spillFiles;
+  // Pass 3: this rank's tiles, from every rank's spill file. After the agreement no rank reads
+  // a spill file any more, and every rank has closed results.bin.
   m.keepWork = true;
   stats_.tileSeconds = secondsSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
   m.agree([&] {
-    for (uint32_t r = 0; r < P; ++r) spillFiles.push_back(std::make_unique<RawFile>(m.spillPath(r), O_RDONLY));
-    // The ranks write their records into the one results.bin at their points' rows: disjoint
-    // byte ranges, read by rank 0 only after every rank closed the file (the agreement).
-    RawFile results(m.work.file("results.bin"), O_RDWR);
-    Progress progress(m.ctx, stage.name(), myPoints, "points");
-    progress.add(resumedPoints);
-    SpilledTileSteps steps(stage, plan, spilled, spillFiles, results, m.work, m.hasNormals, progress,
-                           m.ctx.interrupter());
-    PipelineScheduler(m.tilesInFlight(), m.ctx.interrupter()).run(pending, steps);
-    progress.finish();
-    m.ctx.checkInterrupt();
+    m.computeTiles(stage, plan, spilled, std::set<uint64_t>(done.begin(), done.end()), plan.owner, int(me), P, stats_);
     if (!ranks.root()) m.work.closeJournal();
   });
   stats_.computeSeconds = secondsSince(t1);
-  // After the agreement no rank reads a spill file any more.
-  spillFiles.clear();
   ::unlink(m.spillPath(me).c_str());
   m.ran = true;
 }
@@ -811,6 +797,16 @@ PlanFigures Job::planOnly(const TileStage& stage, int ranks) {
 }
 
 bool Job::writesOutput() const { return impl_->root(); }
+
+PlanFigures planRun(const RunContext& context, const std::string& input, EngineOptions options, TileStage& stage,
+                    int ranks) {
+  options.ranks = nullptr;
+  options.resume = false;
+  options.workDir += ".plan";
+  Job job(context, input, std::move(options));
+  stage.configure(job.scan());
+  return job.planOnly(stage, ranks);
+}
 
 void Job::forEachChunk(size_t chunkPoints,
                        const std::function<void(const PointSet&, const unsigned char*)>& fn) const {

@@ -107,6 +107,12 @@ class Job {
   RunStats stats_;
 };
 
+/// The plan of `stage` over `ranks` ranks for `input` without running anything (`--plan-only`):
+/// a job of this process alone scans the input into its own scratch folder (beside
+/// options.workDir, never a real run's copy), configures the stage on the scan and plans.
+PlanFigures planRun(const RunContext& context, const std::string& input, EngineOptions options, TileStage& stage,
+                    int ranks);
+
 /// Rethrows `e` (a write of the output that failed), saying, when the job keeps its tiles,
 /// that they are kept and --resume continues the run.
 [[noreturn]] void rethrowKeepingTiles(const Job& job, const IoError& e);
