@@ -88,6 +88,7 @@ mscale_module(core
     param_text.cpp
     point_set.cpp
     progress.cpp
+    raw_file.cpp
     run_context.cpp
     scalar_type.cpp
     signal_cleanup.cpp

@@ -46,23 +46,29 @@ read -r t1 < "$DIR/time_np1.txt"
 read -r t2 < "$DIR/time_np2.txt"
 c1=$(report np1 compute)
 c2=$(report np2 compute)
+w1=$(report np1 write)
+w2=$(report np2 write)
 scan=$(report plain scan)
 tiling=$(report plain tiling)
 compute=$(report plain compute)
-python3 - "$N" "$plain" "$t1" "$t2" "$c1" "$c2" "$scan" "$tiling" "$compute" "$CSV" "$BUILD" "$DIR" <<'PY'
+python3 - "$N" "$plain" "$t1" "$t2" "$c1" "$c2" "$scan" "$tiling" "$compute" "$w1" "$w2" "$CSV" "$BUILD" "$DIR" <<'PY'
 import json, subprocess, sys
-n, plain, t1, t2, c1, c2, scan, tiling, compute = (float(v) for v in sys.argv[1:10])
-csv, build, d = sys.argv[10:13]
+n, plain, t1, t2, c1, c2, scan, tiling, compute, w1, w2 = (float(v) for v in sys.argv[1:12])
+csv, build, d = sys.argv[12:15]
 eff, eff_compute = t1 / (2 * t2), c1 / (2 * c2)
-write = plain - scan - tiling - compute
+# Rank 0's write at 2 ranks: its half of the store (as one process writes it, halved), then the
+# other rank's compressed chunks copied in: what is left over is the copy, per point copied.
+write, assemble = w1, max(0.0, w2 - w1 / 2)
 print(f"one process {plain:.2f} s; 1 rank {t1:.2f} s; 2 ranks {t2:.2f} s wall")
-print(f"parallel efficiency, 1 -> 2 ranks: {eff:.3f} wall (scan and write stay on rank 0), {eff_compute:.3f} pass 3")
+print(f"parallel efficiency, 1 -> 2 ranks: {eff:.3f} wall, {eff_compute:.3f} pass 3; write {w1:.2f} s at 1 rank, "
+      f"{w2:.2f} s at 2 (rank 0's)")
 us = lambda s: s / n * 1e6
-costs = dict(scan=us(scan), spill=us(tiling), compute=us(compute), write=us(write))  # one thread
+costs = dict(scan=us(scan), spill=us(tiling), compute=us(compute), write=us(write), assemble=2 * us(assemble))  # one thread
 print("per-point costs here (us): " + ", ".join(f"{k} {v:.2f}" for k, v in costs.items()))
 plan = json.loads(subprocess.run([f"{build}/bench/mpi_plan", "--ranks", "64", "--threads", "32", "--memory", "32",
                                   "--scan-us", str(costs["scan"]), "--spill-us", str(costs["spill"]),
                                   "--compute-us", str(costs["compute"]), "--write-us", str(costs["write"]),
+                                  "--assemble-us", str(costs["assemble"]),
                                   "--json", f"{d}/plan_1e9_64.json"], capture_output=True, text=True, check=True).stdout)
 p = plan["projected_seconds"]
 print(f"plan of 1e9 points over 64 ranks x 32 threads: load balance {plan['load_balance']:.3f}, points of other ranks "

@@ -3,7 +3,7 @@
 // from per-point costs measured on this machine.
 //
 //   mpi_plan --ranks 64 --threads 32 --memory 32G [--points 1e9]
-//            [--scan-us S --spill-us S --compute-us S --write-us S] [--json FILE]
+//            [--scan-us S --spill-us S --compute-us S --write-us S --assemble-us S] [--json FILE]
 //
 // The survey: 10 km x 10 km of terrain (two scales of relief, 160 m in all), sampled at 10
 // points per m^2, twice that where flight lines overlap (a 400 m strip every 2 km). Its points
@@ -13,9 +13,11 @@
 // The per-point costs (microseconds, one thread) come from a run here (bench/mpi_bench.sh
 // measures them). The survey is a binary LAS, so each rank reads its own slice on one thread
 // (a text input would be read by rank 0 alone: points x scan); each rank spills its share;
-// pass 3 ends with the dearest rank's compute on its threads; rank 0 writes every point, its
-// writer compressing up to 8 chunks at once (io::StoreWriter's chunks in flight), the rest of
-// the write taken as parallel too: an optimistic bound.
+// pass 3 ends with the dearest rank's compute on its threads. Then every rank writes its share
+// of the store (io::ChunkShare: write-us per point, its writer compressing up to 8 chunks at
+// once, io::StoreWriter's chunks in flight, the rest of its pass taken as parallel too: an
+// optimistic bound), and rank 0 copies the other ranks' compressed chunks into the one output,
+// alone (assemble-us per point of theirs).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -46,7 +48,7 @@ int main(int argc, char** argv) {
   int ranks = 64;
   unsigned threads = 32;
   double points = 1e9, memory = 32.0 * (1ull << 30);
-  double scanUs = 0, spillUs = 0, computeUs = 0, writeUs = 0;
+  double scanUs = 0, spillUs = 0, computeUs = 0, writeUs = 0, assembleUs = 0;
   const char* json = nullptr;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -59,6 +61,7 @@ int main(int argc, char** argv) {
     else if (a == "--spill-us") spillUs = v;
     else if (a == "--compute-us") computeUs = v;
     else if (a == "--write-us") writeUs = v;
+    else if (a == "--assemble-us") assembleUs = v;
     else if (a == "--json") json = argv[i + 1];
     else {
       std::fprintf(stderr, "mpi_plan: unknown option %s\n", a.c_str());
@@ -113,7 +116,8 @@ int main(int argc, char** argv) {
   for (uint64_t o : f.owned) maxOwned = std::max(maxOwned, o);
   const double scanS = points / ranks * scanUs * 1e-6, spillS = points / ranks * spillUs * 1e-6;
   const double computeS = f.balance * points / ranks * computeUs * 1e-6 / threads;
-  const double writeS = points * writeUs * 1e-6 / std::min(threads, 8u);
+  const double writeS = points / ranks * writeUs * 1e-6 / std::min(threads, 8u) +
+                        points * (ranks - 1) / ranks * assembleUs * 1e-6;
   const double total = scanS + spillS + computeS + writeS;
   char text[2048];
   std::snprintf(text, sizeof text,

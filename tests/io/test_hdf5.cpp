@@ -272,3 +272,77 @@ TEST(Hdf5Store, TheCallersHdf5ErrorPrintingIsLeftAsItWas) {
   EXPECT_GT(g_printed, 0);
   H5Eset_auto2(H5E_DEFAULT, func, data);
 }
+
+namespace {
+
+/// One writer of a shared output (issue 17), fed what a rank is fed: the rows of its
+/// rowsToWrite() in blocks, through the same calls as one process. /scales has a row per
+/// scale and /mesh/faces a row per face, as many as the points: neither is shared.
+void writeShared(const std::string& path, io::ChunkShare share, const std::vector<double>& pos,
+                 const std::vector<float>& lev, const std::vector<int64_t>& faces) {
+  const uint64_t n = pos.size() / 3;
+  io::StoreWriter w(path, {"c", "", "in", n}, std::move(share));
+  w.createDataset("/points/position", io::H5Type::Float64, {n, 3}, "positions", "", io::RowsAre::Points);
+  w.createDataset("/multiscale/displacement", io::H5Type::Float32, {n, 4, 3}, "levels", "", io::RowsAre::Points);
+  w.createDataset("/mesh/faces", io::H5Type::Int64, {n, 3}, "faces");
+  w.writeRows("/mesh/faces", 0, n, faces.data());
+  w.setIntAttribute("/points/position", "x", 7);
+  const auto [first, end] = w.rowsToWrite();
+  for (uint64_t r = first; r < end;) {
+    const uint64_t take = std::min<uint64_t>(end - r, 5000);
+    w.writeRows("/points/position", r, take, &pos[3 * r]);
+    w.writeRows("/multiscale/displacement", r, take, &lev[12 * r]);
+    r += take;
+  }
+  w.commit();
+}
+
+}  // namespace
+
+TEST(Hdf5Store, ASharedOutputHasTheDatasetsOfOneProcessBitForBit) {
+  const auto dir = test::tempDir("h5share");
+  const uint64_t n = 150001;  // several chunks of each dataset per rank, and a partial edge chunk
+  std::vector<double> pos(3 * n);
+  std::vector<float> lev(12 * n);
+  std::vector<int64_t> faces(3 * n);
+  for (uint64_t i = 0; i < 3 * n; ++i) pos[i] = std::cos(double(i) * 0.0007) * 1e5, faces[i] = int64_t(i % n);
+  for (uint64_t i = 0; i < 12 * n; ++i) lev[i] = float(i % 1013) * 0.25f;
+  writeShared(dir + "/one.h5", {}, pos, lev, faces);
+
+  // Three ranks, run one after another: ranks 1 and 2 write their shards before rank 0 waits.
+  const int ranks = 3;
+  int waited = 0;
+  auto share = [&](int rank) {
+    io::ChunkShare s;
+    s.rank = rank;
+    s.pointRows = n;
+    for (int r = 0; r <= ranks; ++r) s.firstRow.push_back(n * uint64_t(r) / ranks);
+    s.shardPath = [&](int r) { return dir + "/chunks." + std::to_string(r) + ".bin"; };
+    s.awaitShards = [&] { ++waited; };
+    return s;
+  };
+  for (int r : {1, 2}) writeShared(dir + "/shared.h5", share(r), pos, lev, faces);
+  EXPECT_FALSE(test::fileExists(dir + "/shared.h5.part"));  // a rank other than 0 makes no HDF5 file
+  EXPECT_FALSE(test::fileExists(dir + "/shared.h5"));
+  writeShared(dir + "/shared.h5", share(0), pos, lev, faces);
+  EXPECT_EQ(waited, 1);
+
+  io::StoreReader a(dir + "/one.h5"), b(dir + "/shared.h5");
+  EXPECT_EQ(b.intAttribute("/", "complete"), 1);
+  EXPECT_EQ(b.intAttribute("/points/position", "x"), 7);
+  EXPECT_EQ(b.readDouble("/points/position"), pos);
+  EXPECT_EQ(b.readFloat("/multiscale/displacement"), lev);
+  EXPECT_EQ(b.readDouble("/mesh/faces"), a.readDouble("/mesh/faces"));
+
+  // A shard that lacks a chunk is an error naming the chunk, never a hole read as zeros.
+  const std::string index = dir + "/chunks.2.bin.index";
+  const std::string text = test::readText(index);
+  test::writeText(index, text.substr(0, text.rfind('\n', text.size() - 2) + 1));  // drop the last line
+  try {
+    writeShared(dir + "/broken.h5", share(0), pos, lev, faces);
+    FAIL() << "a missing chunk was not noticed";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("no rank's shard holds chunk"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(test::fileExists(dir + "/broken.h5"));
+}

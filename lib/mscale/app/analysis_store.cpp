@@ -11,8 +11,8 @@ using multiscale::AnalysisArrays;
 
 AnalysisStoreWriter::AnalysisStoreWriter(const std::string& path, const io::StoreInfo& info, const std::vector<double>& t,
                                          double spacing, const io::AttributeColumns& columns, bool normalStatus,
-                                         const std::vector<Triangle>& faces)
-    : store_(path, info), columns_(columns), normalStatus_(normalStatus) {
+                                         const std::vector<Triangle>& faces, io::ChunkShare share)
+    : store_(path, info, std::move(share)), columns_(columns), normalStatus_(normalStatus) {
   const uint64_t n = info.pointCount, L = t.size();
   io::createDataset(store_, io::layout::kPosition, {n, 3});
   io::createDataset(store_, io::layout::kNormal, {n, 3});
@@ -31,6 +31,7 @@ AnalysisStoreWriter::AnalysisStoreWriter(const std::string& path, const io::Stor
   io::createDataset(store_, io::layout::kVariation, {n, L});
   io::createDataset(store_, io::layout::kFitStatus, {n, L});
   io::createDataset(store_, io::layout::kBeta, {n, L});
+  row_ = store_.rowsToWrite().first;
 }
 
 AnalysisStoreWriter::~AnalysisStoreWriter() = default;

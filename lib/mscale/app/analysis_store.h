@@ -16,11 +16,14 @@ namespace mscale::app {
 class AnalysisStoreWriter {
  public:
   /// `columns`: the point attributes written to /points/<name>; `normalStatus`: whether
-  /// /points/normal_status is written (this run's estimate, not the input's).
+  /// /points/normal_status is written (this run's estimate, not the input's); `share`: a
+  /// distributed run's (engine::Job::chunkShare).
   AnalysisStoreWriter(const std::string& path, const io::StoreInfo& info, const std::vector<double>& t,
                       double spacing, const io::AttributeColumns& columns, bool normalStatus,
-                      const std::vector<Triangle>& faces);
+                      const std::vector<Triangle>& faces, io::ChunkShare share = {});
   ~AnalysisStoreWriter();
+  /// The rows `write` takes, in blocks from the first (io::StoreWriter::rowsToWrite).
+  std::pair<uint64_t, uint64_t> rowsToWrite() const { return store_.rowsToWrite(); }
   void write(const multiscale::AnalysisArrays& block);
   void commit();
 

@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include "mscale/app/analysis_store.h"
@@ -61,33 +62,44 @@ static multiscale::AnalyzeReport runInArena(const RunContext& context, const std
   const std::string config = multiscale::analyzeConfigText(params, stage.scales(), s.spacing);
   job.run(stage);
   rep.engine = job.stats();
-  if (!job.writesOutput()) {  // another rank of a distributed run: it waits for rank 0 to write
-    job.finish();
-    return rep;
-  }
   io::AttributeColumns columns;
   bool normalStatus = false;
   for (const auto& a : s.header.attributes) {
     if (rep.normalsEstimated && a.first == "normal_status") normalStatus = true;
     else columns.push_back(a);
   }
-  try {
+  // Every rank runs the writer: rank 0 writes the store, the others compress their share of
+  // its chunks (engine::Job::chunkShare).
+  auto writeStore = [&] {
     AnalysisStoreWriter out(output, io::StoreInfo{commandLine, config, input, s.points}, stage.scales(), s.spacing,
-                            columns, normalStatus, job.faces());
+                            columns, normalStatus, job.faces(), job.chunkShare());
     const size_t L = stage.scales().size();
     multiscale::AnalysisArrays block;
-    job.forEachChunk(1 << 14, [&](const PointSet& pts, const unsigned char* rec) {
-      block.resize(pts.size(), L);
-      block.points.attributes = pts.attributes;
-      if (normalStatus) block.normalStatus.resize(pts.size());
-      multiscale::copyPointRows(pts, 0, normalStatus, block);
-      multiscale::decodeAnalyzeRecords(rec, pts.size(), L, 0, block, rep);
-      out.write(block);
-    });
+    job.forEachChunk(
+        1 << 14,
+        [&](const PointSet& pts, const unsigned char* rec) {
+          block.resize(pts.size(), L);
+          block.points.attributes = pts.attributes;
+          if (normalStatus) block.normalStatus.resize(pts.size());
+          multiscale::copyPointRows(pts, 0, normalStatus, block);
+          multiscale::decodeAnalyzeRecords(rec, pts.size(), L, 0, block, rep);
+          out.write(block);
+        },
+        out.rowsToWrite());
     out.commit();
+  };
+  if (!job.writesOutput()) {
+    job.writeShard(writeStore);
+    job.finish();
+    return rep;
+  }
+  const auto writeStart = std::chrono::steady_clock::now();
+  try {
+    writeStore();
   } catch (const IoError& e) {
     engine::rethrowKeepingTiles(job, e);  // disk full or a size limit: --resume only writes again
   }
+  rep.writeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - writeStart).count();
   job.finish();
   if (rep.normalsEstimated) std::filesystem::remove(output + ".normals.ply");
   return rep;

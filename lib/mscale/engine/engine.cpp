@@ -17,6 +17,7 @@
 
 #include "mscale/core/error.h"
 #include "mscale/core/progress.h"
+#include "mscale/core/raw_file.h"
 #include "mscale/core/units.h"
 #include "mscale/engine/tile_grid.h"
 #include "mscale/engine/tile_scheduler.h"
@@ -31,43 +32,6 @@ namespace mscale::engine {
 namespace {
 
 constexpr size_t kReadChunk = 1 << 16;
-
-/// A raw file opened for positional reads and writes.
-class RawFile {
- public:
-  RawFile(const std::string& path, int flags) : path_(path) {
-    fd_ = ::open(path.c_str(), flags | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
-  }
-  ~RawFile() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  RawFile(const RawFile&) = delete;
-  RawFile& operator=(const RawFile&) = delete;
-  void pwriteAll(const void* p, size_t n, uint64_t off) {
-    const char* c = static_cast<const char*>(p);
-    while (n) {
-      const ssize_t w = ::pwrite(fd_, c, n, off_t(off));
-      if (w <= 0) throw IoError(path_, std::string("write failed: ") + std::strerror(errno));
-      c += w, n -= size_t(w), off += uint64_t(w);
-    }
-  }
-  void preadAll(void* p, size_t n, uint64_t off) const {
-    char* c = static_cast<char*>(p);
-    while (n) {
-      const ssize_t r = ::pread(fd_, c, n, off_t(off));
-      if (r <= 0) throw IoError(path_, "read failed (work file truncated?)");
-      c += r, n -= size_t(r), off += uint64_t(r);
-    }
-  }
-  void truncate(uint64_t size) {
-    if (::ftruncate(fd_, off_t(size)) != 0) throw IoError(path_, std::string("cannot size: ") + std::strerror(errno));
-  }
-
- private:
-  std::string path_;
-  int fd_ = -1;
-};
 
 /// A spilled point: id, position and (optionally) normal, plus whether its tile owns it.
 struct SpillRecord {
@@ -798,6 +762,26 @@ PlanFigures Job::planOnly(const TileStage& stage, int ranks) {
 
 bool Job::writesOutput() const { return impl_->root(); }
 
+io::ChunkShare Job::chunkShare() {
+  io::ChunkShare share;
+  if (!impl_->distributed()) return share;
+  Impl& m = *impl_;
+  const int ranks = m.opt.ranks->size();
+  share.rank = m.opt.ranks->rank();
+  share.pointRows = summary_.points;
+  // Equal runs of rows: a row costs the same to compress wherever it is. Rank 0 carries the
+  // writing of every chunk besides, but that is I/O of bytes already compressed.
+  for (int r = 0; r <= ranks; ++r) share.firstRow.push_back(summary_.points * uint64_t(r) / uint64_t(ranks));
+  share.shardPath = [this](int rank) { return impl_->work.file("chunks." + std::to_string(rank) + ".bin"); };
+  share.awaitShards = [this] { impl_->agree([] {}); };
+  return share;
+}
+
+void Job::writeShard(const std::function<void()>& write) {
+  if (!impl_->distributed() || impl_->root()) throw std::logic_error("engine: writeShard is for the ranks other than 0");
+  impl_->agree([&] { impl_->ctx.run(write); });
+}
+
 PlanFigures planRun(const RunContext& context, const std::string& input, EngineOptions options, TileStage& stage,
                     int ranks) {
   options.ranks = nullptr;
@@ -808,24 +792,26 @@ PlanFigures planRun(const RunContext& context, const std::string& input, EngineO
   return job.planOnly(stage, ranks);
 }
 
-void Job::forEachChunk(size_t chunkPoints,
-                       const std::function<void(const PointSet&, const unsigned char*)>& fn) const {
+void Job::forEachChunk(size_t chunkPoints, const std::function<void(const PointSet&, const unsigned char*)>& fn,
+                       std::pair<uint64_t, uint64_t> rows) const {
   // The writer's compression tasks go to the arena that runs them.
-  impl_->ctx.run([&] { forEachChunkInArena(chunkPoints, fn); });
+  impl_->ctx.run([&] { forEachChunkInArena(chunkPoints, fn, rows); });
 }
 
 void Job::forEachChunkInArena(size_t chunkPoints,
-                              const std::function<void(const PointSet&, const unsigned char*)>& fn) const {
+                              const std::function<void(const PointSet&, const unsigned char*)>& fn,
+                              std::pair<uint64_t, uint64_t> rows) const {
   const Impl& m = *impl_;
-  if (!m.root()) throw std::logic_error("engine: only rank 0 of a distributed run reads the results");
-  RawFile pf(m.opened ? m.work.file("points.bin") : m.scanPath(), O_RDONLY);
+  // After run() every rank finds the points in the work folder (rank 0 moved them in).
+  RawFile pf(m.opened || m.ran ? m.work.file("points.bin") : m.scanPath(), O_RDONLY);
   std::unique_ptr<RawFile> results;
   if (m.ran) results = std::make_unique<RawFile>(m.work.file("results.bin"), O_RDONLY);
   PointSet chunk;
   std::vector<unsigned char> buf, rec;
-  for (uint64_t i = 0; i < summary_.points; i += chunkPoints) {
+  const uint64_t end = std::min(rows.second, summary_.points);
+  for (uint64_t i = rows.first; i < end; i += chunkPoints) {
     m.ctx.checkInterrupt();
-    const size_t n = size_t(std::min<uint64_t>(chunkPoints, summary_.points - i));
+    const size_t n = size_t(std::min<uint64_t>(chunkPoints, end - i));
     buf.resize(n * m.pointBytes());
     pf.preadAll(buf.data(), buf.size(), i * m.pointBytes());
     chunk.positions.resize(3 * n);

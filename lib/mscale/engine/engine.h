@@ -8,6 +8,7 @@
 
 #include "mscale/core/error.h"
 #include "mscale/core/run_context.h"
+#include "mscale/io/hdf5_store.h"
 #include "mscale/engine/rank_plan.h"
 #include "mscale/engine/ranks.h"
 #include "mscale/engine/stage.h"
@@ -69,17 +70,26 @@ class Job {
   /// every tile not already in the journal. Refuses whole-object stages.
   void run(const TileStage& stage);
   /// Streams points (positions, normals if the input had them, the input's attributes, ids) in
-  /// input order, with the stage's records for those points (null when run() was not called).
+  /// input order, with the stage's records for those points (null when run() was not called):
+  /// the rows [rows.first, rows.second), clipped to the points.
   void forEachChunk(size_t chunkPoints,
-                    const std::function<void(const PointSet& points, const unsigned char* records)>& fn) const;
+                    const std::function<void(const PointSet& points, const unsigned char* records)>& fn,
+                    std::pair<uint64_t, uint64_t> rows = {0, UINT64_MAX}) const;
   /// The input's triangles (empty for a point cloud), read and validated by scan(): mesh
   /// outputs write them back.
   const std::vector<Triangle>& faces() const;
   /// Removes the work folder (call after the output has been committed).
   void finish();
-  /// False on the ranks other than 0 of a distributed run: they compute tiles, and only rank 0
-  /// writes the output (forEachChunk is rank 0's).
+  /// False on the ranks other than 0 of a distributed run: they compute tiles and compress
+  /// their share of an HDF5 output (writeShard), and rank 0 writes the output.
   bool writesOutput() const;
+  /// How the ranks share the compression of the HDF5 output, for io::StoreWriter: each rank
+  /// the chunks of an equal run of rows, into a shard in the work folder. One rank: no share.
+  io::ChunkShare chunkShare();
+  /// A rank other than 0, after run(): `write` (a StoreWriter over chunkShare(), fed the rows
+  /// of its rowsToWrite() through forEachChunk, committed) inside the agreement that rank 0's
+  /// writer waits in before it reads the shards.
+  void writeShard(const std::function<void()>& write);
   /// The plan of `stage` over `ranks` ranks, from the scan alone, without running anything
   /// (`--plan-only`).
   PlanFigures planOnly(const TileStage& stage, int ranks);
@@ -100,7 +110,8 @@ class Job {
   void runInArena(const TileStage& stage);
   void runDistributed(const TileStage& stage, const Ranks& ranks);
   void forEachChunkInArena(size_t chunkPoints,
-                           const std::function<void(const PointSet& points, const unsigned char* records)>& fn) const;
+                           const std::function<void(const PointSet& points, const unsigned char* records)>& fn,
+                           std::pair<uint64_t, uint64_t> rows) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   ScanSummary summary_;

@@ -1,5 +1,6 @@
 #include "mscale/io/hdf5_store.h"
 
+#include <fcntl.h>
 #include <hdf5.h>
 #include <tbb/task_group.h>
 #include <unistd.h>
@@ -11,11 +12,14 @@
 #include <atomic>
 #include <cstring>
 #include <deque>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <memory>
 #include <thread>
 
 #include "mscale/core/error.h"
+#include "mscale/core/raw_file.h"
 #include "mscale/core/signal_cleanup.h"
 
 namespace mscale::io {
@@ -150,6 +154,8 @@ size_t typeSize(H5Type t) { return scalarSize(scalarTypeOf(t)); }
 /// whatever the thread timing).
 struct CompressedChunk {
   hid_t dataset;
+  const std::string* name = nullptr;  // for a shard's index
+  hsize_t index = 0;                  // the chunk's index along rows
   hsize_t offset[3] = {0, 0, 0};
   std::vector<unsigned char> bytes;
   std::atomic<bool> ready{false};
@@ -181,7 +187,18 @@ void shuffleDeflate(const unsigned char* in, size_t bytes, size_t elemSize, Comp
   out.bytes.resize(len);
 }
 
+/// Chunks of about 1 MiB along rows, whole along the other dimensions.
+hsize_t chunkRowsFor(hsize_t rows, size_t rowBytes) {
+  return std::max<hsize_t>(1, std::min<hsize_t>(rows, (1u << 20) / std::max<size_t>(1, rowBytes)));
+}
+
+hsize_t roundUp(hsize_t v, hsize_t step) { return (v + step - 1) / step * step; }
+
 }  // namespace
+
+int ChunkShare::ownerOfRow(uint64_t row) const {
+  return int(std::upper_bound(firstRow.begin(), firstRow.end(), row) - firstRow.begin()) - 1;
+}
 
 struct StoreWriter::Impl {
   std::string path, temp;
@@ -193,9 +210,28 @@ struct StoreWriter::Impl {
     hsize_t chunkRows = 0;
     size_t rowBytes = 0;
     hsize_t nextRow = 0;                 // rows must arrive in order
+    hsize_t endRow = 0;                  // rows from here on are another rank's (a shard's)
+    bool shared = false;                 // one row per point: its chunks are shared by the ranks
     std::vector<unsigned char> pending;  // the chunk being filled
+    const std::string* name = nullptr;
   };
   std::map<std::string, Dataset> datasets;
+  ChunkShare share;
+  bool sharded() const { return share.ranks() > 1; }
+  bool shardOnly() const { return sharded() && share.rank != 0; }
+  // A rank other than 0: its compressed chunks, appended, and their index.
+  std::unique_ptr<RawFile> shard;
+  uint64_t shardBytes = 0;
+  std::string shardIndex;
+  // Rank 0: where the other ranks' chunks are, once they are written.
+  struct Remote {
+    int rank;
+    uint64_t offset, bytes;
+  };
+  bool awaited = false;
+  std::map<std::pair<std::string, uint64_t>, Remote> remote;
+  std::vector<std::unique_ptr<RawFile>> shards;
+  uint64_t pointCount = 0;
   bool committed = false;
   int cleanup = -1;  // registerTempPath handle of `temp`
   // Compression runs in worker tasks; at most kInFlight chunks wait, which bounds memory.
@@ -213,6 +249,8 @@ struct StoreWriter::Impl {
   void submit(Dataset& d, hsize_t chunkIndex) {
     auto c = std::make_unique<CompressedChunk>();
     c->dataset = d.id;
+    c->name = d.name;
+    c->index = chunkIndex;
     c->offset[0] = chunkIndex * d.chunkRows;
     CompressedChunk* raw = c.get();
     auto data = std::make_shared<std::vector<unsigned char>>(std::move(d.pending));
@@ -236,17 +274,92 @@ struct StoreWriter::Impl {
         tasks.wait();
       }
       if (c.failed) throw IoError(path, "compression failed");
-      errno = 0;
-      if (H5Dwrite_chunk(c.dataset, H5P_DEFAULT, 0, c.offset, c.bytes.size(), c.bytes.data()) < 0)
-        throw IoError(path, "cannot write to the HDF5 output " + temp + ": " + systemReason());
+      if (shard) {
+        shard->pwriteAll(c.bytes.data(), c.bytes.size(), shardBytes);
+        // The name goes by its length: an attribute's name may hold spaces.
+        shardIndex += std::to_string(c.name->size()) + " " + *c.name + " " + std::to_string(c.index) + " " +
+                      std::to_string(shardBytes) + " " + std::to_string(c.bytes.size()) + "\n";
+        shardBytes += c.bytes.size();
+      } else {
+        errno = 0;
+        if (H5Dwrite_chunk(c.dataset, H5P_DEFAULT, 0, c.offset, c.bytes.size(), c.bytes.data()) < 0)
+          throw IoError(path, "cannot write to the HDF5 output " + temp + ": " + systemReason());
+      }
       queue.pop_front();
     }
+  }
+
+  /// Rank 0: the first time, waits for every rank's shard and reads their indexes.
+  void awaitShards() {
+    if (awaited) return;
+    awaited = true;
+    share.awaitShards();
+    shards.resize(size_t(share.ranks()));
+    for (int r = 1; r < share.ranks(); ++r) {
+      const std::string file = share.shardPath(r);
+      shards[size_t(r)] = std::make_unique<RawFile>(file, O_RDONLY);
+      std::ifstream in(file + ".index");
+      if (!in) throw IoError(file + ".index", "cannot read the index of rank " + std::to_string(r) + "'s chunks");
+      size_t length;
+      uint64_t index, offset, bytes;
+      while (in >> length) {
+        std::string name(length, '\0');
+        in.get();
+        in.read(name.data(), std::streamsize(length));
+        if (!(in >> index >> offset >> bytes)) throw IoError(file + ".index", "a broken line in the index of rank " + std::to_string(r) + "'s chunks");
+        remote[{name, index}] = Remote{r, offset, bytes};
+      }
+    }
+  }
+
+  /// Rank 0, at commit: the chunks of the other ranks' rows, read from their shards, dataset
+  /// by dataset. A chunk no shard holds is an error, never a hole of fill values.
+  void writeRemoteChunks() {
+    awaitShards();
+    std::vector<unsigned char> bytes;
+    for (auto& [name, ds] : datasets) {
+      if (!ds.shared) continue;
+      const hsize_t chunks = (ds.dims[0] + ds.chunkRows - 1) / ds.chunkRows;
+      for (hsize_t k = ds.endRow / ds.chunkRows; k < chunks; ++k) {
+        auto it = remote.find({name, k});
+        if (it == remote.end())
+          throw IoError(path, "no rank's shard holds chunk " + std::to_string(k) + " of " + name);
+        bytes.resize(it->second.bytes);
+        shards[size_t(it->second.rank)]->preadAll(bytes.data(), bytes.size(), it->second.offset);
+        hsize_t offset[3] = {k * ds.chunkRows, 0, 0};
+        errno = 0;
+        if (H5Dwrite_chunk(ds.id, H5P_DEFAULT, 0, offset, bytes.size(), bytes.data()) < 0)
+          throw IoError(path, "cannot write to the HDF5 output " + temp + ": " + systemReason());
+      }
+    }
+  }
+
+  /// A rank other than 0: the edge chunk, the rest of the queue, then the index, written last so
+  /// that rank 0 never reads the index of a shard that is not whole.
+  void commitShard() {
+    for (auto& [name, ds] : datasets) {
+      if (!ds.shared) continue;
+      if (ds.nextRow != ds.endRow)
+        throw IoError(path, name + ": " + std::to_string(ds.nextRow) + " of the rows up to " + std::to_string(ds.endRow) +
+                                " this rank compresses were written");
+      if (!ds.pending.empty()) {
+        const hsize_t index = (ds.nextRow - 1) / ds.chunkRows;
+        ds.pending.resize(size_t(ds.chunkRows) * ds.rowBytes, 0);
+        submit(ds, index);
+      }
+    }
+    tasks.wait();
+    drain(0);
+    RawFile(share.shardPath(share.rank) + ".index", O_WRONLY | O_CREAT | O_TRUNC)
+        .pwriteAll(shardIndex.data(), shardIndex.size(), 0);
+    committed = true;
   }
 
   void closeAll() {
     tasks.wait();
     queue.clear();
-    for (auto& d : datasets) H5Dclose(d.second.id);
+    for (auto& d : datasets)
+      if (d.second.id >= 0) H5Dclose(d.second.id);
     datasets.clear();
     if (file >= 0) H5Fclose(file);
     file = -1;
@@ -256,6 +369,7 @@ struct StoreWriter::Impl {
 StoreWriter::StoreWriter(const std::string& path, const StoreInfo& info) : impl_(new Impl) {
   const QuietHdf5 quiet;
   impl_->path = path;
+  impl_->pointCount = info.pointCount;
   impl_->temp = path + ".part";
   impl_->file = H5Fcreate(impl_->temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (impl_->file < 0) {
@@ -282,32 +396,69 @@ StoreWriter::StoreWriter(const std::string& path, const StoreInfo& info) : impl_
   }
 }
 
+StoreWriter::StoreWriter(const std::string& path, const StoreInfo& info, ChunkShare share) {
+  if (share.ranks() > 1 && share.rank != 0) {
+    impl_ = std::make_unique<Impl>();
+    impl_->path = path;
+    impl_->pointCount = info.pointCount;
+    impl_->share = std::move(share);
+    impl_->shard = std::make_unique<RawFile>(impl_->share.shardPath(impl_->share.rank), O_RDWR | O_CREAT | O_TRUNC);
+    return;
+  }
+  StoreWriter root(path, info);
+  impl_ = std::move(root.impl_);
+  impl_->share = std::move(share);
+}
+
 StoreWriter::~StoreWriter() {
+  if (!impl_) return;  // moved into the sharing writer that delegated to it
   const QuietHdf5 quiet;
   impl_->closeAll();
+  if (impl_->shard) return;  // a shard is the work folder's, removed with it
   if (!impl_->committed) ::unlink(impl_->temp.c_str());
   unregisterTempPath(impl_->cleanup);
+}
+
+std::pair<uint64_t, uint64_t> StoreWriter::rowsToWrite() const {
+  if (!impl_->sharded()) return {0, impl_->pointCount};
+  uint64_t first = UINT64_MAX, end = 0;
+  for (const auto& [name, ds] : impl_->datasets)
+    if (ds.shared && ds.nextRow < ds.endRow) first = std::min<uint64_t>(first, ds.nextRow), end = std::max<uint64_t>(end, ds.endRow);
+  return first < end ? std::make_pair(first, end) : std::make_pair(uint64_t(0), uint64_t(0));
 }
 
 const std::string& StoreWriter::path() const { return impl_->path; }
 
 void StoreWriter::createDataset(const std::string& name, H5Type type, const std::vector<uint64_t>& dims,
-                                const std::string& description, const std::string& units) {
+                                const std::string& description, const std::string& units, RowsAre rows) {
   const QuietHdf5 quiet;
   if (dims.empty() || dims.size() > 3) throw IoError(impl_->path, name + ": datasets have 1 to 3 dimensions");
-  ensureGroups(impl_->file, name);
   std::vector<hsize_t> d(dims.begin(), dims.end());
-  hid_t space = H5Screate_simple(int(d.size()), d.data(), nullptr);
-  hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
-  Impl::Dataset ds{-1, type, d, 0, 0, 0, {}};
+  Impl::Dataset ds{-1, type, d, 0, 0, 0, d[0], false, {}, nullptr};
   size_t rowElems = 1;
   for (size_t k = 1; k < d.size(); ++k) rowElems *= size_t(d[k]);
   ds.rowBytes = rowElems * typeSize(type);
+  if (d[0] > 0) ds.chunkRows = chunkRowsFor(d[0], ds.rowBytes);
+  ds.shared = impl_->sharded() && rows == RowsAre::Points && d[0] > 0;
+  if (ds.shared && d[0] != impl_->share.pointRows)
+    throw std::logic_error("StoreWriter: " + name + " has " + std::to_string(d[0]) + " rows, not one per point");
+  if (ds.shared) {
+    // This rank's chunks are those whose first row is among its rows.
+    const ChunkShare& sh = impl_->share;
+    ds.nextRow = std::min(d[0], roundUp(sh.firstRow[size_t(sh.rank)], ds.chunkRows));
+    ds.endRow = std::min(d[0], roundUp(sh.firstRow[size_t(sh.rank) + 1], ds.chunkRows));
+  }
+  if (impl_->shardOnly()) {
+    auto& placed = impl_->datasets[name] = std::move(ds);
+    placed.name = &impl_->datasets.find(name)->first;
+    return;
+  }
+  ensureGroups(impl_->file, name);
+  hid_t space = H5Screate_simple(int(d.size()), d.data(), nullptr);
+  hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
   if (d[0] > 0) {
-    // Chunks of about 1 MiB along rows, whole along the other dimensions.
     std::vector<hsize_t> chunk = d;
-    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(d[0], (1u << 20) / std::max<size_t>(1, ds.rowBytes)));
-    ds.chunkRows = chunk[0];
+    chunk[0] = ds.chunkRows;
     H5Pset_chunk(plist, int(chunk.size()), chunk.data());
     H5Pset_shuffle(plist);
     H5Pset_deflate(plist, 1);
@@ -318,6 +469,8 @@ void StoreWriter::createDataset(const std::string& name, H5Type type, const std:
   if (ds.id < 0) throw IoError(impl_->path, "cannot create dataset " + name);
   const hid_t id = ds.id;
   impl_->datasets[name] = std::move(ds);
+  auto it = impl_->datasets.find(name);
+  it->second.name = &it->first;
   writeStringAttr(id, "description", description, impl_->path);
   if (!units.empty()) writeStringAttr(id, "units", units, impl_->path);
 }
@@ -328,11 +481,19 @@ void StoreWriter::writeRows(const std::string& name, uint64_t row0, uint64_t row
   if (it == impl_->datasets.end()) throw IoError(impl_->path, "no such dataset " + name);
   if (rows == 0) return;
   auto& ds = it->second;
+  const unsigned char* src = static_cast<const unsigned char*>(data);
+  if (impl_->shardOnly() && !ds.shared) return;
+  if (ds.shared) {  // only the rows of this rank's chunks
+    const uint64_t from = std::max<uint64_t>(row0, ds.nextRow), to = std::min<uint64_t>(row0 + rows, ds.endRow);
+    if (from >= to) return;
+    src += size_t(from - row0) * ds.rowBytes;
+    row0 = from;
+    rows = to - from;
+  }
   if (row0 != ds.nextRow)
     throw IoError(impl_->path, name + ": rows must be written in order (got row " + std::to_string(row0) +
                                    ", expected " + std::to_string(ds.nextRow) + ")");
   if (row0 + rows > ds.dims[0]) throw IoError(impl_->path, "rows beyond the end of " + name);
-  const unsigned char* src = static_cast<const unsigned char*>(data);
   const size_t chunkBytes = size_t(ds.chunkRows) * ds.rowBytes;
   size_t left = size_t(rows) * ds.rowBytes;
   while (left) {
@@ -347,6 +508,7 @@ void StoreWriter::writeRows(const std::string& name, uint64_t row0, uint64_t row
 }
 
 void StoreWriter::createGroup(const std::string& name, const std::string& description) {
+  if (impl_->shardOnly()) return;
   const QuietHdf5 quiet;
   ensureGroups(impl_->file, name);
   if (H5Lexists(impl_->file, name.c_str(), H5P_DEFAULT) > 0) throw IoError(impl_->path, "group " + name + " exists");
@@ -365,23 +527,30 @@ void StoreWriter::createGroup(const std::string& name, const std::string& descri
 }
 
 void StoreWriter::setStringAttribute(const std::string& object, const std::string& name, const std::string& value) {
+  if (impl_->shardOnly()) return;
   const QuietHdf5 quiet;
   writeStringAttr(impl_->object(object), name, value, impl_->path);
 }
 void StoreWriter::setIntAttribute(const std::string& object, const std::string& name, int64_t value) {
+  if (impl_->shardOnly()) return;
   const QuietHdf5 quiet;
   writeScalarAttr<int64_t>(impl_->object(object), name, H5T_STD_I64LE, H5T_NATIVE_INT64, value, impl_->path);
 }
 void StoreWriter::setDoubleAttribute(const std::string& object, const std::string& name, double value) {
+  if (impl_->shardOnly()) return;
   const QuietHdf5 quiet;
   writeScalarAttr<double>(impl_->object(object), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value, impl_->path);
 }
 
 void StoreWriter::commit() {
   const QuietHdf5 quiet;
+  if (impl_->shardOnly()) {
+    impl_->commitShard();
+    return;
+  }
   for (auto& [name, ds] : impl_->datasets) {
-    if (ds.nextRow != ds.dims[0])
-      throw IoError(impl_->path, name + ": " + std::to_string(ds.nextRow) + " of " + std::to_string(ds.dims[0]) +
+    if (ds.nextRow != ds.endRow)
+      throw IoError(impl_->path, name + ": " + std::to_string(ds.nextRow) + " of " + std::to_string(ds.endRow) +
                                      " rows written");
     if (!ds.pending.empty()) {  // the edge chunk is stored whole, padded with zeros
       const hsize_t index = (ds.nextRow - 1) / ds.chunkRows;
@@ -391,6 +560,7 @@ void StoreWriter::commit() {
   }
   impl_->tasks.wait();
   impl_->drain(0);
+  if (impl_->sharded()) impl_->writeRemoteChunks();
   setIntAttribute("/", "complete", 1);
   errno = 0;
   herr_t r = 0;

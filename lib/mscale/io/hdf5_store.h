@@ -2,6 +2,7 @@
 // attributes, `complete` set last and the file renamed into place only when whole.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,19 +25,49 @@ struct StoreInfo {
   uint64_t pointCount = 0;
 };
 
+/// What a dataset's rows are: a distributed run shares the compression of per-point datasets.
+enum class RowsAre { Points, Other };
+
+/// How the ranks of a distributed run share the compression of one output (issue 17). Each
+/// chunk of a per-point dataset is compressed by the rank whose rows hold the chunk's first
+/// row, rank 0 included; the others write theirs into shard files, and rank 0 then writes them
+/// into the one output, after its own, dataset by dataset. The datasets are the same, bit for
+/// bit, as one process's: a chunk is compressed from the same rows by the same code wherever
+/// it is. Only where the chunks lie in the file differs. The other datasets are rank 0's.
+struct ChunkShare {
+  int rank = 0;
+  uint64_t pointRows = 0;
+  /// Rank r's rows are [firstRow[r], firstRow[r + 1]); firstRow.back() == pointRows.
+  std::vector<uint64_t> firstRow;
+  std::function<std::string(int rank)> shardPath;
+  /// Called by rank 0 once, before it reads a chunk another rank compressed (or at commit):
+  /// returns when every rank has written its shard. An agreement of the run: it throws when a
+  /// rank failed.
+  std::function<void()> awaitShards;
+  int ranks() const { return firstRow.empty() ? 1 : int(firstRow.size()) - 1; }
+  int ownerOfRow(uint64_t row) const;
+};
+
 /// Writes "<path>.part", then `commit()` sets `complete` = 1, closes and renames it to
 /// `path`. Destroyed without commit, it removes the partial file. Not thread-safe by design:
 /// the engine's single writer node owns it.
 class StoreWriter {
  public:
   StoreWriter(const std::string& path, const StoreInfo& info);
+  /// A writer of a distributed run (share.ranks() > 1). writeRows keeps, of a per-point
+  /// dataset, only the rows of this rank's chunks (rowsToWrite()). On rank 0, the output as
+  /// above; commit() adds the other ranks' chunks. On the other ranks, no HDF5 file: the calls
+  /// for other datasets, groups and attributes do nothing, and commit() writes the shard and
+  /// its index.
+  StoreWriter(const std::string& path, const StoreInfo& info, ChunkShare share);
   ~StoreWriter();
   StoreWriter(const StoreWriter&) = delete;
   StoreWriter& operator=(const StoreWriter&) = delete;
 
   /// A dataset of shape dims (dims[0] = rows); chunked along rows, shuffle + gzip level 1.
   void createDataset(const std::string& name, H5Type type, const std::vector<uint64_t>& dims,
-                     const std::string& description, const std::string& units = "");
+                     const std::string& description, const std::string& units = "",
+                     RowsAre rows = RowsAre::Other);
   /// Writes rows [row0, row0 + rows) from a dense row-major buffer of the dataset's type.
   void writeRows(const std::string& name, uint64_t row0, uint64_t rows, const void* data);
   /// A group whose members keep the order they were created in (readers list them in that
@@ -48,6 +79,9 @@ class StoreWriter {
   void setDoubleAttribute(const std::string& object, const std::string& name, double value);
   void commit();
   const std::string& path() const;
+  /// The rows [first, second) of the points a caller must hand to writeRows, once every dataset
+  /// is created: all of them, or in a distributed run the rows of this rank's chunks.
+  std::pair<uint64_t, uint64_t> rowsToWrite() const;
 
  private:
   struct Impl;

@@ -27,7 +27,8 @@ void createAttributeDatasets(StoreWriter& w, const AttributeColumns& columns, ui
                         "input point i");
   for (const auto& [name, type] : columns)
     w.createDataset(attributeDataset(name), h5TypeOf(type), {n},
-                    "per-point attribute '" + name + "' of " + input + ", " + numpyTypeName(type) + " as on input");
+                    "per-point attribute '" + name + "' of " + input + ", " + numpyTypeName(type) + " as on input", "",
+                    RowsAre::Points);
 }
 
 void writeAttributeRows(StoreWriter& w, const AttributeColumns& columns, uint64_t row0, uint64_t rows,

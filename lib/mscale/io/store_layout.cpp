@@ -30,7 +30,8 @@ void createDataset(StoreWriter& w, const DatasetSpec& spec, const std::vector<ui
   if (dims.size() != spec.rank())
     throw std::logic_error(std::string("createDataset: ") + spec.path + " is " + spec.shape + ", given " +
                            std::to_string(dims.size()) + " extents");
-  w.createDataset(spec.path, spec.type, dims, spec.description, spec.units);
+  w.createDataset(spec.path, spec.type, dims, spec.description, spec.units,
+                  spec.shape[0] == 'N' ? RowsAre::Points : RowsAre::Other);
 }
 
 namespace layout {

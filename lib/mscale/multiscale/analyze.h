@@ -55,6 +55,7 @@ struct AnalyzeReport {
   uint64_t nonFinite = 0;
   bool normalsEstimated = false;
   engine::RunStats engine;
+  double writeSeconds = 0;  // the store, after pass 3 (rank 0's, in a distributed run)
 };
 
 /// Rows [row, row + pts.size()) of `into`: the points as the engine hands them back, and
