@@ -185,15 +185,20 @@ function ramp(t) {
   return RAMP[i].map((c, k) => c + f * (RAMP[i + 1][k] - c));
 }
 const STATUS = [[0.3, 0.75, 0.35], [0.95, 0.6, 0.15], [0.85, 0.2, 0.2], [0.5, 0.5, 0.9]];
-async function colour() {
+// The values of the chosen field, from the server (null for height, which the page has).
+function fieldValues() {
+  const name = $('field').value;
+  if (name === 'height') return Promise.resolve(null);
+  return getFloats('/api/field?name=' + name + (name === 'rgb' ? '' : '&level=' + $('level').value));
+}
+async function colour(values = fieldValues()) {
   const name = $('field').value, n = state.n, out = new Uint8Array(3 * n);
   if (name === 'rgb') {
-    const c = await getFloats('/api/field?name=rgb');
+    const c = await values;
     for (let i = 0; i < 3 * n; ++i) out[i] = Math.round(255 * c[i]);
   } else {
-    let v;
+    let v = await values;
     if (name === 'height') { v = new Float32Array(n); for (let i = 0; i < n; ++i) v[i] = state.pos[3 * i + 2]; }
-    else v = await getFloats('/api/field?name=' + name + '&level=' + $('level').value);
     if (name === 'status') {
       for (let i = 0; i < n; ++i) { const c = STATUS[Math.min(3, v[i])]; for (let k = 0; k < 3; ++k) out[3 * i + k] = 255 * c[k]; }
     } else {
@@ -248,12 +253,15 @@ function buildSliders() {
     box.appendChild(row);
   });
 }
-async function pickRegion(spec, shape) {
+// A region's scales and band sums; the whole cloud is region 0, computed when the server started.
+async function fetchRegion(spec) {
+  const j = spec === '' ? await getJSON('/api/region?id=0') : await getJSON('/api/region', { method: 'POST', body: spec });
+  return { j, S: await getFloats('/api/bands?region=' + j.id) };
+}
+async function pickRegion(spec, shape, fetched = null) {
   setStatus('computing the region\'s pertinent scales…');
   const t0 = performance.now();
-  // The whole cloud is region 0, computed when the server started.
-  const j = spec === '' ? await getJSON('/api/region?id=0') : await getJSON('/api/region', { method: 'POST', body: spec });
-  const S = await getFloats('/api/bands?region=' + j.id);
+  const { j, S } = await (fetched || fetchRegion(spec));
   const B = j.scales.bands.length;
   if (B > MAX_BANDS) throw new Error(B + ' bands: the page draws at most ' + MAX_BANDS);
   state.region = Object.assign({ id: j.id, roi: j.roi, bands: j.scales.bands, B, scales: j.scales }, shape);
@@ -420,9 +428,16 @@ window.addEventListener('resize', redraw);
 async function start() {
   const t0 = performance.now();
   const mark = (what) => (view.timings[what] = Math.round(performance.now() - t0));
-  view.timings = {};
+  view.timings = { navigation_to_script: Math.round(t0) };  // performance.now() counts from the navigation
   const meta = (state.meta = await getJSON('/api/meta'));
-  state.pos = await getFloats('/api/positions');
+  const fields = $('field');
+  for (const f of [...(meta.rgb ? ['rgb'] : []), ...meta.fields, 'height']) fields.add(new Option(f === 'nu' ? 'nu (variation)' : f, f));
+  fields.value = meta.rgb ? 'rgb' : meta.fields.includes('kappa') ? 'kappa' : 'height';
+  meta.t.forEach((t, l) => $('level').add(new Option(l + ' (t ' + fmt(t) + ')', l)));
+  $('level').value = Math.floor(meta.levels / 2);
+  // Every buffer is asked for at once: the server prepares one while another is on its way.
+  const positions = getFloats('/api/positions'), values = fieldValues(), region = fetchRegion('');
+  state.pos = await positions;
   state.n = state.pos.length / 3;
   mark('positions');
   gl.bindVertexArray(vao);
@@ -436,15 +451,10 @@ async function start() {
     ' levels; saves go to ' + meta.output;
   $('radius').value = (meta.t[0]).toPrecision(3);
   $('falloff').value = meta.falloff.toPrecision(3);
-  const fields = $('field');
-  for (const f of [...(meta.rgb ? ['rgb'] : []), ...meta.fields, 'height']) fields.add(new Option(f === 'nu' ? 'nu (variation)' : f, f));
-  fields.value = meta.rgb ? 'rgb' : meta.fields.includes('kappa') ? 'kappa' : 'height';
-  meta.t.forEach((t, l) => $('level').add(new Option(l + ' (t ' + fmt(t) + ')', l)));
-  $('level').value = Math.floor(meta.levels / 2);
   mark('setup');
-  await colour();
+  await colour(values);
   mark('colour');
-  await pickRegion('', WHOLE);
+  await pickRegion('', WHOLE, region);
   mark('region');
   fields.addEventListener('change', () => colour().catch((e) => setStatus(String(e))));
   $('level').addEventListener('change', () => colour().catch((e) => setStatus(String(e))));
@@ -459,7 +469,8 @@ async function start() {
     pickRegion('', WHOLE).catch((e) => setStatus(String(e)));
   });
   $('save').addEventListener('click', () => save().catch((e) => setStatus(String(e))));
-  await new Promise((r) => requestAnimationFrame(() => { draw(); r(); }));
+  // The frame redraw() asked for, not a second one: drawing 1M points in software GL is dear.
+  await new Promise((r) => requestAnimationFrame(() => { if (pending) draw(); r(); }));
   mark('drawn');
   view.loadSeconds = (performance.now() - t0) / 1000;
   view.ready = true;

@@ -114,13 +114,17 @@ try {
     let regionPoints = 0;
     for (let k = 0; k < 5; ++k) {
       const spec = `sphere:${c[0] + 0.01 * k},${c[1]},${c[2]},${r}`;
-      const t = Date.now();
-      const j = await page.evaluate((body) => fetch('/api/region' + location.search, { method: 'POST', body }).then((x) => x.json()), spec);
-      regionMs.push(Date.now() - t);
+      // Timed in the page, as the page waits: playwright's round trip to the browser is not the user's.
+      const { ms, j } = await page.evaluate(async (body) => {
+        const t = performance.now();
+        const j = await fetch('/api/region' + location.search, { method: 'POST', body }).then((x) => x.json());
+        return { ms: performance.now() - t, j };
+      }, spec);
+      regionMs.push(ms);
       regionPoints = j.scales.region_points;
     }
     regionMs.sort((a, b) => a - b);
-    console.log(`MEASURE region of ${regionPoints} points: scales in ${regionMs[2]} ms (median of 5, request to JSON)`);
+    console.log(`MEASURE region of ${regionPoints} points: scales in ${regionMs[2].toFixed(1)} ms (median of 5, request to JSON in the page)`);
     // The same pick through the page: scales, the band sums of every shown point, new sliders.
     const pickMs = await page.evaluate(async ([x, y, z, rr]) => {
       const t = performance.now();

@@ -98,6 +98,9 @@ struct Server::Impl {
 
   void routes() {
     http.set_payload_max_length(o.maxBody);
+    // Small answers (a region's JSON) go out at once: without it, a response written as headers
+    // then body waited for the browser's delayed ACK, 40 ms a request.
+    http.set_tcp_nodelay(true);
     http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
       // Every path, assets included, checks the Host: a page of another origin that rebinds its
       // name to 127.0.0.1 sends its own name here.
@@ -203,8 +206,18 @@ void Server::run(const std::function<bool()>& stopRequested) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   });
+  // The page's first requests find their answers made (they wait for the lock meanwhile).
+  std::thread prepare([this] {
+    std::lock_guard<std::mutex> g(impl_->lock);
+    try {
+      impl_->session.prepare();
+    } catch (const std::exception&) {
+      // The request that needs it gets the error.
+    }
+  });
   if (!impl_->stopping) impl_->http.listen_after_bind();
   done = true;
+  prepare.join();
   watch.join();
 }
 

@@ -85,13 +85,17 @@ const Session::Picked& Session::picked(size_t id) const {
 }
 
 std::vector<float> Session::bandSums(size_t region) const {
-  const auto& bands = picked(region).scales.clusters.bands;
+  const auto& bands = picked(region).scales.clusters.bands;  // refuses an unknown region first
   const size_t L = a_.t.size();
   if (!displacementTried_) {
     displacementTried_ = true;
     if (double(rows_.size()) * double(L) * 12 <= double(1ull << 30)) displacement_ = app::displacementRows(a_, rows_);
   }
-  return displacement_.empty() ? app::bandSums(a_, bands, rows_) : app::bandSums(displacement_, L, bands);
+  if (summedRegion_ != region) {
+    summed_ = displacement_.empty() ? app::bandSums(a_, bands, rows_) : app::bandSums(displacement_, L, bands);
+    summedRegion_ = region;
+  }
+  return summed_;
 }
 
 std::vector<float> Session::field(const std::string& name, size_t level) const {

@@ -54,7 +54,11 @@ class Session {
   /// float32 rows x bands x 3: the band sums S_b of a region's bands (app::bandSums), from the
   /// shown rows' displacements kept in memory after the first call when they take at most 1 GiB
   /// (a region pick then reads nothing; 1M points x 30 levels take 360 MB).
+  /// The last region's sums are kept: the page asks for them again when an edit is committed.
   std::vector<float> bandSums(size_t region) const;
+  /// What every page asks for first, made before it asks (Server::run does it while the page
+  /// loads): the displacements in memory and the whole cloud's band sums.
+  void prepare() const { (void)bandSums(0); }
   /// float32 rows (rows x 3 for "rgb"): the colour field (app::levelField, app::rgbColours).
   std::vector<float> field(const std::string& name, size_t level) const;
 
@@ -100,6 +104,8 @@ class Session {
                              // hold a 10k-point region took 130 ms a pick)
   mutable std::vector<float> displacement_;  // rows x L x 3, once read
   mutable bool displacementTried_ = false;
+  mutable size_t summedRegion_ = SIZE_MAX;  // the region of summed_
+  mutable std::vector<float> summed_;
 };
 
 }  // namespace mscale::view
