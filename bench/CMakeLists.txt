@@ -39,3 +39,11 @@ target_link_libraries(subsample_error PRIVATE mscale TBB::tbb)
 # bench/mpi_bench.sh with the per-point costs it measures.
 add_executable(mpi_plan mpi_plan.cpp)
 target_link_libraries(mpi_plan PRIVATE mscale)
+
+# Where the time of the Ricci flow of a noisy mesh goes (issue 18).
+add_executable(ricci_noisy_flow ricci_noisy_flow.cpp)
+target_link_libraries(ricci_noisy_flow PRIVATE mscale)
+
+# mscale's k-d tree against FLANN and nanoflann, the trees of the user's package list (issue 18).
+add_executable(bench_kdtree bench_kdtree.cpp)
+target_link_libraries(bench_kdtree PRIVATE mscale benchmark::benchmark flann_cpp lz4)

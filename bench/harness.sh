@@ -21,12 +21,16 @@ echo "== Google Benchmark: GLS sweep against separate fits; APSS projection agai
 "$BUILD/bench/bench_equalizer" --benchmark_out="$OUT/bench_equalizer.json" --benchmark_out_format=json | tee "$OUT/bench_equalizer.txt"
 echo "== Google Benchmark: integral-invariant curvature on igea against PCL PrincipalCurvaturesEstimation"
 "$BUILD/bench/bench_curvature" --benchmark_out="$OUT/bench_curvature.json" --benchmark_out_format=json | tee "$OUT/bench_curvature.txt"
+echo "== Google Benchmark: mscale's k-d tree against FLANN and nanoflann (1M points: build, 16-NN, radius)"
+"$BUILD/bench/bench_kdtree" --benchmark_out="$OUT/bench_kdtree.json" --benchmark_out_format=json | tee "$OUT/bench_kdtree.txt"
 python3 - "$OUT" "$CSV" <<'PY'
 import json, sys
 out, csv = sys.argv[1], sys.argv[2]
 rows = []
-for name in ("bench_io", "bench_normals", "bench_gls", "bench_equalizer", "bench_curvature"):
+for name in ("bench_io", "bench_normals", "bench_gls", "bench_equalizer", "bench_curvature", "bench_kdtree"):
     for b in json.load(open(f"{out}/{name}.json"))["benchmarks"]:
+        if name == "bench_kdtree":
+            rows.append((b["name"], b["real_time"], "ms", name))
         if "bytes_per_second" in b:
             rows.append((b["name"], b["bytes_per_second"] / 1e6, "MB/s", name))
         if "points_per_s" in b:
@@ -64,6 +68,12 @@ for m in armadillo_50k.obj igea_tristrips.ply; do
   echo "salient_${m%%.*}_peak_rss,$((kb / 1024)),MB,mscale salient $m --threads 2" >> "$CSV"
 done
 rm -rf "$OUT/curvature.h5" "$OUT"/salient_*
+echo "== Ricci flow of the armadillo with 7.5% noise: where its time goes"
+"$BUILD/bench/ricci_noisy_flow" "$DATA/meshes/armadillo_50k.obj" "$([ "$QUICK" = "--quick" ] && echo 20 || echo 60)" |
+  tee "$OUT/ricci_noisy_flow.txt" | while IFS=, read -r name value unit; do
+    echo "$name,$value,$unit,bench/ricci_noisy_flow armadillo_50k.obj" >> "$CSV"
+    echo "$name: $value $unit"
+  done
 
 N=20000000
 [ "$QUICK" = "--quick" ] && N=2000000

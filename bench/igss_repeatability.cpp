@@ -12,6 +12,7 @@
 #include <string>
 
 #include "mscale/igss/keypoints.h"
+#include "noisy_mesh.h"
 #include "mscale/igss/scale_space.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/mesh/embedding.h"
@@ -27,26 +28,8 @@ int main(int argc, char** argv) {
   const PointSet p = io::readScan(argv[1]);
   const mesh::SurfaceMesh m(p.size(), p.faces, argv[1], mesh::SurfaceMesh::Isolated::Ignore);
   const size_t V = p.size();
-  // Area-weighted vertex normals and the bounding ball (centroid, farthest vertex).
-  std::vector<double> n(3 * V, 0.0);
-  for (const auto& t : p.faces) {
-    const double* a = &p.positions[3 * t[0]];
-    const double* b = &p.positions[3 * t[1]];
-    const double* c = &p.positions[3 * t[2]];
-    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const double x[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-    for (uint32_t v : t)
-      for (int k = 0; k < 3; ++k) n[3 * v + size_t(k)] += x[k];
-  }
-  double centre[3] = {0, 0, 0}, radius = 0;
-  for (size_t v = 0; v < V; ++v)
-    for (int k = 0; k < 3; ++k) centre[k] += p.positions[3 * v + size_t(k)] / double(V);
-  for (size_t v = 0; v < V; ++v) {
-    const double* q = &p.positions[3 * v];
-    radius = std::max(radius, std::hypot(q[0] - centre[0], q[1] - centre[1], q[2] - centre[2]));
-    const double len = std::hypot(n[3 * v], n[3 * v + 1], n[3 * v + 2]);
-    for (int k = 0; k < 3; ++k) n[3 * v + size_t(k)] = len > 0 ? n[3 * v + size_t(k)] / len : 0;
-  }
+  const bench::NoiseFrame frame = bench::noiseFrame(p);
+  const double radius = frame.radius;
   igss::ScaleSpaceOptions o;  // the `mscale igss` defaults
   if (argc > 2) o.dt = std::stod(argv[2]);
   if (argc > 3) o.steps = size_t(std::stoul(argv[3]));
@@ -71,12 +54,7 @@ int main(int argc, char** argv) {
               o.steps, tBig, tHuge);
   for (double level : levels) {
     std::mt19937_64 rng(7);
-    std::uniform_real_distribution<double> U(-1, 1);
-    std::vector<double> xyz = p.positions;
-    for (size_t v = 0; v < V; ++v) {
-      const double d = level * radius * U(rng);
-      for (int k = 0; k < 3; ++k) xyz[3 * v + size_t(k)] += d * n[3 * v + size_t(k)];
-    }
+    const std::vector<double> xyz = bench::noisyPositions(p, frame, level, rng);
     const auto noisy = igss::detectKeypoints(m, igss::buildScaleSpace(m, mesh::edgeLengths(m, xyz), o, Interrupter()));
     // The chance baseline: the noisy keypoints moved to vertices drawn at random (interior
     // vertices, scales kept), i.e. what a detector that ignored the shape would repeat.

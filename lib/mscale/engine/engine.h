@@ -8,7 +8,7 @@
 
 #include "mscale/core/error.h"
 #include "mscale/core/run_context.h"
-#include "mscale/io/hdf5_store.h"
+#include "mscale/io/chunk_share.h"
 #include "mscale/engine/rank_plan.h"
 #include "mscale/engine/ranks.h"
 #include "mscale/engine/stage.h"

@@ -196,10 +196,6 @@ hsize_t roundUp(hsize_t v, hsize_t step) { return (v + step - 1) / step * step; 
 
 }  // namespace
 
-int ChunkShare::ownerOfRow(uint64_t row) const {
-  return int(std::upper_bound(firstRow.begin(), firstRow.end(), row) - firstRow.begin()) - 1;
-}
-
 struct StoreWriter::Impl {
   std::string path, temp;
   hid_t file = -1;

@@ -2,12 +2,12 @@
 // attributes, `complete` set last and the file renamed into place only when whole.
 #pragma once
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "mscale/core/scalar_type.h"
+#include "mscale/io/chunk_share.h"
 
 namespace mscale::io {
 
@@ -27,26 +27,6 @@ struct StoreInfo {
 
 /// What a dataset's rows are: a distributed run shares the compression of per-point datasets.
 enum class RowsAre { Points, Other };
-
-/// How the ranks of a distributed run share the compression of one output (issue 17). Each
-/// chunk of a per-point dataset is compressed by the rank whose rows hold the chunk's first
-/// row, rank 0 included; the others write theirs into shard files, and rank 0 then writes them
-/// into the one output, after its own, dataset by dataset. The datasets are the same, bit for
-/// bit, as one process's: a chunk is compressed from the same rows by the same code wherever
-/// it is. Only where the chunks lie in the file differs. The other datasets are rank 0's.
-struct ChunkShare {
-  int rank = 0;
-  uint64_t pointRows = 0;
-  /// Rank r's rows are [firstRow[r], firstRow[r + 1]); firstRow.back() == pointRows.
-  std::vector<uint64_t> firstRow;
-  std::function<std::string(int rank)> shardPath;
-  /// Called by rank 0 once, before it reads a chunk another rank compressed (or at commit):
-  /// returns when every rank has written its shard. An agreement of the run: it throws when a
-  /// rank failed.
-  std::function<void()> awaitShards;
-  int ranks() const { return firstRow.empty() ? 1 : int(firstRow.size()) - 1; }
-  int ownerOfRow(uint64_t row) const;
-};
 
 /// Writes "<path>.part", then `commit()` sets `complete` = 1, closes and renames it to
 /// `path`. Destroyed without commit, it removes the partial file. Not thread-safe by design:

@@ -8,18 +8,20 @@ namespace mscale::spatial {
 
 KdTree::KdTree(const double* xyz, const uint64_t* ids, size_t n) : n_(n), ids_(ids) {
   if (n == 0) return;
-  perm_.resize(n);
-  std::iota(perm_.begin(), perm_.end(), 0u);
-  xyz_.assign(xyz, xyz + 3 * n);  // caller order during the build
+  std::vector<BuildPoint> pts(n);
+  for (size_t i = 0; i < n; ++i) pts[i] = {{xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]}, uint32_t(i)};
   nodes_.reserve(4 * (n / kLeafSize + 1));
   nodes_.resize(1);
-  build(0, 0, uint32_t(n));
-  std::vector<double> ordered(3 * n);
-  for (size_t i = 0; i < n; ++i) std::copy_n(&xyz[3 * size_t(perm_[i])], 3, &ordered[3 * i]);
-  xyz_.swap(ordered);
+  build(0, 0, uint32_t(n), pts.data());
+  perm_.resize(n);
+  xyz_.resize(3 * n);
+  for (size_t i = 0; i < n; ++i) {
+    perm_[i] = pts[i].index;
+    std::copy_n(pts[i].p, 3, &xyz_[3 * i]);
+  }
 }
 
-void KdTree::build(uint32_t node, uint32_t begin, uint32_t end) {
+void KdTree::build(uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts) {
   if (end - begin <= kLeafSize) {
     nodes_[node] = {0.0, begin, end - begin, 0};
     return;
@@ -27,7 +29,7 @@ void KdTree::build(uint32_t node, uint32_t begin, uint32_t end) {
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (uint32_t i = begin; i < end; ++i)
     for (int k = 0; k < 3; ++k) {
-      const double v = xyz_[3 * size_t(perm_[i]) + size_t(k)];
+      const double v = pts[i].p[k];
       lo[k] = std::min(lo[k], v);
       hi[k] = std::max(hi[k], v);
     }
@@ -39,16 +41,17 @@ void KdTree::build(uint32_t node, uint32_t begin, uint32_t end) {
     return;
   }
   const uint32_t mid = begin + (end - begin) / 2;
-  std::nth_element(perm_.begin() + begin, perm_.begin() + mid, perm_.begin() + end, [&](uint32_t a, uint32_t b) {
-    return xyz_[3 * size_t(a) + axis] < xyz_[3 * size_t(b) + axis];
-  });
+  // The same comparisons at the same positions as a permutation sorted by coordinate: the
+  // tree is the one an index-based build makes.
+  std::nth_element(pts + begin, pts + mid, pts + end,
+                   [axis](const BuildPoint& a, const BuildPoint& b) { return a.p[axis] < b.p[axis]; });
   // Left child: coordinates <= split; right child: >= split.
-  const double split = xyz_[3 * size_t(perm_[mid]) + axis];
+  const double split = pts[mid].p[axis];
   const uint32_t left = uint32_t(nodes_.size());
   nodes_.resize(left + 2);
   nodes_[node] = {split, left, 0, axis};
-  build(left, begin, mid);
-  build(left + 1, mid, end);
+  build(left, begin, mid, pts);
+  build(left + 1, mid, end, pts);
 }
 
 /// Depth-first, near child first. `cellDist` is the squared distance from q to the node's

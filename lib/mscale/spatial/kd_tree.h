@@ -47,7 +47,13 @@ class KdTree {
     uint32_t count;  // 0 for inner nodes
     uint32_t axis;
   };
-  void build(uint32_t node, uint32_t begin, uint32_t end);
+  /// A point while the tree is built: moved with its position, so that the build reads memory
+  /// in order instead of through the permutation.
+  struct BuildPoint {
+    double p[3];
+    uint32_t index;
+  };
+  void build(uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts);
   template <class Visit>
   void descend(uint32_t node, const double* q, double cellDist, double off[3], Visit& visit, const double& bound) const;
   bool before(double d2a, uint32_t a, double d2b, uint32_t b) const {
