@@ -47,3 +47,8 @@ target_link_libraries(ricci_noisy_flow PRIVATE mscale)
 # mscale's k-d tree against FLANN and nanoflann, the trees of the user's package list (issue 18).
 add_executable(bench_kdtree bench_kdtree.cpp)
 target_link_libraries(bench_kdtree PRIVATE mscale benchmark::benchmark flann_cpp lz4)
+
+# The bounded circle-packing radii: mscale's projected Gauss-Seidel against Ceres (issue 18).
+find_package(Ceres REQUIRED)
+add_executable(radius_init_ceres radius_init_ceres.cpp)
+target_link_libraries(radius_init_ceres PRIVATE mscale Ceres::ceres)

@@ -68,6 +68,12 @@ for m in armadillo_50k.obj igea_tristrips.ply; do
   echo "salient_${m%%.*}_peak_rss,$((kb / 1024)),MB,mscale salient $m --threads 2" >> "$CSV"
 done
 rm -rf "$OUT/curvature.h5" "$OUT"/salient_*
+echo "== circle-packing radii under bounds: mscale's projected Gauss-Seidel against Ceres"
+"$BUILD/bench/radius_init_ceres" "$DATA/faces/neutral.ply" "$DATA/meshes/armadillo_50k.obj" |
+  tee "$OUT/radius_init_ceres.txt" | while IFS=, read -r name value unit; do
+    echo "$name,$value,$unit,bench/radius_init_ceres neutral.ply armadillo_50k.obj" >> "$CSV"
+    echo "$name: $value $unit"
+  done
 echo "== Ricci flow of the armadillo with 7.5% noise: where its time goes"
 "$BUILD/bench/ricci_noisy_flow" "$DATA/meshes/armadillo_50k.obj" "$([ "$QUICK" = "--quick" ] && echo 20 || echo 60)" |
   tee "$OUT/ricci_noisy_flow.txt" | while IFS=, read -r name value unit; do
