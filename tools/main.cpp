@@ -140,6 +140,10 @@ int main(int argc, char** argv) {
                      c.name);
       return 2;
     }
+    // A subcommand's --help is printed once, by rank 0 (the others print nothing and exit 0).
+    if (const auto ranks = mscale::cli::programRanks(); ranks && !ranks->root())
+      for (int a = 2; a < argc; ++a)
+        if (std::string(argv[a]) == "--help" || std::string(argv[a]) == "-h") std::freopen("/dev/null", "w", stdout);
     // Only the subcommands whose long loops poll the interrupter take the signals over; the
     // others keep the default action, so a signal still ends them at once instead of being
     // noted and ignored until they finish.

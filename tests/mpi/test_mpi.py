@@ -227,6 +227,11 @@ def test_whole_mesh_subcommands_refuse_to_run_over_ranks(tmp_path):
     assert len(ours) == 1 and "does not run over MPI ranks" in ours[0], r.stderr
 
 
+def test_help_is_printed_once(tmp_path):
+    r = mpirun(3, "analyze", "--help")
+    assert r.stdout.count("usage: mscale analyze") == 1, r.stdout
+
+
 def test_plan_only_reports_balance_and_halo_without_running(waves, tmp_path):
     r = plain("analyze", waves, "-o", tmp_path / "plan.h5", *ANALYZE, "--plan-only", 3)
     import json
