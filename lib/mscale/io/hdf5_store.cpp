@@ -14,7 +14,6 @@
 #include <deque>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <memory>
 #include <thread>
 
@@ -285,7 +284,7 @@ struct StoreWriter::Impl {
     }
   }
 
-  /// Rank 0: the first time, waits for every rank's shard and reads their indexes.
+  /// Rank 0: waits for every rank's shard and reads their indexes (once).
   void awaitShards() {
     if (awaited) return;
     awaited = true;
@@ -302,7 +301,8 @@ struct StoreWriter::Impl {
         std::string name(length, '\0');
         in.get();
         in.read(name.data(), std::streamsize(length));
-        if (!(in >> index >> offset >> bytes)) throw IoError(file + ".index", "a broken line in the index of rank " + std::to_string(r) + "'s chunks");
+        if (!(in >> index >> offset >> bytes))
+          throw IoError(file + ".index", "a broken line in the index of rank " + std::to_string(r) + "'s chunks");
         remote[{name, index}] = Remote{r, offset, bytes};
       }
     }
@@ -419,7 +419,8 @@ std::pair<uint64_t, uint64_t> StoreWriter::rowsToWrite() const {
   if (!impl_->sharded()) return {0, impl_->pointCount};
   uint64_t first = UINT64_MAX, end = 0;
   for (const auto& [name, ds] : impl_->datasets)
-    if (ds.shared && ds.nextRow < ds.endRow) first = std::min<uint64_t>(first, ds.nextRow), end = std::max<uint64_t>(end, ds.endRow);
+    if (ds.shared && ds.nextRow < ds.endRow)
+      first = std::min<uint64_t>(first, ds.nextRow), end = std::max<uint64_t>(end, ds.endRow);
   return first < end ? std::make_pair(first, end) : std::make_pair(uint64_t(0), uint64_t(0));
 }
 
