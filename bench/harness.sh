@@ -44,6 +44,11 @@ with open(csv, "a") as f:
         f.write(f"{n},{v:.6g},{u},{src}\n")
 PY
 
+echo "== normals of 1M points: mscale's whole process against Open3D's estimate_normals (compute only)"
+SPHERE="$MSCALE_BENCH_DIR/bumpy_sphere_1M.ply"
+[ -f "$SPHERE" ] || "$BUILD/mscale" synth bumpy-sphere -n 1000000 --sampling jittered --noise 0.0005 -o "$SPHERE" --quiet
+/usr/bin/python3 "$(dirname "$0")/open3d_normals.py" "$BUILD/mscale" "$SPHERE" "$OUT" "$CSV" 3 2
+
 # Curvature growth (issue 6's figures): the compute time `mscale curvature` prints per radius.
 DATA=${MSCALE_DATA:-$(cd "$(dirname "$0")/../../shared/data" && pwd)}
 echo "== integral-invariant curvature: growth with the radius (igea) and with the mesh size (r = 0.05)"
