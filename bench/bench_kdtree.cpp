@@ -1,6 +1,7 @@
 // mscale's k-d tree against the two trees of the user's package list (issue 18): FLANN's
 // KDTreeSingleIndex (as PCL's KdTreeFLANN calls it, one query at a time) and nanoflann's
-// KDTreeSingleIndexAdaptor (leaves of 10 points; mscale's hold 12), on one thread, over the same 1M points
+// KDTreeSingleIndexAdaptor (leaves of 10 points; mscale's hold 12), on one thread (mscale's build
+// on two as well), over the same 1M points
 // (the benchmarks' jittered bumpy sphere), in one run:
 //   - build;
 //   - k-NN, k = 16, every 10th point as the query, neighbours sorted by distance;
@@ -10,6 +11,7 @@
 #include <benchmark/benchmark.h>
 #include <flann/flann.hpp>
 #include <nanoflann.hpp>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <memory>
@@ -47,8 +49,12 @@ std::unique_ptr<flann::Index<flann::L2_Simple<double>>> flannTree() {
   return t;
 }
 
+/// mscale builds the subtrees below the top of its tree in parallel: on one thread as the
+/// peers, and on two.
 void BM_Build_mscale(benchmark::State& st) {
-  for (auto _ : st) benchmark::DoNotOptimize(spatial::KdTree(cloud().positions.data(), nullptr, cloud().size()).size());
+  tbb::task_arena arena(int(st.range(0)));
+  for (auto _ : st)
+    arena.execute([] { benchmark::DoNotOptimize(spatial::KdTree(cloud().positions.data(), nullptr, cloud().size()).size()); });
   st.SetItemsProcessed(int64_t(st.iterations()) * int64_t(kPoints));
 }
 void BM_Build_flann(benchmark::State& st) {
@@ -132,7 +138,7 @@ void BM_Radius_nanoflann(benchmark::State& st) {
 
 }  // namespace
 
-BENCHMARK(BM_Build_mscale)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Build_mscale)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Build_flann)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Build_nanoflann)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Knn16_mscale)->Unit(benchmark::kMillisecond);
@@ -141,4 +147,10 @@ BENCHMARK(BM_Knn16_nanoflann)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Radius_mscale)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Radius_flann)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Radius_nanoflann)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  (void)cloud();  // the points are made before any timing
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <random>
+
+#include <tbb/task_arena.h>
 
 #include "mscale/spatial/kd_tree.h"
 #include "mscale/spatial/radius_block.h"
@@ -72,6 +75,36 @@ TEST(KdTree, RadiusEqualsBruteForceOnRandomPoints) {
     expectEqual(got, bruteForce(xyz, ids, q, SIZE_MAX, 0.2));
     tree.knn(q, 10, INFINITY, got);
     expectEqual(got, bruteForce(xyz, ids, q, 10, INFINITY));
+  }
+}
+
+TEST(KdTree, ATreeBuiltInParallelIsTheSerialTreeAndAnswersAsBruteForce) {
+  // 200k points: above 65536 the subtrees below the top are built in parallel and spliced.
+  // A grid with duplicated points too, so that leaves of coincident points occur in subtrees.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  const size_t n = 200000;
+  std::vector<double> xyz(3 * n);
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) xyz[3 * i + size_t(k)] = i % 5 == 0 ? std::floor(u(rng) * 8) / 8 : u(rng);
+  std::vector<uint64_t> ids(n);
+  for (size_t i = 0; i < n; ++i) ids[i] = (i * 104729) % n;
+  auto build = [&](int threads) {
+    std::unique_ptr<KdTree> t;
+    tbb::task_arena(threads).execute([&] { t = std::make_unique<KdTree>(xyz.data(), ids.data(), n); });
+    return t;
+  };
+  const auto one = build(1), two = build(2);
+  EXPECT_EQ(one->treeOrder(), two->treeOrder());
+  std::vector<Neighbor> got, again;
+  for (int t = 0; t < 60; ++t) {
+    const double q[3] = {u(rng), u(rng), u(rng)};
+    two->knn(q, 16, INFINITY, got);
+    expectEqual(got, bruteForce(xyz, ids, q, 16, INFINITY));
+    two->radius(q, 0.03, got);
+    expectEqual(got, bruteForce(xyz, ids, q, SIZE_MAX, 0.03));
+    one->radius(q, 0.03, again);
+    expectEqual(again, got);
   }
 }
 

@@ -1,5 +1,7 @@
 #include "mscale/spatial/kd_tree.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -12,7 +14,30 @@ KdTree::KdTree(const double* xyz, const uint64_t* ids, size_t n) : n_(n), ids_(i
   for (size_t i = 0; i < n; ++i) pts[i] = {{xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]}, uint32_t(i)};
   nodes_.reserve(4 * (n / kLeafSize + 1));
   nodes_.resize(1);
-  build(0, 0, uint32_t(n), pts.data());
+  // The top of the tree serially, down to subtrees of about n / 64 points; those in parallel,
+  // each into its own nodes, spliced in depth-first order afterwards. The splits are the serial
+  // build's whatever the threads, and so are the searches (which never depend on where a node
+  // is stored).
+  constexpr size_t kParallelPoints = 1 << 16;
+  std::vector<Subtree> cut;
+  const uint32_t cutPoints = n >= kParallelPoints ? uint32_t(std::max<size_t>(kLeafSize + 1, n / 64)) : 0;
+  build(nodes_, 0, 0, uint32_t(n), pts.data(), cutPoints ? &cut : nullptr, cutPoints);
+  std::vector<std::vector<Node>> sub(cut.size());
+  tbb::parallel_for(size_t(0), cut.size(), [&](size_t i) {
+    sub[i].reserve(4 * ((cut[i].end - cut[i].begin) / kLeafSize + 1));
+    sub[i].resize(1);
+    build(sub[i], 0, cut[i].begin, cut[i].end, pts.data(), nullptr, 0);
+  });
+  for (size_t i = 0; i < cut.size(); ++i) {
+    // Local node j > 0 goes to base + j - 1, the local root to the slot left for it.
+    const uint32_t base = uint32_t(nodes_.size());
+    auto place = [&](Node nd) {
+      if (!nd.count) nd.first = base + nd.first - 1;
+      return nd;
+    };
+    nodes_[cut[i].slot] = place(sub[i][0]);
+    for (size_t j = 1; j < sub[i].size(); ++j) nodes_.push_back(place(sub[i][j]));
+  }
   perm_.resize(n);
   xyz_.resize(3 * n);
   for (size_t i = 0; i < n; ++i) {
@@ -21,9 +46,14 @@ KdTree::KdTree(const double* xyz, const uint64_t* ids, size_t n) : n_(n), ids_(i
   }
 }
 
-void KdTree::build(uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts) {
+void KdTree::build(std::vector<Node>& nodes, uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts,
+                   std::vector<Subtree>* cut, uint32_t cutPoints) {
   if (end - begin <= kLeafSize) {
-    nodes_[node] = {0.0, begin, end - begin, 0};
+    nodes[node] = {0.0, begin, end - begin, 0};
+    return;
+  }
+  if (cut && end - begin <= cutPoints) {
+    cut->push_back({node, begin, end});
     return;
   }
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
@@ -37,7 +67,7 @@ void KdTree::build(uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts)
   for (uint32_t k = 1; k < 3; ++k)
     if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
   if (!(hi[axis] > lo[axis])) {  // all points coincide: one leaf, however large
-    nodes_[node] = {0.0, begin, end - begin, 0};
+    nodes[node] = {0.0, begin, end - begin, 0};
     return;
   }
   const uint32_t mid = begin + (end - begin) / 2;
@@ -47,11 +77,11 @@ void KdTree::build(uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts)
                    [axis](const BuildPoint& a, const BuildPoint& b) { return a.p[axis] < b.p[axis]; });
   // Left child: coordinates <= split; right child: >= split.
   const double split = pts[mid].p[axis];
-  const uint32_t left = uint32_t(nodes_.size());
-  nodes_.resize(left + 2);
-  nodes_[node] = {split, left, 0, axis};
-  build(left, begin, mid, pts);
-  build(left + 1, mid, end, pts);
+  const uint32_t left = uint32_t(nodes.size());
+  nodes.resize(left + 2);
+  nodes[node] = {split, left, 0, axis};
+  build(nodes, left, begin, mid, pts, cut, cutPoints);
+  build(nodes, left + 1, mid, end, pts, cut, cutPoints);
 }
 
 /// Depth-first, near child first. `cellDist` is the squared distance from q to the node's

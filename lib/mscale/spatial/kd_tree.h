@@ -53,7 +53,15 @@ class KdTree {
     double p[3];
     uint32_t index;
   };
-  void build(uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts);
+  /// A subtree left by the serial top of the build for the parallel phase: points [begin, end),
+  /// its root at nodes_[slot].
+  struct Subtree {
+    uint32_t slot, begin, end;
+  };
+  /// Builds the subtree of points [begin, end) with its root at nodes[node]. With `cut`,
+  /// subtrees of at most `cutPoints` points are not built but listed, in depth-first order.
+  static void build(std::vector<Node>& nodes, uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts,
+                    std::vector<Subtree>* cut, uint32_t cutPoints);
   template <class Visit>
   void descend(uint32_t node, const double* q, double cellDist, double off[3], Visit& visit, const double& bound) const;
   bool before(double d2a, uint32_t a, double d2b, uint32_t b) const {
