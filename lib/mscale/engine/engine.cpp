@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <chrono>
@@ -101,25 +102,25 @@ class SpilledTileSteps final : public TileSteps {
     // Owned points first, then the halo; each part in Morton order of its position in the
     // tile box so that queries walk the tree coherently. Order never changes a record:
     // neighbours are always sorted by (distance, id).
+    // The keys are distinct (the index breaks ties), so a parallel sort gives the one order.
     std::vector<std::pair<uint64_t, uint32_t>> keys(recs.size());
-    for (size_t i = 0; i < recs.size(); ++i)
+    tbb::parallel_for(size_t(0), recs.size(), [&](size_t i) {
       keys[i] = {(recs[i].id & kHaloBit) | (mortonInTile(recs[i], grid_) >> 1), uint32_t(i)};
-    std::sort(keys.begin(), keys.end());
-    {
-      std::vector<SpillRecord> sorted(recs.size());
-      for (size_t i = 0; i < keys.size(); ++i) sorted[i] = recs[keys[i].second];
-      recs.swap(sorted);
-    }
+    });
+    tbb::parallel_sort(keys.begin(), keys.end());
     PointSet& p = work.points;
     p.positions.resize(3 * recs.size());
     p.ids.resize(recs.size());
     if (withNormals_) p.normals.resize(3 * recs.size());
-    for (size_t i = 0; i < recs.size(); ++i) {
-      if (!(recs[i].id & kHaloBit)) work.owned = i + 1;
-      p.ids[i] = recs[i].id & ~kHaloBit;
-      std::memcpy(&p.positions[3 * i], recs[i].xyz, 24);
-      if (withNormals_) std::memcpy(&p.normals[3 * i], recs[i].n, 12);
-    }
+    tbb::parallel_for(size_t(0), recs.size(), [&](size_t i) {
+      const SpillRecord& r = recs[keys[i].second];
+      p.ids[i] = r.id & ~kHaloBit;
+      std::memcpy(&p.positions[3 * i], r.xyz, 24);
+      if (withNormals_) std::memcpy(&p.normals[3 * i], r.n, 12);
+    });
+    // Owned points sort before the halo (its bit is the key's top bit).
+    work.owned = 0;
+    while (work.owned < recs.size() && !(recs[keys[work.owned].second].id & kHaloBit)) ++work.owned;
   }
 
   void compute(TileWork& work) const override {
@@ -144,7 +145,8 @@ class SpilledTileSteps final : public TileSteps {
     const auto& ids = work.points.ids;
     std::vector<uint32_t> byId(work.owned);
     std::iota(byId.begin(), byId.end(), 0u);
-    std::sort(byId.begin(), byId.end(), [&](uint32_t a, uint32_t b) { return ids[a] < ids[b]; });
+    // Owned ids are distinct: the parallel sort gives the one order.
+    tbb::parallel_sort(byId.begin(), byId.end(), [&](uint32_t a, uint32_t b) { return ids[a] < ids[b]; });
     std::vector<unsigned char> run;
     for (size_t a = 0; a < work.owned;) {
       size_t b = a + 1;
