@@ -108,7 +108,7 @@ run() {  # label, extra args
   echo "normals_${N}_${label}_peak_rss,$((kb / 1024)),MB,mscale normals --threads 2 $*" >> "$CSV"
 }
 run streamed_1G --memory 1G
-run incore --memory 64G
+run incore --memory 16G --tile-points "$N"  # one tile of every point (a budget above physical memory is refused)
 rm -f "$OUT"/normals_*.h5
 echo "== distributed runs over MPI ranks"
 bash "$(dirname "$0")/mpi_bench.sh" "$BUILD" "$OUT" "$CSV" "$([ "$QUICK" = "--quick" ] && echo 60000 || echo 300000)"
