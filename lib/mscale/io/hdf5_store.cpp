@@ -223,7 +223,6 @@ struct StoreWriter::Impl {
     int rank;
     uint64_t offset, bytes;
   };
-  bool awaited = false;
   std::map<std::pair<std::string, uint64_t>, Remote> remote;
   std::vector<std::unique_ptr<RawFile>> shards;
   uint64_t pointCount = 0;
@@ -284,10 +283,8 @@ struct StoreWriter::Impl {
     }
   }
 
-  /// Rank 0: waits for every rank's shard and reads their indexes (once).
+  /// Rank 0, once at commit: waits for every rank's shard and reads their indexes.
   void awaitShards() {
-    if (awaited) return;
-    awaited = true;
     share.awaitShards();
     shards.resize(size_t(share.ranks()));
     for (int r = 1; r < share.ranks(); ++r) {
