@@ -27,6 +27,10 @@ CommandLine analyzeCommandLine() {
       .value("scale-min", "X", "smallest scale: a length, or a multiple of the spacing (2x)", "2x")
       .value("scale-max", "Y", "largest scale: a length, or a multiple of the spacing (30x)", "30x")
       .flag("exact", "project on all points at every scale (the default; overrides projection_min_neighbours of --config)")
+      .value("keep-bits", "B",
+             "smaller store: float32 fields keep B mantissa bits (BitRound, relative error <= 2^-(B+1); "
+             "12 saves about 40%); 0 keeps every bit",
+             "0")
       .engineFlags();
   return o;
 }
@@ -45,6 +49,7 @@ int cmdAnalyze(int argc, char** argv) {
   if (o.given("scale-min")) p.scaleMin = multiscale::ScaleBound::parse(o.get("scale-min"), "--scale-min");
   if (o.given("scale-max")) p.scaleMax = multiscale::ScaleBound::parse(o.get("scale-max"), "--scale-max");
   if (o.on("exact")) p.projectionMinNeighbours = 0;
+  if (o.given("keep-bits")) p.keepBits = multiscale::AnalyzeParams::checkedKeepBits(o.getDouble("keep-bits"));
   p.validate();
   const auto eopt = engineOptions(o, out);
   const bool quiet = o.on("quiet") || !speaksForRun();

@@ -60,26 +60,29 @@ def read(path: str) -> Cloud:
 def analyze(points, normals=None, scales: int = 30, scale_min: Union[str, float] = "2x",
             scale_max: Union[str, float] = "30x", exact: bool = False,
             projection_min_neighbours: float = 0, viewpoint=None, threads: int = 0,
-            memory: str = "1G", progress: Progress = None) -> Analysis:
+            memory: str = "1G", progress: Progress = None, keep_bits: int = 0) -> Analysis:
     """The multi-scale analysis of seed 002 (`mscale analyze`): GLS fits at `scales` scales spread
     logarithmically from scale_min to scale_max (a length, or a multiple of the spacing: "2x"),
     the geometric variation nu, the pertinence beta and the displacement levels. Points without
     normals get them as `mscale normals` gives them, oriented toward `viewpoint` when given (pass
     Cloud.viewpoint for a PCD with a sensor origin, as the CLI does), else by MST. The points stream through the tiled engine
     within `memory`; its scratch goes to $TMPDIR. projection_min_neighbours > 0 opts into the
-    subsampled projection (README); exact=True forces the exact one (the default)."""
+    subsampled projection (README); exact=True forces the exact one (the default). keep_bits > 0
+    rounds the float32 fields to that many mantissa bits (BitRound, relative error at most
+    2^-(keep_bits + 1)) for a smaller store, as `mscale analyze --keep-bits`."""
     return _mscale._analyze(points, normals, scales, scale_min, scale_max, exact,
-                            projection_min_neighbours, viewpoint, threads, memory, progress)
+                            projection_min_neighbours, viewpoint, threads, memory, progress, keep_bits)
 
 
 def analyze_file(input: str, output: str, scales: int = 30, scale_min: Union[str, float] = "2x",
                  scale_max: Union[str, float] = "30x", exact: bool = False,
                  projection_min_neighbours: float = 0, threads: int = 0, memory: str = "1G",
-                 resume: bool = False, progress: Progress = None) -> Dict[str, Any]:
+                 resume: bool = False, progress: Progress = None, keep_bits: int = 0) -> Dict[str, Any]:
     """`mscale analyze INPUT -o OUTPUT.h5`: the out-of-core run, file to file, resumable with
-    resume=True after an interruption. Returns the run's report (counts, spacing, scales)."""
+    resume=True after an interruption. Returns the run's report (counts, spacing, scales).
+    keep_bits: as in analyze()."""
     return _mscale._analyze_file(str(input), str(output), scales, scale_min, scale_max, exact,
-                                 projection_min_neighbours, threads, memory, resume, progress)
+                                 projection_min_neighbours, threads, memory, resume, progress, keep_bits)
 
 
 @dataclass

@@ -56,12 +56,13 @@ multiscale::ScaleBound scaleBound(const py::handle& v, const char* what) {
 }
 
 multiscale::AnalyzeParams analyzeParams(size_t scales, const py::handle& scaleMin, const py::handle& scaleMax,
-                                        bool exact, double projectionMinNeighbours) {
+                                        bool exact, double projectionMinNeighbours, double keepBits) {
   multiscale::AnalyzeParams p;
   p.scales = scales;
   p.scaleMin = scaleBound(scaleMin, "scale_min");
   p.scaleMax = scaleBound(scaleMax, "scale_max");
   p.projectionMinNeighbours = projectionMinNeighbours;
+  p.keepBits = multiscale::AnalyzeParams::checkedKeepBits(keepBits);
   p.validate();  // the CLI's checks and messages
   if (exact) p.projectionMinNeighbours = 0;
   return p;
@@ -70,8 +71,8 @@ multiscale::AnalyzeParams analyzeParams(size_t scales, const py::handle& scaleMi
 std::shared_ptr<Analysis> analyze(const py::object& points, const py::object& normals, size_t scales,
                                   const py::object& scaleMin, const py::object& scaleMax, bool exact,
                                   double projectionMinNeighbours, const py::object& viewpoint, unsigned threads,
-                                  const std::string& memory, const py::object& progress) {
-  auto params = analyzeParams(scales, scaleMin, scaleMax, exact, projectionMinNeighbours);
+                                  const std::string& memory, const py::object& progress, double keepBits) {
+  auto params = analyzeParams(scales, scaleMin, scaleMax, exact, projectionMinNeighbours, keepBits);
   params.normals.viewpoint = viewpointOf(viewpoint);
   PointSet p = pointSet(points, normals, "points");
   ScratchFolder scratch;
@@ -213,8 +214,8 @@ struct PyEqualizer {
 
 py::dict analyzeFile(const std::string& input, const std::string& output, size_t scales, const py::object& scaleMin,
                      const py::object& scaleMax, bool exact, double projectionMinNeighbours, unsigned threads,
-                     const std::string& memory, bool resume, const py::object& progress) {
-  const auto params = analyzeParams(scales, scaleMin, scaleMax, exact, projectionMinNeighbours);
+                     const std::string& memory, bool resume, const py::object& progress, double keepBits) {
+  const auto params = analyzeParams(scales, scaleMin, scaleMax, exact, projectionMinNeighbours, keepBits);
   if (output.size() < 3 || output.substr(output.size() - 3) != ".h5") throw py::value_error("the output must be a .h5 file");
   if (threads > 1024) throw py::value_error("threads must be between 0 and 1024");
   io::refuseInputAsOutput("output", output, {input});
@@ -279,7 +280,7 @@ index 0 the coarsest). Lengths are in the input's units.)")
            }, py::arg("path"), "Writes the store `mscale analyze` writes (the same datasets, names and types).");
   m.def("_analyze", &analyze, py::arg("points"), py::arg("normals"), py::arg("scales"), py::arg("scale_min"),
         py::arg("scale_max"), py::arg("exact"), py::arg("projection_min_neighbours"), py::arg("viewpoint"),
-        py::arg("threads"), py::arg("memory"), py::arg("progress"));
+        py::arg("threads"), py::arg("memory"), py::arg("progress"), py::arg("keep_bits"));
   m.def("load", &load, py::arg("path"), "Reads an `mscale analyze` store (or one Analysis.save wrote) whole.");
   m.def("_pertinent_scales", &pertinentScales, py::arg("analysis"), py::arg("roi"), py::arg("k_max"), py::arg("seed"));
   py::class_<PyEqualizer>(m, "Equalizer", R"(Equalizer editing (seed 002 §5, Eq. 3): P(a) = P^L + sum_l (a_l - 1) D^l,
@@ -296,7 +297,7 @@ fades to nothing over `falloff` (input units; default the coarsest scale) outsid
       });
   m.def("_analyze_file", &analyzeFile, py::arg("input"), py::arg("output"), py::arg("scales"), py::arg("scale_min"),
         py::arg("scale_max"), py::arg("exact"), py::arg("projection_min_neighbours"), py::arg("threads"),
-        py::arg("memory"), py::arg("resume"), py::arg("progress"));
+        py::arg("memory"), py::arg("resume"), py::arg("progress"), py::arg("keep_bits"));
 }
 
 }  // namespace mscale::python

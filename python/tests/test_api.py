@@ -108,6 +108,29 @@ def test_save_is_the_cli_store(bun000, cli_analysis, tmp_path):
     cli("scales", tmp_path / "saved.h5", "--json", tmp_path / "s.json", "--quiet")
 
 
+def test_keep_bits_is_the_cli_store_and_says_so(tmp_path):
+    scan = tmp_path / "waves.ply"
+    cli("synth", "plane-waves", "-n", 3000, "--sampling", "jittered", "--noise", 0.001, "-o", scan, "--quiet")
+    cli("analyze", scan, "-o", tmp_path / "cli.h5", "--scales", 6, "--keep-bits", 10, "--quiet")
+    c = mscale.read(str(scan))
+    a = mscale.analyze(c.points, c.normals, scales=6, keep_bits=10)
+    a.save(str(tmp_path / "py.h5"))
+    mscale.analyze_file(str(scan), str(tmp_path / "file.h5"), scales=6, keep_bits=10)
+    with h5py.File(tmp_path / "cli.h5") as f, h5py.File(tmp_path / "py.h5") as g, h5py.File(tmp_path / "file.h5") as h:
+        for dataset in ANALYSIS_DATASETS:
+            if dataset in f:
+                assert same_bits(f[dataset][()], g[dataset][()]), dataset
+                assert same_bits(f[dataset][()], h[dataset][()]), dataset
+        for x in (f, g, h):  # netCDF's name for BitRound, as xarray reports it
+            assert x["/gls/eta"].attrs["_QuantizeBitRoundNumberOfSignificantBits"] == 10
+            assert "_QuantizeBitRoundNumberOfSignificantBits" not in x["/multiscale/base"].attrs
+        # 10 mantissa bits kept: the low 13 of every finite float32 are zero.
+        kappa = f["/gls/kappa"][()]
+        assert (kappa[np.isfinite(kappa)].view(np.uint32) & 0x1FFF == 0).all()
+    with pytest.raises(ValueError, match="keep-bits"):
+        mscale.analyze(c.points, c.normals, scales=6, keep_bits=30)
+
+
 def test_pertinent_scales_equal_the_cli(cli_analysis, tmp_path):
     a = mscale.load(str(cli_analysis))
     for roi, spec in [(None, None), (("sphere", -0.02, 0.11, 0.03, 0.04), "sphere:-0.02,0.11,0.03,0.04")]:

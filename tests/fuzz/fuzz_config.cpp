@@ -17,7 +17,7 @@ struct Table {
 const Table kTables[] = {
     {"normals", "k,radius,max_radius,max_radius_spacings,orient_cell,recompute"},
     {"analyze", "scales,scale_min,scale_max,h_v,H_v,projection_tolerance,projection_max_iterations,"
-                "projection_min_neighbours,k_max"},
+                "projection_min_neighbours,keep_bits,k_max"},
     {"salient", "w_curvature,w_variance,w_size,size_radii,max_salient,min_gain,concave_factor,top_fraction,min_grade,"
                 "threshold_ratio,max_extent_radii,spin_width,k_max,voxels_per_radius,view_resolution,render_resolution"},
 };

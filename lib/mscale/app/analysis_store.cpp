@@ -1,5 +1,6 @@
 #include "mscale/app/analysis_store.h"
 
+#include "mscale/core/bit_round.h"
 #include "mscale/core/error.h"
 #include "mscale/app/analysis_file.h"
 
@@ -9,9 +10,17 @@ namespace mscale::app {
 
 using multiscale::AnalysisArrays;
 
+namespace {
+/// The float32 fields AnalyzeParams::keepBits rounds (multiscale::AnalyzeStage).
+std::vector<const io::DatasetSpec*> roundedFields() {
+  using namespace io::layout;
+  return {&kDisplacement, &kTau, &kKappa, &kEta, &kVariation, &kBeta};
+}
+}  // namespace
+
 AnalysisStoreWriter::AnalysisStoreWriter(const std::string& path, const io::StoreInfo& info, const std::vector<double>& t,
                                          double spacing, const io::AttributeColumns& columns, bool normalStatus,
-                                         const std::vector<Triangle>& faces, io::ChunkShare share)
+                                         const std::vector<Triangle>& faces, int keepBits, io::ChunkShare share)
     : store_(path, info, std::move(share)), columns_(columns), normalStatus_(normalStatus) {
   const uint64_t n = info.pointCount, L = t.size();
   io::createDataset(store_, io::layout::kPosition, {n, 3});
@@ -31,6 +40,8 @@ AnalysisStoreWriter::AnalysisStoreWriter(const std::string& path, const io::Stor
   io::createDataset(store_, io::layout::kVariation, {n, L});
   io::createDataset(store_, io::layout::kFitStatus, {n, L});
   io::createDataset(store_, io::layout::kBeta, {n, L});
+  if (keepBits > 0)
+    for (const io::DatasetSpec* d : roundedFields()) store_.setIntAttribute(d->path, kBitRoundAttribute, keepBits);
   row_ = store_.rowsToWrite().first;
 }
 
@@ -61,7 +72,7 @@ void saveAnalysis(const std::string& path, const AnalysisArrays& a, const io::St
   io::StoreInfo i = info;
   i.pointCount = a.size();
   if (i.config.empty()) i.config = a.config;
-  AnalysisStoreWriter w(path, i, a.t, a.spacing, columns, !a.normalStatus.empty(), a.points.faces);
+  AnalysisStoreWriter w(path, i, a.t, a.spacing, columns, !a.normalStatus.empty(), a.points.faces, a.keepBits);
   w.write(a);
   w.commit();
 }
@@ -77,6 +88,8 @@ AnalysisArrays loadAnalysis(const std::string& path) {
   a.t = checked.t;
   a.spacing = checked.spacing;
   if (r.hasAttribute("/", "config")) a.config = r.stringAttribute("/", "config");
+  if (r.hasAttribute(io::layout::kDisplacement.path, kBitRoundAttribute))
+    a.keepBits = int(r.intAttribute(io::layout::kDisplacement.path, kBitRoundAttribute));
   a.points.positions = checked.positions;
   a.points.normals = r.readFloat(io::layout::kNormal.path);
   if (r.has(io::layout::kNormalStatus.path)) {

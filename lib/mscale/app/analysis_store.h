@@ -17,10 +17,12 @@ class AnalysisStoreWriter {
  public:
   /// `columns`: the point attributes written to /points/<name>; `normalStatus`: whether
   /// /points/normal_status is written (this run's estimate, not the input's); `share`: a
-  /// distributed run's (engine::Job::chunkShare).
+  /// distributed run's (engine::Job::chunkShare); `keepBits`: the mantissa bits the float32
+  /// fields were rounded to (AnalyzeParams::keepBits), recorded on each as the netCDF attribute
+  /// kBitRoundAttribute (core/bit_round.h); 0 records nothing.
   AnalysisStoreWriter(const std::string& path, const io::StoreInfo& info, const std::vector<double>& t,
                       double spacing, const io::AttributeColumns& columns, bool normalStatus,
-                      const std::vector<Triangle>& faces, io::ChunkShare share = {});
+                      const std::vector<Triangle>& faces, int keepBits = 0, io::ChunkShare share = {});
   ~AnalysisStoreWriter();
   /// The rows `write` takes, in blocks from the first (io::StoreWriter::rowsToWrite).
   std::pair<uint64_t, uint64_t> rowsToWrite() const { return store_.rowsToWrite(); }

@@ -72,7 +72,7 @@ static multiscale::AnalyzeReport runInArena(const RunContext& context, const std
   // its chunks (engine::Job::chunkShare).
   auto writeStore = [&] {
     AnalysisStoreWriter out(output, io::StoreInfo{commandLine, config, input, s.points}, stage.scales(), s.spacing,
-                            columns, normalStatus, job.faces(), job.chunkShare());
+                            columns, normalStatus, job.faces(), params.keepBits, job.chunkShare());
     const size_t L = stage.scales().size();
     multiscale::AnalysisArrays block;
     job.forEachChunk(

@@ -22,6 +22,7 @@ struct AnalysisArrays {
   std::vector<float> tau, kappa, variation, beta;  // /gls/{tau,kappa,variation}, /pertinence/beta, N x L
   std::vector<uint8_t> status;       // /gls/status, N x L (bits: AnalyzeStage)
   std::string config;                // the effective [analyze] table (root attribute `config`)
+  int keepBits = 0;                  // mantissa bits the float32 fields were rounded to (0: all)
 
   size_t size() const { return points.size(); }
   size_t levels() const { return t.size(); }

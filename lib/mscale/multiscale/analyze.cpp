@@ -7,6 +7,7 @@
 #include <cstring>
 #include <memory>
 
+#include "mscale/core/bit_round.h"
 #include "mscale/core/error.h"
 #include "mscale/core/param_text.h"
 #include "mscale/spatial/radius_block.h"
@@ -157,12 +158,12 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, const engine::Tile
       flags[l] = projectOntoSurface(source[level_[l]], x, t_[l], proj, y);
       if (flags[l] & (kLeftSupport | kNoFit)) continue;  // P^l = P^{l+1}: D^l = 0
       for (int k = 0; k < 3; ++k) {
-        disp[3 * l + size_t(k)] = float(x[k] - y[k]);
+        disp[3 * l + size_t(k)] = bitRound(float(x[k] - y[k]), p_.keepBits);
         x[k] = y[k];
       }
     }
-    // Store D^l as float and P^0 so that P^0 + sum D^l reproduces the float-rounded path:
-    // accumulate from the input downwards with the stored floats.
+    // Store D^l as float (rounded to keepBits) and P^0 so that P^0 + sum D^l reproduces the
+    // rounded path: accumulate from the input downwards with the stored floats.
     double base[3] = {q[0], q[1], q[2]};
     for (size_t l = 0; l < L; ++l)
       for (int k = 0; k < 3; ++k) base[k] -= double(disp[3 * l + size_t(k)]);
@@ -172,9 +173,10 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, const engine::Tile
       const fit::GlsSample& g = gls[l];
       // An undefined fit has no descriptors: NaN, as a reader (h5py, CloudCompare) expects, not 0.
       const bool none = g.status == fit::FitStatus::Undefined;
-      auto value = [none](double x) { return none ? NAN : float(x); };
+      const int bits = p_.keepBits;
+      auto value = [none, bits](double x) { return none ? NAN : bitRound(float(x), bits); };
       const float v[10] = {value(g.tau), value(g.kappa), value(g.eta[0]), value(g.eta[1]), value(g.eta[2]),
-                           value(g.nu), float(beta[l]), disp[3 * l], disp[3 * l + 1], disp[3 * l + 2]};
+                           value(g.nu), bitRound(float(beta[l]), bits), disp[3 * l], disp[3 * l + 1], disp[3 * l + 2]};
       std::memcpy(s, v, 40);
       s[40] = uint8_t(uint8_t(g.status) | flags[l]);
     }
@@ -258,6 +260,7 @@ AnalysisArrays analyzePoints(const RunContext& context, const PointSet& points, 
   a.t = stage.scales();
   a.spacing = s.spacing;
   a.config = analyzeConfigText(params, a.t, s.spacing);
+  a.keepBits = params.keepBits;
   a.resize(s.points, L);
   a.points.ids.resize(s.points);
   a.points.attributes = source->attributes;

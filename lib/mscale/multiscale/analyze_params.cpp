@@ -26,13 +26,17 @@ std::string ScaleBound::text() const { return exactNumber(value) + (spacings ? "
 // has always listed it, so [analyze] still takes it; analyze itself does not use it.
 const char* AnalyzeParams::configKeys() {
   return "scales,scale_min,scale_max,h_v,H_v,projection_tolerance,projection_max_iterations,"
-         "projection_min_neighbours,k_max";
+         "projection_min_neighbours,keep_bits,k_max";
 }
 
 Config AnalyzeParams::loadConfig(const std::string& path) { return Config::load(path, kTable, configKeys()); }
 
 size_t AnalyzeParams::checkedScales(double L) {
   return size_t(wholeNumberIn(L, 2, 200, "--scales must be an integer in [2, 200]"));
+}
+
+int AnalyzeParams::checkedKeepBits(double b) {
+  return int(wholeNumberIn(b, 0, 22, "--keep-bits must be an integer in [0, 22] (0 keeps every bit)"));
 }
 
 AnalyzeParams AnalyzeParams::fromConfig(const Config& c) {
@@ -47,6 +51,7 @@ AnalyzeParams AnalyzeParams::fromConfig(const Config& c) {
     p.projection.maxIterations = unsigned(wholeNumberIn(
         *v, 1, 1000000, "projection_tolerance must be > 0 and projection_max_iterations >= 1"));
   if (auto v = c.number("projection_min_neighbours")) p.projectionMinNeighbours = *v;
+  if (auto v = c.number("keep_bits")) p.keepBits = checkedKeepBits(*v);
   (void)c.number("k_max");  // type-checked only (see configKeys)
   return p;
 }
@@ -54,6 +59,7 @@ AnalyzeParams AnalyzeParams::fromConfig(const Config& c) {
 void AnalyzeParams::validate() const {
   if (scales < 2 || scales > 200) throw UsageError("--scales must be an integer in [2, 200]");
   if (!(projectionMinNeighbours >= 0)) throw UsageError("projection_min_neighbours must be >= 0");
+  (void)checkedKeepBits(keepBits);
   if (!(pertinence.hV > 0) || !(pertinence.HV > pertinence.hV)) throw UsageError("need 0 < h_v < H_v");
   if (!(projection.tolerance > 0) || projection.maxIterations < 1)
     throw UsageError("projection_tolerance must be > 0 and projection_max_iterations >= 1");
@@ -73,7 +79,8 @@ std::string AnalyzeParams::toToml() const {
          scaleMax.text() + "\"\nh_v = " + exactNumber(pertinence.hV) + "\nH_v = " + exactNumber(pertinence.HV) +
          "\nprojection_tolerance = " + exactNumber(projection.tolerance) +
          "\nprojection_max_iterations = " + std::to_string(projection.maxIterations) +
-         "\nprojection_min_neighbours = " + exactNumber(projectionMinNeighbours) + "\n";
+         "\nprojection_min_neighbours = " + exactNumber(projectionMinNeighbours) +
+         "\nkeep_bits = " + std::to_string(keepBits) + "\n";
 }
 
 std::string AnalyzeParams::signature(double tmin, double tmax) const {
@@ -82,7 +89,8 @@ std::string AnalyzeParams::signature(double tmin, double tmax) const {
   return "v3 L=" + std::to_string(scales) + " tmin=" + exactNumber(tmin) + " tmax=" + exactNumber(tmax) +
          " hV=" + exactNumber(pertinence.hV) + " HV=" + exactNumber(pertinence.HV) + " tol=" +
          exactNumber(projection.tolerance) + " iter=" + std::to_string(projection.maxIterations) +
-         " sub=" + exactNumber(projectionMinNeighbours) + " accel=" + std::to_string(int(projection.accelerate));
+         " sub=" + exactNumber(projectionMinNeighbours) + " accel=" + std::to_string(int(projection.accelerate)) +
+         (keepBits ? " bits=" + std::to_string(keepBits) : std::string());
 }
 
 bool AnalyzeParams::operator==(const AnalyzeParams& o) const {
@@ -90,7 +98,7 @@ bool AnalyzeParams::operator==(const AnalyzeParams& o) const {
          pertinence.HV == o.pertinence.HV && projection.tolerance == o.projection.tolerance &&
          projection.maxIterations == o.projection.maxIterations && projection.reach == o.projection.reach &&
          projection.accelerate == o.projection.accelerate && projectionMinNeighbours == o.projectionMinNeighbours &&
-         normals == o.normals;
+         keepBits == o.keepBits && normals == o.normals;
 }
 
 }  // namespace mscale::multiscale

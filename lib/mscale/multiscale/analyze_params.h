@@ -35,6 +35,12 @@ struct AnalyzeParams {
   /// percentile on real scans (README, "Speed-up at coarse scales"), and a per-point check
   /// against the fit on all points, which bounds that, cost more than the exact procedure.
   double projectionMinNeighbours = 0;
+  /// Opt-in smaller store (0, the default, keeps every bit): the float32 fields of the store
+  /// (displacements, tau, kappa, eta, nu, beta) are rounded to this many mantissa bits
+  /// (BitRound, core/bit_round.h), each within a relative 2^-(keepBits + 1) of its full value.
+  /// The base P^0 is accumulated from the rounded displacements, so the identity edit still
+  /// rebuilds the input. 1 to 22; 23 would change nothing.
+  int keepBits = 0;
   fit::NormalParams normals;          // for inputs without normals
 
   static constexpr const char* kTable = "analyze";
@@ -45,6 +51,8 @@ struct AnalyzeParams {
   static AnalyzeParams fromConfig(const Config& c);
   /// --scales as a whole number in [2, 200], for the CLI and the config alike.
   static size_t checkedScales(double L);
+  /// keep_bits / --keep-bits as a whole number in [0, 22].
+  static int checkedKeepBits(double b);
   /// UsageError, the CLI's message, unless the parameters can run. Bounds of one kind compare
   /// here; a length against a multiple of the spacing waits for the spacing (the stage).
   void validate() const;
