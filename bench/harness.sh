@@ -29,7 +29,7 @@ out, csv = sys.argv[1], sys.argv[2]
 rows = []
 for name in ("bench_io", "bench_normals", "bench_gls", "bench_equalizer", "bench_curvature", "bench_kdtree"):
     for b in json.load(open(f"{out}/{name}.json"))["benchmarks"]:
-        if name == "bench_kdtree":
+        if name in ("bench_kdtree", "bench_normals", "bench_curvature"):
             rows.append((b["name"], b["real_time"], "ms", name))
         if "bytes_per_second" in b:
             rows.append((b["name"], b["bytes_per_second"] / 1e6, "MB/s", name))
@@ -110,7 +110,16 @@ run() {  # label, extra args
 run streamed_1G --memory 1G
 run incore --memory 16G --tile-points "$N"  # one tile of every point (a budget above physical memory is refused)
 rm -f "$OUT"/normals_*.h5
+GOLF_N=1000000
+[ "$QUICK" = "--quick" ] && GOLF_N=200000
+echo "== analyze of the demo scan ($GOLF_N points, 30 scales, 2 threads): wall, and the store of --keep-bits 12"
+GOLF="$MSCALE_BENCH_DIR/golfball_${GOLF_N}.ply"
+[ -f "$GOLF" ] || "$BUILD/mscale" synth golfball -n "$GOLF_N" --sampling jittered --noise 0.0005 --seed 7 -o "$GOLF" --quiet
+/usr/bin/python3 "$(dirname "$0")/store_bits.py" "$BUILD/mscale" "$GOLF" "$OUT/store_bits" "$CSV" 12
 echo "== distributed runs over MPI ranks"
 bash "$(dirname "$0")/mpi_bench.sh" "$BUILD" "$OUT" "$CSV" "$([ "$QUICK" = "--quick" ] && echo 60000 || echo 300000)"
 echo "== figures: $CSV"
 column -s, -t "$CSV"
+echo "== the README's table of these figures (bench/figures_table.py; copy $CSV to docs/figures.csv and run"
+echo "   bench/figures_table.py docs/figures.csv --update README.md to publish it)"
+python3 "$(dirname "$0")/figures_table.py" "$CSV" | tee "$OUT/figures.md"
