@@ -14,6 +14,7 @@
 #include <cstring>
 #include <numeric>
 #include <filesystem>
+#include <memory>
 #include <set>
 
 #include "mscale/core/error.h"
@@ -147,14 +148,18 @@ class SpilledTileSteps final : public TileSteps {
     std::iota(byId.begin(), byId.end(), 0u);
     // Owned ids are distinct: the parallel sort gives the one order.
     tbb::parallel_sort(byId.begin(), byId.end(), [&](uint32_t a, uint32_t b) { return ids[a] < ids[b]; });
-    std::vector<unsigned char> run;
+    // Runs are written in pieces of at most kRunBytes from one buffer, allocated once and not
+    // zeroed: a whole tile's run (a one-tile scan) would otherwise be a second copy of its
+    // records, zeroed and faulted in page by page.
+    constexpr size_t kRunBytes = size_t(8) << 20;
+    const size_t perPiece = std::max<size_t>(1, kRunBytes / recordBytes_);
+    std::unique_ptr<unsigned char[]> run(new unsigned char[std::min(work.owned, perPiece) * recordBytes_]);
     for (size_t a = 0; a < work.owned;) {
       size_t b = a + 1;
-      while (b < work.owned && ids[byId[b]] == ids[byId[b - 1]] + 1) ++b;
-      run.resize((b - a) * recordBytes_);
+      while (b < work.owned && b - a < perPiece && ids[byId[b]] == ids[byId[b - 1]] + 1) ++b;
       for (size_t i = a; i < b; ++i)
         std::memcpy(&run[(i - a) * recordBytes_], work.records.data() + size_t(byId[i]) * recordBytes_, recordBytes_);
-      results_.pwriteAll(run.data(), run.size(), ids[byId[a]] * recordBytes_);
+      results_.pwriteAll(run.get(), (b - a) * recordBytes_, ids[byId[a]] * recordBytes_);
       a = b;
     }
     work_.markDone(work.tile);
