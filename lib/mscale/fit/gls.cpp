@@ -244,11 +244,15 @@ ScaleSweep::ScaleSweep(std::vector<double> scales) : t_(std::move(scales)) {
     const uint64_t edgeBits = lowBits_ + (uint64_t(c) << shift_);
     double edge;
     std::memcpy(&edge, &edgeBits, sizeof edge);
-    uint16_t k = 0;
+    uint32_t k = 0;
     while (!(edge < keyBound_[k])) ++k;
     keyOfCell_[c] = k;
   }
   keyOfCell_[0] = 0;  // cell 0 also holds every d^2 below the table (clamped): key 0
+  // One step past a cell's key suffices when consecutive cells differ by at most one key and
+  // the last (which also holds every d^2 beyond the coarsest scale) is within one of key L.
+  oneStep_ = keyOfCell_.back() + 1 >= L;
+  for (size_t c = 0; c + 1 < keyOfCell_.size(); ++c) oneStep_ = oneStep_ && keyOfCell_[c + 1] <= keyOfCell_[c] + 1;
 }
 
 inline uint32_t ScaleSweep::ringKey(double d2) const {
@@ -262,43 +266,65 @@ inline uint32_t ScaleSweep::ringKey(double d2) const {
   return k;
 }
 
+namespace {
+/// Ring keys of n squared distances when no cell of the table holds more than one ring
+/// boundary (ScaleSweep's constructor checks): one lookup and at most one step, without a
+/// branch, so the loop vectorises (gathers).
+MSCALE_TARGET_CLONES
+void ringKeysOneStep(const spatial::Neighbor* nb, size_t n, uint64_t lowBits, int shift, const uint32_t* keyOfCell,
+                     int64_t lastCell, const double* keyBound, uint32_t* key) {
+  for (size_t i = 0; i < n; ++i) {
+    const double d2 = nb[i].d2;
+    const int64_t diff = int64_t(bitsOf(d2) - lowBits);
+    const int64_t cell = std::min<int64_t>(std::max<int64_t>(diff, 0) >> shift, lastCell);
+    const uint32_t k = keyOfCell[cell];
+    key[i] = k + uint32_t(!(d2 < keyBound[k]));
+  }
+}
+}  // namespace
+
 template <class Normal>
 void ScaleSweep::ringSortImpl(const double* xyz, const Normal* normals, const double q[3],
                               const std::vector<spatial::Neighbor>& nb, LocalPoints& out,
                               std::vector<uint32_t>& ringEnd) const {
   const size_t L = t_.size(), n = nb.size();
-  thread_local std::vector<uint32_t> key, at;
-  thread_local std::vector<uint32_t> odd;
+  thread_local std::vector<uint32_t> key;
   key.resize(n);
-  at.assign(L + 2, 0);
-  odd.assign(L + 2, 0);
-  // Two histograms: runs of equal keys would otherwise wait on each other's increments.
-  for (size_t i = 0; i + 1 < n; i += 2) {
-    key[i] = ringKey(nb[i].d2);
-    key[i + 1] = ringKey(nb[i + 1].d2);
-    ++at[key[i] + 1];
-    ++odd[key[i + 1] + 1];
+  if (oneStep_) {
+    ringKeysOneStep(nb.data(), n, lowBits_, shift_, keyOfCell_.data(), int64_t(keyOfCell_.size() - 1),
+                    keyBound_.data(), key.data());
+  } else {
+    for (size_t i = 0; i < n; ++i) key[i] = ringKey(nb[i].d2);
   }
-  if (n % 2) key[n - 1] = ringKey(nb[n - 1].d2), ++at[key[n - 1] + 1];
-  for (size_t k = 0; k <= L; ++k) at[k + 1] += at[k] + odd[k + 1];
+  // A counting sort in two interleaved halves (even and odd entries), each with its own
+  // counts and write positions: runs of equal keys would otherwise wait on each other's
+  // increments. Ring k holds its even entries, then its odd ones. The order inside a ring is
+  // therefore not the neighbours' order; no result depends on it (fixed-point sums).
+  thread_local std::vector<uint32_t> even, odd;
+  even.assign(L + 1, 0);
+  odd.assign(L + 1, 0);
+  for (size_t i = 0; i + 1 < n; i += 2) ++even[key[i]], ++odd[key[i + 1]];
+  if (n % 2) ++even[key[n - 1]];
   ringEnd.resize(L);
-  for (size_t l = 0; l < L; ++l) ringEnd[l] = at[L - l];  // keys 0 .. L-1-l lie within t_l
-  // The permutation first (one small scatter), then the points in ring order: sequential
-  // writes to the seven arrays, reads from the (cache-resident) source.
-  thread_local std::vector<uint32_t> perm;
-  perm.resize(n);
-  for (size_t i = 0; i < n; ++i) perm[at[key[i]]++] = uint32_t(i);
-  out.resize(n);
-  constexpr size_t kAhead = 16;  // the reads are random: fetch them ahead
-  for (size_t j = 0; j < n; ++j) {
-    if (j + kAhead < n) {
-      const size_t f = nb[perm[j + kAhead]].index;
-      __builtin_prefetch(xyz + 3 * f);
-      __builtin_prefetch(normals + 3 * f);
-    }
-    const uint32_t p = nb[perm[j]].index;
-    out.set(j, xyz + 3 * size_t(p), normals + 3 * size_t(p), q, p);
+  uint32_t start = 0;
+  for (size_t k = 0; k <= L; ++k) {
+    const uint32_t e = even[k], o = odd[k];
+    even[k] = start, odd[k] = start + e;
+    start += e + o;
+    if (k < L) ringEnd[L - 1 - k] = start;  // keys 0 .. k lie within t_{L-1-k}
   }
+  // The points move straight to their places: reads in the neighbours' order (the
+  // candidates' order, close in memory), writes into one stream per ring.
+  out.resize(n);
+  auto place = [&](size_t at, size_t i) {
+    const uint32_t p = nb[i].index;
+    out.set(at, xyz + 3 * size_t(p), normals + 3 * size_t(p), q, p);
+  };
+  for (size_t i = 0; i + 1 < n; i += 2) {
+    place(even[key[i]]++, i);
+    place(odd[key[i + 1]]++, i + 1);
+  }
+  if (n % 2) place(even[key[n - 1]]++, n - 1);
 }
 
 void ScaleSweep::ringSort(const double* xyz, const float* normals, const double q[3],

@@ -75,7 +75,7 @@ class ScaleSweep {
   /// The neighbours nb of q (any order, any radius; d2 as the tree computed it) in q's frame,
   /// sorted into rings: finest first, points beyond scales[0] last, so that the points
   /// strictly within scales[l] are the first ringEnd[l]. A prefix of `out` then serves any
-  /// fit near q (multiscale::FitSource). The sort is stable.
+  /// fit near q (multiscale::FitSource). The order inside a ring is unspecified.
   void ringSort(const double* xyz, const float* normals, const double q[3], const std::vector<spatial::Neighbor>& nb,
                 LocalPoints& out, std::vector<uint32_t>& ringEnd) const;
   /// The same with unit normals (fit::unitNormals).
@@ -98,7 +98,8 @@ class ScaleSweep {
   std::vector<double> keyBound_;
   uint64_t lowBits_ = 0;
   int shift_ = 0;
-  std::vector<uint16_t> keyOfCell_;
+  std::vector<uint32_t> keyOfCell_;
+  bool oneStep_ = false;  // no cell holds two ring boundaries: the keys need no loop
 };
 
 /// L scales spread logarithmically from tmax down to tmin (seed 002 §6: 2x to 30x spacing).
