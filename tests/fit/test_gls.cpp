@@ -168,23 +168,44 @@ TEST(Gls, ProjectionOntoTheFittedSphere) {
   EXPECT_EQ(y[0], 3.0);
 }
 
-TEST(Gls, RingSortPutsThePointsWithinEachScaleFirst) {
+TEST(Gls, RingSortPutsThePointsWithinEachRadiusFirst) {
   const Cloud c = bumpyPatch(30000, 0.003);
   const auto scales = fit::logScales(0.04, 0.8, 30);
-  const fit::ScaleSweep sweep(scales);
   const double* q = &c.xyz[3 * 4321];
   const auto nb = within(c, q, 1.1);  // some beyond the coarsest scale
-  fit::LocalPoints rings;
-  std::vector<uint32_t> ringEnd;
-  sweep.ringSort(c.xyz.data(), c.n.data(), q, nb, rings, ringEnd);
-  ASSERT_EQ(rings.size(), nb.size());
-  for (size_t l = 0; l < scales.size(); ++l) {
-    size_t inside = 0;  // brute force: points strictly within t_l
-    for (const auto& n : nb) inside += n.d2 < scales[l] * scales[l];
-    ASSERT_EQ(ringEnd[l], inside) << l;
-    for (size_t i = 0; i < rings.size(); ++i) {
-      const double d2 = rings.x[i] * rings.x[i] + rings.y[i] * rings.y[i] + rings.z[i] * rings.z[i];
-      EXPECT_EQ(i < ringEnd[l], d2 < scales[l] * scales[l]) << l << " " << i;
+  std::vector<GlsSample> plain;
+  for (const auto& [outer, subdivisions] : std::vector<std::pair<double, int>>{{0, 1}, {1.05, 4}, {0.9, 3}}) {
+    const fit::ScaleSweep sweep(scales, outer, subdivisions);
+    const auto& radii = sweep.prefixRadii();
+    // Beyond t_0, radii t_0 s^k (s the S-th root of t_0 / t_1) up to the first at or past `outer`.
+    const double s = std::pow(scales[0] / scales[1], 1.0 / subdivisions);
+    const size_t beyond = outer > scales[0] ? size_t(std::ceil(std::log(outer / scales[0]) / std::log(s))) : 0;
+    ASSERT_EQ(radii.size(), (scales.size() - 1) * size_t(subdivisions) + 1 + beyond) << subdivisions;
+    for (double t : scales) EXPECT_NE(std::find(radii.begin(), radii.end(), t), radii.end()) << "every scale is a radius";
+    EXPECT_GE(radii[0], std::max(outer, scales[0]));
+    fit::LocalPoints rings;
+    std::vector<uint32_t> ringEnd;
+    sweep.ringSort(c.xyz.data(), c.n.data(), q, nb, rings, ringEnd);
+    ASSERT_EQ(rings.size(), nb.size());
+    ASSERT_EQ(ringEnd.size(), radii.size());
+    for (size_t m = 0; m < radii.size(); ++m) {
+      if (m) ASSERT_LT(radii[m], radii[m - 1]);
+      size_t inside = 0;  // brute force: points strictly within the radius
+      for (const auto& n : nb) inside += n.d2 < radii[m] * radii[m];
+      ASSERT_EQ(ringEnd[m], inside) << m;
+      for (size_t i = 0; i < rings.size(); ++i) {
+        const double d2 = rings.x[i] * rings.x[i] + rings.y[i] * rings.y[i] + rings.z[i] * rings.z[i];
+        EXPECT_EQ(i < ringEnd[m], d2 < radii[m] * radii[m]) << m << " " << i;
+      }
+    }
+    // The finer rings change no sample's bits.
+    std::vector<GlsSample> out;
+    sweep.compute(rings, ringEnd, out);
+    if (plain.empty()) plain = out;
+    for (size_t l = 0; l < scales.size(); ++l) {
+      EXPECT_EQ(out[l].tau, plain[l].tau) << l;
+      EXPECT_EQ(out[l].nu, plain[l].nu) << l;
+      EXPECT_EQ(out[l].neighbours, plain[l].neighbours) << l;
     }
   }
 }

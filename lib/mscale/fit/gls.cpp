@@ -218,7 +218,8 @@ GlsSample sphereFitLocal(const LocalPoints& pts, size_t end, const double c[3], 
   return glsFromSums(s, ds, t, count);
 }
 
-ScaleSweep::ScaleSweep(std::vector<double> scales) : t_(std::move(scales)) {
+ScaleSweep::ScaleSweep(std::vector<double> scales, double outer, int subdivisions) : t_(std::move(scales)) {
+  if (t_.empty() || subdivisions < 1) throw UsageError("ScaleSweep: need a scale and at least one subdivision");
   for (size_t l = 0; l < t_.size(); ++l) {
     if (!(t_[l] > 0) || (l && !(t_[l] < t_[l - 1]))) throw UsageError("ScaleSweep: scales must decrease");
     t2_.push_back(t_[l] * t_[l]);
@@ -226,17 +227,35 @@ ScaleSweep::ScaleSweep(std::vector<double> scales) : t_(std::move(scales)) {
     for (int e = 1; e < 7; ++e) pw[size_t(e)] = pw[size_t(e - 1)] * t_[l];
     tpow_.push_back(pw);
   }
-  // Ring keys: key k in [0, L] is the smallest k with d^2 < keyBound_[k], where keyBound_[k] =
-  // t_{L-1-k}^2 (key 0 the finest ring) and keyBound_[L] = infinity (beyond the coarsest
-  // scale). The bits of a positive double grow with its value, so a shift of
-  // bits(d^2) - bits(t_{L-1}^2) indexes cells of nearly equal relative width between the finest
-  // and the coarsest squared scale; each cell stores the key of its lower edge.
-  const size_t L = t_.size();
-  keyBound_.resize(L + 1);
-  for (size_t k = 0; k < L; ++k) keyBound_[k] = t2_[L - 1 - k];
-  keyBound_[L] = INFINITY;
-  lowBits_ = bitsOf(t2_[L - 1]);
-  const uint64_t range = bitsOf(t2_[0]) - lowBits_;
+  // The sort's radii, finest first, then reversed: each scale, and between it and the next
+  // coarser one S - 1 radii at the ratio's S-th roots; beyond the coarsest, radii at the
+  // coarsest ratio's S-th root up to the first at or past `outer`.
+  const size_t L = t_.size(), S = size_t(subdivisions);
+  const double step = L > 1 ? std::pow(t_[0] / t_[1], 1.0 / double(S)) : 1.0;
+  std::vector<double> up;
+  for (size_t l = L; l-- > 0;) {
+    up.push_back(t_[l]);
+    atScale_.push_back(0);
+    if (l > 0)
+      for (size_t j = 1; j < S; ++j) up.push_back(t_[l] * std::pow(t_[l - 1] / t_[l], double(j) / double(S)));
+  }
+  for (double r = t_[0] * step; step > 1 && up.back() < outer; r *= step) up.push_back(r);
+  radii_.assign(up.rbegin(), up.rend());
+  for (size_t l = 0, m = 0; l < L; ++l) {
+    while (radii_[m] != t_[l]) ++m;
+    atScale_[l] = m;
+  }
+  // Ring keys: key k in [0, M] (M radii) is the smallest k with d^2 < keyBound_[k], where
+  // keyBound_[k] = radii_[M-1-k]^2 (key 0 the finest ring) and keyBound_[M] = infinity (beyond
+  // the outermost radius). The bits of a positive double grow with its value, so a shift of
+  // bits(d^2) - bits(finest^2) indexes cells of nearly equal relative width between the finest
+  // and the outermost squared radius; each cell stores the key of its lower edge.
+  const size_t M = radii_.size();
+  keyBound_.resize(M + 1);
+  for (size_t k = 0; k < M; ++k) keyBound_[k] = radii_[M - 1 - k] * radii_[M - 1 - k];
+  keyBound_[M] = INFINITY;
+  lowBits_ = bitsOf(keyBound_[0]);
+  const uint64_t range = bitsOf(keyBound_[M - 1]) - lowBits_;
   shift_ = 0;
   while ((range >> shift_) >= 4096) ++shift_;
   keyOfCell_.resize(size_t(range >> shift_) + 1);
@@ -251,7 +270,7 @@ ScaleSweep::ScaleSweep(std::vector<double> scales) : t_(std::move(scales)) {
   keyOfCell_[0] = 0;  // cell 0 also holds every d^2 below the table (clamped): key 0
   // One step past a cell's key suffices when consecutive cells differ by at most one key and
   // the last (which also holds every d^2 beyond the coarsest scale) is within one of key L.
-  oneStep_ = keyOfCell_.back() + 1 >= L;
+  oneStep_ = keyOfCell_.back() + 1 >= M;
   for (size_t c = 0; c + 1 < keyOfCell_.size(); ++c) oneStep_ = oneStep_ && keyOfCell_[c + 1] <= keyOfCell_[c] + 1;
 }
 
@@ -287,7 +306,7 @@ template <class Normal>
 void ScaleSweep::ringSortImpl(const double* xyz, const Normal* normals, const double q[3],
                               const std::vector<spatial::Neighbor>& nb, LocalPoints& out,
                               std::vector<uint32_t>& ringEnd) const {
-  const size_t L = t_.size(), n = nb.size();
+  const size_t M = radii_.size(), n = nb.size();
   thread_local std::vector<uint32_t> key;
   key.resize(n);
   if (oneStep_) {
@@ -301,17 +320,17 @@ void ScaleSweep::ringSortImpl(const double* xyz, const Normal* normals, const do
   // increments. Ring k holds its even entries, then its odd ones. The order inside a ring is
   // therefore not the neighbours' order; no result depends on it (fixed-point sums).
   thread_local std::vector<uint32_t> even, odd;
-  even.assign(L + 1, 0);
-  odd.assign(L + 1, 0);
+  even.assign(M + 1, 0);
+  odd.assign(M + 1, 0);
   for (size_t i = 0; i + 1 < n; i += 2) ++even[key[i]], ++odd[key[i + 1]];
   if (n % 2) ++even[key[n - 1]];
-  ringEnd.resize(L);
+  ringEnd.resize(M);
   uint32_t start = 0;
-  for (size_t k = 0; k <= L; ++k) {
+  for (size_t k = 0; k <= M; ++k) {
     const uint32_t e = even[k], o = odd[k];
     even[k] = start, odd[k] = start + e;
     start += e + o;
-    if (k < L) ringEnd[L - 1 - k] = start;  // keys 0 .. k lie within t_{L-1-k}
+    if (k < M) ringEnd[M - 1 - k] = start;  // keys 0 .. k lie within radii_[M-1-k]
   }
   // The points move straight to their places: reads in the neighbours' order (the
   // candidates' order, close in memory), writes into one stream per ring.
@@ -351,13 +370,14 @@ void ScaleSweep::compute(const LocalPoints& pts, const std::vector<uint32_t>& ri
                          std::vector<GlsSample>& out) const {
   const size_t L = t_.size();
   out.assign(L, GlsSample{});
-  const double fixed = std::ldexp(1.0, fractionalBits(ringEnd[0]));
+  auto endAt = [&](size_t l) { return ringEnd[atScale_[l]]; };  // the entries within t_l
+  const double fixed = std::ldexp(1.0, fractionalBits(endAt(0)));
   // Fine to coarse: A_k(t_l) = sum over rings b >= l, each rescaled back by t_b^(2k + deg m).
   static const int deg[kMoments] = {0, 1, 1, 1, 0, 0, 0, 1, 2};  // length degree of each moment
   double A[kTerms] = {0};
   for (size_t l = L; l-- > 0;) {
     uint64_t ring[kTerms];
-    ringSums(pts, l + 1 < L ? ringEnd[l + 1] : 0, ringEnd[l], t_[l], fixed, ring);
+    ringSums(pts, l + 1 < L ? endAt(l + 1) : 0, endAt(l), t_[l], fixed, ring);
     const std::vector<double>& tp = tpow_[l];
     for (int e = 0; e < 3; ++e)
       for (int j = 0; j < kMoments; ++j)
@@ -377,7 +397,7 @@ void ScaleSweep::compute(const LocalPoints& pts, const std::vector<uint32_t>& ri
     }
     s.pn = v[7], ds.pn = dv[7];
     s.pp = v[8], ds.pp = dv[8];
-    out[l] = glsFromSums(s, ds, t, ringEnd[l]);
+    out[l] = glsFromSums(s, ds, t, endAt(l));
   }
 }
 

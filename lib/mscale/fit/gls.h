@@ -68,20 +68,27 @@ GlsSample sphereFitLocal(const LocalPoints& pts, size_t end, const double c[3], 
 /// not on tiles or threads). Rings are then combined in a fixed order in double.
 class ScaleSweep {
  public:
-  /// `scales` strictly decreasing (index 0 = coarsest, as /scales/t).
-  explicit ScaleSweep(std::vector<double> scales);
+  /// `scales` strictly decreasing (index 0 = coarsest, as /scales/t). The sort's rings are
+  /// finer than the scales: each ring between two scales is cut into `subdivisions` at
+  /// radii spaced by the same ratio, and more such radii continue beyond scales[0] up to
+  /// `outer` (the radius the caller gathers neighbours within, if larger), so that a fit of
+  /// radius r near q reads a prefix reaching little beyond r (multiscale::FitSource).
+  explicit ScaleSweep(std::vector<double> scales, double outer = 0, int subdivisions = 1);
   const std::vector<double>& scales() const { return t_; }
+  /// The radii of the sort, strictly decreasing: every scale, the subdivisions, and the radii
+  /// beyond scales[0]. ringSort's ringEnd has one entry per radius.
+  const std::vector<double>& prefixRadii() const { return radii_; }
 
   /// The neighbours nb of q (any order, any radius; d2 as the tree computed it) in q's frame,
-  /// sorted into rings: finest first, points beyond scales[0] last, so that the points
-  /// strictly within scales[l] are the first ringEnd[l]. A prefix of `out` then serves any
-  /// fit near q (multiscale::FitSource). The order inside a ring is unspecified.
+  /// sorted into rings: finest first, points beyond prefixRadii()[0] last, so that the points
+  /// strictly within prefixRadii()[m] are the first ringEnd[m]. A prefix of `out` then serves
+  /// any fit near q (multiscale::FitSource). The order inside a ring is unspecified.
   void ringSort(const double* xyz, const float* normals, const double q[3], const std::vector<spatial::Neighbor>& nb,
                 LocalPoints& out, std::vector<uint32_t>& ringEnd) const;
   /// The same with unit normals (fit::unitNormals).
   void ringSort(const double* xyz, const double* unitNormals, const double q[3],
                 const std::vector<spatial::Neighbor>& nb, LocalPoints& out, std::vector<uint32_t>& ringEnd) const;
-  /// One sample per scale from ring-sorted points.
+  /// One sample per scale from ring-sorted points (ringEnd as ringSort gives it).
   void compute(const LocalPoints& rings, const std::vector<uint32_t>& ringEnd, std::vector<GlsSample>& out) const;
   /// Neighbours of q within scales[0], in any order (indices into xyz / normals).
   void compute(const double* xyz, const float* normals, const double q[3], const std::vector<spatial::Neighbor>& nb,
@@ -89,6 +96,8 @@ class ScaleSweep {
 
  private:
   std::vector<double> t_, t2_;
+  std::vector<double> radii_;     // the sort's radii, decreasing
+  std::vector<size_t> atScale_;   // radii_[atScale_[l]] == t_[l]
   std::vector<std::vector<double>> tpow_;  // tpow_[l][e] = t_l^e, e = 0..6
   // Ring of d^2 by table lookup (see the constructor).
   uint32_t ringKey(double d2) const;

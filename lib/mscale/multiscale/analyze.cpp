@@ -19,7 +19,6 @@ void AnalyzeStage::configure(const engine::ScanSummary& s) {
   if (!(tmin > 0) || !(tmax > tmin)) throw UsageError("need 0 < --scale-min < --scale-max");
   if (p_.scales < 2 || p_.scales > 200) throw UsageError("--scales must be between 2 and 200");
   t_ = fit::logScales(tmin, tmax, p_.scales);
-  sweep_ = std::make_unique<const fit::ScaleSweep>(t_);
   // The projections may drift from their start point; fits near the drifted point must still
   // see all their neighbours: a halo of twice the coarsest scale, checked per query.
   support_ = 2 * t_[0];
@@ -36,6 +35,10 @@ void AnalyzeStage::configure(const engine::ScanSummary& s) {
   for (size_t l = 0; l < t_.size(); ++l)
     gather_[size_t(level_[l])] = std::max(gather_[size_t(level_[l])], kGatherMargin * t_[l]);
   gather_[0] = std::max(gather_[0], t_[0]);
+  // Rings finer than the scales, out to the gathered radius: a projection's fit then reads a
+  // prefix reaching a few percent beyond its radius, not up to the next scale (or, at the
+  // coarsest scale, every gathered point).
+  sweep_ = std::make_unique<const fit::ScaleSweep>(t_, gather_[0], kRingSubdivisions);
 }
 
 namespace {
@@ -142,7 +145,7 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, const engine::Tile
       block[j].query(q, nb);
       sweep.ringSort(block[j].positions().data(), blockNormals[j].data(), q, nb, local[j], ringEnd[j]);
       FitSource& s = source[j];
-      s.local = &local[j], s.ringScales = &t_, s.ringEnd = &ringEnd[j], s.gathered = gather_[j];
+      s.local = &local[j], s.ringScales = &sweep.prefixRadii(), s.ringEnd = &ringEnd[j], s.gathered = gather_[j];
       s.tree = layer.treePtr, s.xyz = layer.xyzPtr, s.unitNormals = layer.unitNormals.data();
       for (int k = 0; k < 3; ++k) s.q[k] = q[k];
     }

@@ -37,6 +37,9 @@ class AnalyzeStage final : public engine::TileStage {
   /// beta, displacement D^l (3) as float, and the status byte.
   static constexpr size_t kPerScaleBytes = 10 * 4 + 1;
   static constexpr double kGatherMargin = 1.3;
+  /// Rings of the neighbour sort per scale ring (fit::ScaleSweep): only where a projection's
+  /// fit stops reading changes with it, never a result.
+  static constexpr int kRingSubdivisions = 4;
 
  private:
   AnalyzeParams p_;

@@ -29,8 +29,8 @@ enum ProjectionFlags : uint8_t {
 };
 
 /// Where a projection's fits find their points, all in the frame of a centre q. The points
-/// within `gathered` of q are in `local`, in the ring order of ScaleSweep::compute (ringEnd[l]
-/// = entries strictly within ringScales[l]): a fit at y with radius t reads the shortest
+/// within `gathered` of q are in `local`, in the ring order of ScaleSweep::ringSort (ringEnd[m]
+/// = entries strictly within ringScales[m], its prefixRadii()): a fit at y with radius t reads the shortest
 /// prefix holding every point within |y| + t of q. A fit reaching beyond `gathered` queries
 /// `tree` instead. Both give the fit the same set of points, and the fit's fixed-point sums
 /// depend on the set only, so which one served a fit never changes a bit.
