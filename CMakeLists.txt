@@ -425,6 +425,13 @@ add_test(NAME build.module_includes
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DDEPS_FILE=${CMAKE_BINARY_DIR}/mscale_module_deps.cmake
                  -P ${CMAKE_SOURCE_DIR}/tests/check_module_includes.cmake)
 
+# The README's table of speed against the peers is the one docs/figures.csv (a `./run bench`
+# figures.csv) gives (bench/figures_table.py).
+find_program(MSCALE_PYTHON3 python3 REQUIRED)
+add_test(NAME docs.figures_table
+         COMMAND ${MSCALE_PYTHON3} ${CMAKE_SOURCE_DIR}/bench/figures_table.py ${CMAKE_SOURCE_DIR}/docs/figures.csv
+                 --check ${CMAKE_SOURCE_DIR}/README.md)
+
 # The installed package used from outside the source tree, through find_package and pkg-config
 # (tests/package/consumer.sh); the script takes this build's settings from the environment.
 list(JOIN MSCALE_MODULES " " modules_words)

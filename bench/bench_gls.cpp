@@ -69,27 +69,37 @@ void BM_GlsSweep30Scales(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
   std::vector<spatial::Neighbor> nb;
   std::vector<fit::GlsSample> out;
+  double neighbours = 0;
   for (auto _ : state)
     for (size_t i = 0; i < kQueries; ++i) {
       c.tree->radiusUnsorted(&c.xyz[3 * i * kStride], sweep.scales()[0], nb);
       sweep.compute(c.xyz.data(), c.n.data(), &c.xyz[3 * i * kStride], nb, out);
+      neighbours += double(nb.size());
       benchmark::DoNotOptimize(out.data());
     }
   state.counters["points_per_s"] = benchmark::Counter(double(kQueries), benchmark::Counter::kIsIterationInvariantRate);
+  // The cost per neighbour of the coarsest scale (query, ring sort, sums, 30 fits).
+  state.counters["neighbours_per_point"] = neighbours / double(kQueries) / double(state.iterations());
+  state.counters["neighbours_per_s"] = benchmark::Counter(neighbours, benchmark::Counter::kIsRate);
 }
 
 void BM_GlsSeparateFits30Scales(benchmark::State& state) {
   const Cloud& c = cloud();
   const auto t = scales();
   std::vector<spatial::Neighbor> nb;
+  double neighbours = 0;
   for (auto _ : state)
     for (size_t i = 0; i < kQueries; ++i)
       for (double tl : t) {  // one query and one fit (with derivatives) per scale
         c.tree->radiusUnsorted(&c.xyz[3 * i * kStride], tl, nb);
         auto g = fit::glsFit(c.xyz.data(), c.n.data(), &c.xyz[3 * i * kStride], nb, tl);
+        neighbours += double(nb.size());
         benchmark::DoNotOptimize(g.nu);
       }
   state.counters["points_per_s"] = benchmark::Counter(double(kQueries), benchmark::Counter::kIsIterationInvariantRate);
+  // Every scale's neighbours: what 30 separate fits visit.
+  state.counters["neighbours_per_point"] = neighbours / double(kQueries) / double(state.iterations());
+  state.counters["neighbours_per_s"] = benchmark::Counter(neighbours, benchmark::Counter::kIsRate);
 }
 
 double projectionRadius() { return 6 * cloud().spacing; }
