@@ -147,7 +147,7 @@ void AnalyzeStage::computeRange(const engine::TileView& tile, const engine::Tile
       FitSource& s = source[j];
       s.local = &local[j], s.ringScales = &sweep.prefixRadii(), s.ringEnd = &ringEnd[j], s.gathered = gather_[j];
       s.tree = layer.treePtr, s.xyz = layer.xyzPtr, s.unitNormals = layer.unitNormals.data();
-      for (int k = 0; k < 3; ++k) s.q[k] = q[k];
+      s.setCentre(q);
     }
     sweep.compute(local[0], ringEnd[0], gls);
     for (size_t l = 0; l < L; ++l) nu[l] = gls[l].status == fit::FitStatus::Undefined ? NAN : gls[l].nu;

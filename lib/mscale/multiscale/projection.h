@@ -43,6 +43,23 @@ struct FitSource {
   const double* xyz = nullptr;  // the tree's points and their unit normals (fit::unitNormals)
   const double* unitNormals = nullptr;
   double q[3] = {0, 0, 0};
+
+  /// The points a tree query gathered for fits beyond `gathered`: every point within `radius`
+  /// of `centre` (q's frame), more than one fit needs, so that the next iterates and the next
+  /// coarser scale, which move little, read them again instead of querying the tree. A fit
+  /// reads the points within its radius only, so a larger set never changes a bit. A cache of
+  /// one thread's projections around q: setCentre() empties it.
+  struct Beyond {
+    fit::LocalPoints points;
+    double centre[3] = {0, 0, 0};
+    double radius = -1;
+  };
+  mutable Beyond beyond;
+  /// Sets q and empties the cache of points beyond `gathered`.
+  void setCentre(const double centre[3]) {
+    for (int k = 0; k < 3; ++k) q[k] = centre[k];
+    beyond.radius = -1;
+  }
 };
 
 /// Projects x (in q's frame) onto the zero set of the oriented-sphere field of the source's
