@@ -17,6 +17,7 @@
 #include "mscale/io/scan_writer.h"
 #include "mscale/multiscale/edit.h"
 #include "mscale/multiscale/equalizer.h"
+#include "mscale/fit/gls.h"
 #include "mscale/fit/local_points.h"
 #include "mscale/multiscale/pertinent_scales.h"
 #include "mscale/multiscale/projection.h"
@@ -598,4 +599,68 @@ TEST(Projection, AcceleratedIterationReachesThePlainIterationsFixedPoint) {
   EXPECT_LT(fastCapped, plainCapped / 2 + 1) << plainCapped;
   std::printf("projection: %zu compared, worst %.3g t; at the cap: plain %zu, accelerated %zu\n", compared, worst,
               plainCapped, fastCapped);
+}
+
+TEST(Projection, EveryFitGetsTheSameBitsFromTheLocalRingsAndFromTheTree) {
+  // The decomposition's chain of projections (fine to coarse, each from the last one's
+  // result) served three ways: from a ring-sorted local set around q that holds everything,
+  // from the tree alone with its gathered points kept across iterates and scales, and from the
+  // tree with a fresh source for every scale. The fits depend on the point sets only, so the
+  // three agree bit for bit.
+  synth::ShapeParams p;
+  p.shape = "plane-waves";
+  p.points = 30000;
+  p.wavelengths = {0.05, 0.25};
+  p.amplitudes = {0.003, 0.015};
+  p.sampling = synth::Sampling::Jittered;
+  p.noise = 0.005;
+  std::vector<double> xyz;
+  std::vector<float> n;
+  for (uint64_t i = 0; i < p.points; ++i) {
+    const auto s = synth::sampleAt(p, i);
+    xyz.insert(xyz.end(), s.p, s.p + 3);
+    n.insert(n.end(), s.n, s.n + 3);
+  }
+  const auto unit = fit::unitNormals(n.data(), p.points);
+  const spatial::KdTree tree(xyz.data(), nullptr, p.points);
+  const auto scales = fit::logScales(0.008, 0.06, 12);
+  const double gathered = 1.3 * scales[0];
+  const fit::ScaleSweep sweep(scales, gathered, 4);
+  ProjectionParams params;
+  size_t compared = 0, moved = 0;
+  for (uint64_t i = 0; i < p.points; i += 97) {
+    const double* q = &xyz[3 * i];
+    if (q[0] < 0.15 || q[0] > 0.85 || q[1] < 0.15 || q[1] > 0.85) continue;
+    std::vector<spatial::Neighbor> nb;
+    tree.radiusUnsorted(q, gathered, nb);
+    fit::LocalPoints local;
+    std::vector<uint32_t> ringEnd;
+    sweep.ringSort(xyz.data(), unit.data(), q, nb, local, ringEnd);
+    FitSource rings, kept;
+    rings.local = &local, rings.ringScales = &sweep.prefixRadii(), rings.ringEnd = &ringEnd, rings.gathered = gathered;
+    for (FitSource* s : {&rings, &kept}) {
+      s->tree = &tree, s->xyz = xyz.data(), s->unitNormals = unit.data();
+      s->setCentre(q);
+    }
+    double xr[3] = {0, 0, 0}, xk[3] = {0, 0, 0}, xf[3] = {0, 0, 0};
+    for (size_t l = scales.size(); l-- > 0;) {
+      FitSource fresh = kept;
+      fresh.setCentre(q);
+      double yr[3], yk[3], yf[3];
+      const uint8_t fr = projectOntoSurface(rings, xr, scales[l], params, yr);
+      const uint8_t fk = projectOntoSurface(kept, xk, scales[l], params, yk);
+      const uint8_t ff = projectOntoSurface(fresh, xf, scales[l], params, yf);
+      ASSERT_EQ(fr, fk) << i << " " << l;
+      ASSERT_EQ(fr, ff) << i << " " << l;
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_EQ(yr[k], yk[k]) << i << " " << l;
+        ASSERT_EQ(yr[k], yf[k]) << i << " " << l;
+      }
+      moved += yr[2] != xr[2];
+      std::copy_n(yr, 3, xr), std::copy_n(yk, 3, xk), std::copy_n(yf, 3, xf);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 1500u);
+  EXPECT_GT(moved, compared / 2) << "the projections move the points";
 }
