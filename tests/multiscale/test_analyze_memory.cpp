@@ -45,16 +45,21 @@ multiscale::AnalyzeParams smallParams() {
   return p;
 }
 
+/// A jittered bumpy sphere of n points with noise, written to PATH (with its exact normals).
+void writeBumpySphere(const std::string& path, uint64_t n) {
+  synth::ShapeParams s;
+  s.shape = "bumpy-sphere";
+  s.points = n;
+  s.sampling = synth::Sampling::Jittered;
+  s.noise = 0.002;
+  synth::writeSynthetic(RunContext(), s, path);
+}
+
 }  // namespace
 
 TEST(AnalyzeMemory, EqualsTheCliBitwiseWithAndWithoutNormals) {
   const auto dir = test::tempDir("analyze-memory");
-  synth::ShapeParams s;
-  s.shape = "bumpy-sphere";
-  s.points = 4000;
-  s.sampling = synth::Sampling::Jittered;
-  s.noise = 0.002;
-  synth::writeSynthetic(RunContext(), s, dir + "/b.ply");
+  writeBumpySphere(dir + "/b.ply", 4000);
   PointSet withNormals = io::readScan(dir + "/b.ply");
   PointSet bare = withNormals;
   bare.normals.clear();
@@ -123,12 +128,7 @@ TEST(AnalyzeMemory, BadPointsAndResumeAreRefused) {
 // edit still rebuilds the input, and the store says how it was rounded.
 TEST(AnalyzeMemory, KeptBitsRoundEveryFloatFieldOfTheFullRun) {
   const auto dir = test::tempDir("analyze-memory");
-  synth::ShapeParams s;
-  s.shape = "bumpy-sphere";
-  s.points = 3000;
-  s.sampling = synth::Sampling::Jittered;
-  s.noise = 0.002;
-  synth::writeSynthetic(RunContext(), s, dir + "/b.ply");
+  writeBumpySphere(dir + "/b.ply", 3000);
   const PointSet points = io::readScan(dir + "/b.ply");
   engine::EngineOptions e;
   e.workDir = dir + "/work";

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <random>
 
 #include "mscale/app/analysis_file.h"
@@ -550,31 +551,47 @@ TEST(Edit, LocalEditsLeaveFarPointsAndMatchTheGlobalEditDeepInside) {
   EXPECT_EQ(worstJump, 1.0);
 }
 
-TEST(Projection, AcceleratedIterationReachesThePlainIterationsFixedPoint) {
-  // A noisy height field (noise 1 x spacing): the plain iteration y_{k+1} = P(y_k) is slow
-  // there. Reference: the plain iteration run to a tight tolerance with a high cap.
+namespace {
+/// A noisy height field of n points (noise about 1 x spacing), where the plain iteration
+/// y_{k+1} = P(y_k) is slow: positions, unit normals and their tree.
+struct NoisyWaves {
+  std::vector<double> xyz, unit;
+  std::unique_ptr<spatial::KdTree> tree;
+};
+NoisyWaves noisyWaves(uint64_t n) {
   synth::ShapeParams p;
   p.shape = "plane-waves";
-  p.points = 40000;
+  p.points = n;
   p.wavelengths = {0.05, 0.25};
   p.amplitudes = {0.003, 0.015};
   p.sampling = synth::Sampling::Jittered;
   p.noise = 0.005;
-  std::vector<double> xyz;
-  std::vector<float> n;
-  for (uint64_t i = 0; i < p.points; ++i) {
+  NoisyWaves w;
+  std::vector<float> normals;
+  for (uint64_t i = 0; i < n; ++i) {
     const auto s = synth::sampleAt(p, i);
-    xyz.insert(xyz.end(), s.p, s.p + 3);
-    n.insert(n.end(), s.n, s.n + 3);
+    w.xyz.insert(w.xyz.end(), s.p, s.p + 3);
+    normals.insert(normals.end(), s.n, s.n + 3);
   }
-  const auto unit = fit::unitNormals(n.data(), p.points);
-  const spatial::KdTree tree(xyz.data(), nullptr, p.points);
+  w.unit = fit::unitNormals(normals.data(), n);
+  w.tree = std::make_unique<spatial::KdTree>(w.xyz.data(), nullptr, n);
+  return w;
+}
+}  // namespace
+
+TEST(Projection, AcceleratedIterationReachesThePlainIterationsFixedPoint) {
+  // Reference: the plain iteration run to a tight tolerance with a high cap.
+  const NoisyWaves w = noisyWaves(40000);
+  const std::vector<double>& xyz = w.xyz;
+  const std::vector<double>& unit = w.unit;
+  const spatial::KdTree& tree = *w.tree;
+  const uint64_t points = xyz.size() / 3;
   ProjectionParams plain, tight, fast;
   plain.accelerate = false;
   tight.accelerate = false, tight.tolerance = 1e-9, tight.maxIterations = 500;
   size_t plainCapped = 0, fastCapped = 0, compared = 0, far = 0;
   double worst = 0;
-  for (uint64_t i = 0; i < p.points; i += 10) {
+  for (uint64_t i = 0; i < points; i += 10) {
     const double* x = &xyz[3 * i];
     if (x[0] < 0.2 || x[0] > 0.8 || x[1] < 0.2 || x[1] > 0.8) continue;
     for (double t : {0.012, 0.03}) {
@@ -607,28 +624,16 @@ TEST(Projection, EveryFitGetsTheSameBitsFromTheLocalRingsAndFromTheTree) {
   // from the tree alone with its gathered points kept across iterates and scales, and from the
   // tree with a fresh source for every scale. The fits depend on the point sets only, so the
   // three agree bit for bit.
-  synth::ShapeParams p;
-  p.shape = "plane-waves";
-  p.points = 30000;
-  p.wavelengths = {0.05, 0.25};
-  p.amplitudes = {0.003, 0.015};
-  p.sampling = synth::Sampling::Jittered;
-  p.noise = 0.005;
-  std::vector<double> xyz;
-  std::vector<float> n;
-  for (uint64_t i = 0; i < p.points; ++i) {
-    const auto s = synth::sampleAt(p, i);
-    xyz.insert(xyz.end(), s.p, s.p + 3);
-    n.insert(n.end(), s.n, s.n + 3);
-  }
-  const auto unit = fit::unitNormals(n.data(), p.points);
-  const spatial::KdTree tree(xyz.data(), nullptr, p.points);
+  const NoisyWaves w = noisyWaves(30000);
+  const std::vector<double>& xyz = w.xyz;
+  const std::vector<double>& unit = w.unit;
+  const spatial::KdTree& tree = *w.tree;
   const auto scales = fit::logScales(0.008, 0.06, 12);
   const double gathered = 1.3 * scales[0];
   const fit::ScaleSweep sweep(scales, gathered, 4);
   ProjectionParams params;
   size_t compared = 0, moved = 0;
-  for (uint64_t i = 0; i < p.points; i += 97) {
+  for (uint64_t i = 0; i < xyz.size() / 3; i += 97) {
     const double* q = &xyz[3 * i];
     if (q[0] < 0.15 || q[0] > 0.85 || q[1] < 0.15 || q[1] > 0.85) continue;
     std::vector<spatial::Neighbor> nb;
