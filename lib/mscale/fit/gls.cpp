@@ -269,7 +269,7 @@ ScaleSweep::ScaleSweep(std::vector<double> scales, double outer, int subdivision
   }
   keyOfCell_[0] = 0;  // cell 0 also holds every d^2 below the table (clamped): key 0
   // One step past a cell's key suffices when consecutive cells differ by at most one key and
-  // the last (which also holds every d^2 beyond the coarsest scale) is within one of key L.
+  // the last (which also holds every d^2 beyond the outermost radius) is within one of key M.
   oneStep_ = keyOfCell_.back() + 1 >= M;
   for (size_t c = 0; c + 1 < keyOfCell_.size(); ++c) oneStep_ = oneStep_ && keyOfCell_[c + 1] <= keyOfCell_[c] + 1;
 }
@@ -288,7 +288,7 @@ inline uint32_t ScaleSweep::ringKey(double d2) const {
 namespace {
 /// Ring keys of n squared distances when no cell of the table holds more than one ring
 /// boundary (ScaleSweep's constructor checks): one lookup and at most one step, without a
-/// branch, so the loop vectorises (gathers).
+/// branch or a loop.
 MSCALE_TARGET_CLONES
 void ringKeysOneStep(const spatial::Neighbor* nb, size_t n, uint64_t lowBits, int shift, const uint32_t* keyOfCell,
                      int64_t lastCell, const double* keyBound, uint32_t* key) {

@@ -13,9 +13,6 @@ namespace {
 /// the iterates and scales after it, which move little, find their points in it.
 constexpr double kBeyondMargin = 1.3;
 
-/// The points for a fit at y, radius t: a prefix of the ring-sorted local points when it holds
-/// every point within |y| + t of q, else the source's points gathered beyond them, queried
-/// again only when they do not hold every point within t of y.
 /// The end of the shortest prefix of ring-sorted points (ringEnd[m]: those strictly within
 /// radii[m], radii decreasing) that holds every point within r: that of the finest radius >= r,
 /// or all `size` points when r exceeds them all.
