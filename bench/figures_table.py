@@ -27,6 +27,8 @@ ROWS = [
      "PCL NormalEstimationOMP", "s", 3.0),
     ("normals, 1M points, k = 16, 2 threads: compute", "BM_MscaleNormalsPca/2/iterations:3/real_time",
      "BM_PclNormalEstimationOMP/2/iterations:3/real_time", "PCL NormalEstimationOMP", "ms", None),
+    ("normals, 1M points, whole process with MST orientation, 1 to 2 threads (mscale against itself)",
+     "normals_mscale_whole_process_mst", "normals_mscale_whole_process_mst_1thread", "1 thread", "s", 1.8),
     ("normals compute alone, 1 to 2 threads (mscale against itself; the issue's goal of 1.8x is for the whole "
      "process)", "BM_MscaleNormalsPca/2/iterations:3/real_time", "BM_MscaleNormalsPca/1/iterations:3/real_time",
      "1 thread", "ms", None),
