@@ -33,25 +33,26 @@ def main():
     mscale, scan, out, csv = sys.argv[1:5]
     bits = int(sys.argv[5]) if len(sys.argv) > 5 else 12
     os.makedirs(out, exist_ok=True)
-    stores = {}
-    seconds = {}
-    for label, extra in (("full", []), (f"bits{bits}", ["--keep-bits", bits])):
+    kept_label = f"bits{bits}"
+    stores, seconds = {}, {}
+    for label, extra in (("full", []), (kept_label, ["--keep-bits", bits])):
         stores[label] = os.path.join(out, f"store_{label}.h5")
         t = time.perf_counter()
         run(mscale, "analyze", scan, "-o", stores[label], "--threads", 2, "--quiet", *extra)
         seconds[label] = time.perf_counter() - t
-    full, kept = stores["full"], stores[f"bits{bits}"]
-    rows = []
+    full, kept = stores["full"], stores[kept_label]
     size_full, size_kept = os.path.getsize(full), os.path.getsize(kept)
     print(f"store: {size_full / 1e6:.1f} MB with every bit, {size_kept / 1e6:.1f} MB with --keep-bits {bits} "
           f"({100 * (1 - size_kept / size_full):.1f}% smaller); analyze {seconds['full']:.1f} s and "
-          f"{seconds[f'bits{bits}']:.1f} s")
-    points = len(h5py.File(full)["/points/position"])
-    rows += [(f"analyze_golfball_{points // 1000}k_wall" if points % 1000000 else f"analyze_golfball_{points // 1000000}M_wall",
-              seconds["full"], "s"),
-             (f"analyze_keep_bits{bits}_wall", seconds[f"bits{bits}"], "s"), ("store_full_MB", size_full / 1e6, "MB"), (f"store_keep_bits{bits}_MB", size_kept / 1e6, "MB"),
-             (f"store_keep_bits{bits}_saving", 100 * (1 - size_kept / size_full), "%")]
+          f"{seconds[kept_label]:.1f} s")
+    rows = []
     with h5py.File(full) as f, h5py.File(kept) as g:
+        points = len(f["/points/position"])
+        size = f"{points // 1000000}M" if points % 1000000 == 0 else f"{points // 1000}k"
+        rows += [(f"analyze_golfball_{size}_wall", seconds["full"], "s"),
+                 (f"analyze_keep_bits{bits}_wall", seconds[kept_label], "s"),
+                 ("store_full_MB", size_full / 1e6, "MB"), (f"store_keep_bits{bits}_MB", size_kept / 1e6, "MB"),
+                 (f"store_keep_bits{bits}_saving", 100 * (1 - size_kept / size_full), "%")]
         spacing = float(f["/scales/t"].attrs["spacing"])
         for name in ROUNDED:
             a, b = f[name][()].astype(np.float64), g[name][()].astype(np.float64)
@@ -68,9 +69,10 @@ def main():
     for label, path in stores.items():
         run(mscale, "scales", path, "--roi", ROI, "--json", os.path.join(out, f"scales_{label}.json"), "--quiet")
         scales[label] = json.load(open(os.path.join(out, f"scales_{label}.json")))
-    same = scales["full"]["k"] == scales[f"bits{bits}"]["k"] and scales["full"]["bands"] == scales[f"bits{bits}"]["bands"]
-    print(f"  scales of the cap: k = {scales['full']['k']} and {scales[f'bits{bits}']['k']}, bands "
-          f"{'the same' if same else 'differ: ' + str(scales['full']['bands']) + ' / ' + str(scales[f'bits{bits}']['bands'])}")
+    a, b = scales["full"], scales[kept_label]
+    same = a["k"] == b["k"] and a["bands"] == b["bands"]
+    print(f"  scales of the cap: k = {a['k']} and {b['k']}, bands "
+          f"{'the same' if same else 'differ: ' + str(a['bands']) + ' / ' + str(b['bands'])}")
     rows.append((f"keep_bits{bits}_scales_same", int(same), "bool"))
     k = scales["full"]["k"]
     gains = ",".join("0" if b == k else "2" if b == k - 1 else "1" for b in range(k + 1))
@@ -82,7 +84,7 @@ def main():
         with h5py.File(h5) as f:
             edited[label] = f["/points/position"][()]
         os.remove(ply), os.remove(h5)
-    moved = np.linalg.norm(edited["full"] - edited[f"bits{bits}"], axis=1)
+    moved = np.linalg.norm(edited["full"] - edited[kept_label], axis=1)
     print(f"  edit --gains {gains}: an edited point moves by at most {moved.max() / spacing:.3g} spacings "
           f"(median {np.median(moved) / spacing:.3g})")
     rows += [(f"keep_bits{bits}_edit_max_change", moved.max() / spacing, "spacings")]
