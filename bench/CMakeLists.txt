@@ -52,3 +52,7 @@ target_link_libraries(bench_kdtree PRIVATE mscale benchmark::benchmark flann_cpp
 find_package(Ceres REQUIRED)
 add_executable(radius_init_ceres radius_init_ceres.cpp)
 target_link_libraries(radius_init_ceres PRIVATE mscale Ceres::ceres)
+add_executable(ricci_step_convergence ricci_step_convergence.cpp)
+target_link_libraries(ricci_step_convergence PRIVATE mscale)
+add_executable(ricci_solvers ricci_solvers.cpp)
+target_link_libraries(ricci_solvers PRIVATE mscale Eigen3::Eigen)

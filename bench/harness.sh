@@ -85,6 +85,21 @@ echo "== Ricci flow of the armadillo with 7.5% noise: where its time goes"
     echo "$name,$value,$unit,bench/ricci_noisy_flow armadillo_50k.obj" >> "$CSV"
     echo "$name: $value $unit"
   done
+echo "== the same flows against the converged flow (dt / 16): curvature, response and keypoints"
+CONVERGENCE="gargoyle_10k.off:tol=1e-4:0,halve:0,extend:0"
+[ "$QUICK" = "--quick" ] || CONVERGENCE="$CONVERGENCE armadillo_50k.obj:tol=1e-4:0,extend:0"
+for c in $CONVERGENCE; do
+  m="${c%%:*}" policies="${c#*:}"
+  "$BUILD/bench/ricci_step_convergence" "$DATA/meshes/$m" 0.075 2 4 "$policies" 900 | tee "$OUT/ricci_convergence_${m%%.*}.csv" |
+    awk -F, -v mesh="${m%%.*}" -v src="bench/ricci_step_convergence $m 0.075 2 4" '
+      NR == 1 || $3 != 1 { next }
+      { run = $1 "_dt" $2; sub(/=/, "", run)
+        printf "ricci_convergence_%s_%s_seconds,%s,s,%s\n", mesh, run, $4, src
+        printf "ricci_convergence_%s_%s_k_error,%s,ratio,%s\n", mesh, run, $7, src
+        printf "ricci_convergence_%s_%s_keypoints_same,%s,ratio,%s\n", mesh, run, $10, src
+        printf "ricci_convergence_%s_%s_keypoints_near,%s,ratio,%s\n", mesh, run, $11, src }' |
+    tee -a "$CSV" | cut -d, -f1-3
+done
 
 N=20000000
 [ "$QUICK" = "--quick" ] && N=2000000

@@ -35,6 +35,9 @@ CommandLine igssCommandLine() {
       .value("partitions", "P", "partitioned parallel flow over P METIS parts (1: sequential solver)",
              std::to_string(d.flow.partitions))
       .value("scheme", "NAME", "implicit (linearly implicit Euler) or explicit (Algorithm 1 as printed)", d.schemeName())
+      .value("step-tolerance", "E",
+             "local error of a flow step in u = ln radius; longer steps are shortened (0: every step of --dt)",
+             shortestNumber(d.flow.stepTolerance))
       .value("min-t", "T", "keypoints below this flow time are noise (seed 000 §4.2)", shortestNumber(d.keypoints.minT))
       .value("min-response", "R", "keypoints with |t Laplacian(K)| at or below R are dropped (feature strength, §3.2)",
              shortestNumber(d.keypoints.minResponse))
@@ -65,6 +68,7 @@ int cmdIgss(int argc, char** argv) {
   if (threads < 0) throw UsageError("--threads must be >= 0");
   if (o.given("dt")) opt.flow.dt = o.getDouble("dt");
   if (o.given("scheme")) opt.flow.scheme = igss::IgssOptions::parseScheme(o.get("scheme"));
+  if (o.given("step-tolerance")) opt.flow.stepTolerance = o.getDouble("step-tolerance");
   if (o.given("min-t")) opt.keypoints.minT = o.getDouble("min-t");
   if (o.given("min-response")) opt.keypoints.minResponse = o.getDouble("min-response");
   opt.validate();
@@ -87,8 +91,8 @@ int cmdIgss(int argc, char** argv) {
     std::printf("igss: %zu vertices, %zu faces, %zu saved scales (t %.4g .. %.4g), flow %.2f s (%.3f s per step)\n",
                 mesh.size(), mesh.faces.size(), s.t.size(), s.t.front(), s.t.back(), s.seconds,
                 s.seconds / double(opt.flow.steps));
-    std::printf("  radii: %s; step halvings %zu; faces on the degenerate-angle extension at the end: %zu\n",
-                s.initialisation.c_str(), s.halvings, s.degenerateFaces);
+    std::printf("  radii: %s; flow steps %zu (%zu retried shorter); faces on the degenerate-angle extension at the end: %zu\n",
+                s.initialisation.c_str(), s.stepsTaken, s.halvings, s.degenerateFaces);
     std::printf("  %zu keypoints; saliency > 0 on %zu vertices\n", run.keypoints.size(),
                 size_t(std::count_if(run.saliency.begin(), run.saliency.end(), [](double x) { return x > 0; })));
   }

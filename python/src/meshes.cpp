@@ -67,13 +67,15 @@ py::dict curvature(const py::object& vertices, const py::object& faces, const py
 }
 
 py::dict igss(const py::object& vertices, const py::object& faces, size_t steps, double dt, size_t saveEvery,
-              size_t partitions, const std::string& scheme, double minT, double minResponse, unsigned threads,
+              size_t partitions, const std::string& scheme, double stepTolerance, double minT, double minResponse,
+              unsigned threads,
               const py::object& progress) {
   if (faces.is_none()) throw py::value_error("igss needs faces: the scale space is of a triangle mesh");
   const PointSet mesh = meshOf(vertices, faces, py::none());
   igss::IgssOptions opt;
   opt.flow.steps = steps, opt.flow.dt = dt, opt.flow.saveEvery = saveEvery, opt.flow.partitions = partitions;
   opt.flow.scheme = igss::IgssOptions::parseScheme(scheme);
+  opt.flow.stepTolerance = stepTolerance;
   opt.keypoints.minT = minT, opt.keypoints.minResponse = minResponse;
   opt.validate();  // the CLI's checks and messages
   igss::IgssRun run;
@@ -145,7 +147,7 @@ Eq. 20, e.g. igss(...).saliency). Returns (vertices (V', 3) float64, faces (F', 
   m.def("_curvature", &curvature, py::arg("vertices"), py::arg("faces"), py::arg("normals"), py::arg("radii"),
         py::arg("absolute"), py::arg("voxels_per_radius"), py::arg("threads"), py::arg("progress"));
   m.def("_igss", &igss, py::arg("vertices"), py::arg("faces"), py::arg("steps"), py::arg("dt"), py::arg("save_every"),
-        py::arg("partitions"), py::arg("scheme"), py::arg("min_t"), py::arg("min_response"), py::arg("threads"),
+        py::arg("partitions"), py::arg("scheme"), py::arg("step_tolerance"), py::arg("min_t"), py::arg("min_response"), py::arg("threads"),
         py::arg("progress"));
 }
 

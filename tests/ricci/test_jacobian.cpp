@@ -175,7 +175,8 @@ TEST(PartitionedFlow, EqualsTheSequentialFlowAndDoesNotDependOnThreads) {
     for (int s = 0; s < 10; ++s) EXPECT_GT(f.step(0.02).dt, 0.0);
     return f.u();
   };
-  const auto sequential = run(1, 1), four = run(4, 2), fourOneThread = run(4, 1);
+  const auto sequential = run(1, 1), four = run(4, 2), fourOneThread = run(4, 1), sequentialTwoThreads = run(1, 2);
+  EXPECT_EQ(sequential, sequentialTwoThreads);  // bitwise: CG sums its dot products by fixed blocks
   double worst = 0;
   for (size_t v = 0; v < sequential.size(); ++v) worst = std::max(worst, std::fabs(sequential[v] - four[v]));
   // Both solve each step's system to a relative residual of 1e-12; measured 2026-12-12: 2e-13.

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 
 #include "mscale/io/scan_reader.h"
 #include "mscale/mesh/embedding.h"
@@ -103,14 +104,18 @@ TEST(CirclePacking, BoundedLeastSquaresIsTheUnboundedSolutionWhenNoBoundIsActive
 
 TEST(RicciFlow, GaussBonnetHoldsAndBoundaryRadiiStayFixedOnTheFaceMesh) {
   // The face scan has a boundary sliver (margin 0.6% of its perimeter) that the flow collapses
-  // at t = 0.0616 whatever the step (measured 2026-12-12): the step control halves, then takes
-  // the step on the degenerate-angle extension. Gauss-Bonnet must hold throughout.
+  // at t = 0.0616 whatever the step (measured 2026-12-12). Degeneration::HalveFirst halves, then
+  // takes the step on the degenerate-angle extension; Extend takes it there at once, with no
+  // halving. Gauss-Bonnet must hold throughout.
   MSCALE_REQUIRE_DATA(path, "faces/neutral.ply");
   const PointSet p = io::readScan(path);
   const SurfaceMesh m(p.size(), p.faces, path);
   const auto metric = initialMetric(m, mesh::edgeLengths(m, p.positions));
-  for (TimeScheme scheme : {TimeScheme::LinearlyImplicit, TimeScheme::Explicit}) {
+  for (auto [scheme, degeneration] : {std::pair{TimeScheme::LinearlyImplicit, Degeneration::HalveFirst},
+                                      std::pair{TimeScheme::LinearlyImplicit, Degeneration::Extend},
+                                      std::pair{TimeScheme::Explicit, Degeneration::HalveFirst}}) {
     RicciFlow flow(m, metric, scheme);
+    flow.setDegeneration(degeneration);
     size_t degenerate = 0;
     while (flow.time() < 0.3) {
       const StepReport r = flow.step(0.05);
@@ -120,7 +125,11 @@ TEST(RicciFlow, GaussBonnetHoldsAndBoundaryRadiiStayFixedOnTheFaceMesh) {
     }
     for (size_t v = 0; v < m.vertexCount(); ++v)  // boundary radii stay fixed (adiabatic boundary)
       if (m.isBoundaryVertex(v)) { ASSERT_EQ(flow.u()[v], std::log(metric.gamma[v])) << v; }
-    EXPECT_GT(flow.halvings(), 0u);
+    if (degeneration == Degeneration::HalveFirst) {
+      EXPECT_GT(flow.halvings(), 0u);
+    } else {
+      EXPECT_EQ(flow.halvings(), 0u);
+    }
     EXPECT_GE(degenerate, 1u);
     // The flow diffuses curvature: its largest magnitude on the interior falls.
     double k0 = 0, k1 = 0;
@@ -187,4 +196,89 @@ TEST(RicciFlow, NewtonReachesTheTargetOfAClosedMeshInFewSteps) {
   EXPECT_LT(flow.targetGap(), 1e-9) << steps;
   EXPECT_LE(steps, 20u);  // quadratic convergence from a convex energy's nearby start
   EXPECT_NEAR(sum(flow.curvature()), 4 * M_PI, 1e-9);
+}
+
+namespace {
+/// The flow from `metric` to time `end` in steps asked as `mscale igss` asks them (each aims at
+/// the next multiple of dt; a step the control shortens is made up by the next ones), with the
+/// local error estimate of every step taken.
+struct Flowed {
+  std::vector<double> u;
+  size_t steps = 0, halvings = 0, degenerate = 0;
+  std::vector<double> localErrors;
+};
+Flowed flowTo(const SurfaceMesh& m, const CirclePackingMetric& metric, double dt, double end, Degeneration d, double tol) {
+  RicciFlow flow(m, metric);
+  flow.setDegeneration(d);
+  flow.setLocalErrorTolerance(tol);
+  Flowed out;
+  const size_t n = size_t(std::llround(end / dt));
+  for (size_t k = 1; k <= n; ++k)
+    while (flow.time() < double(k) * dt * (1 - 1e-12)) {
+      const StepReport r = flow.step(double(k) * dt - flow.time());
+      EXPECT_GT(r.dt, 0.0);
+      if (r.dt == 0) return out;
+      ++out.steps, out.halvings += r.halvings, out.localErrors.push_back(r.localError);
+      out.degenerate = std::max(out.degenerate, r.degenerateFaces);
+    }
+  out.u = flow.u();
+  return out;
+}
+double largestGap(const std::vector<double>& a, const std::vector<double>& b) {
+  double g = 0;
+  for (size_t i = 0; i < a.size(); ++i) g = std::max(g, std::fabs(a[i] - b[i]));
+  return g;
+}
+/// bumpySphere(3) with every vertex moved radially by uniform noise of +-`level`.
+SurfaceMesh noisySphere(double level, std::vector<double>& lengths) {
+  std::vector<double> xyz;
+  std::vector<Triangle> f;
+  bumpySphere(3, 0.25, xyz, f);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(-level, level);
+  for (size_t v = 0; v < xyz.size() / 3; ++v) {
+    const double s = 1 + U(rng);
+    for (int k = 0; k < 3; ++k) xyz[3 * v + size_t(k)] *= s;
+  }
+  SurfaceMesh m(xyz.size() / 3, f, "noisy sphere");
+  lengths = mesh::edgeLengths(m, xyz);
+  return m;
+}
+}  // namespace
+
+TEST(RicciFlow, FixedStepsApproachTheFineFlowAtFirstOrder) {
+  // The reference for the step control below: linearly implicit Euler is a first-order
+  // method, so halving dt halves the distance to the converged flow (here a flow of 3,200
+  // steps). The noisy sphere is closed: its target is the uniform-curvature metric.
+  std::vector<double> l;
+  const SurfaceMesh m = noisySphere(0.2, l);
+  const auto metric = initialMetric(m, l);
+  const Flowed fine = flowTo(m, metric, 0.01 / 64, 0.5, Degeneration::Extend, 0);
+  double previous = 0;
+  for (double dt : {0.05, 0.025, 0.0125}) {
+    const double gap = largestGap(flowTo(m, metric, dt, 0.5, Degeneration::Extend, 0).u, fine.u);
+    if (previous > 0) {
+      EXPECT_GT(previous / gap, 1.6) << dt;
+      EXPECT_LT(previous / gap, 2.4) << dt;
+    }
+    previous = gap;
+  }
+}
+
+TEST(RicciFlow, LocalErrorControlKeepsEveryStepWithinItsToleranceAndComesCloserToTheFineFlow) {
+  std::vector<double> l;
+  const SurfaceMesh m = noisySphere(0.2, l);
+  const auto metric = initialMetric(m, l);
+  const Flowed fine = flowTo(m, metric, 0.01 / 64, 0.5, Degeneration::Extend, 0);
+  const Flowed fixed = flowTo(m, metric, 0.01, 0.5, Degeneration::Extend, 0);
+  const double tol = 1e-4;
+  const Flowed controlled = flowTo(m, metric, 0.01, 0.5, Degeneration::Extend, tol);
+  for (double e : controlled.localErrors) ASSERT_LE(e, tol);
+  EXPECT_GT(controlled.steps, fixed.steps);  // the early, fast part of the flow took shorter steps
+  const double gapFixed = largestGap(fixed.u, fine.u), gapControlled = largestGap(controlled.u, fine.u);
+  std::printf("noisy sphere to t = 0.5: %zu steps of 0.01 are %.3e from the fine flow; %zu controlled steps (tol %g) %.3e\n",
+              fixed.steps, gapFixed, controlled.steps, tol, gapControlled);
+  EXPECT_LT(gapControlled, 0.6 * gapFixed);
+  // Without the control the steps are those asked for.
+  for (double e : fixed.localErrors) EXPECT_EQ(e, 0.0);
 }

@@ -45,6 +45,7 @@ void writeIgssStore(const std::string& path, const io::StoreInfo& info, const Po
   w.setStringAttribute(io::layout::kFlowCurvature.path, "initial_radii", s.initialisation);
   w.setIntAttribute(io::layout::kFlowCurvature.path, "partitions", int64_t(run.partitions));
   w.setIntAttribute(io::layout::kFlowCurvature.path, "step_halvings", int64_t(s.halvings));
+  w.setIntAttribute(io::layout::kFlowCurvature.path, "flow_steps", int64_t(s.stepsTaken));
   w.setIntAttribute(io::layout::kFlowCurvature.path, "degenerate_faces", int64_t(s.degenerateFaces));
   w.commit();
 }

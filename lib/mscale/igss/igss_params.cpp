@@ -5,7 +5,7 @@
 
 namespace mscale::igss {
 
-const char* IgssOptions::configKeys() { return "steps,dt,save_every,partitions,scheme,min_t,min_response"; }
+const char* IgssOptions::configKeys() { return "steps,dt,save_every,partitions,scheme,step_tolerance,min_t,min_response"; }
 
 Config IgssOptions::loadConfig(const std::string& path) { return Config::load(path, kTable, configKeys()); }
 
@@ -29,6 +29,7 @@ IgssOptions IgssOptions::fromConfig(const Config& c) {
     o.flow.partitions = size_t(wholeNumberIn(*v, 1, 1024, "--partitions must be in [1, 1024]"));
   if (auto v = c.number("dt")) o.flow.dt = *v;
   if (auto v = c.text("scheme")) o.flow.scheme = parseScheme(*v);
+  if (auto v = c.number("step_tolerance")) o.flow.stepTolerance = *v;
   if (auto v = c.number("min_t")) o.keypoints.minT = *v;
   if (auto v = c.number("min_response")) o.keypoints.minResponse = *v;
   return o;
@@ -41,6 +42,8 @@ void IgssOptions::validate() const {
     throw UsageError("--steps / --save-every must be >= 2: keypoints need a saved scale on either side");
   if (!(flow.dt > 0) || !(flow.dt < 10)) throw UsageError("--dt must be in (0, 10)");
   if (flow.partitions < 1 || flow.partitions > 1024) throw UsageError("--partitions must be in [1, 1024]");
+  if (!(flow.stepTolerance >= 0) || !(flow.stepTolerance < 1))
+    throw UsageError("--step-tolerance must be in [0, 1) (0: every step of --dt)");
   if (!(keypoints.minT >= 0)) throw UsageError("--min-t must be >= 0");
   if (!(keypoints.minResponse >= 0)) throw UsageError("--min-response must be >= 0");
 }
@@ -49,13 +52,14 @@ std::string IgssOptions::toToml() const {
   // exactNumber, not std::to_string: "%f" would echo dt = 1e-7 as 0.000000.
   return "[igss]\nsteps = " + std::to_string(flow.steps) + "\ndt = " + exactNumber(flow.dt) + "\nsave_every = " +
          std::to_string(flow.saveEvery) + "\npartitions = " + std::to_string(flow.partitions) + "\nscheme = \"" +
-         schemeName() + "\"\nmin_t = " + exactNumber(keypoints.minT) + "\nmin_response = " +
+         schemeName() + "\"\nstep_tolerance = " + exactNumber(flow.stepTolerance) + "\nmin_t = " + exactNumber(keypoints.minT) + "\nmin_response = " +
          exactNumber(keypoints.minResponse) + "\n";
 }
 
 bool IgssOptions::operator==(const IgssOptions& o) const {
   return flow.steps == o.flow.steps && flow.dt == o.flow.dt && flow.saveEvery == o.flow.saveEvery &&
-         flow.scheme == o.flow.scheme && flow.partitions == o.flow.partitions && keypoints.minT == o.keypoints.minT &&
+         flow.scheme == o.flow.scheme && flow.partitions == o.flow.partitions &&
+         flow.stepTolerance == o.flow.stepTolerance && keypoints.minT == o.keypoints.minT &&
          keypoints.minResponse == o.keypoints.minResponse;
 }
 

@@ -30,6 +30,8 @@ ScaleSpace buildScaleSpace(const mesh::SurfaceMesh& mesh, const std::vector<doub
   ricci::CirclePackingMetric metric = ricci::initialMetric(mesh, lengths);
   s.initialisation = metric.initialisation;
   ricci::RicciFlow flow(mesh, std::move(metric), o.scheme);
+  flow.setDegeneration(o.degeneration);
+  flow.setLocalErrorTolerance(o.stepTolerance);
   std::unique_ptr<ricci::PartitionedSolver> partitioned;
   if (o.partitions > 1) {
     partitioned = std::make_unique<ricci::PartitionedSolver>(mesh, o.partitions);
@@ -55,6 +57,7 @@ ScaleSpace buildScaleSpace(const mesh::SurfaceMesh& mesh, const std::vector<doub
     while (flow.time() < goal * (1 - 1e-12)) {
       const ricci::StepReport r = flow.step(goal - flow.time());
       if (r.dt == 0) throw std::runtime_error("Ricci flow: no valid step at t = " + std::to_string(flow.time()));
+      ++s.stepsTaken;
       s.halvings += r.halvings;
       s.degenerateFaces = r.degenerateFaces;
     }

@@ -18,6 +18,10 @@ struct ScaleSpaceOptions {
   size_t saveEvery = 5;    // save every S-th step; step 0 (the input) is always saved
   ricci::TimeScheme scheme = ricci::TimeScheme::LinearlyImplicit;
   size_t partitions = 1;   // > 1: the partitioned flow (ricci/partitioned_flow.h)
+  /// The flow's local error tolerance (ricci::RicciFlow::setLocalErrorTolerance): steps of dt
+  /// are shortened where the estimate passes it. 0: every step is dt (the round-2 flow).
+  double stepTolerance = 1e-4;
+  ricci::Degeneration degeneration = ricci::Degeneration::Extend;
 };
 
 struct ScaleSpace {
@@ -25,6 +29,7 @@ struct ScaleSpace {
   std::vector<std::vector<double>> curvature;  // [step][vertex]: K_i (Eq. 5)
   std::vector<std::vector<double>> response;   // [step][vertex]: t * Delta K (Eq. 13 to 15)
   double meanVertexArea = 0;  // mean mixed area of the input metric (radius normalisation)
+  size_t stepsTaken = 0;  // the flow's steps, with those the step control shortened
   size_t halvings = 0, degenerateFaces = 0;
   std::string initialisation;  // of the circle-packing radii (CirclePackingMetric)
   double seconds = 0;  // flow time in seconds, for reports

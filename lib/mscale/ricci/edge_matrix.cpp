@@ -1,6 +1,7 @@
 #include "mscale/ricci/edge_matrix.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <tbb/parallel_for.h>
@@ -46,50 +47,94 @@ void EdgeMatrix::apply(const std::vector<double>& x, std::vector<double>& y) con
   for (size_t v = 0; v < x.size(); ++v) y[v] = row(v, x);
 }
 
+namespace {
+
+/// Rows in blocks of a fixed size: every parallel loop below sums a block in row order and the
+/// blocks in block order, so the dot products, and so the iterates, do not depend on the
+/// thread count.
+constexpr size_t kBlock = 2048;
+
+/// The sums over rows of perRow(v) (an array of N terms per row), by blocks.
+template <size_t N, class PerRow>
+std::array<double, N> blockedSums(size_t n, std::vector<std::array<double, N>>& partial, const PerRow& perRow) {
+  const size_t blocks = (n + kBlock - 1) / kBlock;
+  partial.assign(blocks, std::array<double, N>{});
+  tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+    std::array<double, N> s{};
+    for (size_t v = b * kBlock, end = std::min(n, v + kBlock); v < end; ++v) {
+      const std::array<double, N> t = perRow(v);
+      for (size_t i = 0; i < N; ++i) s[i] += t[i];
+    }
+    partial[b] = s;
+  });
+  std::array<double, N> s{};
+  for (const auto& t : partial)
+    for (size_t i = 0; i < N; ++i) s[i] += t[i];
+  return s;
+}
+
+}  // namespace
+
 SolveReport solveConjugateGradient(const EdgeMatrix& A, const std::vector<uint8_t>& free,
                                    const std::vector<double>& b, std::vector<double>& x, double tol,
                                    size_t maxIterations) {
   const size_t V = b.size();
   SolveReport rep;
-  std::vector<double> r(V, 0.0), z(V, 0.0), p(V, 0.0), q(V, 0.0);
   for (size_t v = 0; v < V; ++v)
     if (!free[v]) x[v] = 0;
-  auto applyFree = [&](const std::vector<double>& in, std::vector<double>& out) {
-    for (size_t v = 0; v < V; ++v) out[v] = free[v] ? A.row(v, in) : 0.0;
+  // The entries in adjacency order, gathered once for the iterations to read in a row; an
+  // entry in a non-free column is 0 (x and p are 0 there, so it would add nothing anyway).
+  const EdgeMatrix::Adjacency& adj = A.adjacency();
+  std::vector<double> value(adj.col.size());
+  tbb::parallel_for(size_t(0), V, [&](size_t v) {
+    for (uint32_t k = adj.start[v]; k < adj.start[v + 1]; ++k) value[k] = free[adj.col[k]] ? A.offDiagonal[adj.edge[k]] : 0.0;
+  });
+  auto row = [&](size_t v, const std::vector<double>& in) {
+    double y = A.diagonal[v] * in[v];
+    for (uint32_t k = adj.start[v]; k < adj.start[v + 1]; ++k) y += value[k] * in[adj.col[k]];
+    return y;
   };
-  applyFree(x, q);
-  double bb = 0;
+  // Jacobi preconditioner; a row without a positive diagonal is left as it is.
+  std::vector<double> inverse(V, 0.0);
   for (size_t v = 0; v < V; ++v)
-    if (free[v]) r[v] = b[v] - q[v], bb += b[v] * b[v];
+    if (free[v]) inverse[v] = A.diagonal[v] > 0 ? 1 / A.diagonal[v] : 1.0;
+  std::vector<double> r(V, 0.0), z(V, 0.0), p(V, 0.0), q(V, 0.0);
+  std::vector<std::array<double, 1>> partial1;
+  std::vector<std::array<double, 2>> partial2;
+  const double bb = blockedSums<1>(V, partial1, [&](size_t v) -> std::array<double, 1> {
+    if (!free[v]) return {0.0};
+    r[v] = b[v] - row(v, x);
+    return {b[v] * b[v]};
+  })[0];
   if (bb == 0) {
     for (double& xv : x) xv = 0;
     rep.converged = true;
     return rep;
   }
-  auto precondition = [&] {
-    double rz = 0;
-    for (size_t v = 0; v < V; ++v) {
-      z[v] = free[v] ? (A.diagonal[v] > 0 ? r[v] / A.diagonal[v] : r[v]) : 0.0;
-      rz += r[v] * z[v];
-    }
-    return rz;
-  };
-  double rz = precondition(), rr = 0;
-  for (size_t v = 0; v < V; ++v) rr += r[v] * r[v];
-  p = z;
+  auto [rz, rr] = blockedSums<2>(V, partial2, [&](size_t v) -> std::array<double, 2> {
+    z[v] = inverse[v] * r[v];
+    p[v] = z[v];
+    return {r[v] * z[v], r[v] * r[v]};
+  });
   const double stop = tol * tol * bb;
   while (rr > stop && rep.iterations < maxIterations) {
-    applyFree(p, q);
-    double pq = 0;
-    for (size_t v = 0; v < V; ++v) pq += p[v] * q[v];
+    const double pq = blockedSums<1>(V, partial1, [&](size_t v) -> std::array<double, 1> {
+      q[v] = free[v] ? row(v, p) : 0.0;
+      return {p[v] * q[v]};
+    })[0];
     if (!(pq > 0)) break;
     const double alpha = rz / pq;
-    rr = 0;
-    for (size_t v = 0; v < V; ++v) x[v] += alpha * p[v], r[v] -= alpha * q[v], rr += r[v] * r[v];
+    // One pass: x, r and z move, and r.z and r.r are summed.
+    const auto [rzNew, rrNew] = blockedSums<2>(V, partial2, [&](size_t v) -> std::array<double, 2> {
+      x[v] += alpha * p[v], r[v] -= alpha * q[v], z[v] = inverse[v] * r[v];
+      return {r[v] * z[v], r[v] * r[v]};
+    });
     ++rep.iterations;
-    const double rzNew = precondition();
-    for (size_t v = 0; v < V; ++v) p[v] = z[v] + (rzNew / rz) * p[v];
-    rz = rzNew;
+    const double beta = rzNew / rz;
+    tbb::parallel_for(size_t(0), (V + kBlock - 1) / kBlock, [&](size_t blk) {
+      for (size_t v = blk * kBlock, end = std::min(V, v + kBlock); v < end; ++v) p[v] = z[v] + beta * p[v];
+    });
+    rz = rzNew, rr = rrNew;
   }
   rep.relativeResidual = std::sqrt(rr / bb);
   rep.converged = rr <= stop;

@@ -26,14 +26,15 @@ class EdgeMatrix {
   /// Row v of A times x.
   double row(size_t v, const std::vector<double>& x) const;
   const mesh::SurfaceMesh& mesh() const { return *mesh_; }
-
- private:
-  const mesh::SurfaceMesh* mesh_;
-  // Vertex adjacency (CSR): neighbours of v are col[start[v] .. start[v+1]) through edge[];
-  // shared by the matrices of one mesh.
+  /// Vertex adjacency (CSR): the neighbours of v are col[start[v] .. start[v+1]), joined by the
+  /// edges edge[...]; shared by the matrices of one mesh.
   struct Adjacency {
     std::vector<uint32_t> start, col, edge;
   };
+  const Adjacency& adjacency() const { return *adj_; }
+
+ private:
+  const mesh::SurfaceMesh* mesh_;
   std::shared_ptr<const Adjacency> adj_;
 };
 
@@ -46,8 +47,9 @@ struct SolveReport {
 /// Solves A_FF x_F = b_F on the vertices with free[v] != 0 (x = 0 elsewhere, as if those rows
 /// were Dirichlet rows) by Jacobi-preconditioned CG, stopping when |r| <= tol |b|. `x` holds
 /// the start on entry. A must be positive semi-definite on the free set and b consistent with
-/// its kernel; a non-positive curvature p.Ap stops the solve (converged = false). Dot
-/// products are summed in vertex order: the result is deterministic.
+/// its kernel; a non-positive curvature p.Ap stops the solve (converged = false). Rows run in
+/// parallel, and dot products are summed in blocks of rows in a fixed order: the result does
+/// not depend on the thread count.
 SolveReport solveConjugateGradient(const EdgeMatrix& A, const std::vector<uint8_t>& free,
                                    const std::vector<double>& b, std::vector<double>& x, double tol,
                                    size_t maxIterations);

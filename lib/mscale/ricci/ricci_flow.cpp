@@ -42,24 +42,39 @@ RicciFlow::RicciFlow(const mesh::SurfaceMesh& mesh, CirclePackingMetric metric, 
   }
 }
 
-bool RicciFlow::tryMetric(std::vector<double>& u, bool allowNewDegenerate) {
-  std::vector<double> l = metric_.lengths(*mesh_, u);
-  for (double x : l)
-    if (!(x > 0 && std::isfinite(x))) return false;
-  std::vector<uint8_t> degenerate(mesh_->faceCount());
-  tbb::parallel_for(size_t(0), degenerate.size(), [&](size_t f) {
+std::unique_ptr<RicciFlow::Metric> RicciFlow::evaluate(std::vector<double> u, bool allowNewDegenerate) const {
+  auto next = std::make_unique<Metric>();
+  next->l = metric_.lengths(*mesh_, u);
+  for (double x : next->l)
+    if (!(x > 0 && std::isfinite(x))) return nullptr;
+  const std::vector<double>& l = next->l;
+  next->degenerate.resize(mesh_->faceCount());
+  tbb::parallel_for(size_t(0), next->degenerate.size(), [&](size_t f) {
     const double a = l[mesh_->faceEdge(f, 0)], b = l[mesh_->faceEdge(f, 1)], c = l[mesh_->faceEdge(f, 2)];
-    degenerate[f] = !(a < b + c && b < a + c && c < a + b);
+    next->degenerate[f] = !(a < b + c && b < a + c && c < a + b);
   });
   if (!allowNewDegenerate)
-    for (size_t f = 0; f < degenerate.size(); ++f)
-      if (degenerate[f] && !degenerate_[f]) return false;
-  u_.swap(u);
-  l_.swap(l);
-  degenerate_.swap(degenerate);
-  geo_ = std::make_unique<mesh::IntrinsicGeometry>(*mesh_, l_, mesh::IntrinsicGeometry::Degenerate::Extend);
-  K_.resize(mesh_->vertexCount());
-  tbb::parallel_for(size_t(0), K_.size(), [&](size_t v) { K_[v] = geo_->angleDeficit(v); });
+    for (size_t f = 0; f < next->degenerate.size(); ++f)
+      if (next->degenerate[f] && !degenerate_[f]) return nullptr;
+  next->u = std::move(u);
+  next->geo = std::make_unique<mesh::IntrinsicGeometry>(*mesh_, next->l, mesh::IntrinsicGeometry::Degenerate::Extend);
+  next->K.resize(mesh_->vertexCount());
+  tbb::parallel_for(size_t(0), next->K.size(), [&](size_t v) { next->K[v] = next->geo->angleDeficit(v); });
+  return next;
+}
+
+void RicciFlow::commit(Metric&& next) {
+  u_ = std::move(next.u);
+  l_ = std::move(next.l);
+  K_ = std::move(next.K);
+  degenerate_ = std::move(next.degenerate);
+  geo_ = std::move(next.geo);
+}
+
+bool RicciFlow::tryMetric(std::vector<double>& u, bool allowNewDegenerate) {
+  std::unique_ptr<Metric> next = evaluate(u, allowNewDegenerate);
+  if (!next) return false;
+  commit(std::move(*next));
   return true;
 }
 
@@ -81,6 +96,12 @@ EdgeMatrix RicciFlow::jacobian() const {
 StepReport RicciFlow::step(double dt) {
   const size_t V = u_.size();
   StepReport rep;
+  const bool controlled = tolerance_ > 0;
+  // A step the caller cut short (to land on a saved time) says nothing about the next one's
+  // length: it keeps the suggestion it started from.
+  bool cutByCaller = controlled && dt < suggested_;
+  if (controlled) dt = std::min(dt, suggested_);
+  const double shortest = dt * std::ldexp(1.0, -40);
   std::vector<double> rhs(V, 0.0), du(V, 0.0), u(V);
   for (size_t v = 0; v < V; ++v)
     if (free_[v]) rhs[v] = target_[v] - K_[v];
@@ -89,7 +110,8 @@ StepReport RicciFlow::step(double dt) {
     L = std::make_unique<EdgeMatrix>(jacobian());
     system = std::make_unique<EdgeMatrix>(*L);
   }
-  for (; rep.halvings <= 40; ++rep.halvings, ++halvings_, dt /= 2) {
+  const size_t halvingsBeforeExtension = degeneration_ == Degeneration::Extend ? 0 : kDegenerateHalvings;
+  for (double shorter = 0.5; rep.halvings <= 40; ++rep.halvings, ++halvings_, dt *= shorter, shorter = 0.5) {
     for (size_t v = 0; v < V; ++v) du[v] = dt * rhs[v];
     if (system) {
       // (I + dt L) du = dt rhs, divided by dt: (I / dt + L) du = rhs. Start: the explicit step.
@@ -102,7 +124,27 @@ StepReport RicciFlow::step(double dt) {
       if (!s.converged && !(s.relativeResidual <= kAcceptedResidual)) continue;
     }
     for (size_t v = 0; v < V; ++v) u[v] = u_[v] + du[v];
-    if (!tryMetric(u, rep.halvings >= kDegenerateHalvings)) continue;
+    std::unique_ptr<Metric> next = evaluate(u, rep.halvings >= halvingsBeforeExtension);
+    if (!next) continue;
+    if (controlled) {
+      // The local error of an Euler step is dt^2/2 |u''| ~ dt/2 |f(u_n+1) - f(u_n)| with
+      // f = K_hat - K: the gap between this step and the trapezoidal step from the same
+      // slopes (the embedded pair of Heun's method; Hairer, Norsett, Wanner I, II.4). An
+      // error e ~ dt^2 suggests the step dt sqrt(tol / e), with a safety factor of 0.9.
+      double e = 0;
+      for (size_t v = 0; v < V; ++v)
+        if (free_[v]) e = std::max(e, std::fabs(next->K[v] - K_[v]));
+      e *= 0.5 * dt;
+      const double ratio = e > 0 ? 0.9 * std::sqrt(tolerance_ / e) : 2.0;
+      rep.localError = e;
+      if (e > tolerance_ && dt > shortest) {
+        shorter = std::clamp(ratio, 0.1, 0.5);
+        cutByCaller = false;
+        continue;
+      }
+      if (!cutByCaller) suggested_ = dt * std::clamp(ratio, 0.5, 2.0);
+    }
+    commit(std::move(*next));
     t_ += dt;
     rep.dt = dt;
     rep.degenerateFaces = degenerateCount();

@@ -2,6 +2,7 @@
 // u_i = ln gamma_i, du_i/dt = K_hat_i - K_i on interior vertices, boundary radii fixed (the
 // seed's adiabatic boundary). Intrinsic: it sees edge lengths only.
 #pragma once
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -22,11 +23,27 @@ enum class TimeScheme {
   LinearlyImplicit,
 };
 
+/// What a step does when its new lengths would make a face degenerate (break its triangle
+/// inequality). On the degenerate-angle extension (Luo; Bobenko, Pinkall, Springborn 2015) the
+/// angles of a collapsing face go continuously to (0, 0, pi), so K stays continuous in u and the
+/// flow goes on through the collapse: halving only shortens the step, it is not needed for the
+/// flow to be defined.
+enum class Degeneration {
+  /// Halve dt, at most RicciFlow::kDegenerateHalvings times, then take the step on the
+  /// extension. The flow of mscale's rounds 1 and 2: on a noisy mesh (armadillo, 7.5% noise)
+  /// 82% of the steps halved 6 times, and its flow took 45 minutes.
+  HalveFirst,
+  /// Take the step on the extension at once; its length is left to the local error control
+  /// (setLocalErrorTolerance). The default.
+  Extend,
+};
+
 struct StepReport {
   double dt = 0;          // the step taken (0: none was valid; the metric is unchanged)
-  size_t halvings = 0;    // halvings of the requested step
+  size_t halvings = 0;    // times the step was retried shorter
   size_t cgIterations = 0;
   size_t degenerateFaces = 0;  // faces on the degenerate-angle extension after the step
+  double localError = 0;  // the estimate of the step taken (with local error control)
 };
 
 class RicciFlow {
@@ -38,13 +55,13 @@ class RicciFlow {
   RicciFlow(const mesh::SurfaceMesh& mesh, CirclePackingMetric metric,
             TimeScheme scheme = TimeScheme::LinearlyImplicit);
 
-  /// One step of length dt. Step control: when the new lengths would make a face degenerate
-  /// (break its triangle inequality), dt is halved, at most kDegenerateHalvings times; a face
-  /// that still degenerates at dt / 2^kDegenerateHalvings has reached a singularity of the flow
-  /// (measured: faces/neutral.ply, a sliver at the boundary collapses at t = 0.0616 whatever the
-  /// step), and the step is taken with the degenerate-angle extension (IntrinsicGeometry::
-  /// Degenerate::Extend; StepReport counts such faces). An edge of length^2 <= 0, a non-finite
-  /// value or an implicit system that is not positive definite halves dt up to 40 times.
+  /// One step of at most dt (StepReport::dt says how long). With the local error control on,
+  /// the step starts from the length the last step's error suggested, and a step whose error
+  /// passes the tolerance is retried shorter. A face that degenerates is taken onto the
+  /// degenerate-angle extension (Degeneration::Extend; with HalveFirst only after halving dt
+  /// kDegenerateHalvings times; faces/neutral.ply has a boundary sliver that collapses at
+  /// t = 0.0616 whatever the step). An edge of length^2 <= 0, a non-finite value or an implicit
+  /// system that is not positive definite halves dt, up to 40 times in all.
   StepReport step(double dt);
   static constexpr size_t kDegenerateHalvings = 6;
   /// A linearly implicit step whose CG solve stalls above its 1e-12 target is still taken when
@@ -74,6 +91,13 @@ class RicciFlow {
   EdgeMatrix jacobian() const;
   /// Solves the implicit steps with `solver` (nullptr: sequential CG). Not owned.
   void setSolver(const LinearSolver* solver) { solver_ = solver; }
+  void setDegeneration(Degeneration d) { degeneration_ = d; }
+  Degeneration degeneration() const { return degeneration_; }
+  /// Local error control (0: off, every step as long as asked unless halved): a step whose
+  /// estimated local error in u = ln gamma (max over vertices) passes `tol` is retried shorter,
+  /// and the next one starts from the length the estimate suggests, never longer than asked.
+  /// The estimate is in step(); the tolerance of `mscale igss` is igss::ScaleSpaceOptions's.
+  void setLocalErrorTolerance(double tol) { tolerance_ = tol; }
   /// Vertices whose u changes: interior, not isolated.
   const std::vector<uint8_t>& freeVertices() const { return free_; }
 
@@ -81,6 +105,14 @@ class RicciFlow {
   /// Moves to radii exp(u) (swapping u in) when every length is positive and finite and, unless
   /// allowNewDegenerate, no face becomes degenerate that was not; false leaves the metric as it was.
   bool tryMetric(std::vector<double>& u, bool allowNewDegenerate);
+  /// The metric at radii exp(u), or nullptr where tryMetric would refuse it.
+  struct Metric {
+    std::vector<double> u, l, K;
+    std::vector<uint8_t> degenerate;
+    std::unique_ptr<mesh::IntrinsicGeometry> geo;
+  };
+  std::unique_ptr<Metric> evaluate(std::vector<double> u, bool allowNewDegenerate) const;
+  void commit(Metric&& next);
   size_t degenerateCount() const { return geo_ ? geo_->degenerateCount() : 0; }
   const mesh::SurfaceMesh* mesh_;
   CirclePackingMetric metric_;
@@ -92,6 +124,8 @@ class RicciFlow {
   double t_ = 0;
   size_t halvings_ = 0;
   const LinearSolver* solver_ = nullptr;
+  Degeneration degeneration_ = Degeneration::Extend;
+  double tolerance_ = 0, suggested_ = HUGE_VAL;
 };
 
 /// Whether every face of `m` satisfies the strict triangle inequality with lengths l.
