@@ -60,11 +60,11 @@ ROWS = [
      "store_full_MB", "every bit (mscale)", "MB", None),
     ("analyze over MPI, 300k points: 2 ranks against 1 (wall)", "mpi_analyze_2ranks_wall",
      "mpi_analyze_1rank_wall", "1 rank (mscale)", "s", 1.8),
-    ("Ricci flow of the armadillo with 7.5% noise to t = 2: the local error control (1e-4) against "
+    ("Ricci flow of the armadillo with 7.5% noise to t = 2: the local error control (3e-5) against "
      "halving before a face degenerates (rounds 1 and 2, projected from 60 s)", "ricci_noisy_flow_controlled_seconds",
      "ricci_noisy_flow_halvefirst_projected_to_t2", "halving first (mscale)", "s", None),
     ("the same for gargoyle_10k with 7.5% noise (both flows whole)",
-     "ricci_convergence_gargoyle_10k_tol1e-4_dt0.01_seconds", "ricci_convergence_gargoyle_10k_halve_dt0.01_seconds",
+     "ricci_convergence_gargoyle_10k_tol3e-5_dt0.01_seconds", "ricci_convergence_gargoyle_10k_halve_dt0.01_seconds",
      "halving first (mscale)", "s", None),
 ]
 # Figures without a peer, shown below the table: (measure, figure, unit, goal as text).
@@ -72,11 +72,11 @@ ALONE = [
     ("`analyze` of the 1M demo scan, 30 scales, 2 threads (wall)", "analyze_golfball_1M_wall", "s", "at most 25 s"),
     ("the noisy armadillo's Ricci flow to t = 2", "ricci_noisy_flow_controlled_seconds", "s", "at most 60 s"),
     ("keypoints of the converged flow (steps of dt / 16) that the noisy armadillo's flow finds at the same vertex "
-     "and scale", "ricci_convergence_armadillo_50k_tol1e-4_dt0.01_keypoints_same", "%", None),
-    ("the same within one ring and one saved scale", "ricci_convergence_armadillo_50k_tol1e-4_dt0.01_keypoints_near",
+     "and scale", "ricci_convergence_armadillo_50k_tol3e-5_dt0.01_keypoints_same", "%", None),
+    ("the same within one ring and one saved scale", "ricci_convergence_armadillo_50k_tol3e-5_dt0.01_keypoints_near",
      "%", None),
     ("noisy gargoyle_10k, keypoints of the converged flow at the same vertex and scale: the local error control",
-     "ricci_convergence_gargoyle_10k_tol1e-4_dt0.01_keypoints_same", "%", None),
+     "ricci_convergence_gargoyle_10k_tol3e-5_dt0.01_keypoints_same", "%", None),
     ("the same, halving first (rounds 1 and 2)", "ricci_convergence_gargoyle_10k_halve_dt0.01_keypoints_same", "%",
      None),
 ]

@@ -86,8 +86,8 @@ echo "== Ricci flow of the armadillo with 7.5% noise: where its time goes"
     echo "$name: $value $unit"
   done
 echo "== the same flows against the converged flow (dt / 16): curvature, response and keypoints"
-CONVERGENCE="gargoyle_10k.off:tol=1e-4:0,halve:0,extend:0"
-[ "$QUICK" = "--quick" ] || CONVERGENCE="$CONVERGENCE armadillo_50k.obj:tol=1e-4:0,extend:0"
+CONVERGENCE="gargoyle_10k.off:tol=3e-5:0,halve:0,extend:0"
+[ "$QUICK" = "--quick" ] || CONVERGENCE="$CONVERGENCE armadillo_50k.obj:tol=3e-5:0,extend:0"
 for c in $CONVERGENCE; do
   m="${c%%:*}" policies="${c#*:}"
   "$BUILD/bench/ricci_step_convergence" "$DATA/meshes/$m" 0.075 2 4 "$policies" 900 | tee "$OUT/ricci_convergence_${m%%.*}.csv" |

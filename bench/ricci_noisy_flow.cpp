@@ -3,7 +3,7 @@
 // §4.2, as bench/igss_repeatability makes it), flowed as `mscale igss` flows it (dt 0.01 to
 // t = 2; scheduled step k aims at t = k dt, and steps the step control shortened are made up),
 // two ways side by side, each for at most BUDGET_S seconds:
-// - "controlled": `mscale igss`'s step control (local error tolerance 1e-4, faces that
+// - "controlled": `mscale igss`'s step control (local error tolerance 3e-5, faces that
 //   degenerate go onto the extension at once);
 // - "halvefirst": the flow of rounds 1 and 2 (every step dt, halved up to 6 times before a face
 //   may degenerate), whose time to t = 2 is projected from the part it reached.

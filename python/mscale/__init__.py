@@ -154,7 +154,7 @@ class Igss:
 
 
 def igss(vertices, faces, steps: int = 200, dt: float = 0.01, save_every: int = 5,
-         partitions: int = 1, scheme: str = "implicit", step_tolerance: float = 1e-4,
+         partitions: int = 1, scheme: str = "implicit", step_tolerance: float = 3e-5,
          min_t: float = 0.005, min_response: float = 1e-9, threads: int = 0,
          progress: Progress = None) -> Igss:
     """Ricci flow of the mesh's circle-packing metric, keypoints and saliency (seed 000).

@@ -20,7 +20,7 @@ struct ScaleSpaceOptions {
   size_t partitions = 1;   // > 1: the partitioned flow (ricci/partitioned_flow.h)
   /// The flow's local error tolerance (ricci::RicciFlow::setLocalErrorTolerance): steps of dt
   /// are shortened where the estimate passes it. 0: every step is dt (the round-2 flow).
-  double stepTolerance = 1e-4;
+  double stepTolerance = 3e-5;
   ricci::Degeneration degeneration = ricci::Degeneration::Extend;
 };
 

@@ -77,28 +77,44 @@ std::array<double, N> blockedSums(size_t n, std::vector<std::array<double, N>>& 
 
 SolveReport solveConjugateGradient(const EdgeMatrix& A, const std::vector<uint8_t>& free,
                                    const std::vector<double>& b, std::vector<double>& x, double tol,
-                                   size_t maxIterations) {
+                                   size_t maxIterations, CgBuffers* buffers) {
   const size_t V = b.size();
   SolveReport rep;
+  CgBuffers local;
+  CgBuffers& B = buffers ? *buffers : local;
   for (size_t v = 0; v < V; ++v)
     if (!free[v]) x[v] = 0;
-  // The entries in adjacency order, gathered once for the iterations to read in a row; an
-  // entry in a non-free column is 0 (x and p are 0 there, so it would add nothing anyway).
+  // The entries gathered once, in adjacency order, for the iterations to read in a row: the
+  // first kWidth of each row in fixed-width slots (padded with zeros in the row's own column;
+  // a loop of fixed length runs without branch misses, and a mesh vertex has about 6
+  // neighbours), the rest, if any, from the adjacency. An entry in a non-free column is 0: x
+  // and p are 0 there, so it would add nothing anyway.
+  constexpr size_t kWidth = 8;
   const EdgeMatrix::Adjacency& adj = A.adjacency();
-  std::vector<double> value(adj.col.size());
+  std::vector<double>&slotValue = B.slotValue, &rest = B.rest, &inverse = B.inverse, &r = B.r, &z = B.z, &p = B.p, &q = B.q;
+  std::vector<uint32_t>& slotCol = B.slotCol;
+  slotValue.assign(kWidth * V, 0.0), rest.assign(adj.col.size(), 0.0), slotCol.resize(kWidth * V);
   tbb::parallel_for(size_t(0), V, [&](size_t v) {
-    for (uint32_t k = adj.start[v]; k < adj.start[v + 1]; ++k) value[k] = free[adj.col[k]] ? A.offDiagonal[adj.edge[k]] : 0.0;
+    for (size_t j = 0; j < kWidth; ++j) slotCol[kWidth * v + j] = uint32_t(v);
+    for (uint32_t k = adj.start[v], j = 0; k < adj.start[v + 1]; ++k, ++j) {
+      const double a = free[adj.col[k]] ? A.offDiagonal[adj.edge[k]] : 0.0;
+      if (j < kWidth) slotValue[kWidth * v + j] = a, slotCol[kWidth * v + j] = adj.col[k];
+      else rest[k] = a;
+    }
   });
   auto row = [&](size_t v, const std::vector<double>& in) {
     double y = A.diagonal[v] * in[v];
-    for (uint32_t k = adj.start[v]; k < adj.start[v + 1]; ++k) y += value[k] * in[adj.col[k]];
+    const double* a = &slotValue[kWidth * v];
+    const uint32_t* c = &slotCol[kWidth * v];
+    for (size_t j = 0; j < kWidth; ++j) y += a[j] * in[c[j]];
+    for (uint32_t k = adj.start[v] + uint32_t(kWidth); k < adj.start[v + 1]; ++k) y += rest[k] * in[adj.col[k]];
     return y;
   };
   // Jacobi preconditioner; a row without a positive diagonal is left as it is.
-  std::vector<double> inverse(V, 0.0);
+  inverse.assign(V, 0.0);
   for (size_t v = 0; v < V; ++v)
     if (free[v]) inverse[v] = A.diagonal[v] > 0 ? 1 / A.diagonal[v] : 1.0;
-  std::vector<double> r(V, 0.0), z(V, 0.0), p(V, 0.0), q(V, 0.0);
+  for (std::vector<double>* w : {&r, &z, &p, &q}) w->assign(V, 0.0);
   std::vector<std::array<double, 1>> partial1;
   std::vector<std::array<double, 2>> partial2;
   const double bb = blockedSums<1>(V, partial1, [&](size_t v) -> std::array<double, 1> {

@@ -50,9 +50,17 @@ struct SolveReport {
 /// its kernel; a non-positive curvature p.Ap stops the solve (converged = false). Rows run in
 /// parallel, and dot products are summed in blocks of rows in a fixed order: the result does
 /// not depend on the thread count.
+/// The vectors of a CG solve, kept by a caller that solves many systems of one mesh (the flow:
+/// one or more per step): fresh vectors of this size cost a page fault per 4 KB, and on a
+/// virtual machine that was most of a solve's set-up.
+struct CgBuffers {
+  std::vector<double> slotValue, rest, inverse, r, z, p, q;
+  std::vector<uint32_t> slotCol;
+};
+
 SolveReport solveConjugateGradient(const EdgeMatrix& A, const std::vector<uint8_t>& free,
                                    const std::vector<double>& b, std::vector<double>& x, double tol,
-                                   size_t maxIterations);
+                                   size_t maxIterations, CgBuffers* buffers = nullptr);
 
 /// How the flow solves its linear systems: sequential CG (the default) or the partitioned
 /// solver of ricci/partitioned_flow.h.

@@ -124,6 +124,7 @@ class RicciFlow {
   double t_ = 0;
   size_t halvings_ = 0;
   const LinearSolver* solver_ = nullptr;
+  CgBuffers cg_;
   Degeneration degeneration_ = Degeneration::Extend;
   double tolerance_ = 0, suggested_ = HUGE_VAL;
 };
