@@ -223,3 +223,42 @@ TEST(IgssCli, BadMeshesGetClearErrors) {
   // Impossible options are refused up front.
   test::expectRefused("igss " + dir + "/flat.off -o " + dir + "/o.h5 --steps 10 --save-every 6", "save-every");
 }
+
+TEST(ScaleSpace, StepControlComesCloserToTheConvergedFlowThanTheFixedSteps) {
+  // The converged flow: steps of dt / 16 (first order: its own gap is about a sixteenth of
+  // the fixed steps'). Measured 2026-12-22 to t = 0.5, as |K - K_ref|_2 / |K_ref - K_0|_2 at the
+  // worst saved time: the round-2 flow (steps of 0.01, halved before a face degenerates) 0.071,
+  // the default step control (tolerance 3e-5) 0.018.
+  MSCALE_REQUIRE_DATA(path, "faces/neutral.ply");
+  const PointSet p = io::readScan(path);
+  const SurfaceMesh m(p.size(), p.faces, path);
+  const auto l = mesh::edgeLengths(m, p.positions);
+  auto flow = [&](int refine, double tolerance, ricci::Degeneration d) {
+    igss::ScaleSpaceOptions o;
+    o.dt = 0.01 / refine, o.steps = size_t(50 * refine), o.saveEvery = size_t(5 * refine);
+    o.stepTolerance = tolerance, o.degeneration = d;
+    return igss::buildScaleSpace(m, l, o, Interrupter());
+  };
+  const igss::ScaleSpace converged = flow(16, 0, ricci::Degeneration::Extend);
+  auto gap = [&](const igss::ScaleSpace& s) {
+    EXPECT_EQ(s.t, converged.t);  // saved on the same schedule
+    double worst = 0;
+    for (size_t k = 1; k < s.curvature.size(); ++k) {
+      double d = 0, n = 0;
+      for (size_t v = 0; v < m.vertexCount(); ++v) {
+        d += std::pow(s.curvature[k][v] - converged.curvature[k][v], 2);
+        n += std::pow(converged.curvature[k][v] - converged.curvature[0][v], 2);
+      }
+      worst = std::max(worst, std::sqrt(d / n));
+    }
+    return worst;
+  };
+  const double fixedSteps = gap(flow(1, 0, ricci::Degeneration::HalveFirst));
+  const igss::ScaleSpace controlled = flow(1, igss::ScaleSpaceOptions().stepTolerance, ricci::Degeneration::Extend);
+  const double control = gap(controlled);
+  std::printf("neutral.ply to t = 0.5 against steps of dt / 16: fixed steps %.3g, step control %.3g (%zu steps)\n", fixedSteps,
+              control, controlled.stepsTaken);
+  EXPECT_NEAR(fixedSteps, 0.071, 0.01);
+  EXPECT_LT(control, 0.35 * fixedSteps);
+  EXPECT_GT(controlled.stepsTaken, 50u);
+}
