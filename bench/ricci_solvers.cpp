@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
   flow.setDegeneration(defaults.degeneration);
   flow.setLocalErrorTolerance(defaults.stepTolerance);
   const double dt = defaults.dt;
+  ricci::CgBuffers buffers;  // kept between solves, as the flow keeps them
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   bool analysed = false;
   double analyse = 0;
@@ -100,7 +101,7 @@ int main(int argc, char** argv) {
     for (int round = 0; round < 3; ++round) {
       for (size_t v = 0; v < cg.size(); ++v) cg[v] = dt * rhs[v];  // the flow's start: the explicit step
       const auto t0 = std::chrono::steady_clock::now();
-      r = ricci::solveConjugateGradient(A, free, rhs, cg, 1e-12, ricci::RicciFlow::kMaxCgIterations);
+      r = ricci::solveConjugateGradient(A, free, rhs, cg, 1e-12, ricci::RicciFlow::kMaxCgIterations, &buffers);
       cgSeconds = std::min(cgSeconds, seconds(t0));
     }
 
