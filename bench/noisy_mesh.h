@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "mscale/core/point_set.h"
+#include "mscale/mesh/embedding.h"
+#include "mscale/mesh/surface_mesh.h"
 
 namespace mscale::bench {
 
@@ -52,6 +54,14 @@ inline std::vector<double> noisyPositions(const PointSet& p, const NoiseFrame& f
     for (int k = 0; k < 3; ++k) xyz[3 * v + size_t(k)] += d * f.normals[3 * v + size_t(k)];
   }
   return xyz;
+}
+
+/// The edge lengths of mesh m (p's faces) with noise of `level` (0: as they are), drawn as the
+/// Ricci-flow benches draw it (mt19937_64 seeded with 7), so that they flow one noisy mesh.
+inline std::vector<double> noisyLengths(const mesh::SurfaceMesh& m, const PointSet& p, double level) {
+  if (!(level > 0)) return mesh::edgeLengths(m, p.positions);
+  std::mt19937_64 rng(7);
+  return mesh::edgeLengths(m, noisyPositions(p, noiseFrame(p), level, rng));
 }
 
 }  // namespace mscale::bench

@@ -13,12 +13,10 @@
 // name,value,unit.
 #include <chrono>
 #include <cstdio>
-#include <random>
 #include <string>
 
 #include "mscale/igss/scale_space.h"
 #include "mscale/io/scan_reader.h"
-#include "mscale/mesh/embedding.h"
 #include "mscale/ricci/circle_packing.h"
 #include "mscale/ricci/ricci_flow.h"
 #include "noisy_mesh.h"
@@ -72,8 +70,7 @@ int main(int argc, char** argv) {
   const double budget = argc > 2 ? std::stod(argv[2]) : 60, level = argc > 3 ? std::stod(argv[3]) : 0.075;
   const PointSet p = io::readScan(argv[1]);
   const mesh::SurfaceMesh m(p.size(), p.faces, argv[1], mesh::SurfaceMesh::Isolated::Ignore);
-  std::mt19937_64 rng(7);
-  const auto lengths = mesh::edgeLengths(m, bench::noisyPositions(p, bench::noiseFrame(p), level, rng));
+  const auto lengths = bench::noisyLengths(m, p, level);
   const igss::ScaleSpaceOptions defaults;
   const bool ok = flow("controlled", m, lengths, defaults.degeneration, defaults.stepTolerance, budget) &&
                   flow("halvefirst", m, lengths, ricci::Degeneration::HalveFirst, 0, budget);

@@ -13,12 +13,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <string>
 
 #include "mscale/igss/scale_space.h"
 #include "mscale/io/scan_reader.h"
-#include "mscale/mesh/embedding.h"
 #include "mscale/ricci/circle_packing.h"
 #include "mscale/ricci/ricci_flow.h"
 #include "noisy_mesh.h"
@@ -68,8 +66,7 @@ int main(int argc, char** argv) {
   }
   const PointSet p = io::readScan(argv[1]);
   const mesh::SurfaceMesh m(p.size(), p.faces, argv[1], mesh::SurfaceMesh::Isolated::Ignore);
-  std::mt19937_64 rng(7);
-  const auto lengths = mesh::edgeLengths(m, level > 0 ? bench::noisyPositions(p, bench::noiseFrame(p), level, rng) : p.positions);
+  const auto lengths = bench::noisyLengths(m, p, level);
   ricci::RicciFlow flow(m, ricci::initialMetric(m, lengths));
   const igss::ScaleSpaceOptions defaults;
   flow.setDegeneration(defaults.degeneration);

@@ -16,14 +16,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <set>
 #include <string>
 
 #include "mscale/igss/keypoints.h"
 #include "mscale/igss/scale_space.h"
 #include "mscale/io/scan_reader.h"
-#include "mscale/mesh/embedding.h"
 #include "noisy_mesh.h"
 
 using namespace mscale;
@@ -64,8 +62,7 @@ int main(int argc, char** argv) {
   const double budget = argc > 6 ? std::stod(argv[6]) : 600;
   const PointSet p = io::readScan(argv[1]);
   const mesh::SurfaceMesh m(p.size(), p.faces, argv[1], mesh::SurfaceMesh::Isolated::Ignore);
-  std::mt19937_64 rng(7);
-  const auto lengths = mesh::edgeLengths(m, level > 0 ? bench::noisyPositions(p, bench::noiseFrame(p), level, rng) : p.positions);
+  const auto lengths = bench::noisyLengths(m, p, level);
   const double base = 0.01;
   const size_t baseSteps = size_t(std::llround(tEnd / base));
 
