@@ -61,7 +61,7 @@ ROWS = [
     ("analyze over MPI, 300k points: 2 ranks against 1 (wall)", "mpi_analyze_2ranks_wall",
      "mpi_analyze_1rank_wall", "1 rank (mscale)", "s", 1.8),
     ("Ricci flow of the armadillo with 7.5% noise to t = 2: the local error control (3e-5) against "
-     "halving before a face degenerates (rounds 1 and 2, projected from 60 s)", "ricci_noisy_flow_controlled_seconds",
+     "halving before a face degenerates (rounds 1 and 2, projected from the part it reached in the bench's budget)", "ricci_noisy_flow_controlled_seconds",
      "ricci_noisy_flow_halvefirst_projected_to_t2", "halving first (mscale)", "s", None),
     ("the same for gargoyle_10k with 7.5% noise (both flows whole)",
      "ricci_convergence_gargoyle_10k_tol3e-5_dt0.01_seconds", "ricci_convergence_gargoyle_10k_halve_dt0.01_seconds",
@@ -71,11 +71,17 @@ ROWS = [
 ALONE = [
     ("`analyze` of the 1M demo scan, 30 scales, 2 threads (wall)", "analyze_golfball_1M_wall", "s", "at most 25 s"),
     ("the noisy armadillo's Ricci flow to t = 2", "ricci_noisy_flow_controlled_seconds", "s", "at most 60 s"),
-    ("keypoints of the converged flow (steps of dt / 16) that the noisy armadillo's flow finds at the same vertex "
+    ("the noisy armadillo's flow against the converged flow (2 K(dt/16) - K(dt/8)), K error |K - K_ref| / "
+     "|K_ref - K_0| at the worst saved time", "ricci_convergence_armadillo_50k_tol3e-5_dt0.01_k_error", "ratio", None),
+    ("the same for fixed steps of dt", "ricci_convergence_armadillo_50k_extend_dt0.01_k_error", "ratio", None),
+    ("keypoints of the finest flow (steps of dt / 16) that the noisy armadillo's flow finds at the same vertex "
      "and scale", "ricci_convergence_armadillo_50k_tol3e-5_dt0.01_keypoints_same", "%", None),
     ("the same within one ring and one saved scale", "ricci_convergence_armadillo_50k_tol3e-5_dt0.01_keypoints_near",
      "%", None),
-    ("noisy gargoyle_10k, keypoints of the converged flow at the same vertex and scale: the local error control",
+    ("noisy gargoyle_10k, K error against the converged flow: the local error control",
+     "ricci_convergence_gargoyle_10k_tol3e-5_dt0.01_k_error", "ratio", None),
+    ("the same, halving first (rounds 1 and 2)", "ricci_convergence_gargoyle_10k_halve_dt0.01_k_error", "ratio", None),
+    ("noisy gargoyle_10k, keypoints of the finest flow at the same vertex and scale: the local error control",
      "ricci_convergence_gargoyle_10k_tol3e-5_dt0.01_keypoints_same", "%", None),
     ("the same, halving first (rounds 1 and 2)", "ricci_convergence_gargoyle_10k_halve_dt0.01_keypoints_same", "%",
      None),
@@ -122,7 +128,7 @@ def table(figures):
     for measure, name, unit, goal in ALONE:
         if name in figures:
             value = in_unit(figures[name], unit)
-            shown = f"{value:.1f}%" if unit == "%" else f"{number(value)} {unit}"
+            shown = f"{value:.1f}%" if unit == "%" else number(value) if unit == "ratio" else f"{number(value)} {unit}"
             lines.append(f"- {measure}: {shown}" + (f" (goal {goal})." if goal else "."))
     return "\n".join(lines) + "\n"
 

@@ -84,12 +84,13 @@ echo "== Ricci flow of the armadillo with 7.5% noise: where its time goes"
   tee "$OUT/ricci_noisy_flow.txt" | while IFS=, read -r name value unit; do
     echo "$name,$value,$unit,bench/ricci_noisy_flow armadillo_50k.obj" >> "$CSV"
     echo "$name: $value $unit"
-  done
-echo "== the same flows against the converged flow (dt / 16): curvature, response and keypoints"
+  done || echo "ricci_noisy_flow failed: its figures are missing"
+echo "== the same flows against the converged flow (2 K(dt/16) - K(dt/8)): curvature, response and keypoints"
 CONVERGENCE="gargoyle_10k.off:tol=3e-5:0,halve:0,extend:0"
 [ "$QUICK" = "--quick" ] || CONVERGENCE="$CONVERGENCE armadillo_50k.obj:tol=3e-5:0,extend:0"
 for c in $CONVERGENCE; do
   m="${c%%:*}" policies="${c#*:}"
+  # A failed run (a reference past its 900 s) is reported; the other figures go on.
   "$BUILD/bench/ricci_step_convergence" "$DATA/meshes/$m" 0.075 2 4 "$policies" 900 | tee "$OUT/ricci_convergence_${m%%.*}.csv" |
     awk -F, -v mesh="${m%%.*}" -v src="bench/ricci_step_convergence $m 0.075 2 4" '
       NR == 1 || $3 != 1 { next }
@@ -98,7 +99,7 @@ for c in $CONVERGENCE; do
         printf "ricci_convergence_%s_%s_k_error,%s,ratio,%s\n", mesh, run, $7, src
         printf "ricci_convergence_%s_%s_keypoints_same,%s,ratio,%s\n", mesh, run, $10, src
         printf "ricci_convergence_%s_%s_keypoints_near,%s,ratio,%s\n", mesh, run, $11, src }' |
-    tee -a "$CSV" | cut -d, -f1-3
+    tee -a "$CSV" | cut -d, -f1-3 || echo "ricci_step_convergence $m failed: no convergence figures for it"
 done
 
 N=20000000

@@ -2,13 +2,14 @@
 // vertices moved along their normals by uniform noise of 7.5% of the bounding radius (seed 000
 // §4.2, as bench/igss_repeatability makes it), flowed as `mscale igss` flows it (dt 0.01 to
 // t = 2; scheduled step k aims at t = k dt, and steps the step control shortened are made up),
-// two ways side by side, each for at most BUDGET_S seconds:
+// two ways side by side:
 // - "controlled": `mscale igss`'s step control (local error tolerance 3e-5, faces that
-//   degenerate go onto the extension at once);
-// - "halvefirst": the flow of rounds 1 and 2 (every step dt, halved up to 6 times before a face
-//   may degenerate), whose time to t = 2 is projected from the part it reached.
-// For each: how far it got, the steps, how often a step was retried shorter, the CG iterations
-// per solve and the seconds per solve.
+//   degenerate go onto the extension at once), to t = 2;
+// - "halvefirst", for BUDGET_S seconds: the flow of rounds 1 and 2 (every step dt, halved up
+//   to 6 times before a face may degenerate), whose time to t = 2 is projected from the part
+//   it reached.
+// For each: how far it got, the steps, the retries per step, the CG iterations per solve and
+// the seconds per solve.
 // Usage: ricci_noisy_flow MESH [BUDGET_S [LEVEL]] (defaults 60 s and 0.075). Prints CSV rows
 // name,value,unit.
 #include <chrono>
@@ -72,7 +73,9 @@ int main(int argc, char** argv) {
   const mesh::SurfaceMesh m(p.size(), p.faces, argv[1], mesh::SurfaceMesh::Isolated::Ignore);
   const auto lengths = bench::noisyLengths(m, p, level);
   const igss::ScaleSpaceOptions defaults;
-  const bool ok = flow("controlled", m, lengths, defaults.degeneration, defaults.stepTolerance, budget) &&
+  // The controlled flow runs whole (its figure is its time to t = 2); a 600 s budget only
+  // keeps a broken build from running for ever.
+  const bool ok = flow("controlled", m, lengths, defaults.degeneration, defaults.stepTolerance, 600) &&
                   flow("halvefirst", m, lengths, ricci::Degeneration::HalveFirst, 0, budget);
   return ok ? 0 : 1;
 }

@@ -1,12 +1,14 @@
 // How close the Ricci flow's steps come to the converged flow (issue 18): the scale space of a
 // mesh (optionally with the noise of seed 000 §4.2) built as `mscale igss` builds it, with the
 // step dt = 0.01 / 2^j for j = 0..J and each way of meeting a degenerating face
-// (ricci::Degeneration), against the finest run with Degeneration::Extend as the reference.
+// (ricci::Degeneration), against the converged flow: the Richardson extrapolation
+// 2 K(0.01 / 2^J) - K(0.01 / 2^(J-1)) of the two finest runs with Degeneration::Extend. The
+// first row is the finest run, its error against the extrapolation.
 // The saved times are the same in every run (every 0.05 of flow time, the `mscale igss`
 // default), so every run's curvatures, responses and keypoints compare with the reference's:
 // - K error: max over saved times of |K - K_ref|_2 / |K_ref - K_0|_2 (the change the flow made);
 // - response error: the same for t Delta K;
-// - keypoints: the share of the reference's that the run has at the same vertex and scale, and
+// - keypoints: the share of the finest run's that the run has at the same vertex and scale, and
 //   within one ring and one saved scale.
 // Usage: ricci_step_convergence MESH LEVEL T_END J [POLICIES [BUDGET_S]]. LEVEL is a fraction of
 // the bounding radius, 0 for the mesh as it is. POLICIES, default "extend,halve", each
@@ -90,16 +92,26 @@ int main(int argc, char** argv) {
     return r;
   };
 
-  const Run ref = build("extend", J);
-  if (!ref.finished) {
-    std::fprintf(stderr, "ricci_step_convergence: the reference did not finish in %g s\n", budget);
+  // The finest run, and the one of twice its step: the step's first-order error cancels in
+  // 2 K(dt) - K(2 dt) (Richardson extrapolation), the converged flow the errors are measured
+  // from. The keypoints, being discrete, are the finest run's.
+  const Run ref = build("extend", J), coarse = build("extend", J - 1);
+  if (!ref.finished || !coarse.finished) {
+    std::fprintf(stderr, "ricci_step_convergence: the reference runs did not finish in %g s\n", budget);
     return 1;
   }
-  std::set<std::pair<uint32_t, uint32_t>> refKeys;
-  for (const auto& k : ref.keypoints) refKeys.insert({k.vertex, k.scaleIndex});
+  auto extrapolate = [](const std::vector<std::vector<double>>& fine, const std::vector<std::vector<double>>& twice) {
+    std::vector<std::vector<double>> x = fine;
+    for (size_t s = 0; s < x.size(); ++s)
+      for (size_t v = 0; v < x[s].size(); ++v) x[s][v] = 2 * fine[s][v] - twice[s][v];
+    return x;
+  };
+  const auto convergedK = extrapolate(ref.space.curvature, coarse.space.curvature);
+  const auto convergedResponse = extrapolate(ref.space.response, coarse.space.response);
   std::printf("policy,dt,finished,seconds,halvings,degenerate_faces,k_error,response_error,keypoints,keypoints_same,keypoints_near\n");
-  std::printf("extend,%g,1,%.4g,%zu,%zu,0,0,%zu,1,1\n", ref.dt, ref.space.seconds, ref.space.halvings,
-              ref.space.degenerateFaces, ref.keypoints.size());
+  std::printf("extend,%g,1,%.4g,%zu,%zu,%.4g,%.4g,%zu,1,1\n", ref.dt, ref.space.seconds, ref.space.halvings,
+              ref.space.degenerateFaces, relativeError(ref.space.curvature, convergedK),
+              relativeError(ref.space.response, convergedResponse), ref.keypoints.size());
   std::fflush(stdout);
   for (size_t at = 0; at < policies.size();) {
     const size_t comma = policies.find(',', at);
@@ -110,7 +122,7 @@ int main(int argc, char** argv) {
       last = std::min(J, std::stoi(policy.substr(colon + 1))), policy.resize(colon);
     for (int j = 0; j <= last; ++j) {
       if (policy == "extend" && j == J) continue;  // the reference
-      const Run r = build(policy, j);
+      const Run r = policy == "extend" && j == J - 1 ? coarse : build(policy, j);
       if (!r.finished) {
         std::printf("%s,%g,0,%.4g,,,,,,,\n", policy.c_str(), r.dt, r.space.seconds);
         std::fflush(stdout);
@@ -130,8 +142,8 @@ int main(int argc, char** argv) {
       }
       const double n = double(std::max<size_t>(ref.keypoints.size(), 1));
       std::printf("%s,%g,1,%.4g,%zu,%zu,%.4g,%.4g,%zu,%.4f,%.4f\n", policy.c_str(), r.dt, r.space.seconds, r.space.halvings,
-                  r.space.degenerateFaces, relativeError(r.space.curvature, ref.space.curvature),
-                  relativeError(r.space.response, ref.space.response), r.keypoints.size(), double(same) / n, double(near) / n);
+                  r.space.degenerateFaces, relativeError(r.space.curvature, convergedK),
+                  relativeError(r.space.response, convergedResponse), r.keypoints.size(), double(same) / n, double(near) / n);
       std::fflush(stdout);
     }
   }

@@ -154,12 +154,13 @@ class Igss:
 
 
 def igss(vertices, faces, steps: int = 200, dt: float = 0.01, save_every: int = 5,
-         partitions: int = 1, scheme: str = "implicit", step_tolerance: float = 3e-5,
-         min_t: float = 0.005, min_response: float = 1e-9, threads: int = 0,
-         progress: Progress = None) -> Igss:
+         partitions: int = 1, scheme: str = "implicit", min_t: float = 0.005,
+         min_response: float = 1e-9, threads: int = 0, progress: Progress = None,
+         step_tolerance: float = 3e-5) -> Igss:
     """Ricci flow of the mesh's circle-packing metric, keypoints and saliency (seed 000).
     step_tolerance: the flow's local error per step in u = ln radius (`mscale igss
-    --step-tolerance`); 0 takes every step of dt."""
+    --step-tolerance`); 0 takes every step of dt. Last, so that positional calls of the
+    earlier parameters keep their meaning."""
     return Igss(**_mscale._igss(vertices, faces, steps, dt, save_every, partitions, scheme,
                                 step_tolerance, min_t, min_response, threads, progress))
 

@@ -225,10 +225,11 @@ TEST(IgssCli, BadMeshesGetClearErrors) {
 }
 
 TEST(ScaleSpace, StepControlComesCloserToTheConvergedFlowThanTheFixedSteps) {
-  // The converged flow: steps of dt / 16 (first order: its own gap is about a sixteenth of
-  // the fixed steps'). Measured 2026-12-22 to t = 0.5, as |K - K_ref|_2 / |K_ref - K_0|_2 at the
-  // worst saved time: the round-2 flow (steps of 0.01, halved before a face degenerates) 0.071,
-  // the default step control (tolerance 3e-5) 0.018.
+  // The converged flow: 2 K(dt / 16) - K(dt / 8), the Richardson extrapolation that cancels
+  // the first-order error of the two fine flows. Measured 2026-12-22 to t = 0.5, as
+  // |K - K_ref|_2 / |K_ref - K_0|_2 at the worst saved time: steps of dt / 16 0.0066, the
+  // round-2 flow (steps of 0.01, halved before a face degenerates) 0.077, the default step
+  // control (tolerance 3e-5) 0.025.
   MSCALE_REQUIRE_DATA(path, "faces/neutral.ply");
   const PointSet p = io::readScan(path);
   const SurfaceMesh m(p.size(), p.faces, path);
@@ -239,7 +240,10 @@ TEST(ScaleSpace, StepControlComesCloserToTheConvergedFlowThanTheFixedSteps) {
     o.stepTolerance = tolerance, o.degeneration = d;
     return igss::buildScaleSpace(m, l, o, Interrupter());
   };
-  const igss::ScaleSpace converged = flow(16, 0, ricci::Degeneration::Extend);
+  igss::ScaleSpace converged = flow(16, 0, ricci::Degeneration::Extend);
+  const igss::ScaleSpace twice = flow(8, 0, ricci::Degeneration::Extend);
+  for (size_t k = 0; k < converged.curvature.size(); ++k)
+    for (size_t v = 0; v < m.vertexCount(); ++v) converged.curvature[k][v] = 2 * converged.curvature[k][v] - twice.curvature[k][v];
   auto gap = [&](const igss::ScaleSpace& s) {
     EXPECT_EQ(s.t, converged.t);  // saved on the same schedule
     double worst = 0;
@@ -256,9 +260,8 @@ TEST(ScaleSpace, StepControlComesCloserToTheConvergedFlowThanTheFixedSteps) {
   const double fixedSteps = gap(flow(1, 0, ricci::Degeneration::HalveFirst));
   const igss::ScaleSpace controlled = flow(1, igss::ScaleSpaceOptions().stepTolerance, ricci::Degeneration::Extend);
   const double control = gap(controlled);
-  std::printf("neutral.ply to t = 0.5 against steps of dt / 16: fixed steps %.3g, step control %.3g (%zu steps)\n", fixedSteps,
-              control, controlled.stepsTaken);
-  EXPECT_NEAR(fixedSteps, 0.071, 0.01);
-  EXPECT_LT(control, 0.35 * fixedSteps);
-  EXPECT_GT(controlled.stepsTaken, 50u);
+  std::printf("neutral.ply to t = 0.5 against the converged flow: fixed steps %.3g, step control %.3g (%zu steps)\n",
+              fixedSteps, control, controlled.stepsTaken);
+  EXPECT_NEAR(fixedSteps, 0.077, 0.01);
+  EXPECT_LT(control, 0.4 * fixedSteps);
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <tuple>
 
 #include "mscale/io/scan_reader.h"
 #include "mscale/mesh/embedding.h"
@@ -111,11 +112,14 @@ TEST(RicciFlow, GaussBonnetHoldsAndBoundaryRadiiStayFixedOnTheFaceMesh) {
   const PointSet p = io::readScan(path);
   const SurfaceMesh m(p.size(), p.faces, path);
   const auto metric = initialMetric(m, mesh::edgeLengths(m, p.positions));
-  for (auto [scheme, degeneration] : {std::pair{TimeScheme::LinearlyImplicit, Degeneration::HalveFirst},
-                                      std::pair{TimeScheme::LinearlyImplicit, Degeneration::Extend},
-                                      std::pair{TimeScheme::Explicit, Degeneration::HalveFirst}}) {
+  // The last case runs the local error control through the collapse.
+  for (auto [scheme, degeneration, tolerance] : {std::tuple{TimeScheme::LinearlyImplicit, Degeneration::HalveFirst, 0.0},
+                                                 std::tuple{TimeScheme::LinearlyImplicit, Degeneration::Extend, 0.0},
+                                                 std::tuple{TimeScheme::Explicit, Degeneration::HalveFirst, 0.0},
+                                                 std::tuple{TimeScheme::LinearlyImplicit, Degeneration::Extend, 3e-5}}) {
     RicciFlow flow(m, metric, scheme);
     flow.setDegeneration(degeneration);
+    flow.setLocalErrorTolerance(tolerance);
     size_t degenerate = 0;
     while (flow.time() < 0.3) {
       const StepReport r = flow.step(0.05);
@@ -127,7 +131,7 @@ TEST(RicciFlow, GaussBonnetHoldsAndBoundaryRadiiStayFixedOnTheFaceMesh) {
       if (m.isBoundaryVertex(v)) { ASSERT_EQ(flow.u()[v], std::log(metric.gamma[v])) << v; }
     if (degeneration == Degeneration::HalveFirst) {
       EXPECT_GT(flow.halvings(), 0u);
-    } else {
+    } else if (tolerance == 0) {
       EXPECT_EQ(flow.halvings(), 0u);
     }
     EXPECT_GE(degenerate, 1u);
@@ -279,6 +283,5 @@ TEST(RicciFlow, LocalErrorControlKeepsEveryStepWithinItsToleranceAndComesCloserT
   std::printf("noisy sphere to t = 0.5: %zu steps of 0.01 are %.3e from the fine flow; %zu controlled steps (tol %g) %.3e\n",
               fixed.steps, gapFixed, controlled.steps, tol, gapControlled);
   EXPECT_LT(gapControlled, 0.6 * gapFixed);
-  // Without the control the steps are those asked for.
-  for (double e : fixed.localErrors) EXPECT_EQ(e, 0.0);
+  EXPECT_EQ(fixed.steps, 50u);  // without the control the steps are those asked for
 }

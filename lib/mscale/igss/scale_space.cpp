@@ -55,6 +55,7 @@ ScaleSpace buildScaleSpace(const mesh::SurfaceMesh& mesh, const std::vector<doub
     // made up by the next ones, so saved times stay on the schedule when the flow allows.
     const double goal = double(k) * o.dt;
     while (flow.time() < goal * (1 - 1e-12)) {
+      interrupter.check();  // the step control may take many steps to reach the goal
       const ricci::StepReport r = flow.step(goal - flow.time());
       if (r.dt == 0) throw std::runtime_error("Ricci flow: no valid step at t = " + std::to_string(flow.time()));
       ++s.stepsTaken;

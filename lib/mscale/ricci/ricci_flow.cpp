@@ -101,7 +101,6 @@ StepReport RicciFlow::step(double dt) {
   // length: it keeps the suggestion it started from.
   bool cutByCaller = controlled && dt < suggested_;
   if (controlled) dt = std::min(dt, suggested_);
-  const double shortest = dt * std::ldexp(1.0, -40);
   std::vector<double> rhs(V, 0.0), du(V, 0.0), u(V);
   for (size_t v = 0; v < V; ++v)
     if (free_[v]) rhs[v] = target_[v] - K_[v];
@@ -132,20 +131,22 @@ StepReport RicciFlow::step(double dt) {
       // f = K_hat - K: the gap between this step and the trapezoidal step from the same
       // slopes (the embedded pair of Heun's method; Hairer, Norsett, Wanner I, II.4). An
       // error e ~ dt^2 suggests the step dt sqrt(tol / e). The safety factor 0.8 and the growth
-      // of at most 1.5 per step: on the noisy armadillo 16% of the steps are retried (with 0.9
-      // and 2, 28%, and 6% more solves in all).
+      // of at most 1.5 per step: on the noisy armadillo 0.16 retries per step (with 0.9
+      // and 2, 0.28, and 6% more solves in all).
+      // A non-finite K counts as an error past any tolerance. K is continuous in u on the
+      // extension, so e -> 0 with dt and the retries end well within the 40 attempts.
       double e = 0;
       for (size_t v = 0; v < V; ++v)
-        if (free_[v]) e = std::max(e, std::fabs(next->K[v] - K_[v]));
+        if (free_[v]) e = std::max(e, std::isfinite(next->K[v]) ? std::fabs(next->K[v] - K_[v]) : HUGE_VAL);
       e *= 0.5 * dt;
       const double ratio = e > 0 ? 0.8 * std::sqrt(tolerance_ / e) : 2.0;
-      rep.localError = e;
-      if (e > tolerance_ && dt > shortest) {
+      if (!(e <= tolerance_)) {
         shorter = std::clamp(ratio, 0.1, 0.5);
         cutByCaller = false;
         continue;
       }
       if (!cutByCaller) suggested_ = dt * std::clamp(ratio, 0.5, 1.5);
+      rep.localError = e;
     }
     commit(std::move(*next));
     t_ += dt;

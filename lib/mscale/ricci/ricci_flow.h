@@ -34,13 +34,13 @@ enum class Degeneration {
   /// 82% of the steps halved 6 times, and its flow took 45 minutes.
   HalveFirst,
   /// Take the step on the extension at once; its length is left to the local error control
-  /// (setLocalErrorTolerance). The default.
+  /// when that is on (setLocalErrorTolerance; `mscale igss` turns it on). RicciFlow's default.
   Extend,
 };
 
 struct StepReport {
   double dt = 0;          // the step taken (0: none was valid; the metric is unchanged)
-  size_t halvings = 0;    // times the step was retried shorter
+  size_t halvings = 0;    // retries: times the step was tried again shorter
   size_t cgIterations = 0;
   size_t degenerateFaces = 0;  // faces on the degenerate-angle extension after the step
   double localError = 0;  // the estimate of the step taken (with local error control)
@@ -102,7 +102,7 @@ class RicciFlow {
   const std::vector<uint8_t>& freeVertices() const { return free_; }
 
  private:
-  /// Moves to radii exp(u) (swapping u in) when every length is positive and finite and, unless
+  /// Moves to radii exp(u) when every length is positive and finite and, unless
   /// allowNewDegenerate, no face becomes degenerate that was not; false leaves the metric as it was.
   bool tryMetric(std::vector<double>& u, bool allowNewDegenerate);
   /// The metric at radii exp(u), or nullptr where tryMetric would refuse it.
