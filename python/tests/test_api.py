@@ -194,6 +194,15 @@ def test_igss_equals_the_cli(tmp_path):
         assert same_bits(g.curvature, f["/igss/curvature"][()])
         assert same_bits(g.t, f["/igss/t"][()])
         assert len(g.keypoints["vertex"]) == f["/igss/keypoints/vertex"].shape[0]
+        controlled = f["/igss/curvature"].attrs["flow_steps"]
+    # step_tolerance=0 is --step-tolerance 0: every step of dt, no more (the default's step
+    # control took 61 steps for these 20, measured 2026-12-22).
+    cli("igss", mesh_file, "-o", tmp_path / "g0.h5", "--steps", 20, "--save-every", 5, "--step-tolerance", 0, "--quiet")
+    g0 = mscale.igss(m.points, m.faces, steps=20, save_every=5, step_tolerance=0)
+    with h5py.File(tmp_path / "g0.h5") as f:
+        assert same_bits(g0.curvature, f["/igss/curvature"][()])
+        assert f["/igss/curvature"].attrs["flow_steps"] == 20
+    assert controlled > 20 and not same_bits(g0.curvature, g.curvature)
 
 
 def test_analyze_file_is_the_cli(bun000, cli_analysis, tmp_path):
