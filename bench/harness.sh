@@ -85,6 +85,12 @@ echo "== Ricci flow of the armadillo with 7.5% noise: where its time goes"
     echo "$name,$value,$unit,bench/ricci_noisy_flow armadillo_50k.obj" >> "$CSV"
     echo "$name: $value $unit"
   done || echo "ricci_noisy_flow failed: its figures are missing"
+echo "== the noisy flow's implicit systems: mscale's Jacobi CG against Eigen's IC-CG and sparse LDL^T"
+"$BUILD/bench/ricci_solvers" "$DATA/meshes/armadillo_50k.obj" 0.075 0,0.25,1,2 |
+  tee "$OUT/ricci_solvers.txt" | while IFS=, read -r name value unit; do
+    echo "$name,$value,$unit,bench/ricci_solvers armadillo_50k.obj 0.075 0,0.25,1,2" >> "$CSV"
+    echo "$name: $value $unit"
+  done || echo "ricci_solvers failed: its figures are missing"
 echo "== the same flows against the converged flow (2 K(dt/16) - K(dt/8)): curvature, response and keypoints"
 CONVERGENCE="gargoyle_10k.off:tol=3e-5:0,halve:0,extend:0"
 [ "$QUICK" = "--quick" ] || CONVERGENCE="$CONVERGENCE armadillo_50k.obj:tol=3e-5:0,extend:0"
