@@ -61,11 +61,17 @@ ROWS = [
     ("analyze over MPI, 300k points: 2 ranks against 1 (wall)", "mpi_analyze_2ranks_wall",
      "mpi_analyze_1rank_wall", "1 rank (mscale)", "s", 1.8),
     ("Ricci flow of the armadillo with 7.5% noise to t = 2: the local error control (3e-5) against "
-     "halving before a face degenerates (rounds 1 and 2, projected from the part it reached in the bench's budget)", "ricci_noisy_flow_controlled_seconds",
-     "ricci_noisy_flow_halvefirst_projected_to_t2", "halving first (mscale)", "s", None),
+     "halving before a face degenerates (rounds 1 and 2, projected from the part it reached in the bench's budget)",
+     "ricci_noisy_flow_controlled_seconds", "ricci_noisy_flow_halvefirst_projected_to_t2", "halving first (mscale)", "s",
+     None),
     ("the same for gargoyle_10k with 7.5% noise (both flows whole)",
      "ricci_convergence_gargoyle_10k_tol3e-5_dt0.01_seconds", "ricci_convergence_gargoyle_10k_halve_dt0.01_seconds",
      "halving first (mscale)", "s", None),
+    ("the noisy armadillo flow's implicit system at t = 1 (dt = 0.01), solved to 1e-12: mscale's Jacobi CG",
+     "ricci_solve_t1_jacobi_cg_seconds", "ricci_solve_t1_ldlt_factorize_solve_seconds",
+     "Eigen SimplicialLDLT (factorize + solve)", "ms", None),
+    ("the same", "ricci_solve_t1_jacobi_cg_seconds", "ricci_solve_t1_ic_cg_seconds", "Eigen CG with IncompleteCholesky",
+     "ms", None),
 ]
 # Figures without a peer, shown below the table: (measure, figure, unit, goal as text).
 ALONE = [
