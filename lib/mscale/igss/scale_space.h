@@ -19,7 +19,8 @@ struct ScaleSpaceOptions {
   ricci::TimeScheme scheme = ricci::TimeScheme::LinearlyImplicit;
   size_t partitions = 1;   // > 1: the partitioned flow (ricci/partitioned_flow.h)
   /// The flow's local error tolerance (ricci::RicciFlow::setLocalErrorTolerance): steps of dt
-  /// are shortened where the estimate passes it. 0: every step is dt (the round-2 flow).
+  /// are shortened where the estimate passes it. 0: every step is dt, on the extension (round 2
+  /// also halved before a face degenerated: Degeneration::HalveFirst).
   double stepTolerance = 3e-5;
   ricci::Degeneration degeneration = ricci::Degeneration::Extend;
 };

@@ -31,7 +31,7 @@ enum class TimeScheme {
 enum class Degeneration {
   /// Halve dt, at most RicciFlow::kDegenerateHalvings times, then take the step on the
   /// extension. The flow of mscale's rounds 1 and 2: on a noisy mesh (armadillo, 7.5% noise)
-  /// 82% of the steps halved 6 times, and its flow took 45 minutes.
+  /// 82% of the steps halved 6 times, and its flow took 36 to 53 minutes (projected).
   HalveFirst,
   /// Take the step on the extension at once; its length is left to the local error control
   /// when that is on (setLocalErrorTolerance; `mscale igss` turns it on). RicciFlow's default.
