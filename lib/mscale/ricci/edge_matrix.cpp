@@ -93,9 +93,10 @@ SolveReport solveConjugateGradient(const EdgeMatrix& A, const std::vector<uint8_
   const EdgeMatrix::Adjacency& adj = A.adjacency();
   std::vector<double>&slotValue = B.slotValue, &rest = B.rest, &inverse = B.inverse, &r = B.r, &z = B.z, &p = B.p, &q = B.q;
   std::vector<uint32_t>& slotCol = B.slotCol;
-  slotValue.assign(kWidth * V, 0.0), rest.assign(adj.col.size(), 0.0), slotCol.resize(kWidth * V);
+  // Sized, not zeroed: the loop below writes every slot, and every entry of `rest` the rows read.
+  slotValue.resize(kWidth * V), rest.resize(adj.col.size()), slotCol.resize(kWidth * V);
   tbb::parallel_for(size_t(0), V, [&](size_t v) {
-    for (size_t j = 0; j < kWidth; ++j) slotCol[kWidth * v + j] = uint32_t(v);
+    for (size_t j = 0; j < kWidth; ++j) slotValue[kWidth * v + j] = 0.0, slotCol[kWidth * v + j] = uint32_t(v);
     for (uint32_t k = adj.start[v], j = 0; k < adj.start[v + 1]; ++k, ++j) {
       const double a = free[adj.col[k]] ? A.offDiagonal[adj.edge[k]] : 0.0;
       if (j < kWidth) slotValue[kWidth * v + j] = a, slotCol[kWidth * v + j] = adj.col[k];
