@@ -7,6 +7,10 @@ BUILD=$1
 OUT=$2
 QUICK=${3:-}
 mkdir -p "$OUT"
+# Every process of the bench, mscale's and the peers' (the Google Benchmark binaries with PCL,
+# the Python process with Open3D), runs with the allocator setting that `mscale` gives itself
+# (tools/large_allocations.h): glibc's malloc asks for transparent huge pages.
+export GLIBC_TUNABLES=glibc.malloc.hugetlb=1
 export MSCALE_BENCH_DIR="$OUT/inputs"
 mkdir -p "$MSCALE_BENCH_DIR"
 CSV="$OUT/figures.csv"

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli_context.h"
+#include "large_allocations.h"
 #include "commands.h"
 #include "mpi_ranks.h"
 #include "mscale/core/error.h"
@@ -121,6 +122,7 @@ int main(int argc, char** argv) {
     std::printf("mscale %s\n", MSCALE_VERSION);
     return 0;
   }
+  mscale::cli::reexecWithHugePageMalloc(argv);
   // Under mpirun (or srun) this process is one rank of a job: it joins it here and leaves it
   // when main returns, after every rank has agreed how the run ended.
   std::shared_ptr<void> mpi;

@@ -244,6 +244,7 @@ TEST(Engine, ChunksCarryTheInputsAttributesAndTheJobKeepsItsFaces) {
   PointSet bare;  // the same positions, nothing else
   bare.positions = p.positions;
   io::writeScan(dir + "/bare.ply", bare);
+  std::vector<unsigned char> tiledRecords;
   for (uint64_t tilePoints : {300u, 1u << 30}) {
     engine::EngineOptions o;
     o.tilePoints = tilePoints;
@@ -274,5 +275,9 @@ TEST(Engine, ChunksCarryTheInputsAttributesAndTheJobKeepsItsFaces) {
     // Attributes ride along; they change no record.
     const auto bareRun = runDigest(dir + "/bare.ply", dir + "/w1", tilePoints, 2);
     EXPECT_TRUE(records == bareRun);
+    // One tile is read from the scan's copy, rows of position and attributes, not from a
+    // spill: the same records as the tiles.
+    if (tiledRecords.empty()) tiledRecords = records;
+    else EXPECT_TRUE(records == tiledRecords);
   }
 }

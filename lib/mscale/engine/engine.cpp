@@ -65,6 +65,10 @@ struct SpilledTiles {
   std::vector<std::vector<Block>> blocks;
   std::vector<uint64_t> points;  // owned and halo
   std::vector<uint64_t> owned;
+  /// One tile owning every point (a scan within the budget): pass 2 spilled nothing, and pass
+  /// 3 reads the tile from the scan's copy of the points, in input order. The points, their ids
+  /// and so the records are the spilled tile's.
+  bool inScanCopy = false;
   size_t count() const { return blocks.size(); }
 };
 
@@ -87,33 +91,41 @@ uint64_t mortonInTile(const SpillRecord& r, const TileGrid& grid) {
 class SpilledTileSteps final : public TileSteps {
  public:
   SpilledTileSteps(const TileStage& stage, const TilePlan& plan, const SpilledTiles& spilled,
-                   const std::vector<std::unique_ptr<RawFile>>& spill, RawFile& results, WorkDir& work,
-                   bool withNormals, Progress& progress, const Interrupter& interrupter)
+                   const std::vector<std::unique_ptr<RawFile>>& spill, const RawFile& scanCopy, size_t pointBytes,
+                   RawFile& results, WorkDir& work, bool withNormals, Progress& progress,
+                   const Interrupter& interrupter)
       : stage_(stage), recordBytes_(plan.recordBytes), grid_(plan.grid), spilled_(spilled), spill_(spill),
-        results_(results), work_(work), withNormals_(withNormals), progress_(progress), interrupter_(interrupter) {}
+        scanCopy_(scanCopy), pointBytes_(pointBytes), results_(results), work_(work), withNormals_(withNormals),
+        progress_(progress), interrupter_(interrupter) {}
 
   void load(size_t tile, TileWork& work) const override {
     work.tile = tile;
-    std::vector<SpillRecord> recs(spilled_.points[tile]);
-    size_t at = 0;
-    for (const Block& b : spilled_.blocks[tile]) {
-      spill_[b.file]->preadAll(&recs[at], b.count * sizeof(SpillRecord), b.offset);
-      at += b.count;
+    const size_t n = spilled_.points[tile];
+    // Not a vector: every record is read, and zeroing them first was a page fault per 4 kB.
+    std::unique_ptr<SpillRecord[]> recs(new SpillRecord[n]);
+    if (spilled_.inScanCopy) {
+      readScanCopy(recs.get(), n);
+    } else {
+      size_t at = 0;
+      for (const Block& b : spilled_.blocks[tile]) {
+        spill_[b.file]->preadAll(&recs[at], b.count * sizeof(SpillRecord), b.offset);
+        at += b.count;
+      }
     }
     // Owned points first, then the halo; each part in Morton order of its position in the
     // tile box so that queries walk the tree coherently. Order never changes a record:
     // neighbours are always sorted by (distance, id).
     // The keys are distinct (the index breaks ties), so a parallel sort gives the one order.
-    std::vector<std::pair<uint64_t, uint32_t>> keys(recs.size());
-    tbb::parallel_for(size_t(0), recs.size(), [&](size_t i) {
+    std::vector<std::pair<uint64_t, uint32_t>> keys(n);
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
       keys[i] = {(recs[i].id & kHaloBit) | (mortonInTile(recs[i], grid_) >> 1), uint32_t(i)};
     });
     tbb::parallel_sort(keys.begin(), keys.end());
     PointSet& p = work.points;
-    p.positions.resize(3 * recs.size());
-    p.ids.resize(recs.size());
-    if (withNormals_) p.normals.resize(3 * recs.size());
-    tbb::parallel_for(size_t(0), recs.size(), [&](size_t i) {
+    p.positions.resize(3 * n);
+    p.ids.resize(n);
+    if (withNormals_) p.normals.resize(3 * n);
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
       const SpillRecord& r = recs[keys[i].second];
       p.ids[i] = r.id & ~kHaloBit;
       std::memcpy(&p.positions[3 * i], r.xyz, 24);
@@ -121,7 +133,23 @@ class SpilledTileSteps final : public TileSteps {
     });
     // Owned points sort before the halo (its bit is the key's top bit).
     work.owned = 0;
-    while (work.owned < recs.size() && !(recs[keys[work.owned].second].id & kHaloBit)) ++work.owned;
+    while (work.owned < n && !(recs[keys[work.owned].second].id & kHaloBit)) ++work.owned;
+  }
+
+  /// The one tile of a scan within the budget, as the spill would have held it: every point,
+  /// owned, with its row as id.
+  void readScanCopy(SpillRecord* recs, size_t n) const {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kReadChunk), [&](const tbb::blocked_range<size_t>& r) {
+      std::vector<unsigned char> buf(r.size() * pointBytes_);
+      scanCopy_.preadAll(buf.data(), buf.size(), r.begin() * pointBytes_);
+      for (size_t i = r.begin(); i < r.end(); ++i) {
+        const unsigned char* row = buf.data() + (i - r.begin()) * pointBytes_;
+        SpillRecord& rec = recs[i];
+        rec.id = i;
+        std::memcpy(rec.xyz, row, 24);
+        if (withNormals_) std::memcpy(rec.n, row + 24, 12);
+      }
+    });
   }
 
   void compute(TileWork& work) const override {
@@ -145,9 +173,16 @@ class SpilledTileSteps final : public TileSteps {
     // Records by id, then runs of consecutive ids with one pwrite each.
     const auto& ids = work.points.ids;
     std::vector<uint32_t> byId(work.owned);
-    std::iota(byId.begin(), byId.end(), 0u);
-    // Owned ids are distinct: the parallel sort gives the one order.
-    tbb::parallel_sort(byId.begin(), byId.end(), [&](uint32_t a, uint32_t b) { return ids[a] < ids[b]; });
+    const auto [lo, hi] = std::minmax_element(ids.begin(), ids.begin() + ptrdiff_t(work.owned));
+    if (work.owned > 0 && *hi - *lo + 1 == work.owned) {
+      // Distinct ids filling [lo, hi]: the order by id is the inverse permutation.
+      const uint64_t first = *lo;
+      tbb::parallel_for(size_t(0), work.owned, [&](size_t i) { byId[ids[i] - first] = uint32_t(i); });
+    } else {
+      std::iota(byId.begin(), byId.end(), 0u);
+      // Owned ids are distinct: the parallel sort gives the one order.
+      tbb::parallel_sort(byId.begin(), byId.end(), [&](uint32_t a, uint32_t b) { return ids[a] < ids[b]; });
+    }
     // Runs are written in pieces of at most kRunBytes from one buffer, allocated once and not
     // zeroed: a whole tile's run (a one-tile scan) would otherwise be a second copy of its
     // records, zeroed and faulted in page by page.
@@ -172,6 +207,8 @@ class SpilledTileSteps final : public TileSteps {
   const TileGrid& grid_;
   const SpilledTiles& spilled_;
   const std::vector<std::unique_ptr<RawFile>>& spill_;
+  const RawFile& scanCopy_;
+  const size_t pointBytes_;
   RawFile& results_;
   WorkDir& work_;
   const bool withNormals_;
@@ -522,7 +559,9 @@ TilePlan Job::Impl::planTiles(const TileStage& stage, const ScanSummary& s, int 
 
   // Occupancy at fine resolution decides the tile edge (power-of-two multiple of a fine cell).
   OccupancyCounter occ(s.bounds);
-  {
+  // A scan within one tile's budget is one tile whatever its occupancy (its fullest tile at
+  // the largest edge holds every point): one process plans it without reading the points.
+  if (ranks > 0 || s.points > plan.tilePoints) {
     RawFile pf(scanPath(), O_RDONLY);
     std::vector<unsigned char> buf;
     for (uint64_t i = 0; i < s.points; i += kReadChunk) {
@@ -581,6 +620,11 @@ SpilledTiles Job::Impl::spillPoints(const TilePlan& plan, const ScanSummary& s, 
   tiles.blocks.resize(nTiles);
   tiles.points.assign(nTiles, 0);
   tiles.owned.assign(nTiles, 0);
+  if (nTiles == 1 && begin == 0 && end == s.points && file == 0 && !distributed()) {
+    tiles.points[0] = tiles.owned[0] = s.points;
+    tiles.inScanCopy = true;
+    return tiles;
+  }
   RawFile spillFile(spillPath(file), O_RDWR | O_CREAT | O_TRUNC);
   RawFile pf(work.file("points.bin"), O_RDONLY);
   // Buffers of all tiles together use about a sixth of the budget.
@@ -675,13 +719,16 @@ void Job::Impl::computeTiles(const TileStage& stage, const TilePlan& plan, const
     else pending.push_back(t);
   }
   std::vector<std::unique_ptr<RawFile>> spill;
-  for (uint32_t r = 0; r < spillFiles; ++r) spill.push_back(std::make_unique<RawFile>(spillPath(r), O_RDONLY));
+  if (!spilled.inScanCopy)
+    for (uint32_t r = 0; r < spillFiles; ++r) spill.push_back(std::make_unique<RawFile>(spillPath(r), O_RDONLY));
+  const RawFile scanCopy(work.file("points.bin"), O_RDONLY);
   // In a distributed run the ranks write into the one results.bin at their points' rows:
   // disjoint byte ranges, read by rank 0 only after every rank closed the file.
   RawFile results(work.file("results.bin"), O_RDWR);
   Progress progress(ctx, stage.name(), myPoints, "points");
   progress.add(resumedPoints);
-  SpilledTileSteps steps(stage, plan, spilled, spill, results, work, hasNormals, progress, ctx.interrupter());
+  SpilledTileSteps steps(stage, plan, spilled, spill, scanCopy, pointBytes(), results, work, hasNormals, progress,
+                         ctx.interrupter());
   PipelineScheduler(tilesInFlight(), ctx.interrupter()).run(pending, steps);
   progress.finish();
   ctx.checkInterrupt();
