@@ -34,6 +34,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB CONFIG REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(METIS REQUIRED)
+# Abseil's flat hash tables (the normals' orientation cells).
+find_package(absl CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(mscale_deflate REQUIRED IMPORTED_TARGET libdeflate)
 pkg_check_modules(mscale_cairo REQUIRED IMPORTED_TARGET cairo)
@@ -151,7 +153,8 @@ mscale_module(fit
     normal_params.cpp
     normals.cpp
     pca_normal.cpp
-  PUBLIC mscale_engine mscale_spatial TBB::tbb)
+  PUBLIC mscale_engine mscale_spatial TBB::tbb
+  PRIVATE absl::flat_hash_map)
 # Lets the fixed-point kernels vectorise (the masked weights are computed speculatively); it
 # changes no rounding.
 target_compile_options(mscale_fit PRIVATE -fno-trapping-math)

@@ -13,7 +13,7 @@
 # - a .h of M is seen by M's users, so it may include only what M links PUBLIC, transitively;
 # - a test file may include what its LIBS link, transitively through PUBLIC;
 # - "mscale/<other>/..." needs mscale_<other>; a few third-party headers need their target
-#   (TBB, Eigen, HDF5, cairo, OpenVDB, METIS, libdeflate, cpp-httplib); other includes are not checked.
+#   (TBB, Eigen, HDF5, cairo, OpenVDB, METIS, libdeflate, cpp-httplib, abseil); other includes are not checked.
 # A module may also not include a folder that is not a module.
 # And the algorithm modules compute, they do not write files (DESIGN §1): only io itself and app,
 # the run-and-write layer above them, include the HDF5 store (mscale/io/hdf5_store.h, or the io
@@ -36,7 +36,8 @@ set(third_party
   "openvdb/=OpenVDB::openvdb"
   "metis.h=METIS::METIS"
   "libdeflate.h=PkgConfig::mscale_deflate"
-  "httplib.h=PkgConfig::mscale_httplib")
+  "httplib.h=PkgConfig::mscale_httplib"
+  "absl/=absl::flat_hash_map")
 
 # The targets reachable from `direct` through PUBLIC links of the modules (a third-party target
 # is a leaf: nothing here includes what it links).

@@ -177,11 +177,8 @@ static NormalReport runInArena(const RunContext& context, const std::string& inp
       writeStart = t1;
       job.forEachChunk(chunk, [&](const PointSet& pts, const unsigned char* rec) {
         unpack(pts, rec);
+        if (orient) orient->orient(pts.positions.data(), normals.data(), pts.size());
         for (size_t i = 0; i < pts.size(); ++i) {
-          if (orient) {
-            const float sg = orient->sign(pts.position(i), &normals[3 * i]);
-            for (int k = 0; k < 3; ++k) normals[3 * i + size_t(k)] *= sg;
-          }
           if (status[i] == 0) ++rep.stable;
           else if (status[i] == 1) ++rep.unstable;
           else ++rep.undefined;

@@ -6,6 +6,12 @@
 #include <numeric>
 #include <tuple>
 
+#include <absl/container/flat_hash_map.h>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
 namespace mscale::fit {
 
 namespace {
@@ -27,7 +33,18 @@ struct UnionFind {
 };
 }  // namespace
 
-CellOrienter::CellOrienter(const std::array<double, 3>& origin, double cellSize) : origin_(origin), cell_(cellSize) {}
+// Open addressing (abseil's Swiss tables): a point's cell is a probe of a flat array, where
+// std::unordered_map chased a node per point (110 ns a point, 1M points in random order).
+struct CellOrienter::Cells {
+  using Sums = std::array<int64_t, 6>;  // n n^T in fixed point: xx, xy, xz, yy, yz, zz
+  absl::flat_hash_map<Key, Sums> sums;
+  absl::flat_hash_map<Key, uint32_t> index;  // after solve(): the cell's axis in axis_
+};
+
+CellOrienter::CellOrienter(const std::array<double, 3>& origin, double cellSize)
+    : origin_(origin), cell_(cellSize), cells_(std::make_unique<Cells>()) {}
+
+CellOrienter::~CellOrienter() = default;
 
 CellOrienter::Key CellOrienter::keyOf(const double* p) const {
   return {int64_t(std::floor((p[0] - origin_[0]) / cell_)), int64_t(std::floor((p[1] - origin_[1]) / cell_)),
@@ -37,13 +54,13 @@ CellOrienter::Key CellOrienter::keyOf(const double* p) const {
 void CellOrienter::add(const double* xyz, const float* normals, size_t n) {
   // Scans are spatially coherent in file order: most points fall in the previous point's cell.
   Key last{INT64_MIN, 0, 0};
-  std::array<int64_t, 6>* cell = nullptr;
+  Cells::Sums* cell = nullptr;
   for (size_t i = 0; i < n; ++i) {
     const float* v = normals + 3 * i;
     if (v[0] == 0 && v[1] == 0 && v[2] == 0) continue;
     const Key key = keyOf(xyz + 3 * i);
     if (!cell || key != last) {
-      cell = &sums_[key];
+      cell = &cells_->sums[key];
       last = key;
     }
     auto& s = *cell;
@@ -56,41 +73,50 @@ void CellOrienter::add(const double* xyz, const float* normals, size_t n) {
 void CellOrienter::solve() {
   // Cells in lexicographic (z, y, x) order: indices that do not depend on hashing.
   std::vector<Key> keys;
-  keys.reserve(sums_.size());
-  for (const auto& kv : sums_) keys.push_back(kv.first);
+  auto& sums = cells_->sums;
+  auto& index = cells_->index;
+  keys.reserve(sums.size());
+  for (const auto& kv : sums) keys.push_back(kv.first);
   std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
     return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]);
   });
   axis_.resize(keys.size());
-  for (uint32_t i = 0; i < keys.size(); ++i) {
-    index_[keys[i]] = i;
-    const auto& s = sums_[keys[i]];
+  index.reserve(keys.size());
+  for (uint32_t i = 0; i < keys.size(); ++i) index[keys[i]] = i;
+  tbb::parallel_for(size_t(0), keys.size(), [&](size_t i) {
+    const auto& s = sums.at(keys[i]);
     Eigen::Matrix3d m;
     m << double(s[0]), double(s[1]), double(s[2]), double(s[1]), double(s[3]), double(s[4]), double(s[2]), double(s[4]),
         double(s[5]);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m);
     const Eigen::Vector3d a = es.eigenvectors().col(2);
     axis_[i] = {float(a[0]), float(a[1]), float(a[2])};
-  }
-  // Graph over the 13 "forward" neighbours of each cell; Kruskal on (weight, i, j).
+  });
+  // Graph over the 13 "forward" neighbours of each cell; Kruskal on (weight, i, j). The edges
+  // are gathered by whichever thread, then sorted by that total order: one list.
   struct Edge {
     float w;
     uint32_t i, j;
   };
+  tbb::enumerable_thread_specific<std::vector<Edge>> found;
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, uint32_t(keys.size()), 1024), [&](const tbb::blocked_range<uint32_t>& r) {
+    auto& mine = found.local();
+    for (uint32_t i = r.begin(); i < r.end(); ++i)
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Key nk{keys[i][0] + dx, keys[i][1] + dy, keys[i][2] + dz};
+            const auto it = index.find(nk);
+            if (it == index.end() || it->second <= i) continue;
+            const auto& a = axis_[i];
+            const auto& b = axis_[it->second];
+            mine.push_back({1.0f - std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]), i, it->second});
+          }
+  });
   std::vector<Edge> edges;
-  for (uint32_t i = 0; i < keys.size(); ++i)
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const Key nk{keys[i][0] + dx, keys[i][1] + dy, keys[i][2] + dz};
-          auto it = index_.find(nk);
-          if (it == index_.end() || it->second <= i) continue;
-          const auto& a = axis_[i];
-          const auto& b = axis_[it->second];
-          edges.push_back({1.0f - std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]), i, it->second});
-        }
-  std::sort(edges.begin(), edges.end(),
-            [](const Edge& a, const Edge& b) { return std::tie(a.w, a.i, a.j) < std::tie(b.w, b.i, b.j); });
+  for (const auto& part : found) edges.insert(edges.end(), part.begin(), part.end());
+  tbb::parallel_sort(edges.begin(), edges.end(),
+                     [](const Edge& a, const Edge& b) { return std::tie(a.w, a.i, a.j) < std::tie(b.w, b.i, b.j); });
   UnionFind uf(keys.size());
   std::vector<std::vector<uint32_t>> tree(keys.size());
   for (const auto& e : edges)
@@ -122,19 +148,26 @@ void CellOrienter::solve() {
       }
     }
   }
-  sums_.clear();
+  sums.clear();
 }
 
-float CellOrienter::sign(const double* p, const float* n) const {
-  const Key key = keyOf(p);
-  if (key != lastKey_) {
-    auto it = index_.find(key);
-    lastKey_ = key;
-    lastIndex_ = it == index_.end() ? UINT32_MAX : it->second;
-  }
-  if (lastIndex_ == UINT32_MAX) return 1.0f;
-  const auto& a = axis_[lastIndex_];
-  return a[0] * n[0] + a[1] * n[1] + a[2] * n[2] < 0 ? -1.0f : 1.0f;
+void CellOrienter::orient(const double* xyz, float* normals, size_t n) const {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
+    Key last{INT64_MIN, 0, 0};
+    uint32_t cell = UINT32_MAX;
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      const Key key = keyOf(xyz + 3 * i);
+      if (key != last) {
+        const auto it = cells_->index.find(key);
+        last = key;
+        cell = it == cells_->index.end() ? UINT32_MAX : it->second;
+      }
+      if (cell == UINT32_MAX) continue;
+      const auto& a = axis_[cell];
+      float* v = normals + 3 * i;
+      if (a[0] * v[0] + a[1] * v[1] + a[2] * v[2] < 0) v[0] = -v[0], v[1] = -v[1], v[2] = -v[2];
+    }
+  });
 }
 
 }  // namespace mscale::fit

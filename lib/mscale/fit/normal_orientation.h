@@ -4,8 +4,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <cstdint>
-#include <unordered_map>
+#include <memory>
 #include <vector>
 
 namespace mscale::fit {
@@ -24,32 +23,28 @@ namespace mscale::fit {
 class CellOrienter {
  public:
   CellOrienter(const std::array<double, 3>& origin, double cellSize);
-  /// Adds oriented-or-not unit normals; points with a zero normal are ignored.
+  ~CellOrienter();
+  /// Adds oriented-or-not unit normals; points with a zero normal are ignored. The points are
+  /// summed in parallel (fixed point: any split gives the same sums).
   void add(const double* xyz, const float* normals, size_t n);
   /// Builds the MST over cells and propagates orientation.
   void solve();
-  /// +1 or -1: the factor that orients normal n of a point at p. Not thread-safe (it keeps
-  /// the last cell looked up): call it from one thread, as the writer does.
-  float sign(const double* p, const float* n) const;
+  /// Turns each of the n normals to its cell's side (a point outside every cell keeps its
+  /// normal), in parallel: each point's factor depends on its own cell alone.
+  void orient(const double* xyz, float* normals, size_t n) const;
   size_t cells() const { return axis_.size(); }
   size_t components() const { return components_; }
 
  private:
   using Key = std::array<int64_t, 3>;
-  struct KeyHash {
-    size_t operator()(const Key& k) const {
-      return size_t(k[0] * 73856093) ^ size_t(k[1] * 19349663) ^ size_t(k[2] * 83492791);
-    }
-  };
   Key keyOf(const double* p) const;
   std::array<double, 3> origin_;
   double cell_;
-  std::unordered_map<Key, std::array<int64_t, 6>, KeyHash> sums_;
-  std::unordered_map<Key, uint32_t, KeyHash> index_;
+  /// The per-cell sums and the cell index (abseil's flat tables), kept out of this header.
+  struct Cells;
+  std::unique_ptr<Cells> cells_;
   std::vector<std::array<float, 3>> axis_;
   size_t components_ = 0;
-  mutable Key lastKey_{INT64_MIN, 0, 0};
-  mutable uint32_t lastIndex_ = UINT32_MAX;
 };
 
 }  // namespace mscale::fit

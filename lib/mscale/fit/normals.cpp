@@ -76,10 +76,7 @@ static NormalResult estimateInArena(const Interrupter& interrupter, const PointS
     CellOrienter orient(bounds.min, p.cellSpacings * spacing);
     orient.add(points.positions.data(), res.normals.data(), points.size());
     orient.solve();
-    for (size_t i = 0; i < points.size(); ++i) {
-      const float s = orient.sign(points.position(i), &res.normals[3 * i]);
-      for (int k = 0; k < 3; ++k) res.normals[3 * i + size_t(k)] *= s;
-    }
+    orient.orient(points.positions.data(), res.normals.data(), points.size());
   }
   return res;
 }
