@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <tuple>
 
@@ -77,7 +78,7 @@ void CellOrienter::solve() {
   auto& index = cells_->index;
   keys.reserve(sums.size());
   for (const auto& kv : sums) keys.push_back(kv.first);
-  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+  tbb::parallel_sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
     return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]);
   });
   axis_.resize(keys.size());
@@ -94,9 +95,18 @@ void CellOrienter::solve() {
   });
   // Graph over the 13 "forward" neighbours of each cell; Kruskal on (weight, i, j). The edges
   // are gathered by whichever thread, then sorted by that total order: one list.
+  // An edge's (w, i) packed into one integer that sorts as the pair does (w as an order-keeping
+  // integer: sign bit flipped for w >= 0, all bits for w < 0, as |a.b| may round past 1).
   struct Edge {
-    float w;
-    uint32_t i, j;
+    uint64_t wi;
+    uint32_t j;
+    uint32_t i() const { return uint32_t(wi); }
+  };
+  auto pack = [](float w, uint32_t i) {
+    uint32_t bits;
+    std::memcpy(&bits, &w, 4);
+    bits = bits >> 31 ? ~bits : bits | 0x80000000u;
+    return uint64_t(bits) << 32 | i;
   };
   tbb::enumerable_thread_specific<std::vector<Edge>> found;
   tbb::parallel_for(tbb::blocked_range<uint32_t>(0, uint32_t(keys.size()), 1024), [&](const tbb::blocked_range<uint32_t>& r) {
@@ -110,20 +120,24 @@ void CellOrienter::solve() {
             if (it == index.end() || it->second <= i) continue;
             const auto& a = axis_[i];
             const auto& b = axis_[it->second];
-            mine.push_back({1.0f - std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]), i, it->second});
+            mine.push_back({pack(1.0f - std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]), i), it->second});
           }
   });
   std::vector<Edge> edges;
   for (const auto& part : found) edges.insert(edges.end(), part.begin(), part.end());
   tbb::parallel_sort(edges.begin(), edges.end(),
-                     [](const Edge& a, const Edge& b) { return std::tie(a.w, a.i, a.j) < std::tie(b.w, b.i, b.j); });
+                     [](const Edge& a, const Edge& b) { return a.wi != b.wi ? a.wi < b.wi : a.j < b.j; });
   UnionFind uf(keys.size());
-  std::vector<std::vector<uint32_t>> tree(keys.size());
+  std::vector<std::array<uint32_t, 2>> accepted;
+  accepted.reserve(keys.size());
   for (const auto& e : edges)
-    if (uf.unite(e.i, e.j)) {
-      tree[e.i].push_back(e.j);
-      tree[e.j].push_back(e.i);
-    }
+    if (uf.unite(e.i(), e.j)) accepted.push_back({e.i(), e.j});
+  // The tree as adjacency lists in one array (CSR), each cell's in the order Kruskal took them.
+  std::vector<uint32_t> first(keys.size() + 1, 0), next(keys.size(), 0), tree(2 * accepted.size());
+  for (const auto& e : accepted) ++first[e[0] + 1], ++first[e[1] + 1];
+  for (size_t c = 0; c < keys.size(); ++c) first[c + 1] += first[c];
+  std::copy(first.begin(), first.end() - 1, next.begin());
+  for (const auto& e : accepted) tree[next[e[0]]++] = e[1], tree[next[e[1]]++] = e[0];
   // Roots: per component, the cell with the largest z (then largest y, x): keys are sorted
   // ascending, so walk from the end.
   std::vector<char> seen(keys.size(), 0);
@@ -138,7 +152,8 @@ void CellOrienter::solve() {
     while (!stack.empty()) {
       const uint32_t c = stack.back();
       stack.pop_back();
-      for (uint32_t nb : tree[c]) {
+      for (uint32_t t = first[c]; t < first[c + 1]; ++t) {
+        const uint32_t nb = tree[t];
         if (seen[nb]) continue;
         seen[nb] = 1;
         auto& a = axis_[nb];
