@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
@@ -34,6 +35,8 @@ namespace mscale::engine {
 namespace {
 
 constexpr size_t kReadChunk = 1 << 16;
+/// Chunks the scan's pipeline holds at once (the ring of its buffers).
+constexpr size_t kScanChunksInFlight = 4;
 
 /// A spilled point: id, position and (optionally) normal, plus whether its tile owns it.
 struct SpillRecord {
@@ -517,21 +520,48 @@ void Job::scanInArena() {
   if (!out) throw IoError(pointsPath, std::string("cannot create: ") + std::strerror(errno));
   // Closed explicitly below, where its result is checked; this only closes it on a throw.
   std::unique_ptr<FILE, int (*)(FILE*)> guard(out, std::fclose);
-  PointSet chunk;
   spatial::SpacingSampler sampler;
   Progress progress(impl_->ctx, "scan " + impl_->input, summary_.header.recordsKnown ? summary_.header.records : 0,
                     "points");
-  std::vector<unsigned char> buf;
-  while (size_t n = reader->read(chunk, kReadChunk)) {
-    impl_->ctx.checkInterrupt();
-    summary_.bounds.extend(chunk.bounds());
-    sampler.add(chunk.positions.data(), n);
-    impl_->packRows(chunk, buf);
-    if (std::fwrite(buf.data(), 1, buf.size(), out) != buf.size())
-      throw IoError(pointsPath, std::string("write failed: ") + std::strerror(errno));
-    summary_.points += n;
-    progress.add(n);
-  }
+  // Three stages over chunks: the reader parses one while another is packed into rows and a
+  // third is sampled and written, so that reading overlaps writing. The first and last stages
+  // take the chunks in input order: the work copy and the spacing sample are the serial loop's.
+  struct Chunk {
+    PointSet points;
+    Bounds3 bounds;
+    std::vector<unsigned char> rows;
+  };
+  std::vector<Chunk> ring(kScanChunksInFlight);
+  size_t next = 0;
+  bool ended = false;
+  tbb::parallel_pipeline(
+      kScanChunksInFlight,
+      tbb::make_filter<void, Chunk*>(tbb::filter_mode::serial_in_order,
+                                     [&](tbb::flow_control& fc) -> Chunk* {
+                                       Chunk* c = &ring[next++ % ring.size()];
+                                       if (ended || !reader->read(c->points, kReadChunk)) {
+                                         ended = true;
+                                         fc.stop();
+                                         return nullptr;
+                                       }
+                                       return c;
+                                     }) &
+          tbb::make_filter<Chunk*, Chunk*>(tbb::filter_mode::parallel,
+                                           [&](Chunk* c) {
+                                             c->bounds = c->points.bounds();
+                                             impl_->packRows(c->points, c->rows);
+                                             return c;
+                                           }) &
+          tbb::make_filter<Chunk*, void>(tbb::filter_mode::serial_in_order, [&](Chunk* c) {
+            impl_->ctx.checkInterrupt();
+            const size_t n = c->points.size();
+            summary_.bounds.extend(c->bounds);
+            sampler.add(c->points.positions.data(), n);
+            if (std::fwrite(c->rows.data(), 1, c->rows.size(), out) != c->rows.size())
+              throw IoError(pointsPath, std::string("write failed: ") + std::strerror(errno));
+            summary_.points += n;
+            progress.add(n);
+          }));
   progress.finish();
   if (std::fflush(out) != 0) throw IoError(pointsPath, std::string("write failed: ") + std::strerror(errno));
   if (std::fclose(guard.release()) != 0) throw IoError(pointsPath, std::string("write failed: ") + std::strerror(errno));

@@ -1,5 +1,8 @@
 #include "mscale/spatial/spacing.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -13,12 +16,19 @@ double spacingOfPoints(const double* xyz, size_t n, double fraction) {
   KdTree tree(xyz, nullptr, n);
   // Queries on at most 20k points spread evenly: the median is stable long before that.
   const size_t step = std::max<size_t>(1, n / 20000);
+  const size_t queries = (n + step - 1) / step;
+  std::vector<double> all(queries);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, queries, 256), [&](const tbb::blocked_range<size_t>& q) {
+    std::vector<Neighbor> nb;
+    for (size_t i = q.begin(); i < q.end(); ++i) {
+      tree.knn(xyz + 3 * i * step, k + 1, INFINITY, nb);  // the point itself comes first
+      all[i] = nb.size() == k + 1 ? nb[k].d2 : -1;
+    }
+  });
+  // The median below is a value, whatever the order of r.
   std::vector<double> r;
-  std::vector<Neighbor> nb;
-  for (size_t i = 0; i < n; i += step) {
-    tree.knn(xyz + 3 * i, k + 1, INFINITY, nb);  // the point itself comes first
-    if (nb.size() == k + 1) r.push_back(nb[k].d2);
-  }
+  for (double d2 : all)
+    if (d2 >= 0) r.push_back(d2);
   if (r.empty()) return std::nan("");
   std::nth_element(r.begin(), r.begin() + long(r.size() / 2), r.end());
   const double areaPerPoint = M_PI * r[r.size() / 2] / double(k);
