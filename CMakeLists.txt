@@ -223,7 +223,9 @@ mscale_module(simplify
     simplify_params.cpp
   PUBLIC mscale_mesh)
 
-# OpenVDB stays private to volume (DESIGN §1).
+# OpenVDB stays private to volume (DESIGN §1), in a module of its own that the first VdbSolid
+# loads (lib/mscale/volume/vdb_module.h): linked into every program, libopenvdb's relocations
+# cost 47 ms at each start.
 mscale_module(volume
   SOURCES
     curvature.cpp
@@ -232,7 +234,21 @@ mscale_module(volume
     solid_columns.cpp
     vdb_solid.cpp
   PUBLIC mscale_mesh mscale_spatial TBB::tbb
-  PRIVATE OpenVDB::openvdb)
+  PRIVATE ${CMAKE_DL_LIBS})
+add_library(mscale_vdb MODULE lib/mscale/volume/vdb_module.cpp)
+target_include_directories(mscale_vdb PRIVATE ${CMAKE_SOURCE_DIR}/lib)
+target_link_libraries(mscale_vdb PRIVATE OpenVDB::openvdb)
+set_target_properties(mscale_vdb PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
+install(TARGETS mscale_vdb LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/mscale)
+file(RELATIVE_PATH vdb_from_bindir ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/mscale/libmscale_vdb.so)
+target_compile_definitions(mscale_volume PRIVATE
+  MSCALE_VDB_MODULE_BUILD_PATH="$<TARGET_FILE:mscale_vdb>"
+  MSCALE_VDB_MODULE_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/mscale/libmscale_vdb.so"
+  MSCALE_VDB_MODULE_FROM_BINDIR="${vdb_from_bindir}")
+add_dependencies(mscale_volume mscale_vdb)
+string(APPEND MSCALE_DEPS_TEXT "set(MSCALE_PLUGIN_SOURCES \"volume/vdb_module.cpp\")\n"
+                               "set(MSCALE_PLUGIN_LIBS_vdb_module \"OpenVDB::openvdb\")\n")
 
 mscale_module(salient
   SOURCES

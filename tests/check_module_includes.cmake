@@ -14,7 +14,9 @@
 # - a test file may include what its LIBS link, transitively through PUBLIC;
 # - "mscale/<other>/..." needs mscale_<other>; a few third-party headers need their target
 #   (TBB, Eigen, HDF5, cairo, OpenVDB, METIS, libdeflate, cpp-httplib, abseil); other includes are not checked.
-# A module may also not include a folder that is not a module.
+# A module may also not include a folder that is not a module. A source listed in
+# MSCALE_PLUGIN_SOURCES is built into a module loaded at run time (dlopen), not into its
+# folder's library: it may include only what that module links, and no other mscale module.
 # And the algorithm modules compute, they do not write files (DESIGN §1): only io itself and app,
 # the run-and-write layer above them, include the HDF5 store (mscale/io/hdf5_store.h, or the io
 # headers that include it: store_layout.h, store_attributes.h, scale_label.h).
@@ -121,6 +123,9 @@ foreach(m IN LISTS MSCALE_MODULES)
   reachable(for_headers mscale_${m} ${MSCALE_PUBLIC_${m}})
   file(GLOB sources ${SOURCE_DIR}/lib/mscale/${m}/*.cpp)
   file(GLOB headers ${SOURCE_DIR}/lib/mscale/${m}/*.h)
+  foreach(plugin IN LISTS MSCALE_PLUGIN_SOURCES)  # built into a loaded module of their own, below
+    list(REMOVE_ITEM sources ${SOURCE_DIR}/lib/mscale/${plugin})
+  endforeach()
   foreach(f IN LISTS sources)
     check_file(${f} "${for_sources}" "mscale_${m} (PUBLIC and PRIVATE)")
     math(EXPR checked "${checked} + 1")
@@ -129,6 +134,22 @@ foreach(m IN LISTS MSCALE_MODULES)
     check_file(${f} "${for_headers}" "mscale_${m} PUBLIC")
     math(EXPR checked "${checked} + 1")
   endforeach()
+endforeach()
+
+# A loaded module's source (lib/mscale/volume/vdb_module.cpp): what its own target links, and
+# its own header (vdb_module.h), and no other mscale header.
+foreach(plugin IN LISTS MSCALE_PLUGIN_SOURCES)
+  get_filename_component(name ${plugin} NAME_WE)
+  get_filename_component(folder ${plugin} DIRECTORY)
+  set(file ${SOURCE_DIR}/lib/mscale/${plugin})
+  file(STRINGS ${file} own REGEX "#[ \t]*include[ \t]*[<\"]mscale/")
+  foreach(line IN LISTS own)
+    if(NOT line MATCHES "[<\"]mscale/${folder}/${name}\\.h[>\"]")
+      list(APPEND problems "lib/mscale/${plugin}: a loaded module includes only its own header of mscale, not ${line}")
+    endif()
+  endforeach()
+  check_file(${file} "${MSCALE_PLUGIN_LIBS_${name}};mscale_${folder}" "the loaded module ${name}")
+  math(EXPR checked "${checked} + 1")
 endforeach()
 
 foreach(t IN LISTS MSCALE_TESTS)

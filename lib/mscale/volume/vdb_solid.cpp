@@ -1,51 +1,114 @@
 #include "mscale/volume/vdb_solid.h"
 
-#include <cmath>
+#include <dlfcn.h>
+#include <unistd.h>
 
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/MeshToVolume.h>
+#include <algorithm>
+#include <cstdlib>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "mscale/core/error.h"
+#include "mscale/volume/vdb_module.h"
 
 namespace mscale::volume {
 
+namespace {
+
+std::string folderOf(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+}
+
+std::string thisExecutable() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  return n > 0 ? std::string(buf, size_t(n)) : std::string();
+}
+
+/// Where libmscale_vdb.so may be, first match wins: $MSCALE_VDB_MODULE; beside the program or
+/// library that holds this code (the build tree's mscale and tests, a Python extension that
+/// ships it); the installed layout relative to the program (bin/ -> lib/mscale/); the build
+/// tree this was compiled in; the configured install prefix.
+std::vector<std::string> candidates() {
+  std::vector<std::string> c;
+  if (const char* env = std::getenv("MSCALE_VDB_MODULE"); env && *env) c.push_back(env);
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&candidates), &info) && info.dli_fname && info.dli_fname[0] == '/')
+    c.push_back(folderOf(info.dli_fname) + "/libmscale_vdb.so");
+  if (const std::string exe = thisExecutable(); !exe.empty()) {
+    c.push_back(folderOf(exe) + "/libmscale_vdb.so");
+    c.push_back(folderOf(exe) + "/" MSCALE_VDB_MODULE_FROM_BINDIR);
+  }
+  c.push_back(MSCALE_VDB_MODULE_BUILD_PATH);
+  c.push_back(MSCALE_VDB_MODULE_INSTALL_PATH);
+  std::vector<std::string> unique;
+  for (const std::string& path : c)
+    if (std::find(unique.begin(), unique.end(), path) == unique.end()) unique.push_back(path);
+  return unique;
+}
+
+const MscaleVdbModule& loadModule() {
+  static std::once_flag once;
+  static const MscaleVdbModule* module = nullptr;
+  static std::string failure;
+  std::call_once(once, [] {
+    std::string tried;
+    for (const std::string& path : candidates()) {
+      if (access(path.c_str(), R_OK) != 0) {
+        tried += "\n  " + path + " (absent)";
+        continue;
+      }
+      // Kept loaded for the life of the process: OpenVDB keeps registries of its own.
+      void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!handle) {
+        tried += "\n  " + path + " (" + dlerror() + ")";
+        continue;
+      }
+      auto entry = reinterpret_cast<const MscaleVdbModule* (*)()>(dlsym(handle, "mscale_vdb_module"));
+      const MscaleVdbModule* m = entry ? entry() : nullptr;
+      if (!m || m->version != kMscaleVdbModuleVersion) {
+        tried += "\n  " + path + " (not this build's module)";
+        continue;
+      }
+      module = m;
+      return;
+    }
+    failure = "--engine vdb needs mscale's OpenVDB module, libmscale_vdb.so; set MSCALE_VDB_MODULE to its path. "
+              "Tried:" + tried;
+  });
+  if (!module) throw IoError("libmscale_vdb.so", failure);
+  return *module;
+}
+
+}  // namespace
+
 struct VdbSolid::Grid {
-  openvdb::FloatGrid::Ptr sdf;
+  const MscaleVdbModule& module;
+  void* solid;
+  ~Grid() { module.destroy(solid); }
 };
 
-VdbSolid::VdbSolid(const std::vector<double>& P, const std::vector<std::array<uint32_t, 3>>& T, double h)
-    : grid_(std::make_unique<Grid>()), h_(h) {
-  openvdb::initialize();
-  std::vector<openvdb::Vec3s> points(P.size() / 3);
-  for (size_t v = 0; v < points.size(); ++v) points[v] = openvdb::Vec3s(float(P[3 * v]), float(P[3 * v + 1]), float(P[3 * v + 2]));
-  std::vector<openvdb::Vec3I> tris(T.size());
-  for (size_t f = 0; f < T.size(); ++f) tris[f] = openvdb::Vec3I(T[f][0], T[f][1], T[f][2]);
-  const auto xform = openvdb::math::Transform::createLinearTransform(h);
-  grid_->sdf = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*xform, points, tris, 3.0f);
+VdbSolid::VdbSolid(const std::vector<double>& P, const std::vector<std::array<uint32_t, 3>>& T, double h) : h_(h) {
+  const MscaleVdbModule& module = loadModule();
+  char error[512] = "";
+  void* solid = module.build(P.data(), P.size() / 3, T.empty() ? nullptr : T[0].data(), T.size(), h, error, sizeof error);
+  if (!solid) throw NumericalError(std::string("the OpenVDB level set failed: ") + error);
+  grid_.reset(new Grid{module, solid});
 }
 
 VdbSolid::~VdbSolid() = default;
 
 BallMoments VdbSolid::ballMoments(const std::array<double, 3>& p, double r) const {
-  BallMoments m;
-  auto acc = grid_->sdf->getConstAccessor();
-  // Voxel (i, j, k) has its centre at (i, j, k) h (OpenVDB's cell-centred index space).
-  const long lo[3] = {long(std::floor((p[0] - r) / h_)), long(std::floor((p[1] - r) / h_)), long(std::floor((p[2] - r) / h_))};
-  const long hi[3] = {long(std::ceil((p[0] + r) / h_)), long(std::ceil((p[1] + r) / h_)), long(std::ceil((p[2] + r) / h_))};
-  double V = 0, X[3] = {0, 0, 0}, S[6] = {0, 0, 0, 0, 0, 0};
-  for (long i = lo[0]; i <= hi[0]; ++i)
-    for (long j = lo[1]; j <= hi[1]; ++j)
-      for (long k = lo[2]; k <= hi[2]; ++k) {
-        const double d[3] = {double(i) * h_ - p[0], double(j) * h_ - p[1], double(k) * h_ - p[2]};
-        if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > r * r) continue;
-        if (!(acc.getValue(openvdb::Coord(int(i), int(j), int(k))) < 0)) continue;
-        V += 1;
-        for (int a = 0; a < 3; ++a) X[a] += d[a];
-        S[0] += d[0] * d[0], S[1] += d[1] * d[1], S[2] += d[2] * d[2];
-        S[3] += d[0] * d[1], S[4] += d[0] * d[2], S[5] += d[1] * d[2];
-      }
+  double s[10];
+  grid_->module.ballSums(grid_->solid, p.data(), r, s);
+  // Each voxel a cube of side h: its own spread adds h^2/12 to the diagonal.
   const double v = h_ * h_ * h_, cell = h_ * h_ / 12;
-  m.volume = v * V;
-  m.first = {v * X[0], v * X[1], v * X[2]};
-  m.second = {v * (S[0] + cell * V), v * (S[1] + cell * V), v * (S[2] + cell * V), v * S[3], v * S[4], v * S[5]};
+  BallMoments m;
+  m.volume = v * s[0];
+  m.first = {v * s[1], v * s[2], v * s[3]};
+  m.second = {v * (s[4] + cell * s[0]), v * (s[5] + cell * s[0]), v * (s[6] + cell * s[0]), v * s[7], v * s[8], v * s[9]};
   return m;
 }
 
