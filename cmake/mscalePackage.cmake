@@ -14,18 +14,18 @@ configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/mscaleConfig.cmake.in ${
 # 0.x: a minor version may break the API.
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/mscaleConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/mscaleConfig.cmake ${CMAKE_BINARY_DIR}/mscaleConfigVersion.cmake
-              ${CMAKE_SOURCE_DIR}/cmake/FindMETIS.cmake ${CMAKE_SOURCE_DIR}/cmake/mscaleOpenVDBModuleDir.cmake
+              ${CMAKE_SOURCE_DIR}/cmake/FindMETIS.cmake
         DESTINATION ${MSCALE_CMAKE_DIR})
 
 # pkg-config: the modules, each before the ones it uses (they are declared in dependency order),
-# then the libraries without a .pc file by the paths the build found. OpenVDB's inline half
-# conversions need Imath, hence Imath among the Requires.
+# then the libraries without a .pc file by the paths the build found. OpenVDB is not among them:
+# it is linked into the loaded module LIBDIR/mscale/libmscale_vdb.so alone.
 file(RELATIVE_PATH MSCALE_PC_PREFIX /P/${CMAKE_INSTALL_LIBDIR}/pkgconfig /P)
 string(REGEX REPLACE "/$" "" MSCALE_PC_PREFIX "${MSCALE_PC_PREFIX}")
 set(MSCALE_PC_LIBS ${MSCALE_MODULES})
 list(REVERSE MSCALE_PC_LIBS)
 list(TRANSFORM MSCALE_PC_LIBS PREPEND -lmscale_)
-list(APPEND MSCALE_PC_LIBS ${OpenVDB_openvdb_LIBRARY} ${HDF5_C_LIBRARY_hdf5} ${METIS_LIBRARY} ${CMAKE_THREAD_LIBS_INIT})
+list(APPEND MSCALE_PC_LIBS ${HDF5_C_LIBRARY_hdf5} ${METIS_LIBRARY} ${CMAKE_THREAD_LIBS_INIT})
 if(MSCALE_SANITIZE)
   list(APPEND MSCALE_PC_LIBS -fsanitize=address,undefined)
 endif()

@@ -28,7 +28,7 @@ for f in bin/mscale include/mscale/core/point_set.h include/mscale/pcl.h \
          "$MSCALE_INSTALL_LIBDIR/cmake/mscale/mscaleConfig.cmake" \
          "$MSCALE_INSTALL_LIBDIR/cmake/mscale/mscaleConfigVersion.cmake" \
          "$MSCALE_INSTALL_LIBDIR/cmake/mscale/mscaleTargets.cmake" \
-         "$MSCALE_INSTALL_LIBDIR/pkgconfig/mscale.pc"; do
+         "$MSCALE_INSTALL_LIBDIR/pkgconfig/mscale.pc" "$MSCALE_INSTALL_LIBDIR/mscale/libmscale_vdb.so"; do
   [ -f "$prefix/$f" ] || fail "$f was not installed"
 done
 for m in $MSCALE_MODULES; do
@@ -85,6 +85,12 @@ grep -qx "spacing $spacing" "$work/cmake.out" || fail "the consumer's spacing is
 grep -qx "analysed points $expect" "$work/cmake.out" || fail "the analysis did not cover the $expect points"
 [ -f "$work/a.h5" ] || fail "the analysis wrote no $work/a.h5"
 [ ! -e "$work/a.h5.work" ] || fail "the analysis left its work folder $work/a.h5.work"
+# The installed CLI loads the installed OpenVDB module (relative to bin/), not the build tree's.
+LD_DEBUG=files "$prefix/bin/mscale" curvature "$scan" --engine vdb --radii 0.1 --voxels-per-radius 6 \
+  -o "$work/vdb.h5" --quiet 2>"$work/vdb.log" || { cat "$work/vdb.log"; fail "mscale curvature --engine vdb failed"; }
+loaded=$(sed -n 's/.*file=\([^ ]*libmscale_vdb\.so\) .*dynamically loaded.*/\1/p' "$work/vdb.log" | head -1)
+[ -n "$loaded" ] && [ "$(realpath "$loaded")" = "$(realpath "$libdir/mscale/libmscale_vdb.so")" ] ||
+  fail "the installed mscale did not load $libdir/mscale/libmscale_vdb.so but '${loaded}'"
 # Same sources, same libraries: the two builds must print the same.
 diff "$work/cmake.out" "$work/pc.out" >&2 || fail "the pkg-config build printed other results than the CMake build"
 echo "package.consumer: installed, found, built twice (CMake, pkg-config) and run: $expect points"
