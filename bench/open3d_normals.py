@@ -6,7 +6,9 @@ the process to its end (reading, the spacing estimate, tiles, writing the HDF5 s
 without orientation (`--orient-cell 0`, as Open3D's estimate_normals leaves them) and once with
 mscale's default MST orientation, and that once more on one thread (the speed-up from 1 to 2
 threads). Open3D: `estimate_normals(KDTreeSearchParamKNN(16))` on the
-same points read once beforehand, compute only, on as many OpenMP threads. The sides alternate
+same points read once beforehand, compute only, on as many OpenMP threads, with the allocator
+setting mscale gives itself (the harness exports GLIBC_TUNABLES=glibc.malloc.hugetlb=1; mscale
+is started without it and restarts itself with it, in its time). The sides alternate
 for ROUNDS rounds; medians are reported and appended to CSV.
 
 Usage: open3d_normals.py MSCALE SCAN OUTDIR CSV [ROUNDS [THREADS]]
@@ -30,12 +32,15 @@ def main():
     n = len(points.points)
     out = os.path.join(outdir, "open3d_normals.h5")
     times = {"mscale_unoriented": [], "mscale_mst": [], "mscale_mst_1thread": [], "open3d": []}
+    # mscale as a user starts it: without the harness's GLIBC_TUNABLES, so that its own restart
+    # with the huge-page tunable (tools/large_allocations.h) is part of the time.
+    user_env = {k: v for k, v in os.environ.items() if k != "GLIBC_TUNABLES"}
     for _ in range(rounds):
         for label, extra, t_ in (("mscale_unoriented", ["--orient-cell", "0"], threads), ("mscale_mst", [], threads),
                                  ("mscale_mst_1thread", [], 1)):
             t = time.perf_counter()
             subprocess.run([mscale, "normals", scan, "-o", out, "--recompute", "-k", "16", "--threads", str(t_),
-                            "--quiet", *extra], check=True)
+                            "--quiet", *extra], check=True, env=user_env)
             times[label].append(time.perf_counter() - t)
         cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(np.asarray(points.points)))
         t = time.perf_counter()

@@ -261,7 +261,9 @@ def test_progress_callback_sees_the_passes(bun000):
     seen = []
     mscale.analyze(mscale.read(str(bun000)).points[:5000], None, scales=4, progress=lambda *p: seen.append(p))
     labels = {label for label, _, _ in seen}
-    assert {"tile", "analyze"} <= labels
+    # 5000 points are one tile: it is read from the scan's copy, with no tiling pass.
+    assert "analyze" in labels and any(label.startswith("scan") for label in labels)
+    assert "tile" not in labels
     assert all(done <= total for _, done, total in seen if total)
 
 
