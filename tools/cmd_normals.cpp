@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cli_context.h"
+#include "large_allocations.h"
 #include "command_line.h"
 #include "commands.h"
 #include "engine_options.h"
@@ -35,6 +36,7 @@ CommandLine normalsCommandLine() {
 }
 
 int cmdNormals(int argc, char** argv) {
+  keepLargeAllocations();
   CommandLine o = normalsCommandLine();
   if (!o.parse(argc, argv)) return 0;
   if (!o.has("output")) throw UsageError("-o OUT is required");

@@ -3,9 +3,11 @@
 
 namespace mscale::cli {
 
-/// Keeps glibc from unmapping and mapping each large buffer again (page faults were 15% of the
-/// time on igea at r = 0.03). For the subcommands whose column solids allocate and free ~100 MB
-/// buffers per radius and axis (curvature, salient).
+/// Keeps glibc from unmapping and mapping each large buffer again: a freed buffer is reused
+/// by the next, without new page faults. For the subcommands that allocate and free buffers of
+/// ~100 MB in turn: curvature and salient (per radius and axis: faults were 15% of igea's time at
+/// r = 0.03) and normals (load, tree, records: 12,000 faults -> 5,000 on 1M points, 1.3 ->
+/// 1.2 s). Not for analyze: its peak memory grew from 590 to 710 MB for no time.
 void keepLargeAllocations();
 
 /// Runs this program again, once, with glibc's tunable glibc.malloc.hugetlb=1 added to
