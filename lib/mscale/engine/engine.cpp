@@ -75,19 +75,28 @@ struct SpilledTiles {
   size_t count() const { return blocks.size(); }
 };
 
-/// The Morton code (21 bits per axis) of a point's position in its tile's box.
+/// The 21 low bits of x moved to bits 0, 3, 6, ..., 60.
+uint64_t spreadBits(uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffull;
+  x = (x | x << 16) & 0x1f0000ff0000ffull;
+  x = (x | x << 8) & 0x100f00f00f00f00full;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+  x = (x | x << 2) & 0x1249249249249249ull;
+  return x;
+}
+
+/// The Morton code (21 bits per axis, x the most significant of each triple) of a point's
+/// position in its tile's box.
 uint64_t mortonInTile(const SpillRecord& r, const TileGrid& grid) {
   const double lo[3] = {grid.origin[0], grid.origin[1], grid.origin[2]};
-  uint64_t code = 0;
-  uint32_t c[3];
+  uint64_t c[3];
   for (int k = 0; k < 3; ++k) {
     const double f = std::floor((r.xyz[k] - lo[k]) / grid.edge);
     const double u = (r.xyz[k] - lo[k]) / grid.edge - f;
-    c[k] = uint32_t(std::clamp(u, 0.0, 1.0) * 2097151.0);
+    c[k] = uint64_t(std::clamp(u, 0.0, 1.0) * 2097151.0);
   }
-  for (int b = 20; b >= 0; --b)
-    for (int k = 0; k < 3; ++k) code = (code << 1) | ((c[k] >> b) & 1u);
-  return code;
+  return spreadBits(c[0]) << 2 | spreadBits(c[1]) << 1 | spreadBits(c[2]);
 }
 
 /// Pass 3's steps over the spill files of pass 2, into results.bin and the journal.

@@ -1,31 +1,39 @@
 #include "mscale/spatial/kd_tree.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace mscale::spatial {
 
 KdTree::KdTree(const double* xyz, const uint64_t* ids, size_t n) : n_(n), ids_(ids) {
   if (n == 0) return;
-  std::vector<BuildPoint> pts(n);
-  for (size_t i = 0; i < n; ++i) pts[i] = {{xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]}, uint32_t(i)};
+  // Not a vector: every slot is written below, and zeroing 32 MB first cost its page faults.
+  std::unique_ptr<BuildPoint[]> pts(new BuildPoint[n]);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 14), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) pts[i] = {{xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]}, uint32_t(i)};
+  });
   nodes_.reserve(4 * (n / kLeafSize + 1));
   nodes_.resize(1);
-  // The top of the tree serially, down to subtrees of about n / 64 points; those in parallel,
-  // each into its own nodes, spliced in depth-first order afterwards. The splits are the serial
-  // build's whatever the threads, and so are the searches (which never depend on where a node
-  // is stored).
+  // The top of the tree serially, down to about 4 subtrees per thread (each level of the top is
+  // a pass over every point, on one thread); those in parallel, each into its own nodes, spliced
+  // in depth-first order afterwards. A node splits the same points the same way wherever it is
+  // built, so the splits are the serial build's whatever the threads, and so are the searches
+  // (which never depend on where a node is stored).
   constexpr size_t kParallelPoints = 1 << 16;
   std::vector<Subtree> cut;
-  const uint32_t cutPoints = n >= kParallelPoints ? uint32_t(std::max<size_t>(kLeafSize + 1, n / 64)) : 0;
-  build(nodes_, 0, 0, uint32_t(n), pts.data(), cutPoints ? &cut : nullptr, cutPoints);
+  const size_t subtrees = 4 * size_t(std::max(1, tbb::this_task_arena::max_concurrency()));
+  const uint32_t cutPoints = n >= kParallelPoints ? uint32_t(std::max<size_t>(kLeafSize + 1, n / subtrees)) : 0;
+  build(nodes_, 0, 0, uint32_t(n), pts.get(), cutPoints ? &cut : nullptr, cutPoints);
   std::vector<std::vector<Node>> sub(cut.size());
   tbb::parallel_for(size_t(0), cut.size(), [&](size_t i) {
     sub[i].reserve(4 * ((cut[i].end - cut[i].begin) / kLeafSize + 1));
     sub[i].resize(1);
-    build(sub[i], 0, cut[i].begin, cut[i].end, pts.data(), nullptr, 0);
+    build(sub[i], 0, cut[i].begin, cut[i].end, pts.get(), nullptr, 0);
   });
   for (size_t i = 0; i < cut.size(); ++i) {
     // Local node j > 0 goes to base + j - 1, the local root to the slot left for it.
@@ -39,10 +47,12 @@ KdTree::KdTree(const double* xyz, const uint64_t* ids, size_t n) : n_(n), ids_(i
   }
   perm_.resize(n);
   xyz_.resize(3 * n);
-  for (size_t i = 0; i < n; ++i) {
-    perm_[i] = pts[i].index;
-    std::copy_n(pts[i].p, 3, &xyz_[3 * i]);
-  }
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 14), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      perm_[i] = pts[i].index;
+      std::copy_n(pts[i].p, 3, &xyz_[3 * i]);
+    }
+  });
 }
 
 void KdTree::build(std::vector<Node>& nodes, uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts,
