@@ -88,12 +88,12 @@ uint64_t spreadBits(uint64_t x) {
 
 /// The Morton code (21 bits per axis, x the most significant of each triple) of a point's
 /// position in its tile's box.
-uint64_t mortonInTile(const SpillRecord& r, const TileGrid& grid) {
+uint64_t mortonInTile(const double* xyz, const TileGrid& grid) {
   const double lo[3] = {grid.origin[0], grid.origin[1], grid.origin[2]};
   uint64_t c[3];
   for (int k = 0; k < 3; ++k) {
-    const double f = std::floor((r.xyz[k] - lo[k]) / grid.edge);
-    const double u = (r.xyz[k] - lo[k]) / grid.edge - f;
+    const double f = std::floor((xyz[k] - lo[k]) / grid.edge);
+    const double u = (xyz[k] - lo[k]) / grid.edge - f;
     c[k] = uint64_t(std::clamp(u, 0.0, 1.0) * 2097151.0);
   }
   return spreadBits(c[0]) << 2 | spreadBits(c[1]) << 1 | spreadBits(c[2]);
@@ -112,17 +112,14 @@ class SpilledTileSteps final : public TileSteps {
 
   void load(size_t tile, TileWork& work) const override {
     work.tile = tile;
+    if (spilled_.inScanCopy) return loadScanCopy(work);
     const size_t n = spilled_.points[tile];
     // Not a vector: every record is read, and zeroing them first was a page fault per 4 kB.
     std::unique_ptr<SpillRecord[]> recs(new SpillRecord[n]);
-    if (spilled_.inScanCopy) {
-      readScanCopy(recs.get(), n);
-    } else {
-      size_t at = 0;
-      for (const Block& b : spilled_.blocks[tile]) {
-        spill_[b.file]->preadAll(&recs[at], b.count * sizeof(SpillRecord), b.offset);
-        at += b.count;
-      }
+    size_t at = 0;
+    for (const Block& b : spilled_.blocks[tile]) {
+      spill_[b.file]->preadAll(&recs[at], b.count * sizeof(SpillRecord), b.offset);
+      at += b.count;
     }
     // Owned points first, then the halo; each part in Morton order of its position in the
     // tile box so that queries walk the tree coherently. Order never changes a record:
@@ -130,7 +127,7 @@ class SpilledTileSteps final : public TileSteps {
     // The keys are distinct (the index breaks ties), so a parallel sort gives the one order.
     std::vector<std::pair<uint64_t, uint32_t>> keys(n);
     tbb::parallel_for(size_t(0), n, [&](size_t i) {
-      keys[i] = {(recs[i].id & kHaloBit) | (mortonInTile(recs[i], grid_) >> 1), uint32_t(i)};
+      keys[i] = {(recs[i].id & kHaloBit) | (mortonInTile(recs[i].xyz, grid_) >> 1), uint32_t(i)};
     });
     tbb::parallel_sort(keys.begin(), keys.end());
     PointSet& p = work.points;
@@ -148,20 +145,35 @@ class SpilledTileSteps final : public TileSteps {
     while (work.owned < n && !(recs[keys[work.owned].second].id & kHaloBit)) ++work.owned;
   }
 
-  /// The one tile of a scan within the budget, as the spill would have held it: every point,
-  /// owned, with its row as id.
-  void readScanCopy(SpillRecord* recs, size_t n) const {
+  /// The one tile of a scan within the budget: every point, owned, its row as id, read from
+  /// the scan's copy into the same Morton order as a spilled tile's.
+  void loadScanCopy(TileWork& work) const {
+    const size_t n = spilled_.points[work.tile];
+    std::unique_ptr<double[]> xyz(new double[3 * n]);
+    std::unique_ptr<float[]> normals(withNormals_ ? new float[3 * n] : nullptr);
+    std::vector<std::pair<uint64_t, uint32_t>> keys(n);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kReadChunk), [&](const tbb::blocked_range<size_t>& r) {
       std::vector<unsigned char> buf(r.size() * pointBytes_);
       scanCopy_.preadAll(buf.data(), buf.size(), r.begin() * pointBytes_);
       for (size_t i = r.begin(); i < r.end(); ++i) {
         const unsigned char* row = buf.data() + (i - r.begin()) * pointBytes_;
-        SpillRecord& rec = recs[i];
-        rec.id = i;
-        std::memcpy(rec.xyz, row, 24);
-        if (withNormals_) std::memcpy(rec.n, row + 24, 12);
+        std::memcpy(&xyz[3 * i], row, 24);
+        if (withNormals_) std::memcpy(&normals[3 * i], row + 24, 12);
+        keys[i] = {mortonInTile(&xyz[3 * i], grid_) >> 1, uint32_t(i)};
       }
     });
+    tbb::parallel_sort(keys.begin(), keys.end());
+    PointSet& p = work.points;
+    p.positions.resize(3 * n);
+    p.ids.resize(n);
+    if (withNormals_) p.normals.resize(3 * n);
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+      const uint32_t row = keys[i].second;
+      p.ids[i] = row;
+      std::memcpy(&p.positions[3 * i], &xyz[3 * size_t(row)], 24);
+      if (withNormals_) std::memcpy(&p.normals[3 * i], &normals[3 * size_t(row)], 12);
+    });
+    work.owned = n;
   }
 
   void compute(TileWork& work) const override {
@@ -186,7 +198,8 @@ class SpilledTileSteps final : public TileSteps {
     const auto& ids = work.points.ids;
     std::vector<uint32_t> byId(work.owned);
     const auto [lo, hi] = std::minmax_element(ids.begin(), ids.begin() + ptrdiff_t(work.owned));
-    if (work.owned > 0 && *hi - *lo + 1 == work.owned) {
+    const bool oneRun = work.owned > 0 && *hi - *lo + 1 == work.owned;
+    if (oneRun) {
       // Distinct ids filling [lo, hi]: the order by id is the inverse permutation.
       const uint64_t first = *lo;
       tbb::parallel_for(size_t(0), work.owned, [&](size_t i) { byId[ids[i] - first] = uint32_t(i); });
@@ -203,9 +216,13 @@ class SpilledTileSteps final : public TileSteps {
     std::unique_ptr<unsigned char[]> run(new unsigned char[std::min(work.owned, perPiece) * recordBytes_]);
     for (size_t a = 0; a < work.owned;) {
       size_t b = a + 1;
-      while (b < work.owned && b - a < perPiece && ids[byId[b]] == ids[byId[b - 1]] + 1) ++b;
-      for (size_t i = a; i < b; ++i)
-        std::memcpy(&run[(i - a) * recordBytes_], work.records.data() + size_t(byId[i]) * recordBytes_, recordBytes_);
+      if (oneRun) b = std::min(work.owned, a + perPiece);
+      else
+        while (b < work.owned && b - a < perPiece && ids[byId[b]] == ids[byId[b - 1]] + 1) ++b;
+      tbb::parallel_for(tbb::blocked_range<size_t>(a, b, 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i < r.end(); ++i)
+          std::memcpy(&run[(i - a) * recordBytes_], work.records.data() + size_t(byId[i]) * recordBytes_, recordBytes_);
+      });
       results_.pwriteAll(run.get(), (b - a) * recordBytes_, ids[byId[a]] * recordBytes_);
       a = b;
     }

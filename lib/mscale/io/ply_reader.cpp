@@ -45,8 +45,10 @@ class PlyReader final : public ScanReader {
     chunk.positions.resize(3 * (base + n));
     if (header_.hasNormals) chunk.normals.resize(3 * (base + n));
     for (auto& a : chunk.attributes) a.values.resize(base + n);
+    size_t r = 0;
+    if (format_ != PlyFormat::Ascii && !hasLists(el)) r = readBinaryBlocks(el, chunk, base, n);
     std::vector<double> values(el.props.size());
-    for (size_t r = 0; r < n; ++r) {
+    for (; r < n; ++r) {  // ASCII, lists, or a truncated tail (its error names the record)
       readScalarRecord(el, vertexDone_ + r, values);
       double* p = &chunk.positions[3 * (base + r)];
       for (int k = 0; k < 3; ++k) p[k] = values[size_t(xyz_[k])];
@@ -57,6 +59,46 @@ class PlyReader final : public ScanReader {
     vertexDone_ += n;
     recordIndex_ += n;
     return n;
+  }
+
+  /// Fixed-size binary vertex records, decoded straight from the source's buffer in blocks of
+  /// about 1 MB, each field from its own offset: the same values as readScalarRecord, without
+  /// a per-record call and without the properties nothing reads. Returns the records decoded;
+  /// fewer than n when the file ends inside the block (the caller's per-record reads then say
+  /// which record is truncated).
+  size_t readBinaryBlocks(const PlyElement& el, PointSet& chunk, size_t base, size_t n) {
+    const size_t rec = recordSize(el);
+    std::vector<size_t> offset(el.props.size());
+    for (size_t i = 1; i < el.props.size(); ++i) offset[i] = offset[i - 1] + scalarSize(el.props[i - 1].type);
+    struct Field {
+      size_t offset;
+      ScalarType type;
+    };
+    auto field = [&](int prop) { return Field{offset[size_t(prop)], el.props[size_t(prop)].type}; };
+    const Field xyz[3] = {field(xyz_[0]), field(xyz_[1]), field(xyz_[2])};
+    Field nxyz[3] = {};
+    if (header_.hasNormals)
+      for (int k = 0; k < 3; ++k) nxyz[k] = field(nxyz_[k]);
+    const size_t perBlock = std::max<size_t>(1, (size_t(1) << 20) / std::max<size_t>(1, rec));
+    size_t r = 0;
+    while (r < n) {
+      const size_t m = std::min(perBlock, n - r);
+      const unsigned char* p = src_.peek(m * rec);
+      if (!p) break;
+      for (size_t i = 0; i < m; ++i, p += rec) {
+        double* q = &chunk.positions[3 * (base + r + i)];
+        for (int k = 0; k < 3; ++k) q[k] = loadScalar(p + xyz[k].offset, xyz[k].type, swap_);
+        if (header_.hasNormals)
+          for (int k = 0; k < 3; ++k)
+            chunk.normals[3 * (base + r + i) + size_t(k)] = float(loadScalar(p + nxyz[k].offset, nxyz[k].type, swap_));
+        for (size_t a = 0; a < attrProps_.size(); ++a)
+          chunk.attributes[a].values[base + r + i] =
+              loadScalar(p + offset[attrProps_[a]], el.props[attrProps_[a]].type, swap_);
+      }
+      src_.skip(m * rec);
+      r += m;
+    }
+    return r;
   }
 
   /// Binary bodies whose vertex records, and the elements before them, have a fixed size.
