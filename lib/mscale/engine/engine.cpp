@@ -123,19 +123,13 @@ class SpilledTileSteps final : public TileSteps {
     }
     // Owned points first, then the halo; each part in Morton order of its position in the
     // tile box so that queries walk the tree coherently. Order never changes a record:
-    // neighbours are always sorted by (distance, id).
-    // The keys are distinct (the index breaks ties), so a parallel sort gives the one order.
+    // neighbours are always sorted by (distance, id). The index breaks ties between keys.
     std::vector<std::pair<uint64_t, uint32_t>> keys(n);
     tbb::parallel_for(size_t(0), n, [&](size_t i) {
       keys[i] = {(recs[i].id & kHaloBit) | (mortonInTile(recs[i].xyz, grid_) >> 1), uint32_t(i)};
     });
-    tbb::parallel_sort(keys.begin(), keys.end());
-    PointSet& p = work.points;
-    p.positions.resize(3 * n);
-    p.ids.resize(n);
-    if (withNormals_) p.normals.resize(3 * n);
-    tbb::parallel_for(size_t(0), n, [&](size_t i) {
-      const SpillRecord& r = recs[keys[i].second];
+    placeInKeyOrder(keys, work.points, [&](uint32_t source, size_t i, PointSet& p) {
+      const SpillRecord& r = recs[source];
       p.ids[i] = r.id & ~kHaloBit;
       std::memcpy(&p.positions[3 * i], r.xyz, 24);
       if (withNormals_) std::memcpy(&p.normals[3 * i], r.n, 12);
@@ -143,6 +137,19 @@ class SpilledTileSteps final : public TileSteps {
     // Owned points sort before the halo (its bit is the key's top bit).
     work.owned = 0;
     while (work.owned < n && !(recs[keys[work.owned].second].id & kHaloBit)) ++work.owned;
+  }
+
+  /// The tile's points in the order of `keys` (sorted here; distinct, so a parallel sort gives
+  /// the one order): point i is source keys[i].second, whose id, position and normal
+  /// `place(source, i, points)` writes.
+  template <class Place>
+  void placeInKeyOrder(std::vector<std::pair<uint64_t, uint32_t>>& keys, PointSet& points, Place place) const {
+    tbb::parallel_sort(keys.begin(), keys.end());
+    const size_t n = keys.size();
+    points.positions.resize(3 * n);
+    points.ids.resize(n);
+    if (withNormals_) points.normals.resize(3 * n);
+    tbb::parallel_for(size_t(0), n, [&](size_t i) { place(keys[i].second, i, points); });
   }
 
   /// The one tile of a scan within the budget: every point, owned, its row as id, read from
@@ -162,13 +169,7 @@ class SpilledTileSteps final : public TileSteps {
         keys[i] = {mortonInTile(&xyz[3 * i], grid_) >> 1, uint32_t(i)};
       }
     });
-    tbb::parallel_sort(keys.begin(), keys.end());
-    PointSet& p = work.points;
-    p.positions.resize(3 * n);
-    p.ids.resize(n);
-    if (withNormals_) p.normals.resize(3 * n);
-    tbb::parallel_for(size_t(0), n, [&](size_t i) {
-      const uint32_t row = keys[i].second;
+    placeInKeyOrder(keys, work.points, [&](uint32_t row, size_t i, PointSet& p) {
       p.ids[i] = row;
       std::memcpy(&p.positions[3 * i], &xyz[3 * size_t(row)], 24);
       if (withNormals_) std::memcpy(&p.normals[3 * i], &normals[3 * size_t(row)], 12);
