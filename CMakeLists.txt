@@ -242,7 +242,17 @@ set_target_properties(mscale_vdb PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BIN
 install(TARGETS mscale_vdb LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/mscale)
 file(RELATIVE_PATH vdb_from_bindir ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
      ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/mscale/libmscale_vdb.so)
+# The module's build identity: a loader takes only a module whose interface and source are its own.
+file(SHA256 ${CMAKE_SOURCE_DIR}/lib/mscale/volume/vdb_module.h vdb_header_hash)
+file(SHA256 ${CMAKE_SOURCE_DIR}/lib/mscale/volume/vdb_module.cpp vdb_source_hash)
+string(SHA256 vdb_build_id "${PROJECT_VERSION} ${vdb_header_hash} ${vdb_source_hash}")
+string(SUBSTRING "${vdb_build_id}" 0 16 vdb_build_id)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_SOURCE_DIR}/lib/mscale/volume/vdb_module.h ${CMAKE_SOURCE_DIR}/lib/mscale/volume/vdb_module.cpp)
+set(vdb_build_id "${PROJECT_VERSION}-${vdb_build_id}")
+target_compile_definitions(mscale_vdb PRIVATE MSCALE_VDB_BUILD_ID="${vdb_build_id}")
 target_compile_definitions(mscale_volume PRIVATE
+  MSCALE_VDB_BUILD_ID="${vdb_build_id}"
   MSCALE_VDB_MODULE_BUILD_PATH="$<TARGET_FILE:mscale_vdb>"
   MSCALE_VDB_MODULE_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/mscale/libmscale_vdb.so"
   MSCALE_VDB_MODULE_FROM_BINDIR="${vdb_from_bindir}")

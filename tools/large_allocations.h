@@ -16,9 +16,13 @@ void keepLargeAllocations();
 /// fault). Tunables are read only when a process starts, hence the exec.
 ///
 /// Returns (and the program runs as it is) when GLIBC_TUNABLES already names the tunable (a
-/// user's own value wins), when MSCALE_HUGE_PAGES=0, under AddressSanitizer (its allocator
-/// ignores glibc's tunables), or when the exec fails. Call it first, before any thread, file
-/// or MPI state exists: the exec keeps the process id, the arguments and the open files.
+/// user's own value wins), when MSCALE_HUGE_PAGES=0, when the kernel's THP mode is not
+/// "madvise" (with "always" every large mapping gets huge pages anyway; with "never" none
+/// does), under AddressSanitizer (its allocator ignores glibc's tunables) or valgrind (the new
+/// image would run unchecked), or when the exec fails. The restarted process puts
+/// GLIBC_TUNABLES back as it was, so that the programs it starts do not inherit the tunable.
+/// Call it first, before any thread, file or MPI state exists: the exec keeps the process id,
+/// the arguments and the open files.
 void reexecWithHugePageMalloc(char** argv);
 
 }  // namespace mscale::cli

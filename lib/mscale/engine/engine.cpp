@@ -35,7 +35,9 @@ namespace mscale::engine {
 namespace {
 
 constexpr size_t kReadChunk = 1 << 16;
-/// Chunks the scan's pipeline holds at once (the ring of its buffers).
+/// Chunks the scan's pipeline holds at once, and the buffers of its ring. As many buffers as
+/// tokens, and a last stage that takes them in order: the live chunks are always the latest
+/// ones, so the buffer a new chunk takes is free.
 constexpr size_t kScanChunksInFlight = 4;
 
 /// A spilled point: id, position and (optionally) normal, plus whether its tile owns it.
@@ -103,7 +105,7 @@ uint64_t mortonInTile(const double* xyz, const TileGrid& grid) {
 class SpilledTileSteps final : public TileSteps {
  public:
   SpilledTileSteps(const TileStage& stage, const TilePlan& plan, const SpilledTiles& spilled,
-                   const std::vector<std::unique_ptr<RawFile>>& spill, const RawFile& scanCopy, size_t pointBytes,
+                   const std::vector<std::unique_ptr<RawFile>>& spill, const RawFile* scanCopy, size_t pointBytes,
                    RawFile& results, WorkDir& work, bool withNormals, Progress& progress,
                    const Interrupter& interrupter)
       : stage_(stage), recordBytes_(plan.recordBytes), grid_(plan.grid), spilled_(spilled), spill_(spill),
@@ -161,7 +163,7 @@ class SpilledTileSteps final : public TileSteps {
     std::vector<std::pair<uint64_t, uint32_t>> keys(n);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kReadChunk), [&](const tbb::blocked_range<size_t>& r) {
       std::vector<unsigned char> buf(r.size() * pointBytes_);
-      scanCopy_.preadAll(buf.data(), buf.size(), r.begin() * pointBytes_);
+      scanCopy_->preadAll(buf.data(), buf.size(), r.begin() * pointBytes_);
       for (size_t i = r.begin(); i < r.end(); ++i) {
         const unsigned char* row = buf.data() + (i - r.begin()) * pointBytes_;
         std::memcpy(&xyz[3 * i], row, 24);
@@ -237,7 +239,7 @@ class SpilledTileSteps final : public TileSteps {
   const TileGrid& grid_;
   const SpilledTiles& spilled_;
   const std::vector<std::unique_ptr<RawFile>>& spill_;
-  const RawFile& scanCopy_;
+  const RawFile* scanCopy_;  // the one tile's source (SpilledTiles::inScanCopy), else null
   const size_t pointBytes_;
   RawFile& results_;
   WorkDir& work_;
@@ -560,14 +562,12 @@ void Job::scanInArena() {
   };
   std::vector<Chunk> ring(kScanChunksInFlight);
   size_t next = 0;
-  bool ended = false;
   tbb::parallel_pipeline(
       kScanChunksInFlight,
       tbb::make_filter<void, Chunk*>(tbb::filter_mode::serial_in_order,
                                      [&](tbb::flow_control& fc) -> Chunk* {
                                        Chunk* c = &ring[next++ % ring.size()];
-                                       if (ended || !reader->read(c->points, kReadChunk)) {
-                                         ended = true;
+                                       if (!reader->read(c->points, kReadChunk)) {
                                          fc.stop();
                                          return nullptr;
                                        }
@@ -778,14 +778,15 @@ void Job::Impl::computeTiles(const TileStage& stage, const TilePlan& plan, const
   std::vector<std::unique_ptr<RawFile>> spill;
   if (!spilled.inScanCopy)
     for (uint32_t r = 0; r < spillFiles; ++r) spill.push_back(std::make_unique<RawFile>(spillPath(r), O_RDONLY));
-  const RawFile scanCopy(work.file("points.bin"), O_RDONLY);
+  std::unique_ptr<const RawFile> scanCopy;
+  if (spilled.inScanCopy) scanCopy = std::make_unique<const RawFile>(work.file("points.bin"), O_RDONLY);
   // In a distributed run the ranks write into the one results.bin at their points' rows:
   // disjoint byte ranges, read by rank 0 only after every rank closed the file.
   RawFile results(work.file("results.bin"), O_RDWR);
   Progress progress(ctx, stage.name(), myPoints, "points");
   progress.add(resumedPoints);
-  SpilledTileSteps steps(stage, plan, spilled, spill, scanCopy, pointBytes(), results, work, hasNormals, progress,
-                         ctx.interrupter());
+  SpilledTileSteps steps(stage, plan, spilled, spill, scanCopy.get(), pointBytes(), results, work, hasNormals,
+                         progress, ctx.interrupter());
   PipelineScheduler(tilesInFlight(), ctx.interrupter()).run(pending, steps);
   progress.finish();
   ctx.checkInterrupt();

@@ -24,8 +24,8 @@ class CellOrienter {
  public:
   CellOrienter(const std::array<double, 3>& origin, double cellSize);
   ~CellOrienter();
-  /// Adds oriented-or-not unit normals; points with a zero normal are ignored. The points are
-  /// summed in parallel (fixed point: any split gives the same sums).
+  /// Adds oriented-or-not unit normals; points with a zero normal are ignored. The sums are in
+  /// fixed point, so the order of the calls and of the points does not change them.
   void add(const double* xyz, const float* normals, size_t n);
   /// Builds the MST over cells and propagates orientation.
   void solve();

@@ -61,7 +61,7 @@ void ballSums(const void* solid, const double* p, double r, double* sums) {
   for (int a = 0; a < 6; ++a) sums[4 + a] = S[a];
 }
 
-const MscaleVdbModule kModule{kMscaleVdbModuleVersion, build, destroy, ballSums};
+const MscaleVdbModule kModule{kMscaleVdbModuleVersion, MSCALE_VDB_BUILD_ID, build, destroy, ballSums};
 
 }  // namespace
 

@@ -9,9 +9,12 @@
 
 extern "C" {
 
-/// What the module offers; `version` is kMscaleVdbModuleVersion of the build that made it.
+/// What the module offers. `version` is kMscaleVdbModuleVersion of the build that made it, and
+/// `buildId` its MSCALE_VDB_BUILD_ID (mscale's version and a hash of this interface and of the
+/// module's source): a loader takes only a module of its own build.
 struct MscaleVdbModule {
   int version;
+  const char* buildId;
   /// The level set of the closed mesh (`positions`: 3 per vertex, centred frame; `triangles`: 3
   /// per face) at voxel size h, narrow band 3 voxels, interior flood-filled. Null on failure,
   /// with the reason in `error` (at most errorBytes, NUL-terminated).

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -27,13 +28,14 @@ std::string thisExecutable() {
   return n > 0 ? std::string(buf, size_t(n)) : std::string();
 }
 
-/// Where libmscale_vdb.so may be, first match wins: $MSCALE_VDB_MODULE; beside the program or
-/// library that holds this code (the build tree's mscale and tests, a Python extension that
-/// ships it); the installed layout relative to the program (bin/ -> lib/mscale/); the build
-/// tree this was compiled in; the configured install prefix.
+/// Where libmscale_vdb.so may be: $MSCALE_VDB_MODULE alone when it is set; else, the first of
+/// this build's modules (the build identity decides; a stale one is passed over) beside the
+/// program or library that holds this code (the build tree's mscale and tests, a Python
+/// extension that ships it), in the installed layout relative to the program (bin/ ->
+/// lib/mscale/), in the build tree this was compiled in, under the configured install prefix.
 std::vector<std::string> candidates() {
   std::vector<std::string> c;
-  if (const char* env = std::getenv("MSCALE_VDB_MODULE"); env && *env) c.push_back(env);
+  if (const char* env = std::getenv("MSCALE_VDB_MODULE"); env && *env) return {env};
   Dl_info info{};
   if (dladdr(reinterpret_cast<void*>(&candidates), &info) && info.dli_fname && info.dli_fname[0] == '/')
     c.push_back(folderOf(info.dli_fname) + "/libmscale_vdb.so");
@@ -68,15 +70,15 @@ const MscaleVdbModule& loadModule() {
       }
       auto entry = reinterpret_cast<const MscaleVdbModule* (*)()>(dlsym(handle, "mscale_vdb_module"));
       const MscaleVdbModule* m = entry ? entry() : nullptr;
-      if (!m || m->version != kMscaleVdbModuleVersion) {
-        tried += "\n  " + path + " (not this build's module)";
+      if (!m || m->version != kMscaleVdbModuleVersion || std::strcmp(m->buildId, MSCALE_VDB_BUILD_ID) != 0) {
+        tried += "\n  " + path + " (another build's module)";
         continue;
       }
       module = m;
       return;
     }
-    failure = "--engine vdb needs mscale's OpenVDB module, libmscale_vdb.so; set MSCALE_VDB_MODULE to its path. "
-              "Tried:" + tried;
+    failure = "the OpenVDB solid (--engine vdb, volume::VdbSolid) needs mscale's module libmscale_vdb.so of this "
+              "build (" MSCALE_VDB_BUILD_ID "); set MSCALE_VDB_MODULE to its path. Tried:" + tried;
   });
   if (!module) throw IoError("libmscale_vdb.so", failure);
   return *module;
@@ -87,15 +89,21 @@ const MscaleVdbModule& loadModule() {
 struct VdbSolid::Grid {
   const MscaleVdbModule& module;
   void* solid;
-  ~Grid() { module.destroy(solid); }
+  Grid(const MscaleVdbModule& m, void* s) : module(m), solid(s) {}
+  Grid(const Grid&) = delete;
+  Grid& operator=(const Grid&) = delete;
+  ~Grid() {
+    if (solid) module.destroy(solid);
+  }
 };
 
 VdbSolid::VdbSolid(const std::vector<double>& P, const std::vector<std::array<uint32_t, 3>>& T, double h) : h_(h) {
   const MscaleVdbModule& module = loadModule();
   char error[512] = "";
-  void* solid = module.build(P.data(), P.size() / 3, T.empty() ? nullptr : T[0].data(), T.size(), h, error, sizeof error);
-  if (!solid) throw NumericalError(std::string("the OpenVDB level set failed: ") + error);
-  grid_.reset(new Grid{module, solid});
+  auto grid = std::make_unique<Grid>(module, nullptr);
+  grid->solid = module.build(P.data(), P.size() / 3, T.empty() ? nullptr : T[0].data(), T.size(), h, error, sizeof error);
+  if (!grid->solid) throw NumericalError(std::string("the OpenVDB level set failed: ") + error);
+  grid_ = std::move(grid);
 }
 
 VdbSolid::~VdbSolid() = default;
