@@ -94,8 +94,10 @@ TEST(KdTree, ATreeBuiltInParallelIsTheSerialTreeAndAnswersAsBruteForce) {
     tbb::task_arena(threads).execute([&] { t = std::make_unique<KdTree>(xyz.data(), ids.data(), n); });
     return t;
   };
-  const auto one = build(1), two = build(2);
+  // The serial top stops at 4 subtrees per thread: 4, 8 and 12 subtrees, one tree.
+  const auto one = build(1), two = build(2), three = build(3);
   EXPECT_EQ(one->treeOrder(), two->treeOrder());
+  EXPECT_EQ(one->treeOrder(), three->treeOrder());
   std::vector<Neighbor> got, again;
   for (int t = 0; t < 60; ++t) {
     const double q[3] = {u(rng), u(rng), u(rng)};

@@ -91,7 +91,8 @@ SolveReport solveConjugateGradient(const EdgeMatrix& A, const std::vector<uint8_
   // and p are 0 there, so it would add nothing anyway.
   constexpr size_t kWidth = 8;
   const EdgeMatrix::Adjacency& adj = A.adjacency();
-  std::vector<double>&slotValue = B.slotValue, &rest = B.rest, &inverse = B.inverse, &r = B.r, &z = B.z, &p = B.p, &q = B.q;
+  std::vector<double> &slotValue = B.slotValue, &rest = B.rest, &inverse = B.inverse, &r = B.r, &z = B.z, &p = B.p,
+                      &q = B.q;
   std::vector<uint32_t>& slotCol = B.slotCol;
   // Sized, not zeroed: the loop below writes every slot, and every entry of `rest` the rows read.
   slotValue.resize(kWidth * V), rest.resize(adj.col.size()), slotCol.resize(kWidth * V);

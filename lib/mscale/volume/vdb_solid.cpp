@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -17,31 +18,22 @@ namespace mscale::volume {
 
 namespace {
 
-std::string folderOf(const std::string& path) {
-  const size_t slash = path.rfind('/');
-  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
-}
-
-std::string thisExecutable() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  return n > 0 ? std::string(buf, size_t(n)) : std::string();
-}
-
 /// Where libmscale_vdb.so may be: $MSCALE_VDB_MODULE alone when it is set; else, the first of
 /// this build's modules (the build identity decides; a stale one is passed over) beside the
 /// program or library that holds this code (the build tree's mscale and tests, a Python
 /// extension that ships it), in the installed layout relative to the program (bin/ ->
 /// lib/mscale/), in the build tree this was compiled in, under the configured install prefix.
 std::vector<std::string> candidates() {
+  namespace fs = std::filesystem;
   std::vector<std::string> c;
   if (const char* env = std::getenv("MSCALE_VDB_MODULE"); env && *env) return {env};
   Dl_info info{};
   if (dladdr(reinterpret_cast<void*>(&candidates), &info) && info.dli_fname && info.dli_fname[0] == '/')
-    c.push_back(folderOf(info.dli_fname) + "/libmscale_vdb.so");
-  if (const std::string exe = thisExecutable(); !exe.empty()) {
-    c.push_back(folderOf(exe) + "/libmscale_vdb.so");
-    c.push_back(folderOf(exe) + "/" MSCALE_VDB_MODULE_FROM_BINDIR);
+    c.push_back(fs::path(info.dli_fname).parent_path() / "libmscale_vdb.so");
+  std::error_code ec;
+  if (const fs::path exe = fs::read_symlink("/proc/self/exe", ec); !ec) {
+    c.push_back(exe.parent_path() / "libmscale_vdb.so");
+    c.push_back(exe.parent_path() / MSCALE_VDB_MODULE_FROM_BINDIR);
   }
   c.push_back(MSCALE_VDB_MODULE_BUILD_PATH);
   c.push_back(MSCALE_VDB_MODULE_INSTALL_PATH);
