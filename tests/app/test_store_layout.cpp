@@ -45,7 +45,9 @@ void expectDeclared(const std::string& file, const std::string& command) {
                r.dims(d).size() == s->rank();
     EXPECT_TRUE(match) << d << ": " << io::h5TypeName(r.type(d)) << ", rank " << r.dims(d).size() << ", \""
                        << description << "\" [" << units << "] matches no declaration";
-    if (attribute) EXPECT_EQ(description.rfind("per-point attribute '", 0), 0u) << d;
+    if (attribute) {
+      EXPECT_EQ(description.rfind("per-point attribute '", 0), 0u) << d;
+    }
   }
 }
 

@@ -5,6 +5,9 @@
 #include <cstring>
 #include <memory>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "mscale/core/error.h"
 #include "mscale/core/param_text.h"
 #include "mscale/fit/normal_orientation.h"
@@ -150,12 +153,14 @@ static NormalReport runInArena(const RunContext& context, const std::string& inp
       auto unpack = [&](const PointSet& pts, const unsigned char* rec) {
         normals.resize(3 * pts.size());
         status.resize(pts.size());
-        for (size_t i = 0; i < pts.size(); ++i) {
-          NormalRecord r;
-          std::memcpy(&r, rec + i * sizeof r, sizeof r);
-          std::memcpy(&normals[3 * i], r.normal, 12);
-          status[i] = r.status;
-        }
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, pts.size(), 8192), [&](const tbb::blocked_range<size_t>& r) {
+          for (size_t i = r.begin(); i < r.end(); ++i) {
+            NormalRecord rec1;
+            std::memcpy(&rec1, rec + i * sizeof rec1, sizeof rec1);
+            std::memcpy(&normals[3 * i], rec1.normal, 12);
+            status[i] = rec1.status;
+          }
+        });
       };
       std::unique_ptr<CellOrienter> orient;
       const auto t0 = std::chrono::steady_clock::now();

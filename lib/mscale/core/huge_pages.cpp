@@ -1,13 +1,15 @@
 #include "mscale/core/huge_pages.h"
 
+#include <algorithm>
 #include <cstdint>
 
 #include <sys/mman.h>
 
+#include <tbb/parallel_for.h>
+
 namespace mscale::detail {
 
 namespace {
-constexpr size_t kHuge = size_t(2) << 20;
 size_t roundUp(size_t bytes) { return (bytes + kHuge - 1) / kHuge * kHuge; }
 }  // namespace
 
@@ -29,3 +31,27 @@ void* mapHugePages(size_t bytes) {
 void unmapHugePages(void* p, size_t bytes) { munmap(p, roundUp(bytes)); }
 
 }  // namespace mscale::detail
+
+namespace mscale {
+
+void prefaultInParallel(void* p, size_t bytes) {
+#ifdef MADV_POPULATE_WRITE
+  constexpr uintptr_t kPage = 4096;
+  // Whole pages inside the range only: the partial pages at its ends may hold other live data
+  // (populating does not change contents, but there is nothing to gain there).
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(p) + kPage - 1) / kPage * kPage;
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(p) + bytes) / kPage * kPage;
+  if (end <= begin || end - begin < detail::kHugePageThreshold) return;
+  // Pieces on huge-page boundaries, so that no two threads fault the same huge page.
+  const uintptr_t first = begin / detail::kHuge * detail::kHuge;
+  const size_t pieces = (end - first + detail::kHuge - 1) / detail::kHuge;
+  tbb::parallel_for(size_t(0), pieces, [&](size_t i) {
+    const uintptr_t a = std::max(begin, first + i * detail::kHuge), b = std::min(end, first + (i + 1) * detail::kHuge);
+    madvise(reinterpret_cast<void*>(a), b - a, MADV_POPULATE_WRITE);  // advice: failure only costs speed
+  });
+#else
+  (void)p, (void)bytes;
+#endif
+}
+
+}  // namespace mscale

@@ -13,6 +13,7 @@ namespace detail {
 void* mapHugePages(size_t bytes);  // nullptr on failure
 void unmapHugePages(void* p, size_t bytes);
 constexpr size_t kHugePageThreshold = size_t(4) << 20;  // smaller arrays come from malloc
+constexpr size_t kHuge = size_t(2) << 20;
 }  // namespace detail
 
 template <class T>
@@ -38,5 +39,22 @@ struct HugePageAllocator {
 
 template <class T>
 using HugeVector = std::vector<T, HugePageAllocator<T>>;
+
+/// Faults in the pages of [p, p + bytes) on every thread, 2 MB at a time
+/// (madvise(MADV_POPULATE_WRITE), Linux 5.14), so that the kernel clears fresh pages in
+/// parallel. Only speed depends on it: where the kernel refuses, nothing happens.
+void prefaultInParallel(void* p, size_t bytes);
+
+/// v.resize(n), the new elements' pages faulted in on every thread first. A vector zeroes
+/// what it grows by on one thread; on the VMs of docs/performance.md a fresh page's fault
+/// costs more than that zeroing, and a tile's arrays are a hundred megabytes of fresh pages.
+template <class Vector>
+void resizeInParallel(Vector& v, size_t n) {
+  if (n > v.size()) {
+    v.reserve(n);
+    prefaultInParallel(v.data() + v.size(), (n - v.size()) * sizeof(*v.data()));
+  }
+  v.resize(n);
+}
 
 }  // namespace mscale

@@ -20,23 +20,24 @@ bool parsePlyType(const std::string& name, ScalarType& out);
 /// Reads one scalar of type t from p (host byte order after `swap`) as double.
 inline double loadScalar(const unsigned char* p, ScalarType t, bool swap) {
   unsigned char b[8];
-  const size_t n = scalarSize(t);
   if (swap) {
+    const size_t n = scalarSize(t);
     for (size_t i = 0; i < n; ++i) b[i] = p[n - 1 - i];
-  } else {
-    std::memcpy(b, p, n);
+    p = b;
   }
+  // Fixed-size copies, which compile to single loads (a copy of scalarSize(t) bytes was a
+  // call to memcpy per field).
   switch (t) {
-    case ScalarType::Int8: { int8_t v; std::memcpy(&v, b, 1); return v; }
-    case ScalarType::UInt8: return b[0];
-    case ScalarType::Int16: { int16_t v; std::memcpy(&v, b, 2); return v; }
-    case ScalarType::UInt16: { uint16_t v; std::memcpy(&v, b, 2); return v; }
-    case ScalarType::Int32: { int32_t v; std::memcpy(&v, b, 4); return v; }
-    case ScalarType::UInt32: { uint32_t v; std::memcpy(&v, b, 4); return v; }
-    case ScalarType::Int64: { int64_t v; std::memcpy(&v, b, 8); return double(v); }
-    case ScalarType::UInt64: { uint64_t v; std::memcpy(&v, b, 8); return double(v); }
-    case ScalarType::Float32: { float v; std::memcpy(&v, b, 4); return v; }
-    case ScalarType::Float64: { double v; std::memcpy(&v, b, 8); return v; }
+    case ScalarType::Int8: { int8_t v; std::memcpy(&v, p, 1); return v; }
+    case ScalarType::UInt8: return p[0];
+    case ScalarType::Int16: { int16_t v; std::memcpy(&v, p, 2); return v; }
+    case ScalarType::UInt16: { uint16_t v; std::memcpy(&v, p, 2); return v; }
+    case ScalarType::Int32: { int32_t v; std::memcpy(&v, p, 4); return v; }
+    case ScalarType::UInt32: { uint32_t v; std::memcpy(&v, p, 4); return v; }
+    case ScalarType::Int64: { int64_t v; std::memcpy(&v, p, 8); return double(v); }
+    case ScalarType::UInt64: { uint64_t v; std::memcpy(&v, p, 8); return double(v); }
+    case ScalarType::Float32: { float v; std::memcpy(&v, p, 4); return v; }
+    case ScalarType::Float64: { double v; std::memcpy(&v, p, 8); return v; }
   }
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
 #include <tbb/parallel_sort.h>
@@ -19,7 +20,9 @@
 #include <set>
 
 #include "mscale/core/error.h"
+#include "mscale/core/huge_pages.h"
 #include "mscale/core/progress.h"
+#include "mscale/core/radix_sort.h"
 #include "mscale/core/raw_file.h"
 #include "mscale/core/units.h"
 #include "mscale/engine/tile_grid.h"
@@ -141,16 +144,16 @@ class SpilledTileSteps final : public TileSteps {
     while (work.owned < n && !(recs[keys[work.owned].second].id & kHaloBit)) ++work.owned;
   }
 
-  /// The tile's points in the order of `keys` (sorted here; distinct, so a parallel sort gives
-  /// the one order): point i is source keys[i].second, whose id, position and normal
-  /// `place(source, i, points)` writes.
+  /// The tile's points in the order of `keys`, made as keys[i] = (key, i) and sorted here by key,
+  /// stably: their (key, i) order, the one order whatever the threads. Point i is then source
+  /// keys[i].second, whose id, position and normal `place(source, i, points)` writes.
   template <class Place>
   void placeInKeyOrder(std::vector<std::pair<uint64_t, uint32_t>>& keys, PointSet& points, Place place) const {
-    tbb::parallel_sort(keys.begin(), keys.end());
+    stableRadixSort(keys, [](const std::pair<uint64_t, uint32_t>& k) { return k.first; });
     const size_t n = keys.size();
-    points.positions.resize(3 * n);
-    points.ids.resize(n);
-    if (withNormals_) points.normals.resize(3 * n);
+    resizeInParallel(points.positions, 3 * n);
+    resizeInParallel(points.ids, n);
+    if (withNormals_) resizeInParallel(points.normals, 3 * n);
     tbb::parallel_for(size_t(0), n, [&](size_t i) { place(keys[i].second, i, points); });
   }
 
@@ -160,7 +163,8 @@ class SpilledTileSteps final : public TileSteps {
     const size_t n = spilled_.points[work.tile];
     std::unique_ptr<double[]> xyz(new double[3 * n]);
     std::unique_ptr<float[]> normals(withNormals_ ? new float[3 * n] : nullptr);
-    std::vector<std::pair<uint64_t, uint32_t>> keys(n);
+    std::vector<std::pair<uint64_t, uint32_t>> keys;
+    resizeInParallel(keys, n);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kReadChunk), [&](const tbb::blocked_range<size_t>& r) {
       std::vector<unsigned char> buf(r.size() * pointBytes_);
       scanCopy_->preadAll(buf.data(), buf.size(), r.begin() * pointBytes_);
@@ -184,7 +188,7 @@ class SpilledTileSteps final : public TileSteps {
     TileView view{work.points, work.owned, tree};
     const auto context = stage_.prepareTile(view);
     view.context = context.get();
-    work.records.resize(work.owned * recordBytes_);
+    resizeInParallel(work.records, work.owned * recordBytes_);
     // Each point's record depends only on its neighbours, so the split into ranges cannot
     // change any bit.
     tbb::parallel_for(tbb::blocked_range<size_t>(0, work.owned, 256), [&](const tbb::blocked_range<size_t>& r) {
@@ -545,21 +549,21 @@ void Job::scanInArena() {
   summary_.input = impl_->input;
   impl_->takeHeader(reader->header(), summary_);
   const std::string pointsPath = impl_->scanPath();
-  FILE* out = std::fopen(pointsPath.c_str(), "wb");
-  if (!out) throw IoError(pointsPath, std::string("cannot create: ") + std::strerror(errno));
-  // Closed explicitly below, where its result is checked; this only closes it on a throw.
-  std::unique_ptr<FILE, int (*)(FILE*)> guard(out, std::fclose);
+  RawFile out(pointsPath, O_WRONLY | O_CREAT | O_TRUNC);
   spatial::SpacingSampler sampler;
   Progress progress(impl_->ctx, "scan " + impl_->input, summary_.header.recordsKnown ? summary_.header.records : 0,
                     "points");
-  // Three stages over chunks: the reader parses one while another is packed into rows and a
-  // third is sampled and written, so that reading overlaps writing. The first and last stages
-  // take the chunks in input order: the work copy and the spacing sample are the serial loop's.
+  // Three stages over chunks: the reader parses one (and gives it its first row) while others
+  // are packed into rows and written at their place, and the last takes their bounds and
+  // spacing sample. The first and last stages take the chunks in input order: the work copy
+  // and the spacing sample are the serial loop's.
   struct Chunk {
     PointSet points;
+    uint64_t firstRow = 0;
     Bounds3 bounds;
     std::vector<unsigned char> rows;
   };
+  uint64_t rowsRead = 0;
   std::vector<Chunk> ring(kScanChunksInFlight);
   size_t next = 0;
   tbb::parallel_pipeline(
@@ -571,12 +575,15 @@ void Job::scanInArena() {
                                          fc.stop();
                                          return nullptr;
                                        }
+                                       c->firstRow = rowsRead;
+                                       rowsRead += c->points.size();
                                        return c;
                                      }) &
           tbb::make_filter<Chunk*, Chunk*>(tbb::filter_mode::parallel,
                                            [&](Chunk* c) {
                                              c->bounds = c->points.bounds();
                                              impl_->packRows(c->points, c->rows);
+                                             out.pwriteAll(c->rows.data(), c->rows.size(), c->firstRow * impl_->pointBytes());
                                              return c;
                                            }) &
           tbb::make_filter<Chunk*, void>(tbb::filter_mode::serial_in_order, [&](Chunk* c) {
@@ -584,14 +591,10 @@ void Job::scanInArena() {
             const size_t n = c->points.size();
             summary_.bounds.extend(c->bounds);
             sampler.add(c->points.positions.data(), n);
-            if (std::fwrite(c->rows.data(), 1, c->rows.size(), out) != c->rows.size())
-              throw IoError(pointsPath, std::string("write failed: ") + std::strerror(errno));
             summary_.points += n;
             progress.add(n);
           }));
   progress.finish();
-  if (std::fflush(out) != 0) throw IoError(pointsPath, std::string("write failed: ") + std::strerror(errno));
-  if (std::fclose(guard.release()) != 0) throw IoError(pointsPath, std::string("write failed: ") + std::strerror(errno));
   // The rest of the file (faces, other elements) is read too: a broken tail must fail the
   // run, not slip through into an output that looks complete.
   impl_->faces = reader->readFaces();
@@ -935,17 +938,21 @@ void Job::forEachChunkInArena(size_t chunkPoints,
       chunk.attributes[a].type = m.attributes[a].second;
       chunk.attributes[a].values.resize(n);
     }
-    for (size_t j = 0; j < n; ++j) {
-      const unsigned char* r = buf.data() + j * m.pointBytes();
-      std::memcpy(&chunk.positions[3 * j], r, 24);
-      if (m.hasNormals) std::memcpy(&chunk.normals[3 * j], r + 24, 12);
-      const unsigned char* at = r + (m.hasNormals ? 36 : 24);
-      for (size_t a = 0; a < m.attributes.size(); ++a) {
-        chunk.attributes[a].values[j] = loadScalar(at, m.attributes[a].second, false);
-        at += scalarSize(m.attributes[a].second);
+    // The rows are unpacked on every thread: this loop runs once per pass over the points,
+    // between passes that are parallel (each row is its own, so the result is the same).
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 8192), [&](const tbb::blocked_range<size_t>& range) {
+      for (size_t j = range.begin(); j < range.end(); ++j) {
+        const unsigned char* r = buf.data() + j * m.pointBytes();
+        std::memcpy(&chunk.positions[3 * j], r, 24);
+        if (m.hasNormals) std::memcpy(&chunk.normals[3 * j], r + 24, 12);
+        const unsigned char* at = r + (m.hasNormals ? 36 : 24);
+        for (size_t a = 0; a < m.attributes.size(); ++a) {
+          chunk.attributes[a].values[j] = loadScalar(at, m.attributes[a].second, false);
+          at += scalarSize(m.attributes[a].second);
+        }
+        chunk.ids[j] = i + j;
       }
-      chunk.ids[j] = i + j;
-    }
+    });
     if (results) {
       rec.resize(n * m.recordBytes);
       results->preadAll(rec.data(), rec.size(), i * m.recordBytes);

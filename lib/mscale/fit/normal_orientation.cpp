@@ -13,6 +13,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
+#include "mscale/core/radix_sort.h"
+
 namespace mscale::fit {
 
 namespace {
@@ -38,8 +40,22 @@ struct UnionFind {
 // std::unordered_map chased a node per point (110 ns a point, 1M points in random order).
 struct CellOrienter::Cells {
   using Sums = std::array<int64_t, 6>;  // n n^T in fixed point: xx, xy, xz, yy, yz, zz
-  absl::flat_hash_map<Key, Sums> sums;
-  absl::flat_hash_map<Key, uint32_t> index;  // after solve(): the cell's axis in axis_
+  /// Inline hash and equality of the three integers: abseil's own hash of the array ran its
+  /// byte hash (LowLevelHash) and the equality a memcmp, two calls per probe. The murmur3
+  /// finaliser mixes every bit into the low (control) and high (slot) bits abseil takes.
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      uint64_t h = uint64_t(k[0]) * 0x9E3779B97F4A7C15ull ^ uint64_t(k[1]) * 0xC2B2AE3D27D4EB4Full ^
+                   uint64_t(k[2]) * 0x165667B19E3779F9ull;
+      h ^= h >> 33, h *= 0xff51afd7ed558ccdull, h ^= h >> 33, h *= 0xc4ceb9fe1a85ec53ull, h ^= h >> 33;
+      return size_t(h);
+    }
+  };
+  struct KeyEq {
+    bool operator()(const Key& a, const Key& b) const { return a[0] == b[0] && a[1] == b[1] && a[2] == b[2]; }
+  };
+  absl::flat_hash_map<Key, Sums, KeyHash, KeyEq> sums;
+  absl::flat_hash_map<Key, uint32_t, KeyHash, KeyEq> index;  // after solve(): the cell's axis in axis_
 };
 
 CellOrienter::CellOrienter(const std::array<double, 3>& origin, double cellSize)
@@ -54,13 +70,14 @@ CellOrienter::Key CellOrienter::keyOf(const double* p) const {
 
 void CellOrienter::add(const double* xyz, const float* normals, size_t n) {
   // Scans are spatially coherent in file order: most points fall in the previous point's cell.
+  const Cells::KeyEq same;
   Key last{INT64_MIN, 0, 0};
   Cells::Sums* cell = nullptr;
   for (size_t i = 0; i < n; ++i) {
     const float* v = normals + 3 * i;
     if (v[0] == 0 && v[1] == 0 && v[2] == 0) continue;
     const Key key = keyOf(xyz + 3 * i);
-    if (!cell || key != last) {
+    if (!cell || !same(key, last)) {
       cell = &cells_->sums[key];
       last = key;
     }
@@ -112,21 +129,22 @@ void CellOrienter::solve() {
   tbb::parallel_for(tbb::blocked_range<uint32_t>(0, uint32_t(keys.size()), 1024), [&](const tbb::blocked_range<uint32_t>& r) {
     auto& mine = found.local();
     for (uint32_t i = r.begin(); i < r.end(); ++i)
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const Key nk{keys[i][0] + dx, keys[i][1] + dy, keys[i][2] + dz};
-            const auto it = index.find(nk);
-            if (it == index.end() || it->second <= i) continue;
-            const auto& a = axis_[i];
-            const auto& b = axis_[it->second];
-            mine.push_back({pack(1.0f - std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]), i), it->second});
-          }
+      // Offsets o = 9 (dz + 1) + 3 (dy + 1) + dx + 1 above 13 are the neighbours after this cell
+      // in (z, y, x) order, the ones with a larger index: each edge is found once, from i.
+      for (int o = 14; o < 27; ++o) {
+        const Key nk{keys[i][0] + o % 3 - 1, keys[i][1] + o / 3 % 3 - 1, keys[i][2] + o / 9 - 1};
+        const auto it = index.find(nk);
+        if (it == index.end()) continue;
+        const auto& a = axis_[i];
+        const auto& b = axis_[it->second];
+        mine.push_back({pack(1.0f - std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]), i), it->second});
+      }
   });
   std::vector<Edge> edges;
   for (const auto& part : found) edges.insert(edges.end(), part.begin(), part.end());
-  tbb::parallel_sort(edges.begin(), edges.end(),
-                     [](const Edge& a, const Edge& b) { return a.wi != b.wi ? a.wi < b.wi : a.j < b.j; });
+  // Equal (w, i) come from one cell, found by one thread in increasing j: sorted by (w, i)
+  // stably, the edges are in (w, i, j) order.
+  stableRadixSort(edges, [](const Edge& e) { return e.wi; });
   UnionFind uf(keys.size());
   std::vector<std::array<uint32_t, 2>> accepted;
   accepted.reserve(keys.size());
