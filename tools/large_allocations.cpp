@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -63,7 +64,11 @@ void reexecWithHugePageMalloc(char** argv) {
   const std::string before = tunables ? tunables : "";
   const std::string value = (before.empty() ? std::string() : before + ":") + kTunable + "=1";
   if (setenv(kSavedTunables, before.c_str(), 1) != 0 || setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
-  execv("/proc/self/exe", argv);
+  // The program's own path, not /proc/self/exe: the process is named after the file it runs,
+  // and top, ps and pkill should see "mscale", not "exe".
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  execv(error ? "/proc/self/exe" : self.c_str(), argv);
   // The exec failed (no /proc): carry on with the default allocator, the environment as it was.
   unsetenv(kSavedTunables);
   if (tunables) setenv("GLIBC_TUNABLES", before.c_str(), 1);

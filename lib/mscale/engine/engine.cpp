@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
 #include <tbb/parallel_sort.h>
@@ -219,13 +220,29 @@ class SpilledTileSteps final : public TileSteps {
     // zeroed: a whole tile's run (a one-tile scan) would otherwise be a second copy of its
     // records, zeroed and faulted in page by page.
     constexpr size_t kRunBytes = size_t(8) << 20;
+    if (oneRun) {
+      // One run: its pieces (1 MB) are gathered and written on every thread, each from its own
+      // buffer, at their own offsets.
+      const size_t perPiece = std::max<size_t>(1, (kRunBytes / 8) / recordBytes_);
+      const size_t pieces = (work.owned + perPiece - 1) / perPiece;
+      tbb::enumerable_thread_specific<std::unique_ptr<unsigned char[]>> buffers;
+      tbb::parallel_for(size_t(0), pieces, [&](size_t piece) {
+        auto& run = buffers.local();
+        if (!run) run.reset(new unsigned char[perPiece * recordBytes_]);
+        const size_t a = piece * perPiece, b = std::min(work.owned, a + perPiece);
+        for (size_t i = a; i < b; ++i)
+          std::memcpy(&run[(i - a) * recordBytes_], work.records.data() + size_t(byId[i]) * recordBytes_, recordBytes_);
+        results_.pwriteAll(run.get(), (b - a) * recordBytes_, ids[byId[a]] * recordBytes_);
+      });
+      work_.markDone(work.tile);
+      progress_.add(work.owned);
+      return;
+    }
     const size_t perPiece = std::max<size_t>(1, kRunBytes / recordBytes_);
     std::unique_ptr<unsigned char[]> run(new unsigned char[std::min(work.owned, perPiece) * recordBytes_]);
     for (size_t a = 0; a < work.owned;) {
       size_t b = a + 1;
-      if (oneRun) b = std::min(work.owned, a + perPiece);
-      else
-        while (b < work.owned && b - a < perPiece && ids[byId[b]] == ids[byId[b - 1]] + 1) ++b;
+      while (b < work.owned && b - a < perPiece && ids[byId[b]] == ids[byId[b - 1]] + 1) ++b;
       tbb::parallel_for(tbb::blocked_range<size_t>(a, b, 4096), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i < r.end(); ++i)
           std::memcpy(&run[(i - a) * recordBytes_], work.records.data() + size_t(byId[i]) * recordBytes_, recordBytes_);
