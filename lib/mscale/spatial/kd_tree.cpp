@@ -8,6 +8,8 @@
 #include <cmath>
 #include <memory>
 
+#include "mscale/core/huge_pages.h"
+
 namespace mscale::spatial {
 
 KdTree::KdTree(const double* xyz, const uint64_t* ids, size_t n) : n_(n), ids_(ids) {
@@ -19,21 +21,47 @@ KdTree::KdTree(const double* xyz, const uint64_t* ids, size_t n) : n_(n), ids_(i
   });
   nodes_.reserve(4 * (n / kLeafSize + 1));
   nodes_.resize(1);
-  // The top of the tree serially, down to about 4 subtrees per thread (each level of the top is
-  // a pass over every point, on one thread); those in parallel, each into its own nodes, spliced
-  // in depth-first order afterwards. A node splits the same points the same way wherever it is
-  // built, so the splits are the serial build's whatever the threads, and so are the searches
-  // (which never depend on where a node is stored).
+  // The top of the tree level by level, down to about 4 subtrees per thread: the nodes of a
+  // level split their own ranges of points side by side (the root's alone). Then the subtrees
+  // in parallel, each into its own nodes, spliced in afterwards. Every range is split by the
+  // same nth_element over the same points as in a serial depth-first build, so the points'
+  // order is that build's whatever the threads, and the searches (which never depend on where a
+  // node is stored) are too.
   constexpr size_t kParallelPoints = 1 << 16;
   std::vector<Subtree> cut;
   const size_t subtrees = 4 * size_t(std::max(1, tbb::this_task_arena::max_concurrency()));
   const uint32_t cutPoints = n >= kParallelPoints ? uint32_t(std::max<size_t>(kLeafSize + 1, n / subtrees)) : 0;
-  build(nodes_, 0, 0, uint32_t(n), pts.get(), cutPoints ? &cut : nullptr, cutPoints);
+  if (!cutPoints) build(nodes_, 0, 0, uint32_t(n), pts.get());
+  std::vector<Subtree> level;
+  if (cutPoints) level.push_back({0, 0, uint32_t(n)});
+  while (!level.empty()) {
+    std::vector<Split> splits(level.size());
+    tbb::parallel_for(size_t(0), level.size(), [&](size_t i) {
+      const Subtree& t = level[i];
+      if (t.end - t.begin > cutPoints) splits[i] = splitRange(t.begin, t.end, pts.get());
+    });
+    std::vector<Subtree> next;
+    for (size_t i = 0; i < level.size(); ++i) {
+      const Subtree& t = level[i];
+      if (t.end - t.begin <= cutPoints) {
+        cut.push_back(t);
+      } else if (splits[i].leaf) {
+        nodes_[t.slot] = {0.0, t.begin, t.end - t.begin, 0};
+      } else {
+        const uint32_t left = uint32_t(nodes_.size());
+        nodes_.resize(left + 2);
+        nodes_[t.slot] = {splits[i].value, left, 0, splits[i].axis};
+        next.push_back({left, t.begin, splits[i].mid});
+        next.push_back({left + 1, splits[i].mid, t.end});
+      }
+    }
+    level.swap(next);
+  }
   std::vector<std::vector<Node>> sub(cut.size());
   tbb::parallel_for(size_t(0), cut.size(), [&](size_t i) {
     sub[i].reserve(4 * ((cut[i].end - cut[i].begin) / kLeafSize + 1));
     sub[i].resize(1);
-    build(sub[i], 0, cut[i].begin, cut[i].end, pts.get(), nullptr, 0);
+    build(sub[i], 0, cut[i].begin, cut[i].end, pts.get());
   });
   for (size_t i = 0; i < cut.size(); ++i) {
     // Local node j > 0 goes to base + j - 1, the local root to the slot left for it.
@@ -45,8 +73,8 @@ KdTree::KdTree(const double* xyz, const uint64_t* ids, size_t n) : n_(n), ids_(i
     nodes_[cut[i].slot] = place(sub[i][0]);
     for (size_t j = 1; j < sub[i].size(); ++j) nodes_.push_back(place(sub[i][j]));
   }
-  perm_.resize(n);
-  xyz_.resize(3 * n);
+  resizeInParallel(perm_, n);
+  resizeInParallel(xyz_, 3 * n);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 14), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i < r.end(); ++i) {
       perm_[i] = pts[i].index;
@@ -55,16 +83,7 @@ KdTree::KdTree(const double* xyz, const uint64_t* ids, size_t n) : n_(n), ids_(i
   });
 }
 
-void KdTree::build(std::vector<Node>& nodes, uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts,
-                   std::vector<Subtree>* cut, uint32_t cutPoints) {
-  if (end - begin <= kLeafSize) {
-    nodes[node] = {0.0, begin, end - begin, 0};
-    return;
-  }
-  if (cut && end - begin <= cutPoints) {
-    cut->push_back({node, begin, end});
-    return;
-  }
+KdTree::Split KdTree::splitRange(uint32_t begin, uint32_t end, BuildPoint* pts) {
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (uint32_t i = begin; i < end; ++i)
     for (int k = 0; k < 3; ++k) {
@@ -75,22 +94,31 @@ void KdTree::build(std::vector<Node>& nodes, uint32_t node, uint32_t begin, uint
   uint32_t axis = 0;
   for (uint32_t k = 1; k < 3; ++k)
     if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
-  if (!(hi[axis] > lo[axis])) {  // all points coincide: one leaf, however large
-    nodes[node] = {0.0, begin, end - begin, 0};
-    return;
-  }
+  if (!(hi[axis] > lo[axis])) return {true, 0, 0, 0.0};  // all points coincide: one leaf, however large
   const uint32_t mid = begin + (end - begin) / 2;
   // The same comparisons at the same positions as a permutation sorted by coordinate: the
   // tree is the one an index-based build makes.
   std::nth_element(pts + begin, pts + mid, pts + end,
                    [axis](const BuildPoint& a, const BuildPoint& b) { return a.p[axis] < b.p[axis]; });
   // Left child: coordinates <= split; right child: >= split.
-  const double split = pts[mid].p[axis];
+  return {false, axis, mid, pts[mid].p[axis]};
+}
+
+void KdTree::build(std::vector<Node>& nodes, uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts) {
+  if (end - begin <= kLeafSize) {
+    nodes[node] = {0.0, begin, end - begin, 0};
+    return;
+  }
+  const Split s = splitRange(begin, end, pts);
+  if (s.leaf) {
+    nodes[node] = {0.0, begin, end - begin, 0};
+    return;
+  }
   const uint32_t left = uint32_t(nodes.size());
   nodes.resize(left + 2);
-  nodes[node] = {split, left, 0, axis};
-  build(nodes, left, begin, mid, pts, cut, cutPoints);
-  build(nodes, left + 1, mid, end, pts, cut, cutPoints);
+  nodes[node] = {s.value, left, 0, s.axis};
+  build(nodes, left, begin, s.mid, pts);
+  build(nodes, left + 1, s.mid, end, pts);
 }
 
 /// Depth-first, near child first. `cellDist` is the squared distance from q to the node's

@@ -53,15 +53,22 @@ class KdTree {
     double p[3];
     uint32_t index;
   };
-  /// A subtree left by the serial top of the build for the parallel phase: points [begin, end),
-  /// its root at nodes_[slot].
+  /// A subtree left by the top of the build for the parallel phase: points [begin, end), its
+  /// root at nodes_[slot].
   struct Subtree {
     uint32_t slot, begin, end;
   };
   /// Builds the subtree of points [begin, end) with its root at nodes[node]. With `cut`,
   /// subtrees of at most `cutPoints` points are not built but listed, in depth-first order.
-  static void build(std::vector<Node>& nodes, uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts,
-                    std::vector<Subtree>* cut, uint32_t cutPoints);
+  /// How points [begin, end) split: on the widest axis of their box, at the median, which
+  /// nth_element moves to `mid`; `leaf` when they all coincide. Reorders only that range.
+  struct Split {
+    bool leaf;
+    uint32_t axis, mid;
+    double value;
+  };
+  static Split splitRange(uint32_t begin, uint32_t end, BuildPoint* pts);
+  static void build(std::vector<Node>& nodes, uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts);
   template <class Visit>
   void descend(uint32_t node, const double* q, double cellDist, double off[3], Visit& visit, const double& bound) const;
   bool before(double d2a, uint32_t a, double d2b, uint32_t b) const {
