@@ -195,7 +195,8 @@ mscale_module(mesh
     geodesic_ball.cpp
     intrinsic_geometry.cpp
     surface_mesh.cpp
-  PUBLIC mscale_core TBB::tbb)
+  PUBLIC mscale_core TBB::tbb
+  PRIVATE absl::flat_hash_map)
 
 mscale_module(ricci
   SOURCES

@@ -1,7 +1,13 @@
 #include "mscale/mesh/surface_mesh.h"
 
+#include <absl/container/flat_hash_map.h>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
-#include <unordered_map>
+#include <atomic>
+#include <cstdint>
 
 #include "mscale/core/error.h"
 
@@ -19,8 +25,19 @@ SurfaceMesh::SurfaceMesh(size_t vertices, const std::vector<Triangle>& faces, co
     : faces_(faces), vertexFaces_(vertices), boundaryVertex_(vertices, 0) {
   if (faces.empty()) throw InputError(source, "the mesh has no faces");
   // Edges keyed by (min, max) vertex; each remembers the direction its faces run along it.
-  std::unordered_map<uint64_t, uint32_t> index;
+  // An open-addressing table (abseil's): std::unordered_map allocated a node per edge, and the
+  // mesh's construction was the serial part of a curvature run.
+  absl::flat_hash_map<uint64_t, uint32_t> index;
   index.reserve(faces.size() * 2);
+  // Each vertex's list sized once: a face's corners are checked below, so count only those
+  // in range here.
+  {
+    std::vector<uint32_t> perVertex(vertices, 0);
+    for (const Triangle& t : faces)
+      for (uint32_t v : t)
+        if (v < vertices) ++perVertex[v];
+    for (size_t v = 0; v < vertices; ++v) vertexFaces_[v].reserve(perVertex[v]);
+  }
   std::vector<std::array<uint8_t, 2>> forward;  // per edge and side: the face runs min -> max
   faceEdges_.resize(faces.size());
   for (size_t f = 0; f < faces.size(); ++f) {
@@ -82,25 +99,41 @@ SurfaceMesh::SurfaceMesh(size_t vertices, const std::vector<Triangle>& faces, co
     loops_.push_back(std::move(loop));
   }
   // Manifold vertices: the faces around v form one fan, i.e. walking across the edges at v from
-  // one face reaches them all.
-  for (size_t v = 0; v < vertices; ++v) {
-    const auto& around = vertexFaces_[v];
-    if (around.size() < 2) continue;
-    std::vector<uint32_t> stack = {around[0]}, reached = {around[0]};
-    while (!stack.empty()) {
-      const uint32_t f = stack.back();
-      stack.pop_back();
-      for (int c = 0; c < 3; ++c) {
-        const uint32_t e = faceEdges_[f][size_t(c)];
-        if (edges_[e][0] != v && edges_[e][1] != v) continue;  // only the edges at v
-        for (uint32_t g : edgeFaces_[e])
-          if (g != kNone && std::find(reached.begin(), reached.end(), g) == reached.end())
-            reached.push_back(g), stack.push_back(g);
+  // one face reaches them all. Each vertex on its own, on every thread; the error names the
+  // lowest such vertex, whatever the threads.
+  struct Walk {
+    std::vector<uint32_t> stack, reached;
+  };
+  tbb::enumerable_thread_specific<Walk> walks;
+  std::atomic<size_t> firstBad{SIZE_MAX};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, vertices, 4096), [&](const tbb::blocked_range<size_t>& range) {
+    Walk& w = walks.local();
+    for (size_t v = range.begin(); v < range.end(); ++v) {
+      const auto& around = vertexFaces_[v];
+      if (around.size() < 2) continue;
+      w.stack.assign(1, around[0]);
+      w.reached.assign(1, around[0]);
+      while (!w.stack.empty()) {
+        const uint32_t f = w.stack.back();
+        w.stack.pop_back();
+        for (int c = 0; c < 3; ++c) {
+          const uint32_t e = faceEdges_[f][size_t(c)];
+          if (edges_[e][0] != v && edges_[e][1] != v) continue;  // only the edges at v
+          for (uint32_t g : edgeFaces_[e])
+            if (g != kNone && std::find(w.reached.begin(), w.reached.end(), g) == w.reached.end())
+              w.reached.push_back(g), w.stack.push_back(g);
+        }
+      }
+      if (w.reached.size() != around.size()) {
+        size_t seen = firstBad.load();
+        while (v < seen && !firstBad.compare_exchange_weak(seen, v)) {
+        }
       }
     }
-    if (reached.size() != around.size())
-      throw InputError(source, "vertex " + std::to_string(v) + ": its faces form more than one fan (non-manifold vertex)");
-  }
+  });
+  if (firstBad.load() != SIZE_MAX)
+    throw InputError(source, "vertex " + std::to_string(firstBad.load()) +
+                                 ": its faces form more than one fan (non-manifold vertex)");
   // The per-vertex CSRs (edges in ascending id, corners in ascending face).
   edgeStart_.assign(vertices + 1, 0);
   for (const auto& e : edges_) ++edgeStart_[e[0] + 1], ++edgeStart_[e[1] + 1];

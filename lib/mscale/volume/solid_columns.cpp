@@ -9,6 +9,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
 
 namespace mscale::volume {
@@ -106,29 +107,50 @@ void SolidColumns::gather(size_t sources, Scan scan) {
 template <class Scan>
 void SolidColumns::gatherPairs(size_t sources, Scan scan) {
   const size_t rows = tiles_.size() * kTileRows;
-  HugeVector<std::atomic<uint32_t>> count(rows);
-  for (auto& c : count) c.store(0, std::memory_order_relaxed);
-  lo_.assign(rows, 0.0);  // a row without crossings: the empty interval [0, 0]
-  hi_.assign(rows, 0.0);
+  // Hundreds of megabytes at fine lattices: their pages are faulted in on every thread (on one,
+  // the kernel's clearing of them was a third of a radius's time).
+  // The counters are plain integers, incremented atomically (GCC's builtin: C++17 has no
+  // atomic_ref), so that the array can grow like any other.
+  HugeVector<uint32_t> count;
+  resizeInParallel(count, rows);
+  lo_.clear(), hi_.clear();
+  resizeInParallel(lo_, rows);  // a row without crossings: the empty interval [0, 0]
+  resizeInParallel(hi_, rows);
   using Spill = std::vector<std::pair<uint64_t, double>>;
   tbb::enumerable_thread_specific<Spill> spills;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, sources), [&](const tbb::blocked_range<size_t>& range) {
     Spill& spill = spills.local();
     for (size_t i = range.begin(); i != range.end(); ++i)
       scan(i, [&](uint64_t id, const Crossing& c) {
-        const uint32_t n = count[id].fetch_add(1, std::memory_order_relaxed);
+        const uint32_t n = __atomic_fetch_add(&count[id], 1u, __ATOMIC_RELAXED);
         if (n == 0) lo_[id] = c.x;
         else if (n == 1) hi_[id] = c.x;
         else spill.push_back({id, c.x});
       });
   });
-  crossingCount_ = 0;
-  for (size_t r = 0; r < rows; ++r) {
-    const uint32_t n = count[r].load(std::memory_order_relaxed);
-    crossingCount_ += n;
-    if (n % 2 != 0) throw NotWatertight(rowName(r) + " crosses the surface " + std::to_string(n) +
-                                        " times (odd): the mesh does not bound a solid");
-  }
+  // The crossings' total, and the first row (lowest id, whatever the threads) with an odd count.
+  struct Tally {
+    uint64_t crossings = 0, firstOdd = UINT64_MAX;
+  };
+  const Tally tally = tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, rows, 1 << 16), Tally{},
+      [&](const tbb::blocked_range<size_t>& range, Tally t) {
+        for (size_t r = range.begin(); r < range.end(); ++r) {
+          const uint32_t n = count[r];
+          t.crossings += n;
+          if (n % 2 != 0) t.firstOdd = std::min<uint64_t>(t.firstOdd, r);
+        }
+        return t;
+      },
+      [](Tally a, const Tally& b) {
+        a.crossings += b.crossings, a.firstOdd = std::min(a.firstOdd, b.firstOdd);
+        return a;
+      });
+  crossingCount_ = tally.crossings;
+  if (tally.firstOdd != UINT64_MAX)
+    throw NotWatertight(rowName(tally.firstOdd) + " crosses the surface " +
+                        std::to_string(count[tally.firstOdd]) +
+                        " times (odd): the mesh does not bound a solid");
   tbb::parallel_for(size_t(0), rows, [&](size_t r) {
     if (hi_[r] < lo_[r]) std::swap(lo_[r], hi_[r]);
   });
@@ -319,8 +341,9 @@ void SolidColumns::assemble(double mergeWithin) {
 void SolidColumns::store(const std::vector<double>& x, const std::vector<uint8_t>& undefinedRows) {
   const size_t rows = tiles_.size() * kTileRows;
   crossingCount_ = x.size();
-  lo_.assign(rows, 0.0);
-  hi_.assign(rows, 0.0);
+  lo_.clear(), hi_.clear();
+  resizeInParallel(lo_, rows);
+  resizeInParallel(hi_, rows);
   more_.assign(tiles_.size(), 0);
   undefined_.assign(tiles_.size(), 0);
   tbb::parallel_for(size_t(0), tiles_.size(), [&](size_t t) {
