@@ -2,10 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <Eigen/Eigenvalues>
 
 namespace mscale::volume {
+
+namespace {
+/// The eight rows of a tile as one value (GCC's vector extension), so that a row's per-lane
+/// sums stay in registers across its tiles; arrays indexed by lane lived on the stack, a load
+/// and a store per sum and tile. The operations are IEEE element-wise ones, each lane rounding
+/// as the scalar loop did, and the comparisons are std::max's and std::min's.
+typedef double Lanes __attribute__((vector_size(SolidColumns::kTile * sizeof(double))));
+}  // namespace
 
 // Built three times, for AVX-512, AVX2 and the x86-64 baseline, the loader picking one (GCC
 // ifunc). All give the same bits: each lane's sums run in the same order, the lanes are added in
@@ -21,6 +30,10 @@ BallMoments ballMoments(const SolidColumns& s, const std::array<double, 3>& p, d
   const long jhi = std::min(long(s.ny()) - 1, long(std::floor((p[1] + r - s.y0()) / h - 0.5)));
   double V = 0, X = 0, Y = 0, Z = 0, XX = 0, YY = 0, ZZ = 0, XY = 0, XZ = 0, YZ = 0;
   const double cell = h * h / 12;  // a row stands for an h x h cell: its own spread in y and z
+  // k = 8 kt + i, as a double in a form that vectorises (sums of small integers are exact).
+  const Lanes lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  const Lanes zero = {};
+
   for (long j = jlo; j <= jhi; ++j) {
     const double dy = s.y0() + (double(j) + 0.5) * h - p[1];
     const double rr = r * r - dy * dy;
@@ -30,38 +43,53 @@ BallMoments ballMoments(const SolidColumns& s, const std::array<double, 3>& p, d
     const long k0 = std::max(0L, long(std::ceil((p[2] - zr - s.z0()) / h - 0.5)));
     const long k1 = std::min(long(s.nz()) - 1, long(std::floor((p[2] + zr - s.z0()) / h - 0.5)));
     // Per lane (k % W), over this j's rows: L, D2, D3, dz L, dz^2 L, dz D2 (dy is common).
-    double L[W] = {}, D2[W] = {}, D3[W] = {}, zL[W] = {}, zzL[W] = {}, zD2[W] = {};
+    Lanes L = zero, D2 = zero, D3 = zero, zL = zero, zzL = zero, zD2 = zero;
     for (long kt = k0 / long(W); k0 <= k1 && kt <= k1 / long(W); ++kt) {
       SolidColumns::TileRow t;
       if (!s.tileRow(size_t(j), size_t(kt), t)) continue;
-      // k = 8 kt + i, as a double in a form that vectorises (sums of small integers are exact).
-      static constexpr double lane[W] = {0, 1, 2, 3, 4, 5, 6, 7};
       const double k8 = double(kt) * double(W);
-      double dz[W], w[W];
+      const Lanes dz = s.z0() + (k8 + lane + 0.5) * h - p[2];
+      // std::max(x, y) per lane is x < y ? y : x, std::min(x, y) is y < x ? y : x.
+      Lanes under = rr - dz * dz;
+      under = under < zero ? zero : under;
+      double u[W], wl[W];
+      std::memcpy(u, &under, sizeof u);
+      for (size_t i = 0; i < W; ++i) wl[i] = std::sqrt(u[i]);
+      Lanes w, lo, hi;
+      std::memcpy(&w, wl, sizeof w), std::memcpy(&lo, t.lo, sizeof lo), std::memcpy(&hi, t.hi, sizeof hi);
       // The chord [-w, w] (x relative to p) clipped to [lo, hi]: an empty clip gives b = a.
-      for (size_t i = 0; i < W; ++i) {
-        dz[i] = s.z0() + (k8 + lane[i] + 0.5) * h - p[2];
-        w[i] = std::sqrt(std::max(rr - dz[i] * dz[i], 0.0));
-        const double a = std::max(t.lo[i] - p[0], -w[i]);
-        const double b = std::max(std::min(t.hi[i] - p[0], w[i]), a);
-        const double l = b - a, d2 = b * b - a * a, d3 = b * b * b - a * a * a;
-        L[i] += l, D2[i] += d2, D3[i] += d3, zL[i] += dz[i] * l, zzL[i] += dz[i] * dz[i] * l, zD2[i] += dz[i] * d2;
-      }
+      lo -= p[0], hi -= p[0];
+      const Lanes a = lo < -w ? -w : lo;
+      const Lanes clipped = w < hi ? w : hi;
+      const Lanes b = clipped < a ? a : clipped;
+      const Lanes l = b - a, d2 = b * b - a * a, d3 = b * b * b - a * a * a;
+      L += l, D2 += d2, D3 += d3, zL += dz * l, zzL += dz * dz * l, zD2 += dz * d2;
       if (!(t.more | t.undefined)) continue;
+      // The rare rows with further intervals: their lanes' sums go on in order, one by one.
+      double Ls[W], D2s[W], D3s[W], zLs[W], zzLs[W], zD2s[W], dzs[W];
+      std::memcpy(Ls, &L, sizeof Ls), std::memcpy(D2s, &D2, sizeof D2s), std::memcpy(D3s, &D3, sizeof D3s);
+      std::memcpy(zLs, &zL, sizeof zLs), std::memcpy(zzLs, &zzL, sizeof zzLs), std::memcpy(zD2s, &zD2, sizeof zD2s);
+      std::memcpy(dzs, &dz, sizeof dzs);
       for (size_t i = 0; i < W; ++i) {
-        if (!(w[i] > 0)) continue;
+        if (!(wl[i] > 0)) continue;
         if ((t.undefined >> i) & 1) ++m.undefinedRows;
         if (!((t.more >> i) & 1)) continue;
         const auto [begin, end] = s.moreIntervals(size_t(j), size_t(kt) * W + i);
         for (const double* x = begin; x != end; x += 2) {
-          const double a = std::max(x[0] - p[0], -w[i]), b = std::max(std::min(x[1] - p[0], w[i]), a);
-          const double l = b - a, d2 = b * b - a * a, d3 = b * b * b - a * a * a;
-          L[i] += l, D2[i] += d2, D3[i] += d3, zL[i] += dz[i] * l, zzL[i] += dz[i] * dz[i] * l, zD2[i] += dz[i] * d2;
+          const double ai = std::max(x[0] - p[0], -wl[i]), bi = std::max(std::min(x[1] - p[0], wl[i]), ai);
+          const double li = bi - ai, d2i = bi * bi - ai * ai, d3i = bi * bi * bi - ai * ai * ai;
+          Ls[i] += li, D2s[i] += d2i, D3s[i] += d3i, zLs[i] += dzs[i] * li, zzLs[i] += dzs[i] * dzs[i] * li,
+              zD2s[i] += dzs[i] * d2i;
         }
       }
+      std::memcpy(&L, Ls, sizeof L), std::memcpy(&D2, D2s, sizeof D2), std::memcpy(&D3, D3s, sizeof D3);
+      std::memcpy(&zL, zLs, sizeof zL), std::memcpy(&zzL, zzLs, sizeof zzL), std::memcpy(&zD2, zD2s, sizeof zD2);
     }
+    double Ls[W], D2s[W], D3s[W], zLs[W], zzLs[W], zD2s[W];
+    std::memcpy(Ls, &L, sizeof Ls), std::memcpy(D2s, &D2, sizeof D2s), std::memcpy(D3s, &D3, sizeof D3s);
+    std::memcpy(zLs, &zL, sizeof zLs), std::memcpy(zzLs, &zzL, sizeof zzLs), std::memcpy(zD2s, &zD2, sizeof zD2s);
     double l = 0, d2 = 0, d3 = 0, zl = 0, zzl = 0, zd2 = 0;
-    for (size_t i = 0; i < W; ++i) l += L[i], d2 += D2[i], d3 += D3[i], zl += zL[i], zzl += zzL[i], zd2 += zD2[i];
+    for (size_t i = 0; i < W; ++i) l += Ls[i], d2 += D2s[i], d3 += D3s[i], zl += zLs[i], zzl += zzLs[i], zd2 += zD2s[i];
     V += l, X += d2, Y += dy * l, Z += zl;
     XX += d3, YY += (dy * dy + cell) * l, ZZ += zzl + cell * l;
     XY += dy * d2, XZ += zd2, YZ += dy * zl;
