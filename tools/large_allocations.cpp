@@ -1,6 +1,7 @@
 #include "large_allocations.h"
 
 #include <malloc.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -52,6 +53,10 @@ void reexecWithHugePageMalloc(char** argv) {
     if (*saved) setenv("GLIBC_TUNABLES", saved, 1);
     else unsetenv("GLIBC_TUNABLES");
     unsetenv(kSavedTunables);
+    // Run through /proc/self/exe, the process is named "exe": top, ps -C and pkill should see
+    // the program's own name.
+    const std::string name = std::filesystem::path(argv[0]).filename().string();
+    if (!name.empty()) prctl(PR_SET_NAME, name.c_str());
     return;
   }
   constexpr const char* kTunable = "glibc.malloc.hugetlb";
@@ -64,11 +69,8 @@ void reexecWithHugePageMalloc(char** argv) {
   const std::string before = tunables ? tunables : "";
   const std::string value = (before.empty() ? std::string() : before + ":") + kTunable + "=1";
   if (setenv(kSavedTunables, before.c_str(), 1) != 0 || setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
-  // The program's own path, not /proc/self/exe: the process is named after the file it runs,
-  // and top, ps and pkill should see "mscale", not "exe".
-  std::error_code error;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
-  execv(error ? "/proc/self/exe" : self.c_str(), argv);
+  // /proc/self/exe is the running file even when its path has since been replaced or removed.
+  execv("/proc/self/exe", argv);
   // The exec failed (no /proc): carry on with the default allocator, the environment as it was.
   unsetenv(kSavedTunables);
   if (tunables) setenv("GLIBC_TUNABLES", before.c_str(), 1);

@@ -189,7 +189,9 @@ TEST(Gls, RingSortPutsThePointsWithinEachRadiusFirst) {
     ASSERT_EQ(rings.size(), nb.size());
     ASSERT_EQ(ringEnd.size(), radii.size());
     for (size_t m = 0; m < radii.size(); ++m) {
-      if (m) ASSERT_LT(radii[m], radii[m - 1]);
+      if (m) {
+        ASSERT_LT(radii[m], radii[m - 1]);
+      }
       size_t inside = 0;  // brute force: points strictly within the radius
       for (const auto& n : nb) inside += n.d2 < radii[m] * radii[m];
       ASSERT_EQ(ringEnd[m], inside) << m;

@@ -155,10 +155,10 @@ static NormalReport runInArena(const RunContext& context, const std::string& inp
         status.resize(pts.size());
         tbb::parallel_for(tbb::blocked_range<size_t>(0, pts.size(), 8192), [&](const tbb::blocked_range<size_t>& r) {
           for (size_t i = r.begin(); i < r.end(); ++i) {
-            NormalRecord rec1;
-            std::memcpy(&rec1, rec + i * sizeof rec1, sizeof rec1);
-            std::memcpy(&normals[3 * i], rec1.normal, 12);
-            status[i] = rec1.status;
+            NormalRecord record;
+            std::memcpy(&record, rec + i * sizeof record, sizeof record);
+            std::memcpy(&normals[3 * i], record.normal, 12);
+            status[i] = record.status;
           }
         });
       };

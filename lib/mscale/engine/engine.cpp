@@ -216,13 +216,17 @@ class SpilledTileSteps final : public TileSteps {
       // Owned ids are distinct: the parallel sort gives the one order.
       tbb::parallel_sort(byId.begin(), byId.end(), [&](uint32_t a, uint32_t b) { return ids[a] < ids[b]; });
     }
-    // Runs are written in pieces of at most kRunBytes from one buffer, allocated once and not
-    // zeroed: a whole tile's run (a one-tile scan) would otherwise be a second copy of its
+    // Records are gathered into pieces of at most kRunBytes and written from buffers that are
+    // not zeroed: a whole tile's run (a one-tile scan) would otherwise be a second copy of its
     // records, zeroed and faulted in page by page.
     constexpr size_t kRunBytes = size_t(8) << 20;
+    auto gather = [&](size_t a, size_t b, unsigned char* run) {
+      for (size_t i = a; i < b; ++i)
+        std::memcpy(&run[(i - a) * recordBytes_], work.records.data() + size_t(byId[i]) * recordBytes_, recordBytes_);
+    };
     if (oneRun) {
-      // One run: its pieces (1 MB) are gathered and written on every thread, each from its own
-      // buffer, at their own offsets.
+      // One run: its pieces (1 MB) are gathered and written on every thread, each thread from
+      // its own buffer, each piece at its own offset.
       const size_t perPiece = std::max<size_t>(1, (kRunBytes / 8) / recordBytes_);
       const size_t pieces = (work.owned + perPiece - 1) / perPiece;
       tbb::enumerable_thread_specific<std::unique_ptr<unsigned char[]>> buffers;
@@ -230,25 +234,22 @@ class SpilledTileSteps final : public TileSteps {
         auto& run = buffers.local();
         if (!run) run.reset(new unsigned char[perPiece * recordBytes_]);
         const size_t a = piece * perPiece, b = std::min(work.owned, a + perPiece);
-        for (size_t i = a; i < b; ++i)
-          std::memcpy(&run[(i - a) * recordBytes_], work.records.data() + size_t(byId[i]) * recordBytes_, recordBytes_);
+        gather(a, b, run.get());
         results_.pwriteAll(run.get(), (b - a) * recordBytes_, ids[byId[a]] * recordBytes_);
       });
-      work_.markDone(work.tile);
-      progress_.add(work.owned);
-      return;
-    }
-    const size_t perPiece = std::max<size_t>(1, kRunBytes / recordBytes_);
-    std::unique_ptr<unsigned char[]> run(new unsigned char[std::min(work.owned, perPiece) * recordBytes_]);
-    for (size_t a = 0; a < work.owned;) {
-      size_t b = a + 1;
-      while (b < work.owned && b - a < perPiece && ids[byId[b]] == ids[byId[b - 1]] + 1) ++b;
-      tbb::parallel_for(tbb::blocked_range<size_t>(a, b, 4096), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i < r.end(); ++i)
-          std::memcpy(&run[(i - a) * recordBytes_], work.records.data() + size_t(byId[i]) * recordBytes_, recordBytes_);
-      });
-      results_.pwriteAll(run.get(), (b - a) * recordBytes_, ids[byId[a]] * recordBytes_);
-      a = b;
+    } else {
+      // Runs of consecutive ids, one buffer allocated once; each run gathered on every thread.
+      const size_t perPiece = std::max<size_t>(1, kRunBytes / recordBytes_);
+      std::unique_ptr<unsigned char[]> run(new unsigned char[std::min(work.owned, perPiece) * recordBytes_]);
+      for (size_t a = 0; a < work.owned;) {
+        size_t b = a + 1;
+        while (b < work.owned && b - a < perPiece && ids[byId[b]] == ids[byId[b - 1]] + 1) ++b;
+        tbb::parallel_for(tbb::blocked_range<size_t>(a, b, 4096), [&](const tbb::blocked_range<size_t>& r) {
+          gather(r.begin(), r.end(), run.get() + (r.begin() - a) * recordBytes_);
+        });
+        results_.pwriteAll(run.get(), (b - a) * recordBytes_, ids[byId[a]] * recordBytes_);
+        a = b;
+      }
     }
     work_.markDone(work.tile);
     progress_.add(work.owned);
@@ -566,6 +567,7 @@ void Job::scanInArena() {
   summary_.input = impl_->input;
   impl_->takeHeader(reader->header(), summary_);
   const std::string pointsPath = impl_->scanPath();
+  // Written at each chunk's row from the pipeline's parallel stage (pwrite: no shared offset).
   RawFile out(pointsPath, O_WRONLY | O_CREAT | O_TRUNC);
   spatial::SpacingSampler sampler;
   Progress progress(impl_->ctx, "scan " + impl_->input, summary_.header.recordsKnown ? summary_.header.records : 0,

@@ -13,8 +13,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
-#include "mscale/core/radix_sort.h"
-
 namespace mscale::fit {
 
 namespace {
@@ -142,9 +140,11 @@ void CellOrienter::solve() {
   });
   std::vector<Edge> edges;
   for (const auto& part : found) edges.insert(edges.end(), part.begin(), part.end());
-  // Equal (w, i) come from one cell, found by one thread in increasing j: sorted by (w, i)
-  // stably, the edges are in (w, i, j) order.
-  stableRadixSort(edges, [](const Edge& e) { return e.wi; });
+  found.clear();
+  // In place: a radix sort's second array of the edges was 180 MB more at the peak of a
+  // 20M-point run (16 bytes an edge, about six edges a cell).
+  tbb::parallel_sort(edges.begin(), edges.end(),
+                     [](const Edge& a, const Edge& b) { return a.wi != b.wi ? a.wi < b.wi : a.j < b.j; });
   UnionFind uf(keys.size());
   std::vector<std::array<uint32_t, 2>> accepted;
   accepted.reserve(keys.size());

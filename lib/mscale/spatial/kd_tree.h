@@ -58,8 +58,6 @@ class KdTree {
   struct Subtree {
     uint32_t slot, begin, end;
   };
-  /// Builds the subtree of points [begin, end) with its root at nodes[node]. With `cut`,
-  /// subtrees of at most `cutPoints` points are not built but listed, in depth-first order.
   /// How points [begin, end) split: on the widest axis of their box, at the median, which
   /// nth_element moves to `mid`; `leaf` when they all coincide. Reorders only that range.
   struct Split {
@@ -68,6 +66,7 @@ class KdTree {
     double value;
   };
   static Split splitRange(uint32_t begin, uint32_t end, BuildPoint* pts);
+  /// Builds the subtree of points [begin, end), depth first, with its root at nodes[node].
   static void build(std::vector<Node>& nodes, uint32_t node, uint32_t begin, uint32_t end, BuildPoint* pts);
   template <class Visit>
   void descend(uint32_t node, const double* q, double cellDist, double off[3], Visit& visit, const double& bound) const;

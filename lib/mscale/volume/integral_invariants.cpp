@@ -33,7 +33,6 @@ BallMoments ballMoments(const SolidColumns& s, const std::array<double, 3>& p, d
   // k = 8 kt + i, as a double in a form that vectorises (sums of small integers are exact).
   const Lanes lane = {0, 1, 2, 3, 4, 5, 6, 7};
   const Lanes zero = {};
-
   for (long j = jlo; j <= jhi; ++j) {
     const double dy = s.y0() + (double(j) + 0.5) * h - p[1];
     const double rr = r * r - dy * dy;

@@ -21,22 +21,25 @@ namespace {
 /// the two triangles sharing an edge get exactly opposite values at every point, so the
 /// top-left rule below gives a crossing on a shared edge to exactly one of them. The order is
 /// settled once per triangle; value() is the same expression for both triangles.
+/// Held by value, not as pointers into the positions: the rows' writes (doubles) could alias
+/// those, and the compiler reloaded every coordinate after each crossing. The differences are
+/// the ones value() computed at each call, so the bits are too.
 struct EdgeFunction {
-  const double* p;
-  const double* q;
+  double py, pz, qy, qz;  // the edge's ends in a canonical order (lower y, then lower z, first)
   bool reversed;
   bool owns;  // the top-left rule's claim on points exactly on the edge
   EdgeFunction(const double* a, const double* b) {
     reversed = (a[1] > b[1]) || (a[1] == b[1] && a[2] > b[2]);
-    p = reversed ? b : a;
-    q = reversed ? a : b;
+    const double* p = reversed ? b : a;
+    const double* q = reversed ? a : b;
+    py = p[1], pz = p[2], qy = q[1] - p[1], qz = q[2] - p[2];
     // Top-left rule for a counter-clockwise triangle in (y, z): a point on an edge belongs to
     // it when the edge points "down" (dz < 0), or is horizontal and points in -y.
     const double dy = b[1] - a[1], dz = b[2] - a[2];
     owns = dz < 0 || (dz == 0 && dy < 0);
   }
   double value(double y, double z) const {
-    const double e = (q[1] - p[1]) * (z - p[2]) - (q[2] - p[2]) * (y - p[1]);
+    const double e = qy * (z - pz) - qz * (y - py);
     return reversed ? -e : e;
   }
 };
@@ -109,6 +112,7 @@ void SolidColumns::gatherPairs(size_t sources, Scan scan) {
   const size_t rows = tiles_.size() * kTileRows;
   // Hundreds of megabytes at fine lattices: their pages are faulted in on every thread (on one,
   // the kernel's clearing of them was a third of a radius's time).
+  //
   // The counters are plain integers, incremented atomically (GCC's builtin: C++17 has no
   // atomic_ref), so that the array can grow like any other.
   HugeVector<uint32_t> count;
@@ -212,6 +216,7 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
     const long jlo = long(std::ceil((ylo - y0_) / h - 0.5)), jhi = long(std::floor((yhi - y0_) / h - 0.5));
     const long klo = long(std::ceil((zlo - z0_) / h - 0.5)), khi = long(std::floor((zhi - z0_) / h - 0.5));
     const EdgeFunction edge[3] = {{v[1], v[2]}, {v[2], v[0]}, {v[0], v[1]}};  // edge e faces vertex e
+    const double x[3] = {v[0][0], v[1][0], v[2][0]};
     for (long j = std::max(jlo, 0L); j <= jhi && j < long(ny_); ++j)
       for (long k = std::max(klo, 0L); k <= khi && k < long(nz_); ++k) {
         const int64_t tile = tileOf_[size_t(j) / kTile * tz_ + size_t(k) / kTile];
@@ -226,7 +231,7 @@ SolidColumns::SolidColumns(const std::vector<double>& P, const std::vector<std::
         }
         if (!inside) continue;
         const double s = w[0] + w[1] + w[2];
-        emit(id, Crossing{(w[0] * v[0][0] + w[1] * v[1][0] + w[2] * v[2][0]) / s, enters, 0.0f});
+        emit(id, Crossing{(w[0] * x[0] + w[1] * x[1] + w[2] * x[2]) / s, enters, 0.0f});
       }
   };
   if (fill == Fill::Parity) {
