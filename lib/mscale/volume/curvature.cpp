@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include "mscale/core/error.h"
+#include "mscale/core/morton.h"
 #include "mscale/core/radix_sort.h"
 #include "mscale/core/run_context.h"
 #include "mscale/mesh/surface_mesh.h"
@@ -158,17 +159,6 @@ BallMoments unrotate(const BallMoments& local, int a) {
   return m;
 }
 
-/// Spreads the low 32 bits of x to the even bits of the result.
-uint64_t spreadBits(uint64_t x) {
-  x &= 0xffffffffull;
-  x = (x | x << 16) & 0x0000ffff0000ffffull;
-  x = (x | x << 8) & 0x00ff00ff00ff00ffull;
-  x = (x | x << 4) & 0x0f0f0f0f0f0f0f0full;
-  x = (x | x << 2) & 0x3333333333333333ull;
-  x = (x | x << 1) & 0x5555555555555555ull;
-  return x;
-}
-
 /// The vertices in the order their balls are evaluated: along a Morton curve over (y, z) in
 /// cells of `cell`, so that neighbouring balls, which read the same rows of the lattice, run
 /// close in time and find those rows in cache. Each ball is its own: the order changes no value.
@@ -179,7 +169,7 @@ std::vector<uint32_t> ballOrder(const std::vector<double>& Q, const std::vector<
   tbb::parallel_for(size_t(0), vertices.size(), [&](size_t i) {
     const uint32_t v = vertices[i];
     const auto j = uint64_t((Q[3 * size_t(v) + 1] - y0) / cell), k = uint64_t((Q[3 * size_t(v) + 2] - z0) / cell);
-    keys[i] = {spreadBits(j) | spreadBits(k) << 1, uint32_t(i)};
+    keys[i] = {spreadBitsBy2(j) | spreadBitsBy2(k) << 1, uint32_t(i)};
   });
   stableRadixSort(keys, [](const std::pair<uint64_t, uint32_t>& e) { return e.first; });
   std::vector<uint32_t> order(vertices.size());
