@@ -382,7 +382,7 @@ target_link_libraries(mscale_test_figures PRIVATE PkgConfig::mscale_cairo PkgCon
 # Each test links its own module, and only the modules its own code calls that the module does
 # not already reach: the module's declared dependencies must then suffice for it to link, and
 # tests/check_module_includes.cmake checks the includes against the same declarations.
-mscale_test(core       LIBS mscale_core SOURCES test_bit_round.cpp test_config.cpp test_core.cpp test_morton.cpp test_radix_sort.cpp test_run_context.cpp)
+mscale_test(core       LIBS mscale_core SOURCES test_bit_round.cpp test_config.cpp test_core.cpp test_radix_sort.cpp test_run_context.cpp)
 # The io tests open stores with HDF5 directly, and build k-d trees over what they read.
 mscale_test(io         LIBS mscale_io mscale_spatial HDF5::HDF5
                        SOURCES test_bad_input.cpp test_bad_stores.cpp test_formats.cpp test_hdf5.cpp

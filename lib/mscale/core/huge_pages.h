@@ -46,9 +46,9 @@ using HugeVector = std::vector<T, HugePageAllocator<T>>;
 void prefaultInParallel(void* p, size_t bytes);
 
 /// v.resize(n) for a one-off growth (it reserves exactly n), the new elements' pages faulted in
-/// on every thread first. A vector zeroes
-/// what it grows by on one thread; on the VMs of docs/performance.md a fresh page's fault
-/// costs more than that zeroing, and a tile's arrays are a hundred megabytes of fresh pages.
+/// on every thread first. A vector zeroes what it grows by on one thread; on the VMs of
+/// docs/performance.md a fresh page's fault costs more than that zeroing, and a tile's arrays
+/// are a hundred megabytes of fresh pages.
 template <class Vector>
 void resizeInParallel(Vector& v, size_t n) {
   if (n > v.size()) {

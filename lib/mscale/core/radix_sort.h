@@ -1,9 +1,10 @@
 // A stable sort by an unsigned 64-bit key, in parallel: least-significant-digit radix sort.
 //
-// Why not tbb::parallel_sort: the tile's Morton order and the orientation's edge order are a
-// million comparisons deep, and a radix pass over the array is a few milliseconds. A stable
-// sort also gives the one order that a sort by (key, position) would, so a caller whose
-// entries were made in position order needs no tie-breaker in the key.
+// Why not tbb::parallel_sort: a tile's Morton order is a million comparisons deep, and a radix
+// pass over the array is a few milliseconds. A stable sort also gives the one order that a sort
+// by (key, position) would, so a caller whose entries were made in position order needs no
+// tie-breaker in the key. The price is a second array as large as the input: not for sorts
+// whose input is a large share of the run's memory.
 //
 // Determinism: the array is cut into blocks of a fixed size (not by thread count), each
 // block's counts are taken, and entries go to (digit, block, position in block): the result

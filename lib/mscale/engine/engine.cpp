@@ -22,7 +22,6 @@
 
 #include "mscale/core/error.h"
 #include "mscale/core/huge_pages.h"
-#include "mscale/core/morton.h"
 #include "mscale/core/progress.h"
 #include "mscale/core/radix_sort.h"
 #include "mscale/core/raw_file.h"
@@ -82,6 +81,17 @@ struct SpilledTiles {
   size_t count() const { return blocks.size(); }
 };
 
+/// The 21 low bits of x moved to bits 0, 3, 6, ..., 60.
+uint64_t spreadBits(uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffull;
+  x = (x | x << 16) & 0x1f0000ff0000ffull;
+  x = (x | x << 8) & 0x100f00f00f00f00full;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+  x = (x | x << 2) & 0x1249249249249249ull;
+  return x;
+}
+
 /// The Morton code (21 bits per axis, x the most significant of each triple) of a point's
 /// position in its tile's box.
 uint64_t mortonInTile(const double* xyz, const TileGrid& grid) {
@@ -92,7 +102,7 @@ uint64_t mortonInTile(const double* xyz, const TileGrid& grid) {
     const double u = (xyz[k] - lo[k]) / grid.edge - f;
     c[k] = uint64_t(std::clamp(u, 0.0, 1.0) * 2097151.0);
   }
-  return spreadBitsBy3(c[0]) << 2 | spreadBitsBy3(c[1]) << 1 | spreadBitsBy3(c[2]);
+  return spreadBits(c[0]) << 2 | spreadBits(c[1]) << 1 | spreadBits(c[2]);
 }
 
 /// Pass 3's steps over the spill files of pass 2, into results.bin and the journal.

@@ -31,9 +31,9 @@ KdTree::KdTree(const double* xyz, const uint64_t* ids, size_t n) : n_(n), ids_(i
   std::vector<Subtree> cut;
   const size_t subtrees = 4 * size_t(std::max(1, tbb::this_task_arena::max_concurrency()));
   const uint32_t cutPoints = n >= kParallelPoints ? uint32_t(std::max<size_t>(kLeafSize + 1, n / subtrees)) : 0;
-  if (!cutPoints) build(nodes_, 0, 0, uint32_t(n), pts.get());
   std::vector<Subtree> level;
   if (cutPoints) level.push_back({0, 0, uint32_t(n)});
+  else build(nodes_, 0, 0, uint32_t(n), pts.get());
   while (!level.empty()) {
     std::vector<Split> splits(level.size());
     tbb::parallel_for(size_t(0), level.size(), [&](size_t i) {

@@ -14,8 +14,6 @@
 #include <tbb/parallel_for.h>
 
 #include "mscale/core/error.h"
-#include "mscale/core/morton.h"
-#include "mscale/core/radix_sort.h"
 #include "mscale/core/run_context.h"
 #include "mscale/mesh/surface_mesh.h"
 #include "mscale/spatial/kd_tree.h"
@@ -159,24 +157,6 @@ BallMoments unrotate(const BallMoments& local, int a) {
   return m;
 }
 
-/// The vertices in the order their balls are evaluated: along a Morton curve over (y, z) in
-/// cells of `cell`, so that neighbouring balls, which read the same rows of the lattice, run
-/// close in time and find those rows in cache. Each ball is its own: the order changes no value.
-std::vector<uint32_t> ballOrder(const std::vector<double>& Q, const std::vector<uint32_t>& vertices, double cell) {
-  double y0 = INFINITY, z0 = INFINITY;
-  for (uint32_t v : vertices) y0 = std::min(y0, Q[3 * size_t(v) + 1]), z0 = std::min(z0, Q[3 * size_t(v) + 2]);
-  std::vector<std::pair<uint64_t, uint32_t>> keys(vertices.size());
-  tbb::parallel_for(size_t(0), vertices.size(), [&](size_t i) {
-    const uint32_t v = vertices[i];
-    const auto j = uint64_t((Q[3 * size_t(v) + 1] - y0) / cell), k = uint64_t((Q[3 * size_t(v) + 2] - z0) / cell);
-    keys[i] = {spreadBitsBy2(j) | spreadBitsBy2(k) << 1, uint32_t(i)};
-  });
-  stableRadixSort(keys, [](const std::pair<uint64_t, uint32_t>& e) { return e.first; });
-  std::vector<uint32_t> order(vertices.size());
-  for (size_t i = 0; i < keys.size(); ++i) order[i] = vertices[keys[i].second];
-  return order;
-}
-
 }  // namespace
 
 static CurvatureField curvatureInArena(const Interrupter& interrupter, const PointSet& in, const std::string& name,
@@ -278,8 +258,6 @@ static CurvatureField curvatureInArena(const Interrupter& interrupter, const Poi
         e = curvatureFromMoments(solid.ballMoments({P[3 * v], P[3 * v + 1], P[3 * v + 2]}, r), r);
       });
     } else {
-      for (size_t v = 0; v < V; ++v)
-        if (isolated(v)) out.estimates[v * R + ri].status = CurvatureStatus::EmptyBall;
       for (int a = 0; a < 3; ++a) {
         const std::vector<double>& Q = rotated[size_t(a)];
         const SolidColumns solid = [&] {
@@ -295,11 +273,13 @@ static CurvatureField curvatureInArena(const Interrupter& interrupter, const Poi
           }
         }();
         crossings += solid.crossingCount();
-        const std::vector<uint32_t> order =
-            ballOrder(Q, verticesOf[size_t(a)], rowSpacing(r) * double(SolidColumns::kTile));
-        tbb::parallel_for(size_t(0), order.size(), [&](size_t i) {
+        tbb::parallel_for(size_t(0), V, [&](size_t v) {
           interrupter.check();  // a load per ball: Ctrl-C from Python stops within a second
-          const size_t v = order[i];
+          if (axisOf[v] != a) return;
+          if (isolated(v)) {
+            out.estimates[v * R + ri].status = CurvatureStatus::EmptyBall;
+            return;
+          }
           const BallMoments mo = unrotate(ballMoments(solid, {Q[3 * v], Q[3 * v + 1], Q[3 * v + 2]}, r), a);
           auto& e = out.estimates[v * R + ri];
           e = curvatureFromMoments(mo, r);
