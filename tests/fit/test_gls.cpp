@@ -230,6 +230,36 @@ TEST(Gls, NormalsOfAnyLengthAreMadeUnitAndZeroNormalsCarryNoOrientation) {
   EXPECT_EQ(u[0] * u[0] + u[1] * u[1] + u[2] * u[2], 0.0);
 }
 
+TEST(Gls, RingSortedAndGatheredNormalsAreUnitNormalsBitForBit) {
+  // ringSort and gatherLocal store raw normals and make them unit in one pass
+  // (LocalPoints::unitNormals): every entry must hold unitNormal's bits, odd normals included.
+  Cloud c = bumpyPatch(20000, 0.001);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> len(1e-3f, 1e3f);
+  for (size_t i = 0; i < c.n.size() / 3; ++i)
+    for (int k = 0; k < 3; ++k) c.n[3 * i + size_t(k)] *= len(rng);
+  const float odd[][3] = {{0, 0, 0}, {NAN, 0, 1}, {INFINITY, 0, 0}, {3e38f, 3e38f, 0}, {1e-30f, 0, 1e-30f}, {-0.0f, 0, 0}};
+  for (size_t i = 0; i < 6; ++i) std::copy(odd[i], odd[i] + 3, &c.n[3 * (100 + 7 * i)]);
+  const double* q = &c.xyz[3 * 100];
+  const auto nb = within(c, q, 0.3);
+  fit::LocalPoints rings, gathered;
+  std::vector<uint32_t> ringEnd;
+  fit::ScaleSweep(fit::logScales(0.02, 0.3, 30), 0, 4).ringSort(c.xyz.data(), c.n.data(), q, nb, rings, ringEnd);
+  fit::gatherLocal(c.xyz.data(), c.n.data(), q, nb, gathered);
+  size_t oddSeen = 0;
+  for (const fit::LocalPoints* pts : {&rings, &gathered}) {
+    ASSERT_EQ(pts->size(), nb.size());
+    for (size_t j = 0; j < pts->size(); ++j) {
+      double u[3];
+      fit::unitNormal(&c.n[3 * size_t(pts->index[j])], u);
+      const double got[3] = {pts->nx[j], pts->ny[j], pts->nz[j]};
+      EXPECT_EQ(std::memcmp(got, u, sizeof u), 0) << "point " << pts->index[j];
+      oddSeen += pts->index[j] >= 100 && pts->index[j] < 142 && (pts->index[j] - 100) % 7 == 0;
+    }
+  }
+  EXPECT_GE(oddSeen, 2u);  // some of the odd normals lie within the query (point 100 itself does)
+}
+
 TEST(Gls, SphereFitDependsOnThePointSetOnly) {
   // The fit over a prefix with extra far points, over exactly the points within t, and over
   // them shuffled: the same bits (the projections rely on it to pick their source freely).

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 // The fixed-point kernels are built for AVX-512, AVX2 and baseline x86-64 and picked at load
 // time. All round every term identically (-ffp-contract=off: no FMA contraction), so results do
@@ -337,13 +338,15 @@ void ScaleSweep::ringSortImpl(const double* xyz, const Normal* normals, const do
   out.resize(n);
   auto place = [&](size_t at, size_t i) {
     const uint32_t p = nb[i].index;
-    out.set(at, xyz + 3 * size_t(p), normals + 3 * size_t(p), q, p);
+    if constexpr (std::is_same_v<Normal, float>) out.setRaw(at, xyz + 3 * size_t(p), normals + 3 * size_t(p), q, p);
+    else out.set(at, xyz + 3 * size_t(p), normals + 3 * size_t(p), q, p);
   };
   for (size_t i = 0; i + 1 < n; i += 2) {
     place(even[key[i]]++, i);
     place(odd[key[i + 1]]++, i + 1);
   }
   if (n % 2) place(even[key[n - 1]]++, n - 1);
+  if constexpr (std::is_same_v<Normal, float>) out.unitNormals(0, n);
 }
 
 void ScaleSweep::ringSort(const double* xyz, const float* normals, const double q[3],

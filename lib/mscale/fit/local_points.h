@@ -44,6 +44,16 @@ struct LocalPoints {
     unitNormal(n, u);
     set(j, p, u, q, i);
   }
+  /// The same with the raw normal stored as it is; unitNormals(begin, end) then makes entries
+  /// [begin, end) unit, as set() would have.
+  void setRaw(size_t j, const double* p, const float* n, const double q[3], uint32_t i) {
+    const double u[3] = {double(n[0]), double(n[1]), double(n[2])};
+    set(j, p, u, q, i);
+  }
+  /// unitNormal on entries [begin, end), in one pass over the arrays. The same operations in
+  /// the same order, so the same bits; the pass vectorises, where unitNormal per point in a
+  /// gather loop waited on its square root and division (the most costly part of a ring sort).
+  void unitNormals(size_t begin, size_t end);
 };
 
 /// The points of `nb` (indices into xyz / normals), in the order of `nb`. Normals: raw

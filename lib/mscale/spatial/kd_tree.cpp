@@ -186,13 +186,22 @@ void KdTree::radiusUnsorted(const double q[3], double r, std::vector<Neighbor>& 
   out.clear();
   if (n_ == 0) return;
   const double bound = r * r;
+  // Branch-free: a leaf's points are all written past the end, the end advancing only for
+  // hits. push_back built each entry on the stack and reloaded it whole, a failed
+  // store-to-load forwarding per neighbour (half the query's time).
   auto visit = [&](uint32_t b, uint32_t e) {
+    size_t n = out.size();
+    out.resize(n + (e - b));
+    Neighbor* o = out.data();
     for (uint32_t j = b; j < e; ++j) {
       const double* p = &xyz_[3 * size_t(j)];
       const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
       const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 <= bound) out.push_back({d2, perm_[j]});
+      o[n].d2 = d2;
+      o[n].index = perm_[j];
+      n += d2 <= bound ? 1 : 0;
     }
+    out.resize(n);
   };
   double off[3] = {0, 0, 0};
   descend(0, q, 0.0, off, visit, bound);

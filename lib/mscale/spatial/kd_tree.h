@@ -9,6 +9,10 @@ namespace mscale::spatial {
 struct Neighbor {
   double d2;       // squared distance, computed as dx*dx + dy*dy + dz*dz in double
   uint32_t index;  // index into the points the tree was built on
+  /// Left unset: the searches grow their output by a leaf, write it and shrink it, and
+  /// zeroing what is about to be written was 5% of a radius query.
+  Neighbor() {}
+  Neighbor(double d2_, uint32_t index_) : d2(d2_), index(index_) {}
 };
 
 /// Exact searches whose results are a pure function of the point set: neighbours come
