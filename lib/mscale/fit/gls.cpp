@@ -301,6 +301,38 @@ void ringKeysOneStep(const spatial::Neighbor* nb, size_t n, uint64_t lowBits, in
     key[i] = k + uint32_t(!(d2 < keyBound[k]));
   }
 }
+
+/// The points move straight to their places: reads in the neighbours' order (the candidates'
+/// order, close in memory), writes into one stream per ring; entry i's write position is in
+/// the counts of part i % 4 (ringSortImpl). Float normals are stored raw, for
+/// LocalPoints::unitNormals. Every array is a restrict parameter: as members of LocalPoints,
+/// their pointers were reloaded after each store, which might have hit the counters.
+constexpr size_t kParts = 4;
+template <class Normal>
+void placeInRings(const double* __restrict xyz, const Normal* __restrict normals, const double* __restrict q,
+                  const spatial::Neighbor* __restrict nb, const uint32_t* __restrict key, size_t n,
+                  uint32_t* __restrict part0, uint32_t* __restrict part1, uint32_t* __restrict part2,
+                  uint32_t* __restrict part3, double* __restrict x, double* __restrict y, double* __restrict z,
+                  double* __restrict nx, double* __restrict ny, double* __restrict nz, uint32_t* __restrict index) {
+  const double qx = q[0], qy = q[1], qz = q[2];
+  auto place = [&](uint32_t at, size_t i) {
+    const uint32_t p = nb[i].index;
+    const double* a = xyz + 3 * size_t(p);
+    const Normal* m = normals + 3 * size_t(p);
+    x[at] = a[0] - qx, y[at] = a[1] - qy, z[at] = a[2] - qz;  // LocalPoints::set's expressions
+    nx[at] = double(m[0]), ny[at] = double(m[1]), nz[at] = double(m[2]);
+    index[at] = p;
+  };
+  size_t i = 0;
+  for (; i + kParts <= n; i += kParts) {
+    place(part0[key[i]]++, i);
+    place(part1[key[i + 1]]++, i + 1);
+    place(part2[key[i + 2]]++, i + 2);
+    place(part3[key[i + 3]]++, i + 3);
+  }
+  uint32_t* const tail[kParts] = {part0, part1, part2, part3};
+  for (size_t j = 0; i < n; ++i, ++j) place(tail[j][key[i]]++, i);
+}
 }  // namespace
 
 template <class Normal>
@@ -316,36 +348,32 @@ void ScaleSweep::ringSortImpl(const double* xyz, const Normal* normals, const do
   } else {
     for (size_t i = 0; i < n; ++i) key[i] = ringKey(nb[i].d2);
   }
-  // A counting sort in two interleaved halves (even and odd entries), each with its own
-  // counts and write positions: runs of equal keys would otherwise wait on each other's
-  // increments. Ring k holds its even entries, then its odd ones. The order inside a ring is
-  // therefore not the neighbours' order; no result depends on it (fixed-point sums).
-  thread_local std::vector<uint32_t> even, odd;
-  even.assign(M + 1, 0);
-  odd.assign(M + 1, 0);
-  for (size_t i = 0; i + 1 < n; i += 2) ++even[key[i]], ++odd[key[i + 1]];
-  if (n % 2) ++even[key[n - 1]];
+  // A counting sort in four interleaved parts (entries i % 4), each with its own counts and
+  // write positions: runs of equal keys (neighbours close in memory are close in distance)
+  // would otherwise wait on each other's increments. Ring k holds its part-0 entries, then
+  // part 1's, ... The order inside a ring is therefore not the neighbours' order; no result
+  // depends on it (fixed-point sums).
+  thread_local std::vector<uint32_t> counts;
+  counts.assign(kParts * (M + 1), 0);
+  uint32_t* part[kParts];
+  for (size_t j = 0; j < kParts; ++j) part[j] = counts.data() + j * (M + 1);
+  size_t i = 0;
+  for (; i + kParts <= n; i += kParts)
+    for (size_t j = 0; j < kParts; ++j) ++part[j][key[i + j]];
+  for (size_t j = 0; i < n; ++i, ++j) ++part[j][key[i]];
   ringEnd.resize(M);
   uint32_t start = 0;
   for (size_t k = 0; k <= M; ++k) {
-    const uint32_t e = even[k], o = odd[k];
-    even[k] = start, odd[k] = start + e;
-    start += e + o;
+    for (size_t j = 0; j < kParts; ++j) {
+      const uint32_t c = part[j][k];
+      part[j][k] = start;
+      start += c;
+    }
     if (k < M) ringEnd[M - 1 - k] = start;  // keys 0 .. k lie within radii_[M-1-k]
   }
-  // The points move straight to their places: reads in the neighbours' order (the
-  // candidates' order, close in memory), writes into one stream per ring.
   out.resize(n);
-  auto place = [&](size_t at, size_t i) {
-    const uint32_t p = nb[i].index;
-    if constexpr (std::is_same_v<Normal, float>) out.setRaw(at, xyz + 3 * size_t(p), normals + 3 * size_t(p), q, p);
-    else out.set(at, xyz + 3 * size_t(p), normals + 3 * size_t(p), q, p);
-  };
-  for (size_t i = 0; i + 1 < n; i += 2) {
-    place(even[key[i]]++, i);
-    place(odd[key[i + 1]]++, i + 1);
-  }
-  if (n % 2) place(even[key[n - 1]]++, n - 1);
+  placeInRings(xyz, normals, q, nb.data(), key.data(), n, part[0], part[1], part[2], part[3], out.x.data(),
+               out.y.data(), out.z.data(), out.nx.data(), out.ny.data(), out.nz.data(), out.index.data());
   if constexpr (std::is_same_v<Normal, float>) out.unitNormals(0, n);
 }
 

@@ -31,17 +31,35 @@ size_t RadiusBlock::gather(const KdTree& tree, const double* treeXyz, const doub
   return stop;
 }
 
+namespace {
+/// Squared distances of the candidates to q, in a loop that vectorises (the compaction after
+/// it does not: with the arithmetic inside it, the filter waited on each distance).
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+__attribute__((target_clones("avx512f", "avx2", "default")))
+#endif
+void squaredDistances(const double* __restrict x, const double* __restrict y, const double* __restrict z, size_t n,
+                      double qx, double qy, double qz, double* __restrict d2) {
+  for (size_t i = 0; i < n; ++i) {
+    const double dx = x[i] - qx, dy = y[i] - qy, dz = z[i] - qz;
+    d2[i] = dx * dx + dy * dy + dz * dz;  // as KdTree computes it
+  }
+}
+}  // namespace
+
 void RadiusBlock::query(const double q[3], std::vector<Neighbor>& out) const {
   const size_t n = index_.size();
+  thread_local std::vector<double> d2;
+  d2.resize(n);
+  squaredDistances(x_.data(), y_.data(), z_.data(), n, q[0], q[1], q[2], d2.data());
   out.resize(n);
-  const double bound = r_ * r_, qx = q[0], qy = q[1], qz = q[2];
+  const double bound = r_ * r_;
   size_t m = 0;
   // Branch-free compaction: every candidate is written, the count advances only for hits.
+  Neighbor* o = out.data();
   for (size_t i = 0; i < n; ++i) {
-    const double dx = x_[i] - qx, dy = y_[i] - qy, dz = z_[i] - qz;
-    const double d2 = dx * dx + dy * dy + dz * dz;  // as KdTree computes it
-    out[m] = {d2, uint32_t(i)};
-    m += d2 <= bound ? 1 : 0;
+    o[m].d2 = d2[i];
+    o[m].index = uint32_t(i);
+    m += d2[i] <= bound ? 1 : 0;
   }
   out.resize(m);
 }
