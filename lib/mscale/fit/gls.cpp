@@ -18,10 +18,14 @@
 namespace mscale::fit {
 
 GlsSample glsFromSums(const FitSums& s, const FitSums& ds, double t, uint32_t neighbours) {
+  return glsFromSums(s, &ds, t, neighbours);
+}
+
+GlsSample glsFromSums(const FitSums& s, const FitSums* derivatives, double t, uint32_t neighbours) {
   GlsSample g;
   g.neighbours = neighbours;
   if (neighbours < 3 || !(s.w > 0)) return g;
-  const double W = s.w, dW = ds.w;
+  const double W = s.w;
   const double PN = dot(s.p, s.n), PP = dot(s.p, s.p);
   const double num = s.pn - PN / W;
   const double den = s.pp - PP / W;
@@ -34,7 +38,24 @@ GlsSample glsFromSums(const FitSums& s, const FitSums& ds, double t, uint32_t ne
   u.uq = 0.5 * num / den;
   for (int k = 0; k < 3; ++k) u.ul[size_t(k)] = (s.n[size_t(k)] - 2 * u.uq * s.p[size_t(k)]) / W;
   u.uc = -(dot(u.ul, s.p) + u.uq * s.pp) / W;
-  // Derivatives of the raw fit (REFERENCE §b).
+  const double rho2 = u.prattNorm2();
+  const double nl = std::sqrt(dot(u.ul, u.ul));
+  if (!(rho2 > 0) || !(nl > 0) || !std::isfinite(rho2)) return g;
+  const double rho = std::sqrt(rho2);
+  g.tau = u.uc / rho;
+  g.kappa = 2 * u.uq / rho;
+  for (int k = 0; k < 3; ++k) g.eta[size_t(k)] = u.ul[size_t(k)] / nl;
+  g.sphere.uc = u.uc / rho;
+  g.sphere.uq = u.uq / rho;
+  for (int k = 0; k < 3; ++k) g.sphere.ul[size_t(k)] = u.ul[size_t(k)] / rho;
+  g.status = neighbours < 6 ? FitStatus::Unstable : FitStatus::Stable;
+  if (!derivatives) {
+    if (!std::isfinite(g.tau + g.kappa)) g.status = FitStatus::Undefined;
+    return g;
+  }
+  // Derivatives of the raw fit (REFERENCE §b), then of its Pratt normalisation.
+  const FitSums& ds = *derivatives;
+  const double dW = ds.w;
   const double dnum = ds.pn - (W * (dot(s.n, ds.p) + dot(s.p, ds.n)) - dW * PN) / (W * W);
   const double dden = ds.pp - (2 * W * dot(s.p, ds.p) - dW * PP) / (W * W);
   const double duq = 0.5 * (den * dnum - num * dden) / (den * den);
@@ -42,24 +63,12 @@ GlsSample glsFromSums(const FitSums& s, const FitSums& ds, double t, uint32_t ne
   for (int k = 0; k < 3; ++k)
     dul[size_t(k)] = (ds.n[size_t(k)] - u.ul[size_t(k)] * dW - 2 * (u.uq * ds.p[size_t(k)] + duq * s.p[size_t(k)])) / W;
   const double duc = -(dot(s.p, dul) + s.pp * duq + dot(u.ul, ds.p) + u.uq * ds.pp + u.uc * dW) / W;
-  // Pratt normalisation of values and derivatives.
-  const double rho2 = u.prattNorm2();
-  const double nl = std::sqrt(dot(u.ul, u.ul));
-  if (!(rho2 > 0) || !(nl > 0) || !std::isfinite(rho2)) return g;
-  const double rho = std::sqrt(rho2);
   const double drho = (2 * dot(u.ul, dul) - 4 * u.uq * duc - 4 * u.uc * duq) / (2 * rho);
-  g.tau = u.uc / rho;
-  g.kappa = 2 * u.uq / rho;
-  for (int k = 0; k < 3; ++k) g.eta[size_t(k)] = u.ul[size_t(k)] / nl;
   g.dtau = (duc * rho - u.uc * drho) / rho2;
   g.dkappa = 2 * (duq * rho - u.uq * drho) / rho2;
   const double ed = dot(g.eta, dul);
   for (int k = 0; k < 3; ++k) g.deta[size_t(k)] = (dul[size_t(k)] - g.eta[size_t(k)] * ed) / nl;
   g.nu = g.dtau * g.dtau + t * t * dot(g.deta, g.deta) + (t * t * g.dkappa) * (t * t * g.dkappa);
-  g.sphere.uc = u.uc / rho;
-  g.sphere.uq = u.uq / rho;
-  for (int k = 0; k < 3; ++k) g.sphere.ul[size_t(k)] = u.ul[size_t(k)] / rho;
-  g.status = neighbours < 6 ? FitStatus::Unstable : FitStatus::Stable;
   if (!std::isfinite(g.nu + g.tau + g.kappa)) g.status = FitStatus::Undefined;
   return g;
 }
@@ -209,14 +218,14 @@ GlsSample sphereFitLocal(const LocalPoints& pts, size_t end, const double c[3], 
     fixed = std::ldexp(1.0, fractionalBits(count));
     sphereSums(pts, end, c, t, fixed, acc);
   }
-  FitSums s, ds;
+  FitSums s;
   const double f = 1.0 / fixed;
   auto value = [&](int j) { return double(int64_t(acc[j])) * f; };
   s.w = value(0);
   for (int k = 0; k < 3; ++k) s.p[size_t(k)] = value(1 + k) * t, s.n[size_t(k)] = value(4 + k);
   s.pn = value(7) * t;
   s.pp = value(8) * t * t;
-  return glsFromSums(s, ds, t, count);
+  return glsFromSums(s, nullptr, t, count);
 }
 
 ScaleSweep::ScaleSweep(std::vector<double> scales, double outer, int subdivisions) : t_(std::move(scales)) {

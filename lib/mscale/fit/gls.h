@@ -42,6 +42,9 @@ struct FitSums {
 /// (den <= 1e-12 max(Spp, P.P/W): every neighbour at one position, as Ponca reports it);
 /// Unstable with fewer than 6 (Ponca's thresholds), else Stable.
 GlsSample glsFromSums(const FitSums& s, const FitSums& ds, double t, uint32_t neighbours);
+/// The same without the derivatives when `ds` is null: dtau, deta, dkappa and nu stay 0 (the
+/// projections' fits, which read the sphere only).
+GlsSample glsFromSums(const FitSums& s, const FitSums* ds, double t, uint32_t neighbours);
 
 /// The plain per-scale fit: sums over neighbours with w = phi(d/t), phi(x) = (x^2 - 1)^2 for
 /// x < 1 (seed 002 Eq. 2), dw/dt = 4 d^2 (t^2 - d^2) / t^5. The reference the sweep is tested
