@@ -175,6 +175,29 @@ TEST(Refusals, AResumeAfterTheInputChangedPastTheNormalsPassIsRefused) {
   EXPECT_FALSE(test::fileExists(out));
 }
 
+TEST(Refusals, AResumeWithAnotherInputDoesNotReuseTheNormalsPass) {
+  // An interrupted analyze of one scan leaves OUT.normals.ply; a --resume naming another scan
+  // (older than that file, so the time stamp check passes) must not analyse the first scan's
+  // points under the second one's name.
+  const auto dir = test::tempDir("refuse-normals-other");
+  const std::string g = grid(dir), other = dir + "/other.xyz", out = dir + "/a.h5", normals = out + ".normals.ply";
+  test::writeText(other, "0 0 0\n1 0 0\n0 1 0\n1 1 0\n0.5 0.5 0.1\n");
+  ASSERT_EQ(test::runMscale("normals " + q(g) + " -o " + q(normals) + " --recompute --quiet").exitCode, 0);
+  const std::string before = test::readText(normals);
+  struct stat st;
+  ASSERT_EQ(::stat(normals.c_str(), &st), 0);
+  struct timespec earlier = st.st_mtim;
+  earlier.tv_sec -= 10;
+  const struct timespec times[2] = {earlier, earlier};
+  ASSERT_EQ(::utimensat(AT_FDCWD, other.c_str(), times, 0), 0);
+  test::expectRefused("analyze " + q(other) + " -o " + q(out) + " --resume --quiet", "holds the normals of");
+  EXPECT_EQ(test::readText(normals), before);
+  EXPECT_FALSE(test::fileExists(out));
+  // The scan it was made from may resume from it.
+  const auto r = test::runMscale("analyze " + q(g) + " -o " + q(out) + " --resume --scales 4 --quiet");
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+}
+
 TEST(Refusals, EveryOutputIsCheckedBeforeAnyWork) {
   const auto dir = test::tempDir("refuse-outputs");
   const std::string s = sphere(dir, 3000), an = dir + "/an.h5";

@@ -14,6 +14,21 @@
 
 namespace mscale::app {
 
+/// --resume reuses OUT.normals.ply only if it holds the normals of this input: its header names
+/// the file the pass read (NormalsOutput's "mscale normals of PATH"), which must be `input`.
+/// Another input would otherwise be analysed with the interrupted run's points.
+static void checkNormalsPassOf(const std::string& input, const std::string& withNormals) {
+  const std::string tag = "mscale normals of ";
+  std::string madeFrom;
+  const auto pass = io::openScan(withNormals);
+  for (const std::string& c : pass->header().comments)
+    if (c.rfind(tag, 0) == 0) madeFrom = c.substr(tag.size());
+  std::error_code ec;
+  if (madeFrom.empty() || !std::filesystem::equivalent(madeFrom, input, ec))
+    throw UsageError("--resume: " + withNormals + " holds the normals of " + (madeFrom.empty() ? "another run" : madeFrom) +
+                     ", not of " + input + ": rerun without --resume to start afresh (nothing was removed)");
+}
+
 static multiscale::AnalyzeReport runInArena(const RunContext& context, const std::string& input,
                                             const std::string& output, const multiscale::AnalyzeParams& params,
                                             const engine::EngineOptions& eopt, const std::string& commandLine) {
@@ -33,13 +48,17 @@ static multiscale::AnalyzeReport runInArena(const RunContext& context, const std
            (in.st_mtim.tv_sec == nr.st_mtim.tv_sec && in.st_mtim.tv_nsec > nr.st_mtim.tv_nsec)))
         throw UsageError("--resume: " + input + " changed after the normals pass " + withNormals +
                          " of the interrupted run; rerun without --resume to start afresh (nothing was removed)");
+      if (resumeNormals) checkNormalsPassOf(input, withNormals);
       if (!resumeNormals) {
         madeNormals = true;
         engine::EngineOptions n = eopt;
         n.workDir = withNormals + ".work";
         fit::NormalParams np = params.normals;
         np.recompute = true;
-        runNormals(context, input, withNormals, np, n, commandLine + " [normals pass]");
+        // The absolute path goes into the pass's header ("mscale normals of ..."), which a
+        // --resume from another folder checks.
+        runNormals(context, std::filesystem::absolute(input).string(), withNormals, np, n,
+                   commandLine + " [normals pass]");
       }
       source = withNormals;
       rep.normalsEstimated = true;
