@@ -123,6 +123,10 @@ int main(int argc, char** argv) {
     return 0;
   }
   mscale::cli::reexecWithHugePageMalloc(argv);
+  // A file-size limit (ulimit -f) would kill the process with SIGXFSZ, leaving a .part and a
+  // lock behind; ignored, the write fails with EFBIG, which the writers report (exit 1, naming
+  // the output: "File too large") and clean up after.
+  std::signal(SIGXFSZ, SIG_IGN);
   // Under mpirun (or srun) this process is one rank of a job: it joins it here and leaves it
   // when main returns, after every rank has agreed how the run ended.
   std::shared_ptr<void> mpi;

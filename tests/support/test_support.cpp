@@ -131,7 +131,8 @@ pid_t spawnMscale(const std::vector<std::string>& args, const std::string& errPa
 RunResult runMscaleWithFileLimit(const std::vector<std::string>& args, uint64_t bytes) {
   const std::string err = tempDir("run") + "/err";
   const pid_t pid = spawnMscale(args, err, [bytes] {
-    signal(SIGXFSZ, SIG_IGN);  // ignored dispositions survive exec
+    // SIGXFSZ keeps its default action (a kill), as under a user's `ulimit -f`: mscale itself
+    // must turn the limit into a failed write.
     const rlimit lim{rlim_t(bytes), rlim_t(bytes)};
     if (setrlimit(RLIMIT_FSIZE, &lim) != 0) _exit(125);
   });

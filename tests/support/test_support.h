@@ -46,8 +46,9 @@ struct SignalledRun {
 SignalledRun signalOnceJournaled(const std::vector<std::string>& args, const std::string& journal, size_t lines,
                                  int signal, const std::string& errPath = "");
 
-/// mscale run with `args` under a file size limit of `bytes` (RLIMIT_FSIZE) and SIGXFSZ
-/// ignored, so that a write past the limit fails with EFBIG as on a full disk.
+/// mscale run with `args` under a file size limit of `bytes` (RLIMIT_FSIZE), SIGXFSZ left at
+/// its default action as a shell's `ulimit -f` leaves it: mscale ignores it, so that a write
+/// past the limit fails with EFBIG as on a full disk.
 RunResult runMscaleWithFileLimit(const std::vector<std::string>& args, uint64_t bytes);
 
 /// mscale run in the background with `args` and sent `signal` `delay` seconds after `path`
