@@ -76,7 +76,8 @@ struct CommandLine::Impl {
       if (p.name == name) return &p;
     return nullptr;
   }
-  [[noreturn]] void usage(const std::string& what) const { throw UsageError("mscale " + command + ": " + what); }
+  // main() prefixes "mscale COMMAND: error: ".
+  [[noreturn]] void usage(const std::string& what) const { throw UsageError(what); }
 
   /// argv in the form CLI11 parses, reversed as App::parse wants it: each option under its
   /// CLI11 name, its value a token of its own (passed verbatim, even "-1,2" or "-x"), a flag

@@ -224,10 +224,10 @@ TEST(BadInput, NanPointsAreDroppedAndCounted) {
 TEST(BadInput, UsageErrors) {
   auto r = test::runMscale("info");
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("missing argument FILE"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err, "mscale info: error: missing argument FILE (see --help)\n");  // the command named once
   r = test::runMscale("info --bogus x");
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("unknown option '--bogus'"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err, "mscale info: error: unknown option '--bogus' (see --help)\n");
   r = test::runMscale("frobnicate");
   EXPECT_EQ(r.exitCode, 2);
   r = test::runMscale("info --help");
