@@ -18,7 +18,8 @@ CommandLine analyzeCommandLine() {
             "Multi-scale analysis of a point cloud (seed 002 §3-§4.2): APSS/GLS fits at L scales spread\n"
             "logarithmically between --scale-min and --scale-max (one pass over each point's neighbours), the\n"
             "geometric variation nu, the pertinence beta, and the decomposition into displacement levels\n"
-            "by iterated projection. Inputs without normals get them from the normals stage first.\n"
+            "by iterated projection. Inputs without normals get them from the normals stage first, with its\n"
+            "defaults (`mscale normals IN -o N.ply` first, then `analyze N.ply`, to choose k or a viewpoint).\n"
             "Writes /points/*, /scales/t, /multiscale/{base,displacement}, /gls/{tau,eta,kappa,variation,\n"
             "status} and /pertinence/beta.");
   o.positional("IN", "input scan")

@@ -20,7 +20,7 @@ multiscale::ScaleClusterParams clusterParams(const CommandLine& o);
 
 CommandLine editCommandLine() {
   const multiscale::ScaleClusterParams d;  // the defaults shown are the library's
-  CommandLine o("edit", "FILE.h5 (--gains g0,...,gk | --levels a0,...,aL-1) [--roi ROI [--falloff W]] -o OUT.ply",
+  CommandLine o("edit", "FILE.h5 (--gains g0,...,gk | --levels a0,...,aL-1) [--roi ROI [--falloff W]] [--bands FILE.json] -o OUT.ply [--h5 FILE.h5]",
             "Edits the surface features of an analyze output with an equalizer (seed 002 §5): each gain g_b\n"
             "scales the displacement levels of band b (b_0 = coarsest), and the points are rebuilt by Eq. 3,\n"
             "P = P^0 + sum_l a_l D^l. The bands are those `mscale scales` finds on the region (or on the whole\n"

@@ -1,4 +1,5 @@
 // mscale info FILE: what a scan holds (format, counts, bounds, attributes, spacing).
+#include <cmath>
 #include <cstdio>
 
 #include "command_line.h"
@@ -14,7 +15,7 @@ CommandLine infoCommandLine() {
   CommandLine o("info", "FILE [--json]",
             "Streams FILE once and prints its format, point and face counts, bounds, attributes,\n"
             "NaN points dropped and an average spacing estimate (sqrt of the area per point).");
-  o.positional("FILE", "a .ply .pcd .las .xyz .pts .obj or .off file")
+  o.positional("FILE", "a .ply .pcd .las .xyz .pts .txt .asc .obj or .off file, or a scanalyze .conf")
       .flag("json", "print one JSON object")
       .configFlag("info");
   return o;
@@ -75,8 +76,10 @@ int cmdInfo(int argc, char** argv) {
                 bounds.min[2], bounds.max[0], bounds.max[1], bounds.max[2]);
   std::printf("normals     %s\nattributes ", h.hasNormals ? "yes" : "no");
   for (const auto& a : h.attributes) std::printf(" %s(%s)", a.first.c_str(), plyTypeName(a.second));
-  std::printf("%s\nnan dropped %llu\nspacing     %.6g\n", h.attributes.empty() ? " none" : "",
-              (unsigned long long)reader->nanDropped(), spacing);
+  std::printf("%s\nnan dropped %llu\n", h.attributes.empty() ? " none" : "", (unsigned long long)reader->nanDropped());
+  // The estimate needs 7 distinct points (6 neighbours each); "spacing": null in --json.
+  if (std::isfinite(spacing)) std::printf("spacing     %.6g\n", spacing);
+  else std::printf("spacing     none (fewer than 7 points)\n");
   if (h.viewpoint) std::printf("viewpoint   %g %g %g\n", (*h.viewpoint)[0], (*h.viewpoint)[1], (*h.viewpoint)[2]);
   for (const auto& c : h.comments) std::printf("comment     %s\n", c.c_str());
   return 0;
