@@ -86,9 +86,9 @@ int cmdCurvature(int argc, char** argv) {
   // In the arena: --threads bounds the writer's compression tasks too.
   ctx.run([&] { app::writeCurvatureStore(output, info, mesh, field); });
   if (!o.on("quiet")) {
-    std::printf("curvature: %zu vertices, %zu faces; unit box scale %.6g\n", mesh.size(), mesh.faces.size(), field.unitScale);
+    std::fprintf(stderr, "curvature: %zu vertices, %zu faces; unit box scale %.6g\n", mesh.size(), mesh.faces.size(), field.unitScale);
     for (size_t r = 0; r < field.radii.size(); ++r)
-      std::printf("  r = %.6g (%.4g in the unit box): %.2f s, %zu crossings\n", field.radii[r], field.radii[r] / field.unitScale,
+      std::fprintf(stderr, "  r = %.6g (%.4g in the unit box): %.2f s, %zu crossings\n", field.radii[r], field.radii[r] / field.unitScale,
                   field.seconds[r], field.crossings[r]);
   }
   return 0;

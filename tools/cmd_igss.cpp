@@ -88,12 +88,12 @@ int cmdIgss(int argc, char** argv) {
   ctx.run([&] { app::writeIgssStore(output, info, mesh, run); });
   if (!quiet) {
     const auto& s = run.space;
-    std::printf("igss: %zu vertices, %zu faces, %zu saved scales (t %.4g .. %.4g), flow %.2f s (%.3f s per step taken)\n",
+    std::fprintf(stderr, "igss: %zu vertices, %zu faces, %zu saved scales (t %.4g .. %.4g), flow %.2f s (%.3f s per step taken)\n",
                 mesh.size(), mesh.faces.size(), s.t.size(), s.t.front(), s.t.back(), s.seconds,
                 s.seconds / double(std::max<size_t>(s.stepsTaken, 1)));
-    std::printf("  radii: %s; flow steps %zu (%zu retries); faces on the degenerate-angle extension at the end: %zu\n",
+    std::fprintf(stderr, "  radii: %s; flow steps %zu (%zu retries); faces on the degenerate-angle extension at the end: %zu\n",
                 s.initialisation.c_str(), s.stepsTaken, s.halvings, s.degenerateFaces);
-    std::printf("  %zu keypoints; saliency > 0 on %zu vertices\n", run.keypoints.size(),
+    std::fprintf(stderr, "  %zu keypoints; saliency > 0 on %zu vertices\n", run.keypoints.size(),
                 size_t(std::count_if(run.saliency.begin(), run.saliency.end(), [](double x) { return x > 0; })));
   }
   return 0;

@@ -117,10 +117,10 @@ int cmdSalient(int argc, char** argv) {
   // In the arena: --threads bounds the writer's compression tasks too.
   ctx.run([&] { app::writeSalientOutputs(dir, info, mesh, run, opt); });
   if (!quiet) {
-    std::printf("salient: visibility from %zu viewpoints %.2f s\n", opt.viewpoints, run.visibilitySeconds);
+    std::fprintf(stderr, "salient: visibility from %zu viewpoints %.2f s\n", opt.viewpoints, run.visibilitySeconds);
     for (size_t s = 0; s < run.scales.size(); ++s) {
       const auto& r = run.scales[s];
-      std::printf("salient r = %.5g: curvature %.2f s, features %.2f s; %zu descriptors, %zu features, %zu salient, %zu classes, "
+      std::fprintf(stderr, "salient r = %.5g: curvature %.2f s, features %.2f s; %zu descriptors, %zu features, %zu salient, %zu classes, "
                   "best view %u\n",
                   r.radius, run.curvature.seconds[s], r.seconds, r.descriptors.size(), r.features.size(), r.salient.size(),
                   r.classes.k, r.views.order.front());

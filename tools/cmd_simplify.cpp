@@ -68,7 +68,7 @@ int cmdSimplify(int argc, char** argv) {
       "command: " + o.commandLine()};
   io::writeScanAtomically(output, out, comments);
   if (!o.on("quiet"))
-    std::printf("simplify: %zu -> %zu faces (%zu vertices), %zu collapses, %zu refused\n", p.faces.size(), r.faces.size(),
+    std::fprintf(stderr, "simplify: %zu -> %zu faces (%zu vertices), %zu collapses, %zu refused\n", p.faces.size(), r.faces.size(),
                 out.size(), r.collapses, r.rejected);
   return 0;
 }
