@@ -193,4 +193,10 @@ TEST(BadStores, IncompleteForeignAndNonHdf5FilesAreRefused) {
   const std::string text = dir + "/text.h5";
   test::writeText(text, "x y z\n0 0 0\n1 0 0\n");
   expectAllRefuse(text, "not an HDF5 file");
+  // A store cut short (an interrupted copy): named as such, with both sizes.
+  const std::string cut = dir + "/cut.h5";
+  const std::string whole = test::readText(analysis());
+  test::writeText(cut, whole.substr(0, whole.size() / 2));
+  expectAllRefuse(cut, "truncated HDF5 file: " + std::to_string(whole.size() / 2) + " of its " +
+                           std::to_string(whole.size()) + " bytes");
 }

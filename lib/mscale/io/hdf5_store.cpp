@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cerrno>
 #include <atomic>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <fstream>
@@ -618,7 +619,25 @@ StoreReader::StoreReader(const std::string& path) : impl_(new Impl) {
   impl_->path = path;
   if (::access(path.c_str(), R_OK) != 0) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
   impl_->file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (impl_->file < 0) throw InputError(path, "not an HDF5 file");
+  if (impl_->file < 0) {
+    // HDF5 says why on its error stack; a file cut short (an interrupted copy or download)
+    // deserves its own message: "truncated file: eof = 10000000, ..., stored_eof = 21745325".
+    std::string why;
+    H5Ewalk2(
+        H5E_DEFAULT, H5E_WALK_UPWARD,
+        [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+          if (e->desc && std::strstr(e->desc, "truncated file")) *static_cast<std::string*>(out) = e->desc;
+          return 0;
+        },
+        &why);
+    unsigned long long has = 0, needs = 0;
+    const char* eof = std::strstr(why.c_str(), "eof = ");
+    const char* stored = std::strstr(why.c_str(), "stored_eof = ");
+    if (eof && stored && std::sscanf(eof, "eof = %llu", &has) == 1 && std::sscanf(stored, "stored_eof = %llu", &needs) == 1)
+      throw InputError(path, "truncated HDF5 file: " + std::to_string(has) + " of its " + std::to_string(needs) +
+                                 " bytes (an interrupted copy?)");
+    throw InputError(path, "not an HDF5 file");
+  }
 }
 
 StoreReader::~StoreReader() {
