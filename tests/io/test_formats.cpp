@@ -252,3 +252,11 @@ TEST(ConfReader, AListedPlyWithRecordsAfterItsLastElementIsRefused) {
   test::writeText(dir + "/a.conf", std::string("bmesh t.ply") + kIdentity);
   test::expectRefused("info '" + dir + "/a.conf'", dir + "/t.ply: text after the last element at line 10");
 }
+
+TEST(ConfReader, AMissingScanIsNamedWithTheLineThatListsIt) {
+  const auto dir = test::tempDir("conf");
+  writeTriangle(dir + "/t.ply");
+  test::writeText(dir + "/a.conf", std::string("bmesh t.ply") + kIdentity + "bmesh gone.ply" + kIdentity);
+  test::expectRefused("info '" + dir + "/a.conf'",
+                      dir + "/a.conf: line 2: bmesh " + dir + "/gone.ply: " + dir + "/gone.ply: cannot open");
+}

@@ -114,7 +114,14 @@ class ConfReader final : public ScanReader {
         if (id.first == st.st_dev && id.second == st.st_ino)
           throw InputError(path_, where + "lists " + p.file + ", which is already being read: " + chainTo(p.file) +
                                       " (a cycle)");
-    if (lowerExtension(p.file) != "conf") return openScan(p.file);
+    if (lowerExtension(p.file) != "conf") {
+      // The scan's own error ("x.ply: cannot open: ...") with the line of the .conf that lists it.
+      try {
+        return openScan(p.file);
+      } catch (const InputError& e) {
+        throw InputError(path_, where + "bmesh " + p.file + ": " + e.what());
+      }
+    }
     if (chain_.ids.size() >= kMaxConfNesting)
       throw InputError(path_, where + ".conf files nest deeper than " + std::to_string(kMaxConfNesting) + ": " +
                                   chainTo(p.file));
