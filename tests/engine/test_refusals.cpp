@@ -151,7 +151,8 @@ TEST(Refusals, ScaleBoundsAreCheckedBeforeTheNormalsPass) {
   test::expectRefused("analyze " + q(g) + " -o " + q(out) + " --scale-min 0.5 --scale-max 0.1 --quiet", "--scale-min");
   test::expectRefused("analyze " + q(g) + " -o " + q(out) + " --scale-min 8x --scale-max 3x --quiet", "--scale-min");
   // A length against a multiple of the spacing compares after the normals pass, which is removed.
-  test::expectRefused("analyze " + q(g) + " -o " + q(out) + " --scale-min 50 --scale-max 3x --quiet", "--scale-min");
+  test::expectRefused("analyze " + q(g) + " -o " + q(out) + " --scale-min 50 --scale-max 3x --quiet",
+                      "(got --scale-min 50 and --scale-max 3x = ");
   EXPECT_FALSE(test::fileExists(out + ".normals.ply"));
   EXPECT_FALSE(test::fileExists(out + ".normals.ply.work"));
   EXPECT_FALSE(test::fileExists(out));

@@ -16,7 +16,20 @@ namespace mscale::multiscale {
 
 void AnalyzeStage::configure(const engine::ScanSummary& s) {
   const double tmin = p_.scaleMin.resolve(s.spacing), tmax = p_.scaleMax.resolve(s.spacing);
-  if (!(tmin > 0) || !(tmax > tmin)) throw UsageError("need 0 < --scale-min < --scale-max");
+  if (!(tmin > 0) || !(tmax > tmin)) {
+    // Here the two bounds are of two kinds (a length and a multiple of the spacing), else
+    // AnalyzeParams::validate refused them already: say both as lengths.
+    auto given = [](const ScaleBound& b, double t) {
+      char text[96];
+      if (b.spacings) std::snprintf(text, sizeof text, "%.6gx = %.6g", b.value, t);
+      else std::snprintf(text, sizeof text, "%.6g", t);
+      return std::string(text);
+    };
+    char spacing[32];
+    std::snprintf(spacing, sizeof spacing, "%.6g", s.spacing);
+    throw UsageError("need 0 < --scale-min < --scale-max (got --scale-min " + given(p_.scaleMin, tmin) +
+                     " and --scale-max " + given(p_.scaleMax, tmax) + " at the estimated spacing " + spacing + ")");
+  }
   if (p_.scales < 2 || p_.scales > 200) throw UsageError("--scales must be between 2 and 200");
   t_ = fit::logScales(tmin, tmax, p_.scales);
   // The projections may drift from their start point; fits near the drifted point must still
