@@ -7,6 +7,7 @@ region (the head) against the scale, finds the region's pertinent scales, boosts
 with the equalizer, and writes the edited mesh as a PLY (with the edit's offset as a scalar
 field, for CloudCompare or MeshLab) and the figure as a PNG.
 """
+import os
 import pathlib
 import sys
 
@@ -18,7 +19,8 @@ import numpy as np
 
 import mscale
 
-source = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "../shared/data/meshes/bun_zipper.ply")
+data = pathlib.Path(os.environ.get("MSCALE_DATA_DIR", "../shared/data"))
+source = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else data / "meshes/bun_zipper.ply"
 out = pathlib.Path(sys.argv[2] if len(sys.argv) > 2 else ".")
 out.mkdir(parents=True, exist_ok=True)
 

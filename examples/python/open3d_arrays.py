@@ -2,6 +2,7 @@
 
     PYTHONPATH=build/python python3 examples/python/open3d_arrays.py ../shared/data/scans/bunny-range/bun000.ply
 """
+import os
 import sys
 
 import numpy as np
@@ -9,7 +10,11 @@ import open3d as o3d
 
 import mscale
 
-pcd = o3d.io.read_point_cloud(sys.argv[1] if len(sys.argv) > 1 else "../shared/data/scans/bunny-range/bun000.ply")
+data = os.environ.get("MSCALE_DATA_DIR", "../shared/data")
+path = sys.argv[1] if len(sys.argv) > 1 else os.path.join(data, "scans/bunny-range/bun000.ply")
+if not os.path.isfile(path):  # Open3D would only warn, and hand back an empty cloud
+    sys.exit(f"{path}: no such file (give a scan, or set MSCALE_DATA_DIR to the sample data's folder)")
+pcd = o3d.io.read_point_cloud(path)
 points = np.asarray(pcd.points)  # (N, 3) float64, a view of Open3D's memory: mscale copies it once
 
 normals, status = mscale.normals(points, k=16)
