@@ -48,8 +48,9 @@ static multiscale::AnalyzeReport runInArena(const RunContext& context, const std
            (in.st_mtim.tv_sec == nr.st_mtim.tv_sec && in.st_mtim.tv_nsec > nr.st_mtim.tv_nsec)))
         throw UsageError("--resume: " + input + " changed after the normals pass " + withNormals +
                          " of the interrupted run; rerun without --resume to start afresh (nothing was removed)");
-      if (resumeNormals) checkNormalsPassOf(input, withNormals);
-      if (!resumeNormals) {
+      if (resumeNormals) {
+        checkNormalsPassOf(input, withNormals);
+      } else {
         madeNormals = true;
         engine::EngineOptions n = eopt;
         n.workDir = withNormals + ".work";
