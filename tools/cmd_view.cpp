@@ -1,5 +1,6 @@
 // mscale view FILE.h5 [--port 0] [--host 127.0.0.1] [--open] [--budget 2M] [-o OUT.ply]: the
 // equalizer of seed 002 §5 as a local web page (lib/mscale/view). Parses, starts, reports.
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -85,13 +86,16 @@ int cmdView(int argc, char** argv) {
   std::fflush(stdout);
   if (!o.on("quiet")) {
     const auto& a = server.session().analysis();
-    std::printf("view: %s, %zu points (%zu shown), %zu levels; saves go to %s; Ctrl-C stops\n", a.path.c_str(), a.points(),
-                server.session().rows().size(), a.t.size(), server.session().nextOutput().c_str());
-    std::fflush(stdout);
+    std::fprintf(stderr, "view: %s, %zu points (%zu shown), %zu levels; saves go to %s; Ctrl-C stops\n", a.path.c_str(),
+                 a.points(), server.session().rows().size(), a.t.size(), server.session().nextOutput().c_str());
   }
   if (o.on("open")) {
     const std::string cmd = "xdg-open '" + server.url() + "' >/dev/null 2>&1 &";
-    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "view: could not run xdg-open; open the URL above\n");
+    // The browser must not inherit mscale's ignored SIGXFSZ (main.cpp): a shell cannot undo it.
+    std::signal(SIGXFSZ, SIG_DFL);
+    const int status = std::system(cmd.c_str());
+    std::signal(SIGXFSZ, SIG_IGN);
+    if (status != 0) std::fprintf(stderr, "view: could not run xdg-open; open the URL above\n");
   }
   server.run([&] { return context.interrupter().requested(); });
   context.interrupter().check();  // Ctrl-C: Interrupted, exit 128 + signal, as every Checked subcommand

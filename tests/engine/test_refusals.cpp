@@ -199,6 +199,42 @@ TEST(Refusals, AResumeWithAnotherInputDoesNotReuseTheNormalsPass) {
   EXPECT_EQ(r.exitCode, 0) << r.err;
 }
 
+TEST(Refusals, AResumedNormalsPassIsHeldToItsInputByFileIdentity) {
+  // analyze's own pass records the input's device and inode ("normals pass of file D:I"); that
+  // decides over the path in "mscale normals of PATH", so a moved folder still resumes and a
+  // pass of another file at the same path does not.
+  const auto dir = test::tempDir("refuse-normals-id");
+  const std::string g = grid(dir), other = dir + "/other.xyz", out = dir + "/a.h5", normals = out + ".normals.ply";
+  test::writeText(other, "0 0 0\n1 0 0\n0 1 0\n1 1 0\n0.5 0.5 0.1\n");
+  ASSERT_EQ(test::runMscale("normals " + q(g) + " -o " + q(normals) + " --recompute --quiet").exitCode, 0);
+  const std::string plain = test::readText(normals);
+  auto idOf = [](const std::string& path) {
+    struct stat st;
+    EXPECT_EQ(::stat(path.c_str(), &st), 0);
+    return std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
+  };
+  // The pass with an identity comment and its "made of" path replaced.
+  auto passWith = [&](const std::string& id, const std::string& madeOf) {
+    std::string text = plain;
+    const size_t at = text.find("comment mscale normals of ");
+    ASSERT_NE(at, std::string::npos);
+    const size_t end = text.find('\n', at);
+    text.replace(at, end - at, "comment mscale normals of " + madeOf + "\ncomment normals pass of file " + id);
+    test::writeText(normals, text);
+    struct stat st;
+    ASSERT_EQ(::stat(g.c_str(), &st), 0);
+    struct timespec later = st.st_mtim;
+    later.tv_sec += 10;
+    const struct timespec times[2] = {later, later};
+    ASSERT_EQ(::utimensat(AT_FDCWD, normals.c_str(), times, 0), 0);  // newer than the input
+  };
+  passWith(idOf(other), g);
+  test::expectRefused("analyze " + q(g) + " -o " + q(out) + " --resume --quiet", "holds the normals of");
+  passWith(idOf(g), dir + "/moved-away/g.xyz");
+  const auto r = test::runMscale("analyze " + q(g) + " -o " + q(out) + " --resume --scales 4 --quiet");
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+}
+
 TEST(Refusals, EveryOutputIsCheckedBeforeAnyWork) {
   const auto dir = test::tempDir("refuse-outputs");
   const std::string s = sphere(dir, 3000), an = dir + "/an.h5";

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 
 #include "mscale/app/analysis_store.h"
@@ -14,17 +15,32 @@
 
 namespace mscale::app {
 
-/// --resume reuses OUT.normals.ply only if it holds the normals of this input: its header names
-/// the file the pass read (NormalsOutput's "mscale normals of PATH"), which must be `input`.
-/// Another input would otherwise be analysed with the interrupted run's points.
+/// The comment of analyze's normals pass that names the file it read, by device and inode: a
+/// --resume holds it against the input, however either is spelled or wherever the folder moved.
+const char* const kPassOf = "normals pass of file ";
+
+static std::string fileIdOf(const std::string& path) {
+  struct stat st{};
+  if (::stat(path.c_str(), &st) != 0) return "";
+  return std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
+}
+
+/// --resume reuses OUT.normals.ply only if it holds the normals of this input; another input
+/// would otherwise be analysed with the interrupted run's points. A pass without the identity
+/// comment (an older mscale's, or `mscale normals` run by hand) is held to the path its header
+/// names (NormalsOutput's "mscale normals of PATH").
 static void checkNormalsPassOf(const std::string& input, const std::string& withNormals) {
   const std::string tag = "mscale normals of ";
-  std::string madeFrom;
+  std::string madeFrom, id;
   const auto pass = io::openScan(withNormals);
-  for (const std::string& c : pass->header().comments)
+  for (const std::string& c : pass->header().comments) {
     if (c.rfind(tag, 0) == 0) madeFrom = c.substr(tag.size());
+    if (c.rfind(kPassOf, 0) == 0) id = c.substr(std::strlen(kPassOf));
+  }
   std::error_code ec;
-  if (madeFrom.empty() || !std::filesystem::equivalent(madeFrom, input, ec))
+  const bool same = !id.empty() ? id == fileIdOf(input)
+                                : !madeFrom.empty() && std::filesystem::equivalent(madeFrom, input, ec);
+  if (!same)
     throw UsageError("--resume: " + withNormals + " holds the normals of " + (madeFrom.empty() ? "another run" : madeFrom) +
                      ", not of " + input + ": rerun without --resume to start afresh (nothing was removed)");
 }
@@ -56,10 +72,7 @@ static multiscale::AnalyzeReport runInArena(const RunContext& context, const std
         n.workDir = withNormals + ".work";
         fit::NormalParams np = params.normals;
         np.recompute = true;
-        // The absolute path goes into the pass's header ("mscale normals of ..."), which a
-        // --resume from another folder checks.
-        runNormals(context, std::filesystem::absolute(input).string(), withNormals, np, n,
-                   commandLine + " [normals pass]");
+        runNormals(context, input, withNormals, np, n, commandLine + " [normals pass]", {kPassOf + fileIdOf(input)});
       }
       source = withNormals;
       rep.normalsEstimated = true;

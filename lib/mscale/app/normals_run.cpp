@@ -102,7 +102,7 @@ class NormalsOutput {
 
 static NormalReport runInArena(const RunContext& context, const std::string& input, const std::string& output,
                                const NormalParams& params, const engine::EngineOptions& eopt,
-                               const std::string& commandLine) {
+                               const std::string& commandLine, const std::vector<std::string>& comments) {
   params.validate();
   io::checkWritable(output);
   engine::Job job(context, input, eopt);
@@ -135,7 +135,9 @@ static NormalReport runInArena(const RunContext& context, const std::string& inp
   auto writeStart = std::chrono::steady_clock::now();
   // A failed write (disk full, a size limit) after tiles were computed keeps them: say so.
   try {
-    NormalsOutput out(output, s, job.faces(), commandLine, configText, {method});
+    std::vector<std::string> headerComments = {method};
+    headerComments.insert(headerComments.end(), comments.begin(), comments.end());
+    NormalsOutput out(output, s, job.faces(), commandLine, configText, headerComments);
     const bool keep = s.header.hasNormals && !p.recompute;
     const size_t chunk = 1 << 16;
     std::vector<float> normals;
@@ -208,9 +210,10 @@ engine::PlanFigures planNormals(const RunContext& context, const std::string& in
 }
 
 NormalReport runNormals(const RunContext& context, const std::string& input, const std::string& output,
-                        const NormalParams& params, const engine::EngineOptions& eopt, const std::string& commandLine) {
+                        const NormalParams& params, const engine::EngineOptions& eopt, const std::string& commandLine,
+                        const std::vector<std::string>& comments) {
   // The whole run in the arena: the writer's compression tasks too, not only the engine's passes.
-  return context.run([&] { return runInArena(context, input, output, params, eopt, commandLine); });
+  return context.run([&] { return runInArena(context, input, output, params, eopt, commandLine, comments); });
 }
 
 }  // namespace mscale::app

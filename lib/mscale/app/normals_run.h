@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "mscale/engine/engine.h"
 #include "mscale/fit/normals.h"
@@ -27,8 +28,10 @@ engine::PlanFigures planNormals(const RunContext& context, const std::string& in
 /// .ply with nx ny nz and normal_status) under a temporary name, renamed when complete. Runs
 /// in `context` (arena, interrupter, progress sink, logger), a parameter rather than an option:
 /// it changes no bit of the output (core/run_context.h).
+/// `comments` go into a PLY output's header after the run's own (analyze's normals pass
+/// records there which file it was made from).
 NormalReport runNormals(const RunContext& context, const std::string& input, const std::string& output,
                         const fit::NormalParams& params, const engine::EngineOptions& engine,
-                        const std::string& commandLine);
+                        const std::string& commandLine, const std::vector<std::string>& comments = {});
 
 }  // namespace mscale::app
