@@ -3,6 +3,8 @@
 // machine, and two runs on one output: each is refused with exit 2 (1 for an unwritable
 // folder) before anything is written, and leaves nothing behind.
 #include <gtest/gtest.h>
+
+#include <array>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -41,6 +43,26 @@ std::string grid(const std::string& dir) {
   const std::string p = dir + "/g.xyz";
   test::writeText(p, text);
   return p;
+}
+
+/// Sets `path`'s time stamps to `ref`'s modification time plus `seconds` (negative: older).
+void stampRelativeTo(const std::string& path, const std::string& ref, long seconds) {
+  struct stat st;
+  ASSERT_EQ(::stat(ref.c_str(), &st), 0) << ref;
+  struct timespec t = st.st_mtim;
+  t.tv_sec += seconds;
+  const struct timespec times[2] = {t, t};
+  ASSERT_EQ(::utimensat(AT_FDCWD, path.c_str(), times, 0), 0) << path;
+}
+
+/// A grid scan g and another small scan, and the normals pass an interrupted `analyze g -o out`
+/// would have left (made here by `mscale normals`): {g, other, out, out.normals.ply}.
+std::array<std::string, 4> normalsPassOfAGrid(const std::string& name) {
+  const auto dir = test::tempDir(name);
+  const std::string g = grid(dir), other = dir + "/other.xyz", out = dir + "/a.h5", normals = out + ".normals.ply";
+  test::writeText(other, "0 0 0\n1 0 0\n0 1 0\n1 1 0\n0.5 0.5 0.1\n");
+  EXPECT_EQ(test::runMscale("normals " + q(g) + " -o " + q(normals) + " --recompute --quiet").exitCode, 0);
+  return {g, other, out, normals};
 }
 
 /// A closed triangle mesh (octahedron) as ASCII PLY.
@@ -165,12 +187,7 @@ TEST(Refusals, AResumeAfterTheInputChangedPastTheNormalsPassIsRefused) {
   // The normals pass of an interrupted analyze, then an edit of the input (a newer time stamp).
   ASSERT_EQ(test::runMscale("normals " + q(g) + " -o " + q(normals) + " --recompute --quiet").exitCode, 0);
   const std::string before = test::readText(normals);
-  struct stat st;
-  ASSERT_EQ(::stat(normals.c_str(), &st), 0);
-  struct timespec later = st.st_mtim;
-  later.tv_sec += 10;
-  const struct timespec times[2] = {later, later};
-  ASSERT_EQ(::utimensat(AT_FDCWD, g.c_str(), times, 0), 0);
+  ASSERT_NO_FATAL_FAILURE(stampRelativeTo(g, normals, 10));
   test::expectRefused("analyze " + q(g) + " -o " + q(out) + " --resume --quiet", "changed after the normals pass");
   EXPECT_EQ(test::readText(normals), before);
   EXPECT_FALSE(test::fileExists(out));
@@ -180,17 +197,11 @@ TEST(Refusals, AResumeWithAnotherInputDoesNotReuseTheNormalsPass) {
   // An interrupted analyze of one scan leaves OUT.normals.ply; a --resume naming another scan
   // (older than that file, so the time stamp check passes) must not analyse the first scan's
   // points under the second one's name.
-  const auto dir = test::tempDir("refuse-normals-other");
-  const std::string g = grid(dir), other = dir + "/other.xyz", out = dir + "/a.h5", normals = out + ".normals.ply";
-  test::writeText(other, "0 0 0\n1 0 0\n0 1 0\n1 1 0\n0.5 0.5 0.1\n");
-  ASSERT_EQ(test::runMscale("normals " + q(g) + " -o " + q(normals) + " --recompute --quiet").exitCode, 0);
+  const auto pass = normalsPassOfAGrid("refuse-normals-other");
+  const std::string &g = pass[0], &other = pass[1], &out = pass[2], &normals = pass[3];
+  ASSERT_TRUE(test::fileExists(normals));
   const std::string before = test::readText(normals);
-  struct stat st;
-  ASSERT_EQ(::stat(normals.c_str(), &st), 0);
-  struct timespec earlier = st.st_mtim;
-  earlier.tv_sec -= 10;
-  const struct timespec times[2] = {earlier, earlier};
-  ASSERT_EQ(::utimensat(AT_FDCWD, other.c_str(), times, 0), 0);
+  ASSERT_NO_FATAL_FAILURE(stampRelativeTo(other, normals, -10));
   test::expectRefused("analyze " + q(other) + " -o " + q(out) + " --resume --quiet", "holds the normals of");
   EXPECT_EQ(test::readText(normals), before);
   EXPECT_FALSE(test::fileExists(out));
@@ -203,10 +214,9 @@ TEST(Refusals, AResumedNormalsPassIsHeldToItsInputByFileIdentity) {
   // analyze's own pass records the input's device and inode ("normals pass of file D:I"); that
   // decides over the path in "mscale normals of PATH", so a moved folder still resumes and a
   // pass of another file at the same path does not.
-  const auto dir = test::tempDir("refuse-normals-id");
-  const std::string g = grid(dir), other = dir + "/other.xyz", out = dir + "/a.h5", normals = out + ".normals.ply";
-  test::writeText(other, "0 0 0\n1 0 0\n0 1 0\n1 1 0\n0.5 0.5 0.1\n");
-  ASSERT_EQ(test::runMscale("normals " + q(g) + " -o " + q(normals) + " --recompute --quiet").exitCode, 0);
+  const auto pass = normalsPassOfAGrid("refuse-normals-id");
+  const std::string &g = pass[0], &other = pass[1], &out = pass[2], &normals = pass[3];
+  ASSERT_TRUE(test::fileExists(normals));
   const std::string plain = test::readText(normals);
   auto idOf = [](const std::string& path) {
     struct stat st;
@@ -221,16 +231,11 @@ TEST(Refusals, AResumedNormalsPassIsHeldToItsInputByFileIdentity) {
     const size_t end = text.find('\n', at);
     text.replace(at, end - at, "comment mscale normals of " + madeOf + "\ncomment normals pass of file " + id);
     test::writeText(normals, text);
-    struct stat st;
-    ASSERT_EQ(::stat(g.c_str(), &st), 0);
-    struct timespec later = st.st_mtim;
-    later.tv_sec += 10;
-    const struct timespec times[2] = {later, later};
-    ASSERT_EQ(::utimensat(AT_FDCWD, normals.c_str(), times, 0), 0);  // newer than the input
+    ASSERT_NO_FATAL_FAILURE(stampRelativeTo(normals, g, 10));  // newer than the input
   };
   passWith(idOf(other), g);
   test::expectRefused("analyze " + q(g) + " -o " + q(out) + " --resume --quiet", "holds the normals of");
-  passWith(idOf(g), dir + "/moved-away/g.xyz");
+  passWith(idOf(g), out + ".moved-away/g.xyz");  // a path that no longer exists
   const auto r = test::runMscale("analyze " + q(g) + " -o " + q(out) + " --resume --scales 4 --quiet");
   EXPECT_EQ(r.exitCode, 0) << r.err;
 }
