@@ -65,17 +65,19 @@ int cmdAnalyze(int argc, char** argv) {
   if (!quiet) {
     const uint64_t total = rep.points * rep.scales.size();
     std::fprintf(stderr,
-                 "analyze: %llu points x %zu scales -> %s\n  spacing %.6g, scales %.6g .. %.6g%s\n"
+                 "analyze: %llu points x %zu scales -> %s\n  spacing %.6g%s, scales %.6g .. %.6g%s\n"
                  "  fits: %llu stable, %llu unstable, %llu undefined of %llu; projections: %llu not converged, "
                  "%llu kept (left support or no fit); %llu non-finite\n"
-                 "  time: scan %.2f s, tiling %.2f s, compute %.2f s (%llu tiles), write %.2f s\n",
-                 (unsigned long long)rep.points, rep.scales.size(), out.c_str(), rep.spacing, rep.scales.back(),
+                 "  time: scan %.2f s, tiling %.2f s, compute %.2f s (%llu tile%s), write %.2f s\n",
+                 (unsigned long long)rep.points, rep.scales.size(), out.c_str(), rep.spacing,
+                 rep.spacingFromBounds ? kSpacingFromBounds : "", rep.scales.back(),
                  rep.scales.front(), rep.normalsEstimated ? " (normals estimated first)" : "",
                  (unsigned long long)rep.statusCounts[0], (unsigned long long)rep.statusCounts[1],
                  (unsigned long long)rep.statusCounts[2], (unsigned long long)total,
                  (unsigned long long)rep.statusCounts[3], (unsigned long long)rep.statusCounts[4],
                  (unsigned long long)rep.nonFinite, rep.engine.scanSeconds, rep.engine.tileSeconds,
-                 rep.engine.computeSeconds, (unsigned long long)rep.engine.tiles, rep.writeSeconds);
+                 rep.engine.computeSeconds, (unsigned long long)rep.engine.tiles, rep.engine.tiles == 1 ? "" : "s",
+                 rep.writeSeconds);
   }
   return 0;
 }

@@ -75,11 +75,12 @@ int cmdNormals(int argc, char** argv) {
   const auto rep = app::runNormals(ctx, o.get("IN"), out, p, eopt, o.commandLine());
   if (!quiet) {
     std::fprintf(stderr,
-                 "normals: %llu points -> %s\n  spacing %.6g, support %.6g, orientation %s (%zu cells, %zu components)\n"
+                 "normals: %llu points -> %s\n  spacing %.6g%s, support %.6g, orientation %s (%zu cells, %zu components)\n"
                  "  status: %llu stable, %llu unstable, %llu undefined, %llu kept from input\n"
                  "  tiles: %llu (%llu resumed), edge %.6g, largest %llu points, %llu halo copies\n"
                  "  time: scan %.2f s, tiling %.2f s, compute %.2f s, orientation %.2f s, write %.2f s\n",
-                 (unsigned long long)rep.points, out.c_str(), rep.spacing, rep.support, rep.orientation.c_str(),
+                 (unsigned long long)rep.points, out.c_str(), rep.spacing,
+                 rep.spacingFromBounds ? kSpacingFromBounds : "", rep.support, rep.orientation.c_str(),
                  rep.orientationCells, rep.orientationComponents, (unsigned long long)rep.stable,
                  (unsigned long long)rep.unstable, (unsigned long long)rep.undefined, (unsigned long long)rep.kept,
                  (unsigned long long)rep.engine.tiles, (unsigned long long)rep.engine.tilesResumed, rep.engine.tileEdge,

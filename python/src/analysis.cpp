@@ -38,6 +38,7 @@ py::dict reportDict(const multiscale::AnalyzeReport& rep) {
   py::dict d;
   d["points"] = rep.points;
   d["spacing"] = rep.spacing;
+  d["spacing_from_bounds"] = rep.spacingFromBounds;  // under 7 points: no estimate
   d["scales"] = rep.scales;
   d["stable"] = rep.statusCounts[0], d["unstable"] = rep.statusCounts[1], d["undefined"] = rep.statusCounts[2];
   d["not_converged"] = rep.statusCounts[3], d["kept"] = rep.statusCounts[4];

@@ -207,7 +207,7 @@ def test_igss_equals_the_cli(tmp_path):
 
 def test_analyze_file_is_the_cli(bun000, cli_analysis, tmp_path):
     report = mscale.analyze_file(str(bun000), str(tmp_path / "py.h5"), scales=8)
-    assert report["points"] == 40256 and report["normals_estimated"]
+    assert report["points"] == 40256 and report["normals_estimated"] and not report["spacing_from_bounds"]
     with h5py.File(cli_analysis) as f, h5py.File(tmp_path / "py.h5") as g:
         for dataset in ANALYSIS_DATASETS:
             assert same_bits(f[dataset][()], g[dataset][()]), dataset

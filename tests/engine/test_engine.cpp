@@ -193,6 +193,33 @@ TEST(Engine, RefusesWholeObjectStages) {
   }
 }
 
+// Under 7 points the spacing cannot be estimated: the scan says so, and takes the bounds'
+// diagonal over sqrt(points) (here sqrt(3) / sqrt(2)), or 1 for coinciding points.
+TEST(Engine, ASpacingTooFewPointsToEstimateIsTheBoundsFallbackAndSaysSo) {
+  const auto dir = test::tempDir("engine");
+  struct Case {
+    const char* text;
+    bool fromBounds;
+    double spacing;
+  };
+  std::string grid;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) grid += std::to_string(0.1 * i) + " " + std::to_string(0.1 * j) + " 0\n";
+  const Case cases[] = {{"0 0 0\n1 1 1\n", true, std::sqrt(3.0) / std::sqrt(2.0)},
+                        {"2 2 2\n2 2 2\n2 2 2\n", true, 1.0},
+                        {grid.c_str(), false, 0.1}};
+  for (const Case& c : cases) {
+    test::writeText(dir + "/a.xyz", c.text);
+    engine::EngineOptions o;
+    o.workDir = dir + "/w";
+    const RunContext context;
+    engine::Job job(context, dir + "/a.xyz", o);
+    const engine::ScanSummary& s = job.scan();
+    EXPECT_EQ(s.spacingFromBounds, c.fromBounds) << c.text;
+    EXPECT_NEAR(s.spacing, c.spacing, c.fromBounds ? 1e-12 : 0.02) << c.text;
+  }
+}
+
 TEST(Engine, TileSizeFollowsTheMemoryBudget) {
   const auto dir = test::tempDir("engine");
   PointSet p;

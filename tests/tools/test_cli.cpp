@@ -231,3 +231,22 @@ TEST(Configs, FlagsOverrideTheFileAndTheOutputStoresTheValuesUsed) {
   EXPECT_NE(config.find("\nmin_t = 0.125\n"), std::string::npos) << config;    // the file
   EXPECT_NE(config.find("\ndt = 0.01"), std::string::npos) << config;          // the default
 }
+
+// A cloud under 7 points has no spacing estimate: normals and analyze still run (their fits are
+// flagged unstable), and their summaries say that the spacing came from the bounds.
+TEST(Cli, RunSummariesSayWhenTheSpacingCameFromTheBounds) {
+  const auto dir = test::tempDir("cli_spacing");
+  test::writeText(dir + "/five.xyz", "0 0 0\n1 0 0\n0 1 0\n1 1 0\n0.5 0.5 0.1\n");
+  for (const std::string cmd : {"normals", "analyze"}) {
+    const auto r = test::runMscale(cmd + " '" + dir + "/five.xyz' -o '" + dir + "/" + cmd + ".h5'");
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find(std::string("spacing 0.634035") + cli::kSpacingFromBounds), std::string::npos) << r.err;
+  }
+  std::string grid;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) grid += std::to_string(0.1 * i) + " " + std::to_string(0.1 * j) + " 0\n";
+  test::writeText(dir + "/grid.xyz", grid);
+  const auto r = test::runMscale("normals '" + dir + "/grid.xyz' -o '" + dir + "/grid.h5'");
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.err.find("from the bounds"), std::string::npos) << r.err;
+}

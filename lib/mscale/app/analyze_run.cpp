@@ -91,6 +91,7 @@ static multiscale::AnalyzeReport runInArena(const RunContext& context, const std
   }
   rep.points = s.points;
   rep.spacing = s.spacing;
+  rep.spacingFromBounds = s.spacingFromBounds;
   rep.scales = stage.scales();
   const std::string config = multiscale::analyzeConfigText(params, stage.scales(), s.spacing);
   job.run(stage);

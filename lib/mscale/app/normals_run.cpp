@@ -113,6 +113,7 @@ static NormalReport runInArena(const RunContext& context, const std::string& inp
   NormalReport rep;
   rep.points = s.points;
   rep.spacing = s.spacing;
+  rep.spacingFromBounds = s.spacingFromBounds;
   rep.support = stage.support();
   // The values used: in k-NN mode max_radius is the support actually applied (0 meant
   // max_radius_spacings times the estimated spacing), so the echo re-runs the same job.

@@ -17,6 +17,7 @@ struct NormalReport {
   std::string orientation;  // "viewpoint", "mst", "none" or "input"
   engine::RunStats engine;
   double spacing = 0, support = 0;
+  bool spacingFromBounds = false;  // engine::ScanSummary::spacingFromBounds
   double orientSeconds = 0, writeSeconds = 0;
 };
 

@@ -384,7 +384,7 @@ void putSummary(WireWriter& w, const ScanSummary& s) {
   for (const auto& a : h.attributes) w.put(a.first).put(a.second);
   w.put(h.hasNormals).put(h.viewpoint.has_value()).put(h.viewpoint.value_or(std::array<double, 3>{}));
   w.put(h.width).put(h.height).put(h.comments);
-  w.put(s.points).put(s.nanDropped).put(s.faces).put(s.bounds).put(s.spacing);
+  w.put(s.points).put(s.nanDropped).put(s.faces).put(s.bounds).put(s.spacing).put(s.spacingFromBounds);
 }
 
 void getSummary(WireReader& r, ScanSummary& s) {
@@ -399,7 +399,7 @@ void getSummary(WireReader& r, ScanSummary& s) {
   r.get(h.hasNormals), r.get(hasViewpoint), r.get(viewpoint);
   if (hasViewpoint) h.viewpoint = viewpoint;
   r.get(h.width), r.get(h.height), r.get(h.comments);
-  r.get(s.points), r.get(s.nanDropped), r.get(s.faces), r.get(s.bounds), r.get(s.spacing);
+  r.get(s.points), r.get(s.nanDropped), r.get(s.faces), r.get(s.bounds), r.get(s.spacing), r.get(s.spacingFromBounds);
 }
 
 }  // namespace
@@ -435,11 +435,15 @@ struct SliceCount {
   Bounds3 bounds;
 };
 
-/// The spacing estimate, or a fallback where the sample cannot give one.
-double spacingOrFallback(double sampled, const ScanSummary& s) {
-  if (sampled > 0) return sampled;
+/// The spacing estimate, or a fallback where the sample cannot give one (s.spacingFromBounds).
+void setSpacing(double sampled, ScanSummary& s) {
+  s.spacingFromBounds = !(sampled > 0);
+  if (!s.spacingFromBounds) {
+    s.spacing = sampled;
+    return;
+  }
   const double fromBounds = s.bounds.diagonal() / std::max<double>(1, std::sqrt(double(s.points)));
-  return fromBounds > 0 ? fromBounds : 1;  // 1: all points coincide
+  s.spacing = fromBounds > 0 ? fromBounds : 1;  // 1: all points coincide
 }
 
 }  // namespace
@@ -553,7 +557,7 @@ bool Job::scanSlices(const Ranks& ranks) {
     }
     const size_t n = all.size() / 3;
     const double sampled = n ? spatial::spacingOfPoints(all.data(), n, double(n) / double(summary_.points)) : std::nan("");
-    summary_.spacing = spacingOrFallback(sampled, summary_);
+    setSpacing(sampled, summary_);
   }
   stats_.scanSeconds = secondsSince(t0);
   return true;
@@ -620,7 +624,7 @@ void Job::scanInArena() {
   summary_.faces = impl_->faces.size();
   summary_.nanDropped = reader->nanDropped();
   if (summary_.points == 0) throw InputError(impl_->input, "no points");
-  summary_.spacing = spacingOrFallback(sampler.spacing(), summary_);
+  setSpacing(sampler.spacing(), summary_);
   stats_.scanSeconds = secondsSince(t0);
 }
 

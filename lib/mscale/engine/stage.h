@@ -32,6 +32,9 @@ struct ScanSummary {
   uint64_t faces = 0;  // triangles after the points (meshes); validated, kept by the Job
   Bounds3 bounds;
   double spacing = 0;  // spatial::SpacingSampler estimate
+  /// Too few points for the estimate (spatial::spacingOfPoints needs 7): the spacing is the
+  /// bounds' diagonal over sqrt(points), or 1 when every point coincides.
+  bool spacingFromBounds = false;
 };
 
 /// What a stage's prepareTile builds for one tile (e.g. extra indices), shared by all ranges

@@ -268,6 +268,7 @@ AnalysisArrays analyzePoints(const RunContext& context, const PointSet& points, 
   stage.configure(s);
   rep.points = s.points;
   rep.spacing = s.spacing;
+  rep.spacingFromBounds = s.spacingFromBounds;
   rep.scales = stage.scales();
   job.run(stage);
   rep.engine = job.stats();

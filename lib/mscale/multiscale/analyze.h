@@ -53,6 +53,7 @@ class AnalyzeStage final : public engine::TileStage {
 struct AnalyzeReport {
   uint64_t points = 0;
   double spacing = 0;
+  bool spacingFromBounds = false;  // engine::ScanSummary::spacingFromBounds
   std::vector<double> scales;
   uint64_t statusCounts[5] = {0, 0, 0, 0, 0};  // stable, unstable, undefined, not converged, left support/no fit
   uint64_t nonFinite = 0;
