@@ -199,4 +199,22 @@ TEST(BadStores, IncompleteForeignAndNonHdf5FilesAreRefused) {
   test::writeText(cut, whole.substr(0, whole.size() / 2));
   expectAllRefuse(cut, "truncated HDF5 file: " + std::to_string(whole.size() / 2) + " of its " +
                            std::to_string(whole.size()) + " bytes");
+  // The same for a file with a 4 KB user block (h5jam's), which HDF5 does not count: its sizes
+  // are the file's.
+  const std::string blocked = dir + "/blocked.h5";
+  {
+    const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+    H5Pset_userblock(fcpl, 4096);
+    const hid_t f = H5Fcreate(blocked.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
+    const hsize_t dims[1] = {100000};
+    const hid_t s = H5Screate_simple(1, dims, nullptr);
+    const hid_t d = H5Dcreate2(f, "/data", H5T_IEEE_F64LE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const std::vector<double> values(100000, 1.5);
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+    H5Dclose(d), H5Sclose(s), H5Fclose(f), H5Pclose(fcpl);
+  }
+  const std::string withBlock = test::readText(blocked);
+  test::writeText(blocked, withBlock.substr(0, withBlock.size() / 2));
+  expectAllRefuse(blocked, "truncated HDF5 file: " + std::to_string(withBlock.size() / 2) + " of its " +
+                               std::to_string(withBlock.size()) + " bytes");
 }

@@ -630,12 +630,17 @@ StoreReader::StoreReader(const std::string& path) : impl_(new Impl) {
           return 0;
         },
         &why);
-    unsigned long long has = 0, needs = 0;
+    // HDF5 compares eof + base_addr (a user block, as h5jam writes, comes before the base) with
+    // stored_eof, which counts from the file's start.
+    unsigned long long has = 0, base = 0, needs = 0;
     const char* eof = std::strstr(why.c_str(), "eof = ");
+    const char* at = std::strstr(why.c_str(), "base_addr = ");
     const char* stored = std::strstr(why.c_str(), "stored_eof = ");
-    if (eof && stored && std::sscanf(eof, "eof = %llu", &has) == 1 && std::sscanf(stored, "stored_eof = %llu", &needs) == 1)
-      throw InputError(path, "truncated HDF5 file: " + std::to_string(has) + " of its " + std::to_string(needs) +
+    if (eof && stored && std::sscanf(eof, "eof = %llu", &has) == 1 && std::sscanf(stored, "stored_eof = %llu", &needs) == 1) {
+      if (at) std::sscanf(at, "base_addr = %llu", &base);
+      throw InputError(path, "truncated HDF5 file: " + std::to_string(has + base) + " of its " + std::to_string(needs) +
                                  " bytes (an interrupted copy?)");
+    }
     throw InputError(path, "not an HDF5 file");
   }
 }
