@@ -388,7 +388,8 @@ mscale_test(io         LIBS mscale_io mscale_spatial HDF5::HDF5
                        SOURCES test_bad_input.cpp test_bad_stores.cpp test_formats.cpp test_hdf5.cpp
                                test_messages.cpp test_ply.cpp test_real_data.cpp)
 mscale_test(spatial    LIBS mscale_spatial SOURCES test_kd_tree.cpp)
-mscale_test(engine     LIBS mscale_engine mscale_synth SOURCES test_engine.cpp test_faults.cpp test_rank_plan.cpp test_refusals.cpp test_run_context.cpp)
+mscale_test(engine     LIBS mscale_engine mscale_synth SOURCES test_engine.cpp test_faults.cpp test_rank_plan.cpp test_refusals.cpp test_run_context.cpp
+                            test_tile_scheduler.cpp)
 mscale_test(fit        LIBS mscale_fit mscale_synth SOURCES test_gls.cpp test_normals.cpp)
 mscale_test(synth      LIBS mscale_synth SOURCES test_synth.cpp)
 mscale_test(plot       LIBS mscale_plot mscale_test_figures SOURCES test_plot.cpp)

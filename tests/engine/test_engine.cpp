@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <thread>
 
 #include "mscale/core/error.h"
 #include "mscale/engine/engine.h"
@@ -174,6 +176,74 @@ TEST(Engine, AFailedTileStopsTheRunAndFreesTheTilesInFlight) {
   job.scan();
   FailingStage stage;
   EXPECT_THROW(job.run(stage), NumericalError);
+}
+
+namespace {
+/// NeighbourhoodDigest's records and signature, slowly (1 ms a range, so that both threads'
+/// tiles are mid-way), and on the k-th range an interrupt request or an error.
+class DigestCutShort final : public engine::TileStage {
+ public:
+  enum class Cut { Signal, Error };
+  DigestCutShort(int k, Cut cut, Interrupter& interrupter) : k_(k), cut_(cut), interrupter_(interrupter) {}
+  std::string name() const override { return digest_.name(); }
+  engine::StageNeeds needs() const override { return digest_.needs(); }
+  size_t recordBytes() const override { return digest_.recordBytes(); }
+  std::string signature() const override { return digest_.signature(); }
+  void computeRange(const engine::TileView& t, const engine::TileRecords& out) const override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (++ranges_ == k_) {
+      if (cut_ == Cut::Error) throw NumericalError("a failing range");
+      interrupter_.request(2);
+    }
+    digest_.computeRange(t, out);
+  }
+
+ private:
+  NeighbourhoodDigest digest_{0.04};
+  int k_;
+  Cut cut_;
+  Interrupter& interrupter_;
+  mutable std::atomic<int> ranges_{0};
+};
+}  // namespace
+
+// A signal or an error at one of many points of a run, with tiles loading, computing and
+// committing beside it, then --resume: the bits of the uninterrupted run. (The race that broke
+// this, a commit cut short by the cancellation, is pinned down in test_tile_scheduler.cpp.)
+TEST(Engine, AResumeAfterASignalOrAnErrorMidRunGivesTheUninterruptedBits) {
+  const auto dir = test::tempDir("engine");
+  PointSet p;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 24000; ++i) p.positions.insert(p.positions.end(), {u(rng), u(rng), 0.1 * u(rng)});
+  io::writeScan(dir + "/c.ply", p);
+  const auto reference = runDigest(dir + "/c.ply", dir + "/w0", 1u << 30, 1);
+  int run = 0;
+  for (const auto cut : {DigestCutShort::Cut::Signal, DigestCutShort::Cut::Error})
+    for (int k : {3, 5, 8, 13, 21, 34}) {
+      const std::string work = dir + "/w" + std::to_string(++run);
+      engine::EngineOptions o;
+      o.tilePoints = 2000;  // ranges of 256: 8 a tile
+      o.workDir = work;
+      {
+        Interrupter interrupter;
+        const RunContext context(2, interrupter);
+        engine::Job job(context, dir + "/c.ply", o);
+        job.scan();
+        DigestCutShort stage(k, cut, interrupter);
+        EXPECT_ANY_THROW(job.run(stage));
+      }
+      o.resume = true;
+      const RunContext context(2);
+      engine::Job job(context, dir + "/c.ply", o);
+      job.scan();
+      NeighbourhoodDigest stage(0.04);
+      job.run(stage);
+      std::vector<unsigned char> all;
+      job.forEachChunk(5000, [&](const PointSet& c, const unsigned char* rec) { all.insert(all.end(), rec, rec + c.size() * 24); });
+      job.finish();
+      EXPECT_TRUE(all == reference) << (cut == DigestCutShort::Cut::Signal ? "signal" : "error") << " at range " << k;
+    }
 }
 
 TEST(Engine, RefusesWholeObjectStages) {

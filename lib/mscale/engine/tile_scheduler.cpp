@@ -1,6 +1,7 @@
 #include "mscale/engine/tile_scheduler.h"
 
 #include <tbb/parallel_pipeline.h>
+#include <tbb/task_group.h>
 
 #include <memory>
 
@@ -33,7 +34,17 @@ void PipelineScheduler::run(const std::vector<size_t>& tiles, TileSteps& steps) 
                                            }) &
           tbb::make_filter<size_t, void>(tbb::filter_mode::serial_in_order, [&](size_t slot) {
             const std::unique_ptr<TileWork> done = std::move(inFlight[slot]);
-            steps.commit(*done);
+            // A signal or another tile's error cancels the pipeline, and with it every parallel
+            // loop nested in the steps, which then ends early without an exception. A tile that
+            // reaches here under a cancellation may be cut short: it is not committed, and
+            // --resume computes it again.
+            if (tbb::is_current_task_group_canceling()) return;
+            // A commit once begun runs to its end, in a context that the cancellation does not
+            // reach: cut short (its sort of the ids, its gathers), it journaled the tile with
+            // records in the wrong rows (issue 18's newcomer run: wrong normals after --resume).
+            tbb::task_group_context own(tbb::task_group_context::isolated);
+            tbb::task_group commit(own);
+            commit.run_and_wait([&] { steps.commit(*done); });
           }));
 }
 

@@ -40,7 +40,9 @@ class TileScheduler {
   virtual ~TileScheduler() = default;
   /// Loads, computes and commits each of `tiles` (the tiles the journal lacks, by index).
   /// On an interrupt request it stops starting tiles and returns; an error of a step
-  /// propagates. Tiles not committed are computed again by --resume.
+  /// propagates. A tile is committed whole or not at all: a commit once begun runs to its
+  /// end, and a tile computed while the run was being cancelled is not committed. Tiles not
+  /// committed are computed again by --resume.
   virtual void run(const std::vector<size_t>& tiles, TileSteps& steps) = 0;
 };
 
