@@ -83,8 +83,9 @@ int cmdEdit(int argc, char** argv) {
   app::writeEditPly(o.get("output"), a, q, e, o.commandLine());
   if (o.has("h5")) app::writeEditStore(o.get("h5"), a, q, e, o.commandLine());
   if (!o.on("quiet"))
-    std::fprintf(stderr, "edit: %zu points (%zu in %s), %zu bands -> %s (equalizer pass %.1f ms)\n", a.points(), e.regionPoints,
-                q.region.describe().c_str(), q.bands.size(), o.get("output").c_str(), 1e3 * e.applySeconds);
+    std::fprintf(stderr, "edit: %zu points (%zu in %s), %zu %s%s -> %s (equalizer pass %.1f ms)\n", a.points(), e.regionPoints,
+                q.region.describe().c_str(), q.bands.size(), o.has("levels") ? "level" : "band", q.bands.size() == 1 ? "" : "s",
+                o.get("output").c_str(), 1e3 * e.applySeconds);
   return 0;
 }
 

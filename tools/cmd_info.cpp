@@ -25,7 +25,9 @@ int cmdInfo(int argc, char** argv) {
   CommandLine o = infoCommandLine();
   if (!o.parse(argc, argv)) return 0;
   // --json, else the --config file's [info] table (json = true), else text.
-  const bool json = o.on("json") || (o.has("config") && Config::load(o.get("config"), "info", "json").boolean("json").value_or(false));
+  // The file is read (and refused when it is not a valid config) with --json given too.
+  const bool fromConfig = o.has("config") && Config::load(o.get("config"), "info", "json").boolean("json").value_or(false);
+  const bool json = o.on("json") || fromConfig;
   const std::string path = o.get("FILE");
   auto reader = io::openScan(path);
   PointSet chunk;
@@ -55,7 +57,10 @@ int cmdInfo(int argc, char** argv) {
     for (const auto& a : h.attributes) j.value(a.first);
     j.endArray();
     j.key("has_normals").value(h.hasNormals).key("nan_dropped").value((unsigned long long)reader->nanDropped());
-    j.key("spacing").value(spacing);
+    if (h.hasNormals)
+      j.key("normals_made_unit").value((unsigned long long)reader->normalsMadeUnit())
+          .key("normals_not_finite").value((unsigned long long)reader->normalsDropped());
+    spacing > 0 ? j.key("spacing").value(spacing) : j.key("spacing").null();
     j.key("viewpoint");
     if (h.viewpoint) {
       j.beginArray();
@@ -74,12 +79,16 @@ int cmdInfo(int argc, char** argv) {
   if (points)
     std::printf("bounds      [%.10g, %.10g, %.10g] .. [%.10g, %.10g, %.10g]\n", bounds.min[0], bounds.min[1],
                 bounds.min[2], bounds.max[0], bounds.max[1], bounds.max[2]);
-  std::printf("normals     %s\nattributes ", h.hasNormals ? "yes" : "no");
+  std::printf("normals     %s", h.hasNormals ? "yes" : "no");
+  if (reader->normalsMadeUnit() || reader->normalsDropped())
+    std::printf(" (%llu not of unit length, made unit; %llu not finite, read as none)",
+                (unsigned long long)reader->normalsMadeUnit(), (unsigned long long)reader->normalsDropped());
+  std::printf("\nattributes ");
   for (const auto& a : h.attributes) std::printf(" %s(%s)", a.first.c_str(), plyTypeName(a.second));
   std::printf("%s\nnan dropped %llu\n", h.attributes.empty() ? " none" : "", (unsigned long long)reader->nanDropped());
   // The estimate needs 7 distinct points (6 neighbours each); "spacing": null in --json.
-  if (std::isfinite(spacing)) std::printf("spacing     %.6g\n", spacing);
-  else std::printf("spacing     none (fewer than 7 points)\n");
+  if (spacing > 0) std::printf("spacing     %.6g\n", spacing);
+  else std::printf("spacing     none (fewer than 7 distinct points)\n");
   if (h.viewpoint) std::printf("viewpoint   %g %g %g\n", (*h.viewpoint)[0], (*h.viewpoint)[1], (*h.viewpoint)[2]);
   for (const auto& c : h.comments) std::printf("comment     %s\n", c.c_str());
   return 0;

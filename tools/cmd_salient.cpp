@@ -25,8 +25,9 @@ CommandLine salientCommandLine() {
             "features as graded clusters of descriptors (concave ones suppressed; the grade is this project's, see\n"
             "configs/salient.toml), spin images of the salient features, classical MDS to 2-D and k-means with\n"
             "Pham's f(K), and viewpoints ranked by visible saliency. Writes OUTDIR/curvature.h5, salient.json and,\n"
-            "per radius index s, features_s.json, embedding_s.svg (the 2-D embedding with axes and a legend),\n"
-            "classes_s.ply, viewpoints_s.json, viewpoints_s.ply and view_s.png (the best view, upright by --up,\n"
+            "per radius index s (0 for the first radius), features_sS.json, embedding_sS.svg (the 2-D embedding\n"
+            "with axes and a legend), classes_sS.ply, viewpoints_sS.json, viewpoints_sS.ply and view_sS.png (the\n"
+            "best view, upright by --up,\n"
             "with a legend of the classes and a caption giving the radius and the viewpoint).\n"
             "MESH is a triangle mesh (PLY, OBJ, OFF), closed or open (manifold and consistently oriented; near an\n"
             "open mesh's boundary the curvature is flagged unreliable). Point clouds are refused: descriptors\n"
@@ -120,10 +121,10 @@ int cmdSalient(int argc, char** argv) {
     std::fprintf(stderr, "salient: visibility from %zu viewpoints %.2f s\n", opt.viewpoints, run.visibilitySeconds);
     for (size_t s = 0; s < run.scales.size(); ++s) {
       const auto& r = run.scales[s];
-      std::fprintf(stderr, "salient r = %.5g: curvature %.2f s, features %.2f s; %zu descriptors, %zu features, %zu salient, %zu classes, "
+      std::fprintf(stderr, "salient r = %.5g: curvature %.2f s, features %.2f s; %zu descriptors, %zu features, %zu salient, %zu class%s, "
                   "best view %u\n",
                   r.radius, run.curvature.seconds[s], r.seconds, r.descriptors.size(), r.features.size(), r.salient.size(),
-                  r.classes.k, r.views.order.front());
+                  r.classes.k, r.classes.k == 1 ? "" : "es", r.views.order.front());
     }
   }
   return 0;

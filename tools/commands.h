@@ -35,7 +35,7 @@ CommandLine viewCommandLine();
 
 /// The run summaries' words for a spacing that could not be estimated
 /// (engine::ScanSummary::spacingFromBounds), after its value.
-inline constexpr const char* kSpacingFromBounds = " (from the bounds: too few points, under 7, to estimate it)";
+inline constexpr const char* kSpacingFromBounds = " (from the bounds: fewer than 7 distinct points to estimate it from)";
 
 /// Every subcommand's command line, as parsed (for the tests of --help and --config).
 std::vector<CommandLine> allCommandLines();

@@ -66,8 +66,8 @@ echo "scales.json/.svg/.png: the pertinent scales of the cap; before.ply / after
 echo "(scalar fields edit_weight and edit_offset)."
 if [ -n "$DATA" ] && [ -f "$OUT/curvature.h5" ]; then
   echo "curvature.h5: /curvature/{radii,k1,k2,mean,gaussian,dir1,dir2,normal,status}; curvature_r0.03.ply the mesh with k1, k2,"
-  echo "mean and gaussian at r = 0.03; salient/: features_s.json, embedding_s.svg, classes_s.ply, viewpoints_s.{json,ply},"
-  echo "view_s.png per radius s and salient.json; igss.h5 the flow's curvature, keypoints and saliency (see README);"
+  echo "mean and gaussian at r = 0.03; salient/: features_s0.json, embedding_s0.svg, classes_s0.ply, viewpoints_s0.{json,ply},"
+  echo "view_s0.png (s1 for the second radius) and salient.json; igss.h5 the flow's curvature, keypoints and saliency (see README);"
   echo "simplified_salient.ply and simplified_plain.ply the face at 3,000 triangles with and without the saliency weights."
 fi
 echo "== the equalizer in a browser (seed 002 §5): serve the analysis as a local web page, then open the URL it prints"

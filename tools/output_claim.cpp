@@ -1,5 +1,7 @@
 #include "output_claim.h"
 
+#include <filesystem>
+
 #include "mpi_ranks.h"
 #include "mscale/core/error.h"
 
@@ -12,9 +14,14 @@ void requireExtension(const std::string& option, const std::string& path, const 
 
 OutputClaim claimOutputs(const std::vector<std::pair<std::string, std::string>>& outputs,
                          const std::vector<std::string>& inputs) {
-  for (const auto& out : outputs) {
-    io::checkWritable(out.second);
-    io::refuseInputAsOutput(out.first, out.second, inputs);
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    io::checkWritable(outputs[i].second);
+    io::refuseInputAsOutput(outputs[i].first, outputs[i].second, inputs);
+    // Two outputs under one name (however spelt): the second would overwrite the first.
+    for (size_t j = 0; j < i; ++j)
+      if (std::filesystem::weakly_canonical(outputs[i].second) == std::filesystem::weakly_canonical(outputs[j].second))
+        throw UsageError(outputs[j].first + " and " + outputs[i].first + " name the same file " + outputs[i].second +
+                         ": give each output its own name");
   }
   OutputClaim claim;
   for (const auto& out : outputs) claim.locks.push_back(std::make_unique<io::OutputLock>(out.second));

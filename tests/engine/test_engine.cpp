@@ -263,8 +263,9 @@ TEST(Engine, RefusesWholeObjectStages) {
   }
 }
 
-// Under 7 points the spacing cannot be estimated: the scan says so, and takes the bounds'
-// diagonal over sqrt(points) (here sqrt(3) / sqrt(2)), or 1 for coinciding points.
+// Under 7 distinct points the spacing cannot be estimated: the scan says so, and takes the
+// bounds' diagonal over sqrt(points) (here sqrt(3) / sqrt(2)); points that all coincide are
+// refused, naming the file.
 TEST(Engine, ASpacingTooFewPointsToEstimateIsTheBoundsFallbackAndSaysSo) {
   const auto dir = test::tempDir("engine");
   struct Case {
@@ -275,9 +276,7 @@ TEST(Engine, ASpacingTooFewPointsToEstimateIsTheBoundsFallbackAndSaysSo) {
   std::string grid;
   for (int i = 0; i < 10; ++i)
     for (int j = 0; j < 10; ++j) grid += std::to_string(0.1 * i) + " " + std::to_string(0.1 * j) + " 0\n";
-  const Case cases[] = {{"0 0 0\n1 1 1\n", true, std::sqrt(3.0) / std::sqrt(2.0)},
-                        {"2 2 2\n2 2 2\n2 2 2\n", true, 1.0},
-                        {grid.c_str(), false, 0.1}};
+  const Case cases[] = {{"0 0 0\n1 1 1\n", true, std::sqrt(3.0) / std::sqrt(2.0)}, {grid.c_str(), false, 0.1}};
   for (const Case& c : cases) {
     test::writeText(dir + "/a.xyz", c.text);
     engine::EngineOptions o;
@@ -287,6 +286,20 @@ TEST(Engine, ASpacingTooFewPointsToEstimateIsTheBoundsFallbackAndSaysSo) {
     const engine::ScanSummary& s = job.scan();
     EXPECT_EQ(s.spacingFromBounds, c.fromBounds) << c.text;
     EXPECT_NEAR(s.spacing, c.spacing, c.fromBounds ? 1e-12 : 0.02) << c.text;
+  }
+  for (const char* same : {"2 2 2\n2 2 2\n2 2 2\n", "2 2 2\n"}) {
+    test::writeText(dir + "/a.xyz", same);
+    engine::EngineOptions o;
+    o.workDir = dir + "/w";
+    const RunContext context;
+    engine::Job job(context, dir + "/a.xyz", o);
+    try {
+      job.scan();
+      FAIL() << "coinciding points must be refused: " << same;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("a.xyz"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(same[6] ? "all 3 points coincide" : "a single point"), std::string::npos) << e.what();
+    }
   }
 }
 

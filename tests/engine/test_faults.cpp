@@ -273,12 +273,20 @@ TEST(Faults, TheSalientFolderAppearsOnlyWhenCompleteAndASignalLeavesNothing) {
   EXPECT_TRUE(test::fileExists(out + "/classes_s0.ply"));
   EXPECT_FALSE(test::fileExists(out + ".part"));
   EXPECT_FALSE(test::fileExists(out + ".lock"));
-  // Into an existing folder: each file replaced whole, a file of the user's left alone.
+  // Into an existing folder: each file replaced whole, a file of the user's left alone, and an
+  // earlier run's file of a radius this run lacks removed (it would pass for this run's).
   test::writeText(out + "/notes.txt", "mine");
+  test::writeText(out + "/notes_s1.json", "mine too");
   test::writeText(out + "/salient.json", "old");
+  for (const char* f : {"classes_s1.ply", "view_s1.png", "features_s1.json", "embedding_s1.svg", "viewpoints_s1.json"})
+    test::writeText(out + "/" + f, "of an earlier run at two radii");
   const auto again = test::runMscale("salient '" + mesh + "' -o '" + out + "' --radii 0.05 --viewpoints 16 --quiet");
   ASSERT_EQ(again.exitCode, 0) << again.err;
   EXPECT_EQ(test::readText(out + "/notes.txt"), "mine");
+  EXPECT_EQ(test::readText(out + "/notes_s1.json"), "mine too");
   EXPECT_NE(test::readText(out + "/salient.json"), "old");
+  for (const char* f : {"classes_s1.ply", "view_s1.png", "features_s1.json", "embedding_s1.svg", "viewpoints_s1.json"})
+    EXPECT_FALSE(test::fileExists(out + "/" + f)) << f;
+  EXPECT_TRUE(test::fileExists(out + "/classes_s0.ply"));
   EXPECT_FALSE(test::fileExists(out + ".part"));
 }

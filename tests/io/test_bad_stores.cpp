@@ -218,3 +218,18 @@ TEST(BadStores, IncompleteForeignAndNonHdf5FilesAreRefused) {
   expectAllRefuse(blocked, "truncated HDF5 file: " + std::to_string(withBlock.size() / 2) + " of its " +
                                std::to_string(withBlock.size()) + " bytes");
 }
+
+// Requests a good store cannot satisfy, refused before anything is written (exit 2).
+TEST(BadRequests, ATwiceNamedFieldTwoOutputsUnderOneNameAndOverflowingGainsAreRefused) {
+  const std::string dir = fs::path(analysis()).parent_path().string();
+  const std::string same = dir + "/same.svg", ply = dir + "/big.ply";
+  test::expectRefused("export " + q(analysis()) + " -o " + q(dir + "/twice.ply") + " --field beta,beta --scale 1",
+                      "names 'beta' twice");
+  EXPECT_FALSE(test::fileExists(dir + "/twice.ply"));
+  test::expectRefused("scales " + q(analysis()) + " --json " + q(same) + " --plot " + q(dir + "/./same.svg") + " --quiet",
+                      "name the same file");
+  EXPECT_FALSE(test::fileExists(same));
+  test::expectRefused("edit " + q(analysis()) + " --levels 1,1e300,1e300,1e300 -o " + q(ply) + " --no-normals --quiet",
+                      "to infinity");
+  EXPECT_FALSE(test::fileExists(ply));
+}

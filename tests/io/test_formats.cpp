@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "mscale/core/error.h"
 #include "mscale/io/lzf.h"
 #include "mscale/io/scan_reader.h"
 #include "mscale/io/scan_writer.h"
@@ -157,6 +158,51 @@ TEST(XyzReader, ColumnsNormalsExtrasAndPtsCount) {
   ASSERT_EQ(p.size(), 2u);
   EXPECT_FALSE(h.hasNormals);
   EXPECT_EQ(p.position(1)[2], 6.0);
+}
+
+// x y z r g b: integers 0-255 on the first data line (not all 0 or 1) are colours, read as
+// uchar attributes red, green, blue; a later line that is not is refused, naming it.
+TEST(XyzReader, ColoursAfterThePositionsAreAttributesNotNormals) {
+  const auto dir = test::tempDir("xyz");
+  test::writeText(dir + "/rgb.xyz", "0 0 0 43 184 86 0.5\n1 0 0 255 0 0 0.25\n0 1 0 0 0 1 1\n");
+  io::ScanHeader h;
+  const PointSet p = io::readScan(dir + "/rgb.xyz", &h);
+  EXPECT_FALSE(h.hasNormals);
+  ASSERT_EQ(p.attributes.size(), 4u);
+  EXPECT_EQ(p.attributes[0].name, "red");
+  EXPECT_EQ(p.attributes[0].type, ScalarType::UInt8);
+  EXPECT_EQ(p.attributes[1].values, (std::vector<double>{184, 0, 0}));
+  EXPECT_EQ(p.attributes[3].name, "scalar_0");
+  EXPECT_EQ(p.attributes[3].values, (std::vector<double>{0.5, 0.25, 1}));
+  test::writeText(dir + "/bad.xyz", "0 0 0 43 184 86\n1 0 0 255 0 0.5\n");
+  try {
+    io::readScan(dir + "/bad.xyz");
+    FAIL() << "a colour that is not an integer 0-255 must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2: column 6 is '0.5'"), std::string::npos) << e.what();
+  }
+}
+
+// Input normals are unit vectors for the fits: another length (MeshLab's area-weighted vertex
+// normals) is made unit, a NaN normal becomes zero (none), and one within 1e-3 of unit length
+// keeps its bits.
+TEST(ScanReader, NormalsAreMadeUnitOrNoneAndUnitOnesKeepTheirBits) {
+  const auto dir = test::tempDir("normals");
+  const float nearUnit = 0.99990f;  // |n|^2 - 1 = -2e-4
+  test::writeText(dir + "/n.ply",
+                  "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                  "property float nx\nproperty float ny\nproperty float nz\nend_header\n"
+                  "0 0 0 3 0 4\n1 0 0 nan nan nan\n0 1 0 0 0 0\n0 0 1 0 0.99990 0\n");
+  auto reader = io::openScan(dir + "/n.ply");
+  PointSet p;
+  ASSERT_EQ(reader->read(p, 10), 4u);
+  EXPECT_EQ(p.normals[0], 0.6f);
+  EXPECT_EQ(p.normals[1], 0.0f);
+  EXPECT_EQ(p.normals[2], 0.8f);
+  for (int k = 3; k < 9; ++k) EXPECT_EQ(p.normals[size_t(k)], 0.0f) << k;
+  EXPECT_EQ(p.normals[10], nearUnit);
+  EXPECT_EQ(reader->normalsMadeUnit(), 1u);
+  EXPECT_EQ(reader->normalsDropped(), 1u);
 }
 
 TEST(ObjReader, AllFaceFormsAndNegativeIndices) {

@@ -250,3 +250,16 @@ TEST(Cli, RunSummariesSayWhenTheSpacingCameFromTheBounds) {
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(r.err.find("from the bounds"), std::string::npos) << r.err;
 }
+
+// Normals kept from the input: a zero normal is the input's "none", undefined in the output.
+TEST(Cli, KeptInputNormalsThatAreZeroAreUndefined) {
+  const auto dir = test::tempDir("cli_zero_normals");
+  test::writeText(dir + "/zn.xyz", "0 0 0 0 0 1\n1 0 0 0 0 0\n0 1 0 0 0 1\n1 1 0 0 0 1\n2 0 0 0 0 1\n0 2 0 0 0 1\n"
+                                   "2 2 0 0 0 1\n3 3 0 0 0 1\n");
+  const auto r = test::runMscale("normals '" + dir + "/zn.xyz' -o '" + dir + "/zn.h5'");
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("status: 0 stable, 0 unstable, 1 undefined, 7 kept from input"), std::string::npos) << r.err;
+  const io::StoreReader store(dir + "/zn.h5");
+  const auto status = store.readUInt8("/points/normal_status");
+  EXPECT_EQ(status, (std::vector<uint8_t>{0, 2, 0, 0, 0, 0, 0, 0}));
+}

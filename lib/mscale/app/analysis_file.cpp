@@ -128,7 +128,15 @@ multiscale::EditResult editSurface(const RunContext& context, const multiscale::
     normals = r.readFloat(io::layout::kNormal.path);
     io::requireFinite(a.path, io::layout::kNormal.path, normals, 3);
   }
-  return multiscale::editPoints(context, a.positions, disp, L, normals, q, a.path);
+  multiscale::EditResult e = multiscale::editPoints(context, a.positions, disp, L, normals, q, a.path);
+  // Gains far beyond any equalizer's (1e300) move a point out of float range (the offset, and
+  // the outputs' float fields): refused, not written as infinities.
+  for (size_t i = 0; i < e.offset.size(); ++i)
+    if (!std::isfinite(e.offset[i]) || !std::isfinite(e.positions[3 * i]) || !std::isfinite(e.positions[3 * i + 1]) ||
+        !std::isfinite(e.positions[3 * i + 2]))
+      throw UsageError("the gains move point " + std::to_string(i) + " of " + a.path +
+                       " to infinity: give gains of a reasonable size");
+  return e;
 }
 
 multiscale::EditResult editSurfaces(const RunContext& context, const multiscale::Analysis& a,

@@ -74,7 +74,13 @@ void ExportRequest::addFields(const std::string& list) {
   for (size_t a = 0; a < list.size();) {
     size_t b = list.find(',', a);
     if (b == std::string::npos) b = list.size();
-    if (b > a) fields.push_back(list.substr(a, b - a));
+    if (b > a) {
+      const std::string name = list.substr(a, b - a);
+      // Twice the same field would be two PLY properties of one name, which no reader takes.
+      if (std::find(fields.begin(), fields.end(), name) != fields.end())
+        throw UsageError("--field " + list + " names '" + name + "' twice");
+      fields.push_back(name);
+    }
     a = b + 1;
   }
 }

@@ -146,9 +146,15 @@ static NormalReport runInArena(const RunContext& context, const std::string& inp
     if (keep) {
       rep.orientation = "input";
       job.forEachChunk(chunk, [&](const PointSet& pts, const unsigned char*) {
-        status.assign(pts.size(), uint8_t(FitStatus::Stable));
+        // A zero normal is the input's "none" (the reader made every other one unit).
+        status.resize(pts.size());
+        for (size_t i = 0; i < pts.size(); ++i) {
+          const float* n = &pts.normals[3 * i];
+          const bool none = n[0] == 0 && n[1] == 0 && n[2] == 0;
+          status[i] = uint8_t(none ? FitStatus::Undefined : FitStatus::Stable);
+          none ? ++rep.undefined : ++rep.kept;
+        }
         out.write(pts, pts.normals, status);
-        rep.kept += pts.size();
       });
     } else {
       job.run(stage);

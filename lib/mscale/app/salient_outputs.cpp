@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <regex>
 
 #include "mscale/app/curvature_store.h"
 #include "mscale/core/json_writer.h"
@@ -48,7 +49,7 @@ std::vector<size_t> classSizes(const ScaleResult& s) {
 }
 
 /// The embedding (seed 001 Fig. 6b): MDS coordinates on equal axes, one colour per class, a
-/// legend, the feature indices of features_s.json beside the points when they stay legible.
+/// legend, the feature indices of features_sS.json beside the points when they stay legible.
 void writeEmbeddingFigure(const std::string& path, const ScaleResult& s, const SalientOptions& o, size_t si) {
   const size_t S = s.embedding.size();
   plot::Figure fig(640, 600, "Embedding of the salient features at " + radiusText(s, o, si));
@@ -221,7 +222,10 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
   }
   summary.endArray().endObject();
   writeText(out + "/salient.json", summary.str() + "\n");
-  staged.commit();
+  // Into a folder of an earlier salient run: its files this run does not write go.
+  static const std::regex earlier(
+      R"((curvature\.h5|salient\.json|(features|viewpoints)_s[0-9]+\.json|embedding_s[0-9]+\.svg|(classes|viewpoints)_s[0-9]+\.ply|view_s[0-9]+\.png))");
+  staged.commit([](const std::string& name) { return std::regex_match(name, earlier); });
 }
 
 }  // namespace mscale::app

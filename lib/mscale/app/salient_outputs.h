@@ -12,7 +12,7 @@ namespace mscale::app {
 
 /// OUTDIR/curvature.h5 (DESIGN §4 /curvature/*), salient.json (a summary per radius, and `up`,
 /// `up_rule`: the views' up axis and how it was chosen), and per radius index s:
-/// features_s.json (features, classes, the 2-D embedding, Pham's f(K)), embedding_s.svg (the
+/// features_sS.json (features, classes, the 2-D embedding, Pham's f(K)), embedding_s.svg (the
 /// embedding with axes and a legend of the classes), classes_s.ply (the mesh with per-vertex
 /// `class`, -1 outside salient features, and `saliency`), viewpoints_s.json (the ranking),
 /// viewpoints_s.ply (the viewpoints with their score), view_s.png (the model from the best

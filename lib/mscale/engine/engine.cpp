@@ -442,8 +442,11 @@ void setSpacing(double sampled, ScanSummary& s) {
     s.spacing = sampled;
     return;
   }
-  const double fromBounds = s.bounds.diagonal() / std::max<double>(1, std::sqrt(double(s.points)));
-  s.spacing = fromBounds > 0 ? fromBounds : 1;  // 1: all points coincide
+  // Coinciding points have no surface, no scale and no normal: nothing can be computed.
+  if (!(s.bounds.diagonal() > 0))
+    throw InputError(s.input, s.points == 1 ? "a single point: there is no surface to compute on"
+                                            : "all " + std::to_string(s.points) + " points coincide: there is no surface to compute on");
+  s.spacing = s.bounds.diagonal() / std::sqrt(double(s.points));
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ struct ScanSummary {
   Bounds3 bounds;
   double spacing = 0;  // spatial::SpacingSampler estimate
   /// Too few points for the estimate (spatial::spacingOfPoints needs 7): the spacing is the
-  /// bounds' diagonal over sqrt(points), or 1 when every point coincides.
+  /// bounds' diagonal over sqrt(points). Points that all coincide are refused (InputError).
   bool spacingFromBounds = false;
 };
 

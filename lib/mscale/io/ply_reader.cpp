@@ -281,7 +281,7 @@ class PlyReader final : public ScanReader {
 
   double readAsciiScalar(ScalarType t, const std::string& what) {
     std::string_view tok;
-    if (!tokens_.next(tok)) fail("truncated in " + what);
+    if (!tokens_.next(tok)) fail("truncated in " + what + misplaced_);
     double v;
     if (!parseDouble(tok, v))
       fail(what + " (line " + std::to_string(tokens_.line()) + "): '" + std::string(tok) +
@@ -339,17 +339,33 @@ class PlyReader final : public ScanReader {
         return;
       }
     }
+    uint64_t first = 0;  // ASCII: the line of the record's first token
     for (size_t i = 0; i < el.props.size(); ++i) {
       const auto& p = el.props[i];
       if (p.isList) {
         const double c = readScalar(p.countType, recordName(el, r));
+        if (i == 0) first = tokens_.line();
         checkListLength(c, p, el, r);
         for (uint64_t j = 0; j < uint64_t(c); ++j) readScalar(p.type, recordName(el, r));
         values[i] = 0;
       } else {
         values[i] = readScalar(p.type, recordName(el, r));
+        if (i == 0) first = tokens_.line();
       }
     }
+    if (format_ == PlyFormat::Ascii) noteRecordLines(el, r, first);
+  }
+
+  /// ASCII values are read as a stream of tokens, lines or not, as other readers do; so a value
+  /// missing or extra shows only where the counts run out, far from it. The first record that
+  /// is not alone on its own line is where it went wrong: the messages of a truncated body and
+  /// of text after it name it.
+  void noteRecordLines(const PlyElement& el, uint64_t r, uint64_t first) {
+    const uint64_t last = tokens_.line();
+    if (misplaced_.empty() && (first != last || first == lastRecordLine_))
+      misplaced_ = "; " + recordName(el, r) + " (line " + std::to_string(first) +
+                   ") is the first record not alone on its line: a value missing or extra there?";
+    lastRecordLine_ = last;
   }
 
   /// A list cannot be longer than the bytes left in the file: catches lying counts early.
@@ -425,7 +441,7 @@ class PlyReader final : public ScanReader {
       std::string_view tok;
       if (tokens_.next(tok))
         fail("text after the last element at line " + std::to_string(tokens_.line()) + " ('" +
-             std::string(tok.substr(0, 20)) + "'; the header announces " + announcedCounts() + ")");
+             std::string(tok.substr(0, 20)) + "'; the header announces " + announcedCounts() + ")" + misplaced_);
       return;
     }
     const uint64_t extra = src_.bytesPastBody();
@@ -477,6 +493,8 @@ class PlyReader final : public ScanReader {
   bool swap_ = false;
   std::vector<PlyElement> elements_;
   int vertexIndex_ = -1;
+  uint64_t lastRecordLine_ = 0;  // ASCII: the line the last record ended on
+  std::string misplaced_;        // ASCII: the first record not alone on its line, for messages
   int xyz_[3] = {-1, -1, -1}, nxyz_[3] = {-1, -1, -1};
   std::vector<size_t> attrProps_;
   bool vertexReached_ = false;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "mscale/core/error.h"
 #include "mscale/io/byte_source.h"
@@ -18,6 +19,23 @@ bool ScanReader::readSlice(uint64_t first, uint64_t end) {
   if (!seekRecord(first)) return false;
   recordEnd_ = end;
   return true;
+}
+
+/// Input normals as the fits take them: unit vectors, or zero for none (what mscale writes
+/// for an undefined normal). A normal of another length (MeshLab's area-weighted vertex
+/// normals) is made unit; one that is NaN or infinite counts as none. A normal within 1e-3
+/// of unit length is kept as it is, bit for bit.
+void ScanReader::normaliseNormal(float* n) {
+  const double len2 = double(n[0]) * n[0] + double(n[1]) * n[1] + double(n[2]) * n[2];
+  if (std::fabs(len2 - 1) <= 1e-3 || len2 == 0) return;
+  if (!std::isfinite(len2)) {
+    n[0] = n[1] = n[2] = 0;
+    ++normalsDropped_;
+    return;
+  }
+  const double f = 1 / std::sqrt(len2);
+  for (int k = 0; k < 3; ++k) n[k] = float(n[k] * f);
+  ++normalsMadeUnit_;
 }
 
 size_t ScanReader::read(PointSet& chunk, size_t maxPoints) {
@@ -46,6 +64,7 @@ size_t ScanReader::read(PointSet& chunk, size_t maxPoints) {
         ++nanDropped_;
         continue;
       }
+      if (chunk.hasNormals()) normaliseNormal(&chunk.normals[3 * r]);
       if (w != r) {
         std::copy_n(&chunk.positions[3 * r], 3, &chunk.positions[3 * w]);
         if (chunk.hasNormals()) std::copy_n(&chunk.normals[3 * r], 3, &chunk.normals[3 * w]);

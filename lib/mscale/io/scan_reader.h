@@ -36,6 +36,10 @@ class ScanReader {
   const ScanHeader& header() const { return header_; }
   const std::string& path() const { return path_; }
   uint64_t nanDropped() const { return nanDropped_; }
+  /// Input normals read so far that were not unit vectors and were made unit, and those that
+  /// were not finite and became zero (none).
+  uint64_t normalsMadeUnit() const { return normalsMadeUnit_; }
+  uint64_t normalsDropped() const { return normalsDropped_; }
   uint64_t pointsRead() const { return nextId_; }
 
   /// Clears `chunk`, sets its attribute columns and fills it with up to maxPoints points.
@@ -65,6 +69,9 @@ class ScanReader {
   std::string path_;
 
  private:
+  /// Makes an input normal unit, or zero when it is not finite (counted below).
+  void normaliseNormal(float* n);
+  uint64_t normalsMadeUnit_ = 0, normalsDropped_ = 0;
   uint64_t nanDropped_ = 0;
   uint64_t nextId_ = 0;
 };

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include "mscale/core/error.h"
 #include "mscale/core/signal_cleanup.h"
@@ -589,19 +590,28 @@ StagedFolder::~StagedFolder() {
   unregisterTempPath(cleanup_);
 }
 
-void StagedFolder::commit() {
+void StagedFolder::commit(const std::function<bool(const std::string& name)>& earlierOutput) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(path_, ec)) {
     if (std::rename(temp_.c_str(), path_.c_str()) != 0)
       throw IoError(path_, std::string("cannot rename the finished folder into place: ") + std::strerror(errno));
   } else {
+    std::set<std::string> written;
     for (const auto& e : fs::directory_iterator(temp_)) {
-      const std::string to = path_ + "/" + e.path().filename().string();
+      const std::string name = e.path().filename().string(), to = path_ + "/" + name;
       if (std::rename(e.path().c_str(), to.c_str()) != 0)
         throw IoError(to, std::string("cannot rename the finished output into place: ") + std::strerror(errno));
+      written.insert(name);
     }
     ::rmdir(temp_.c_str());
+    // An earlier run's files that this one did not replace (of a radius fewer) would pass for its own.
+    if (earlierOutput)
+      for (const auto& e : fs::directory_iterator(path_)) {
+        const std::string name = e.path().filename().string();
+        if (e.is_regular_file(ec) && earlierOutput(name) && !written.count(name) && !fs::remove(e.path(), ec))
+          throw IoError(e.path().string(), "cannot remove this file of an earlier run: " + ec.message());
+      }
   }
   committed_ = true;
   unregisterTempPath(cleanup_);

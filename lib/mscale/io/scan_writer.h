@@ -2,6 +2,7 @@
 // PCD, LAS and XYZ writers used by `mscale synth` and by the round-trip tests.
 #pragma once
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -113,7 +114,9 @@ void writeTextFile(const std::string& path, const std::string& text);
 
 /// A folder of outputs built under "<path>.part" beside `path` and moved into place by
 /// commit(): a new folder appears under its name only when complete; into an existing folder
-/// each file is renamed, whole, over its old version (other files in it are left alone).
+/// each file is renamed, whole, over its old version, and the files an earlier run of the same
+/// command left there (those `earlierOutput` claims by name) that this one did not write are
+/// removed; other files in it are left alone.
 /// Removed with its files if never committed, and by a signal as AtomicFile. A stale
 /// "<path>.part" of a killed run is removed first (the caller holds the output's lock).
 class StagedFolder {
@@ -123,7 +126,7 @@ class StagedFolder {
   StagedFolder(const StagedFolder&) = delete;
   StagedFolder& operator=(const StagedFolder&) = delete;
   const std::string& tempPath() const { return temp_; }
-  void commit();
+  void commit(const std::function<bool(const std::string& name)>& earlierOutput = {});
 
  private:
   std::string path_, temp_;

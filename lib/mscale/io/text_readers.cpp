@@ -50,9 +50,14 @@ class XyzReader final : public ScanReader {
     }
     if (!pending_) throw InputError(path_, "no data lines (empty XYZ file)");
     if (columns_ < 3) throw InputError(path_, "line " + std::to_string(lineNo_) + ": expected at least 3 columns (x y z)");
-    header_.hasNormals = columns_ >= 6;
-    for (size_t c = header_.hasNormals ? 6 : 3; c < columns_; ++c)
-      header_.attributes.emplace_back("scalar_" + std::to_string(c - (header_.hasNormals ? 6 : 3)), ScalarType::Float64);
+    // Columns 4-6 are a normal, or colours (x y z r g b, CloudCompare's and many scanners'
+    // layout) when the first data line has them as integers 0-255, not all 0 or 1.
+    colours_ = columns_ >= 6 && looksLikeColours(splitWords(line_));
+    header_.hasNormals = columns_ >= 6 && !colours_;
+    if (colours_)
+      for (const char* c : {"red", "green", "blue"}) header_.attributes.emplace_back(c, ScalarType::UInt8);
+    for (size_t c = columns_ >= 6 ? 6 : 3; c < columns_; ++c)
+      header_.attributes.emplace_back("scalar_" + std::to_string(c - (columns_ >= 6 ? 6 : 3)), ScalarType::Float64);
     if (header_.variant.empty()) header_.variant = std::to_string(columns_) + " columns";
   }
 
@@ -78,8 +83,14 @@ class XyzReader final : public ScanReader {
       chunk.positions.insert(chunk.positions.end(), v, v + 3);
       if (header_.hasNormals)
         for (int k = 3; k < 6; ++k) chunk.normals.push_back(float(v[k]));
-      for (size_t a = 0; a < chunk.attributes.size(); ++a)
-        chunk.attributes[a].values.push_back(v[(header_.hasNormals ? 6 : 3) + a]);
+      if (colours_)
+        for (int k = 3; k < 6; ++k)
+          if (!(v[k] >= 0 && v[k] <= 255 && v[k] == std::floor(v[k])))
+            throw InputError(path_, "line " + std::to_string(lineNo_) + ": column " + std::to_string(k + 1) + " is '" +
+                                        std::string(w[size_t(k)]) +
+                                        "', where the first data line made columns 4-6 colours (integers 0-255)");
+      // Attributes: the colours (if any), then every column after the sixth (or the third).
+      for (size_t a = 0; a < chunk.attributes.size(); ++a) chunk.attributes[a].values.push_back(v[(header_.hasNormals ? 6 : 3) + a]);
       ++n;
     }
     recordIndex_ += n;
@@ -93,6 +104,17 @@ class XyzReader final : public ScanReader {
   uint64_t lineNo_ = 0;
   size_t columns_ = 0;
   bool pending_ = false, sawCount_ = false;
+  bool colours_ = false;  // columns 4-6 are red, green, blue
+
+  static bool looksLikeColours(const std::vector<std::string_view>& w) {
+    bool aboveOne = false;
+    for (size_t k = 3; k < 6; ++k) {
+      double x;
+      if (!parseDouble(w[k], x) || !(x >= 0 && x <= 255) || x != std::floor(x)) return false;
+      aboveOne = aboveOne || x > 1;
+    }
+    return aboveOne;
+  }
 };
 
 /// Serves points parsed at open from memory (OBJ, OFF).
