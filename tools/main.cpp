@@ -52,7 +52,8 @@ const Command kCommands[] = {
 void usage(FILE* out) {
   std::fprintf(out, "usage: mscale COMMAND [options]   (mscale COMMAND --help for details)\n\ncommands:\n");
   for (const auto& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
-  std::fprintf(out, "\nexit codes: 0 success, 1 failure while running, 2 bad usage or bad input\n");
+  std::fprintf(out, "\nexit codes: 0 success, 1 failure while running, 2 bad usage or bad input, 130 and 143 stopped\n"
+                   "by SIGINT and SIGTERM (normals and analyze keep their finished tiles: --resume continues)\n");
 }
 
 void onSignal(int signal) { mscale::cli::programInterrupter().request(signal); }

@@ -232,4 +232,6 @@ TEST(BadRequests, ATwiceNamedFieldTwoOutputsUnderOneNameAndOverflowingGainsAreRe
   test::expectRefused("edit " + q(analysis()) + " --levels 1,1e300,1e300,1e300 -o " + q(ply) + " --no-normals --quiet",
                       "to infinity");
   EXPECT_FALSE(test::fileExists(ply));
+  fs::create_directories(dir + "/folder.h5");
+  expectAllRefuse(dir + "/folder.h5", "is a folder, not an HDF5 file");
 }

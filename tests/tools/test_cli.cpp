@@ -220,6 +220,20 @@ TEST(Configs, EverySubcommandWithATableRefusesAnUnknownKeyNamingFileAndLine) {
   }
 }
 
+// A value of the wrong type names its line; a folder given as --config says it is one; info
+// reads its --config with --json too.
+TEST(Configs, AWrongTypeNamesItsLineAndAFolderIsNotAConfig) {
+  const auto dir = test::tempDir("configs-types");
+  const std::string mesh = std::string(MSCALE_SOURCE_DIR) + "/tests/tools/icosphere.off";
+  test::writeText(dir + "/a.toml", "[analyze]\n\nscales = \"many\"\n");
+  test::expectRefused("analyze " + mesh + " -o " + dir + "/a.h5 --config " + dir + "/a.toml --quiet",
+                      dir + "/a.toml: line 3: 'scales' must be a number");
+  test::expectRefused("analyze " + mesh + " -o " + dir + "/a.h5 --config " + dir + " --quiet",
+                      dir + ": is a folder, not a TOML configuration file");
+  test::writeText(dir + "/info.toml", "[info]\njson = 3\n");
+  test::expectRefused("info " + mesh + " --json --config " + dir + "/info.toml", "line 2: 'json' must be true or false");
+}
+
 TEST(Configs, FlagsOverrideTheFileAndTheOutputStoresTheValuesUsed) {
   const auto dir = test::tempDir("configs-override");
   const std::string mesh = std::string(MSCALE_SOURCE_DIR) + "/tests/tools/icosphere.off";

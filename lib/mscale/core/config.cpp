@@ -1,7 +1,10 @@
 #include "mscale/core/config.h"
 
+#include <map>
+
 #include <toml++/toml.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -12,6 +15,13 @@ namespace mscale {
 struct Config::Impl {
   toml::table table;
   std::string path;
+  std::map<std::string, size_t> lines;  // each key's line, for messages (the copy has none)
+  /// "FILE: line N: 'key' must be ...".
+  [[noreturn]] void wrongType(const std::string& key, const std::string& must) const {
+    const auto it = lines.find(key);
+    throw InputError(path, (it != lines.end() ? "line " + std::to_string(it->second) + ": " : std::string()) + "'" + key +
+                               "' must be " + must);
+  }
 };
 
 namespace {
@@ -70,6 +80,7 @@ Config Config::load(const std::string& path, const std::string& table, const std
   Config c;
   c.impl_->path = path;
   toml::table all;
+  if (std::filesystem::is_directory(path)) throw InputError(path, "is a folder, not a TOML configuration file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open the configuration");
   std::ostringstream text;
@@ -97,6 +108,7 @@ Config Config::load(const std::string& path, const std::string& table, const std
   c.impl_->table = *t;
   const std::string list = "," + known + ",";
   for (const auto& [k, v] : *t) {  // the parsed table: a copy has no source lines
+    c.impl_->lines[std::string(k.str())] = v.source().begin.line;
     if (list.find("," + std::string(k.str()) + ",") == std::string::npos)
       throw InputError(path, "line " + std::to_string(v.source().begin.line) + ": [" + table + "] has an unknown key '" +
                                  std::string(k.str()) + "' (known: " + known + ")");
@@ -108,7 +120,7 @@ std::optional<double> Config::number(const std::string& key) const {
   const auto node = impl_->table[key];
   if (!node) return std::nullopt;
   if (node.is_number()) return node.value<double>();
-  throw InputError(impl_->path, "'" + key + "' must be a number");
+  impl_->wrongType(key, "a number");
 }
 
 std::optional<bool> Config::boolean(const std::string& key) const {
@@ -116,14 +128,14 @@ std::optional<bool> Config::boolean(const std::string& key) const {
   if (!node) return std::nullopt;
   // value<bool>() would take 12 as true: only a TOML boolean is one.
   if (node.is_boolean()) return node.value<bool>();
-  throw InputError(impl_->path, "'" + key + "' must be true or false");
+  impl_->wrongType(key, "true or false");
 }
 
 std::optional<std::string> Config::text(const std::string& key) const {
   const auto node = impl_->table[key];
   if (!node) return std::nullopt;
   if (node.is_string()) return node.value<std::string>();
-  throw InputError(impl_->path, "'" + key + "' must be a string");
+  impl_->wrongType(key, "a string");
 }
 
 std::optional<std::vector<double>> Config::numbers(const std::string& key) const {
@@ -138,7 +150,7 @@ std::optional<std::vector<double>> Config::numbers(const std::string& key) const
       }
       out.push_back(*v.value<double>());
     }
-  if (out.empty()) throw InputError(impl_->path, "'" + key + "' must be an array of numbers, such as [0.03, 0.1]");
+  if (out.empty()) impl_->wrongType(key, "an array of numbers, such as [0.03, 0.1]");
   return out;
 }
 

@@ -37,7 +37,9 @@ IgssOptions IgssOptions::fromConfig(const Config& c) {
 
 void IgssOptions::validate() const {
   if (flow.steps < 2) throw UsageError("--steps must be >= 2");
-  if (flow.saveEvery < 1 || flow.saveEvery > flow.steps) throw UsageError("--save-every must be in [1, --steps]");
+  if (flow.saveEvery < 1 || flow.saveEvery > flow.steps)
+    throw UsageError("--save-every must be in [1, --steps] (it is " + std::to_string(flow.saveEvery) + ", --steps " +
+                     std::to_string(flow.steps) + ")");
   if (flow.steps / flow.saveEvery < 2)
     throw UsageError("--steps / --save-every must be >= 2: keypoints need a saved scale on either side");
   if (!(flow.dt > 0) || !(flow.dt < 10)) throw UsageError("--dt must be in (0, 10)");

@@ -5,6 +5,7 @@
 #include <tbb/task_group.h>
 #include <unistd.h>
 #include <libdeflate.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
@@ -618,6 +619,8 @@ StoreReader::StoreReader(const std::string& path) : impl_(new Impl) {
   const QuietHdf5 quiet;
   impl_->path = path;
   if (::access(path.c_str(), R_OK) != 0) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
+  struct stat st{};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw InputError(path, "is a folder, not an HDF5 file");
   impl_->file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (impl_->file < 0) {
     // HDF5 says why on its error stack; a file cut short (an interrupted copy or download)
