@@ -141,6 +141,15 @@ TEST(Engine, RecordsAreBitwiseIndependentOfTilesAndThreads) {
 }
 
 namespace {
+/// n uniform random points (seed) in the slab [0, 1] x [0, 1] x [0, 0.1], written to `path`.
+void writeSlab(const std::string& path, int n, uint64_t seed) {
+  PointSet p;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < n; ++i) p.positions.insert(p.positions.end(), {u(rng), u(rng), 0.1 * u(rng)});
+  io::writeScan(path, p);
+}
+
 /// Fails on the first range of the given tile's points; the other tiles compute.
 class FailingStage final : public engine::TileStage {
  public:
@@ -163,11 +172,7 @@ TEST(Engine, AFailedTileStopsTheRunAndFreesTheTilesInFlight) {
   // sanitizer build's LeakSanitizer fails this executable if their points and records are not
   // freed (each interrupted analyze leaked about 5 MB per tile in flight).
   const auto dir = test::tempDir("engine");
-  PointSet p;
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(0, 1);
-  for (int i = 0; i < 20000; ++i) p.positions.insert(p.positions.end(), {u(rng), u(rng), 0.1 * u(rng)});
-  io::writeScan(dir + "/c.ply", p);
+  writeSlab(dir + "/c.ply", 20000, 3);
   engine::EngineOptions o;
   o.tilePoints = 1000;
   o.workDir = dir + "/w";
@@ -212,11 +217,7 @@ class DigestCutShort final : public engine::TileStage {
 // this, a commit cut short by the cancellation, is pinned down in test_tile_scheduler.cpp.)
 TEST(Engine, AResumeAfterASignalOrAnErrorMidRunGivesTheUninterruptedBits) {
   const auto dir = test::tempDir("engine");
-  PointSet p;
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(0, 1);
-  for (int i = 0; i < 24000; ++i) p.positions.insert(p.positions.end(), {u(rng), u(rng), 0.1 * u(rng)});
-  io::writeScan(dir + "/c.ply", p);
+  writeSlab(dir + "/c.ply", 24000, 5);
   const auto reference = runDigest(dir + "/c.ply", dir + "/w0", 1u << 30, 1);
   int run = 0;
   for (const auto cut : {DigestCutShort::Cut::Signal, DigestCutShort::Cut::Error})
