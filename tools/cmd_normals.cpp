@@ -43,13 +43,6 @@ int cmdNormals(int argc, char** argv) {
   // Values: a flag the user gave, else the --config file's [normals] table, else the default.
   fit::NormalParams p = o.has("config") ? fit::NormalParams::fromConfig(fit::NormalParams::loadConfig(o.get("config")))
                                         : fit::NormalParams();
-  // Options that would be silently ignored are refused: the neighbourhood is the k nearest or
-  // a radius, and a viewpoint orients without the MST's cells.
-  if (o.given("k") && o.given("radius")) throw UsageError("-k and --radius choose the neighbourhood two ways: give one");
-  if (o.given("max-radius") && o.given("radius"))
-    throw UsageError("--max-radius bounds the k nearest; with --radius every neighbour within R is used: give one");
-  if (o.has("viewpoint") && o.given("orient-cell") && o.get("orient-cell") != "0")
-    throw UsageError("--viewpoint orients every normal toward it; --orient-cell sets the MST orientation: give one");
   if (o.given("k")) p.k = fit::NormalParams::checkedK(o.getDouble("k"));
   if (o.given("radius")) {
     p.radius = o.getDouble("radius");
@@ -68,6 +61,11 @@ int cmdNormals(int argc, char** argv) {
   }
   if (o.given("orient-cell")) p.cellSpacings = o.getDouble("orient-cell");
   if (o.on("recompute")) p.recompute = true;
+  // A flag that the values (the --config file's too) would make ignored is refused: the
+  // neighbourhood is the k nearest or a radius, and a viewpoint orients without the MST.
+  if (o.given("k") && p.radius > 0) throw UsageError("-k and a radius (--radius or the config's) choose the neighbourhood two ways: give one");
+  if (o.given("orient-cell") && p.viewpoint && p.cellSpacings != 0)
+    throw UsageError("--orient-cell sets the MST orientation, which a viewpoint replaces: give one");
   p.validate();
   const std::string out = o.get("output");
   const auto eopt = engineOptions(o, out);

@@ -12,6 +12,15 @@ void requireExtension(const std::string& option, const std::string& path, const 
   io::requireExtension(option, path, extension, format);  // the library's rule, shared with Python
 }
 
+namespace {
+/// Whether two paths name one file, however spelt (a path that cannot be resolved: as written).
+bool sameName(const std::string& a, const std::string& b) {
+  std::error_code ea, eb;
+  const auto ca = std::filesystem::weakly_canonical(a, ea), cb = std::filesystem::weakly_canonical(b, eb);
+  return ea || eb ? a == b : ca == cb;
+}
+}  // namespace
+
 OutputClaim claimOutputs(const std::vector<std::pair<std::string, std::string>>& outputs,
                          const std::vector<std::string>& inputs) {
   for (size_t i = 0; i < outputs.size(); ++i) {
@@ -19,7 +28,7 @@ OutputClaim claimOutputs(const std::vector<std::pair<std::string, std::string>>&
     io::refuseInputAsOutput(outputs[i].first, outputs[i].second, inputs);
     // Two outputs under one name (however spelt): the second would overwrite the first.
     for (size_t j = 0; j < i; ++j)
-      if (std::filesystem::weakly_canonical(outputs[i].second) == std::filesystem::weakly_canonical(outputs[j].second))
+      if (sameName(outputs[i].second, outputs[j].second))
         throw UsageError(outputs[j].first + " and " + outputs[i].first + " name the same file " + outputs[i].second +
                          ": give each output its own name");
   }

@@ -265,8 +265,8 @@ TEST(Engine, RefusesWholeObjectStages) {
 }
 
 // Under 7 distinct points the spacing cannot be estimated: the scan says so, and takes the
-// bounds' diagonal over sqrt(points) (here sqrt(3) / sqrt(2)); points that all coincide are
-// refused, naming the file.
+// bounds' diagonal over sqrt(points) (here sqrt(3) / sqrt(2)). Points that all coincide, and a
+// scan whose every point has a NaN coordinate, are refused, naming the file.
 TEST(Engine, ASpacingTooFewPointsToEstimateIsTheBoundsFallbackAndSaysSo) {
   const auto dir = test::tempDir("engine");
   struct Case {
@@ -301,6 +301,17 @@ TEST(Engine, ASpacingTooFewPointsToEstimateIsTheBoundsFallbackAndSaysSo) {
       EXPECT_NE(std::string(e.what()).find("a.xyz"), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find(same[6] ? "all 3 points coincide" : "a single point"), std::string::npos) << e.what();
     }
+  }
+  test::writeText(dir + "/a.xyz", "nan 0 0\n1 nan 1\n");
+  engine::EngineOptions o;
+  o.workDir = dir + "/w";
+  const RunContext context;
+  engine::Job job(context, dir + "/a.xyz", o);
+  try {
+    job.scan();
+    FAIL() << "a scan of NaN points only must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no points: all 2 have a NaN coordinate"), std::string::npos) << e.what();
   }
 }
 

@@ -147,14 +147,14 @@ TEST(Refusals, ARefusedResumeKeepsTheJournalAndLeavesNoTempFile) {
   ASSERT_TRUE(before.count(work + "/journal"));
   const std::string args = " --quiet --tile-points 300 --threads 1 --scale-max 4x --resume";
   // Another --scales: refused, the folder byte-identical.
-  test::expectRefused("analyze " + q(in) + " -o " + q(out) + args + " --scales 10", "belongs to a different run");
+  test::expectRefused("analyze " + q(in) + " -o " + q(out) + args + " --scales 10", "belongs to a different run (its signature was");
   EXPECT_EQ(snapshot(work), before) << "a refused --resume changed the journal";
   EXPECT_FALSE(test::fileExists(work + ".points.tmp"));
   // An edited input (here: its time stamp): refused too; then the time stamp is put back.
   struct stat st;
   ASSERT_EQ(::stat(in.c_str(), &st), 0);
   ASSERT_EQ(test::runMscale("synth sphere -n 60000 -o " + q(in)).exitCode, 0);
-  test::expectRefused("analyze " + q(in) + " -o " + q(out) + args, "belongs to a different run");
+  test::expectRefused("analyze " + q(in) + " -o " + q(out) + args, "belongs to a different run (its identity was");
   EXPECT_EQ(snapshot(work), before);
   EXPECT_FALSE(test::fileExists(work + ".points.tmp"));
   const struct timespec times[2] = {st.st_atim, st.st_mtim};

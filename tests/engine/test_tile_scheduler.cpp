@@ -87,6 +87,8 @@ TEST(TileScheduler, ACommitUnderWayWhenAnotherTileFailsRunsToItsEnd) {
   }
 }
 
+// A guard: TBB itself runs no later filter of a cancelled pipeline (the scheduler's own check
+// covers only a commit begun in the instant of the cancellation), so this holds without it.
 TEST(TileScheduler, ATileComputedWhileTheRunFailsIsNotCommitted) {
   FailDuringACompute steps;
   Interrupter interrupter;

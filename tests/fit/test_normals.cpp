@@ -223,6 +223,18 @@ TEST(Normals, ViewpointKeepAndStatus) {
   EXPECT_NEAR(std::fabs(ip.normals[2]), 1.0, 0.05);
 }
 
+// Points on a line have no normal, also when float storage moved them off it by an ulp (a
+// newcomer's collinear.ply: 39 of 100 normals were "stable", pointing anywhere).
+TEST(Normals, CollinearPointsInFloatHaveNoNormal) {
+  const auto dir = test::tempDir("normals");
+  std::string text = "ply\nformat ascii 1.0\nelement vertex 100\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  for (int i = 0; i < 100; ++i) text += std::to_string(0.01 * i) + " " + std::to_string(0.02 * i) + " " + std::to_string(0.03 * i) + "\n";
+  test::writeText(dir + "/line.ply", text);
+  const auto r = test::runMscale("normals '" + dir + "/line.ply' -o '" + dir + "/line.h5' --recompute");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("0 stable, 0 unstable, 100 undefined"), std::string::npos) << r.err;
+}
+
 TEST(Normals, RealScansRunWithoutNan) {
   MSCALE_REQUIRE_DATA(las, "scans/lone-star.las");
   const auto dir = test::tempDir("normals");

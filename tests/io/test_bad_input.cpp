@@ -95,8 +95,8 @@ std::vector<BadCase> corpus() {
   c.push_back({"ply_ascii_count_understated", "a.ply", plyHeader("ascii", 2) + "0 0 0\n1 1 1\n2 2 2\n", "text after the last element at line 10 ('2'; the header announces 2 vertex records)"});
   c.push_back({"ply_ascii_text_after_faces", "a.ply", plyHeader("ascii", 3, "element face 1\nproperty list uchar int vertex_indices\n") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n\n3 0 2 1\n", "text after the last element at line 15"});
   // A value extra or missing on one line of an ASCII body: the messages name that line's record.
-  c.push_back({"ply_ascii_extra_value", "a.ply", plyHeader("ascii", 4) + "0 0 0\n1 1 1 7\n2 2 2\n3 3 3\n", "text after the last element at line 11 ('3'; the header announces 4 vertex records); vertex 2 (line 9) is the first record not alone on its line: a value missing or extra there?"});
-  c.push_back({"ply_ascii_missing_value", "a.ply", plyHeader("ascii", 4) + "0 0 0\n1 1\n2 2 2\n3 3 3\n", "truncated in vertex 3; vertex 1 (line 9) is the first record not alone on its line"});
+  c.push_back({"ply_ascii_extra_value", "a.ply", plyHeader("ascii", 4) + "0 0 0\n1 1 1 7\n2 2 2\n3 3 3\n", "text after the last element at line 11 ('3'; the header announces 4 vertex records); line 9 is the first that does not hold exactly one vertex record: a value missing or extra there?"});
+  c.push_back({"ply_ascii_missing_value", "a.ply", plyHeader("ascii", 4) + "0 0 0\n1 1\n2 2 2\n3 3 3\n", "truncated in vertex 3; line 9 is the first that does not hold exactly one vertex record"});
   c.push_back({"ply_inf_coordinate", "a.ply", plyHeader("ascii", 2) + "0 0 0\ninf 1 1\n", "infinite coordinate"});
   c.push_back({"ply_nan_in_mesh", "a.ply", plyHeader("ascii", 3, "element face 1\nproperty list uchar int vertex_indices\n") + "0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "NaN coordinate in a mesh"});
   c.push_back({"ply_integer_property_with_fraction", "a.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty uchar c\nend_header\n0 0 0 1.5\n", "is not an integer"});

@@ -224,13 +224,14 @@ TEST(BadRequests, ATwiceNamedFieldTwoOutputsUnderOneNameAndOverflowingGainsAreRe
   const std::string dir = fs::path(analysis()).parent_path().string();
   const std::string same = dir + "/same.svg", ply = dir + "/big.ply";
   test::expectRefused("export " + q(analysis()) + " -o " + q(dir + "/twice.ply") + " --field beta,beta --scale 1",
-                      "names 'beta' twice");
+                      "the fields name 'beta' twice");
   EXPECT_FALSE(test::fileExists(dir + "/twice.ply"));
   test::expectRefused("scales " + q(analysis()) + " --json " + q(same) + " --plot " + q(dir + "/./same.svg") + " --quiet",
                       "name the same file");
   EXPECT_FALSE(test::fileExists(same));
-  test::expectRefused("edit " + q(analysis()) + " --levels 1,1e300,1e300,1e300 -o " + q(ply) + " --no-normals --quiet",
-                      "to infinity");
+  for (const char* normals : {" --no-normals", ""})
+    test::expectRefused("edit " + q(analysis()) + " --levels 1,1e300,1e300,1e300 -o " + q(ply) + normals + " --quiet",
+                        "to infinity");
   EXPECT_FALSE(test::fileExists(ply));
   fs::create_directories(dir + "/folder.h5");
   expectAllRefuse(dir + "/folder.h5", "is a folder, not an HDF5 file");

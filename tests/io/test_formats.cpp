@@ -181,6 +181,23 @@ TEST(XyzReader, ColoursAfterThePositionsAreAttributesNotNormals) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("line 2: column 6 is '0.5'"), std::string::npos) << e.what();
   }
+  // A black first point made columns 4-6 a normal: a later colour is refused, not made unit.
+  test::writeText(dir + "/black.xyz", "0 0 0 0 0 0\n1 0 0 43 184 86\n");
+  try {
+    io::readScan(dir + "/black.xyz");
+    FAIL() << "colours read as normals must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2: columns 4-6 (43 184 86) look like colours"), std::string::npos) << e.what();
+  }
+  // Leica PTS (its count line first): x y z intensity r g b.
+  test::writeText(dir + "/c.pts", "2\n1 2 3 -900 10 20 30\n4 5 6 1200 0 0 255\n");
+  const PointSet c = io::readScan(dir + "/c.pts", &h);
+  EXPECT_FALSE(h.hasNormals);
+  ASSERT_EQ(c.attributes.size(), 4u);
+  EXPECT_EQ(c.attributes[0].name, "intensity");
+  EXPECT_EQ(c.attributes[0].values, (std::vector<double>{-900, 1200}));
+  EXPECT_EQ(c.attributes[3].name, "blue");
+  EXPECT_EQ(c.attributes[3].values, (std::vector<double>{30, 255}));
 }
 
 // Input normals are unit vectors for the fits: another length (MeshLab's area-weighted vertex
@@ -190,12 +207,13 @@ TEST(ScanReader, NormalsAreMadeUnitOrNoneAndUnitOnesKeepTheirBits) {
   const auto dir = test::tempDir("normals");
   const float nearUnit = 0.99990f;  // |n|^2 - 1 = -2e-4
   test::writeText(dir + "/n.ply",
-                  "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                  "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
                   "property float nx\nproperty float ny\nproperty float nz\nend_header\n"
-                  "0 0 0 3 0 4\n1 0 0 nan nan nan\n0 1 0 0 0 0\n0 0 1 0 0.99990 0\n");
+                  "0 0 0 3 0 4\n1 0 0 nan nan nan\n0 1 0 0 0 0\n0 0 1 0 0.99990 0\n1 1 1 0.577 0.577 0.577\n");
   auto reader = io::openScan(dir + "/n.ply");
   PointSet p;
-  ASSERT_EQ(reader->read(p, 10), 4u);
+  ASSERT_EQ(reader->read(p, 10), 5u);
+  EXPECT_EQ(p.normals[12], 0.577f) << "length 0.99939: within 1e-3 of unit, kept";
   EXPECT_EQ(p.normals[0], 0.6f);
   EXPECT_EQ(p.normals[1], 0.0f);
   EXPECT_EQ(p.normals[2], 0.8f);

@@ -128,15 +128,7 @@ multiscale::EditResult editSurface(const RunContext& context, const multiscale::
     normals = r.readFloat(io::layout::kNormal.path);
     io::requireFinite(a.path, io::layout::kNormal.path, normals, 3);
   }
-  multiscale::EditResult e = multiscale::editPoints(context, a.positions, disp, L, normals, q, a.path);
-  // Gains far beyond any equalizer's (1e300) move a point out of float range (the offset, and
-  // the outputs' float fields): refused, not written as infinities.
-  for (size_t i = 0; i < e.offset.size(); ++i)
-    if (!std::isfinite(e.offset[i]) || !std::isfinite(e.positions[3 * i]) || !std::isfinite(e.positions[3 * i + 1]) ||
-        !std::isfinite(e.positions[3 * i + 2]))
-      throw UsageError("the gains move point " + std::to_string(i) + " of " + a.path +
-                       " to infinity: give gains of a reasonable size");
-  return e;
+  return multiscale::editPoints(context, a.positions, disp, L, normals, q, a.path);
 }
 
 multiscale::EditResult editSurfaces(const RunContext& context, const multiscale::Analysis& a,
@@ -162,6 +154,7 @@ multiscale::EditResult editSurfaces(const RunContext& context, const multiscale:
     for (size_t k = 0; k < 3; ++k) d2 += (out.positions[3 * i + k] - a.positions[3 * i + k]) * (out.positions[3 * i + k] - a.positions[3 * i + k]);
     out.offset[i] = float(std::sqrt(d2));
   }
+  multiscale::checkEditedPoints(out, a.path);  // each edit was finite; their sum may not be
   if (edits[0].normals) {
     io::StoreReader r(a.path);
     auto normals = r.readFloat("/points/normal");

@@ -74,13 +74,7 @@ void ExportRequest::addFields(const std::string& list) {
   for (size_t a = 0; a < list.size();) {
     size_t b = list.find(',', a);
     if (b == std::string::npos) b = list.size();
-    if (b > a) {
-      const std::string name = list.substr(a, b - a);
-      // Twice the same field would be two PLY properties of one name, which no reader takes.
-      if (std::find(fields.begin(), fields.end(), name) != fields.end())
-        throw UsageError("--field " + list + " names '" + name + "' twice");
-      fields.push_back(name);
-    }
+    if (b > a) fields.push_back(list.substr(a, b - a));
     a = b + 1;
   }
 }
@@ -96,6 +90,10 @@ ExportRequest ExportRequest::fromConfig(const Config& c) {
 }
 
 void exportFields(const std::string& file, const std::string& output, const ExportRequest& q) {
+  // Twice the same field would be two PLY properties of one name, which no reader takes.
+  for (size_t i = 0; i < q.fields.size(); ++i)
+    if (std::find(q.fields.begin(), q.fields.begin() + long(i), q.fields[i]) != q.fields.begin() + long(i))
+      throw UsageError("the fields name '" + q.fields[i] + "' twice");
   io::StoreReader r(file);
   r.requireComplete("an mscale .h5 file");
   const bool isMesh = !r.has(io::layout::kPosition.path) && r.has(io::layout::kMeshVertices.path);

@@ -49,7 +49,7 @@ std::vector<size_t> classSizes(const ScaleResult& s) {
 }
 
 /// The embedding (seed 001 Fig. 6b): MDS coordinates on equal axes, one colour per class, a
-/// legend, the feature indices of features_sS.json beside the points when they stay legible.
+/// legend, the feature indices of features_sN.json beside the points when they stay legible.
 void writeEmbeddingFigure(const std::string& path, const ScaleResult& s, const SalientOptions& o, size_t si) {
   const size_t S = s.embedding.size();
   plot::Figure fig(640, 600, "Embedding of the salient features at " + radiusText(s, o, si));

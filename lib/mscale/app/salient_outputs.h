@@ -12,10 +12,10 @@ namespace mscale::app {
 
 /// OUTDIR/curvature.h5 (DESIGN §4 /curvature/*), salient.json (a summary per radius, and `up`,
 /// `up_rule`: the views' up axis and how it was chosen), and per radius index s:
-/// features_sS.json (features, classes, the 2-D embedding, Pham's f(K)), embedding_s.svg (the
-/// embedding with axes and a legend of the classes), classes_s.ply (the mesh with per-vertex
-/// `class`, -1 outside salient features, and `saliency`), viewpoints_s.json (the ranking),
-/// viewpoints_s.ply (the viewpoints with their score), view_s.png (the model from the best
+/// features_sN.json (features, classes, the 2-D embedding, Pham's f(K)), embedding_sN.svg (the
+/// embedding with axes and a legend of the classes), classes_sN.ply (the mesh with per-vertex
+/// `class`, -1 outside salient features, and `saliency`), viewpoints_sN.json (the ranking),
+/// viewpoints_sN.ply (the viewpoints with their score), view_sN.png (the model from the best
 /// view, upright by run.up, salient features coloured by class, a legend of the classes and "no
 /// feature", a caption with the radius and the viewpoint; kViewLegendWidth + R wide and
 /// kViewTitleHeight + R + kViewCaptionHeight high for R = render_resolution).

@@ -80,7 +80,8 @@ Config Config::load(const std::string& path, const std::string& table, const std
   Config c;
   c.impl_->path = path;
   toml::table all;
-  if (std::filesystem::is_directory(path)) throw InputError(path, "is a folder, not a TOML configuration file");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a folder, not a TOML configuration file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open the configuration");
   std::ostringstream text;

@@ -435,6 +435,12 @@ struct SliceCount {
   Bounds3 bounds;
 };
 
+/// Why a scan has no points to compute on.
+std::string noPoints(const ScanSummary& s) {
+  if (s.nanDropped == 0) return "no points";
+  return "no points: all " + std::to_string(s.nanDropped) + " have a NaN coordinate";
+}
+
 /// The spacing estimate, or a fallback where the sample cannot give one (s.spacingFromBounds).
 void setSpacing(double sampled, ScanSummary& s) {
   s.spacingFromBounds = !(sampled > 0);
@@ -443,10 +449,11 @@ void setSpacing(double sampled, ScanSummary& s) {
     return;
   }
   // Coinciding points have no surface, no scale and no normal: nothing can be computed.
-  if (!(s.bounds.diagonal() > 0))
+  if (s.bounds.min == s.bounds.max)
     throw InputError(s.input, s.points == 1 ? "a single point: there is no surface to compute on"
                                             : "all " + std::to_string(s.points) + " points coincide: there is no surface to compute on");
   s.spacing = s.bounds.diagonal() / std::sqrt(double(s.points));
+  if (!(s.spacing > 0)) throw InputError(s.input, "the points' extent is too small for double precision");
 }
 
 }  // namespace
@@ -524,7 +531,7 @@ bool Job::scanSlices(const Ranks& ranks) {
       summary_.bounds.extend(c.bounds);
     }
   }
-  if (summary_.points == 0) throw InputError(m.input, "no points");
+  if (summary_.points == 0) throw InputError(m.input, noPoints(summary_));
   // The one work copy: sized by rank 0, then filled by every rank at its rows, which also
   // gives each rank its share of the spacing sample (the rows one sampler would keep).
   m.agree([&] {
@@ -626,7 +633,7 @@ void Job::scanInArena() {
   impl_->faces = reader->readFaces();
   summary_.faces = impl_->faces.size();
   summary_.nanDropped = reader->nanDropped();
-  if (summary_.points == 0) throw InputError(impl_->input, "no points");
+  if (summary_.points == 0) throw InputError(impl_->input, noPoints(summary_));
   setSpacing(sampler.spacing(), summary_);
   stats_.scanSeconds = secondsSince(t0);
 }

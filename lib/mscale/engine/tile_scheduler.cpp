@@ -35,13 +35,13 @@ void PipelineScheduler::run(const std::vector<size_t>& tiles, TileSteps& steps) 
           tbb::make_filter<size_t, void>(tbb::filter_mode::serial_in_order, [&](size_t slot) {
             const std::unique_ptr<TileWork> done = std::move(inFlight[slot]);
             // A signal or another tile's error cancels the pipeline, and with it every parallel
-            // loop nested in the steps, which then ends early without an exception. A tile that
-            // reaches here under a cancellation may be cut short: it is not committed, and
-            // --resume computes it again.
+            // loop nested in the steps, which then ends early without an exception. TBB runs no
+            // filter of a cancelled pipeline; one begun just before the cancellation sees it
+            // here, and its tile, perhaps cut short, is not committed (--resume computes it).
             if (tbb::is_current_task_group_canceling()) return;
             // A commit once begun runs to its end, in a context that the cancellation does not
-            // reach: cut short (its sort of the ids, its gathers), it journaled the tile with
-            // records in the wrong rows (issue 18's newcomer run: wrong normals after --resume).
+            // reach: cut short (its sort of the ids, its gathers), it would journal the tile with
+            // records in the wrong rows.
             tbb::task_group_context own(tbb::task_group_context::isolated);
             tbb::task_group commit(own);
             commit.run_and_wait([&] { steps.commit(*done); });

@@ -27,15 +27,31 @@ static std::string slurp(const std::string& p) {
   return ss.str();
 }
 
+/// What a manifest (lines "key value") changed first, for --resume's refusal: "its signature
+/// was A, now B" (the stage's options), or its input, its identity (the input changed), ...
+static std::string firstDifference(const std::string& earlier, const std::string& now) {
+  std::istringstream a(earlier), b(now);
+  for (std::string x, y; std::getline(b, y);) {
+    if (!std::getline(a, x)) return "its record of the run is cut short";
+    if (x == y) continue;
+    const size_t k = y.find(' ');
+    const std::string key = y.substr(0, k);
+    auto value = [&](const std::string& line) { return line.compare(0, k + 1, key + " ") == 0 ? line.substr(k + 1) : line; };
+    return "its " + key + " was '" + value(x) + "', now '" + value(y) + "'";
+  }
+  return "its record of the run has more lines";
+}
+
 std::set<uint64_t> WorkDir::open(const std::string& manifest, bool resume, const RunContext& context) {
   namespace fs = std::filesystem;
   std::set<uint64_t> done;
   std::error_code ec;
   const bool exists = fs::exists(file("manifest"), ec);
   if (resume && exists) {
-    if (slurp(file("manifest")) != manifest)
-      throw UsageError("--resume: " + path_ + " belongs to a different run (input, options or version changed); "
-                       "rerun without --resume to start afresh");
+    const std::string earlier = slurp(file("manifest"));
+    if (earlier != manifest)
+      throw UsageError("--resume: " + path_ + " belongs to a different run (" + firstDifference(earlier, manifest) +
+                       "); rerun without --resume to start afresh");
     for (const auto& entry : fs::directory_iterator(path_, ec)) {
       const std::string name = entry.path().filename().string();
       if (name != "journal" && name.rfind("journal.", 0) != 0) continue;

@@ -24,10 +24,19 @@ PcaNormal pcaNormal(const double* xyz, const double q[3], const std::vector<spat
   cov(1, 0) = cov(0, 1), cov(2, 0) = cov(0, 2), cov(2, 1) = cov(1, 2);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
   es.computeDirect(cov);  // closed form; Eigen scales the matrix first
-  const Eigen::Vector3d ev = es.eigenvalues();
+  Eigen::Vector3d ev = es.eigenvalues();
+  // Near a double eigenvalue the closed form is only sqrt(eps) ~ 1e-8 of the largest exact:
+  // collinear points showed a middle eigenvalue of 1e-8 of the trace and a normal anywhere.
+  // There, the iterative solver (exact to eps) decides.
+  if (!(ev[1] > 1e-6 * ev.sum())) {
+    es.compute(cov);
+    ev = es.eigenvalues();
+  }
   const double trace = ev.sum();
-  // Collinear or coincident points: the two smallest eigenvalues vanish together.
-  if (!(trace > 0) || !(ev[1] > 1e-12 * trace)) return out;
+  // Collinear or coincident points: the two smallest eigenvalues vanish together, up to the
+  // rounding of the input (float positions 100 spacings from their neighbourhood's centre
+  // move off a line by 1e-12 of the trace).
+  if (!(trace > 0) || !(ev[1] > 1e-10 * trace)) return out;
   Eigen::Vector3d n = es.eigenvectors().col(0);
   n.normalize();
   if (!std::isfinite(n[0] + n[1] + n[2])) return out;

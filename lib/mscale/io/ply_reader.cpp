@@ -363,8 +363,8 @@ class PlyReader final : public ScanReader {
   void noteRecordLines(const PlyElement& el, uint64_t r, uint64_t first) {
     const uint64_t last = tokens_.line();
     if (misplaced_.empty() && (first != last || first == lastRecordLine_))
-      misplaced_ = "; " + recordName(el, r) + " (line " + std::to_string(first) +
-                   ") is the first record not alone on its line: a value missing or extra there?";
+      misplaced_ = "; line " + std::to_string(first) + " is the first that does not hold exactly one " + el.name +
+                   " record: a value missing or extra there?";
     lastRecordLine_ = last;
   }
 

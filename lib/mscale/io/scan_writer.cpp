@@ -605,13 +605,16 @@ void StagedFolder::commit(const std::function<bool(const std::string& name)>& ea
       written.insert(name);
     }
     ::rmdir(temp_.c_str());
-    // An earlier run's files that this one did not replace (of a radius fewer) would pass for its own.
+    // An earlier run's files that this one did not replace (of a radius fewer) would pass for
+    // its own. Listed first, removed after: the listing does not see its own removals.
+    std::vector<fs::path> stale;
     if (earlierOutput)
-      for (const auto& e : fs::directory_iterator(path_)) {
+      for (const auto& e : fs::directory_iterator(path_, ec)) {
         const std::string name = e.path().filename().string();
-        if (e.is_regular_file(ec) && earlierOutput(name) && !written.count(name) && !fs::remove(e.path(), ec))
-          throw IoError(e.path().string(), "cannot remove this file of an earlier run: " + ec.message());
+        if (e.is_regular_file(ec) && earlierOutput(name) && !written.count(name)) stale.push_back(e.path());
       }
+    for (const auto& p : stale)
+      if (!fs::remove(p, ec) && ec) throw IoError(p.string(), "cannot remove this file of an earlier run: " + ec.message());
   }
   committed_ = true;
   unregisterTempPath(cleanup_);

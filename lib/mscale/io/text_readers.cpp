@@ -50,14 +50,19 @@ class XyzReader final : public ScanReader {
     }
     if (!pending_) throw InputError(path_, "no data lines (empty XYZ file)");
     if (columns_ < 3) throw InputError(path_, "line " + std::to_string(lineNo_) + ": expected at least 3 columns (x y z)");
-    // Columns 4-6 are a normal, or colours (x y z r g b, CloudCompare's and many scanners'
-    // layout) when the first data line has them as integers 0-255, not all 0 or 1.
-    colours_ = columns_ >= 6 && looksLikeColours(splitWords(line_));
-    header_.hasNormals = columns_ >= 6 && !colours_;
+    // Leica PTS: x y z intensity [r g b]. Otherwise columns 4-6 are a normal, or colours (x y z
+    // r g b, CloudCompare's and many scanners' layout) when the first data line has them as
+    // integers 0-255, not all 0 or 1.
+    const bool pts = header_.variant == "pts" && (columns_ == 4 || columns_ == 7);
+    if (pts) header_.attributes.emplace_back("intensity", ScalarType::Float64);
+    first_ = pts ? 4 : 3;
+    colours_ = pts ? columns_ == 7 : columns_ >= 6 && looksLikeColours(splitWords(line_), 3);
+    header_.hasNormals = !pts && columns_ >= 6 && !colours_;
     if (colours_)
       for (const char* c : {"red", "green", "blue"}) header_.attributes.emplace_back(c, ScalarType::UInt8);
-    for (size_t c = columns_ >= 6 ? 6 : 3; c < columns_; ++c)
-      header_.attributes.emplace_back("scalar_" + std::to_string(c - (columns_ >= 6 ? 6 : 3)), ScalarType::Float64);
+    const size_t named = pts ? columns_ : columns_ >= 6 ? 6 : 3;
+    for (size_t c = named; c < columns_; ++c)
+      header_.attributes.emplace_back("scalar_" + std::to_string(c - named), ScalarType::Float64);
     if (header_.variant.empty()) header_.variant = std::to_string(columns_) + " columns";
   }
 
@@ -81,16 +86,27 @@ class XyzReader final : public ScanReader {
         if (!parseDouble(w[c], v[c]))
           throw InputError(path_, "line " + std::to_string(lineNo_) + ": '" + std::string(w[c]) + "' is not a number");
       chunk.positions.insert(chunk.positions.end(), v, v + 3);
-      if (header_.hasNormals)
+      if (header_.hasNormals) {
+        // A colour file whose first point is black read as normals: its colours would pass for
+        // directions (made unit by the reader).
+        if (looksLikeColours(w, 3))
+          throw InputError(path_, "line " + std::to_string(lineNo_) + ": columns 4-6 (" + std::string(w[3]) + " " +
+                                      std::string(w[4]) + " " + std::string(w[5]) +
+                                      ") look like colours, but the first data line made them a normal: put a point "
+                                      "whose colour has a value above 1 first, or drop the columns");
         for (int k = 3; k < 6; ++k) chunk.normals.push_back(float(v[k]));
+      }
       if (colours_)
-        for (int k = 3; k < 6; ++k)
+        for (size_t k = first_; k < first_ + 3; ++k)
           if (!(v[k] >= 0 && v[k] <= 255 && v[k] == std::floor(v[k])))
             throw InputError(path_, "line " + std::to_string(lineNo_) + ": column " + std::to_string(k + 1) + " is '" +
-                                        std::string(w[size_t(k)]) +
-                                        "', where the first data line made columns 4-6 colours (integers 0-255)");
-      // Attributes: the colours (if any), then every column after the sixth (or the third).
-      for (size_t a = 0; a < chunk.attributes.size(); ++a) chunk.attributes[a].values.push_back(v[(header_.hasNormals ? 6 : 3) + a]);
+                                        std::string(w[k]) + "', where colours (integers 0-255) were expected" +
+                                        (first_ == 3 ? " from the first data line (with a normal there, columns 4-6 "
+                                                       "are normals: that line must not read as colours)"
+                                                     : ""));
+      // Attributes: PTS's intensity, the colours (if any), then the further columns.
+      const size_t from = header_.hasNormals ? 6 : 3;
+      for (size_t a = 0; a < chunk.attributes.size(); ++a) chunk.attributes[a].values.push_back(v[from + a]);
       ++n;
     }
     recordIndex_ += n;
@@ -104,11 +120,13 @@ class XyzReader final : public ScanReader {
   uint64_t lineNo_ = 0;
   size_t columns_ = 0;
   bool pending_ = false, sawCount_ = false;
-  bool colours_ = false;  // columns 4-6 are red, green, blue
+  bool colours_ = false;  // columns first_ + 1 .. first_ + 3 are red, green, blue
+  size_t first_ = 3;      // 4 for PTS, whose fourth column is the intensity
 
-  static bool looksLikeColours(const std::vector<std::string_view>& w) {
+  /// Columns from..from+2 are integers 0-255, not all 0 or 1 (a unit normal's components are).
+  static bool looksLikeColours(const std::vector<std::string_view>& w, size_t from) {
     bool aboveOne = false;
-    for (size_t k = 3; k < 6; ++k) {
+    for (size_t k = from; k < from + 3; ++k) {
       double x;
       if (!parseDouble(w[k], x) || !(x >= 0 && x <= 255) || x != std::floor(x)) return false;
       aboveOne = aboveOne || x > 1;

@@ -38,6 +38,14 @@ void checkEditRequest(const EditRequest& q, size_t L, const std::string& name) {
       throw UsageError("a band reaches beyond the " + std::to_string(L) + " levels of " + name);
 }
 
+void checkEditedPoints(const EditResult& e, const std::string& name) {
+  for (size_t i = 0; i < e.offset.size(); ++i)
+    if (!std::isfinite(e.offset[i]) || !std::isfinite(e.positions[3 * i]) || !std::isfinite(e.positions[3 * i + 1]) ||
+        !std::isfinite(e.positions[3 * i + 2]))
+      throw UsageError("the gains move point " + std::to_string(i) + " of " + name +
+                       " to infinity: give gains of a reasonable size");
+}
+
 std::vector<float> editNormals(const RunContext& context, const std::vector<double>& edited,
                                const std::vector<float>& inputNormals) {
   const size_t n = edited.size() / 3;
@@ -84,6 +92,7 @@ static EditResult editInArena(const RunContext& context, const std::vector<doubl
                                       (out.positions[3 * i + size_t(k)] - positions[3 * i + size_t(k)]);
     out.offset[i] = float(std::sqrt(d2));
   }
+  checkEditedPoints(out, name);
   if (q.normals) out.normals = editNormals(context, out.positions, inputNormals);
   return out;
 }

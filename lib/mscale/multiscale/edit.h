@@ -46,6 +46,10 @@ EditResult editPoints(const RunContext& context, const std::vector<double>& posi
                       const std::vector<float>& displacement, size_t levels, const std::vector<float>& inputNormals,
                       const EditRequest& request, const std::string& name);
 
+/// Gains far beyond any equalizer's (1e300) move points out of float range (the offset, and
+/// the outputs' float fields): UsageError naming the first, instead of outputs of infinities.
+void checkEditedPoints(const EditResult& e, const std::string& name);
+
 /// PCA normals (16 nearest) of edited points (N x 3), each turned to agree with the input's normal
 /// at the same point (N x 3): what editPoints gives an edit, and what several edits summed get.
 std::vector<float> editNormals(const RunContext& context, const std::vector<double>& edited,
