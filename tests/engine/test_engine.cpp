@@ -269,49 +269,36 @@ TEST(Engine, RefusesWholeObjectStages) {
 // scan whose every point has a NaN coordinate, are refused, naming the file.
 TEST(Engine, ASpacingTooFewPointsToEstimateIsTheBoundsFallbackAndSaysSo) {
   const auto dir = test::tempDir("engine");
-  struct Case {
-    const char* text;
-    bool fromBounds;
-    double spacing;
-  };
-  std::string grid;
-  for (int i = 0; i < 10; ++i)
-    for (int j = 0; j < 10; ++j) grid += std::to_string(0.1 * i) + " " + std::to_string(0.1 * j) + " 0\n";
-  const Case cases[] = {{"0 0 0\n1 1 1\n", true, std::sqrt(3.0) / std::sqrt(2.0)}, {grid.c_str(), false, 0.1}};
-  for (const Case& c : cases) {
-    test::writeText(dir + "/a.xyz", c.text);
-    engine::EngineOptions o;
-    o.workDir = dir + "/w";
-    const RunContext context;
-    engine::Job job(context, dir + "/a.xyz", o);
-    const engine::ScanSummary& s = job.scan();
-    EXPECT_EQ(s.spacingFromBounds, c.fromBounds) << c.text;
-    EXPECT_NEAR(s.spacing, c.spacing, c.fromBounds ? 1e-12 : 0.02) << c.text;
-  }
-  for (const char* same : {"2 2 2\n2 2 2\n2 2 2\n", "2 2 2\n"}) {
-    test::writeText(dir + "/a.xyz", same);
+  // The scan of `text` as a.xyz, or its InputError's message ("" when it scanned).
+  engine::ScanSummary s;
+  auto scan = [&](const std::string& text) -> std::string {
+    test::writeText(dir + "/a.xyz", text);
     engine::EngineOptions o;
     o.workDir = dir + "/w";
     const RunContext context;
     engine::Job job(context, dir + "/a.xyz", o);
     try {
-      job.scan();
-      FAIL() << "coinciding points must be refused: " << same;
+      s = job.scan();
+      return "";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("a.xyz"), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find(same[6] ? "all 3 points coincide" : "a single point"), std::string::npos) << e.what();
+      return e.what();
     }
-  }
-  test::writeText(dir + "/a.xyz", "nan 0 0\n1 nan 1\n");
-  engine::EngineOptions o;
-  o.workDir = dir + "/w";
-  const RunContext context;
-  engine::Job job(context, dir + "/a.xyz", o);
-  try {
-    job.scan();
-    FAIL() << "a scan of NaN points only must be refused";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("no points: all 2 have a NaN coordinate"), std::string::npos) << e.what();
+  };
+  std::string grid;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) grid += std::to_string(0.1 * i) + " " + std::to_string(0.1 * j) + " 0\n";
+  ASSERT_EQ(scan("0 0 0\n1 1 1\n"), "");
+  EXPECT_TRUE(s.spacingFromBounds);
+  EXPECT_NEAR(s.spacing, std::sqrt(3.0) / std::sqrt(2.0), 1e-12);
+  ASSERT_EQ(scan(grid), "");
+  EXPECT_FALSE(s.spacingFromBounds);
+  EXPECT_NEAR(s.spacing, 0.1, 0.02);
+  for (const auto& [text, why] : {std::pair<const char*, const char*>{"2 2 2\n2 2 2\n2 2 2\n", "all 3 points coincide"},
+                                  {"2 2 2\n", "a single point"},
+                                  {"nan 0 0\n1 nan 1\n", "no points: all 2 have a NaN coordinate"}}) {
+    const std::string refused = scan(text);
+    EXPECT_NE(refused.find("a.xyz"), std::string::npos) << text << ": " << refused;
+    EXPECT_NE(refused.find(why), std::string::npos) << text << ": " << refused;
   }
 }
 
