@@ -226,6 +226,10 @@ TEST(BadRequests, ATwiceNamedFieldTwoOutputsUnderOneNameAndOverflowingGainsAreRe
   test::expectRefused("export " + q(analysis()) + " -o " + q(dir + "/twice.ply") + " --field beta,beta --scale 1",
                       "the fields name 'beta' twice");
   EXPECT_FALSE(test::fileExists(dir + "/twice.ply"));
+  test::expectRefused("export " + q(analysis()) + " -o " + q(dir + "/twice.ply") + " --field normal --scale 3",
+                      "none of the fields (normal) has scales");
+  test::expectRefused("export " + q(analysis()) + " -o " + q(dir + "/twice.ply") + " --field ''", "name no field");
+  EXPECT_FALSE(test::fileExists(dir + "/twice.ply"));
   test::expectRefused("scales " + q(analysis()) + " --json " + q(same) + " --plot " + q(dir + "/./same.svg") + " --quiet",
                       "name the same file");
   EXPECT_FALSE(test::fileExists(same));

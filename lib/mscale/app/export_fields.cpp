@@ -90,6 +90,7 @@ ExportRequest ExportRequest::fromConfig(const Config& c) {
 }
 
 void exportFields(const std::string& file, const std::string& output, const ExportRequest& q) {
+  if (q.fieldsGiven && q.fields.empty()) throw UsageError("the fields given name no field (an empty --field?)");
   // Twice the same field would be two PLY properties of one name, which no reader takes.
   for (size_t i = 0; i < q.fields.size(); ++i)
     if (std::find(q.fields.begin(), q.fields.begin() + long(i), q.fields[i]) != q.fields.begin() + long(i))
@@ -117,12 +118,14 @@ void exportFields(const std::string& file, const std::string& output, const Expo
   // The mesh of an igss or curvature output, or the faces an analysed mesh kept.
   out.faces = io::readMeshFaces(r, file, n);
   auto addProperty = [&](Attribute a) { out.attributes.push_back(std::move(a)); };
+  bool scaleUsed = false;  // a --scale no field takes would be ignored: refused below
   for (const auto& f : fields) {
     if (f == "curvature" && r.has(io::layout::kFlowCurvature.path)) {  // S x V: one saved step
       const auto dims = r.dims(io::layout::kFlowCurvature.path);
       if (!q.scale.has_value()) throw UsageError("/igss/curvature has " + std::to_string(dims[0]) + " saved steps; give --scale");
       const long long l = *q.scale;
       if (l < 0 || uint64_t(l) >= dims[0]) throw UsageError("--scale must be in [0, " + std::to_string(dims[0] - 1) + "]");
+      scaleUsed = true;
       const io::ScaleLabel label = io::scaleLabel(r, io::layout::kFlowCurvature.path, uint64_t(l));
       addProperty({"curvature" + label.suffix, ScalarType::Float32, r.readDouble(io::layout::kFlowCurvature.path, uint64_t(l), 1)});
       comments.push_back("curvature" + label.suffix + ": /igss/curvature " + label.where);
@@ -137,6 +140,7 @@ void exportFields(const std::string& file, const std::string& output, const Expo
       if (!q.scale.has_value()) throw UsageError("--field level needs --scale l (0 = coarsest, L = input)");
       const long long l = *q.scale;
       if (l < 0 || uint64_t(l) > L) throw UsageError("--scale must be in [0, " + std::to_string(L) + "]");
+      scaleUsed = true;
       const auto base = r.readDouble(io::layout::kBase.path);
       const auto disp = r.readFloat(io::layout::kDisplacement.path);
       io::requireFinite(file, io::layout::kBase.path, base, 3);
@@ -173,6 +177,7 @@ void exportFields(const std::string& file, const std::string& output, const Expo
       const long long l = *q.scale;
       if (l < 0 || uint64_t(l) >= cols) throw UsageError("--scale must be in [0, " + std::to_string(cols - 1) + "]");
       pick = uint64_t(l);
+      scaleUsed = true;
       label = io::scaleLabel(r, d, pick);
     }
     const uint64_t comps = scaled ? inner : cols;
@@ -191,6 +196,9 @@ void exportFields(const std::string& file, const std::string& output, const Expo
     if (scaled) comments.push_back(joined(names) + ": " + d + " " + label.where);
     else if (r.hasAttribute(d, "description")) comments.push_back(joined(names) + ": " + d + ", " + r.stringAttribute(d, "description"));
   }
+  if (q.scale.has_value() && !scaleUsed)
+    throw UsageError("--scale " + std::to_string(*q.scale) + " picks a scale of an N x L field, and none of the fields (" +
+                     joined(fields) + ") has scales");
   // The input's own attributes, under their names and types, unless a field took the name.
   for (auto& a : io::readAttributes(r, file, n))
     if (!out.attribute(a.name)) addProperty(std::move(a));
