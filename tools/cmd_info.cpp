@@ -1,4 +1,5 @@
 // mscale info FILE: what a scan holds (format, counts, bounds, attributes, spacing).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -39,13 +40,24 @@ int cmdInfo(int argc, char** argv) {
     bounds.extend(chunk.bounds());
     sampler.add(chunk.positions.data(), n);
   }
-  const uint64_t faces = reader->readFaces().size();
+  const std::vector<Triangle> triangles = reader->readFaces();
+  const uint64_t faces = triangles.size();
+  // A mesh's vertices that no face uses (bun_zipper.ply has 1,113): curvature gives them status 1.
+  uint64_t unreferenced = 0;
+  if (faces) {
+    std::vector<char> used(points, 0);
+    for (const auto& t : triangles)
+      for (uint32_t v : t)
+        if (v < points) used[v] = 1;
+    unreferenced = uint64_t(std::count(used.begin(), used.end(), 0));
+  }
   const auto& h = reader->header();
   const double spacing = sampler.spacing();
   if (json) {
     JsonWriter j;
     j.beginObject().key("file").value(path).key("format").value(h.format).key("variant").value(h.variant);
     j.key("points").value((unsigned long long)points).key("faces").value((unsigned long long)faces);
+    if (faces) j.key("unreferenced_vertices").value((unsigned long long)unreferenced);
     j.key("bounds").beginArray();
     for (const auto* v : {&bounds.min, &bounds.max}) {
       j.beginArray();
@@ -76,6 +88,7 @@ int cmdInfo(int argc, char** argv) {
   }
   std::printf("file        %s\nformat      %s (%s)\npoints      %llu\nfaces       %llu\n", path.c_str(), h.format.c_str(),
               h.variant.c_str(), (unsigned long long)points, (unsigned long long)faces);
+  if (unreferenced) std::printf("unused      %llu vertices no face uses\n", (unsigned long long)unreferenced);
   if (points)
     std::printf("bounds      [%.10g, %.10g, %.10g] .. [%.10g, %.10g, %.10g]\n", bounds.min[0], bounds.min[1],
                 bounds.min[2], bounds.max[0], bounds.max[1], bounds.max[2]);

@@ -277,3 +277,14 @@ TEST(Cli, KeptInputNormalsThatAreZeroAreUndefined) {
   const auto status = store.readUInt8("/points/normal_status");
   EXPECT_EQ(status, (std::vector<uint8_t>{0, 2, 0, 0, 0, 0, 0, 0}));
 }
+
+// info counts a mesh's vertices that no face uses (curvature gives them status 1).
+TEST(Cli, InfoCountsTheVerticesNoFaceUses) {
+  const auto dir = test::tempDir("cli_info_unused");
+  test::writeText(dir + "/m.off", "OFF\n5 1 0\n0 0 0\n1 0 0\n0 1 0\n5 5 5\n6 6 6\n3 0 1 2\n");
+  const auto r = test::runMscale("info '" + dir + "/m.off'");
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("unused      2 vertices no face uses"), std::string::npos) << r.out;
+  const auto j = test::runMscale("info --json '" + dir + "/m.off'");
+  EXPECT_NE(j.out.find("\"unreferenced_vertices\": 2"), std::string::npos) << j.out;
+}
