@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <regex>
 
 #include "mscale/app/curvature_store.h"
 #include "mscale/core/json_writer.h"
@@ -141,6 +140,30 @@ void writeViewFigure(const std::string& path, const PointSet& mesh, const ScaleR
   fig.save(path);
 }
 
+/// The folder's files per radius index N: STEM_sN.EXT. One list for the writers below and for
+/// recognising an earlier run's files.
+enum PerRadius { kFeatures, kEmbedding, kClasses, kViewpointsJson, kViewpointsPly, kView, kPerRadiusFiles };
+constexpr const char* kStem[kPerRadiusFiles] = {"features", "embedding", "classes", "viewpoints", "viewpoints", "view"};
+constexpr const char* kExtension[kPerRadiusFiles] = {"json", "svg", "ply", "json", "ply", "png"};
+
+std::string perRadius(PerRadius file, size_t si) {
+  return std::string(kStem[file]) + "_s" + std::to_string(si) + "." + kExtension[file];
+}
+
+/// A name salient writes: curvature.h5, salient.json, or STEM_sN.EXT of the list above.
+bool isSalientFile(const std::string& name) {
+  if (name == "curvature.h5" || name == "salient.json") return true;
+  for (int f = 0; f < kPerRadiusFiles; ++f) {
+    const std::string head = std::string(kStem[f]) + "_s", tail = std::string(".") + kExtension[f];
+    if (name.size() <= head.size() + tail.size() || name.compare(0, head.size(), head) != 0 ||
+        name.compare(name.size() - tail.size(), tail.size(), tail) != 0)
+      continue;
+    const std::string index = name.substr(head.size(), name.size() - head.size() - tail.size());
+    if (std::all_of(index.begin(), index.end(), [](char c) { return c >= '0' && c <= '9'; })) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, const PointSet& mesh, const SalientRun& run,
@@ -158,7 +181,6 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
   summary.key("visibility_seconds").value(run.visibilitySeconds).key("scales").beginArray();
   for (size_t si = 0; si < run.scales.size(); ++si) {
     const ScaleResult& s = run.scales[si];
-    const std::string tag = "_s" + std::to_string(si);
     const std::vector<int64_t> classOf = featureClasses(s);
     const std::vector<int32_t> classes = vertexClasses(s, V);
     const std::vector<double> vertexClass(classes.begin(), classes.end());
@@ -179,8 +201,8 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
       j.endObject();
     }
     j.endArray().endObject();
-    writeText(out + "/features" + tag + ".json", j.str() + "\n");
-    writeEmbeddingFigure(out + "/embedding" + tag + ".svg", s, o, si);
+    writeText(out + "/" + perRadius(kFeatures, si), j.str() + "\n");
+    writeEmbeddingFigure(out + "/" + perRadius(kEmbedding, si), s, o, si);
 
     PointSet cls;
     cls.positions = mesh.positions;
@@ -190,7 +212,7 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
     char radiusNote[128];
     std::snprintf(radiusNote, sizeof radiusNote, "radius: %.9g (input units), radius index %zu of %zu", s.radius, si,
                   run.scales.size());
-    io::writeScanAtomically(out + "/classes" + tag + ".ply", cls,
+    io::writeScanAtomically(out + "/" + perRadius(kClasses, si), cls,
              {"mscale salient: class of the salient feature (-1: none)", "command: " + info.command, radiusNote});
 
     JsonWriter vj;
@@ -208,12 +230,12 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
       score.push_back(s.views.score[i]);
     }
     vj.endArray().endObject();
-    writeText(out + "/viewpoints" + tag + ".json", vj.str() + "\n");
+    writeText(out + "/" + perRadius(kViewpointsJson, si), vj.str() + "\n");
     sphere.attributes.push_back({"score", ScalarType::Float32, score});
-    io::writeScanAtomically(out + "/viewpoints" + tag + ".ply", sphere,
+    io::writeScanAtomically(out + "/" + perRadius(kViewpointsPly, si), sphere,
              {"mscale salient: viewpoints with their visible saliency", "command: " + info.command, radiusNote});
 
-    writeViewFigure(out + "/view" + tag + ".png", mesh, s, run, o, si, vertexClass);
+    writeViewFigure(out + "/" + perRadius(kView, si), mesh, s, run, o, si, vertexClass);
 
     summary.beginObject().key("radius").value(s.radius).key("descriptors").value(s.descriptors.size());
     summary.key("features").value(s.features.size()).key("salient").value(s.salient.size()).key("classes").value(s.classes.k);
@@ -222,10 +244,7 @@ void writeSalientOutputs(const std::string& dir, const io::StoreInfo& info, cons
   }
   summary.endArray().endObject();
   writeText(out + "/salient.json", summary.str() + "\n");
-  // Into a folder of an earlier salient run: its files this run does not write go.
-  static const std::regex earlier(
-      R"((curvature\.h5|salient\.json|(features|viewpoints)_s[0-9]+\.json|embedding_s[0-9]+\.svg|(classes|viewpoints)_s[0-9]+\.ply|view_s[0-9]+\.png))");
-  staged.commit([](const std::string& name) { return std::regex_match(name, earlier); });
+  staged.commit(isSalientFile);  // into an earlier run's folder: its files this run does not write go
 }
 
 }  // namespace mscale::app

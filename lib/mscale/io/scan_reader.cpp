@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "mscale/core/error.h"
 #include "mscale/io/byte_source.h"
