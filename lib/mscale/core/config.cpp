@@ -1,11 +1,10 @@
 #include "mscale/core/config.h"
 
-#include <map>
-
 #include <toml++/toml.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "mscale/core/error.h"

@@ -39,9 +39,10 @@ void checkEditRequest(const EditRequest& q, size_t L, const std::string& name) {
 }
 
 void checkEditedPoints(const EditResult& e, const std::string& name) {
+  // offset = |edited - input| in float: infinite (or NaN) for a position that is, and for any
+  // beyond float range.
   for (size_t i = 0; i < e.offset.size(); ++i)
-    if (!std::isfinite(e.offset[i]) || !std::isfinite(e.positions[3 * i]) || !std::isfinite(e.positions[3 * i + 1]) ||
-        !std::isfinite(e.positions[3 * i + 2]))
+    if (!std::isfinite(e.offset[i]))
       throw UsageError("the gains move point " + std::to_string(i) + " of " + name +
                        " to infinity: give gains of a reasonable size");
 }
