@@ -150,43 +150,72 @@ std::string systemReason() { return errno ? std::strerror(errno) : "I/O error (d
 
 size_t typeSize(H5Type t) { return scalarSize(scalarTypeOf(t)); }
 
-/// One compressed chunk on its way to the file: filled by a worker task, written by the
-/// writer thread in chunk order (so that the file's layout, hence its bytes, is the same
-/// whatever the thread timing).
-struct CompressedChunk {
-  hid_t dataset;
-  const std::string* name = nullptr;  // for a shard's index
-  hsize_t index = 0;                  // the chunk's index along rows
-  hsize_t offset[3] = {0, 0, 0};
-  std::vector<unsigned char> bytes;
-  std::atomic<bool> ready{false};
-  bool failed = false;
-};
+/// Byte shuffle of `n` elements of E bytes: byte b of element i goes to plane b (HDF5's shuffle
+/// filter). A constant E lets the compiler keep each element in registers.
+template <size_t E>
+void shuffleBytes(const unsigned char* in, size_t n, unsigned char* out) {
+  for (size_t i = 0; i < n; ++i)
+    for (size_t b = 0; b < E; ++b) out[b * n + i] = in[i * E + b];
+}
 
 /// The HDF5 filter pipeline of every chunked dataset, done by hand: byte shuffle, then
 /// deflate level 1 as a zlib stream, which is what H5Pset_shuffle + H5Pset_deflate(1) store and
 /// what every HDF5 reader decodes. libdeflate writes the stream about twice as fast as zlib's
 /// compress2 (the store's write phase is compression-bound); one compressor per thread.
-void shuffleDeflate(const unsigned char* in, size_t bytes, size_t elemSize, CompressedChunk& out) {
+/// Returns false if the compressor could not be made or the stream did not fit.
+bool shuffleDeflate(const unsigned char* in, size_t bytes, size_t elemSize, std::vector<unsigned char>& out) {
   thread_local std::vector<unsigned char> shuffled;
   shuffled.resize(bytes);
   const size_t n = bytes / elemSize;
-  for (size_t i = 0; i < n; ++i)
-    for (size_t b = 0; b < elemSize; ++b) shuffled[b * n + i] = in[i * elemSize + b];
+  switch (elemSize) {
+    case 1: std::memcpy(shuffled.data(), in, bytes); break;
+    case 2: shuffleBytes<2>(in, n, shuffled.data()); break;
+    case 4: shuffleBytes<4>(in, n, shuffled.data()); break;
+    case 8: shuffleBytes<8>(in, n, shuffled.data()); break;
+    default:
+      for (size_t i = 0; i < n; ++i)
+        for (size_t b = 0; b < elemSize; ++b) shuffled[b * n + i] = in[i * elemSize + b];
+  }
   struct Compressor {
     libdeflate_compressor* c = libdeflate_alloc_compressor(1);
     ~Compressor() { libdeflate_free_compressor(c); }
   };
   thread_local Compressor z;
-  if (!z.c) {
-    out.failed = true;
-    return;
-  }
-  out.bytes.resize(libdeflate_zlib_compress_bound(z.c, bytes));
-  const size_t len = libdeflate_zlib_compress(z.c, shuffled.data(), bytes, out.bytes.data(), out.bytes.size());
-  out.failed = len == 0;
-  out.bytes.resize(len);
+  if (!z.c) return false;
+  out.resize(libdeflate_zlib_compress_bound(z.c, bytes));
+  const size_t len = libdeflate_zlib_compress(z.c, shuffled.data(), bytes, out.data(), out.size());
+  out.resize(len);
+  return len != 0;
 }
+
+/// One chunk on its way to the file: compressed by whichever thread claims it first (a worker
+/// task, or the writer thread while it would otherwise wait), written by the writer thread in
+/// chunk order (so that the file's layout, hence its bytes, is the same whatever the thread
+/// timing). Shared between the queue and its task, which may run after the chunk is written.
+struct CompressedChunk {
+  hid_t dataset;
+  const std::string* name = nullptr;  // for a shard's index
+  hsize_t index = 0;                  // the chunk's index along rows
+  hsize_t offset[3] = {0, 0, 0};
+  std::vector<unsigned char> rows;  // the chunk's bytes as they came, released once compressed
+  size_t elemSize = 1;
+  std::vector<unsigned char> bytes;
+  bool failed = false;
+
+  enum State : int { kQueued, kClaimed, kDone };
+  std::atomic<int> state{kQueued};
+
+  /// Compresses the chunk unless another thread has claimed it; true if this call did.
+  bool compressUnlessClaimed() {
+    int expected = kQueued;
+    if (!state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) return false;
+    failed = !shuffleDeflate(rows.data(), rows.size(), elemSize, bytes);
+    std::vector<unsigned char>().swap(rows);
+    state.store(kDone, std::memory_order_release);
+    return true;
+  }
+  bool done() const { return state.load(std::memory_order_acquire) == kDone; }
+};
 
 /// Chunks of about 1 MiB along rows, whole along the other dimensions.
 hsize_t chunkRowsFor(hsize_t rows, size_t rowBytes) {
@@ -233,7 +262,7 @@ struct StoreWriter::Impl {
   // Compression runs in worker tasks; at most kInFlight chunks wait, which bounds memory.
   static constexpr size_t kInFlight = 8;
   tbb::task_group tasks;
-  std::deque<std::unique_ptr<CompressedChunk>> queue;
+  std::deque<std::shared_ptr<CompressedChunk>> queue;
 
   hid_t object(const std::string& name) {
     if (name.empty() || name == "/") return file;
@@ -243,31 +272,36 @@ struct StoreWriter::Impl {
   }
 
   void submit(Dataset& d, hsize_t chunkIndex) {
-    auto c = std::make_unique<CompressedChunk>();
+    auto c = std::make_shared<CompressedChunk>();
     c->dataset = d.id;
     c->name = d.name;
     c->index = chunkIndex;
     c->offset[0] = chunkIndex * d.chunkRows;
-    CompressedChunk* raw = c.get();
-    auto data = std::make_shared<std::vector<unsigned char>>(std::move(d.pending));
+    c->rows = std::move(d.pending);
+    c->elemSize = typeSize(d.type);
     d.pending.clear();
-    const size_t elem = typeSize(d.type);
-    queue.push_back(std::move(c));
-    tasks.run([raw, data, elem] {
-      shuffleDeflate(data->data(), data->size(), elem, *raw);
-      raw->ready.store(true, std::memory_order_release);
-    });
+    queue.push_back(c);
+    tasks.run([c] { c->compressUnlessClaimed(); });
     drain(kInFlight);
   }
 
-  /// Writes finished chunks from the front of the queue until at most `keep` remain.
+  /// Writes finished chunks from the front of the queue until at most `keep` remain. Rather
+  /// than wait for the front, the writer thread compresses the oldest chunk no thread has
+  /// claimed (with one thread, that is where every chunk compresses); it waits only while the
+  /// front is being compressed by another thread and every other chunk is claimed too. Waiting
+  /// on the whole task group instead left a core idle while the last chunks of each batch
+  /// compressed and while the batch was written.
   void drain(size_t keep) {
     while (!queue.empty()) {
       CompressedChunk& c = *queue.front();
-      if (!c.ready.load(std::memory_order_acquire)) {
+      if (!c.done()) {
         if (queue.size() <= keep) return;
-        // Waiting takes part in the work: with one thread, that is where chunks compress.
-        tasks.wait();
+        bool helped = false;
+        for (const auto& q : queue)
+          if ((helped = q->compressUnlessClaimed())) break;
+        if (!helped)
+          while (!c.done()) std::this_thread::yield();
+        continue;
       }
       if (c.failed) throw IoError(path, "compression failed");
       if (shard) {
