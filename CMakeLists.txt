@@ -33,6 +33,7 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB CONFIG REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)  # the io tests decode the store's chunks with a second inflater
 find_package(METIS REQUIRED)
 # Abseil's flat hash tables (the normals' orientation cells).
 find_package(absl CONFIG REQUIRED)
@@ -384,7 +385,7 @@ target_link_libraries(mscale_test_figures PRIVATE PkgConfig::mscale_cairo PkgCon
 # tests/check_module_includes.cmake checks the includes against the same declarations.
 mscale_test(core       LIBS mscale_core SOURCES test_bit_round.cpp test_config.cpp test_core.cpp test_radix_sort.cpp test_run_context.cpp)
 # The io tests open stores with HDF5 directly, and build k-d trees over what they read.
-mscale_test(io         LIBS mscale_io mscale_spatial HDF5::HDF5
+mscale_test(io         LIBS mscale_io mscale_spatial HDF5::HDF5 ZLIB::ZLIB
                        SOURCES test_bad_input.cpp test_bad_stores.cpp test_formats.cpp test_hdf5.cpp
                                test_messages.cpp test_ply.cpp test_real_data.cpp)
 mscale_test(spatial    LIBS mscale_spatial SOURCES test_kd_tree.cpp)

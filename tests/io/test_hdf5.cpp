@@ -346,3 +346,109 @@ TEST(Hdf5Store, ASharedOutputHasTheDatasetsOfOneProcessBitForBit) {
   }
   EXPECT_FALSE(test::fileExists(dir + "/broken.h5"));
 }
+
+#include <zlib.h>
+
+#include <random>
+
+namespace {
+/// HDF5's shuffle of a chunk's rows: byte b of element i to plane b.
+std::vector<unsigned char> shuffled(const void* data, size_t bytes, size_t elem) {
+  const auto* in = static_cast<const unsigned char*>(data);
+  const size_t n = bytes / elem;
+  std::vector<unsigned char> out(bytes);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t b = 0; b < elem; ++b) out[b * n + i] = in[i * elem + b];
+  return out;
+}
+
+/// Every chunk of `name` as stored, decoded by zlib (not HDF5: a second inflater, which also
+/// checks the Adler-32), must be the shuffle of the rows it holds, the edge chunk's padding zero.
+/// Returns the stored bytes of all chunks.
+size_t checkChunksWithZlib(const std::string& file, const char* name, const void* rows, size_t rowCount, size_t elem) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+  hid_t plist = H5Dget_create_plist(d);
+  hsize_t chunkRows = 0;
+  H5Pget_chunk(plist, 1, &chunkRows);
+  H5Pclose(plist);
+  hid_t space = H5Dget_space(d);
+  hsize_t chunks = 0;
+  H5Dget_num_chunks(d, space, &chunks);
+  size_t stored = 0;
+  for (hsize_t c = 0; c < chunks; ++c) {
+    hsize_t offset = 0, size = 0;
+    unsigned mask = 0;
+    haddr_t addr = 0;
+    H5Dget_chunk_info(d, space, c, &offset, &mask, &addr, &size);
+    std::vector<unsigned char> raw(size);
+    uint32_t filters = 0;
+    H5Dread_chunk(d, H5P_DEFAULT, &offset, &filters, raw.data());
+    EXPECT_EQ(filters, 0u) << "chunk " << c << ": every filter applied";
+    std::vector<unsigned char> rowsOfChunk(size_t(chunkRows) * elem, 0);
+    const size_t have = std::min<size_t>(size_t(chunkRows), rowCount - size_t(offset));
+    std::memcpy(rowsOfChunk.data(), static_cast<const unsigned char*>(rows) + size_t(offset) * elem, have * elem);
+    const std::vector<unsigned char> expect = shuffled(rowsOfChunk.data(), rowsOfChunk.size(), elem);
+    std::vector<unsigned char> got(expect.size() + 16);
+    uLongf gotBytes = got.size();
+    EXPECT_EQ(uncompress(got.data(), &gotBytes, raw.data(), uLong(raw.size())), Z_OK) << name << " chunk " << c;
+    got.resize(gotBytes);
+    EXPECT_TRUE(got == expect) << name << " chunk " << c;
+    stored += size_t(size);
+  }
+  H5Sclose(space);
+  H5Dclose(d);
+  H5Fclose(f);
+  return stored;
+}
+}  // namespace
+
+// hdf5_store.cpp: the leading byte planes that do not deflate (the noise of low-order bytes)
+// go into the zlib stream as stored blocks, the rest is deflated. What HDF5 reads back and what
+// zlib decodes must both be the rows; the sizes say which planes were deflated.
+TEST(Hdf5Store, NoisyLowBytePlanesAreStoredAndTheStreamStillDecodesToTheRows) {
+  const auto dir = test::tempDir("h5");
+  const uint64_t n = 300001;  // 131,072 rows a chunk of float64: two chunks and a padded edge
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(1.0, 2.0);
+  std::vector<double> mantissas(n);   // random 52-bit mantissas, one exponent: 6 noise planes
+  std::vector<uint32_t> noise(n);     // every plane noise: stored blocks only
+  std::vector<float> smooth(n);       // no noise at all: libdeflate's own stream
+  std::vector<uint8_t> status(n);     // one plane, deflated whole
+  for (uint64_t i = 0; i < n; ++i) {
+    mantissas[i] = unit(rng);
+    noise[i] = uint32_t(rng());
+    smooth[i] = float(i % 977) * 0.25f;
+    status[i] = uint8_t(i % 3);
+  }
+  const std::string file = dir + "/p.h5";
+  {
+    io::StoreWriter w(file, {"mscale test", "", "in.ply", n});
+    w.createDataset("/a/mantissas", io::H5Type::Float64, {n}, "");
+    w.createDataset("/a/noise", io::H5Type::UInt32, {n}, "");
+    w.createDataset("/a/smooth", io::H5Type::Float32, {n}, "");
+    w.createDataset("/a/status", io::H5Type::UInt8, {n}, "");
+    w.writeRows("/a/mantissas", 0, n, mantissas.data());
+    w.writeRows("/a/noise", 0, n, noise.data());
+    w.writeRows("/a/smooth", 0, n, smooth.data());
+    w.writeRows("/a/status", 0, n, status.data());
+    w.commit();
+  }
+  io::StoreReader r(file);
+  EXPECT_EQ(r.readDouble("/a/mantissas"), mantissas);
+  const std::vector<float> back = r.readFloat("/a/smooth");
+  EXPECT_EQ(back, smooth);
+  EXPECT_EQ(r.readUInt8("/a/status"), status);
+
+  const double raw64 = 8.0 * double(n), raw32 = 4.0 * double(n);
+  const size_t mant = checkChunksWithZlib(file, "/a/mantissas", mantissas.data(), n, 8);
+  // Six of eight planes stored (75% of the rows' bytes), the seventh (4 random bits) about
+  // half, the sign and exponent nearly nothing; the edge chunk's zeros deflate in every plane.
+  EXPECT_GT(double(mant), 0.75 * raw64);
+  EXPECT_LT(double(mant), 0.85 * raw64);
+  const size_t all = checkChunksWithZlib(file, "/a/noise", noise.data(), n, 4);
+  EXPECT_GT(double(all), 0.999 * raw32);  // nothing to gain, and nothing lost either
+  EXPECT_LT(double(all), 1.001 * raw32 + 1024);
+  EXPECT_LT(double(checkChunksWithZlib(file, "/a/smooth", smooth.data(), n, 4)), 0.1 * raw32);
+  EXPECT_LT(double(checkChunksWithZlib(file, "/a/status", status.data(), n, 1)), 0.05 * double(n));
+}

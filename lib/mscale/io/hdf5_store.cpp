@@ -158,10 +158,40 @@ void shuffleBytes(const unsigned char* in, size_t n, unsigned char* out) {
     for (size_t b = 0; b < E; ++b) out[b * n + i] = in[i * E + b];
 }
 
+/// The bytes of each of a byte plane's three probes, which decide whether the plane is worth
+/// deflating, and the share of them a deflated probe must stay under.
+constexpr size_t kPlaneProbe = 5461;
+constexpr double kWorthDeflating = 0.99;
+
+/// Appends `n` bytes as stored (uncompressed) deflate blocks of at most 65,535 bytes (RFC 1951
+/// §3.2.4): a byte-aligned 3-bit header padded to a byte, LEN, its complement NLEN, the bytes.
+void appendStoredBlocks(const unsigned char* in, size_t n, bool last, std::vector<unsigned char>& out) {
+  do {
+    const size_t len = std::min<size_t>(n, 65535);
+    n -= len;
+    const unsigned char header[5] = {uint8_t(last && n == 0 ? 1 : 0), uint8_t(len), uint8_t(len >> 8),
+                                     uint8_t(~len), uint8_t(~len >> 8)};
+    out.insert(out.end(), header, header + 5);
+    out.insert(out.end(), in, in + len);
+    in += len;
+  } while (n > 0);
+}
+
 /// The HDF5 filter pipeline of every chunked dataset, done by hand: byte shuffle, then
 /// deflate level 1 as a zlib stream, which is what H5Pset_shuffle + H5Pset_deflate(1) store and
 /// what every HDF5 reader decodes. libdeflate writes the stream about twice as fast as zlib's
-/// compress2 (the store's write phase is compression-bound); one compressor per thread.
+/// compress2; one compressor per thread.
+///
+/// After the shuffle, the low-order byte planes of floating-point data are noise: deflate
+/// spends most of the store's write on them (about 130 MB/s) and gains nothing (an analyze
+/// store's eta, displacement, tau and variation, a position's six low bytes). So the leading
+/// planes whose probes (three of 5 kB) do not deflate below 99% go into the stream as stored blocks, and
+/// libdeflate compresses the rest as the stream's last part (its final block ends the stream;
+/// the Adler-32 is of all the bytes). The stream is a valid zlib stream of the same bytes:
+/// readers see the same values. A chunk whose first plane deflates keeps libdeflate's whole
+/// stream, byte for byte as before. The 1M-point analyze demo: its write phase 4.6 -> 2.2 s on
+/// 2 threads, its store 0.14% larger (gls/tau 1.3%: a plane whose probes look like noise
+/// deflates by 4% as a whole); docs/performance.md.
 /// Returns false if the compressor could not be made or the stream did not fit.
 bool shuffleDeflate(const unsigned char* in, size_t bytes, size_t elemSize, std::vector<unsigned char>& out) {
   thread_local std::vector<unsigned char> shuffled;
@@ -182,10 +212,42 @@ bool shuffleDeflate(const unsigned char* in, size_t bytes, size_t elemSize, std:
   };
   thread_local Compressor z;
   if (!z.c) return false;
-  out.resize(libdeflate_zlib_compress_bound(z.c, bytes));
-  const size_t len = libdeflate_zlib_compress(z.c, shuffled.data(), bytes, out.data(), out.size());
-  out.resize(len);
-  return len != 0;
+  // A plane is noise when none of three probes (its start, middle and end: an edge chunk's
+  // padding of zeros is at the end) deflates below 99%.
+  auto isNoise = [&](const unsigned char* plane) {
+    thread_local std::vector<unsigned char> room(kPlaneProbe);
+    const size_t probe = std::min(n, kPlaneProbe);
+    for (const size_t at : {size_t(0), (n - probe) / 2, n - probe})
+      // libdeflate returns 0 when the output does not fit in the room it is given.
+      if (libdeflate_deflate_compress(z.c, plane + at, probe, room.data(), size_t(kWorthDeflating * double(probe))) != 0)
+        return false;
+    return true;
+  };
+  size_t noisePlanes = 0;
+  if (elemSize > 1)
+    while (noisePlanes < elemSize && isNoise(shuffled.data() + noisePlanes * n)) ++noisePlanes;
+  if (noisePlanes == 0) {
+    out.resize(libdeflate_zlib_compress_bound(z.c, bytes));
+    const size_t len = libdeflate_zlib_compress(z.c, shuffled.data(), bytes, out.data(), out.size());
+    out.resize(len);
+    return len != 0;
+  }
+  const size_t stored = noisePlanes * n, rest = bytes - stored;
+  out.clear();
+  out.reserve(2 + stored + 5 * (stored / 65535 + 1) + libdeflate_deflate_compress_bound(z.c, rest) + 4);
+  out.push_back(0x78), out.push_back(0x01);  // zlib header: deflate, 32 kB window, fastest level
+  appendStoredBlocks(shuffled.data(), stored, rest == 0, out);
+  if (rest > 0) {
+    const size_t at = out.size();
+    out.resize(at + libdeflate_deflate_compress_bound(z.c, rest));
+    const size_t len = libdeflate_deflate_compress(z.c, shuffled.data() + stored, rest, out.data() + at, out.size() - at);
+    if (len == 0) return false;
+    out.resize(at + len);
+  }
+  const uint32_t adler = libdeflate_adler32(1, shuffled.data(), bytes);
+  const unsigned char trailer[4] = {uint8_t(adler >> 24), uint8_t(adler >> 16), uint8_t(adler >> 8), uint8_t(adler)};
+  out.insert(out.end(), trailer, trailer + 4);
+  return true;
 }
 
 /// One chunk on its way to the file: compressed by whichever thread claims it first (a worker
