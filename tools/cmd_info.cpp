@@ -71,7 +71,8 @@ int cmdInfo(int argc, char** argv) {
     j.key("has_normals").value(h.hasNormals).key("nan_dropped").value((unsigned long long)reader->nanDropped());
     if (h.hasNormals)
       j.key("normals_made_unit").value((unsigned long long)reader->normalsMadeUnit())
-          .key("normals_not_finite").value((unsigned long long)reader->normalsDropped());
+          .key("normals_not_finite").value((unsigned long long)reader->normalsDropped())
+          .key("normals_none").value((unsigned long long)reader->normalsNone());
     spacing > 0 ? j.key("spacing").value(spacing) : j.key("spacing").null();
     j.key("viewpoint");
     if (h.viewpoint) {
@@ -93,9 +94,17 @@ int cmdInfo(int argc, char** argv) {
     std::printf("bounds      [%.10g, %.10g, %.10g] .. [%.10g, %.10g, %.10g]\n", bounds.min[0], bounds.min[1],
                 bounds.min[2], bounds.max[0], bounds.max[1], bounds.max[2]);
   std::printf("normals     %s", h.hasNormals ? "yes" : "no");
-  if (reader->normalsMadeUnit() || reader->normalsDropped())
-    std::printf(" (%llu not of unit length, made unit; %llu not finite, read as none)",
-                (unsigned long long)reader->normalsMadeUnit(), (unsigned long long)reader->normalsDropped());
+  const uint64_t zero = reader->normalsNone() - reader->normalsDropped();
+  if (h.hasNormals && points > 0 && reader->normalsNone() == points)
+    std::printf(" (all (0,0,0): none; analyze refuses them, normals needs --recompute)");
+  else if (reader->normalsMadeUnit() || reader->normalsDropped() || zero) {
+    std::string notes;
+    for (const auto& [count, what] : {std::pair{reader->normalsMadeUnit(), "not of unit length, made unit"},
+                                      std::pair{reader->normalsDropped(), "not finite, read as none"},
+                                      std::pair{zero, "(0,0,0), none"}})
+      if (count) notes += (notes.empty() ? "" : "; ") + std::to_string(count) + " " + what;
+    std::printf(" (%s)", notes.c_str());
+  }
   std::printf("\nattributes ");
   for (const auto& a : h.attributes) std::printf(" %s(%s)", a.first.c_str(), plyTypeName(a.second));
   std::printf("%s\nnan dropped %llu\n", h.attributes.empty() ? " none" : "", (unsigned long long)reader->nanDropped());

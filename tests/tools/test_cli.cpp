@@ -288,3 +288,30 @@ TEST(Cli, InfoCountsTheVerticesNoFaceUses) {
   const auto j = test::runMscale("info --json '" + dir + "/m.off'");
   EXPECT_NE(j.out.find("\"unreferenced_vertices\": 2"), std::string::npos) << j.out;
 }
+
+// Normals that are all (0,0,0) (an exporter's "no normals") would leave every fit undefined
+// in an output that looks complete: analyze and a keeping normals refuse them, info says so.
+TEST(Cli, NormalsThatAreAllZeroAreRefusedAndCounted) {
+  const auto dir = test::tempDir("cli_all_zero_normals");
+  std::string all, half;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j) {
+      const std::string p = std::to_string(0.1 * i) + " " + std::to_string(0.1 * j) + " " + std::to_string(0.01 * (i % 3));
+      all += p + " 0 0 0\n";
+      half += p + ((i + j) % 2 ? " 0 0 0\n" : " 0 0 1\n");
+    }
+  test::writeText(dir + "/all.xyz", all);
+  test::writeText(dir + "/half.xyz", half);
+  const auto a = test::runMscale("analyze '" + dir + "/all.xyz' -o '" + dir + "/all.h5'");
+  EXPECT_EQ(a.exitCode, 2) << a.err;
+  EXPECT_NE(a.err.find("all 144 of its normals are (0, 0, 0)"), std::string::npos) << a.err;
+  EXPECT_FALSE(test::fileExists(dir + "/all.h5"));
+  const auto n = test::runMscale("normals '" + dir + "/all.xyz' -o '" + dir + "/n.h5'");
+  EXPECT_EQ(n.exitCode, 2) << n.err;
+  EXPECT_NE(n.err.find("add --recompute"), std::string::npos) << n.err;
+  EXPECT_EQ(test::runMscale("normals '" + dir + "/all.xyz' -o '" + dir + "/n.h5' --recompute").exitCode, 0);
+  // Some zero normals are the points' "none", as before.
+  EXPECT_EQ(test::runMscale("analyze '" + dir + "/half.xyz' -o '" + dir + "/half.h5'").exitCode, 0);
+  EXPECT_NE(test::runMscale("info '" + dir + "/half.xyz'").out.find("normals     yes (72 (0,0,0), none)"), std::string::npos);
+  EXPECT_NE(test::runMscale("info --json '" + dir + "/all.xyz'").out.find("\"normals_none\": 144"), std::string::npos);
+}

@@ -384,7 +384,7 @@ void putSummary(WireWriter& w, const ScanSummary& s) {
   for (const auto& a : h.attributes) w.put(a.first).put(a.second);
   w.put(h.hasNormals).put(h.viewpoint.has_value()).put(h.viewpoint.value_or(std::array<double, 3>{}));
   w.put(h.width).put(h.height).put(h.comments);
-  w.put(s.points).put(s.nanDropped).put(s.faces).put(s.bounds).put(s.spacing).put(s.spacingFromBounds);
+  w.put(s.points).put(s.nanDropped).put(s.normalsNone).put(s.faces).put(s.bounds).put(s.spacing).put(s.spacingFromBounds);
 }
 
 void getSummary(WireReader& r, ScanSummary& s) {
@@ -399,7 +399,7 @@ void getSummary(WireReader& r, ScanSummary& s) {
   r.get(h.hasNormals), r.get(hasViewpoint), r.get(viewpoint);
   if (hasViewpoint) h.viewpoint = viewpoint;
   r.get(h.width), r.get(h.height), r.get(h.comments);
-  r.get(s.points), r.get(s.nanDropped), r.get(s.faces), r.get(s.bounds), r.get(s.spacing), r.get(s.spacingFromBounds);
+  r.get(s.points), r.get(s.nanDropped), r.get(s.normalsNone), r.get(s.faces), r.get(s.bounds), r.get(s.spacing), r.get(s.spacingFromBounds);
 }
 
 }  // namespace
@@ -431,7 +431,7 @@ namespace {
 
 /// What one rank's slice of the input held.
 struct SliceCount {
-  uint64_t kept = 0, nanDropped = 0;
+  uint64_t kept = 0, nanDropped = 0, normalsNone = 0;
   Bounds3 bounds;
 };
 
@@ -511,6 +511,7 @@ bool Job::scanSlices(const Ranks& ranks) {
     }
     progress.finish();
     mine.nanDropped = reader->nanDropped();
+    mine.normalsNone = reader->normalsNone();
     // The last slice ends with the body: the format's checks of what follows it run here.
     if (me == P - 1) (void)reader->readFaces();
   });
@@ -528,6 +529,7 @@ bool Job::scanSlices(const Ranks& ranks) {
       if (q < me) offset += c.kept;
       summary_.points += c.kept;
       summary_.nanDropped += c.nanDropped;
+      summary_.normalsNone += c.normalsNone;
       summary_.bounds.extend(c.bounds);
     }
   }
@@ -633,6 +635,7 @@ void Job::scanInArena() {
   impl_->faces = reader->readFaces();
   summary_.faces = impl_->faces.size();
   summary_.nanDropped = reader->nanDropped();
+  summary_.normalsNone = reader->normalsNone();
   if (summary_.points == 0) throw InputError(impl_->input, noPoints(summary_));
   setSpacing(sampler.spacing(), summary_);
   stats_.scanSeconds = secondsSince(t0);

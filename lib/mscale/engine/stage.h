@@ -29,6 +29,7 @@ struct ScanSummary {
   io::ScanHeader header;
   uint64_t points = 0;
   uint64_t nanDropped = 0;
+  uint64_t normalsNone = 0;  // input normals that are (0, 0, 0) as read: none (io::ScanReader::normalsNone)
   uint64_t faces = 0;  // triangles after the points (meshes); validated, kept by the Job
   Bounds3 bounds;
   double spacing = 0;  // spatial::SpacingSampler estimate

@@ -13,6 +13,10 @@
 namespace mscale::fit {
 
 void NormalStage::configure(const engine::ScanSummary& s) {
+  if (!p_.recompute && s.header.hasNormals && s.points > 0 && s.normalsNone == s.points)
+    throw InputError(s.input, "all " + std::to_string(s.points) +
+                                  " of its normals are (0, 0, 0), which is none, and they are kept without "
+                                  "--recompute: add --recompute to estimate them");
   if (p_.radius > 0) support_ = p_.radius;
   else support_ = p_.maxRadius > 0 ? p_.maxRadius : p_.maxRadiusSpacings * s.spacing;
   if (!p_.viewpoint && s.header.viewpoint) p_.viewpoint = s.header.viewpoint;

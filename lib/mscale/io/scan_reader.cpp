@@ -26,10 +26,15 @@ bool ScanReader::readSlice(uint64_t first, uint64_t end) {
 /// of unit length is kept as it is, bit for bit.
 void ScanReader::normaliseNormal(float* n) {
   const double len2 = double(n[0]) * n[0] + double(n[1]) * n[1] + double(n[2]) * n[2];
-  if (len2 == 0 || std::fabs(std::sqrt(len2) - 1) <= 1e-3) return;
+  if (len2 == 0) {
+    ++normalsNone_;
+    return;
+  }
+  if (std::fabs(std::sqrt(len2) - 1) <= 1e-3) return;
   if (!std::isfinite(len2)) {
     n[0] = n[1] = n[2] = 0;
     ++normalsDropped_;
+    ++normalsNone_;
     return;
   }
   const double f = 1 / std::sqrt(len2);

@@ -40,6 +40,9 @@ class ScanReader {
   /// were not finite and became zero (none).
   uint64_t normalsMadeUnit() const { return normalsMadeUnit_; }
   uint64_t normalsDropped() const { return normalsDropped_; }
+  /// Input normals read so far that are (0, 0, 0) as the fits take them (none): given so, or
+  /// not finite.
+  uint64_t normalsNone() const { return normalsNone_; }
   uint64_t pointsRead() const { return nextId_; }
 
   /// Clears `chunk`, sets its attribute columns and fills it with up to maxPoints points.
@@ -71,7 +74,7 @@ class ScanReader {
  private:
   /// Makes an input normal unit, or zero when it is not finite (counted below).
   void normaliseNormal(float* n);
-  uint64_t normalsMadeUnit_ = 0, normalsDropped_ = 0;
+  uint64_t normalsMadeUnit_ = 0, normalsDropped_ = 0, normalsNone_ = 0;
   uint64_t nanDropped_ = 0;
   uint64_t nextId_ = 0;
 };

@@ -15,6 +15,13 @@
 namespace mscale::multiscale {
 
 void AnalyzeStage::configure(const engine::ScanSummary& s) {
+  // Normals that are all (0, 0, 0) (an exporter's placeholder) would leave every fit undefined
+  // and a store that looks complete.
+  if (s.header.hasNormals && s.points > 0 && s.normalsNone == s.points)
+    throw InputError(s.input, "all " + std::to_string(s.points) +
+                                  " of its normals are (0, 0, 0), which is none: analyze needs normals. Estimate "
+                                  "them first (`mscale normals IN --recompute -o N.ply`, then analyze N.ply), or "
+                                  "remove the nx, ny, nz properties so that analyze estimates them");
   const double tmin = p_.scaleMin.resolve(s.spacing), tmax = p_.scaleMax.resolve(s.spacing);
   if (!(tmin > 0) || !(tmax > tmin)) {
     // Here the two bounds are of two kinds (a length and a multiple of the spacing), else
