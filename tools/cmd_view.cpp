@@ -46,8 +46,10 @@ CommandLine viewCommandLine() {
             "header comments) to -o, or to FILE.edited.ply beside the input (FILE.edited-2.ply, ... when it\n"
             "exists); no request names a path.\n"
             "The first line on stdout is `URL: http://HOST:PORT/?token=TOKEN`: the token (128 random bits,\n"
-            "new each run) is needed by every call, and the server answers only to Host HOST:PORT or\n"
-            "localhost:PORT. Ctrl-C stops it.");
+            "new each run) is needed by every call, and the server answers only to a Host header of\n"
+            "HOST:PORT, localhost:PORT or an IP address with :PORT (a page whose own name was made to\n"
+            "point here is refused). A port in use or a host that is not this machine's exits 2.\n"
+            "Ctrl-C stops it.");
   o.positional("FILE", "an `mscale analyze` output")
       .value("port", "P", "TCP port (0: a free one)", "0")
       .value("host", "H", "address to bind (another than loopback exposes the page to the network)", "127.0.0.1")

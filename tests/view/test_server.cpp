@@ -115,6 +115,39 @@ TEST(ViewServer, AHostHeaderOtherThanTheBoundAddressIsRefused) {
   EXPECT_EQ(status(c.Get("/viewer.js", {{"Host", "evil.example:" + port}})), 403);
   EXPECT_EQ(status(c.Get(s.q("/api/meta"), {{"Host", "localhost:" + port}})), 200);
   EXPECT_EQ(status(c.Get(s.q("/api/meta"), {{"Host", "127.0.0.1:" + port}})), 200);
+  // An address names no one (rebinding needs a name): what a browser elsewhere sends to 0.0.0.0.
+  EXPECT_EQ(status(c.Get(s.q("/api/meta"), {{"Host", "192.0.2.7:" + port}})), 200);
+  EXPECT_EQ(status(c.Get(s.q("/api/meta"), {{"Host", "[::1]:" + port}})), 200);
+  EXPECT_EQ(status(c.Get(s.q("/api/meta"), {{"Host", "::1:" + port}})), 403);
+  EXPECT_EQ(status(c.Get(s.q("/api/meta"), {{"Host", "192.0.2.7.evil.example:" + port}})), 403);
+}
+
+// A port in use, and a host that is empty, names nothing or is not this machine's: exit 2 (a
+// UsageError), where httplib's SO_REUSEPORT let a second server share the port.
+TEST(ViewServer, APortInUseAndABadHostAreRefused) {
+  Running s;
+  view::ServerOptions same;
+  same.port = s.server.port();
+  try {
+    view::Server second(context(), analysis(), same);
+    ADD_FAILURE() << "a second server bound port " << same.port;
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("is in use"), std::string::npos) << e.what();
+  }
+  for (const char* host : {"", "nonsense.invalid", "999.1.1.1", "192.0.2.1"}) {
+    view::ServerOptions o;
+    o.host = host;
+    EXPECT_THROW(view::Server(context(), analysis(), o), UsageError) << "host '" << host << "'";
+  }
+}
+
+TEST(ViewServer, AnIpv6HostIsInBracketsInTheUrl) {
+  view::ServerOptions o;
+  o.host = "::1";
+  Running s(o);
+  EXPECT_EQ(s.server.url(), "http://[::1]:" + std::to_string(s.server.port()) + "/?token=" + s.server.token());
+  httplib::Client c("::1", s.server.port());
+  EXPECT_EQ(status(c.Get(s.q("/api/meta"))), 200);
 }
 
 TEST(ViewServer, BindsLoopbackByDefault) {

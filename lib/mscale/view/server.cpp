@@ -1,11 +1,16 @@
 #include "mscale/view/server.h"
 
+#include <arpa/inet.h>
 #include <httplib.h>
+#include <netdb.h>
 #include <nlohmann/json.hpp>
+#include <sys/socket.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <mutex>
 #include <thread>
@@ -54,6 +59,32 @@ size_t sizeParam(const httplib::Request& req, const char* name) {
   return size_t(x);
 }
 
+/// The host as a URL and a Host header spell it: an IPv6 address in brackets.
+std::string hostInUrl(const std::string& host) {
+  return host.find(':') != std::string::npos ? "[" + host + "]" : host;
+}
+
+/// An IPv4 address, or an IPv6 one in brackets, as a Host header carries them.
+bool isAddressLiteral(const std::string& h) {
+  unsigned char buf[sizeof(in6_addr)];
+  if (h.size() > 2 && h.front() == '[' && h.back() == ']')
+    return inet_pton(AF_INET6, h.substr(1, h.size() - 2).c_str(), buf) == 1;
+  return inet_pton(AF_INET, h.c_str(), buf) == 1;
+}
+
+/// Refuses (UsageError, exit 2) a host that is empty or that names no address.
+void checkHost(const std::string& host) {
+  if (host.empty()) throw UsageError("--host must not be empty (127.0.0.1, ::1 or 0.0.0.0, or a name of this machine)");
+  addrinfo hints{};
+  hints.ai_socktype = SOCK_STREAM;
+  addrinfo* found = nullptr;
+  const int r = getaddrinfo(host.c_str(), nullptr, &hints, &found);
+  if (found) freeaddrinfo(found);
+  if (r != 0)
+    throw UsageError("--host '" + host + "' is not an address and does not resolve (" + gai_strerror(r) +
+                     "): give an address of this machine, e.g. 127.0.0.1, ::1 or 0.0.0.0");
+}
+
 }  // namespace
 
 struct Server::Impl {
@@ -85,10 +116,15 @@ struct Server::Impl {
     }
   }
 
+  /// A DNS rebinding attack reaches this server under the attacker's own name, so a Host of
+  /// any name but localhost and the bound host is refused. An address literal names no one:
+  /// it is what a browser on another machine sends to a server bound to 0.0.0.0.
   bool hostAllowed(const httplib::Request& req) const {
     const std::string h = req.get_header_value("Host");
     const std::string p = ":" + std::to_string(port);
-    return h == o.host + p || h == "localhost" + p;
+    if (h.size() <= p.size() || h.compare(h.size() - p.size(), p.size(), p) != 0) return false;
+    const std::string name = h.substr(0, h.size() - p.size());
+    return name == hostInUrl(o.host) || name == "localhost" || isAddressLiteral(name);
   }
 
   bool tokenGiven(const httplib::Request& req) const {
@@ -177,13 +213,27 @@ Server::Server(const RunContext& context, const std::string& path, ServerOptions
   impl_ = std::make_unique<Impl>(context, path, std::move(options));
   impl_->routes();
   auto& o = impl_->o;
-  if (o.port == 0) {
-    impl_->port = impl_->http.bind_to_any_port(o.host);
-    if (impl_->port < 0) throw IoError(o.host, "cannot bind a port");
-  } else {
-    if (!impl_->http.bind_to_port(o.host, o.port)) throw IoError(o.host + ":" + std::to_string(o.port), "cannot bind (in use?)");
-    impl_->port = o.port;
+  checkHost(o.host);
+  // httplib's default options add SO_REUSEPORT, with which a second server binds a port in use
+  // and the kernel splits the connections between the two.
+  impl_->http.set_socket_options([](socket_t sock) {
+    const int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
+  errno = 0;
+  const bool bound = o.port == 0 ? (impl_->port = impl_->http.bind_to_any_port(o.host)) >= 0
+                                 : impl_->http.bind_to_port(o.host, o.port);
+  if (!bound) {
+    const int err = errno;
+    const std::string where = hostInUrl(o.host) + ":" + std::to_string(o.port);
+    if (err == EADDRINUSE)
+      throw UsageError("--port " + std::to_string(o.port) + ": " + where +
+                       " is in use (another program or `mscale view` listens there); choose another, or 0 for a free one");
+    if (err == EADDRNOTAVAIL)
+      throw UsageError("--host '" + o.host + "' is not an address of this machine (give 127.0.0.1, ::1, 0.0.0.0 or one of its own)");
+    throw IoError(where, std::string("cannot listen there") + (err ? std::string(": ") + std::strerror(err) : std::string()));
   }
+  if (o.port != 0) impl_->port = o.port;
 }
 
 Server::~Server() {
@@ -193,7 +243,7 @@ Server::~Server() {
 int Server::port() const { return impl_->port; }
 const std::string& Server::token() const { return impl_->o.token; }
 std::string Server::url() const {
-  return "http://" + impl_->o.host + ":" + std::to_string(impl_->port) + "/?token=" + impl_->o.token;
+  return "http://" + hostInUrl(impl_->o.host) + ":" + std::to_string(impl_->port) + "/?token=" + impl_->o.token;
 }
 Session& Server::session() { return impl_->session; }
 

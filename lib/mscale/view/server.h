@@ -20,7 +20,8 @@ struct ServerOptions {
 };
 
 /// The HTTP API (every /api/ call needs ?token= or the X-Mscale-Token header, else 403; a Host
-/// header other than HOST:PORT or localhost:PORT gets 403 on every path; unknown paths 404):
+/// header other than HOST:PORT, localhost:PORT or an IP address with :PORT gets 403 on every
+/// path; unknown paths 404):
 ///   GET  /?token=T, /index.html, /viewer.js, /style.css   the page (web/, embedded)
 ///   GET  /api/meta                       JSON (Session::metaJson)
 ///   GET  /api/positions                  float32 LE, shown x 3, local frame
@@ -34,7 +35,8 @@ struct ServerOptions {
 /// Bad parameters get 400 with the message as text; the library's failures 500.
 class Server {
  public:
-  /// Opens the analysis (InputError naming it otherwise) and binds (IoError when it cannot).
+  /// Opens the analysis (InputError naming it otherwise) and binds: UsageError for a host that
+  /// is empty, does not resolve or is not this machine's, and for a port in use; IoError else.
   /// The saves run in `context` (borrowed: it must outlive the server).
   Server(const RunContext& context, const std::string& analysisPath, ServerOptions options);
   ~Server();
@@ -43,7 +45,7 @@ class Server {
 
   int port() const;
   const std::string& token() const;
-  /// http://HOST:PORT/?token=TOKEN
+  /// http://HOST:PORT/?token=TOKEN (an IPv6 HOST in brackets)
   std::string url() const;
   Session& session();
 
