@@ -60,6 +60,7 @@ int cmdEdit(int argc, char** argv) {
   if (o.has("h5")) outputs.emplace_back("--h5", o.get("h5"));
   const auto cluster = clusterParams(o);  // a bad --config is refused before any work
   const auto claim = claimOutputs(outputs, {o.get("FILE"), o.get("bands"), regionFile(o.get("roi")), o.get("config")});
+  refuseTheScanOfTheStore(outputs, o.get("FILE"));
   const auto a = app::openAnalysis(o.get("FILE"));
   multiscale::EditRequest q;
   q.region = multiscale::Region::parse(o.has("roi") ? o.get("roi") : "");

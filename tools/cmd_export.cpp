@@ -38,6 +38,7 @@ int cmdExport(int argc, char** argv) {
   requireExtension("-o", o.get("output"), ".ply", "PLY");
   const std::string file = o.get("FILE");
   const auto claim = claimOutputs({{"-o", o.get("output")}}, {file, o.get("config")});
+  refuseTheScanOfTheStore({{"-o", o.get("output")}}, file);
   // A flag the user gave, else the --config file's [export] table, else the default.
   app::ExportRequest q = o.has("config")
                              ? app::ExportRequest::fromConfig(Config::load(o.get("config"), "export", app::ExportRequest::configKeys()))

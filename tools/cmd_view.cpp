@@ -81,6 +81,7 @@ int cmdView(int argc, char** argv) {
   // Writable, not the input, and locked against a second server on it, for the server's life:
   // each save replaces the file under a temporary name.
   const auto claim = claimOutputs(outputs, {o.get("FILE")});
+  refuseTheScanOfTheStore(outputs, o.get("FILE"));
   s.session.command = o.commandLine();
   const CliContext context(0, o.on("quiet"));
   view::Server server(context, o.get("FILE"), s);

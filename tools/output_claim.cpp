@@ -1,9 +1,12 @@
 #include "output_claim.h"
 
+#include <sys/stat.h>
+
 #include <filesystem>
 
 #include "mpi_ranks.h"
 #include "mscale/core/error.h"
+#include "mscale/io/hdf5_store.h"
 
 namespace mscale::cli {
 
@@ -42,6 +45,24 @@ OutputClaim claimOutputsForRun(const std::vector<std::pair<std::string, std::str
   OutputClaim claim;
   onRootAgreed([&] { claim = claimOutputs(outputs, inputs); });
   return claim;
+}
+
+void refuseTheScanOfTheStore(const std::vector<std::pair<std::string, std::string>>& outputs, const std::string& store) {
+  std::string scan;
+  try {
+    scan = io::StoreReader(store).stringAttribute("/", "input");
+  } catch (const std::exception&) {
+    return;  // the command's own reading of the store says what is wrong with it
+  }
+  struct stat in;
+  if (scan.empty() || ::stat(scan.c_str(), &in) != 0) return;
+  for (const auto& [option, path] : outputs) {
+    struct stat out;
+    if (::stat(path.c_str(), &out) == 0 && out.st_dev == in.st_dev && out.st_ino == in.st_ino)
+      throw UsageError(option + " " + path + " is " + (path == scan ? "" : scan + ", ") + "the scan " + store +
+                       " was made from (its input attribute): writing it would destroy the analysed data; give "
+                       "another output name");
+  }
 }
 
 std::string regionFile(const std::string& roi) {

@@ -27,6 +27,12 @@ OutputClaim claimOutputs(const std::vector<std::pair<std::string, std::string>>&
 /// every rank, and every rank stops when that fails.
 OutputClaim claimOutputsForRun(const std::vector<std::pair<std::string, std::string>>& outputs,
                                const std::vector<std::string>& inputs);
+/// Refuses (UsageError, exit 2) an output that is the scan the analysis store `store` was made
+/// from (its `input` attribute, as analyze was given it, e.g. `edit waves.h5 -o waves.ply`
+/// beside it): it is not among the command's inputs, yet writing it destroys the analysed data.
+/// A store that cannot be read, or whose input is not a file here, refuses nothing.
+void refuseTheScanOfTheStore(const std::vector<std::pair<std::string, std::string>>& outputs, const std::string& store);
+
 /// The file a region names (ids:FILE, ply:FILE), to list among the inputs; "" otherwise.
 std::string regionFile(const std::string& roi);
 
