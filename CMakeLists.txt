@@ -408,7 +408,7 @@ mscale_test(volume     LIBS mscale_volume mscale_io SOURCES test_curvature_cli.c
 # The salient tests check the colours of the views app writes.
 mscale_test(salient    LIBS mscale_salient mscale_app mscale_test_figures SOURCES test_salient.cpp test_salient_config.cpp)
 # The store layout against the stores the CLI writes and docs/hdf5-layout.md.
-mscale_test(app        LIBS mscale_app SOURCES test_store_layout.cpp)
+mscale_test(app        LIBS mscale_app SOURCES test_runs.cpp test_store_layout.cpp)
 # The server in-process and over HTTP (cpp-httplib's client), and the CLI's edit to compare with.
 mscale_test(view       LIBS mscale_view PkgConfig::mscale_httplib SOURCES test_server.cpp)
 # The page in headless Chromium (tests/browser; skipped, 77, without playwright-core or chromium).

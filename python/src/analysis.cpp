@@ -69,10 +69,12 @@ multiscale::AnalyzeParams analyzeParams(size_t scales, const py::handle& scaleMi
   return p;
 }
 
-std::shared_ptr<Analysis> analyze(const py::object& points, const py::object& normals, size_t scales,
+std::shared_ptr<Analysis> analyze(const py::object& points, const py::object& normals, long long scalesGiven,
                                   const py::object& scaleMin, const py::object& scaleMax, bool exact,
-                                  double projectionMinNeighbours, const py::object& viewpoint, unsigned threads,
+                                  double projectionMinNeighbours, const py::object& viewpoint, long long threadsGiven,
                                   const std::string& memory, const py::object& progress, double keepBits) {
+  const auto scales = nonNegative<size_t>(scalesGiven, "scales");
+  const auto threads = nonNegative<unsigned>(threadsGiven, "threads");
   auto params = analyzeParams(scales, scaleMin, scaleMax, exact, projectionMinNeighbours, keepBits);
   params.normals.viewpoint = viewpointOf(viewpoint);
   PointSet p = pointSet(points, normals, "points");
@@ -127,7 +129,8 @@ py::object band(const multiscale::LevelRange& b) {
   return b.empty() ? py::object(py::none()) : py::object(py::make_tuple(b.first, b.last));
 }
 
-py::dict pertinentScales(const Analysis& an, const py::object& roi, int kMax, uint64_t seed) {
+py::dict pertinentScales(const Analysis& an, const py::object& roi, int kMax, long long seedGiven) {
+  const auto seed = nonNegative<uint64_t>(seedGiven, "seed");
   if (kMax < 1 || kMax > 20) throw py::value_error("k_max must be in [1, 20]");
   const AnalysisArrays& a = an.a;
   const auto reg = region(roi, a.size());
@@ -188,8 +191,13 @@ struct PyEqualizer {
 
   py::array_t<double> apply(const std::vector<double>& gains, const py::object& roi, const py::object& falloff) const {
     if (gains.size() != ranges.size())
-      throw py::value_error(std::to_string(gains.size()) + " gains for " + std::to_string(ranges.size()) +
-                            " bands (give one gain per band)");
+      throw py::value_error(std::to_string(gains.size()) + (gains.size() == 1 ? " gain for " : " gains for ") +
+                            std::to_string(ranges.size()) + (ranges.size() == 1 ? " band" : " bands") +
+                            " (give one gain per band)");
+    // As the CLI's --gains (a list of numbers): NaN or infinite gains are refused, not applied.
+    for (size_t b = 0; b < gains.size(); ++b)
+      if (!std::isfinite(gains[b]))
+        throw py::value_error("gain " + std::to_string(b) + " (band b_" + std::to_string(b) + ") is not a finite number");
     std::vector<double> g;
     for (size_t b = 0; b < ranges.size(); ++b)  // empty bands steer no level
       if (!ranges[b].empty()) g.push_back(gains[b]);
@@ -197,7 +205,7 @@ struct PyEqualizer {
     const auto reg = region(roi, a.size());
     if (!falloff.is_none() && roi.is_none()) throw py::value_error("falloff needs roi");
     const double w = falloff.is_none() ? a.t.front() : falloff.cast<double>();
-    if (!(w >= 0)) throw py::value_error("falloff must be >= 0");
+    if (!(w >= 0) || !std::isfinite(w)) throw py::value_error("falloff must be a finite number >= 0");
     std::vector<double> out;
     {
       py::gil_scoped_release release;
@@ -213,9 +221,12 @@ struct PyEqualizer {
   std::unique_ptr<multiscale::Equalizer> eq;
 };
 
-py::dict analyzeFile(const std::string& input, const std::string& output, size_t scales, const py::object& scaleMin,
-                     const py::object& scaleMax, bool exact, double projectionMinNeighbours, unsigned threads,
-                     const std::string& memory, bool resume, const py::object& progress, double keepBits) {
+py::dict analyzeFile(const std::string& input, const std::string& output, long long scalesGiven,
+                     const py::object& scaleMin, const py::object& scaleMax, bool exact, double projectionMinNeighbours,
+                     long long threadsGiven, const std::string& memory, bool resume, const py::object& progress,
+                     double keepBits) {
+  const auto scales = nonNegative<size_t>(scalesGiven, "scales");
+  const auto threads = nonNegative<unsigned>(threadsGiven, "threads");
   const auto params = analyzeParams(scales, scaleMin, scaleMax, exact, projectionMinNeighbours, keepBits);
   if (output.size() < 3 || output.substr(output.size() - 3) != ".h5") throw py::value_error("the output must be a .h5 file");
   if (threads > 1024) throw py::value_error("threads must be between 0 and 1024");
@@ -276,6 +287,7 @@ index 0 the coarsest). Lengths are in the input's units.)")
       })
       .def("save", [](const Analysis& a, const std::string& path) {
              const CallLock one;
+             io::requireExtension("path", path, ".h5", "an HDF5 store");
              py::gil_scoped_release release;
              app::saveAnalysis(path, a.a, io::StoreInfo{"python: mscale.Analysis.save('" + path + "')", a.a.config, a.source, 0});
            }, py::arg("path"), "Writes the store `mscale analyze` writes (the same datasets, names and types).");

@@ -24,8 +24,9 @@ PointSet meshOf(const py::object& vertices, const py::object& faces, const py::o
 }
 
 py::dict curvature(const py::object& vertices, const py::object& faces, const py::object& normals,
-                   const std::vector<double>& radii, bool absolute, double voxelsPerRadius, unsigned threads,
+                   const std::vector<double>& radii, bool absolute, double voxelsPerRadius, long long threadsGiven,
                    const py::object& progress) {
+  const auto threads = nonNegative<unsigned>(threadsGiven, "threads");
   const PointSet mesh = meshOf(vertices, faces, normals);
   if (mesh.faces.empty() && !mesh.hasNormals())
     throw py::value_error("curvature needs faces (a mesh) or outward normals (an oriented point cloud)");
@@ -66,10 +67,13 @@ py::dict curvature(const py::object& vertices, const py::object& faces, const py
   return d;
 }
 
-py::dict igss(const py::object& vertices, const py::object& faces, size_t steps, double dt, size_t saveEvery,
-              size_t partitions, const std::string& scheme, double stepTolerance, double minT, double minResponse,
-              unsigned threads,
-              const py::object& progress) {
+py::dict igss(const py::object& vertices, const py::object& faces, long long stepsGiven, double dt,
+              long long saveEveryGiven, long long partitionsGiven, const std::string& scheme, double stepTolerance,
+              double minT, double minResponse, long long threadsGiven, const py::object& progress) {
+  const auto steps = nonNegative<size_t>(stepsGiven, "steps");
+  const auto saveEvery = nonNegative<size_t>(saveEveryGiven, "save_every");
+  const auto partitions = nonNegative<size_t>(partitionsGiven, "partitions");
+  const auto threads = nonNegative<unsigned>(threadsGiven, "threads");
   if (faces.is_none()) throw py::value_error("igss needs faces: the scale space is of a triangle mesh");
   const PointSet mesh = meshOf(vertices, faces, py::none());
   igss::IgssOptions opt;
@@ -111,8 +115,9 @@ py::dict igss(const py::object& vertices, const py::object& faces, size_t steps,
   return d;
 }
 
-py::tuple simplify(const py::object& vertices, const py::object& faces, size_t targetFaces, const py::object& saliency,
-                   double lambda) {
+py::tuple simplify(const py::object& vertices, const py::object& faces, long long targetFacesGiven,
+                   const py::object& saliency, double lambda) {
+  const auto targetFaces = nonNegative<size_t>(targetFacesGiven, "target_faces");
   const PointSet mesh = meshOf(vertices, faces, py::none());
   if (mesh.faces.empty()) throw py::value_error("simplify needs faces: a triangle mesh");
   simplify::SimplifyParams params;

@@ -3,6 +3,8 @@
 #include <pybind11/pybind11.h>
 
 #include <array>
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -13,6 +15,17 @@
 namespace mscale::python {
 
 namespace py = pybind11;
+
+/// A count, size or seed from Python as the library's unsigned type T. The bindings take them as
+/// long long: pybind11's conversion to an unsigned type raised TypeError for a negative int,
+/// printing every argument (the arrays too), where the CLI exits 2 naming the option.
+template <class T>
+T nonNegative(long long v, const char* name) {
+  if (v < 0 || static_cast<unsigned long long>(v) > std::numeric_limits<T>::max())
+    throw pybind11::value_error(std::string(name) + " must be an integer between 0 and " +
+                                std::to_string(std::numeric_limits<T>::max()) + " (got " + std::to_string(v) + ")");
+  return T(v);
+}
 
 /// A PointSet of `points` (N, 3) and `normals` (None or (N, 3)); ValueError for a bad shape,
 /// a NaN or infinite coordinate (naming the row) or a non-finite normal.

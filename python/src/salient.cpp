@@ -51,8 +51,10 @@ py::dict scaleResult(const salient::ScaleResult& s, size_t V) {
 }
 
 py::dict salientOf(const py::object& vertices, const py::object& faces, const std::vector<double>& radii, bool absolute,
-                   const std::string& curvature, size_t viewpoints, const std::string& up, unsigned threads,
-                   const py::object& progress) {
+                   const std::string& curvature, long long viewpointsGiven, const std::string& up,
+                   long long threadsGiven, const py::object& progress) {
+  const auto viewpoints = nonNegative<size_t>(viewpointsGiven, "viewpoints");
+  const auto threads = nonNegative<unsigned>(threadsGiven, "threads");
   if (faces.is_none()) throw py::value_error("salient needs faces: a closed triangle mesh");
   PointSet mesh = pointSet(vertices, py::none(), "vertices");
   mesh.faces = triangles(faces, mesh.size());

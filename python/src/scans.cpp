@@ -57,9 +57,11 @@ py::dict readCloud(const std::string& path) {
   return d;
 }
 
-py::tuple normals(const py::object& points, unsigned k, const py::object& radius, const py::object& maxRadius,
-                  const py::object& viewpoint, double orientCell, unsigned threads, const std::string& memory,
+py::tuple normals(const py::object& points, long long kGiven, const py::object& radius, const py::object& maxRadius,
+                  const py::object& viewpoint, double orientCell, long long threadsGiven, const std::string& memory,
                   const py::object& progress) {
+  const auto k = nonNegative<unsigned>(kGiven, "k");
+  const auto threads = nonNegative<unsigned>(threadsGiven, "threads");
   PointSet p = pointSet(points, py::none(), "points");
   fit::NormalParams np;
   np.k = k;
@@ -113,10 +115,14 @@ void writeCloud(const std::string& path, const py::object& points, const py::obj
   io::writeScanAtomically(path, p);
 }
 
-py::tuple synthesize(const std::string& shape, uint64_t n, double noise, uint64_t seed, const std::string& sampling,
-                     const std::vector<double>& offset, double radius, double minorRadius, double size,
-                     const std::vector<double>& wavelengths, const std::vector<double>& amplitudes, uint32_t dimples,
+py::tuple synthesize(const std::string& shape, long long nGiven, double noise, long long seedGiven,
+                     const std::string& sampling, const std::vector<double>& offset, double radius, double minorRadius,
+                     double size, const std::vector<double>& wavelengths, const std::vector<double>& amplitudes,
+                     long long dimplesGiven,
                      double dimpleRadius, double dimpleDepth, double bumpAmplitude, double bumpFrequency) {
+  const auto n = nonNegative<uint64_t>(nGiven, "n");
+  const auto seed = nonNegative<uint64_t>(seedGiven, "seed");
+  const auto dimples = nonNegative<uint32_t>(dimplesGiven, "dimples");
   synth::ShapeParams p;
   p.shape = shape;
   if (n == 0 || n > (uint64_t(1) << 32)) throw py::value_error("n must be between 1 and 2^32");

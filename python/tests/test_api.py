@@ -234,6 +234,35 @@ def test_bad_options_raise_the_cli_message():
         mscale.analyze(pts, memory="1M")
     with pytest.raises(ValueError, match="k must be an integer between 3 and 1000"):
         mscale.normals(pts, k=2)
+    # Negative counts: ValueError naming the parameter (pybind11's TypeError printed the arrays).
+    for call, name in ((lambda: mscale.normals(pts, k=-1), "k"), (lambda: mscale.analyze(pts, threads=-1), "threads"),
+                       (lambda: mscale.synth("sphere", -1), "n"), (lambda: mscale.analyze(pts, scales=-3), "scales")):
+        with pytest.raises(ValueError, match=f"^{name} must be an integer between 0 and"):
+            call()
+
+
+def test_bad_faces_gains_and_store_names_raise_value_error(tmp_path):
+    v, f = mscale.synth("sphere", 2000)[0], None
+    tri = np.array([[0, 1, 2], [1, 2, 3]], dtype=np.int64)
+    for bad in (tri.astype(float) + 0.7, tri.astype(np.float32)):
+        with pytest.raises(ValueError, match="faces: expected integer vertex indices, got dtype float"):
+            mscale.write(str(tmp_path / "f.ply"), v, faces=bad)
+    mscale.write(str(tmp_path / "f.ply"), v, faces=tri.astype(np.uint32))  # any integer type is fine
+    pts = np.random.default_rng(3).random((3000, 3)) * [1, 1, 0.01]
+    a = mscale.analyze(pts, scales=6)
+    eq = mscale.Equalizer(a, [(0, 2), (3, 5)])
+    for gains, message in (([float("nan"), 1], "gain 0 .* is not a finite number"), ([1, float("inf")], "gain 1"),
+                           ([1], "1 gain for 2 bands")):
+        with pytest.raises(ValueError, match=message):
+            eq.apply(gains)
+    with pytest.raises(ValueError, match="falloff must be a finite number"):
+        eq.apply([1, 1], roi=("sphere", 0.5, 0.5, 0, 0.2), falloff=float("inf"))
+    with pytest.raises(ValueError, match=r"\.h5"):
+        a.save(str(tmp_path / "a.ply"))
+    assert not (tmp_path / "a.ply").exists()
+    # Normals that are all (0, 0, 0) are none: analyze refuses them as the CLI does.
+    with pytest.raises(ValueError, match="normals are \\(0, 0, 0\\)"):
+        mscale.analyze(pts, np.zeros((len(pts), 3), np.float32), scales=6)
 
 
 def test_the_gil_is_released_during_compute(bun000):

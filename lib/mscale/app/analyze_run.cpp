@@ -148,8 +148,10 @@ engine::PlanFigures planAnalyze(const RunContext& context, const std::string& in
 multiscale::AnalyzeReport runAnalyze(const RunContext& context, const std::string& input, const std::string& output,
                                      const multiscale::AnalyzeParams& params, const engine::EngineOptions& eopt,
                                      const std::string& commandLine) {
+  engine::EngineOptions e = eopt;
+  if (e.workDir.empty()) e.workDir = output + ".work";  // the CLI's folder
   // The whole run in the arena: the writer's compression tasks too, not only the engine's passes.
-  return context.run([&] { return runInArena(context, input, output, params, eopt, commandLine); });
+  return context.run([&] { return runInArena(context, input, output, params, e, commandLine); });
 }
 
 }  // namespace mscale::app

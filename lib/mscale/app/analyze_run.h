@@ -14,7 +14,7 @@ engine::PlanFigures planAnalyze(const RunContext& context, const std::string& in
                                 const multiscale::AnalyzeParams& params, const engine::EngineOptions& eopt, int ranks);
 
 /// Streams IN through the engine (resumable: engine.resume) and writes OUT (DESIGN §4) under a
-/// temporary name, renamed when complete. An input without normals gets them first from
+/// temporary name, renamed when complete. Its tiles go to engine.workDir, OUT.work when empty. An input without normals gets them first from
 /// runNormals into OUT.normals.ply, kept for --resume and removed when OUT is whole. Runs in
 /// `context` (arena, interrupter, progress sink, logger), a parameter rather than an option: it
 /// changes no bit of the output (core/run_context.h).

@@ -219,8 +219,10 @@ engine::PlanFigures planNormals(const RunContext& context, const std::string& in
 NormalReport runNormals(const RunContext& context, const std::string& input, const std::string& output,
                         const NormalParams& params, const engine::EngineOptions& eopt, const std::string& commandLine,
                         const std::vector<std::string>& comments) {
+  engine::EngineOptions e = eopt;
+  if (e.workDir.empty()) e.workDir = output + ".work";  // the CLI's folder
   // The whole run in the arena: the writer's compression tasks too, not only the engine's passes.
-  return context.run([&] { return runInArena(context, input, output, params, eopt, commandLine, comments); });
+  return context.run([&] { return runInArena(context, input, output, params, e, commandLine, comments); });
 }
 
 }  // namespace mscale::app

@@ -26,7 +26,8 @@ engine::PlanFigures planNormals(const RunContext& context, const std::string& in
                                const engine::EngineOptions& eopt, int ranks);
 
 /// `mscale normals IN -o OUT`: streams IN through the engine and writes OUT (.h5 store or
-/// .ply with nx ny nz and normal_status) under a temporary name, renamed when complete. Runs
+/// .ply with nx ny nz and normal_status) under a temporary name, renamed when complete (its tiles
+/// in engine.workDir, OUT.work when empty). Runs
 /// in `context` (arena, interrupter, progress sink, logger), a parameter rather than an option:
 /// it changes no bit of the output (core/run_context.h).
 /// `comments` go into a PLY output's header after the run's own (analyze's normals pass

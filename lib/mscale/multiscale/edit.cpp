@@ -31,8 +31,10 @@ std::vector<float> editWeights(const Region& region, const double* xyz, size_t n
 
 void checkEditRequest(const EditRequest& q, size_t L, const std::string& name) {
   if (q.gains.size() != q.bands.size())
-    throw UsageError("" + std::to_string(q.gains.size()) + " gains for " + std::to_string(q.bands.size()) +
-                     " bands (give one gain per band b_0..b_" + std::to_string(q.bands.size() - 1) + ")");
+    throw UsageError(std::to_string(q.gains.size()) + (q.gains.size() == 1 ? " gain for " : " gains for ") +
+                     std::to_string(q.bands.size()) + (q.bands.size() == 1 ? " band" : " bands") +
+                     (q.bands.size() == 1 ? " (give one gain, for b_0)"
+                                          : " (give one gain per band b_0..b_" + std::to_string(q.bands.size() - 1) + ")"));
   for (const auto& b : q.bands)
     if (!b.empty() && (b.first < 0 || size_t(b.last) >= L))
       throw UsageError("a band reaches beyond the " + std::to_string(L) + " levels of " + name);
