@@ -390,3 +390,43 @@ TEST(Engine, ChunksCarryTheInputsAttributesAndTheJobKeepsItsFaces) {
     else EXPECT_TRUE(records == tiledRecords);
   }
 }
+
+namespace {
+/// A stage slow enough (4 us a point) that a one-tile run of 256k points lasts a second.
+class SlowStage final : public engine::TileStage {
+ public:
+  std::string name() const override { return "slow"; }
+  engine::StageNeeds needs() const override { return {engine::StageNeeds::Kind::Neighbourhood, 0.04}; }
+  size_t recordBytes() const override { return 1; }
+  std::string signature() const override { return "slow"; }
+  void computeRange(const engine::TileView&, const engine::TileRecords& out) const override {
+    std::this_thread::sleep_for(std::chrono::microseconds(4 * (out.end() - out.begin())));
+    std::memset(out[out.begin()], 0, out.end() - out.begin());
+  }
+};
+}  // namespace
+
+// Progress comes by range of points, not by tile: a scan of one tile reported nothing between
+// 0 and its end (a Python callback got two calls in a 6 s analyze).
+TEST(Engine, AOneTileRunReportsProgressWhileItComputes) {
+  const auto dir = test::tempDir("engine_progress");
+  writeSlab(dir + "/s.ply", 256000, 5);
+  RunContext context(1);
+  std::vector<std::pair<uint64_t, uint64_t>> seen;
+  context.setProgressSink([&](const ProgressUpdate& u) {
+    if (u.label == "slow") seen.emplace_back(u.done, u.total);
+  });
+  engine::EngineOptions o;
+  o.workDir = dir + "/w";
+  engine::Job job(context, dir + "/s.ply", o);
+  job.scan();
+  SlowStage stage;
+  job.run(stage);
+  EXPECT_EQ(job.stats().tiles, 1u);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.back(), std::make_pair(uint64_t(256000), uint64_t(256000)));
+  size_t between = 0;
+  for (const auto& [done, total] : seen) between += done > 0 && done < total;
+  EXPECT_GE(between, 2u) << seen.size() << " reports";
+  job.finish();
+}

@@ -191,14 +191,21 @@ class SpilledTileSteps final : public TileSteps {
     view.context = context.get();
     resizeInParallel(work.records, work.owned * recordBytes_);
     // Each point's record depends only on its neighbours, so the split into ranges cannot
-    // change any bit.
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, work.owned, 256), [&](const tbb::blocked_range<size_t>& r) {
-      // A signal stops a tile within one range (256 points at most): the unfinished tile is
-      // not journaled, so --resume recomputes it.
-      interrupter_.check();
-      stage_.computeRange(view, TileRecords(work.records.data() + r.begin() * recordBytes_, r.begin(), r.end(),
-                                            recordBytes_));
-    });
+    // change any bit. Ranges of 128 to 256 points (simple_partitioner): the auto partitioner
+    // made 64 ranges a thread, 15,625 points of a 1M-point tile on one thread, half a second
+    // of analyze between two checks of the interrupter and two steps of the progress.
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, work.owned, 256),
+        [&](const tbb::blocked_range<size_t>& r) {
+          // A signal stops a tile within one range: the unfinished tile is not journaled, so
+          // --resume recomputes it.
+          interrupter_.check();
+          stage_.computeRange(view, TileRecords(work.records.data() + r.begin() * recordBytes_, r.begin(), r.end(),
+                                                recordBytes_));
+          // By range, not by tile: a scan of one tile would show nothing until its end.
+          progress_.add(r.size());
+        },
+        tbb::simple_partitioner());
   }
 
   void commit(const TileWork& work) override {
@@ -252,7 +259,6 @@ class SpilledTileSteps final : public TileSteps {
       }
     }
     work_.markDone(work.tile);
-    progress_.add(work.owned);
   }
 
  private:
