@@ -89,7 +89,15 @@ void exportFile(const std::string& file, const std::string& output,
     q.fields.erase(std::remove(q.fields.begin(), q.fields.end(), std::string()), q.fields.end());
   }
   q.scale = scale;
-  q.command = "python: mscale.export('" + file + "', '" + output + "')";
+  // The call as it was made: the PLY header says which fields of which scale these are.
+  q.command = "python: mscale.export('" + file + "', '" + output + "'";
+  if (fields) {
+    q.command += ", fields=[";
+    for (size_t i = 0; i < q.fields.size(); ++i) q.command += (i ? ", '" : "'") + q.fields[i] + "'";
+    q.command += "]";
+  }
+  if (scale) q.command += ", scale=" + std::to_string(*scale);
+  q.command += ")";
   io::requireExtension("output", output, ".ply", "PLY");
   runReleased(0, py::none(), UsesHdf5::Yes, [&](const RunContext&) { app::exportFields(file, output, q); });
 }

@@ -54,6 +54,8 @@ def test_export_writes_what_the_cli_writes(cli_analysis, tmp_path):
     # The PLYs differ only in the command of their header comments.
     strip = lambda p: [l for l in p.read_bytes().split(b"\n") if not l.startswith(b"comment command:")]
     assert strip(tmp_path / "cli.ply") == strip(tmp_path / "py.ply")
+    # The call's own command names its fields and scale, as the CLI's does.
+    assert b"fields=['beta', 'normal'], scale=3)" in (tmp_path / "py.ply").read_bytes().split(b"end_header")[0]
 
 
 def test_export_level_and_errors(cli_analysis, tmp_path):
