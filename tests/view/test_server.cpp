@@ -196,6 +196,15 @@ TEST(ViewServer, NoRequestNamesAFile) {
   const auto r2 = c.Post(s.q("/api/save"), R"({"edits":[{"region":0,"gains":[1,1,1]}]})", "application/json");
   ASSERT_EQ(status(r2), 200);
   EXPECT_NE(r2->body.find(stem + ".edited-2.ply"), std::string::npos) << r2->body;
+  // A region is a whole number: 1.5 was read as region 1, -1 as a huge one.
+  for (const char* region : {"1.5", "-1", "\"0\""}) {
+    const auto bad = c.Post(s.q("/api/save"), std::string(R"({"edits":[{"region":)") + region + R"(,"gains":[1,1,1]}]})",
+                            "application/json");
+    EXPECT_EQ(status(bad), 400) << region;
+    if (bad) {
+      EXPECT_NE(bad->body.find("region must be a region id"), std::string::npos) << bad->body;
+    }
+  }
 }
 
 TEST(ViewServer, PositionsAreInTheLocalFrameAndASubsampleAboveTheBudget) {

@@ -191,7 +191,10 @@ struct Server::Impl {
         std::vector<SessionEdit> edits;
         for (const auto& e : j.at("edits")) {
           SessionEdit s;
-          s.region = e.at("region").get<size_t>();
+          // nlohmann would read 1.5 (or -1) as a region number: an id is a whole number.
+          const auto& id = e.at("region");
+          if (!id.is_number_unsigned()) throw UsageError("region must be a region id (a whole number >= 0), got " + id.dump());
+          s.region = id.get<size_t>();
           s.gains = e.at("gains").get<std::vector<double>>();
           if (e.contains("falloff") && !e["falloff"].is_null()) {
             s.falloff = e["falloff"].get<double>();
