@@ -54,14 +54,22 @@ void refuseTheScanOfTheStore(const std::vector<std::pair<std::string, std::strin
   } catch (const std::exception&) {
     return;  // the command's own reading of the store says what is wrong with it
   }
-  struct stat in;
-  if (scan.empty() || ::stat(scan.c_str(), &in) != 0) return;
-  for (const auto& [option, path] : outputs) {
-    struct stat out;
-    if (::stat(path.c_str(), &out) == 0 && out.st_dev == in.st_dev && out.st_ino == in.st_ino)
-      throw UsageError(option + " " + path + " is " + (path == scan ? "" : scan + ", ") + "the scan " + store +
-                       " was made from (its input attribute): writing it would destroy the analysed data; give "
-                       "another output name");
+  if (scan.empty()) return;
+  // The attribute is the path as analyze was given it: relative to a folder no longer known.
+  // Taken here from the current folder and from the store's (`analyze waves.ply -o waves.h5`).
+  std::vector<std::string> places{scan};
+  if (std::filesystem::path(scan).is_relative())
+    places.push_back((std::filesystem::path(store).parent_path() / scan).string());
+  for (const std::string& place : places) {
+    struct stat in;
+    if (::stat(place.c_str(), &in) != 0) continue;
+    for (const auto& [option, path] : outputs) {
+      struct stat out;
+      if (::stat(path.c_str(), &out) == 0 && out.st_dev == in.st_dev && out.st_ino == in.st_ino)
+        throw UsageError(option + " " + path + " is " + (path == scan ? "" : scan + ", ") + "the scan " + store +
+                         " was made from (its input attribute): writing it would destroy the analysed data; give "
+                         "another output name");
+    }
   }
 }
 

@@ -129,8 +129,8 @@ py::object band(const multiscale::LevelRange& b) {
   return b.empty() ? py::object(py::none()) : py::object(py::make_tuple(b.first, b.last));
 }
 
-py::dict pertinentScales(const Analysis& an, const py::object& roi, int kMax, long long seedGiven) {
-  const auto seed = nonNegative<uint64_t>(seedGiven, "seed");
+py::dict pertinentScales(const Analysis& an, const py::object& roi, int kMax, const py::object& seedGiven) {
+  const auto seed = unsigned64(seedGiven, "seed");
   if (kMax < 1 || kMax > 20) throw py::value_error("k_max must be in [1, 20]");
   const AnalysisArrays& a = an.a;
   const auto reg = region(roi, a.size());

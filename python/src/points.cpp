@@ -27,7 +27,8 @@ PointSet pointSet(const py::handle& points, const py::handle& normals, const cha
 
 std::vector<Triangle> triangles(const py::handle& faces, size_t n) {
   // forcecast would truncate 2.7 to vertex 2: indices come as integers, as the PLY reader wants.
-  if (const auto given = py::array::ensure(faces); given && given.dtype().kind() != 'i' && given.dtype().kind() != 'u')
+  if (const auto given = py::array::ensure(faces);
+      given && given.size() > 0 && given.dtype().kind() != 'i' && given.dtype().kind() != 'u')
     throw py::value_error("faces: expected integer vertex indices, got dtype " + std::string(py::str(given.dtype())));
   auto f = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(faces);
   if (!f || f.ndim() != 2 || f.shape(1) != 3) throw py::value_error("faces: expected shape (F, 3) of vertex indices");

@@ -27,6 +27,19 @@ T nonNegative(long long v, const char* name) {
   return T(v);
 }
 
+/// A seed or a count of up to 2^64 - 1 from any Python int (long long stops at 2^63): TypeError
+/// for a non-integer, ValueError naming the parameter for a negative or larger one.
+inline uint64_t unsigned64(const pybind11::handle& v, const char* name) {
+  if (!PyLong_Check(v.ptr())) throw pybind11::type_error(std::string(name) + " must be an integer");
+  const unsigned long long x = PyLong_AsUnsignedLongLong(v.ptr());
+  if (x == static_cast<unsigned long long>(-1) && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw pybind11::value_error(std::string(name) + " must be an integer between 0 and 2^64 - 1 (got " +
+                                std::string(pybind11::str(v)) + ")");
+  }
+  return x;
+}
+
 /// A PointSet of `points` (N, 3) and `normals` (None or (N, 3)); ValueError for a bad shape,
 /// a NaN or infinite coordinate (naming the row) or a non-finite normal.
 PointSet pointSet(const py::handle& points, const py::handle& normals, const char* what);

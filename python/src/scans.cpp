@@ -115,13 +115,13 @@ void writeCloud(const std::string& path, const py::object& points, const py::obj
   io::writeScanAtomically(path, p);
 }
 
-py::tuple synthesize(const std::string& shape, long long nGiven, double noise, long long seedGiven,
+py::tuple synthesize(const std::string& shape, long long nGiven, double noise, const py::object& seedGiven,
                      const std::string& sampling, const std::vector<double>& offset, double radius, double minorRadius,
                      double size, const std::vector<double>& wavelengths, const std::vector<double>& amplitudes,
                      long long dimplesGiven,
                      double dimpleRadius, double dimpleDepth, double bumpAmplitude, double bumpFrequency) {
   const auto n = nonNegative<uint64_t>(nGiven, "n");
-  const auto seed = nonNegative<uint64_t>(seedGiven, "seed");
+  const auto seed = unsigned64(seedGiven, "seed");
   const auto dimples = nonNegative<uint32_t>(dimplesGiven, "dimples");
   synth::ShapeParams p;
   p.shape = shape;

@@ -248,6 +248,10 @@ def test_bad_faces_gains_and_store_names_raise_value_error(tmp_path):
         with pytest.raises(ValueError, match="faces: expected integer vertex indices, got dtype float"):
             mscale.write(str(tmp_path / "f.ply"), v, faces=bad)
     mscale.write(str(tmp_path / "f.ply"), v, faces=tri.astype(np.uint32))  # any integer type is fine
+    mscale.write(str(tmp_path / "f.ply"), v, faces=np.zeros((0, 3)))  # no faces, whatever the dtype
+    assert len(mscale.synth("sphere", 100, seed=2**64 - 1)[0]) == 100  # seeds are 64-bit unsigned
+    with pytest.raises(ValueError, match="seed must be an integer between 0 and 2"):
+        mscale.synth("sphere", 100, seed=2**64)
     pts = np.random.default_rng(3).random((3000, 3)) * [1, 1, 0.01]
     a = mscale.analyze(pts, scales=6)
     eq = mscale.Equalizer(a, [(0, 2), (3, 5)])
@@ -388,3 +392,15 @@ def test_calls_from_threads_give_the_same_bits_and_callbacks_cannot_reenter():
         assert same_bits(n, mscale.normals(p)[0])
     with pytest.raises(ValueError, match="called from a progress callback"):
         mscale.normals(clouds[0], progress=lambda *a: mscale.normals(clouds[1]))
+
+
+def test_band_layouts_name_the_bands_at_fault():
+    pts = np.random.default_rng(4).random((2000, 3)) * [1, 1, 0.01]
+    a = mscale.analyze(pts, scales=6)
+    with pytest.raises(ValueError, match="bands 0 and 1 both hold level 3"):
+        mscale.Equalizer(a, [(0, 3), (3, 5)])
+    with pytest.raises(ValueError, match=r"bands: \(4, 9\) is not a level range within the 6 levels"):
+        mscale.Equalizer(a, [(0, 3), (4, 9)])
+    # A level in no band keeps its displacement: gains of 1 give the input back.
+    p = mscale.Equalizer(a, [(0, 1), (4, 5)]).apply([1.0, 1.0])
+    assert np.array_equal(p, a.points)

@@ -415,11 +415,14 @@ TEST(Hdf5Store, NoisyLowBytePlanesAreStoredAndTheStreamStillDecodesToTheRows) {
   std::vector<uint32_t> noise(n);     // every plane noise: stored blocks only
   std::vector<float> smooth(n);       // no noise at all: libdeflate's own stream
   std::vector<uint8_t> status(n);     // one plane, deflated whole
+  std::vector<uint16_t> halves(n);    // two planes: the low one noise, the high one a ramp
+  const std::vector<double> tiny = {1.25, -3.5, 1e300, 0.1, 7};  // planes of 5 bytes: shorter than a probe
   for (uint64_t i = 0; i < n; ++i) {
     mantissas[i] = unit(rng);
     noise[i] = uint32_t(rng());
     smooth[i] = float(i % 977) * 0.25f;
     status[i] = uint8_t(i % 3);
+    halves[i] = uint16_t((i / 4096) << 8 | (rng() & 0xff));
   }
   const std::string file = dir + "/p.h5";
   {
@@ -428,6 +431,10 @@ TEST(Hdf5Store, NoisyLowBytePlanesAreStoredAndTheStreamStillDecodesToTheRows) {
     w.createDataset("/a/noise", io::H5Type::UInt32, {n}, "");
     w.createDataset("/a/smooth", io::H5Type::Float32, {n}, "");
     w.createDataset("/a/status", io::H5Type::UInt8, {n}, "");
+    w.createDataset("/a/halves", io::H5Type::UInt16, {n}, "");
+    w.createDataset("/a/tiny", io::H5Type::Float64, {tiny.size()}, "");
+    w.writeRows("/a/halves", 0, n, halves.data());
+    w.writeRows("/a/tiny", 0, tiny.size(), tiny.data());
     w.writeRows("/a/mantissas", 0, n, mantissas.data());
     w.writeRows("/a/noise", 0, n, noise.data());
     w.writeRows("/a/smooth", 0, n, smooth.data());
@@ -451,4 +458,9 @@ TEST(Hdf5Store, NoisyLowBytePlanesAreStoredAndTheStreamStillDecodesToTheRows) {
   EXPECT_LT(double(all), 1.001 * raw32 + 1024);
   EXPECT_LT(double(checkChunksWithZlib(file, "/a/smooth", smooth.data(), n, 4)), 0.1 * raw32);
   EXPECT_LT(double(checkChunksWithZlib(file, "/a/status", status.data(), n, 1)), 0.05 * double(n));
+  const size_t half = checkChunksWithZlib(file, "/a/halves", halves.data(), n, 2);
+  EXPECT_GT(double(half), 0.5 * 2 * double(n));  // the noise plane, stored
+  EXPECT_LT(double(half), 0.55 * 2 * double(n));  // and the ramp, deflated to little
+  checkChunksWithZlib(file, "/a/tiny", tiny.data(), tiny.size(), 8);
+  EXPECT_EQ(r.readDouble("/a/tiny"), tiny);
 }

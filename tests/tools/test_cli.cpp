@@ -314,4 +314,13 @@ TEST(Cli, NormalsThatAreAllZeroAreRefusedAndCounted) {
   EXPECT_EQ(test::runMscale("analyze '" + dir + "/half.xyz' -o '" + dir + "/half.h5'").exitCode, 0);
   EXPECT_NE(test::runMscale("info '" + dir + "/half.xyz'").out.find("normals     yes (72 (0,0,0), none)"), std::string::npos);
   EXPECT_NE(test::runMscale("info --json '" + dir + "/all.xyz'").out.find("\"normals_none\": 144"), std::string::npos);
+  // Collinear points without normals: analyze's normals pass finds none, and says so (not "remove
+  // the nx, ny, nz properties"); the pass's file does not stay behind.
+  std::string line;
+  for (int i = 0; i < 40; ++i) line += std::to_string(0.1 * i) + " 0 0\n";
+  test::writeText(dir + "/line.xyz", line);
+  const auto l = test::runMscale("analyze '" + dir + "/line.xyz' -o '" + dir + "/line.h5'");
+  EXPECT_EQ(l.exitCode, 2) << l.err;
+  EXPECT_NE(l.err.find("the normals pass found no normal for any of its 40 points"), std::string::npos) << l.err;
+  EXPECT_FALSE(test::fileExists(dir + "/line.h5.normals.ply"));
 }

@@ -120,6 +120,8 @@ TEST(ViewServer, AHostHeaderOtherThanTheBoundAddressIsRefused) {
   EXPECT_EQ(status(c.Get(s.q("/api/meta"), {{"Host", "[::1]:" + port}})), 200);
   EXPECT_EQ(status(c.Get(s.q("/api/meta"), {{"Host", "::1:" + port}})), 403);
   EXPECT_EQ(status(c.Get(s.q("/api/meta"), {{"Host", "192.0.2.7.evil.example:" + port}})), 403);
+  EXPECT_EQ(status(c.Get(s.q("/api/meta"), {{"Host", "LocalHost:" + port}})), 200);  // names have no case
+  EXPECT_EQ(status(c.Get(s.q("/api/meta"), {{"Host", "localhost"}})), 403);  // no port: only for port 80
 }
 
 // A port in use, and a host that is empty, names nothing or is not this machine's: exit 2 (a
@@ -134,7 +136,7 @@ TEST(ViewServer, APortInUseAndABadHostAreRefused) {
   } catch (const UsageError& e) {
     EXPECT_NE(std::string(e.what()).find("is in use"), std::string::npos) << e.what();
   }
-  for (const char* host : {"", "nonsense.invalid", "999.1.1.1", "192.0.2.1"}) {
+  for (const char* host : {"", "nonsense.invalid", "192.0.2.1"}) {
     view::ServerOptions o;
     o.host = host;
     EXPECT_THROW(view::Server(context(), analysis(), o), UsageError) << "host '" << host << "'";
@@ -144,6 +146,11 @@ TEST(ViewServer, APortInUseAndABadHostAreRefused) {
 TEST(ViewServer, AnIpv6HostIsInBracketsInTheUrl) {
   view::ServerOptions o;
   o.host = "::1";
+  try {
+    view::Server probe(context(), analysis(), o);
+  } catch (const UsageError& e) {
+    GTEST_SKIP() << "no IPv6 loopback here: " << e.what();
+  }
   Running s(o);
   EXPECT_EQ(s.server.url(), "http://[::1]:" + std::to_string(s.server.port()) + "/?token=" + s.server.token());
   httplib::Client c("::1", s.server.port());

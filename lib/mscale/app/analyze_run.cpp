@@ -81,12 +81,14 @@ static multiscale::AnalyzeReport runInArena(const RunContext& context, const std
   engine::Job job(context, source, eopt);
   const engine::ScanSummary& s = job.scan();
   multiscale::AnalyzeStage stage(params);
+  stage.setNormalsEstimated(rep.normalsEstimated);
   try {
     stage.configure(s);
-  } catch (const UsageError&) {
-    // Scale bounds of two kinds (a length, a multiple of the spacing) compare only now: a
-    // normals pass made for a refused run must not stay behind looking complete.
-    if (madeNormals) std::filesystem::remove(withNormals);
+  } catch (const Error& e) {
+    // Scale bounds of two kinds (a length, a multiple of the spacing) compare only now, and the
+    // normals are counted only now: a normals pass made for a refused run must not stay
+    // behind looking complete.
+    if (e.exitCode() == 2 && madeNormals) std::filesystem::remove(withNormals);
     throw;
   }
   rep.points = s.points;

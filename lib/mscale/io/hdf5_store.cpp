@@ -267,11 +267,17 @@ struct CompressedChunk {
   enum State : int { kQueued, kClaimed, kDone };
   std::atomic<int> state{kQueued};
 
-  /// Compresses the chunk unless another thread has claimed it; true if this call did.
-  bool compressUnlessClaimed() {
+  /// Compresses the chunk unless another thread has claimed it; true if this call did. Never
+  /// throws: a failure (std::bad_alloc) marks the chunk failed, and the chunk is done either
+  /// way, so that the writer waiting for it stops waiting.
+  bool compressUnlessClaimed() noexcept {
     int expected = kQueued;
     if (!state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) return false;
-    failed = !shuffleDeflate(rows.data(), rows.size(), elemSize, bytes);
+    try {
+      failed = !shuffleDeflate(rows.data(), rows.size(), elemSize, bytes);
+    } catch (...) {
+      failed = true;
+    }
     std::vector<unsigned char>().swap(rows);
     state.store(kDone, std::memory_order_release);
     return true;
@@ -377,6 +383,9 @@ struct StoreWriter::Impl {
         if (H5Dwrite_chunk(c.dataset, H5P_DEFAULT, 0, c.offset, c.bytes.size(), c.bytes.data()) < 0)
           throw IoError(path, "cannot write to the HDF5 output " + temp + ": " + systemReason());
       }
+      // Its task may not run before commit (one thread: no worker takes it) and keeps the
+      // chunk alive until then: the bytes go now, so that only kInFlight chunks hold any.
+      std::vector<unsigned char>().swap(c.bytes);
       queue.pop_front();
     }
   }

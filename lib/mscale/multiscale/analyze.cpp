@@ -15,13 +15,17 @@
 namespace mscale::multiscale {
 
 void AnalyzeStage::configure(const engine::ScanSummary& s) {
-  // Normals that are all (0, 0, 0) (an exporter's placeholder) would leave every fit undefined
-  // and a store that looks complete.
-  if (s.header.hasNormals && s.points > 0 && s.normalsNone == s.points)
+  // Normals that are all (0, 0, 0) would leave every fit undefined and a store that looks
+  // complete: an exporter's placeholder in the input, or a normals pass that found no normal.
+  if (s.header.hasNormals && s.points > 0 && s.normalsNone == s.points) {
+    if (normalsEstimated_)
+      throw InputError(s.input, "the normals pass found no normal for any of its " + std::to_string(s.points) +
+                                    " points (too few neighbours, or collinear points): there is no surface to analyze");
     throw InputError(s.input, "all " + std::to_string(s.points) +
                                   " of its normals are (0, 0, 0), which is none: analyze needs normals. Estimate "
                                   "them first (`mscale normals IN --recompute -o N.ply`, then analyze N.ply), or "
                                   "remove the nx, ny, nz properties so that analyze estimates them");
+  }
   const double tmin = p_.scaleMin.resolve(s.spacing), tmax = p_.scaleMax.resolve(s.spacing);
   if (!(tmin > 0) || !(tmax > tmin)) {
     // Here the two bounds are of two kinds (a length and a multiple of the spacing), else
@@ -272,6 +276,7 @@ AnalysisArrays analyzePoints(const RunContext& context, const PointSet& points, 
   engine::Job job(context, *source, name, eopt);
   const engine::ScanSummary& s = job.scan();
   AnalyzeStage stage(params);
+  stage.setNormalsEstimated(rep.normalsEstimated);
   stage.configure(s);
   rep.points = s.points;
   rep.spacing = s.spacing;

@@ -24,6 +24,10 @@ class AnalyzeStage final : public engine::TileStage {
  public:
   explicit AnalyzeStage(AnalyzeParams p) : p_(std::move(p)) {}
   std::string name() const override { return "analyze"; }
+  /// The scan's normals come from analyze's own normals pass, not from the input: configure's
+  /// refusal of normals that are all (0, 0, 0) then says the pass found none.
+  void setNormalsEstimated(bool estimated) { normalsEstimated_ = estimated; }
+  /// InputError for normals that are all (0, 0, 0); UsageError for scale bounds that cross.
   void configure(const engine::ScanSummary& s) override;
   engine::StageNeeds needs() const override;
   size_t recordBytes() const override { return 24 + kPerScaleBytes * t_.size(); }
@@ -48,6 +52,7 @@ class AnalyzeStage final : public engine::TileStage {
   std::unique_ptr<const fit::ScaleSweep> sweep_;  // of t_, with its ring table: built once
   std::vector<double> gather_;  // per subsample layer: radius of the per-point neighbour sets, 0 = unused
   double support_ = 0;
+  bool normalsEstimated_ = false;
 };
 
 struct AnalyzeReport {

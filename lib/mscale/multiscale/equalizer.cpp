@@ -13,11 +13,23 @@ Equalizer::Equalizer(std::vector<double> input, const std::vector<float>& displa
     : input_(std::move(input)), bands_(std::move(bands)) {
   const size_t n = input_.size() / 3, B = bands_.size();
   if (displacement.size() != n * levels * 3) throw UsageError("Equalizer: displacement is not N x L x 3");
-  std::vector<int> seen(levels, 0);
-  for (const auto& b : bands_)
-    for (int l = b.first; l <= b.last; ++l) {
-      if (l < 0 || size_t(l) >= levels || seen[size_t(l)]++) throw UsageError("Equalizer: bad band layout");
+  // Levels outside every band keep their displacement (gain 1); a level in two bands, or one
+  // the decomposition does not have, is a layout no gain can mean.
+  std::vector<int> owner(levels, -1);
+  for (size_t b = 0; b < B; ++b) {
+    const auto& band = bands_[b];
+    if (band.empty()) continue;
+    if (band.first < 0 || size_t(band.last) >= levels)
+      throw UsageError("band " + std::to_string(b) + " (levels " + std::to_string(band.first) + ".." +
+                       std::to_string(band.last) + ") is not within the " + std::to_string(levels) + " levels 0.." +
+                       std::to_string(levels - 1));
+    for (int l = band.first; l <= band.last; ++l) {
+      if (owner[size_t(l)] >= 0)
+        throw UsageError("bands " + std::to_string(owner[size_t(l)]) + " and " + std::to_string(b) + " both hold level " +
+                         std::to_string(l) + ": each level is in one band at most");
+      owner[size_t(l)] = int(b);
     }
+  }
   sums_.assign(n * B * 3, 0.0f);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i != r.end(); ++i)

@@ -7,6 +7,7 @@
 #include <sys/socket.h>
 
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -119,12 +120,20 @@ struct Server::Impl {
   /// A DNS rebinding attack reaches this server under the attacker's own name, so a Host of
   /// any name but localhost and the bound host is refused. An address literal names no one:
   /// it is what a browser on another machine sends to a server bound to 0.0.0.0.
+  /// Names compare as DNS compares them, without case; a browser leaves out the port 80.
   bool hostAllowed(const httplib::Request& req) const {
-    const std::string h = req.get_header_value("Host");
+    auto lower = [](std::string s) {
+      for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+      return s;
+    };
+    const std::string h = lower(req.get_header_value("Host"));
     const std::string p = ":" + std::to_string(port);
-    if (h.size() <= p.size() || h.compare(h.size() - p.size(), p.size(), p) != 0) return false;
-    const std::string name = h.substr(0, h.size() - p.size());
-    return name == hostInUrl(o.host) || name == "localhost" || isAddressLiteral(name);
+    std::string name;
+    if (h.size() > p.size() && h.compare(h.size() - p.size(), p.size(), p) == 0) name = h.substr(0, h.size() - p.size());
+    else if (port == 80 && h.find(':') == std::string::npos) name = h;
+    else if (port == 80 && !h.empty() && h.front() == '[' && h.back() == ']') name = h;
+    else return false;
+    return name == lower(hostInUrl(o.host)) || name == "localhost" || isAddressLiteral(name);
   }
 
   bool tokenGiven(const httplib::Request& req) const {
