@@ -943,6 +943,10 @@ PlanFigures planRun(const RunContext& context, const std::string& input, EngineO
                     int ranks) {
   options.ranks = nullptr;
   options.resume = false;
+  // The plan's scan copy goes beside the run's work folder; without one (a library caller's
+  // default options), to the temporary folder rather than ".plan" in the current one.
+  if (options.workDir.empty())
+    options.workDir = (std::filesystem::temp_directory_path() / ("mscale-plan-" + std::to_string(::getpid()))).string();
   options.workDir += ".plan";
   Job job(context, input, std::move(options));
   stage.configure(job.scan());
