@@ -68,7 +68,11 @@ int cmdView(int argc, char** argv) {
   // A flag the user gave, else the --config file's [view] table (port, host, budget), else the default.
   const Config cfg = o.has("config") ? Config::load(o.get("config"), "view", "port,host,budget") : Config();
   s.host = o.given("host") ? o.get("host") : cfg.text("host").value_or(o.get("host"));
-  const long long port = o.given("port") ? o.getInt("port") : cfg.number("port") ? wholeNumberIn(*cfg.number("port"), 0, 65535, "--port must be in [0, 65535]") : o.getInt("port");
+  const long long port =
+      o.given("port") ? o.getInt("port")
+      : cfg.number("port")
+          ? cfg.checked("port", [&] { return wholeNumberIn(*cfg.number("port"), 0, 65535, "--port must be in [0, 65535]"); })
+          : o.getInt("port");
   if (port < 0 || port > 65535) throw UsageError("--port must be in [0, 65535]");
   s.port = int(port);
   s.session.budget = parsePointCount(o.given("budget") ? o.get("budget") : cfg.text("budget").value_or(o.get("budget")));

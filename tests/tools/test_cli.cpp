@@ -186,9 +186,19 @@ TEST(Configs, AChangedValueIsReadAndTheStoredTableReadsBackTheSame) {
   a.scales = 12, a.scaleMin = {0.5, false}, a.pertinence.HV = 3, a.projection.maxIterations = 4;
   test::writeText(dir + "/a.toml", a.toToml());
   EXPECT_TRUE(multiscale::AnalyzeParams::fromConfig(multiscale::AnalyzeParams::loadConfig(dir + "/a.toml")) == a);
-  // A fraction where a count is meant is refused, not cut.
-  test::writeText(dir + "/bad.toml", "[igss]\nsteps = 2.5\n");
-  EXPECT_THROW(igss::IgssOptions::fromConfig(igss::IgssOptions::loadConfig(dir + "/bad.toml")), UsageError);
+  // A fraction where a count is meant is refused, not cut, naming the file and the line (the
+  // value came from there, not from the flag the message names).
+  test::writeText(dir + "/bad.toml", "[igss]\n# steps\nsteps = 2.5\n");
+  try {
+    igss::IgssOptions::fromConfig(igss::IgssOptions::loadConfig(dir + "/bad.toml"));
+    ADD_FAILURE() << "steps = 2.5 was taken";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir + "/bad.toml: line 3: 'steps': --steps must be >= 2") << e.what();
+  }
+  test::writeText(dir + "/view.toml", "[view]\nport = 70000\n");
+  const auto v = test::runMscale("view '" + dir + "/nope.h5' --config '" + dir + "/view.toml'");
+  EXPECT_EQ(v.exitCode, 2);
+  EXPECT_NE(v.err.find("view.toml: line 2: 'port': --port must be in [0, 65535]"), std::string::npos) << v.err;
 }
 
 TEST(Configs, EverySubcommandWithATableRefusesAnUnknownKeyNamingFileAndLine) {

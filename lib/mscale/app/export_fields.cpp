@@ -85,7 +85,8 @@ ExportRequest ExportRequest::fromConfig(const Config& c) {
     q.fieldsGiven = true;
     q.addFields(*f);
   }
-  if (auto s = c.number("scale")) q.scale = wholeNumberIn(*s, 0, 1LL << 31, "scale must be a whole number >= 0");
+  if (auto s = c.number("scale"))
+    q.scale = c.checked("scale", [&] { return wholeNumberIn(*s, 0, 1LL << 31, "scale must be a whole number >= 0"); });
   return q;
 }
 

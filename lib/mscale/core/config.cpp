@@ -116,6 +116,12 @@ Config Config::load(const std::string& path, const std::string& table, const std
   return c;
 }
 
+void Config::refuse(const std::string& key, const std::string& problem) const {
+  const auto it = impl_->lines.find(key);
+  throw InputError(impl_->path, (it != impl_->lines.end() ? "line " + std::to_string(it->second) + ": " : std::string()) +
+                                    "'" + key + "': " + problem);
+}
+
 std::optional<double> Config::number(const std::string& key) const {
   const auto node = impl_->table[key];
   if (!node) return std::nullopt;

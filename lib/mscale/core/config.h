@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "mscale/core/error.h"
+
 namespace mscale {
 
 /// Values of one TOML table, e.g. [normals]. Unknown keys are refused at load, so that a
@@ -25,6 +27,19 @@ class Config {
   std::optional<std::string> text(const std::string& key) const;
   /// An array of numbers ("radii = [0.03, 0.1]"); InputError on anything else.
   std::optional<std::vector<double>> numbers(const std::string& key) const;
+  /// Runs `read`, which turns the key's value into a parameter and may refuse it with the
+  /// CLI's message (UsageError: "k must be an integer between 3 and 1000"), and rethrows a
+  /// refusal as InputError naming this file and the key's line: the value came from here,
+  /// not from the flag the message may name.
+  template <class Read>
+  auto checked(const std::string& key, Read read) const -> decltype(read()) {
+    try {
+      return read();
+    } catch (const UsageError& e) {
+      refuse(key, e.what());
+    }
+  }
+  [[noreturn]] void refuse(const std::string& key, const std::string& problem) const;
 
  private:
   struct Impl;

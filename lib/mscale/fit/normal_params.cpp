@@ -18,7 +18,7 @@ unsigned NormalParams::checkedK(double k) {
 
 NormalParams NormalParams::fromConfig(const Config& c) {
   NormalParams p;
-  if (auto v = c.number("k")) p.k = checkedK(*v);
+  if (auto v = c.number("k")) p.k = c.checked("k", [&] { return checkedK(*v); });
   if (auto v = c.number("radius")) p.radius = *v;
   // max_radius = 0 is the default, max_radius_spacings x the spacing (configs/normals.toml).
   if (auto v = c.number("max_radius")) p.maxRadius = *v;

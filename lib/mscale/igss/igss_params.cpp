@@ -22,11 +22,14 @@ std::string IgssOptions::schemeName() const {
 IgssOptions IgssOptions::fromConfig(const Config& c) {
   IgssOptions o;
   // Whole numbers: a fraction is refused rather than cut (steps = 2.5 is no step count).
-  if (auto v = c.number("steps")) o.flow.steps = size_t(wholeNumberIn(*v, 2, 1LL << 40, "--steps must be >= 2"));
+  if (auto v = c.number("steps"))
+    o.flow.steps = c.checked("steps", [&] { return size_t(wholeNumberIn(*v, 2, 1LL << 40, "--steps must be >= 2")); });
   if (auto v = c.number("save_every"))
-    o.flow.saveEvery = size_t(wholeNumberIn(*v, 1, 1LL << 40, "--save-every must be in [1, --steps]"));
+    o.flow.saveEvery = c.checked(
+        "save_every", [&] { return size_t(wholeNumberIn(*v, 1, 1LL << 40, "--save-every must be in [1, --steps]")); });
   if (auto v = c.number("partitions"))
-    o.flow.partitions = size_t(wholeNumberIn(*v, 1, 1024, "--partitions must be in [1, 1024]"));
+    o.flow.partitions = c.checked(
+        "partitions", [&] { return size_t(wholeNumberIn(*v, 1, 1024, "--partitions must be in [1, 1024]")); });
   if (auto v = c.number("dt")) o.flow.dt = *v;
   if (auto v = c.text("scheme")) o.flow.scheme = parseScheme(*v);
   if (auto v = c.number("step_tolerance")) o.flow.stepTolerance = *v;

@@ -41,17 +41,19 @@ int AnalyzeParams::checkedKeepBits(double b) {
 
 AnalyzeParams AnalyzeParams::fromConfig(const Config& c) {
   AnalyzeParams p;
-  if (auto v = c.number("scales")) p.scales = checkedScales(*v);
-  if (auto v = c.text("scale_min")) p.scaleMin = ScaleBound::parse(*v, "--scale-min");
-  if (auto v = c.text("scale_max")) p.scaleMax = ScaleBound::parse(*v, "--scale-max");
+  if (auto v = c.number("scales")) p.scales = c.checked("scales", [&] { return checkedScales(*v); });
+  if (auto v = c.text("scale_min")) p.scaleMin = c.checked("scale_min", [&] { return ScaleBound::parse(*v, "--scale-min"); });
+  if (auto v = c.text("scale_max")) p.scaleMax = c.checked("scale_max", [&] { return ScaleBound::parse(*v, "--scale-max"); });
   if (auto v = c.number("h_v")) p.pertinence.hV = *v;
   if (auto v = c.number("H_v")) p.pertinence.HV = *v;
   if (auto v = c.number("projection_tolerance")) p.projection.tolerance = *v;
   if (auto v = c.number("projection_max_iterations"))
-    p.projection.maxIterations = unsigned(wholeNumberIn(
-        *v, 1, 1000000, "projection_tolerance must be > 0 and projection_max_iterations >= 1"));
+    p.projection.maxIterations = c.checked("projection_max_iterations", [&] {
+      return unsigned(
+          wholeNumberIn(*v, 1, 1000000, "projection_tolerance must be > 0 and projection_max_iterations >= 1"));
+    });
   if (auto v = c.number("projection_min_neighbours")) p.projectionMinNeighbours = *v;
-  if (auto v = c.number("keep_bits")) p.keepBits = checkedKeepBits(*v);
+  if (auto v = c.number("keep_bits")) p.keepBits = c.checked("keep_bits", [&] { return checkedKeepBits(*v); });
   (void)c.number("k_max");  // type-checked only (see configKeys)
   return p;
 }

@@ -13,9 +13,11 @@ Config ScaleClusterParams::loadConfig(const std::string& path, const std::string
 
 ScaleClusterParams ScaleClusterParams::fromConfig(const Config& c) {
   ScaleClusterParams p;
-  if (auto v = c.number("k_max")) p.kMax = int(wholeNumberIn(*v, 1, 20, "--k-max must be in [1, 20]"));
+  if (auto v = c.number("k_max"))
+    p.kMax = c.checked("k_max", [&] { return int(wholeNumberIn(*v, 1, 20, "--k-max must be in [1, 20]")); });
   // A seed is a whole number below 2^53, where doubles (TOML's numbers as read) are exact.
-  if (auto v = c.number("seed")) p.seed = uint64_t(wholeNumberIn(*v, 0, 1LL << 53, "--seed must be >= 0"));
+  if (auto v = c.number("seed"))
+    p.seed = c.checked("seed", [&] { return uint64_t(wholeNumberIn(*v, 0, 1LL << 53, "--seed must be >= 0")); });
   return p;
 }
 

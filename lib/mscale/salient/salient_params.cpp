@@ -43,11 +43,18 @@ SalientOptions SalientOptions::fromConfig(const Config& c) {
   num("max_extent_radii", o.descriptors.maxExtentRadii);
   num("voxels_per_radius", o.curvature.voxelsPerRadius);
   // Whole numbers: a fraction or a negative count is refused rather than cut or wrapped.
-  if (auto v = c.number("max_salient")) o.features.maxSalient = size_t(wholeNumberIn(*v, 1, 1LL << 40, "max_salient must be >= 1"));
-  if (auto v = c.number("spin_width")) o.spin.width = size_t(wholeNumberIn(*v, 2, 256, "spin_width must be in [2, 256]"));
-  if (auto v = c.number("k_max")) o.kMax = size_t(wholeNumberIn(*v, 1, 64, "k_max must be in [1, 64]"));
-  if (auto v = c.number("view_resolution")) o.viewResolution = int(wholeNumberIn(*v, 16, 4096, kResolutions));
-  if (auto v = c.number("render_resolution")) o.renderResolution = int(wholeNumberIn(*v, 16, 4096, kResolutions));
+  if (auto v = c.number("max_salient"))
+    o.features.maxSalient =
+        c.checked("max_salient", [&] { return size_t(wholeNumberIn(*v, 1, 1LL << 40, "max_salient must be >= 1")); });
+  if (auto v = c.number("spin_width"))
+    o.spin.width =
+        c.checked("spin_width", [&] { return size_t(wholeNumberIn(*v, 2, 256, "spin_width must be in [2, 256]")); });
+  if (auto v = c.number("k_max"))
+    o.kMax = c.checked("k_max", [&] { return size_t(wholeNumberIn(*v, 1, 64, "k_max must be in [1, 64]")); });
+  if (auto v = c.number("view_resolution"))
+    o.viewResolution = c.checked("view_resolution", [&] { return int(wholeNumberIn(*v, 16, 4096, kResolutions)); });
+  if (auto v = c.number("render_resolution"))
+    o.renderResolution = c.checked("render_resolution", [&] { return int(wholeNumberIn(*v, 16, 4096, kResolutions)); });
   return o;
 }
 

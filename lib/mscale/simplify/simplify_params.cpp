@@ -12,7 +12,8 @@ Config SimplifyParams::loadConfig(const std::string& path) { return Config::load
 SimplifyParams SimplifyParams::fromConfig(const Config& c) {
   SimplifyParams p;
   // faces = 0 in the file leaves the budget to --faces (configs/simplify.toml).
-  if (auto v = c.number("faces")) p.faces = size_t(wholeNumberIn(*v, 0, 1LL << 40, "--faces must be >= 4"));
+  if (auto v = c.number("faces"))
+    p.faces = c.checked("faces", [&] { return size_t(wholeNumberIn(*v, 0, 1LL << 40, "--faces must be >= 4")); });
   if (auto v = c.number("lambda")) p.lambda = *v;
   return p;
 }

@@ -21,8 +21,11 @@ Sampling ShapeParams::parseSampling(const std::string& name) {
 ShapeParams ShapeParams::fromConfig(const Config& c) {
   ShapeParams p;
   // Whole numbers below 2^53, where TOML's numbers (read as doubles) are exact.
-  if (auto v = c.number("points")) p.points = uint64_t(wholeNumberIn(*v, 1, 1LL << 53, "-n must be positive"));
-  if (auto v = c.number("seed")) p.seed = uint64_t(wholeNumberIn(*v, 0, 1LL << 53, "seed must be a whole number >= 0"));
+  if (auto v = c.number("points"))
+    p.points = c.checked("points", [&] { return uint64_t(wholeNumberIn(*v, 1, 1LL << 53, "-n must be positive")); });
+  if (auto v = c.number("seed"))
+    p.seed = c.checked("seed",
+                       [&] { return uint64_t(wholeNumberIn(*v, 0, 1LL << 53, "seed must be a whole number >= 0")); });
   if (auto v = c.number("noise")) p.noise = *v;
   if (auto v = c.text("sampling")) p.sampling = parseSampling(*v);
   if (auto v = c.numbers("offset")) {
@@ -34,7 +37,11 @@ ShapeParams ShapeParams::fromConfig(const Config& c) {
   if (auto v = c.number("size")) p.size = *v;
   if (auto v = c.numbers("wavelengths")) p.wavelengths = *v;
   if (auto v = c.numbers("amplitudes")) p.amplitudes = *v;
-  if (auto v = c.number("dimples")) p.dimples = uint32_t(wholeNumberIn(*v, 0, 1LL << 31, "golfball needs --dimples > 0, --dimple-radius > 0, --dimple-depth >= 0"));
+  if (auto v = c.number("dimples"))
+    p.dimples = c.checked("dimples", [&] {
+      return uint32_t(
+          wholeNumberIn(*v, 0, 1LL << 31, "golfball needs --dimples > 0, --dimple-radius > 0, --dimple-depth >= 0"));
+    });
   if (auto v = c.number("dimple_radius")) p.dimpleRadius = *v;
   if (auto v = c.number("dimple_depth")) p.dimpleDepth = *v;
   if (auto v = c.number("bump_amplitude")) p.bumpAmplitude = *v;
