@@ -185,11 +185,18 @@ class SpilledTileSteps final : public TileSteps {
   }
 
   void compute(TileWork& work) const override {
-    spatial::KdTree tree(work.points.positions.data(), work.points.ids.data(), work.points.size());
-    TileView view{work.points, work.owned, tree};
-    const auto context = stage_.prepareTile(view);
+    // The tree and the stage's tile context are built whole even under a cancellation
+    // (runToItsEnd): the ranges below read them. A range left unrun leaves its records unset,
+    // which is safe: the tile of a cancelled run is not committed.
+    std::unique_ptr<spatial::KdTree> tree;
+    std::shared_ptr<const TileContext> context;
+    runToItsEnd([&] {
+      tree = std::make_unique<spatial::KdTree>(work.points.positions.data(), work.points.ids.data(), work.points.size());
+      context = stage_.prepareTile(TileView{work.points, work.owned, *tree});
+      resizeInParallel(work.records, work.owned * recordBytes_);
+    });
+    TileView view{work.points, work.owned, *tree};
     view.context = context.get();
-    resizeInParallel(work.records, work.owned * recordBytes_);
     // Each point's record depends only on its neighbours, so the split into ranges cannot
     // change any bit. Ranges of 128 to 256 points (simple_partitioner): the auto partitioner
     // made 64 ranges a thread, 15,625 points of a 1M-point tile on one thread, half a second

@@ -24,7 +24,7 @@ void PipelineScheduler::run(const std::vector<size_t>& tiles, TileSteps& steps) 
                                        }
                                        const size_t slot = next++;
                                        inFlight[slot] = std::make_unique<TileWork>();
-                                       steps.load(tiles[slot], *inFlight[slot]);
+                                       runToItsEnd([&] { steps.load(tiles[slot], *inFlight[slot]); });
                                        return slot;
                                      }) &
           tbb::make_filter<size_t, size_t>(tbb::filter_mode::parallel,
@@ -39,12 +39,9 @@ void PipelineScheduler::run(const std::vector<size_t>& tiles, TileSteps& steps) 
             // filter of a cancelled pipeline; one begun just before the cancellation sees it
             // here, and its tile, perhaps cut short, is not committed (--resume computes it).
             if (tbb::is_current_task_group_canceling()) return;
-            // A commit once begun runs to its end, in a context that the cancellation does not
-            // reach: cut short (its sort of the ids, its gathers), it would journal the tile with
-            // records in the wrong rows.
-            tbb::task_group_context own(tbb::task_group_context::isolated);
-            tbb::task_group commit(own);
-            commit.run_and_wait([&] { steps.commit(*done); });
+            // A commit once begun runs to its end: cut short (its sort of the ids, its gathers),
+            // it would journal the tile with records in the wrong rows.
+            runToItsEnd([&] { steps.commit(*done); });
           }));
 }
 

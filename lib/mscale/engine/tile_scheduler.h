@@ -2,14 +2,30 @@
 // from the scheduler that decides which tiles run, in which order and how many at once. A
 // distributed run replaces the scheduler and keeps the steps. Internal to the engine.
 #pragma once
+#include <tbb/task_group.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "mscale/core/point_set.h"
 #include "mscale/core/run_context.h"
 
 namespace mscale::engine {
+
+/// Runs `f` to its end even while the run is being cancelled. A signal or another tile's error
+/// cancels the pipeline, and TBB then ends every parallel loop nested in the steps early,
+/// without an exception. Nothing may then read what a half-run loop left where that is unsafe: a
+/// radix sort's counts (its scatter went out of bounds: ASan, Engine.AFailedTile...), a tree
+/// the ranges query, a commit that journals its tile. Those parts run here; the tile is
+/// dropped afterwards, since the run was cancelled. An exception of `f` still propagates.
+template <class F>
+void runToItsEnd(F&& f) {
+  tbb::task_group_context own(tbb::task_group_context::isolated);
+  tbb::task_group group(own);
+  group.run_and_wait(std::forward<F>(f));
+}
 
 /// One tile between its load and its commit.
 struct TileWork {
