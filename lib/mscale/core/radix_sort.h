@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include "mscale/core/huge_pages.h"
 
@@ -31,6 +32,10 @@ void stableRadixSort(std::vector<T>& v, Key key) {
   const size_t n = v.size(), blocks = (n + kBlock - 1) / kBlock;
   if (n < 2) return;
   using Counts = std::array<uint32_t, kBuckets>;
+  // The passes run whole even when the caller's work is being cancelled (a signal, another
+  // tile's error): TBB would end them early without an exception, and a scatter through
+  // counts cut short writes out of bounds.
+  tbb::task_group_context whole(tbb::task_group_context::isolated);
   // Every digit's counts per block, from one read of the keys.
   std::vector<std::array<Counts, kDigits>> count(blocks);
   tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
@@ -40,7 +45,7 @@ void stableRadixSort(std::vector<T>& v, Key key) {
       const uint64_t k = key(v[i]);
       for (size_t d = 0; d < kDigits; ++d) ++c[d][(k >> (8 * d)) & 0xff];
     }
-  });
+  }, whole);
   std::vector<T> other;
   resizeInParallel(other, n);
   std::vector<T>* from = &v;
@@ -60,7 +65,7 @@ void stableRadixSort(std::vector<T>& v, Key key) {
         auto& c = count[b][d];
         c.fill(0);
         for (size_t i = b * kBlock, end = std::min(n, i + kBlock); i < end; ++i) ++c[(key((*from)[i]) >> (8 * d)) & 0xff];
-      });
+      }, whole);
     }
     size_t at = 0;
     for (size_t bucket = 0; bucket < kBuckets; ++bucket)
@@ -71,7 +76,7 @@ void stableRadixSort(std::vector<T>& v, Key key) {
         const T& e = (*from)[i];
         (*to)[s[(key(e) >> (8 * d)) & 0xff]++] = e;
       }
-    });
+    }, whole);
     std::swap(from, to);
     moved = true;
   }
