@@ -334,3 +334,18 @@ TEST(Cli, NormalsThatAreAllZeroAreRefusedAndCounted) {
   EXPECT_NE(l.err.find("the normals pass found no normal for any of its 40 points"), std::string::npos) << l.err;
   EXPECT_FALSE(test::fileExists(dir + "/line.h5.normals.ply"));
 }
+
+// --threads 0 is the cores the process may run on. Under `taskset -c 0` (or mpirun's binding
+// of a rank to a core) an arena as wide as the machine made TBB print "The number of workers
+// is currently limited to 0" at every run.
+TEST(Cli, AllCoresAreTheCoresOfTheAffinityMask) {
+  const auto dir = test::tempDir("cli_affinity");
+  std::string grid;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) grid += std::to_string(0.1 * i) + " " + std::to_string(0.1 * j) + " 0\n";
+  test::writeText(dir + "/g.xyz", grid);
+  const std::string cmd = "taskset -c 0 '" + std::string(MSCALE_BINARY) + "' normals '" + dir + "/g.xyz' -o '" + dir +
+                          "/g.h5' --quiet 2>'" + dir + "/err'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << test::readText(dir + "/err");
+  EXPECT_EQ(test::readText(dir + "/err"), "");
+}

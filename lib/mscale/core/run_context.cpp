@@ -1,6 +1,6 @@
 #include "mscale/core/run_context.h"
 
-#include <thread>
+#include <tbb/info.h>
 
 #include "mscale/core/error.h"
 
@@ -11,10 +11,14 @@ void Interrupter::check() const {
 }
 
 namespace {
+/// 0: the cores this process may run on (its affinity mask, as TBB counts them), not every
+/// core of the machine: under mpirun's binding of each rank to a core, an arena of the
+/// machine's width asked TBB for workers it had none of ("number of workers is currently
+/// limited to 0"), and two ranks would share their cores.
 unsigned resolveThreads(unsigned requested) {
   if (requested) return requested;
-  const unsigned hw = std::thread::hardware_concurrency();
-  return hw ? hw : 1;
+  const int cores = tbb::info::default_concurrency();
+  return cores > 0 ? unsigned(cores) : 1;
 }
 }  // namespace
 
